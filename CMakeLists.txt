@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.25)
+project(lucent VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(LUCENT_BUILD_TESTS "Build the test suite" ON)
+option(LUCENT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LUCENT_WERROR "Treat warnings as errors" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(LUCENT_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(LUCENT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+pkg_check_modules(GLESV2 REQUIRED IMPORTED_TARGET glesv2)
+find_package(PNG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(glm REQUIRED)
+find_package(CLI11 REQUIRED)
+
+include(cmake/EmbedShaders.cmake)
+file(GLOB LUCENT_SHADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/render/shaders/*.glsl)
+lucent_embed_shaders(${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp ${LUCENT_SHADERS})
+
+# One library: platform (EGL, GL loader, caps), render (GLES2), assets (files).
+add_library(lucent STATIC
+  platform/caps.cpp
+  platform/display.cpp
+  platform/egl_surfaceless.cpp
+  platform/gl_ext.cpp
+  render/camera.cpp
+  render/evaluator.cpp
+  render/frame_stats.cpp
+  render/image.cpp
+  render/method.cpp
+  render/render_target.cpp
+  render/renderer.cpp
+  render/scene.cpp
+  render/shader.cpp
+  render/state_cache.cpp
+  assets/png.cpp
+  assets/scene_file.cpp
+  ${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp
+)
+target_include_directories(lucent PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(lucent PUBLIC PkgConfig::EGL PkgConfig::GLESV2 glm::glm
+                      PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
+# GLM's experimental extensions (gtx) and radians everywhere.
+target_compile_definitions(lucent PUBLIC GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
+
+add_executable(lucent_cli tools/lucent/main.cpp)
+set_target_properties(lucent_cli PROPERTIES OUTPUT_NAME lucent)
+target_link_libraries(lucent_cli PRIVATE lucent CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+if(LUCENT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

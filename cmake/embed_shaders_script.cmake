@@ -1,0 +1,17 @@
+# cmake -P script: writes OUTPUT with one byte array per input .glsl file and
+# a table lucent::render::embeddedShaders() maps file names to sources.
+set(body "// Generated from render/shaders/*.glsl; do not edit.\n#include \"render/shader_sources.hpp\"\n\nnamespace {\n")
+set(table "")
+set(index 0)
+foreach(input IN LISTS INPUTS)
+  get_filename_component(name ${input} NAME)
+  file(READ ${input} hex HEX)
+  string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," bytes "${hex}")
+  string(APPEND body "const char shader${index}[] = {${bytes}0};\n")
+  string(APPEND table "  {\"${name}\", shader${index}},\n")
+  math(EXPR index "${index} + 1")
+endforeach()
+string(APPEND body "}  // namespace\n\nnamespace lucent::render {\nstd::span<const EmbeddedShader> embeddedShaders() {\n  static const EmbeddedShader table[] = {\n${table}  };\n  return table;\n}\n}  // namespace lucent::render\n")
+file(WRITE ${OUTPUT}.tmp "${body}")
+file(COPY_FILE ${OUTPUT}.tmp ${OUTPUT} ONLY_IF_DIFFERENT)
+file(REMOVE ${OUTPUT}.tmp)

@@ -1,0 +1,50 @@
+#pragma once
+// What the current GLES2 context offers, split as Filament does into
+// extensions and limits. Methods size themselves from `guaranteed` limits
+// (GLES 2.0's minimums) unless they check `limits` explicitly.
+#include <string>
+#include <vector>
+
+namespace lucent {
+
+struct Limits {
+  int max_texture_size = 0;
+  int max_renderbuffer_size = 0;
+  int max_texture_image_units = 0;
+  int max_combined_texture_image_units = 0;
+  int max_vertex_attribs = 0;
+  int max_varying_vectors = 0;
+  int max_vertex_uniform_vectors = 0;
+  int max_fragment_uniform_vectors = 0;
+  int max_viewport_dims[2] = {0, 0};
+};
+
+// GLES 2.0 section 6.2 minimums: what a Mali-400 class device may offer.
+inline constexpr Limits kGles2Minimums = {
+    64, 1, 8, 8, 8, 8, 128, 16, {0, 0}};
+
+struct Caps {
+  std::string gl_vendor;
+  std::string gl_renderer;
+  std::string gl_version;
+  std::string glsl_version;
+  std::vector<std::string> extensions;  // after LUCENT_DISABLE_EXTENSIONS
+  std::vector<std::string> disabled;    // present but disabled by the env switch
+  Limits limits;
+  bool fragment_highp = false;  // glGetShaderPrecisionFormat(FRAGMENT, HIGH_FLOAT)
+  int fragment_highp_bits = 0;  // its precision in bits, 0 when absent
+  int fragment_mediump_bits = 0;
+  // Extensions the renderer uses.
+  bool khr_debug = false;
+  bool oes_depth24 = false;
+  bool oes_rgb8_rgba8 = false;
+
+  bool hasExtension(const std::string& name) const;
+};
+
+// Queries the current context. LUCENT_DISABLE_EXTENSIONS (comma or space
+// separated names, or "all") hides extensions so fallbacks are testable on a
+// capable driver.
+Caps probeCaps();
+
+}  // namespace lucent

@@ -1,0 +1,29 @@
+#include "platform/gl_ext.hpp"
+
+#include <EGL/egl.h>
+
+#include "platform/caps.hpp"
+
+namespace lucent {
+
+namespace {
+template <class F>
+F load(const char* name) {
+  return reinterpret_cast<F>(eglGetProcAddress(name));
+}
+}  // namespace
+
+GlExt loadGlExt(const Caps& caps) {
+  GlExt ext;
+  if (caps.khr_debug) {
+    ext.debugMessageCallback = load<PFNGLDEBUGMESSAGECALLBACKKHRPROC>("glDebugMessageCallbackKHR");
+    ext.debugMessageControl = load<PFNGLDEBUGMESSAGECONTROLKHRPROC>("glDebugMessageControlKHR");
+    ext.getDebugMessageLog = load<PFNGLGETDEBUGMESSAGELOGKHRPROC>("glGetDebugMessageLogKHR");
+  }
+  if (caps.hasExtension("GL_EXT_discard_framebuffer")) {
+    ext.discardFramebuffer = load<PFNGLDISCARDFRAMEBUFFEREXTPROC>("glDiscardFramebufferEXT");
+  }
+  return ext;
+}
+
+}  // namespace lucent

@@ -1,0 +1,23 @@
+#pragma once
+// Extension entry points, loaded once per context with eglGetProcAddress.
+// A pointer is null when its extension is missing or disabled; callers check
+// Caps first.
+#include "platform/gl.hpp"
+
+namespace lucent {
+
+struct Caps;
+
+struct GlExt {
+  // KHR_debug (GLES form, KHR-suffixed).
+  PFNGLDEBUGMESSAGECALLBACKKHRPROC debugMessageCallback = nullptr;
+  PFNGLDEBUGMESSAGECONTROLKHRPROC debugMessageControl = nullptr;
+  PFNGLGETDEBUGMESSAGELOGKHRPROC getDebugMessageLog = nullptr;
+  // EXT_discard_framebuffer: lets tilers skip storing depth after a frame.
+  PFNGLDISCARDFRAMEBUFFEREXTPROC discardFramebuffer = nullptr;
+};
+
+// Loads the entry points of the extensions `caps` reports present.
+GlExt loadGlExt(const Caps& caps);
+
+}  // namespace lucent

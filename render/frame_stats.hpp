@@ -1,0 +1,44 @@
+#pragma once
+// STATS.json of DESIGN section 9.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lucent::render {
+
+struct FrameTimes {
+  double median = 0;
+  double min = 0;
+  double max = 0;
+};
+
+// Summary of per-frame times in milliseconds; zeros for an empty list.
+FrameTimes summarizeFrameTimes(std::vector<double> ms);
+
+struct FrameStats {
+  std::string method;           // as asked for ("auto")
+  std::string rendered_method;  // what ran ("reference")
+  int width = 0;
+  int height = 0;
+  int frames = 0;
+  int timed_frames = 0;  // frames in frame_ms: all but the first, or the one
+  FrameTimes frame_ms;
+  std::uint64_t passes = 0;
+  std::uint64_t draw_calls = 0;
+  std::uint64_t program_changes = 0;
+  std::uint64_t texture_binds = 0;
+  std::uint64_t state_changes = 0;
+  std::uint64_t fragments_shaded = 0;
+  std::uint64_t texture_bytes = 0;
+  std::uint64_t light_map_bytes = 0;
+  std::uint64_t target_bytes = 0;
+  std::string gl_renderer;
+  std::string gl_version;
+  std::string target;  // "fbo" or "pbuffer"
+  bool fragment_highp = false;
+  std::string precision;  // "highp", or "mediump (reduced accuracy)"
+};
+
+std::string toJson(const FrameStats& s);
+
+}  // namespace lucent::render

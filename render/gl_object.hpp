@@ -1,0 +1,77 @@
+#pragma once
+// Move-only owners of GL names. A destructor never fails; a zero name is
+// "none". The context must be current when an owner dies.
+#include <utility>
+
+#include "platform/gl.hpp"
+
+namespace lucent::render {
+
+template <void (*Delete)(GLuint)>
+class GlName {
+ public:
+  GlName() = default;
+  explicit GlName(GLuint id) : id_(id) {}
+  ~GlName() { reset(); }
+  GlName(GlName&& o) noexcept : id_(std::exchange(o.id_, 0)) {}
+  GlName& operator=(GlName&& o) noexcept {
+    if (this != &o) {
+      reset();
+      id_ = std::exchange(o.id_, 0);
+    }
+    return *this;
+  }
+  GlName(const GlName&) = delete;
+  GlName& operator=(const GlName&) = delete;
+
+  GLuint id() const { return id_; }
+  explicit operator bool() const { return id_ != 0; }
+  void reset() {
+    if (id_) Delete(id_);
+    id_ = 0;
+  }
+  // Forgets the name without deleting it (after context loss, say).
+  GLuint release() { return std::exchange(id_, 0); }
+
+ private:
+  GLuint id_ = 0;
+};
+
+namespace detail {
+inline void deleteBuffer(GLuint id) { glDeleteBuffers(1, &id); }
+inline void deleteTexture(GLuint id) { glDeleteTextures(1, &id); }
+inline void deleteFramebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
+inline void deleteRenderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
+inline void deleteShader(GLuint id) { glDeleteShader(id); }
+inline void deleteProgram(GLuint id) { glDeleteProgram(id); }
+}  // namespace detail
+
+using Buffer = GlName<detail::deleteBuffer>;
+using Texture = GlName<detail::deleteTexture>;
+using Framebuffer = GlName<detail::deleteFramebuffer>;
+using Renderbuffer = GlName<detail::deleteRenderbuffer>;
+using ShaderObject = GlName<detail::deleteShader>;
+using ProgramObject = GlName<detail::deleteProgram>;
+
+inline Buffer genBuffer() {
+  GLuint id = 0;
+  glGenBuffers(1, &id);
+  return Buffer(id);
+}
+inline Texture genTexture() {
+  GLuint id = 0;
+  glGenTextures(1, &id);
+  return Texture(id);
+}
+inline Framebuffer genFramebuffer() {
+  GLuint id = 0;
+  glGenFramebuffers(1, &id);
+  return Framebuffer(id);
+}
+inline Renderbuffer genRenderbuffer() {
+  GLuint id = 0;
+  glGenRenderbuffers(1, &id);
+  return Renderbuffer(id);
+}
+
+}  // namespace lucent::render

@@ -1,0 +1,39 @@
+#include "render/method.hpp"
+
+#include <array>
+#include <utility>
+
+namespace lucent::render {
+
+namespace {
+constexpr std::array<std::pair<Method, const char*>, 8> kNames{{
+    {Method::unlit, "unlit"},
+    {Method::reference, "reference"},
+    {Method::vertex, "vertex"},
+    {Method::modulate, "modulate"},
+    {Method::accumulate, "accumulate"},
+    {Method::merged, "merged"},
+    {Method::multi, "multi"},
+    {Method::automatic, "auto"},
+}};
+}  // namespace
+
+std::optional<Method> parseMethod(std::string_view name) {
+  for (const auto& [m, n] : kNames)
+    if (name == n) return m;
+  return std::nullopt;
+}
+
+const char* methodName(Method m) {
+  for (const auto& [k, n] : kNames)
+    if (k == m) return n;
+  return "unknown";
+}
+
+bool methodImplemented(Method m) {
+  return m == Method::unlit || m == Method::reference || m == Method::automatic;
+}
+
+Method resolveMethod(Method m) { return m == Method::automatic ? Method::reference : m; }
+
+}  // namespace lucent::render

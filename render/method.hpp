@@ -1,0 +1,17 @@
+#pragma once
+// The method catalogue of DESIGN sections 4 and 5.
+#include <optional>
+#include <string_view>
+
+namespace lucent::render {
+
+enum class Method { unlit, reference, vertex, modulate, accumulate, merged, multi, automatic };
+
+std::optional<Method> parseMethod(std::string_view name);
+const char* methodName(Method m);
+// Whether this build can render `m` (the rest are planned, see the README).
+bool methodImplemented(Method m);
+// What `auto` renders as until the planner exists: reference.
+Method resolveMethod(Method m);
+
+}  // namespace lucent::render

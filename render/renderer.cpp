@@ -1,0 +1,296 @@
+#include "render/renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "render/evaluator.hpp"
+#include "render/shader.hpp"
+
+namespace lucent::render {
+
+namespace {
+
+constexpr int kFloatsPerVertex = 8;  // position, normal, uv
+constexpr int kStride = kFloatsPerVertex * sizeof(float);
+constexpr int kVerticesPerQuad = 6;
+// Uniform vectors the reference fragment shader needs besides its lights.
+constexpr int kReferenceFixedUniforms = 4;
+constexpr int kReferenceUniformsPerLight = 4;
+// GLSL loops unroll; past this a pass compiles slowly for little gain.
+constexpr int kMaxLightsPerPass = 32;
+
+}  // namespace
+
+Renderer::Renderer(Display& display, const Scene& scene, RenderTarget target)
+    : display_(display), scene_(scene), target_(std::move(target)) {}
+
+Renderer::~Renderer() = default;
+
+Result<std::unique_ptr<Renderer>> Renderer::create(Display& display, const Scene& scene,
+                                                   const RendererDesc& desc) {
+  const int w = desc.width > 0 ? desc.width : 800;
+  const int h = desc.height > 0 ? desc.height : 480;
+  auto target = RenderTarget::create(display, w, h);
+  if (!target) return target.error();
+  std::unique_ptr<Renderer> r(new Renderer(display, scene, std::move(target.value())));
+  if (Status s = r->init(); !s) return s.error();
+  return Result<std::unique_ptr<Renderer>>(std::move(r));
+}
+
+Result<Renderer::SurfaceProgram> Renderer::makeProgram(const char* fragment, int light_count) {
+  std::string defines;
+  if (highp_) defines += "#define HIGHP 1\n";
+  defines += "#define LIGHT_COUNT " + std::to_string(light_count) + "\n";
+  auto prog = buildProgram({"surface.vert.glsl", fragment, defines});
+  if (!prog) return prog.error();
+  SurfaceProgram p;
+  p.program = std::move(prog.value());
+  const GLuint id = p.program.id();
+  p.view_proj = glGetUniformLocation(id, "u_view_proj");
+  p.ambient = glGetUniformLocation(id, "u_ambient");
+  p.base_color = glGetUniformLocation(id, "u_base_color");
+  p.texture = glGetUniformLocation(id, "u_texture");
+  p.light_position = glGetUniformLocation(id, "u_light_position");
+  p.light_color = glGetUniformLocation(id, "u_light_color");
+  p.light_atten = glGetUniformLocation(id, "u_light_atten");
+  p.light_dir = glGetUniformLocation(id, "u_light_dir");
+  p.light_count = light_count;
+  return p;
+}
+
+Status Renderer::init() {
+  const Caps& caps = display_.caps();
+  highp_ = caps.fragment_highp;
+  cache_.reset();
+  cache_.setFrameTarget(target_.framebuffer());
+  camera_ = cameraMatrices(scene_.camera, target_.width(), target_.height());
+
+  // Geometry: every quad as two world-space triangles in one buffer.
+  std::vector<float> v;
+  v.reserve(scene_.surfaces.size() * kVerticesPerQuad * kFloatsPerVertex);
+  for (const Surface& s : scene_.surfaces) {
+    const Quad& q = s.quad;
+    const glm::vec3 n(quadNormal(q));
+    const glm::dvec2 corners[kVerticesPerQuad] = {{0, 0}, {1, 0}, {1, 1}, {0, 0}, {1, 1}, {0, 1}};
+    for (const auto& ab : corners) {
+      const glm::vec3 p(q.origin + ab.x * q.u + ab.y * q.v);
+      const glm::vec2 uv(ab * s.uv_scale);
+      v.insert(v.end(), {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y});
+    }
+  }
+  vertices_ = genBuffer();
+  cache_.bindArrayBuffer(vertices_.id());
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(float)),
+               v.empty() ? nullptr : v.data(), GL_STATIC_DRAW);
+
+  draw_order_.resize(scene_.surfaces.size());
+  std::iota(draw_order_.begin(), draw_order_.end(), 0);
+  std::stable_sort(draw_order_.begin(), draw_order_.end(), [&](int a, int b) {
+    return scene_.surfaces[a].material < scene_.surfaces[b].material;
+  });
+
+  // Textures: a 1x1 white for untextured materials keeps one shader variant.
+  auto upload = [&](const Image& img) {
+    Texture t = genTexture();
+    cache_.bindTexture(0, t.id());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, img.width, img.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 img.rgba.data());
+    texture_bytes_ += img.rgba.size();
+    return t;
+  };
+  Image white(1, 1);
+  std::fill(white.rgba.begin(), white.rgba.end(), 255);
+  white_ = upload(white);
+  material_textures_.resize(scene_.materials.size());
+  for (size_t i = 0; i < scene_.materials.size(); ++i) {
+    const auto& tex = scene_.materials[i].texture;
+    if (!tex) continue;
+    // The loader made it power-of-two; shrink only past this device's limit.
+    const int maxSize = caps.limits.max_texture_size;
+    if (tex->width > maxSize || tex->height > maxSize)
+      material_textures_[i] = upload(toPowerOfTwo(resizeBilinear(*tex, std::min(tex->width, maxSize),
+                                                                 std::min(tex->height, maxSize)),
+                                                  maxSize));
+    else
+      material_textures_[i] = upload(*tex);
+  }
+
+  // Programs. The reference uses what the device offers, in passes if needed.
+  auto unlit = makeProgram("unlit.frag.glsl", 0);
+  if (!unlit) return unlit.error();
+  unlit_ = std::move(unlit.value());
+  auto count = makeProgram("count.frag.glsl", 0);
+  if (!count) return count.error();
+  count_ = std::move(count.value());
+
+  const int available =
+      (caps.limits.max_fragment_uniform_vectors - kReferenceFixedUniforms) / kReferenceUniformsPerLight;
+  lights_per_pass_ = std::clamp(available, 1, kMaxLightsPerPass);
+  const int nLights = static_cast<int>(scene_.lights.size());
+  for (int first = 0; first == 0 || first < nLights; first += lights_per_pass_) {
+    const int n = std::min(lights_per_pass_, nLights - first);
+    auto p = makeProgram("reference.frag.glsl", n);
+    if (!p) return p.error();
+    reference_.push_back(std::move(p.value()));
+  }
+  light_position_.assign(static_cast<size_t>(lights_per_pass_) * 4, 0.f);
+  light_color_ = light_atten_ = light_dir_ = light_position_;
+
+  if (GLenum e = glGetError(); e != GL_NO_ERROR)
+    return platformError("GL error 0x" + std::to_string(e) + " while uploading the scene");
+  return {};
+}
+
+void Renderer::bindGeometry() {
+  cache_.bindArrayBuffer(vertices_.id());
+  glEnableVertexAttribArray(kAttribPosition);
+  glEnableVertexAttribArray(kAttribNormal);
+  glEnableVertexAttribArray(kAttribUv);
+  glVertexAttribPointer(kAttribPosition, 3, GL_FLOAT, GL_FALSE, kStride, nullptr);
+  glVertexAttribPointer(kAttribNormal, 3, GL_FLOAT, GL_FALSE, kStride,
+                        reinterpret_cast<const void*>(3 * sizeof(float)));
+  glVertexAttribPointer(kAttribUv, 2, GL_FLOAT, GL_FALSE, kStride,
+                        reinterpret_cast<const void*>(6 * sizeof(float)));
+}
+
+void Renderer::beginFrame() {
+  cache_.resetCounters();
+  cache_.clearRecording();
+  cache_.setRecording(true);
+  cache_.bindFramebuffer(target_.framebuffer());
+  cache_.viewport(0, 0, target_.width(), target_.height());
+  cache_.setDepth({true, GL_LESS, true});  // depth writes must be on to clear
+  glClearColor(0.f, 0.f, 0.f, 1.f);
+  glClearDepthf(1.f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  bindGeometry();
+}
+
+void Renderer::drawSurfaces(const SurfaceProgram& p) {
+  cache_.useProgram(p.program.id());
+  const glm::mat4 vp(camera_.view_proj);
+  glUniformMatrix4fv(p.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+  glUniform1i(p.texture, 0);
+  int lastMaterial = -1;
+  for (int i : draw_order_) {
+    const Surface& s = scene_.surfaces[i];
+    if (s.material != lastMaterial) {
+      const Material& m = scene_.materials[s.material];
+      const GLuint tex = material_textures_[s.material] ? material_textures_[s.material].id() : white_.id();
+      cache_.bindTexture(0, tex);
+      if (p.base_color >= 0)
+        glUniform3f(p.base_color, float(m.base_color.r), float(m.base_color.g), float(m.base_color.b));
+      lastMaterial = s.material;
+    }
+    cache_.drawArrays(GL_TRIANGLES, i * kVerticesPerQuad, kVerticesPerQuad);
+  }
+}
+
+void Renderer::setLightUniforms(const SurfaceProgram& p, int first, int frame) {
+  for (int k = 0; k < p.light_count; ++k) {
+    const Light& l = scene_.lights[first + k];
+    const glm::dvec3 pos = lightPositionAt(l, frame);
+    const bool spot = l.type == LightType::spot;
+    float* lp = &light_position_[k * 4];
+    float* lc = &light_color_[k * 4];
+    float* la = &light_atten_[k * 4];
+    float* ld = &light_dir_[k * 4];
+    lp[0] = float(pos.x), lp[1] = float(pos.y), lp[2] = float(pos.z), lp[3] = spot ? 1.f : 0.f;
+    lc[0] = float(l.color.r), lc[1] = float(l.color.g), lc[2] = float(l.color.b);
+    lc[3] = float(l.exponent);
+    la[0] = float(l.attenuation.x), la[1] = float(l.attenuation.y), la[2] = float(l.attenuation.z);
+    la[3] = spot ? float(std::cos(glm::radians(l.cutoff_deg))) : -2.f;
+    ld[0] = float(l.direction.x), ld[1] = float(l.direction.y), ld[2] = float(l.direction.z);
+    ld[3] = 0.f;
+  }
+  if (p.light_count == 0) return;
+  glUniform4fv(p.light_position, p.light_count, light_position_.data());
+  glUniform4fv(p.light_color, p.light_count, light_color_.data());
+  glUniform4fv(p.light_atten, p.light_count, light_atten_.data());
+  glUniform4fv(p.light_dir, p.light_count, light_dir_.data());
+}
+
+Status Renderer::render(Method method, int frame) {
+  method = resolveMethod(method);
+  if (!methodImplemented(method))
+    return usageError(std::string("method '") + methodName(method) + "' is not implemented yet");
+  beginFrame();
+  switch (method) {
+    case Method::unlit:
+      cache_.setBlend({});
+      drawSurfaces(unlit_);
+      break;
+    case Method::reference: {
+      // Pass 0 writes ambient plus its lights; later passes add theirs on the
+      // same fragments (one 8-bit rounding per extra pass).
+      int first = 0;
+      for (size_t pass = 0; pass < reference_.size(); ++pass) {
+        const SurfaceProgram& p = reference_[pass];
+        if (pass == 0) {
+          cache_.setBlend({});
+          cache_.setDepth({true, GL_LESS, true});
+        } else {
+          cache_.setBlend({true, GL_ONE, GL_ONE});
+          cache_.setDepth({true, GL_EQUAL, false});
+        }
+        cache_.useProgram(p.program.id());
+        const glm::dvec3 amb = pass == 0 ? scene_.ambient : glm::dvec3(0);
+        glUniform3f(p.ambient, float(amb.r), float(amb.g), float(amb.b));
+        setLightUniforms(p, first, frame);
+        drawSurfaces(p);
+        first += p.light_count;
+      }
+      break;
+    }
+    default:
+      break;
+  }
+  cache_.setRecording(false);
+  if (GLenum e = glGetError(); e != GL_NO_ERROR)
+    return platformError("GL error 0x" + std::to_string(e) + " while rendering");
+  return {};
+}
+
+Image Renderer::readback() { return target_.readback(cache_); }
+
+std::uint64_t Renderer::countFragments() {
+  // Each draw adds one level per fragment; read back before any pixel could
+  // pass 255 (a quad covers a pixel at most once per draw).
+  constexpr size_t kDrawsPerReadback = 250;
+  const std::vector<RecordedDraw> draws = cache_.recorded();
+  const DrawCounters saved = cache_.counters();
+  cache_.bindFramebuffer(target_.framebuffer());
+  cache_.viewport(0, 0, target_.width(), target_.height());
+  cache_.setDepth({false, GL_LESS, true});
+  cache_.setBlend({true, GL_ONE, GL_ONE});
+  cache_.useProgram(count_.program.id());
+  const glm::mat4 vp(camera_.view_proj);
+  glUniformMatrix4fv(count_.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+  bindGeometry();
+  std::uint64_t total = 0;
+  std::vector<std::uint8_t> px(static_cast<size_t>(target_.width()) * target_.height() * 4);
+  for (size_t start = 0; start < draws.size(); start += kDrawsPerReadback) {
+    glClearColor(0.f, 0.f, 0.f, 0.f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    const size_t end = std::min(draws.size(), start + kDrawsPerReadback);
+    for (size_t i = start; i < end; ++i) {
+      cache_.bindArrayBuffer(draws[i].buffer);
+      glDrawArrays(draws[i].mode, draws[i].first, draws[i].count);
+    }
+    glReadPixels(0, 0, target_.width(), target_.height(), GL_RGBA, GL_UNSIGNED_BYTE, px.data());
+    for (size_t i = 0; i < px.size(); i += 4) total += px[i];
+  }
+  cache_.setCounters(saved);  // counting is not part of the frame
+  return total;
+}
+
+}  // namespace lucent::render

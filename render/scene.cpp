@@ -1,0 +1,23 @@
+#include "render/scene.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace lucent::render {
+
+glm::dvec3 quadNormal(const Quad& q) { return glm::normalize(glm::cross(q.u, q.v)); }
+
+glm::dvec3 lightPositionAt(const Light& light, int frame) {
+  if (!light.orbit.enabled) return light.position;
+  const Orbit& o = light.orbit;
+  const glm::dvec3 k = glm::normalize(o.axis);
+  // e1 = normalize(cross(k, z)), or cross(k, x) when k is parallel to z.
+  glm::dvec3 c = glm::cross(k, glm::dvec3(0, 0, 1));
+  if (glm::length(c) < 1e-12) c = glm::cross(k, glm::dvec3(1, 0, 0));
+  const glm::dvec3 e1 = glm::normalize(c);
+  const glm::dvec3 e2 = glm::cross(k, e1);
+  const double a = 2.0 * std::numbers::pi * frame / o.period_frames;
+  return o.center + o.radius * (std::cos(a) * e1 + std::sin(a) * e2);
+}
+
+}  // namespace lucent::render

@@ -1,0 +1,81 @@
+#pragma once
+// The renderer's input: a CPU-side scene description in double precision.
+// assets/ fills it from files; render/ never reads files. Every GPU resource
+// can be rebuilt from it.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "render/image.hpp"
+
+namespace lucent::render {
+
+struct Camera {
+  glm::dvec3 position{0, 6, 6};
+  glm::dvec3 target{0, 0, 0};
+  glm::dvec3 up{0, 1, 0};
+  double fov_y_deg = 60;
+  double near = 0.1;
+  double far = 100;
+};
+
+enum class LightType { point, spot };
+
+struct Orbit {
+  bool enabled = false;
+  glm::dvec3 center{0, 0, 0};
+  double radius = 0;
+  glm::dvec3 axis{0, 1, 0};
+  double period_frames = 1;
+};
+
+struct Light {
+  LightType type = LightType::point;
+  glm::dvec3 position{0, 0, 0};
+  glm::dvec3 direction{0, -1, 0};  // spot only, unit length
+  double cutoff_deg = 180;         // spot only, (0, 90]
+  double exponent = 0;             // spot only, [0, 128]
+  glm::dvec3 color{1, 1, 1};
+  glm::dvec3 attenuation{1, 0, 0};  // kc, kl, kq (OpenGL's default)
+  bool is_static = false;
+  Orbit orbit;
+};
+
+struct Material {
+  std::string name;
+  glm::dvec3 base_color{1, 1, 1};
+  // Power-of-two RGBA texture, or null for none (albedo = base_color).
+  std::shared_ptr<const Image> texture;
+  std::string texture_path;
+};
+
+// A parallelogram origin + a*u + b*v, a, b in [0, 1]; normal cross(u, v).
+struct Quad {
+  glm::dvec3 origin{0, 0, 0};
+  glm::dvec3 u{1, 0, 0};
+  glm::dvec3 v{0, 1, 0};
+};
+
+struct Surface {
+  Quad quad;
+  int material = 0;  // index into Scene::materials
+  glm::dvec2 uv_scale{1, 1};
+};
+
+struct Scene {
+  std::string path;  // for messages
+  Camera camera;
+  glm::dvec3 ambient{0, 0, 0};
+  std::vector<Light> lights;
+  std::vector<Material> materials;  // [0] is the default white material
+  std::vector<Surface> surfaces;
+};
+
+glm::dvec3 quadNormal(const Quad& q);
+
+// Position of `light` at frame f (DESIGN section 9, "orbit").
+glm::dvec3 lightPositionAt(const Light& light, int frame);
+
+}  // namespace lucent::render

@@ -1,0 +1,79 @@
+#include "render/shader.hpp"
+
+#include <vector>
+
+#include "render/shader_sources.hpp"
+
+namespace lucent::render {
+
+const char* findShaderSource(std::string_view name) {
+  for (const auto& s : embeddedShaders())
+    if (name == s.name) return s.source;
+  return nullptr;
+}
+
+std::string withDefines(const std::string& source, const std::string& defines) {
+  const size_t eol = source.find('\n');
+  if (source.rfind("#version", 0) != 0 || eol == std::string::npos) return defines + source;
+  return source.substr(0, eol + 1) + defines + source.substr(eol + 1);
+}
+
+namespace {
+
+std::string variantName(const ProgramDesc& d) {
+  std::string v;
+  for (char c : d.defines) v += c == '\n' ? ';' : c;
+  return v.empty() ? "(no defines)" : v;
+}
+
+std::string infoLog(GLuint object, bool program) {
+  GLint len = 0;
+  program ? glGetProgramiv(object, GL_INFO_LOG_LENGTH, &len)
+          : glGetShaderiv(object, GL_INFO_LOG_LENGTH, &len);
+  std::vector<char> log(static_cast<size_t>(len > 0 ? len : 1), '\0');
+  program ? glGetProgramInfoLog(object, len, nullptr, log.data())
+          : glGetShaderInfoLog(object, len, nullptr, log.data());
+  std::string s(log.data());
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+Result<ShaderObject> compile(GLenum type, const char* file, const ProgramDesc& desc) {
+  const char* src = findShaderSource(file);
+  if (!src) return platformError(std::string("shader ") + file + " is not embedded");
+  const std::string text = withDefines(src, desc.defines);
+  ShaderObject shader(glCreateShader(type));
+  const char* p = text.c_str();
+  glShaderSource(shader.id(), 1, &p, nullptr);
+  glCompileShader(shader.id());
+  GLint ok = 0;
+  glGetShaderiv(shader.id(), GL_COMPILE_STATUS, &ok);
+  if (!ok)
+    return platformError(std::string("shader ") + file + " [" + variantName(desc) +
+                         "] failed to compile: " + infoLog(shader.id(), false));
+  return shader;
+}
+
+}  // namespace
+
+Result<ProgramObject> buildProgram(const ProgramDesc& desc) {
+  auto vs = compile(GL_VERTEX_SHADER, desc.vertex, desc);
+  if (!vs) return vs.error();
+  auto fs = compile(GL_FRAGMENT_SHADER, desc.fragment, desc);
+  if (!fs) return fs.error();
+  ProgramObject program(glCreateProgram());
+  glAttachShader(program.id(), vs->id());
+  glAttachShader(program.id(), fs->id());
+  glBindAttribLocation(program.id(), kAttribPosition, "a_position");
+  glBindAttribLocation(program.id(), kAttribNormal, "a_normal");
+  glBindAttribLocation(program.id(), kAttribUv, "a_uv");
+  glLinkProgram(program.id());
+  GLint ok = 0;
+  glGetProgramiv(program.id(), GL_LINK_STATUS, &ok);
+  if (!ok)
+    return platformError(std::string("program ") + desc.vertex + " + " + desc.fragment + " [" +
+                         variantName(desc) + "] failed to link: " + infoLog(program.id(), true));
+  return program;
+}
+
+}  // namespace lucent::render

@@ -1,0 +1,46 @@
+#version 100
+// DESIGN section 2 per fragment. HIGHP is defined where the device has
+// fragment highp; without it this runs in mediump and says so in the stats.
+// LIGHT_COUNT is the number of lights in this pass (a variant per count).
+#ifdef HIGHP
+precision highp float;
+#else
+precision mediump float;
+#endif
+
+uniform vec3 u_ambient;      // ambient on the first pass, 0 on later ones
+uniform vec3 u_base_color;
+uniform sampler2D u_texture;  // 1x1 white when the material has none
+#if LIGHT_COUNT > 0
+uniform vec4 u_light_position[LIGHT_COUNT];  // xyz; w = 1 for a spot
+uniform vec4 u_light_color[LIGHT_COUNT];     // rgb; w = spot exponent
+uniform vec4 u_light_atten[LIGHT_COUNT];     // kc, kl, kq; w = cos(cutoff)
+uniform vec4 u_light_dir[LIGHT_COUNT];       // unit spot direction
+#endif
+
+varying vec3 v_world;
+varying vec3 v_normal;
+varying vec2 v_uv;
+
+void main() {
+  vec3 n = normalize(v_normal);
+  vec3 e = u_ambient;
+#if LIGHT_COUNT > 0
+  for (int i = 0; i < LIGHT_COUNT; ++i) {
+    vec3 to_light = u_light_position[i].xyz - v_world;
+    float d = length(to_light);
+    vec3 l = to_light / d;
+    float ndotl = max(dot(n, l), 0.0);
+    vec4 k = u_light_atten[i];
+    float spot = 1.0;
+    if (u_light_position[i].w > 0.5) {
+      float c = dot(-l, u_light_dir[i].xyz);
+      // max() keeps pow() defined; exponent 0 gives 1 inside the cone.
+      spot = c >= k.w ? pow(max(c, 1e-6), u_light_color[i].w) : 0.0;
+    }
+    e += u_light_color[i].rgb * (spot * ndotl / (k.x + k.y * d + k.z * d * d));
+  }
+#endif
+  vec3 albedo = u_base_color * texture2D(u_texture, v_uv).rgb;
+  gl_FragColor = vec4(clamp(albedo * e, 0.0, 1.0), 1.0);
+}

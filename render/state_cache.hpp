@@ -1,0 +1,91 @@
+#pragma once
+// The one state cache (Filament's OpenGLContext, bgfx's state flags): every
+// bind, enable, blend and depth change and every draw goes through it, so
+// redundant GL calls are skipped and the costs of a frame are counted.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "platform/gl.hpp"
+
+namespace lucent::render {
+
+struct DrawCounters {
+  std::uint64_t draw_calls = 0;
+  std::uint64_t passes = 0;  // draws into the frame target
+  std::uint64_t program_changes = 0;
+  std::uint64_t texture_binds = 0;
+  std::uint64_t state_changes = 0;  // blend, depth, cull, enable changes
+};
+
+// A draw as recorded for replay (fragment counting): the vertex range of a
+// buffer in the renderer's one vertex layout.
+struct RecordedDraw {
+  GLuint buffer = 0;
+  GLenum mode = GL_TRIANGLES;
+  GLint first = 0;
+  GLsizei count = 0;
+};
+
+struct BlendState {
+  bool enabled = false;
+  GLenum src = GL_ONE;
+  GLenum dst = GL_ZERO;
+  bool operator==(const BlendState&) const = default;
+};
+
+struct DepthState {
+  bool test = false;
+  GLenum func = GL_LESS;
+  bool write = true;
+  bool operator==(const DepthState&) const = default;
+};
+
+class StateCache {
+ public:
+  static constexpr int kMaxUnits = 8;  // GLES2's guaranteed texture units
+
+  // Puts GL into the cache's known state (dither off, depth/blend off).
+  void reset();
+
+  void useProgram(GLuint program);
+  void bindTexture(int unit, GLuint texture);
+  void bindArrayBuffer(GLuint buffer);
+  void bindFramebuffer(GLuint framebuffer);
+  void setFrameTarget(GLuint framebuffer) { frame_target_ = framebuffer; }
+  void viewport(int x, int y, int w, int h);
+  void setBlend(const BlendState& b);
+  void setDepth(const DepthState& d);
+  void setCull(bool enabled);
+
+  void drawArrays(GLenum mode, GLint first, GLsizei count);
+
+  const DrawCounters& counters() const { return counters_; }
+  void resetCounters() { counters_ = {}; }
+  void setCounters(const DrawCounters& c) { counters_ = c; }
+
+  // When recording, draws are appended (capacity is kept across frames).
+  void setRecording(bool on) { recording_ = on; }
+  void clearRecording() { recorded_.clear(); }
+  const std::vector<RecordedDraw>& recorded() const { return recorded_; }
+
+  GLuint program() const { return program_; }
+  GLuint arrayBuffer() const { return array_buffer_; }
+
+ private:
+  DrawCounters counters_;
+  GLuint program_ = 0;
+  int active_unit_ = 0;
+  std::array<GLuint, kMaxUnits> textures_{};
+  GLuint array_buffer_ = 0;
+  GLuint framebuffer_ = 0;
+  GLuint frame_target_ = 0;
+  std::array<int, 4> viewport_{-1, -1, -1, -1};
+  BlendState blend_;
+  DepthState depth_;
+  bool cull_ = false;
+  bool recording_ = false;
+  std::vector<RecordedDraw> recorded_;
+};
+
+}  // namespace lucent::render

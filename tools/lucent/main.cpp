@@ -1,0 +1,213 @@
+// The lucent command: render and info (DESIGN section 9). Exit codes: 0 done,
+// 2 bad usage, 3 bad input, 4 platform or GL failure.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "assets/png.hpp"
+#include "assets/scene_file.hpp"
+#include "platform/display.hpp"
+#include "platform/gl.hpp"
+#include "render/frame_stats.hpp"
+#include "render/method.hpp"
+#include "render/renderer.hpp"
+
+namespace {
+
+using namespace lucent;
+
+constexpr const char* kMethods = "reference, vertex, modulate, accumulate, merged, multi, auto, unlit";
+
+int fail(const Error& e) {
+  std::fprintf(stderr, "lucent: %s\n", e.message.c_str());
+  return e.exitCode();
+}
+
+struct RenderOptions {
+  std::string scene;
+  std::string output;
+  std::string method = "auto";
+  std::string size = "800x480";
+  int map_size = 64;
+  int budget = 4;
+  int frames = 1;
+  std::string stats;
+};
+
+Result<std::pair<int, int>> parseSize(const std::string& text) {
+  static const std::regex re("([0-9]{1,5})x([0-9]{1,5})");
+  std::smatch m;
+  if (!std::regex_match(text, m, re)) return usageError("--size: expected WxH, got '" + text + "'");
+  const int w = std::stoi(m[1]), h = std::stoi(m[2]);
+  if (w < 1 || h < 1) return usageError("--size: width and height must be at least 1");
+  return std::make_pair(w, h);
+}
+
+int runRender(const RenderOptions& opt, CLI::App& sub) {
+  auto method = render::parseMethod(opt.method);
+  if (!method) {
+    std::fprintf(stderr, "lucent: --method: unknown method '%s' (one of: %s)\n%s", opt.method.c_str(),
+                 kMethods, sub.help().c_str());
+    return 2;
+  }
+  if (!render::methodImplemented(*method))
+    return fail(usageError("--method: '" + opt.method +
+                           "' is not implemented in this build yet (available: reference, unlit, auto)"));
+  auto size = parseSize(opt.size);
+  if (!size) return fail(size.error());
+
+  auto scene = assets::loadScene(opt.scene);
+  if (!scene) return fail(scene.error());
+
+  DisplayDesc desc;
+  desc.width = size->first;
+  desc.height = size->second;
+  auto display = Display::create(desc);
+  if (!display) return fail(display.error());
+  auto renderer = render::Renderer::create(**display, *scene, {size->first, size->second});
+  if (!renderer) return fail(renderer.error());
+  render::Renderer& r = **renderer;
+  if (render::resolveMethod(*method) == render::Method::reference && !r.referenceHighp())
+    std::fprintf(stderr,
+                 "lucent: warning: this device has no fragment highp; reference runs in mediump "
+                 "and its accuracy is reduced\n");
+
+  std::vector<double> times;
+  times.reserve(static_cast<size_t>(opt.frames));
+  for (int f = 0; f < opt.frames; ++f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (Status s = r.render(*method, f); !s) return fail(s.error());
+    glFinish();
+    const auto t1 = std::chrono::steady_clock::now();
+    // The first frame pays for shader JIT and uploads; it is left out.
+    if (f > 0 || opt.frames == 1)
+      times.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+  }
+
+  render::FrameStats st;
+  st.method = opt.method;
+  st.rendered_method = render::methodName(render::resolveMethod(*method));
+  st.width = size->first;
+  st.height = size->second;
+  st.frames = opt.frames;
+  st.timed_frames = static_cast<int>(times.size());
+  st.frame_ms = render::summarizeFrameTimes(times);
+  const render::DrawCounters& c = r.frameCounters();
+  st.passes = c.passes;
+  st.draw_calls = c.draw_calls;
+  st.program_changes = c.program_changes;
+  st.texture_binds = c.texture_binds;
+  st.state_changes = c.state_changes;
+  st.texture_bytes = r.textureBytes();
+  st.light_map_bytes = 0;  // no light maps in reference or unlit
+  st.target_bytes = r.target().bytes();
+  st.gl_renderer = (*display)->caps().gl_renderer;
+  st.gl_version = (*display)->caps().gl_version;
+  st.target = r.target().usesPbuffer() ? "pbuffer" : "fbo";
+  st.fragment_highp = r.referenceHighp();
+  st.precision = r.referenceHighp() ? "highp" : "mediump (reduced accuracy)";
+
+  render::Image image = r.readback();
+  st.fragments_shaded = r.countFragments();
+  if (GLenum e = glGetError(); e != GL_NO_ERROR)
+    return fail(platformError("GL error " + std::to_string(e) + " after rendering"));
+
+  if (Status s = assets::writePng(opt.output, image); !s) return fail(s.error());
+  if (!opt.stats.empty())
+    if (Status s = assets::writeFileAtomic(opt.stats, render::toJson(st)); !s) return fail(s.error());
+  return 0;
+}
+
+int runInfo() {
+  auto display = Display::create();
+  if (!display) return fail(display.error());
+  const Display& d = **display;
+  const Caps& c = d.caps();
+  const Limits& l = c.limits;
+  const Limits& m = kGles2Minimums;
+  std::printf("EGL platform: %s\n", d.egl().platform.c_str());
+  std::printf("EGL vendor: %s\nEGL version: %s\nEGL client APIs: %s\n", d.egl().vendor.c_str(),
+              d.egl().version.c_str(), d.egl().client_apis.c_str());
+  std::printf("GL_VENDOR: %s\nGL_RENDERER: %s\nGL_VERSION: %s\nGL_SHADING_LANGUAGE_VERSION: %s\n",
+              c.gl_vendor.c_str(), c.gl_renderer.c_str(), c.gl_version.c_str(), c.glsl_version.c_str());
+  std::printf("limits (this device / GLES 2.0 minimum):\n");
+  auto row = [](const char* name, int have, int min) { std::printf("  %-34s %6d / %d\n", name, have, min); };
+  row("GL_MAX_TEXTURE_SIZE", l.max_texture_size, m.max_texture_size);
+  row("GL_MAX_RENDERBUFFER_SIZE", l.max_renderbuffer_size, m.max_renderbuffer_size);
+  row("GL_MAX_TEXTURE_IMAGE_UNITS", l.max_texture_image_units, m.max_texture_image_units);
+  row("GL_MAX_COMBINED_TEXTURE_IMAGE_UNITS", l.max_combined_texture_image_units,
+      m.max_combined_texture_image_units);
+  row("GL_MAX_VERTEX_ATTRIBS", l.max_vertex_attribs, m.max_vertex_attribs);
+  row("GL_MAX_VARYING_VECTORS", l.max_varying_vectors, m.max_varying_vectors);
+  row("GL_MAX_VERTEX_UNIFORM_VECTORS", l.max_vertex_uniform_vectors, m.max_vertex_uniform_vectors);
+  row("GL_MAX_FRAGMENT_UNIFORM_VECTORS", l.max_fragment_uniform_vectors, m.max_fragment_uniform_vectors);
+  std::printf("  %-34s %6d x %d\n", "GL_MAX_VIEWPORT_DIMS", l.max_viewport_dims[0], l.max_viewport_dims[1]);
+  std::printf("fragment highp: %s (%d bits precision; mediump %d bits)\n", c.fragment_highp ? "yes" : "no",
+              c.fragment_highp_bits, c.fragment_mediump_bits);
+  std::printf("extensions (%zu):\n", c.extensions.size());
+  for (const auto& e : c.extensions) std::printf("  %s\n", e.c_str());
+  if (!c.disabled.empty()) {
+    std::printf("disabled by LUCENT_DISABLE_EXTENSIONS (%zu):\n", c.disabled.size());
+    for (const auto& e : c.disabled) std::printf("  %s\n", e.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"lucent: a GLES2 renderer that lights scenes with canonical light maps"};
+  app.set_version_flag("--version", "lucent 0.1.0");
+  app.require_subcommand(1);
+
+  RenderOptions ro;
+  CLI::App* render = app.add_subcommand("render", "Render a scene to a PNG");
+  render->add_option("SCENE", ro.scene, "Scene file (JSON, version 1)")->required();
+  render->add_option("-o,--output", ro.output, "Output PNG (the last frame rendered)")->required();
+  render->add_option("--method", ro.method, std::string("Lighting method: ") + kMethods)
+      ->capture_default_str();
+  render->add_option("--size", ro.size, "Image size WxH")->capture_default_str();
+  render->add_option("--map-size", ro.map_size, "Light-map size (light-map methods)")
+      ->check(CLI::Range(4, 4096))
+      ->capture_default_str();
+  render->add_option("--budget", ro.budget, "Light passes per surface (planner)")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  render->add_option("--frames", ro.frames, "Frames to render; orbiting lights move per frame")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  render->add_option("--stats", ro.stats, "Write frame statistics as JSON");
+
+  app.add_subcommand("info", "Print the EGL/GL vendor, version, limits and extensions");
+  CLI::App* plan = app.add_subcommand("plan", "Print the per-surface pass plan (not implemented yet)");
+  plan->allow_extras();
+  CLI::App* bench = app.add_subcommand("bench", "Chart speed against accuracy (not implemented yet)");
+  bench->allow_extras();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::CallForVersion&) {
+    std::cout << "lucent 0.1.0\n";
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    CLI::App* where = render->parsed() ? render : &app;
+    std::fprintf(stderr, "lucent: %s\n%s", e.what(), where->help().c_str());
+    return 2;
+  }
+  if (render->parsed()) {
+    if (render->get_option("--help")->count() > 0) return 0;
+    return runRender(ro, *render);
+  }
+  if (app.got_subcommand("info")) return runInfo();
+  std::fprintf(stderr, "lucent: '%s' is not implemented in this build yet\n",
+               plan->parsed() ? "plan" : "bench");
+  return 2;
+}
