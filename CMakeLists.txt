@@ -37,6 +37,7 @@ add_library(lucent STATIC
   platform/caps.cpp
   platform/display.cpp
   platform/egl_surfaceless.cpp
+  platform/gl_debug.cpp
   platform/gl_ext.cpp
   render/camera.cpp
   render/evaluator.cpp

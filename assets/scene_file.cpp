@@ -324,6 +324,11 @@ Result<Scene> parseScene(const std::string& text, const std::string& path) {
     const std::string why = colon == std::string::npos ? what : what.substr(colon + 2);
     return inputError(path + ": " + lineColumn(text, e.byte > 0 ? e.byte - 1 : 0) +
                       ": malformed JSON: " + why);
+  } catch (const json::exception& e) {
+    // Out-of-range numbers (1e999) are refused by the JSON reader itself.
+    std::string what = e.what();
+    const size_t bracket = what.find("] ");
+    return inputError(path + ": " + (bracket == std::string::npos ? what : what.substr(bracket + 2)));
   }
   try {
     Scene scene = parseRoot(j, std::filesystem::path(path).parent_path());

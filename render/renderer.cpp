@@ -54,6 +54,7 @@ Result<Renderer::SurfaceProgram> Renderer::makeProgram(const char* fragment, int
   p.ambient = glGetUniformLocation(id, "u_ambient");
   p.base_color = glGetUniformLocation(id, "u_base_color");
   p.texture = glGetUniformLocation(id, "u_texture");
+  p.texture_size = glGetUniformLocation(id, "u_texture_size");
   p.light_position = glGetUniformLocation(id, "u_light_position");
   p.light_color = glGetUniformLocation(id, "u_light_color");
   p.light_atten = glGetUniformLocation(id, "u_light_atten");
@@ -94,6 +95,7 @@ Status Renderer::init() {
   });
 
   // Textures: a 1x1 white for untextured materials keeps one shader variant.
+  glm::vec2 last_upload(1, 1);
   auto upload = [&](const Image& img) {
     Texture t = genTexture();
     cache_.bindTexture(0, t.id());
@@ -105,12 +107,14 @@ Status Renderer::init() {
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, img.width, img.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
                  img.rgba.data());
     texture_bytes_ += img.rgba.size();
+    last_upload = glm::vec2(img.width, img.height);
     return t;
   };
   Image white(1, 1);
   std::fill(white.rgba.begin(), white.rgba.end(), 255);
   white_ = upload(white);
   material_textures_.resize(scene_.materials.size());
+  material_texture_sizes_.assign(scene_.materials.size(), glm::vec2(1, 1));
   for (size_t i = 0; i < scene_.materials.size(); ++i) {
     const auto& tex = scene_.materials[i].texture;
     if (!tex) continue;
@@ -122,6 +126,7 @@ Status Renderer::init() {
                                                   maxSize));
     else
       material_textures_[i] = upload(*tex);
+    material_texture_sizes_[i] = last_upload;
   }
 
   // Programs. The reference uses what the device offers, in passes if needed.
@@ -187,6 +192,9 @@ void Renderer::drawSurfaces(const SurfaceProgram& p) {
       const Material& m = scene_.materials[s.material];
       const GLuint tex = material_textures_[s.material] ? material_textures_[s.material].id() : white_.id();
       cache_.bindTexture(0, tex);
+      if (p.texture_size >= 0)
+        glUniform2f(p.texture_size, material_texture_sizes_[s.material].x,
+                    material_texture_sizes_[s.material].y);
       if (p.base_color >= 0)
         glUniform3f(p.base_color, float(m.base_color.r), float(m.base_color.g), float(m.base_color.b));
       lastMaterial = s.material;

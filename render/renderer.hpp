@@ -50,7 +50,7 @@ class Renderer {
  private:
   struct SurfaceProgram {
     ProgramObject program;
-    GLint view_proj = -1, ambient = -1, base_color = -1, texture = -1;
+    GLint view_proj = -1, ambient = -1, base_color = -1, texture = -1, texture_size = -1;
     GLint light_position = -1, light_color = -1, light_atten = -1, light_dir = -1;
     int light_count = 0;
   };
@@ -73,6 +73,7 @@ class Renderer {
   Buffer vertices_;
   std::vector<int> draw_order_;  // surfaces sorted by material (fewer binds)
   std::vector<Texture> material_textures_;
+  std::vector<glm::vec2> material_texture_sizes_;
   Texture white_;
   std::size_t texture_bytes_ = 0;
   SurfaceProgram unlit_;

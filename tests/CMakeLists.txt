@@ -1,2 +1,45 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+# Mesa pinned to llvmpipe, GLES capped at 2.0 (DESIGN section 7).
+set(LUCENT_GL_ENV
+  MESA_GLES_VERSION_OVERRIDE=2.0
+  LIBGL_ALWAYS_SOFTWARE=1
+  GALLIUM_DRIVER=llvmpipe
+  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0"
+  "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+
+add_library(lucent_test_support STATIC support/pixel_compare.cpp support/gl_fixture.cpp
+            support/run_command.cpp)
+target_include_directories(lucent_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lucent_test_support PUBLIC lucent GTest::gtest nlohmann_json::nlohmann_json)
+target_compile_definitions(lucent_test_support PUBLIC
+  LUCENT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  LUCENT_BINARY="$<TARGET_FILE:lucent_cli>"
+  "LUCENT_EMULATOR=\"${CMAKE_CROSSCOMPILING_EMULATOR}\"")
+
+function(lucent_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE lucent_test_support GTest::gtest_main)
+  add_dependencies(${name} lucent_cli)
+  gtest_discover_tests(${name}
+    DISCOVERY_TIMEOUT 120
+    PROPERTIES LABELS ${label} ENVIRONMENT "${LUCENT_GL_ENV}" TIMEOUT 300)
+endfunction()
+
+lucent_test(unit_tests unit
+  unit/scene_file_test.cpp
+  unit/evaluator_test.cpp
+  unit/camera_test.cpp
+  unit/image_test.cpp
+  unit/cli_usage_test.cpp)
+
+lucent_test(gl_tests gl
+  gl/caps_test.cpp
+  gl/state_cache_test.cpp
+  gl/shader_test.cpp
+  gl/render_target_test.cpp
+  gl/unlit_test.cpp
+  gl/reference_test.cpp
+  gl/demo_test.cpp
+  gl/cli_render_test.cpp)

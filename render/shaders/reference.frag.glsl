@@ -11,6 +11,7 @@ precision mediump float;
 uniform vec3 u_ambient;      // ambient on the first pass, 0 on later ones
 uniform vec3 u_base_color;
 uniform sampler2D u_texture;  // 1x1 white when the material has none
+uniform vec2 u_texture_size;  // texels
 #if LIGHT_COUNT > 0
 uniform vec4 u_light_position[LIGHT_COUNT];  // xyz; w = 1 for a spot
 uniform vec4 u_light_color[LIGHT_COUNT];     // rgb; w = spot exponent
@@ -21,6 +22,25 @@ uniform vec4 u_light_dir[LIGHT_COUNT];       // unit spot direction
 varying vec3 v_world;
 varying vec3 v_normal;
 varying vec2 v_uv;
+
+// Bilinear filtering in shader precision: four fetches at texel centres
+// (where GL_LINEAR's weights are 0, so each returns its texel exactly) mixed
+// with float weights. Hardware filter weights have as few as 8 fractional
+// bits, which is up to a level of error the reference must not carry.
+vec3 albedoTexel(vec2 uv) {
+#ifdef HIGHP
+  vec2 x = uv * u_texture_size - 0.5;
+  vec2 i = floor(x);
+  vec2 f = x - i;
+  vec2 c = (i + 0.5) / u_texture_size;
+  vec2 d = 1.0 / u_texture_size;
+  vec3 a = mix(texture2D(u_texture, c).rgb, texture2D(u_texture, c + vec2(d.x, 0.0)).rgb, f.x);
+  vec3 b = mix(texture2D(u_texture, c + vec2(0.0, d.y)).rgb, texture2D(u_texture, c + d).rgb, f.x);
+  return mix(a, b, f.y);
+#else
+  return texture2D(u_texture, uv).rgb;
+#endif
+}
 
 void main() {
   vec3 n = normalize(v_normal);
@@ -41,6 +61,6 @@ void main() {
     e += u_light_color[i].rgb * (spot * ndotl / (k.x + k.y * d + k.z * d * d));
   }
 #endif
-  vec3 albedo = u_base_color * texture2D(u_texture, v_uv).rgb;
+  vec3 albedo = u_base_color * albedoTexel(v_uv);
   gl_FragColor = vec4(clamp(albedo * e, 0.0, 1.0), 1.0);
 }

@@ -1,0 +1,100 @@
+// `lucent render` and `lucent info` end to end, through Mesa's EGL.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "assets/png.hpp"
+#include "assets/scene_file.hpp"
+#include "support/pixel_compare.hpp"
+#include "support/run_command.hpp"
+
+namespace {
+
+using namespace lucent;
+using namespace lucent::test;
+
+const std::string kDemo = sourcePath("assets/scenes/demo.json");
+
+TEST(CliRender, WritesTheLastFrameAndStats) {
+  const std::string dir = tempDir();
+  auto r = runLucent({"render", kDemo, "-o", dir + "/demo.png", "--frames", "5", "--size", "400x240",
+                      "--stats", dir + "/stats.json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto img = assets::readPng(dir + "/demo.png");
+  ASSERT_TRUE(img.ok()) << img.error().message;
+  EXPECT_EQ(img->width, 400);
+  EXPECT_EQ(img->height, 240);
+  // -o holds frame 4, the last: the orbiting light has moved since frame 0.
+  auto scene = assets::loadScene(kDemo);
+  ASSERT_TRUE(scene.ok());
+  const PixelDiff last = compareWithEvaluator(*scene, *img, 4, 2);
+  EXPECT_GT(last.compared, 10000u);
+  EXPECT_LE(last.max, 1) << last.worst;
+
+  const auto j = nlohmann::json::parse(readFile(dir + "/stats.json"));
+  for (const char* key : {"method", "width", "height", "frames", "frame_ms", "passes", "draw_calls",
+                          "program_changes", "texture_binds", "fragments_shaded", "texture_bytes",
+                          "light_map_bytes", "gl_renderer"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["method"], "auto");
+  EXPECT_EQ(j["rendered_method"], "reference");
+  EXPECT_EQ(j["width"], 400);
+  EXPECT_EQ(j["frames"], 5);
+  EXPECT_EQ(j["timed_frames"], 4);
+  EXPECT_EQ(j["passes"], 4);
+  EXPECT_EQ(j["draw_calls"], 4);
+  EXPECT_GT(j["fragments_shaded"].get<int>(), 400 * 240 / 2);
+  EXPECT_LE(j["fragments_shaded"].get<int>(), 400 * 240);  // no overdraw in this view
+  EXPECT_EQ(j["texture_bytes"], 128 * 128 * 4 + 4);
+  EXPECT_EQ(j["light_map_bytes"], 0);
+  EXPECT_GT(j["frame_ms"]["median"].get<double>(), 0);
+  EXPECT_LE(j["frame_ms"]["min"].get<double>(), j["frame_ms"]["median"].get<double>());
+  EXPECT_NE(j["gl_renderer"].get<std::string>().find("llvmpipe"), std::string::npos);
+  EXPECT_EQ(j["target"], "fbo");
+}
+
+TEST(CliRender, UnlitAndPbuffer) {
+  const std::string dir = tempDir();
+  auto r = runLucent({"render", kDemo, "-o", dir + "/u.png", "--method", "unlit", "--size", "64x48",
+                      "--stats", dir + "/s.json"},
+                     {{"LUCENT_FORCE_PBUFFER", "1"}});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(readFile(dir + "/s.json"));
+  EXPECT_EQ(j["rendered_method"], "unlit");
+  EXPECT_EQ(j["target"], "pbuffer");
+}
+
+TEST(CliRender, MissingPlatformIsExitFourAndWritesNothing) {
+  const std::string dir = tempDir();
+  auto r = runLucent({"render", kDemo, "-o", dir + "/o.png"},
+                     {{"LUCENT_DISABLE_EXTENSIONS", "EGL_MESA_platform_surfaceless"}});
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_NE(r.err.find("surfaceless"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+  EXPECT_FALSE(fileExists(dir + "/o.png"));
+  auto i = runLucent({"info"}, {{"LUCENT_DISABLE_EXTENSIONS", "EGL_MESA_platform_surfaceless"}});
+  EXPECT_EQ(i.exit_code, 4);
+}
+
+TEST(CliRender, SizeBeyondTheDeviceIsExitFour) {
+  const std::string dir = tempDir();
+  auto r = runLucent({"render", kDemo, "-o", dir + "/o.png", "--size", "99999x8"});
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_FALSE(fileExists(dir + "/o.png"));
+}
+
+TEST(CliRender, UnwritableOutputIsUsage) {
+  auto r = runLucent({"render", kDemo, "-o", "/nonexistent-dir/o.png", "--size", "32x32"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("/nonexistent-dir/o.png"), std::string::npos);
+}
+
+TEST(CliInfo, PrintsRendererAndLimits) {
+  auto r = runLucent({"info"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* s : {"GL_RENDERER: ", "GL_VERSION: OpenGL ES 2.0", "GL_MAX_TEXTURE_SIZE",
+                        "GL_MAX_VARYING_VECTORS", "GL_MAX_FRAGMENT_UNIFORM_VECTORS", "fragment highp: yes",
+                        "EGL platform: surfaceless", "extensions ("})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s;
+}
+
+}  // namespace

@@ -1,0 +1,52 @@
+#include <gtest/gtest.h>
+
+#include "render/shader.hpp"
+#include "render/shader_sources.hpp"
+#include "support/gl_fixture.hpp"
+
+namespace {
+
+using namespace lucent::render;
+using lucent::test::GlTest;
+
+class ShaderTest : public GlTest {};
+
+TEST_F(ShaderTest, EverySourceIsGlslEs100) {
+  ASSERT_FALSE(embeddedShaders().empty());
+  for (const auto& s : embeddedShaders())
+    EXPECT_EQ(std::string(s.source).rfind("#version 100\n", 0), 0u) << s.name;
+}
+
+TEST_F(ShaderTest, DefinesGoAfterTheVersionLine) {
+  EXPECT_EQ(withDefines("#version 100\nvoid main(){}\n", "#define A 1\n"),
+            "#version 100\n#define A 1\nvoid main(){}\n");
+}
+
+TEST_F(ShaderTest, BuildsEachVariant) {
+  for (int n : {0, 1, 5}) {
+    auto p = buildProgram({"surface.vert.glsl", "reference.frag.glsl",
+                           "#define HIGHP 1\n#define LIGHT_COUNT " + std::to_string(n) + "\n"});
+    EXPECT_TRUE(p.ok()) << p.error().message;
+  }
+  // Without HIGHP the reference still compiles, in mediump.
+  EXPECT_TRUE(buildProgram({"surface.vert.glsl", "reference.frag.glsl", "#define LIGHT_COUNT 2\n"}).ok());
+}
+
+TEST_F(ShaderTest, CompileFailureReportsFileVariantAndLog) {
+  auto p = buildProgram({"surface.vert.glsl", "reference.frag.glsl", "#define LIGHT_COUNT banana\n"});
+  ASSERT_FALSE(p.ok());
+  const std::string& m = p.error().message;
+  EXPECT_EQ(p.error().kind, lucent::ErrorKind::platform);
+  EXPECT_NE(m.find("reference.frag.glsl"), std::string::npos) << m;
+  EXPECT_NE(m.find("#define LIGHT_COUNT banana"), std::string::npos) << m;
+  EXPECT_NE(m.find("failed to compile: "), std::string::npos) << m;
+  EXPECT_GT(m.size(), m.find("failed to compile: ") + 20) << "no compiler log in: " << m;
+}
+
+TEST_F(ShaderTest, MissingFileIsAnError) {
+  auto p = buildProgram({"nope.vert.glsl", "reference.frag.glsl", ""});
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.error().message.find("nope.vert.glsl"), std::string::npos);
+}
+
+}  // namespace

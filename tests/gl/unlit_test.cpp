@@ -1,0 +1,45 @@
+// `unlit` is albedo only: exactly base_color for untextured surfaces.
+#include <gtest/gtest.h>
+
+#include "assets/scene_file.hpp"
+#include "render/renderer.hpp"
+#include "support/gl_fixture.hpp"
+#include "support/pixel_compare.hpp"
+#include "support/run_command.hpp"
+
+namespace {
+
+using namespace lucent;
+using namespace lucent::render;
+using lucent::test::GlTest;
+
+class Unlit : public GlTest {
+ protected:
+  test::PixelDiff run(const char* file, int w, int h) {
+    auto scene = assets::loadScene(test::sourcePath(file));
+    EXPECT_TRUE(scene.ok()) << scene.error().message;
+    auto r = Renderer::create(display(), *scene, {w, h});
+    EXPECT_TRUE(r.ok()) << r.error().message;
+    EXPECT_TRUE((*r)->render(Method::unlit, 0).ok());
+    return test::compareWithEvaluator(*scene, (*r)->readback(), 0, 1, test::Expect::albedo);
+  }
+};
+
+TEST_F(Unlit, UntexturedIsExactlyTheBaseColour) {
+  const test::PixelDiff d = run("tests/scenes/floor.json", 320, 200);
+  EXPECT_GT(d.compared, 20000u);
+  EXPECT_EQ(d.max, 0) << d.worst;
+  EXPECT_EQ(d.background_wrong, 0u);
+}
+
+TEST_F(Unlit, TexturedMatchesBilinearSampling) {
+  // GL_LINEAR's weights have driver precision (llvmpipe: 8 fractional bits),
+  // so a texel boundary can round one level either way.
+  const test::PixelDiff d = run("tests/scenes/walls.json", 320, 200);
+  EXPECT_GT(d.compared, 15000u);
+  EXPECT_LE(d.max, 1) << d.worst;
+  std::printf("unlit textured vs CPU: %zu pixels, max %d, p99.9 %d, %zu off by one\n", d.compared,
+              d.max, d.p999, d.over(0));
+}
+
+}  // namespace

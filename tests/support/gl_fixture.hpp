@@ -1,0 +1,27 @@
+#pragma once
+// One surfaceless display per test binary; every GL test ends by asserting
+// that no GL error happened (KHR_debug where present, else glGetError).
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "platform/display.hpp"
+#include "platform/gl_debug.hpp"
+
+namespace lucent::test {
+
+class GlTest : public ::testing::Test {
+ public:
+  static void SetUpTestSuite();
+  static void TearDownTestSuite();
+
+ protected:
+  void SetUp() override;
+  void TearDown() override;
+  static Display& display() { return *display_; }
+
+  static std::unique_ptr<Display> display_;
+  static std::unique_ptr<GlErrorTrap> trap_;
+};
+
+}  // namespace lucent::test

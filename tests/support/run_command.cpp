@@ -1,0 +1,89 @@
+#include "support/run_command.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+extern char** environ;
+
+namespace lucent::test {
+
+namespace {
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+}  // namespace
+
+std::string sourcePath(const std::string& relative) {
+  return std::string(LUCENT_SOURCE_DIR) + "/" + relative;
+}
+
+std::string tempDir() {
+  std::string tmpl = (std::filesystem::temp_directory_path() / "lucent-test-XXXXXX").string();
+  char* dir = ::mkdtemp(tmpl.data());
+  return dir ? std::string(dir) : std::string();
+}
+
+bool fileExists(const std::string& path) { return std::filesystem::exists(path); }
+std::string readFile(const std::string& path) { return slurp(path); }
+void writeFile(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+CommandResult runLucent(const std::vector<std::string>& args,
+                        const std::map<std::string, std::string>& extra_env) {
+  std::vector<std::string> argv;
+  // LUCENT_EMULATOR is CMake's ;-list, e.g. "/usr/bin/qemu-aarch64-static".
+  std::stringstream emu(LUCENT_EMULATOR);
+  for (std::string part; std::getline(emu, part, ';');)
+    if (!part.empty()) argv.push_back(part);
+  argv.push_back(LUCENT_BINARY);
+  argv.insert(argv.end(), args.begin(), args.end());
+
+  std::map<std::string, std::string> env;
+  for (char** e = environ; *e; ++e) {
+    const char* eq = std::strchr(*e, '=');
+    if (eq) env[std::string(*e, static_cast<size_t>(eq - *e))] = eq + 1;
+  }
+  for (const auto& [k, v] : extra_env) env[k] = v;
+  std::vector<std::string> envStrings;
+  for (const auto& [k, v] : env) envStrings.push_back(k + "=" + v);
+
+  std::vector<char*> cargv, cenv;
+  for (auto& a : argv) cargv.push_back(a.data());
+  cargv.push_back(nullptr);
+  for (auto& e : envStrings) cenv.push_back(e.data());
+  cenv.push_back(nullptr);
+
+  const std::string dir = tempDir();
+  const std::string outPath = dir + "/stdout", errPath = dir + "/stderr";
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, outPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  CommandResult r;
+  if (posix_spawn(&pid, cargv[0], &fa, nullptr, cargv.data(), cenv.data()) == 0) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+  posix_spawn_file_actions_destroy(&fa);
+  r.out = slurp(outPath);
+  r.err = slurp(errPath);
+  std::filesystem::remove_all(dir);
+  return r;
+}
+
+}  // namespace lucent::test

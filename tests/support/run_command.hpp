@@ -1,0 +1,25 @@
+#pragma once
+// Runs the lucent binary (through qemu when cross-built) and captures it.
+#include <map>
+#include <string>
+#include <vector>
+
+namespace lucent::test {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+CommandResult runLucent(const std::vector<std::string>& args,
+                        const std::map<std::string, std::string>& extra_env = {});
+
+std::string sourcePath(const std::string& relative);
+// A fresh empty folder for one test's files.
+std::string tempDir();
+bool fileExists(const std::string& path);
+std::string readFile(const std::string& path);
+void writeFile(const std::string& path, const std::string& text);
+
+}  // namespace lucent::test

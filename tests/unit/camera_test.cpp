@@ -1,0 +1,70 @@
+// Camera, pixel and orbit conventions of DESIGN section 9.
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "render/camera.hpp"
+#include "render/scene.hpp"
+
+namespace {
+
+using namespace lucent::render;
+
+TEST(Camera, PixelCentreNdc) {
+  EXPECT_EQ(pixelCenterNdc(0, 0, 4, 2), glm::dvec2(-0.75, 0.5));
+  EXPECT_EQ(pixelCenterNdc(3, 1, 4, 2), glm::dvec2(0.75, -0.5));
+}
+
+TEST(Camera, RayThroughCentreLooksAtTarget) {
+  Camera c;
+  c.position = {1, 2, 3};
+  c.target = {-2, 0, 1};
+  const auto m = cameraMatrices(c, 5, 3);  // odd: pixel (2, 1) is the centre
+  const Ray r = pixelRay(m, 2, 1, 5, 3);
+  EXPECT_NEAR(glm::distance(r.dir, glm::normalize(c.target - c.position)), 0.0, 1e-12);
+  // The ray starts on the near plane.
+  EXPECT_NEAR(glm::distance(r.origin, c.position), c.near, 1e-9);
+}
+
+TEST(Camera, TopRowIsUpAndRightIsRight) {
+  Camera c;
+  c.position = {0, 0, 5};
+  c.target = {0, 0, 0};
+  const auto m = cameraMatrices(c, 800, 480);
+  const Ray top = pixelRay(m, 400, 0, 800, 480);
+  const Ray right = pixelRay(m, 799, 240, 800, 480);
+  EXPECT_GT(top.dir.y, 0);
+  EXPECT_GT(right.dir.x, 0);
+  // A point projects back to the pixel whose ray it lies on.
+  const glm::dvec3 p = top.origin + 7.0 * top.dir;
+  const glm::dvec4 clip = m.view_proj * glm::dvec4(p, 1);
+  EXPECT_NEAR(clip.y / clip.w, 1.0 - 0.5 / 480 * 2, 1e-12);
+  // Aspect = width / height: the horizontal half-angle is wider.
+  const Ray left = pixelRay(m, 0, 240, 800, 480);
+  const double hx = std::atan2(-left.dir.x, -left.dir.z);
+  const double hy = std::atan2(top.dir.y, -top.dir.z);
+  EXPECT_NEAR(std::tan(hx) / std::tan(hy), (799.0 / 800.0) / (479.0 / 480.0) * 800.0 / 480.0, 1e-9);
+}
+
+TEST(Orbit, FollowsTheDesignFormula) {
+  Light l;
+  l.orbit.enabled = true;
+  l.orbit.center = {1, 2, 3};
+  l.orbit.radius = 2;
+  l.orbit.axis = {0, 5, 0};  // normalized by the formula
+  l.orbit.period_frames = 8;
+  // k = y: e1 = normalize(cross(y, z)) = x, e2 = cross(y, x) = -z.
+  auto near = [](glm::dvec3 a, glm::dvec3 b) { return glm::distance(a, b) < 1e-12; };
+  EXPECT_TRUE(near(lightPositionAt(l, 0), {3, 2, 3}));
+  EXPECT_TRUE(near(lightPositionAt(l, 2), {1, 2, 1}));
+  EXPECT_TRUE(near(lightPositionAt(l, 8), {3, 2, 3}));
+  // k parallel to z: e1 = normalize(cross(z, x)) = y.
+  l.orbit.axis = {0, 0, 1};
+  EXPECT_TRUE(near(lightPositionAt(l, 0), {1, 4, 3}));
+  l.orbit.enabled = false;
+  l.position = {9, 9, 9};
+  EXPECT_EQ(lightPositionAt(l, 5), glm::dvec3(9, 9, 9));
+}
+
+}  // namespace

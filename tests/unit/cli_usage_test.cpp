@@ -1,0 +1,82 @@
+// The command line's usage and input errors: exit codes 2 and 3 with one
+// clear line, and no output file left behind. None of these reach EGL.
+#include <gtest/gtest.h>
+
+#include "support/run_command.hpp"
+
+namespace {
+
+using namespace lucent::test;
+
+const std::string kDemo = sourcePath("assets/scenes/demo.json");
+
+TEST(CliUsage, HelpExitsZero) {
+  auto r = runLucent({"--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("render"), std::string::npos);
+  auto s = runLucent({"render", "--help"});
+  EXPECT_EQ(s.exit_code, 0);
+  EXPECT_NE(s.out.find("--method"), std::string::npos);
+}
+
+TEST(CliUsage, NoSubcommandIsUsage) {
+  auto r = runLucent({});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("Usage"), std::string::npos) << r.err;
+}
+
+TEST(CliUsage, UnknownMethodPrintsUsage) {
+  const std::string dir = tempDir();
+  auto r = runLucent({"render", kDemo, "-o", dir + "/o.png", "--method", "phong"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("lucent: --method: unknown method 'phong'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("Usage"), std::string::npos) << r.err;
+  EXPECT_FALSE(fileExists(dir + "/o.png"));
+}
+
+TEST(CliUsage, UnknownFlagPrintsUsage) {
+  const std::string dir = tempDir();
+  auto r = runLucent({"render", kDemo, "-o", dir + "/o.png", "--sise", "10x10"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--sise"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("Usage"), std::string::npos) << r.err;
+  EXPECT_FALSE(fileExists(dir + "/o.png"));
+}
+
+TEST(CliUsage, BadValues) {
+  const std::string dir = tempDir();
+  EXPECT_EQ(runLucent({"render", kDemo, "-o", dir + "/o.png", "--size", "800by480"}).exit_code, 2);
+  EXPECT_EQ(runLucent({"render", kDemo, "-o", dir + "/o.png", "--size", "0x480"}).exit_code, 2);
+  EXPECT_EQ(runLucent({"render", kDemo, "-o", dir + "/o.png", "--frames", "0"}).exit_code, 2);
+  EXPECT_EQ(runLucent({"render", kDemo, "-o", dir + "/o.png", "--frames", "ten"}).exit_code, 2);
+  EXPECT_EQ(runLucent({"render", kDemo}).exit_code, 2);  // -o is required
+  EXPECT_FALSE(fileExists(dir + "/o.png"));
+}
+
+TEST(CliUsage, PlannedMethodsAndCommandsSaySo) {
+  const std::string dir = tempDir();
+  auto r = runLucent({"render", kDemo, "-o", dir + "/o.png", "--method", "modulate"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("not implemented"), std::string::npos) << r.err;
+  EXPECT_EQ(runLucent({"plan", kDemo}).exit_code, 2);
+}
+
+TEST(CliUsage, BadSceneIsExitThreeWithOneLine) {
+  const std::string dir = tempDir();
+  writeFile(dir + "/bad.json", R"({"version": 1, "lights": [{"type": "point", "position": [0, 1]}]})");
+  auto r = runLucent({"render", dir + "/bad.json", "-o", dir + "/o.png"});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(r.err, "lucent: " + dir + "/bad.json: lights[0].position: expected 3 numbers\n");
+  EXPECT_FALSE(fileExists(dir + "/o.png"));
+
+  auto m = runLucent({"render", dir + "/missing.json", "-o", dir + "/o.png"});
+  EXPECT_EQ(m.exit_code, 3);
+  EXPECT_NE(m.err.find(dir + "/missing.json: cannot open"), std::string::npos) << m.err;
+
+  writeFile(dir + "/mesh.json", R"({"version": 1, "surfaces": [{"mesh": "bunny.drc"}]})");
+  auto s = runLucent({"render", dir + "/mesh.json", "-o", dir + "/o.png"});
+  EXPECT_EQ(s.exit_code, 3);
+  EXPECT_NE(s.err.find("not supported yet"), std::string::npos) << s.err;
+}
+
+}  // namespace

@@ -1,0 +1,67 @@
+#include <gtest/gtest.h>
+
+#include "assets/png.hpp"
+#include "render/image.hpp"
+#include "support/run_command.hpp"
+
+namespace {
+
+using namespace lucent;
+
+TEST(Image, PowerOfTwo) {
+  EXPECT_TRUE(render::isPowerOfTwo(64));
+  EXPECT_FALSE(render::isPowerOfTwo(48));
+  EXPECT_EQ(render::nextPowerOfTwo(48), 64);
+  EXPECT_EQ(render::nextPowerOfTwo(64), 64);
+  render::Image img(3, 5);
+  const render::Image p = render::toPowerOfTwo(img, 1024);
+  EXPECT_EQ(p.width, 4);
+  EXPECT_EQ(p.height, 8);
+  EXPECT_EQ(render::toPowerOfTwo(render::Image(100, 100), 64).width, 64);
+}
+
+TEST(Image, ResizeKeepsFlatColour) {
+  render::Image img(3, 3);
+  for (size_t i = 0; i < img.rgba.size(); ++i) img.rgba[i] = static_cast<std::uint8_t>(40 + i % 4);
+  const render::Image r = render::resizeBilinear(img, 4, 4);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 4; ++x)
+      for (int c = 0; c < 4; ++c) EXPECT_EQ(r.at(x, y)[c], 40 + c);
+}
+
+TEST(Png, RoundTripKeepsTopRowFirst) {
+  render::Image img(3, 2);
+  img.at(0, 0)[0] = 255;  // top-left red
+  img.at(2, 1)[2] = 255;  // bottom-right blue
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 3; ++x) img.at(x, y)[3] = 255;
+  const std::string dir = test::tempDir();
+  ASSERT_TRUE(assets::writePng(dir + "/a.png", img).ok());
+  auto back = assets::readPng(dir + "/a.png");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->rgba, img.rgba);
+}
+
+TEST(Png, BadFilesAreInputErrors) {
+  const std::string dir = test::tempDir();
+  test::writeFile(dir + "/junk.png", "this is not a png");
+  auto r = assets::readPng(dir + "/junk.png");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().kind, ErrorKind::input);
+  EXPECT_EQ(r.error().message.rfind(dir + "/junk.png: cannot read PNG: ", 0), 0u) << r.error().message;
+  // Truncated: a real PNG cut in half.
+  const std::string png = test::readFile(test::sourcePath("assets/textures/tiles.png"));
+  test::writeFile(dir + "/cut.png", png.substr(0, png.size() / 2));
+  auto c = assets::readPng(dir + "/cut.png");
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.error().kind, ErrorKind::input);
+}
+
+TEST(Png, FailedWriteLeavesNoFile) {
+  render::Image img(2, 2);
+  auto s = assets::writePng("/nonexistent-dir/out.png", img);
+  ASSERT_FALSE(s.ok());
+  EXPECT_FALSE(test::fileExists("/nonexistent-dir/out.png"));
+}
+
+}  // namespace
