@@ -12,7 +12,7 @@ set(LUCENT_GL_ENV
 add_library(lucent_test_support STATIC support/pixel_compare.cpp support/gl_fixture.cpp
             support/run_command.cpp)
 target_include_directories(lucent_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lucent_test_support PUBLIC lucent GTest::gtest nlohmann_json::nlohmann_json)
+target_link_libraries(lucent_test_support PUBLIC lucent GTest::gtest nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_definitions(lucent_test_support PUBLIC
   LUCENT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   LUCENT_BINARY="$<TARGET_FILE:lucent_cli>"

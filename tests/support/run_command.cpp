@@ -55,6 +55,10 @@ CommandResult runLucent(const std::vector<std::string>& args,
     const char* eq = std::strchr(*e, '=');
     if (eq) env[std::string(*e, static_cast<size_t>(eq - *e))] = eq + 1;
   }
+  // Leak checks run in the test processes, which pin Mesa's driver so its
+  // exit-time allocations can be suppressed by name; the child does not pin
+  // it, so its report would be unsymbolized driver frames.
+  env["ASAN_OPTIONS"] = "detect_leaks=0";
   for (const auto& [k, v] : extra_env) env[k] = v;
   std::vector<std::string> envStrings;
   for (const auto& [k, v] : env) envStrings.push_back(k + "=" + v);

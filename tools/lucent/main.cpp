@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -40,10 +39,13 @@ struct RenderOptions {
 };
 
 Result<std::pair<int, int>> parseSize(const std::string& text) {
-  static const std::regex re("([0-9]{1,5})x([0-9]{1,5})");
-  std::smatch m;
-  if (!std::regex_match(text, m, re)) return usageError("--size: expected WxH, got '" + text + "'");
-  const int w = std::stoi(m[1]), h = std::stoi(m[2]);
+  const size_t x = text.find('x');
+  auto digits = [](const std::string& s) {
+    return !s.empty() && s.size() <= 5 && s.find_first_not_of("0123456789") == std::string::npos;
+  };
+  if (x == std::string::npos || !digits(text.substr(0, x)) || !digits(text.substr(x + 1)))
+    return usageError("--size: expected WxH, got '" + text + "'");
+  const int w = std::stoi(text.substr(0, x)), h = std::stoi(text.substr(x + 1));
   if (w < 1 || h < 1) return usageError("--size: width and height must be at least 1");
   return std::make_pair(w, h);
 }
