@@ -98,3 +98,19 @@ TEST(CliInfo, PrintsRendererAndLimits) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliRender, WithoutFragmentHighpTheReferenceSaysSo) {
+  const std::string dir = lucent::test::tempDir();
+  auto r = lucent::test::runLucent({"render", kDemo, "-o", dir + "/o.png", "--size", "200x120", "--stats",
+                                    dir + "/s.json"},
+                                   {{"LUCENT_DISABLE_FRAGMENT_HIGHP", "1"}});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("no fragment highp"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(lucent::test::readFile(dir + "/s.json"));
+  EXPECT_EQ(j["fragment_highp"], false);
+  EXPECT_EQ(j["precision"], "mediump (reduced accuracy)");
+}
+
+}  // namespace

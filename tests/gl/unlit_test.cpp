@@ -33,11 +33,14 @@ TEST_F(Unlit, UntexturedIsExactlyTheBaseColour) {
 }
 
 TEST_F(Unlit, TexturedMatchesBilinearSampling) {
-  // GL_LINEAR's weights have driver precision (llvmpipe: 8 fractional bits),
-  // so a texel boundary can round one level either way.
+  // unlit keeps the hardware's one GL_LINEAR fetch (it is the speed floor),
+  // whose filter weights have driver precision. Measured: llvmpipe's 256-bit
+  // x86 path is within 1 level (13% of pixels off by one), its 128-bit
+  // aarch64 path within 2. The reference filters in shader precision instead.
   const test::PixelDiff d = run("tests/scenes/walls.json", 320, 200);
   EXPECT_GT(d.compared, 15000u);
-  EXPECT_LE(d.max, 1) << d.worst;
+  EXPECT_LE(d.max, 2) << d.worst;
+  EXPECT_LE(d.p999, 2);
   std::printf("unlit textured vs CPU: %zu pixels, max %d, p99.9 %d, %zu off by one\n", d.compared,
               d.max, d.p999, d.over(0));
 }

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# README command 2: the whole test suite. Native release build, the
+# ASan+UBSan build, and the aarch64 cross build run under qemu-user, each
+# through ctest (labels unit and gl). .ci/run runs exactly this.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash tools/deps.sh
+
+status=0
+run_preset() {
+  local preset=$1 start=$SECONDS
+  echo "=== $preset: configure and build"
+  cmake --preset "$preset" > "build-$preset.configure.log" 2>&1 || { cat "build-$preset.configure.log"; return 1; }
+  cmake --build --preset "$preset" 2>&1 | tail -n 3
+  [ "${PIPESTATUS[0]}" -eq 0 ] || return 1
+  echo "=== $preset: ctest"
+  ctest --preset "$preset"
+  echo "=== $preset: $((SECONDS - start)) s"
+}
+
+for preset in release asan aarch64; do
+  run_preset "$preset" || { echo "=== $preset: FAILED"; status=1; }
+done
+rm -f build-*.configure.log
+exit $status
