@@ -43,6 +43,11 @@ add_library(lucent STATIC
   render/evaluator.cpp
   render/frame_stats.cpp
   render/image.cpp
+  render/image_metrics.cpp
+  render/light_map.cpp
+  render/light_math.cpp
+  render/light_passes.cpp
+  render/texgen.cpp
   render/method.cpp
   render/render_target.cpp
   render/renderer.cpp

@@ -34,6 +34,10 @@ std::string toJson(const FrameStats& s) {
   j["fragments_shaded"] = s.fragments_shaded;
   j["texture_bytes"] = s.texture_bytes;
   j["light_map_bytes"] = s.light_map_bytes;
+  j["light_maps"] = s.light_maps;
+  j["map_size"] = s.map_size;
+  j["map_format"] = s.map_format;
+  j["fallback_passes"] = s.fallback_passes;
   j["target_bytes"] = s.target_bytes;
   j["gl_renderer"] = s.gl_renderer;
   j["gl_version"] = s.gl_version;

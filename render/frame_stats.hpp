@@ -31,6 +31,10 @@ struct FrameStats {
   std::uint64_t fragments_shaded = 0;
   std::uint64_t texture_bytes = 0;
   std::uint64_t light_map_bytes = 0;
+  int light_maps = 0;        // resident canonical maps
+  int map_size = 0;
+  std::string map_format;    // "l8" or "f16"; empty without light maps
+  std::uint64_t fallback_passes = 0;  // per-pixel passes inside a light-map method
   std::uint64_t target_bytes = 0;
   std::string gl_renderer;
   std::string gl_version;

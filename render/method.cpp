@@ -31,7 +31,8 @@ const char* methodName(Method m) {
 }
 
 bool methodImplemented(Method m) {
-  return m == Method::unlit || m == Method::reference || m == Method::automatic;
+  return m == Method::unlit || m == Method::reference || m == Method::automatic ||
+         m == Method::modulate || m == Method::accumulate || m == Method::vertex;
 }
 
 Method resolveMethod(Method m) { return m == Method::automatic ? Method::reference : m; }

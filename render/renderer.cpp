@@ -37,15 +37,17 @@ Result<std::unique_ptr<Renderer>> Renderer::create(Display& display, const Scene
   auto target = RenderTarget::create(display, w, h);
   if (!target) return target.error();
   std::unique_ptr<Renderer> r(new Renderer(display, scene, std::move(target.value())));
-  if (Status s = r->init(); !s) return s.error();
+  if (Status s = r->init(desc); !s) return s.error();
   return Result<std::unique_ptr<Renderer>>(std::move(r));
 }
 
-Result<Renderer::SurfaceProgram> Renderer::makeProgram(const char* fragment, int light_count) {
+Result<Renderer::SurfaceProgram> Renderer::makeProgram(const char* vertex, const char* fragment,
+                                                       int light_count,
+                                                       const std::string& extra_defines) {
   std::string defines;
   if (highp_) defines += "#define HIGHP 1\n";
-  defines += "#define LIGHT_COUNT " + std::to_string(light_count) + "\n";
-  auto prog = buildProgram({"surface.vert.glsl", fragment, defines});
+  defines += "#define LIGHT_COUNT " + std::to_string(light_count) + "\n" + extra_defines;
+  auto prog = buildProgram({vertex, fragment, defines});
   if (!prog) return prog.error();
   SurfaceProgram p;
   p.program = std::move(prog.value());
@@ -59,11 +61,19 @@ Result<Renderer::SurfaceProgram> Renderer::makeProgram(const char* fragment, int
   p.light_color = glGetUniformLocation(id, "u_light_color");
   p.light_atten = glGetUniformLocation(id, "u_light_atten");
   p.light_dir = glGetUniformLocation(id, "u_light_dir");
+  p.floor = glGetUniformLocation(id, "u_floor");
+  p.scale = glGetUniformLocation(id, "u_scale");
+  p.texgen_s = glGetUniformLocation(id, "u_texgen_s");
+  p.texgen_t = glGetUniformLocation(id, "u_texgen_t");
+  p.map = glGetUniformLocation(id, "u_map");
+  p.color = glGetUniformLocation(id, "u_color");
+  p.albedo_scale = glGetUniformLocation(id, "u_albedo_scale");
   p.light_count = light_count;
   return p;
 }
 
-Status Renderer::init() {
+Status Renderer::init(const RendererDesc& desc) {
+  desc_ = desc;
   const Caps& caps = display_.caps();
   highp_ = caps.fragment_highp;
   cache_.reset();
@@ -130,10 +140,10 @@ Status Renderer::init() {
   }
 
   // Programs. The reference uses what the device offers, in passes if needed.
-  auto unlit = makeProgram("unlit.frag.glsl", 0);
+  auto unlit = makeProgram("surface.vert.glsl", "unlit.frag.glsl", 0);
   if (!unlit) return unlit.error();
   unlit_ = std::move(unlit.value());
-  auto count = makeProgram("count.frag.glsl", 0);
+  auto count = makeProgram("surface.vert.glsl", "count.frag.glsl", 0);
   if (!count) return count.error();
   count_ = std::move(count.value());
 
@@ -143,20 +153,23 @@ Status Renderer::init() {
   const int nLights = static_cast<int>(scene_.lights.size());
   for (int first = 0; first == 0 || first < nLights; first += lights_per_pass_) {
     const int n = std::min(lights_per_pass_, nLights - first);
-    auto p = makeProgram("reference.frag.glsl", n);
+    auto p = makeProgram("surface.vert.glsl", "reference.frag.glsl", n);
     if (!p) return p.error();
     reference_.push_back(std::move(p.value()));
   }
-  light_position_.assign(static_cast<size_t>(lights_per_pass_) * 4, 0.f);
+  all_lights_.resize(scene_.lights.size());
+  std::iota(all_lights_.begin(), all_lights_.end(), 0);
+  light_position_.assign(static_cast<size_t>(kMaxLightsPerPass) * 4, 0.f);
   light_color_ = light_atten_ = light_dir_ = light_position_;
+  if (Status s = initLightMethods(desc); !s) return s;
 
   if (GLenum e = glGetError(); e != GL_NO_ERROR)
     return platformError("GL error 0x" + std::to_string(e) + " while uploading the scene");
   return {};
 }
 
-void Renderer::bindGeometry() {
-  cache_.bindArrayBuffer(vertices_.id());
+void Renderer::bindGeometry(GLuint buffer) {
+  cache_.bindArrayBuffer(buffer);
   glEnableVertexAttribArray(kAttribPosition);
   glEnableVertexAttribArray(kAttribNormal);
   glEnableVertexAttribArray(kAttribUv);
@@ -177,35 +190,47 @@ void Renderer::beginFrame() {
   glClearColor(0.f, 0.f, 0.f, 1.f);
   glClearDepthf(1.f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  bindGeometry();
+  bindGeometry(vertices_.id());
+  fallback_passes_ = 0;
+}
+
+void Renderer::bindMaterial(const SurfaceProgram& p, int material) {
+  const Material& m = scene_.materials[material];
+  const GLuint tex = material_textures_[material] ? material_textures_[material].id() : white_.id();
+  cache_.bindTexture(0, tex);
+  if (p.texture_size >= 0)
+    glUniform2f(p.texture_size, material_texture_sizes_[material].x, material_texture_sizes_[material].y);
+  if (p.base_color >= 0)
+    glUniform3f(p.base_color, float(m.base_color.r), float(m.base_color.g), float(m.base_color.b));
+}
+
+void Renderer::drawSurface(int surface) {
+  if (cache_.arrayBuffer() == tessellated_.id() && tessellated_)
+    cache_.drawArrays(GL_TRIANGLES, surface * tess_vertices_per_surface_, tess_vertices_per_surface_);
+  else
+    cache_.drawArrays(GL_TRIANGLES, surface * kVerticesPerQuad, kVerticesPerQuad);
 }
 
 void Renderer::drawSurfaces(const SurfaceProgram& p) {
   cache_.useProgram(p.program.id());
   const glm::mat4 vp(camera_.view_proj);
   glUniformMatrix4fv(p.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
-  glUniform1i(p.texture, 0);
+  if (p.texture >= 0) glUniform1i(p.texture, 0);
   int lastMaterial = -1;
   for (int i : draw_order_) {
     const Surface& s = scene_.surfaces[i];
     if (s.material != lastMaterial) {
-      const Material& m = scene_.materials[s.material];
-      const GLuint tex = material_textures_[s.material] ? material_textures_[s.material].id() : white_.id();
-      cache_.bindTexture(0, tex);
-      if (p.texture_size >= 0)
-        glUniform2f(p.texture_size, material_texture_sizes_[s.material].x,
-                    material_texture_sizes_[s.material].y);
-      if (p.base_color >= 0)
-        glUniform3f(p.base_color, float(m.base_color.r), float(m.base_color.g), float(m.base_color.b));
+      bindMaterial(p, s.material);
       lastMaterial = s.material;
     }
-    cache_.drawArrays(GL_TRIANGLES, i * kVerticesPerQuad, kVerticesPerQuad);
+    drawSurface(i);
   }
 }
 
-void Renderer::setLightUniforms(const SurfaceProgram& p, int first, int frame) {
+void Renderer::setLightUniforms(const SurfaceProgram& p, const std::vector<int>& order, int first,
+                                int frame) {
   for (int k = 0; k < p.light_count; ++k) {
-    const Light& l = scene_.lights[first + k];
+    const Light& l = scene_.lights[order[first + k]];
     const glm::dvec3 pos = lightPositionAt(l, frame);
     const bool spot = l.type == LightType::spot;
     float* lp = &light_position_[k * 4];
@@ -227,41 +252,55 @@ void Renderer::setLightUniforms(const SurfaceProgram& p, int first, int frame) {
   glUniform4fv(p.light_dir, p.light_count, light_dir_.data());
 }
 
+void Renderer::drawLitPasses(const std::vector<SurfaceProgram>& passes, int frame) {
+  // Pass 0 writes ambient plus its lights; later passes add theirs on the
+  // same fragments (one 8-bit rounding per extra pass).
+  int first = 0;
+  for (size_t pass = 0; pass < passes.size(); ++pass) {
+    const SurfaceProgram& p = passes[pass];
+    if (pass == 0) {
+      cache_.setBlend({});
+      cache_.setDepth({true, GL_LESS, true});
+    } else {
+      cache_.setBlend({true, GL_ONE, GL_ONE});
+      cache_.setDepth({true, GL_EQUAL, false});
+    }
+    cache_.useProgram(p.program.id());
+    const glm::dvec3 amb = pass == 0 ? scene_.ambient : glm::dvec3(0);
+    glUniform3f(p.ambient, float(amb.r), float(amb.g), float(amb.b));
+    setLightUniforms(p, all_lights_, first, frame);
+    drawSurfaces(p);
+    first += p.light_count;
+  }
+}
+
 Status Renderer::render(Method method, int frame) {
   method = resolveMethod(method);
   if (!methodImplemented(method))
     return usageError(std::string("method '") + methodName(method) + "' is not implemented yet");
   beginFrame();
+  Status st;
   switch (method) {
     case Method::unlit:
       cache_.setBlend({});
       drawSurfaces(unlit_);
       break;
-    case Method::reference: {
-      // Pass 0 writes ambient plus its lights; later passes add theirs on the
-      // same fragments (one 8-bit rounding per extra pass).
-      int first = 0;
-      for (size_t pass = 0; pass < reference_.size(); ++pass) {
-        const SurfaceProgram& p = reference_[pass];
-        if (pass == 0) {
-          cache_.setBlend({});
-          cache_.setDepth({true, GL_LESS, true});
-        } else {
-          cache_.setBlend({true, GL_ONE, GL_ONE});
-          cache_.setDepth({true, GL_EQUAL, false});
-        }
-        cache_.useProgram(p.program.id());
-        const glm::dvec3 amb = pass == 0 ? scene_.ambient : glm::dvec3(0);
-        glUniform3f(p.ambient, float(amb.r), float(amb.g), float(amb.b));
-        setLightUniforms(p, first, frame);
-        drawSurfaces(p);
-        first += p.light_count;
-      }
+    case Method::reference:
+      drawLitPasses(reference_, frame);
       break;
-    }
+    case Method::modulate:
+      st = renderModulate(frame);
+      break;
+    case Method::accumulate:
+      st = renderAccumulate(frame);
+      break;
+    case Method::vertex:
+      st = renderVertex(frame);
+      break;
     default:
       break;
   }
+  if (!st) return st;
   cache_.setRecording(false);
   if (GLenum e = glGetError(); e != GL_NO_ERROR)
     return platformError("GL error 0x" + std::to_string(e) + " while rendering");
@@ -270,7 +309,7 @@ Status Renderer::render(Method method, int frame) {
 
 Image Renderer::readback() { return target_.readback(cache_); }
 
-std::uint64_t Renderer::countFragments() {
+std::uint64_t Renderer::countFragments(std::vector<std::uint8_t>* covered) {
   // Each draw adds one level per fragment; read back before any pixel could
   // pass 255 (a quad covers a pixel at most once per draw).
   constexpr size_t kDrawsPerReadback = 250;
@@ -283,19 +322,26 @@ std::uint64_t Renderer::countFragments() {
   cache_.useProgram(count_.program.id());
   const glm::mat4 vp(camera_.view_proj);
   glUniformMatrix4fv(count_.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
-  bindGeometry();
+  bindGeometry(vertices_.id());
   std::uint64_t total = 0;
   std::vector<std::uint8_t> px(static_cast<size_t>(target_.width()) * target_.height() * 4);
+  if (covered) covered->assign(px.size() / 4, 0);
   for (size_t start = 0; start < draws.size(); start += kDrawsPerReadback) {
     glClearColor(0.f, 0.f, 0.f, 0.f);
     glClear(GL_COLOR_BUFFER_BIT);
     const size_t end = std::min(draws.size(), start + kDrawsPerReadback);
     for (size_t i = start; i < end; ++i) {
-      cache_.bindArrayBuffer(draws[i].buffer);
+      if (draws[i].buffer != cache_.arrayBuffer()) bindGeometry(draws[i].buffer);
       glDrawArrays(draws[i].mode, draws[i].first, draws[i].count);
     }
     glReadPixels(0, 0, target_.width(), target_.height(), GL_RGBA, GL_UNSIGNED_BYTE, px.data());
     for (size_t i = 0; i < px.size(); i += 4) total += px[i];
+    // GL rows are bottom-up; the mask is top row first like Image.
+    if (covered)
+      for (int y = 0; y < target_.height(); ++y)
+        for (int x = 0; x < target_.width(); ++x)
+          if (px[(static_cast<size_t>(y) * target_.width() + x) * 4])
+            (*covered)[static_cast<size_t>(target_.height() - 1 - y) * target_.width() + x] = 1;
   }
   cache_.setCounters(saved);  // counting is not part of the frame
   return total;

@@ -4,22 +4,35 @@
 // compiles nor allocates.
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "platform/display.hpp"
 #include "platform/result.hpp"
 #include "render/camera.hpp"
 #include "render/gl_object.hpp"
+#include "render/light_map.hpp"
 #include "render/method.hpp"
 #include "render/render_target.hpp"
 #include "render/scene.hpp"
 #include "render/state_cache.hpp"
+#include "render/texgen.hpp"
 
 namespace lucent::render {
 
 struct RendererDesc {
   int width = 0;   // 0: 800
   int height = 0;  // 0: 480
+  LightMapDesc maps;  // modulate and accumulate
+  int tessellate = 0;  // vertex: quads split N x N; 0: kDefaultTessellation
+  // accumulate's headroom. Adaptive (default): each surface stores k * E
+  // with k = 1 / (its estimated peak E), within [1/2, 16], so its lights use
+  // the whole 8-bit range. Otherwise a fixed k: 1/2 (2x overbright through
+  // GL_DST_COLOR, GL_SRC_COLOR) or 1 (GL_DST_COLOR, GL_ZERO).
+  enum class Headroom { adaptive, overbright_2x, none };
+  Headroom headroom = Headroom::adaptive;
+  static constexpr int kDefaultTessellation = 8;
 };
 
 class Renderer {
@@ -36,10 +49,15 @@ class Renderer {
   Image readback();
   // Fragments rasterized by the last frame's draws, counted by replaying them
   // with additive one-level writes. Overwrites the target's contents.
-  std::uint64_t countFragments();
+  std::uint64_t countFragments(std::vector<std::uint8_t>* covered = nullptr);
 
   const DrawCounters& frameCounters() const { return cache_.counters(); }
+  // Passes of the last frame that a light-map method drew per pixel instead
+  // (spot lights until projective spots exist).
+  std::uint64_t fallbackPasses() const { return fallback_passes_; }
   std::size_t textureBytes() const { return texture_bytes_; }
+  std::size_t lightMapBytes() const { return maps_ ? maps_->bytes() : 0; }
+  const LightMapCache* lightMaps() const { return maps_ ? &*maps_ : nullptr; }
   const RenderTarget& target() const { return target_; }
   const CameraMatrices& camera() const { return camera_; }
   // Whether `reference` runs in fragment highp (false: mediump, lower accuracy).
@@ -52,16 +70,35 @@ class Renderer {
     ProgramObject program;
     GLint view_proj = -1, ambient = -1, base_color = -1, texture = -1, texture_size = -1;
     GLint light_position = -1, light_color = -1, light_atten = -1, light_dir = -1;
+    GLint floor = -1, scale = -1;                      // LIGHT_PASS
+    GLint texgen_s = -1, texgen_t = -1, map = -1, color = -1;  // light maps
+    GLint albedo_scale = -1;
     int light_count = 0;
   };
 
   Renderer(Display& display, const Scene& scene, RenderTarget target);
-  Status init();
-  Result<SurfaceProgram> makeProgram(const char* fragment, int light_count);
+  Status init(const RendererDesc& desc);
+  Result<SurfaceProgram> makeProgram(const char* vertex, const char* fragment, int light_count,
+                                     const std::string& extra_defines = "");
   void beginFrame();
-  void bindGeometry();
+  void bindGeometry(GLuint buffer);
   void drawSurfaces(const SurfaceProgram& p);
-  void setLightUniforms(const SurfaceProgram& p, int first_light, int frame);
+  void drawSurface(int surface);
+  void bindMaterial(const SurfaceProgram& p, int material);
+  // Uploads lights light_order[first .. first + p.light_count) at `frame`.
+  void setLightUniforms(const SurfaceProgram& p, const std::vector<int>& light_order, int first,
+                        int frame);
+  void drawLitPasses(const std::vector<SurfaceProgram>& passes, int frame);
+
+  // Light-map methods (light_passes.cpp).
+  Status initLightMethods(const RendererDesc& desc);
+  void placeLights(int frame);
+  int lightsReaching(int surface) const;  // map lights + 1 for any spot pass
+  Status renderModulate(int frame);
+  Status renderAccumulate(int frame);
+  Status renderVertex(int frame);
+  void drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::vec3 scale);
+  double estimatePeakIrradiance(int surface, int frame) const;
 
   Display& display_;
   const Scene& scene_;
@@ -79,6 +116,22 @@ class Renderer {
   SurfaceProgram unlit_;
   SurfaceProgram count_;
   std::vector<SurfaceProgram> reference_;  // one per pass of lights
+  std::vector<int> all_lights_;            // 0..n-1
+  // Light-map methods.
+  RendererDesc desc_;
+  std::optional<LightMapCache> maps_;
+  std::vector<SurfaceFrame> frames_;
+  std::vector<LightOnSurface> placed_;     // surfaces x lights, this frame
+  std::vector<float> headroom_;            // accumulate's k per surface, this frame
+  std::vector<int> spot_lights_;
+  std::vector<int> map_lights_;            // point lights
+  SurfaceProgram lightmap_;
+  SurfaceProgram albedo_scaled_;
+  std::vector<SurfaceProgram> spot_pass_;  // LIGHT_PASS reference, per chunk of spots
+  std::vector<SurfaceProgram> vertex_;     // per chunk of lights
+  Buffer tessellated_;
+  int tess_vertices_per_surface_ = 0;
+  std::uint64_t fallback_passes_ = 0;
   // Per-frame light uniforms, sized once.
   std::vector<float> light_position_, light_color_, light_atten_, light_dir_;
 };

@@ -10,7 +10,8 @@ set(LUCENT_GL_ENV
   "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 
 add_library(lucent_test_support STATIC support/pixel_compare.cpp support/gl_fixture.cpp
-            support/run_command.cpp)
+            support/run_command.cpp
+            support/method_compare.cpp)
 target_include_directories(lucent_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lucent_test_support PUBLIC lucent GTest::gtest nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_definitions(lucent_test_support PUBLIC
@@ -42,4 +43,5 @@ lucent_test(gl_tests gl
   gl/unlit_test.cpp
   gl/reference_test.cpp
   gl/demo_test.cpp
-  gl/cli_render_test.cpp)
+  gl/cli_render_test.cpp
+  gl/light_map_test.cpp)

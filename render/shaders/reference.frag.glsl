@@ -10,6 +10,10 @@ precision mediump float;
 
 uniform vec3 u_ambient;      // ambient on the first pass, 0 on later ones
 uniform vec3 u_base_color;
+#ifdef LIGHT_PASS
+uniform vec3 u_floor;
+uniform vec3 u_scale;
+#endif
 uniform sampler2D u_texture;  // 1x1 white when the material has none
 uniform vec2 u_texture_size;  // texels
 #if LIGHT_COUNT > 0
@@ -61,6 +65,12 @@ void main() {
     e += u_light_color[i].rgb * (spot * ndotl / (k.x + k.y * d + k.z * d * d));
   }
 #endif
+#ifdef LIGHT_PASS
+  // The per-pixel fallback inside a light-map method (spot lights): the
+  // lights alone, shaped like a light-map pass: floor + scale * E.
+  gl_FragColor = vec4(u_floor + u_scale * e, 1.0);
+#else
   vec3 albedo = u_base_color * albedoTexel(v_uv);
   gl_FragColor = vec4(clamp(albedo * e, 0.0, 1.0), 1.0);
+#endif
 }

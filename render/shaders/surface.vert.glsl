@@ -1,5 +1,7 @@
 #version 100
 // Shared by reference and unlit: world-space geometry, one view-projection.
+// Invariant so every pass of a method lands on the same depth (GL_EQUAL).
+invariant gl_Position;
 uniform highp mat4 u_view_proj;
 attribute vec3 a_position;
 attribute vec3 a_normal;

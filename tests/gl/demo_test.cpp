@@ -7,6 +7,7 @@
 #include "assets/scene_file.hpp"
 #include "render/renderer.hpp"
 #include "support/gl_fixture.hpp"
+#include "support/scenes.hpp"
 #include "support/pixel_compare.hpp"
 #include "support/run_command.hpp"
 
@@ -21,7 +22,7 @@ class Demo : public GlTest {};
 TEST_F(Demo, MatchesTheCpuEvaluatorAt800x480) {
   auto scene = assets::loadScene(test::sourcePath("assets/scenes/demo.json"));
   ASSERT_TRUE(scene.ok()) << scene.error().message;
-  auto r = Renderer::create(display(), *scene, {800, 480});
+  auto r = Renderer::create(display(), *scene, test::sized(800, 480));
   ASSERT_TRUE(r.ok()) << r.error().message;
   ASSERT_TRUE((*r)->render(Method::automatic, 0).ok());
   const test::PixelDiff d = test::compareWithEvaluator(*scene, (*r)->readback(), 0);

@@ -8,6 +8,7 @@
 #include "assets/scene_file.hpp"
 #include "render/renderer.hpp"
 #include "support/gl_fixture.hpp"
+#include "support/scenes.hpp"
 #include "support/pixel_compare.hpp"
 #include "support/run_command.hpp"
 
@@ -20,7 +21,7 @@ using lucent::test::GlTest;
 class Reference : public GlTest {
  protected:
   test::PixelDiff run(const Scene& scene, int w, int h, int frame, int stride = 1) {
-    auto r = Renderer::create(display(), scene, {w, h});
+    auto r = Renderer::create(display(), scene, test::sized(w, h));
     EXPECT_TRUE(r.ok()) << r.error().message;
     if (!r.ok()) return {};
     EXPECT_TRUE((*r)->referenceHighp());
@@ -96,7 +97,7 @@ TEST_F(Reference, NoLightsIsAmbientTimesAlbedo) {
 TEST_F(Reference, EmptySceneIsBlack) {
   Scene s;
   s.materials.emplace_back();
-  auto r = Renderer::create(display(), s, {32, 16});
+  auto r = Renderer::create(display(), s, test::sized(32, 16));
   ASSERT_TRUE(r.ok());
   ASSERT_TRUE((*r)->render(Method::reference, 0).ok());
   EXPECT_EQ((*r)->frameCounters().draw_calls, 0u);

@@ -21,7 +21,7 @@ TEST_F(RenderTargetTest, ReadbackIsTopRowFirst) {
   // Only the upper half of the view holds the quad.
   Scene s = test::fullScreenQuad({1, 0, 0});
   s.surfaces[0].quad = {{-4, 0.05, 0}, {8, 0, 0}, {0, 4, 0}};
-  auto r = Renderer::create(display(), s, {64, 32});
+  auto r = Renderer::create(display(), s, test::sized(64, 32));
   ASSERT_TRUE(r.ok()) << r.error().message;
   ASSERT_TRUE((*r)->render(Method::unlit, 0).ok());
   const Image img = (*r)->readback();
@@ -32,7 +32,7 @@ TEST_F(RenderTargetTest, ReadbackIsTopRowFirst) {
 
 TEST_F(RenderTargetTest, CountsEveryFragmentOnce) {
   const Scene s = test::fullScreenQuad({0.5, 0.5, 0.5});
-  auto r = Renderer::create(display(), s, {96, 40});
+  auto r = Renderer::create(display(), s, test::sized(96, 40));
   ASSERT_TRUE(r.ok()) << r.error().message;
   ASSERT_TRUE((*r)->render(Method::unlit, 0).ok());
   EXPECT_EQ((*r)->frameCounters().passes, 1u);
@@ -45,7 +45,7 @@ TEST_F(RenderTargetTest, CountsEveryFragmentOnce) {
 TEST_F(RenderTargetTest, FboAndPbufferAgree) {
   auto scene = assets::loadScene(test::sourcePath("tests/scenes/floor.json"));
   ASSERT_TRUE(scene.ok()) << scene.error().message;
-  auto fbo = Renderer::create(display(), *scene, {160, 96});
+  auto fbo = Renderer::create(display(), *scene, test::sized(160, 96));
   ASSERT_TRUE(fbo.ok()) << fbo.error().message;
   EXPECT_FALSE((*fbo)->target().usesPbuffer());
   ASSERT_TRUE((*fbo)->render(Method::reference, 0).ok());
@@ -56,7 +56,7 @@ TEST_F(RenderTargetTest, FboAndPbufferAgree) {
     ::setenv("LUCENT_FORCE_PBUFFER", "1", 1);
     auto other = Display::create();
     ASSERT_TRUE(other.ok()) << other.error().message;
-    auto pb = Renderer::create(**other, *scene, {160, 96});
+    auto pb = Renderer::create(**other, *scene, test::sized(160, 96));
     ::unsetenv("LUCENT_FORCE_PBUFFER");
     ASSERT_TRUE(pb.ok()) << pb.error().message;
     EXPECT_TRUE((*pb)->target().usesPbuffer());
@@ -77,7 +77,7 @@ TEST_F(RenderTargetTest, FboAndPbufferAgree) {
 TEST_F(RenderTargetTest, SizeBeyondTheDeviceIsAPlatformError) {
   const Scene s = test::fullScreenQuad({1, 1, 1});
   const int tooBig = display().caps().limits.max_renderbuffer_size + 1;
-  auto r = Renderer::create(display(), s, {tooBig, 4});
+  auto r = Renderer::create(display(), s, test::sized(tooBig, 4));
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().kind, ErrorKind::platform);
   EXPECT_NE(r.error().message.find("outside this device's limits"), std::string::npos);

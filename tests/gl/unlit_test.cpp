@@ -4,6 +4,7 @@
 #include "assets/scene_file.hpp"
 #include "render/renderer.hpp"
 #include "support/gl_fixture.hpp"
+#include "support/scenes.hpp"
 #include "support/pixel_compare.hpp"
 #include "support/run_command.hpp"
 
@@ -18,7 +19,7 @@ class Unlit : public GlTest {
   test::PixelDiff run(const char* file, int w, int h) {
     auto scene = assets::loadScene(test::sourcePath(file));
     EXPECT_TRUE(scene.ok()) << scene.error().message;
-    auto r = Renderer::create(display(), *scene, {w, h});
+    auto r = Renderer::create(display(), *scene, test::sized(w, h));
     EXPECT_TRUE(r.ok()) << r.error().message;
     EXPECT_TRUE((*r)->render(Method::unlit, 0).ok());
     return test::compareWithEvaluator(*scene, (*r)->readback(), 0, 1, test::Expect::albedo);

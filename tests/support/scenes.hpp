@@ -1,8 +1,16 @@
 #pragma once
 // Scenes built in code for GL tests.
+#include "render/renderer.hpp"
 #include "render/scene.hpp"
 
 namespace lucent::test {
+
+inline render::RendererDesc sized(int w, int h) {
+  render::RendererDesc d;
+  d.width = w;
+  d.height = h;
+  return d;
+}
 
 // A camera at z = 1 looking down -z with a 90 degree field of view over a
 // quad at z = 0 that covers the whole view (and more).

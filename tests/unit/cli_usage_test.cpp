@@ -55,7 +55,7 @@ TEST(CliUsage, BadValues) {
 
 TEST(CliUsage, PlannedMethodsAndCommandsSaySo) {
   const std::string dir = tempDir();
-  auto r = runLucent({"render", kDemo, "-o", dir + "/o.png", "--method", "modulate"});
+  auto r = runLucent({"render", kDemo, "-o", dir + "/o.png", "--method", "merged"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("not implemented"), std::string::npos) << r.err;
   EXPECT_EQ(runLucent({"plan", kDemo}).exit_code, 2);

@@ -32,7 +32,9 @@ struct RenderOptions {
   std::string output;
   std::string method = "auto";
   std::string size = "800x480";
-  int map_size = 64;
+  int map_size = render::LightMapDesc::kDefaultSize;
+  std::string map_format = "l8";
+  int tessellate = render::RendererDesc::kDefaultTessellation;
   int budget = 4;
   int frames = 1;
   std::string stats;
@@ -59,7 +61,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   }
   if (!render::methodImplemented(*method))
     return fail(usageError("--method: '" + opt.method +
-                           "' is not implemented in this build yet (available: reference, unlit, auto)"));
+                           "' is not implemented in this build yet (available: reference, vertex, modulate, accumulate, unlit, auto)"));
   auto size = parseSize(opt.size);
   if (!size) return fail(size.error());
 
@@ -71,7 +73,13 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   desc.height = size->second;
   auto display = Display::create(desc);
   if (!display) return fail(display.error());
-  auto renderer = render::Renderer::create(**display, *scene, {size->first, size->second});
+  render::RendererDesc rdesc;
+  rdesc.width = size->first;
+  rdesc.height = size->second;
+  rdesc.maps.size = opt.map_size;
+  rdesc.maps.format = opt.map_format == "f16" ? render::MapFormat::f16 : render::MapFormat::l8;
+  rdesc.tessellate = opt.tessellate;
+  auto renderer = render::Renderer::create(**display, *scene, rdesc);
   if (!renderer) return fail(renderer.error());
   render::Renderer& r = **renderer;
   if (render::resolveMethod(*method) == render::Method::reference && !r.referenceHighp())
@@ -106,7 +114,13 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   st.texture_binds = c.texture_binds;
   st.state_changes = c.state_changes;
   st.texture_bytes = r.textureBytes();
-  st.light_map_bytes = 0;  // no light maps in reference or unlit
+  const render::Method ran = render::resolveMethod(*method);
+  const bool usesMaps = ran == render::Method::modulate || ran == render::Method::accumulate;
+  st.light_map_bytes = usesMaps ? r.lightMapBytes() : 0;
+  st.light_maps = usesMaps && r.lightMaps() ? r.lightMaps()->count() : 0;
+  st.map_size = usesMaps && r.lightMaps() ? r.lightMaps()->size() : 0;
+  st.map_format = usesMaps && r.lightMaps() ? render::mapFormatName(r.lightMaps()->format()) : "";
+  st.fallback_passes = r.fallbackPasses();
   st.target_bytes = r.target().bytes();
   st.gl_renderer = (*display)->caps().gl_renderer;
   st.gl_version = (*display)->caps().gl_version;
@@ -176,6 +190,12 @@ int main(int argc, char** argv) {
   render->add_option("--size", ro.size, "Image size WxH")->capture_default_str();
   render->add_option("--map-size", ro.map_size, "Light-map size (light-map methods)")
       ->check(CLI::Range(4, 4096))
+      ->capture_default_str();
+  render->add_option("--map-format", ro.map_format, "Light-map texel format: l8, or f16 where OES_texture_half_float_linear exists")
+      ->check(CLI::IsMember({"l8", "f16"}))
+      ->capture_default_str();
+  render->add_option("--tessellate", ro.tessellate, "vertex: split each quad N x N")
+      ->check(CLI::Range(1, 256))
       ->capture_default_str();
   render->add_option("--budget", ro.budget, "Light passes per surface (planner)")
       ->check(CLI::Range(1, 1024))

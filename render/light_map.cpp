@@ -1,0 +1,89 @@
+#include "render/light_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <glm/gtc/packing.hpp>
+
+#include "render/image.hpp"
+
+namespace lucent::render {
+
+const char* mapFormatName(MapFormat f) { return f == MapFormat::f16 ? "f16" : "l8"; }
+
+Result<LightMapCache> LightMapCache::create(const Caps& caps, const LightMapDesc& in) {
+  LightMapCache c;
+  c.desc_ = in;
+  LightMapDesc& d = c.desc_;
+  if (d.size == 0) d.size = LightMapDesc::kDefaultSize;
+  if (d.lattice_steps == 0) d.lattice_steps = LightMapDesc::kDefaultSteps;
+  if (d.max_u == 0) d.max_u = LightMapDesc::kDefaultMaxU;
+  if (!isPowerOfTwo(d.size) || d.size < 4)
+    return usageError("--map-size: " + std::to_string(d.size) + " is not a power of two >= 4");
+  // GLES2 guarantees only 64; past the device's limit is a platform error.
+  if (d.size > caps.limits.max_texture_size)
+    return platformError("light map size " + std::to_string(d.size) + " exceeds GL_MAX_TEXTURE_SIZE " +
+                         std::to_string(caps.limits.max_texture_size));
+  if (d.format == MapFormat::f16 && !(caps.hasExtension("GL_OES_texture_half_float") &&
+                                      caps.hasExtension("GL_OES_texture_half_float_linear")))
+    d.format = MapFormat::l8;
+  const int points = (d.lattice_steps + 1) * (d.lattice_steps + 2) / 2;
+  c.needed_.assign(points, 0.0);
+  c.entry_of_.assign(points, -1);
+  return c;
+}
+
+void LightMapCache::require(const Mix& mix, double needed_u) {
+  const int i = latticeIndex(nearestLatticePoint(mix, desc_.lattice_steps), desc_.lattice_steps);
+  needed_[i] = std::max(needed_[i], std::clamp(needed_u, 0.25, desc_.max_u));
+}
+
+Status LightMapCache::build(StateCache& cache) {
+  const int steps = desc_.lattice_steps;
+  const int n = desc_.size;
+  for (int i = 0; i <= steps; ++i)
+    for (int j = 0; i + j <= steps; ++j) {
+      const LatticePoint p{i, j};
+      const int index = latticeIndex(p, steps);
+      if (needed_[index] <= 0 || entry_of_[index] >= 0) continue;
+      Entry e;
+      e.point = p;
+      e.mix = latticeMix(p, steps);
+      e.u = needed_[index];
+      const std::vector<float> g = generateLightMap(e.mix, e.u, n);
+      e.texture = genTexture();
+      cache.bindTexture(0, e.texture.id());
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+      if (desc_.format == MapFormat::f16) {
+        std::vector<std::uint16_t> half(g.size());
+        for (size_t k = 0; k < g.size(); ++k) half[k] = glm::packHalf1x16(g[k]);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, n, n, 0, GL_LUMINANCE, GL_HALF_FLOAT_OES,
+                     half.data());
+        bytes_ += half.size() * 2;
+      } else {
+        std::vector<std::uint8_t> l8(g.size());
+        for (size_t k = 0; k < g.size(); ++k)
+          l8[k] = static_cast<std::uint8_t>(std::lround(std::clamp(g[k], 0.f, 1.f) * 255.f));
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, n, n, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE, l8.data());
+        bytes_ += l8.size();
+      }
+      glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+      if (GLenum err = glGetError(); err != GL_NO_ERROR)
+        return platformError("GL error " + std::to_string(err) + " creating a light map");
+      entry_of_[index] = static_cast<int>(entries_.size());
+      entries_.push_back(std::move(e));
+    }
+  return {};
+}
+
+const LightMapCache::Entry* LightMapCache::lookup(const Mix& mix) const {
+  const int i = latticeIndex(nearestLatticePoint(mix, desc_.lattice_steps), desc_.lattice_steps);
+  return entry_of_[i] >= 0 ? &entries_[entry_of_[i]] : nullptr;
+}
+
+}  // namespace lucent::render

@@ -1,0 +1,66 @@
+#pragma once
+// The light-map cache: a few canonical falloff maps, one per lattice point of
+// the simplex of mixes that the scene's (surface, light) pairs need, created
+// once and kept resident. Each map's extent U is the largest any of its users
+// needs, capped at max_u.
+#include <cstddef>
+#include <vector>
+
+#include "platform/caps.hpp"
+#include "platform/result.hpp"
+#include "render/gl_object.hpp"
+#include "render/light_math.hpp"
+#include "render/state_cache.hpp"
+
+namespace lucent::render {
+
+enum class MapFormat { l8, f16 };
+const char* mapFormatName(MapFormat f);
+
+struct LightMapDesc {
+  int size = 0;             // texels per side, power of two; 0: kDefaultSize
+  MapFormat format = MapFormat::l8;
+  int lattice_steps = 0;    // simplex lattice resolution; 0: kDefaultSteps
+  double max_u = 0;         // largest extent in u; 0: kDefaultMaxU
+  static constexpr int kDefaultSize = 128;
+  static constexpr int kDefaultSteps = 8;
+  static constexpr double kDefaultMaxU = 64;
+};
+
+class LightMapCache {
+ public:
+  struct Entry {
+    LatticePoint point;
+    Mix mix;
+    double u = 0;       // the map covers u in [-U, U]
+    Texture texture;
+  };
+
+  // Validates the descriptor. f16 without OES_texture_half_float_linear
+  // falls back to l8 (format() says which is in use).
+  static Result<LightMapCache> create(const Caps& caps, const LightMapDesc& desc);
+
+  // Before build(): records that a light with this mix needs extent u.
+  void require(const Mix& mix, double needed_u);
+  // Creates the textures for every required lattice point (binds go
+  // through the state cache, so its view of unit 0 stays true).
+  Status build(StateCache& cache);
+
+  // The map for a mix (its nearest lattice point), or null if never required.
+  const Entry* lookup(const Mix& mix) const;
+
+  std::size_t bytes() const { return bytes_; }
+  int count() const { return static_cast<int>(entries_.size()); }
+  int size() const { return desc_.size; }
+  MapFormat format() const { return desc_.format; }
+  const LightMapDesc& desc() const { return desc_; }
+
+ private:
+  LightMapDesc desc_;
+  std::vector<double> needed_;       // per dense lattice index; 0 = unused
+  std::vector<int> entry_of_;        // dense lattice index -> entries_ or -1
+  std::vector<Entry> entries_;
+  std::size_t bytes_ = 0;
+};
+
+}  // namespace lucent::render

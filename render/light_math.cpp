@@ -1,0 +1,89 @@
+#include "render/light_math.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace lucent::render {
+
+double d0For(const glm::dvec3& k, double h) { return k.x + k.y * h + k.z * h * h; }
+
+Mix mixFor(const glm::dvec3& k, double h) {
+  const double d0 = d0For(k, h);
+  return {k.x / d0, k.y * h / d0, k.z * h * h / d0};
+}
+
+double falloffShape(const Mix& m, double u) {
+  const double s2 = 1.0 + u * u;
+  const double s = std::sqrt(s2);
+  return 1.0 / (s * (m.wc + m.wl * s + m.wq * s2));
+}
+
+double influenceRadius(const Light& light) {
+  const double c = std::max({light.color.r, light.color.g, light.color.b});
+  if (c <= 0) return 0;
+  const glm::dvec3 k = light.attenuation;
+  // Solve kc + kl d + kq d^2 = c / kNegligible for d >= 0.
+  const double rhs = c / kNegligible - k.x;
+  if (rhs <= 0) return 0;
+  if (k.z > 0) return (-k.y + std::sqrt(k.y * k.y + 4 * k.z * rhs)) / (2 * k.z);
+  if (k.y > 0) return rhs / k.y;
+  return std::numeric_limits<double>::infinity();
+}
+
+double cutoffU(const Mix& mix, double brightness) {
+  if (brightness * falloffShape(mix, 0) <= kNegligible) return 0;
+  // g decreases monotonically in u; bracket then bisect.
+  double lo = 0, hi = 1;
+  while (brightness * falloffShape(mix, hi) > kNegligible && hi < 1e12) hi *= 2;
+  for (int i = 0; i < 80; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (brightness * falloffShape(mix, mid) > kNegligible ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+LatticePoint nearestLatticePoint(const Mix& m, int steps) {
+  LatticePoint best;
+  double bestD = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= steps; ++i)
+    for (int j = 0; i + j <= steps; ++j) {
+      const Mix p = latticeMix({i, j}, steps);
+      const double d = (p.wc - m.wc) * (p.wc - m.wc) + (p.wl - m.wl) * (p.wl - m.wl) +
+                       (p.wq - m.wq) * (p.wq - m.wq);
+      if (d < bestD) {
+        bestD = d;
+        best = {i, j};
+      }
+    }
+  return best;
+}
+
+Mix latticeMix(LatticePoint p, int steps) {
+  return {double(p.i) / steps, double(p.j) / steps, double(steps - p.i - p.j) / steps};
+}
+
+int latticeIndex(LatticePoint p, int steps) {
+  // Rows of decreasing length: row i holds steps - i + 1 points.
+  int index = 0;
+  for (int r = 0; r < p.i; ++r) index += steps - r + 1;
+  return index + p.j;
+}
+
+}  // namespace lucent::render
+
+namespace lucent::render {
+
+std::vector<float> generateLightMap(const Mix& mix, double U, int n) {
+  std::vector<float> texels(static_cast<size_t>(n) * n, 0.f);
+  for (int y = 1; y < n - 1; ++y) {
+    const double ut = ((y + 0.5) / n - 0.5) * 2 * U;
+    for (int x = 1; x < n - 1; ++x) {
+      const double us = ((x + 0.5) / n - 0.5) * 2 * U;
+      texels[static_cast<size_t>(y) * n + x] = float(falloffShape(mix, std::sqrt(us * us + ut * ut)));
+    }
+  }
+  return texels;
+}
+
+}  // namespace lucent::render

@@ -1,0 +1,51 @@
+#pragma once
+// Light-map math of DESIGN section 3, pure C++ over GLM (no GL): falloff
+// mixes on the simplex, the shape g(u), influence radii and map extents.
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "render/scene.hpp"
+
+namespace lucent::render {
+
+// Half an 8-bit level: below this a contribution cannot change a pixel.
+inline constexpr double kNegligible = 0.5 / 255.0;
+
+// The falloff mix (w_c, w_l, w_q) of a light at perpendicular distance h,
+// and D0 = kc + kl h + kq h^2. The weights sum to 1.
+struct Mix {
+  double wc = 0, wl = 0, wq = 1;
+};
+Mix mixFor(const glm::dvec3& attenuation, double h);
+double d0For(const glm::dvec3& attenuation, double h);
+
+// g(u) = (1+u^2)^(-1/2) / (w_c + w_l sqrt(1+u^2) + w_q (1+u^2)); g(0) = 1.
+double falloffShape(const Mix& mix, double u);
+
+// Where the light's largest possible contribution, max(color) / attenuation
+// with n.l = 1, falls below kNegligible; +infinity for kl = kq = 0.
+double influenceRadius(const Light& light);
+
+// The smallest u past which (brightness * g(u)) stays below kNegligible.
+double cutoffU(const Mix& mix, double brightness);
+
+// Canonical mixes: the lattice (i, j, steps-i-j)/steps on the simplex.
+struct LatticePoint {
+  int i = 0, j = 0;  // w_c = i/steps, w_l = j/steps
+  bool operator==(const LatticePoint&) const = default;
+};
+LatticePoint nearestLatticePoint(const Mix& mix, int steps);
+Mix latticeMix(LatticePoint p, int steps);
+int latticeIndex(LatticePoint p, int steps);  // dense index, 0..(steps+1)(steps+2)/2-1
+
+}  // namespace lucent::render
+
+namespace lucent::render {
+
+// An N x N map of g over u in [-U, U]^2 (texel centres), row-major. The
+// outermost ring of texels is exactly 0, the "no light" value, so that with
+// CLAMP_TO_EDGE everything outside the footprint is unlit.
+std::vector<float> generateLightMap(const Mix& mix, double U, int size);
+
+}  // namespace lucent::render

@@ -1,0 +1,333 @@
+// The light-map methods (DESIGN section 4) and `vertex`: modulate,
+// accumulate, and per-vertex lighting on tessellated quads.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "render/evaluator.hpp"
+#include "render/renderer.hpp"
+#include "render/shader.hpp"
+
+namespace lucent::render {
+
+namespace {
+
+constexpr int kVertexFixedUniforms = 8;  // view-projection, ambient, slack
+constexpr int kUniformsPerLight = 4;
+constexpr int kMaxLightsPerPass = 32;
+constexpr int kMaxOrbitSamples = 256;
+
+// Distance from p to the parallelogram (exact for rectangles, which is what
+// quads are in practice; for skewed ones it errs on the near side).
+double distanceToQuad(const Quad& q, const glm::dvec3& p) {
+  const glm::dvec3 w = p - q.origin;
+  const double a = std::clamp(glm::dot(w, q.u) / glm::dot(q.u, q.u), 0.0, 1.0);
+  const double b = std::clamp(glm::dot(w, q.v) / glm::dot(q.v, q.v), 0.0, 1.0);
+  return glm::length(p - (q.origin + a * q.u + b * q.v));
+}
+
+// Integer frames that stand for a light's whole motion.
+std::vector<int> sampleFrames(const Light& l) {
+  if (!l.orbit.enabled) return {0};
+  const int n = static_cast<int>(std::min<double>(std::ceil(l.orbit.period_frames), kMaxOrbitSamples));
+  std::vector<int> frames;
+  for (int k = 0; k < std::max(n, 1); ++k)
+    frames.push_back(static_cast<int>(std::lround(k * l.orbit.period_frames / std::max(n, 1))));
+  return frames;
+}
+
+}  // namespace
+
+Status Renderer::initLightMethods(const RendererDesc& desc) {
+  const Caps& caps = display_.caps();
+  const size_t nS = scene_.surfaces.size(), nL = scene_.lights.size();
+  frames_.clear();
+  for (const Surface& s : scene_.surfaces) frames_.push_back(surfaceFrame(s.quad));
+  placed_.assign(nS * nL, {});
+  headroom_.assign(nS, 1.f);
+  for (size_t l = 0; l < nL; ++l)
+    (scene_.lights[l].type == LightType::spot ? spot_lights_ : map_lights_).push_back(int(l));
+
+  auto maps = LightMapCache::create(caps, desc.maps);
+  if (!maps) return maps.error();
+  maps_.emplace(std::move(maps.value()));
+  // Every map a light will use, over its whole orbit, is made now.
+  for (int l : map_lights_) {
+    const Light& light = scene_.lights[l];
+    const double reach = influenceRadius(light);
+    for (int f : sampleFrames(light)) {
+      const glm::dvec3 pos = lightPositionAt(light, f);
+      for (size_t s = 0; s < nS; ++s) {
+        const LightOnSurface p = placeLight(scene_.surfaces[s], frames_[s], light, pos);
+        if (p.lit && distanceToQuad(scene_.surfaces[s].quad, pos) <= reach)
+          maps_->require(p.mix, p.needed_u);
+      }
+    }
+  }
+  if (Status s = maps_->build(cache_); !s) return s;
+
+  auto lm = makeProgram("lightmap.vert.glsl", "lightmap.frag.glsl", 0);
+  if (!lm) return lm.error();
+  lightmap_ = std::move(lm.value());
+  auto as = makeProgram("surface.vert.glsl", "unlit.frag.glsl", 0, "#define ALBEDO_SCALE 1\n");
+  if (!as) return as.error();
+  albedo_scaled_ = std::move(as.value());
+
+  const int spots = static_cast<int>(spot_lights_.size());
+  for (int first = 0; first < spots; first += lights_per_pass_) {
+    auto p = makeProgram("surface.vert.glsl", "reference.frag.glsl",
+                         std::min(lights_per_pass_, spots - first), "#define LIGHT_PASS 1\n");
+    if (!p) return p.error();
+    spot_pass_.push_back(std::move(p.value()));
+  }
+
+  const int vertexCapacity = std::clamp(
+      (caps.limits.max_vertex_uniform_vectors - kVertexFixedUniforms) / kUniformsPerLight, 1,
+      kMaxLightsPerPass);
+  const int nLights = static_cast<int>(nL);
+  for (int first = 0; first == 0 || first < nLights; first += vertexCapacity) {
+    auto p = makeProgram("vertex.vert.glsl", "vertex.frag.glsl", std::min(vertexCapacity, nLights - first));
+    if (!p) return p.error();
+    vertex_.push_back(std::move(p.value()));
+  }
+
+  // Tessellated copies of the quads for `vertex`.
+  const int n = desc.tessellate > 0 ? desc.tessellate : RendererDesc::kDefaultTessellation;
+  tess_vertices_per_surface_ = 6 * n * n;
+  std::vector<float> v;
+  v.reserve(nS * tess_vertices_per_surface_ * 8);
+  for (const Surface& s : scene_.surfaces) {
+    const glm::vec3 nrm(quadNormal(s.quad));
+    auto put = [&](int i, int j) {
+      const glm::dvec2 ab(double(i) / n, double(j) / n);
+      const glm::vec3 p(s.quad.origin + ab.x * s.quad.u + ab.y * s.quad.v);
+      const glm::vec2 uv(ab * s.uv_scale);
+      v.insert(v.end(), {p.x, p.y, p.z, nrm.x, nrm.y, nrm.z, uv.x, uv.y});
+    };
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        put(i, j), put(i + 1, j), put(i + 1, j + 1);
+        put(i, j), put(i + 1, j + 1), put(i, j + 1);
+      }
+  }
+  tessellated_ = genBuffer();
+  cache_.bindArrayBuffer(tessellated_.id());
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(float)),
+               v.empty() ? nullptr : v.data(), GL_STATIC_DRAW);
+  return {};
+}
+
+void Renderer::placeLights(int frame) {
+  const size_t nL = scene_.lights.size();
+  for (size_t s = 0; s < scene_.surfaces.size(); ++s)
+    for (size_t l = 0; l < nL; ++l) {
+      const Light& light = scene_.lights[l];
+      const glm::dvec3 pos = lightPositionAt(light, frame);
+      LightOnSurface& p = placed_[s * nL + l];
+      p = placeLight(scene_.surfaces[s], frames_[s], light, pos);
+      if (p.lit && distanceToQuad(scene_.surfaces[s].quad, pos) > influenceRadius(light)) p.lit = false;
+    }
+}
+
+int Renderer::lightsReaching(int surface) const {
+  const size_t nL = scene_.lights.size();
+  int n = 0;
+  for (int l : map_lights_) n += placed_[surface * nL + l].lit ? 1 : 0;
+  bool spot = false;
+  for (int l : spot_lights_) spot = spot || placed_[surface * nL + l].lit;
+  return n + (spot ? static_cast<int>(spot_pass_.size()) : 0);
+}
+
+void Renderer::drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::vec3 scale) {
+  const size_t nL = scene_.lights.size();
+  bool any = false;
+  for (int l : spot_lights_) any = any || placed_[surface * nL + l].lit;
+  if (!any) return;
+  const glm::mat4 vp(camera_.view_proj);
+  int first = 0;
+  for (const SurfaceProgram& p : spot_pass_) {
+    cache_.useProgram(p.program.id());
+    glUniformMatrix4fv(p.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+    glUniform3f(p.ambient, 0.f, 0.f, 0.f);
+    glUniform3fv(p.floor, 1, glm::value_ptr(floor));
+    glUniform3fv(p.scale, 1, glm::value_ptr(scale));
+    setLightUniforms(p, spot_lights_, first, frame);
+    drawSurface(surface);
+    ++fallback_passes_;
+    first += p.light_count;
+  }
+}
+
+Status Renderer::renderModulate(int frame) {
+  placeLights(frame);
+  // Base pass at full albedo.
+  cache_.setBlend({});
+  cache_.setDepth({true, GL_LESS, true});
+  drawSurfaces(unlit_);
+
+  // Each light multiplies: dst = dst * src.
+  cache_.setBlend({true, GL_ZERO, GL_SRC_COLOR});
+  cache_.setDepth({true, GL_EQUAL, false});
+  const glm::mat4 vp(camera_.view_proj);
+  const size_t nL = scene_.lights.size();
+  for (int s : draw_order_) {
+    const int n = lightsReaching(s);
+    // Dynamic range compression: with n factors, a floor f = ambient^(1/n)
+    // keeps unlit areas at exactly ambient, and a light alone at a pixel is
+    // scaled by 1/f^(n-1) so that there f^(n-1) * (f + I') = ambient + I.
+    // Exact where at most one light reaches a pixel, up to the clamp at 1
+    // (which comes sooner as n grows); overlaps multiply instead of adding.
+    glm::vec3 floor, scale(1.f);
+    for (int c = 0; c < 3; ++c) {
+      const double a = scene_.ambient[c];
+      const double f = n > 0 ? std::pow(a, 1.0 / n) : a;
+      floor[c] = float(f);
+      if (n > 1) scale[c] = float(1.0 / std::pow(std::max(f, 1e-3), n - 1));
+    }
+    cache_.useProgram(lightmap_.program.id());
+    glUniformMatrix4fv(lightmap_.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+    glUniform1i(lightmap_.map, 0);
+    if (n == 0) {
+      if (floor == glm::vec3(1.f)) continue;  // multiplying by 1
+      cache_.bindTexture(0, white_.id());
+      glUniform4f(lightmap_.texgen_s, 0, 0, 0, 0.5f);
+      glUniform4f(lightmap_.texgen_t, 0, 0, 0, 0.5f);
+      glUniform3f(lightmap_.color, 0, 0, 0);
+      glUniform3fv(lightmap_.floor, 1, glm::value_ptr(floor));
+      drawSurface(s);
+      continue;
+    }
+    glUniform3fv(lightmap_.floor, 1, glm::value_ptr(floor));
+    for (int l : map_lights_) {
+      const LightOnSurface& p = placed_[s * nL + l];
+      if (!p.lit) continue;
+      const LightMapCache::Entry* map = maps_->lookup(p.mix);
+      if (!map) {  // a mix the orbit samples missed: make its map now
+        maps_->require(p.mix, p.needed_u);
+        if (Status st = maps_->build(cache_); !st) return st;
+        map = maps_->lookup(p.mix);
+      }
+      const TexgenMatrix tg = lightTexgen(frames_[s], p, map->u);
+      cache_.useProgram(lightmap_.program.id());
+      cache_.bindTexture(0, map->texture.id());
+      glUniform4fv(lightmap_.texgen_s, 1, glm::value_ptr(glm::vec4(tg.row_s)));
+      glUniform4fv(lightmap_.texgen_t, 1, glm::value_ptr(glm::vec4(tg.row_t)));
+      const glm::vec3 color = glm::vec3(p.brightness) * scale;
+      glUniform3fv(lightmap_.color, 1, glm::value_ptr(color));
+      drawSurface(s);
+    }
+    drawSpotFallback(s, frame, floor, scale);
+  }
+  return {};
+}
+
+double Renderer::estimatePeakIrradiance(int surface, int frame) const {
+  // E peaks at or near a light's foot point; sample those (clamped into the
+  // quad) and the quad's centre. An estimate: where it is low the clamp at
+  // 1/k shows, which the accuracy tests measure.
+  const size_t nL = scene_.lights.size();
+  const Quad& quad = scene_.surfaces[surface].quad;
+  const glm::dvec3 n = frames_[surface].n;
+  auto clampIntoQuad = [&](const glm::dvec3& p) {
+    const glm::dvec3 w = p - quad.origin;
+    const double a = std::clamp(glm::dot(w, quad.u) / glm::dot(quad.u, quad.u), 0.0, 1.0);
+    const double b = std::clamp(glm::dot(w, quad.v) / glm::dot(quad.v, quad.v), 0.0, 1.0);
+    return quad.origin + a * quad.u + b * quad.v;
+  };
+  auto irradianceAt = [&](const glm::dvec3& x) {
+    glm::dvec3 e = scene_.ambient;
+    for (size_t l = 0; l < nL; ++l)
+      if (placed_[surface * nL + l].lit)
+        e += lightContribution(scene_.lights[l], lightPositionAt(scene_.lights[l], frame), x, n);
+    return std::max({e.r, e.g, e.b});
+  };
+  double peak = irradianceAt(quad.origin + 0.5 * (quad.u + quad.v));
+  for (size_t l = 0; l < nL; ++l)
+    if (placed_[surface * nL + l].lit) peak = std::max(peak, irradianceAt(clampIntoQuad(placed_[surface * nL + l].q)));
+  return peak;
+}
+
+Status Renderer::renderAccumulate(int frame) {
+  placeLights(frame);
+  // Each surface stores k * E in the framebuffer; the final multiply by
+  // albedo / k undoes it. headroom_[s] holds this frame's k per surface.
+  constexpr double kMargin = 1.1, kMinK = 0.5, kMaxK = 16;
+  for (size_t s = 0; s < scene_.surfaces.size(); ++s) {
+    switch (desc_.headroom) {
+      case RendererDesc::Headroom::adaptive:
+        headroom_[s] = float(std::clamp(1.0 / (kMargin * estimatePeakIrradiance(int(s), frame)), kMinK, kMaxK));
+        break;
+      case RendererDesc::Headroom::overbright_2x: headroom_[s] = 0.5f; break;
+      case RendererDesc::Headroom::none: headroom_[s] = 1.0f; break;
+    }
+  }
+  const glm::mat4 vp(camera_.view_proj);
+  cache_.setBlend({});
+  cache_.setDepth({true, GL_LESS, true});
+  cache_.useProgram(lightmap_.program.id());
+  glUniformMatrix4fv(lightmap_.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+  glUniform1i(lightmap_.map, 0);
+  cache_.bindTexture(0, white_.id());
+  glUniform4f(lightmap_.texgen_s, 0, 0, 0, 0.5f);
+  glUniform4f(lightmap_.texgen_t, 0, 0, 0, 0.5f);
+  glUniform3f(lightmap_.color, 0, 0, 0);
+  for (int s : draw_order_) {
+    const glm::vec3 ambient = glm::vec3(scene_.ambient) * headroom_[s];
+    glUniform3fv(lightmap_.floor, 1, glm::value_ptr(ambient));
+    drawSurface(s);
+  }
+
+  cache_.setBlend({true, GL_ONE, GL_ONE});
+  cache_.setDepth({true, GL_EQUAL, false});
+  const size_t nL = scene_.lights.size();
+  for (int s : draw_order_) {
+    const float k = headroom_[s];
+    cache_.useProgram(lightmap_.program.id());
+    glUniform3f(lightmap_.floor, 0, 0, 0);
+    for (int l : map_lights_) {
+      const LightOnSurface& p = placed_[s * nL + l];
+      if (!p.lit) continue;
+      const LightMapCache::Entry* map = maps_->lookup(p.mix);
+      if (!map) {
+        maps_->require(p.mix, p.needed_u);
+        if (Status st = maps_->build(cache_); !st) return st;
+        map = maps_->lookup(p.mix);
+      }
+      const TexgenMatrix tg = lightTexgen(frames_[s], p, map->u);
+      cache_.useProgram(lightmap_.program.id());
+      cache_.bindTexture(0, map->texture.id());
+      glUniform4fv(lightmap_.texgen_s, 1, glm::value_ptr(glm::vec4(tg.row_s)));
+      glUniform4fv(lightmap_.texgen_t, 1, glm::value_ptr(glm::vec4(tg.row_t)));
+      const glm::vec3 color = glm::vec3(p.brightness) * k;
+      glUniform3fv(lightmap_.color, 1, glm::value_ptr(color));
+      drawSurface(s);
+    }
+    drawSpotFallback(s, frame, glm::vec3(0.f), glm::vec3(k));
+  }
+
+  // Multiply by albedo / k: (GL_DST_COLOR, GL_ZERO) for k >= 1, else the 2x
+  // form (GL_DST_COLOR, GL_SRC_COLOR) with albedo / 2k, so the source stays <= 1.
+  cache_.useProgram(albedo_scaled_.program.id());
+  glUniformMatrix4fv(albedo_scaled_.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+  glUniform1i(albedo_scaled_.texture, 0);
+  for (int s : draw_order_) {
+    const float k = headroom_[s];
+    cache_.setBlend({true, GL_DST_COLOR, k >= 1.f ? GLenum(GL_ZERO) : GLenum(GL_SRC_COLOR)});
+    glUniform1f(albedo_scaled_.albedo_scale, k >= 1.f ? 1.f / k : 0.5f / k);
+    bindMaterial(albedo_scaled_, scene_.surfaces[s].material);
+    drawSurface(s);
+  }
+  return {};
+}
+
+Status Renderer::renderVertex(int frame) {
+  bindGeometry(tessellated_.id());
+  drawLitPasses(vertex_, frame);
+  bindGeometry(vertices_.id());
+  return {};
+}
+
+}  // namespace lucent::render

@@ -1,0 +1,44 @@
+#include "support/method_compare.hpp"
+
+namespace lucent::test {
+
+MethodRun runAgainstReference(Display& display, const render::Scene& scene, render::Method method,
+                              const render::RendererDesc& desc, int frame) {
+  MethodRun out;
+  auto r = render::Renderer::create(display, scene, desc);
+  if (!r) {
+    out.error = r.error().message;
+    return out;
+  }
+  render::Renderer& rr = **r;
+  if (Status s = rr.render(render::Method::reference, frame); !s) {
+    out.error = s.error().message;
+    return out;
+  }
+  out.reference = rr.readback();
+  std::vector<std::uint8_t> covered;
+  rr.countFragments(&covered);
+  if (Status s = rr.render(method, frame); !s) {
+    out.error = s.error().message;
+    return out;
+  }
+  out.image = rr.readback();
+  out.passes = rr.frameCounters().passes;
+  out.draw_calls = rr.frameCounters().draw_calls;
+  out.fallback_passes = rr.fallbackPasses();
+  out.light_map_bytes = rr.lightMapBytes();
+  out.light_maps = rr.lightMaps() ? rr.lightMaps()->count() : 0;
+  out.fragments = rr.countFragments();
+  out.err = render::compareImages(out.image, out.reference, covered);
+  out.ok = true;
+  return out;
+}
+
+void printRun(const char* what, const MethodRun& r) {
+  std::printf("%-44s max %3d  p99.9 %3d  psnr %6.2f  passes %4llu  fallback %3llu  frags %8llu  maps %d (%zu B)\n",
+              what, r.err.max, r.err.p999, r.err.psnr, static_cast<unsigned long long>(r.passes),
+              static_cast<unsigned long long>(r.fallback_passes),
+              static_cast<unsigned long long>(r.fragments), r.light_maps, r.light_map_bytes);
+}
+
+}  // namespace lucent::test
