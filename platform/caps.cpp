@@ -85,6 +85,8 @@ Caps probeCaps() {
   caps.khr_debug = caps.hasExtension("GL_KHR_debug");
   caps.oes_depth24 = caps.hasExtension("GL_OES_depth24");
   caps.oes_rgb8_rgba8 = caps.hasExtension("GL_OES_rgb8_rgba8");
+  caps.half_float_target = caps.hasExtension("GL_OES_texture_half_float") &&
+                           caps.hasExtension("GL_EXT_color_buffer_half_float");
   // Reading the errors of the queries above keeps later checks clean.
   while (glGetError() != GL_NO_ERROR) {
   }

@@ -38,6 +38,8 @@ struct Caps {
   bool khr_debug = false;
   bool oes_depth24 = false;
   bool oes_rgb8_rgba8 = false;
+  // Half-float textures that can be rendered to and blended (light buffers).
+  bool half_float_target = false;
 
   bool hasExtension(const std::string& name) const;
 };

@@ -49,6 +49,7 @@ class LightMapCache {
   // The map for a mix (its nearest lattice point), or null if never required.
   const Entry* lookup(const Mix& mix) const;
 
+  const std::vector<Entry>& entries() const { return entries_; }
   std::size_t bytes() const { return bytes_; }
   int count() const { return static_cast<int>(entries_.size()); }
   int size() const { return desc_.size; }

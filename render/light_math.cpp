@@ -19,26 +19,26 @@ double falloffShape(const Mix& m, double u) {
   return 1.0 / (s * (m.wc + m.wl * s + m.wq * s2));
 }
 
-double influenceRadius(const Light& light) {
+double influenceRadius(const Light& light, double eps) {
   const double c = std::max({light.color.r, light.color.g, light.color.b});
   if (c <= 0) return 0;
   const glm::dvec3 k = light.attenuation;
   // Solve kc + kl d + kq d^2 = c / kNegligible for d >= 0.
-  const double rhs = c / kNegligible - k.x;
+  const double rhs = c / eps - k.x;
   if (rhs <= 0) return 0;
   if (k.z > 0) return (-k.y + std::sqrt(k.y * k.y + 4 * k.z * rhs)) / (2 * k.z);
   if (k.y > 0) return rhs / k.y;
   return std::numeric_limits<double>::infinity();
 }
 
-double cutoffU(const Mix& mix, double brightness) {
-  if (brightness * falloffShape(mix, 0) <= kNegligible) return 0;
+double cutoffU(const Mix& mix, double brightness, double eps) {
+  if (brightness * falloffShape(mix, 0) <= eps) return 0;
   // g decreases monotonically in u; bracket then bisect.
   double lo = 0, hi = 1;
-  while (brightness * falloffShape(mix, hi) > kNegligible && hi < 1e12) hi *= 2;
+  while (brightness * falloffShape(mix, hi) > eps && hi < 1e12) hi *= 2;
   for (int i = 0; i < 80; ++i) {
     const double mid = 0.5 * (lo + hi);
-    (brightness * falloffShape(mix, mid) > kNegligible ? lo : hi) = mid;
+    (brightness * falloffShape(mix, mid) > eps ? lo : hi) = mid;
   }
   return hi;
 }
@@ -76,11 +76,18 @@ namespace lucent::render {
 
 std::vector<float> generateLightMap(const Mix& mix, double U, int n) {
   std::vector<float> texels(static_cast<size_t>(n) * n, 0.f);
+  const double step = 2 * U / n;  // texel spacing in u
+  auto g = [&](double us, double ut) { return falloffShape(mix, std::sqrt(us * us + ut * ut)); };
   for (int y = 1; y < n - 1; ++y) {
     const double ut = ((y + 0.5) / n - 0.5) * 2 * U;
     for (int x = 1; x < n - 1; ++x) {
       const double us = ((x + 0.5) / n - 0.5) * 2 * U;
-      texels[static_cast<size_t>(y) * n + x] = float(falloffShape(mix, std::sqrt(us * us + ut * ut)));
+      // Bilinear filtering undershoots a peak by about step^2/8 * laplacian(g)
+      // between texels; storing g - step^2/16 * laplacian(g) splits that error
+      // evenly between texels and cell centres, halving the worst case.
+      const double c = g(us, ut);
+      const double lap = g(us + step, ut) + g(us - step, ut) + g(us, ut + step) + g(us, ut - step) - 4 * c;
+      texels[static_cast<size_t>(y) * n + x] = float(std::max(0.0, c - lap / 16.0));
     }
   }
   return texels;

@@ -1,6 +1,8 @@
 #pragma once
 // Light-map math of DESIGN section 3, pure C++ over GLM (no GL): falloff
 // mixes on the simplex, the shape g(u), influence radii and map extents.
+#include <cmath>
+#include <cstddef>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -24,11 +26,17 @@ double d0For(const glm::dvec3& attenuation, double h);
 double falloffShape(const Mix& mix, double u);
 
 // Where the light's largest possible contribution, max(color) / attenuation
-// with n.l = 1, falls below kNegligible; +infinity for kl = kq = 0.
-double influenceRadius(const Light& light);
+// with n.l = 1, falls below `eps`; +infinity for kl = kq = 0.
+double influenceRadius(const Light& light, double eps = kNegligible);
 
-// The smallest u past which (brightness * g(u)) stays below kNegligible.
-double cutoffU(const Mix& mix, double brightness);
+// The smallest u past which (brightness * g(u)) stays below `eps`.
+double cutoffU(const Mix& mix, double brightness, double eps = kNegligible);
+
+// The cut-off per light when n lights may overlap: what all of them leave
+// out together stays below half a level.
+inline double negligibleFor(std::size_t lights) {
+  return kNegligible / std::sqrt(static_cast<double>(lights > 1 ? lights : 1));
+}
 
 // Canonical mixes: the lattice (i, j, steps-i-j)/steps on the simplex.
 struct LatticePoint {

@@ -47,6 +47,11 @@ Status Renderer::initLightMethods(const RendererDesc& desc) {
   frames_.clear();
   for (const Surface& s : scene_.surfaces) frames_.push_back(surfaceFrame(s.quad));
   placed_.assign(nS * nL, {});
+  // Lights are cut where they fall below eps_, so that all of them together
+  // leave out less than half a level.
+  eps_ = negligibleFor(nL);
+  reach_.clear();
+  for (const Light& l : scene_.lights) reach_.push_back(influenceRadius(l, eps_));
   headroom_.assign(nS, 1.f);
   for (size_t l = 0; l < nL; ++l)
     (scene_.lights[l].type == LightType::spot ? spot_lights_ : map_lights_).push_back(int(l));
@@ -57,11 +62,11 @@ Status Renderer::initLightMethods(const RendererDesc& desc) {
   // Every map a light will use, over its whole orbit, is made now.
   for (int l : map_lights_) {
     const Light& light = scene_.lights[l];
-    const double reach = influenceRadius(light);
+    const double reach = influenceRadius(light, eps_);
     for (int f : sampleFrames(light)) {
       const glm::dvec3 pos = lightPositionAt(light, f);
       for (size_t s = 0; s < nS; ++s) {
-        const LightOnSurface p = placeLight(scene_.surfaces[s], frames_[s], light, pos);
+        const LightOnSurface p = placeLight(scene_.surfaces[s], frames_[s], light, pos, eps_);
         if (p.lit && distanceToQuad(scene_.surfaces[s].quad, pos) <= reach)
           maps_->require(p.mix, p.needed_u);
       }
@@ -75,6 +80,36 @@ Status Renderer::initLightMethods(const RendererDesc& desc) {
   auto as = makeProgram("surface.vert.glsl", "unlit.frag.glsl", 0, "#define ALBEDO_SCALE 1\n");
   if (!as) return as.error();
   albedo_scaled_ = std::move(as.value());
+
+  auto rs = makeProgram("surface.vert.glsl", "resolve.frag.glsl", 0);
+  if (!rs) return rs.error();
+  resolve_ = std::move(rs.value());
+  resolve_light_ = glGetUniformLocation(resolve_.program.id(), "u_light");
+  resolve_inv_size_ = glGetUniformLocation(resolve_.program.id(), "u_inv_size");
+  if (desc.light_buffer && caps.half_float_target && !target_.usesPbuffer()) {
+    // The light buffer shares the frame's depth so its passes test GL_EQUAL.
+    light_texture_ = genTexture();
+    cache_.bindTexture(0, light_texture_.id());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, target_.width(), target_.height(), 0, GL_RGBA,
+                 GL_HALF_FLOAT_OES, nullptr);
+    light_fbo_ = genFramebuffer();
+    cache_.bindFramebuffer(light_fbo_.id());
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, light_texture_.id(), 0);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                              target_.depthRenderbuffer());
+    const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+    cache_.bindFramebuffer(target_.framebuffer());
+    if (glGetError() != GL_NO_ERROR || !complete) {
+      light_fbo_.reset();
+      light_texture_.reset();
+    } else {
+      cache_.setLightTarget(light_fbo_.id());
+    }
+  }
 
   const int spots = static_cast<int>(spot_lights_.size());
   for (int first = 0; first < spots; first += lights_per_pass_) {
@@ -127,8 +162,8 @@ void Renderer::placeLights(int frame) {
       const Light& light = scene_.lights[l];
       const glm::dvec3 pos = lightPositionAt(light, frame);
       LightOnSurface& p = placed_[s * nL + l];
-      p = placeLight(scene_.surfaces[s], frames_[s], light, pos);
-      if (p.lit && distanceToQuad(scene_.surfaces[s].quad, pos) > influenceRadius(light)) p.lit = false;
+      p = placeLight(scene_.surfaces[s], frames_[s], light, pos, eps_);
+      if (p.lit && distanceToQuad(scene_.surfaces[s].quad, pos) > reach_[l]) p.lit = false;
     }
 }
 
@@ -204,12 +239,8 @@ Status Renderer::renderModulate(int frame) {
     for (int l : map_lights_) {
       const LightOnSurface& p = placed_[s * nL + l];
       if (!p.lit) continue;
-      const LightMapCache::Entry* map = maps_->lookup(p.mix);
-      if (!map) {  // a mix the orbit samples missed: make its map now
-        maps_->require(p.mix, p.needed_u);
-        if (Status st = maps_->build(cache_); !st) return st;
-        map = maps_->lookup(p.mix);
-      }
+      const LightMapCache::Entry* map = mapFor(p);
+      if (!map) return platformError("cannot create a light map");
       const TexgenMatrix tg = lightTexgen(frames_[s], p, map->u);
       cache_.useProgram(lightmap_.program.id());
       cache_.bindTexture(0, map->texture.id());
@@ -252,8 +283,29 @@ double Renderer::estimatePeakIrradiance(int surface, int frame) const {
 
 Status Renderer::renderAccumulate(int frame) {
   placeLights(frame);
-  // Each surface stores k * E in the framebuffer; the final multiply by
-  // albedo / k undoes it. headroom_[s] holds this frame's k per surface.
+  const glm::mat4 vp(camera_.view_proj);
+  if (light_fbo_) {
+    // Sum ambient and lights in the half-float light buffer, then multiply by
+    // albedo into the frame: no 8-bit rounding per light pass.
+    std::fill(headroom_.begin(), headroom_.end(), 1.f);
+    cache_.bindFramebuffer(light_fbo_.id());
+    glClearColor(0.f, 0.f, 0.f, 0.f);
+    glClear(GL_COLOR_BUFFER_BIT);  // depth is shared and already cleared
+    drawAccumulatedLights(frame);
+    cache_.bindFramebuffer(target_.framebuffer());
+    cache_.setBlend({});
+    cache_.setDepth({true, GL_EQUAL, false});
+    cache_.useProgram(resolve_.program.id());
+    glUniformMatrix4fv(resolve_.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+    glUniform1i(resolve_.texture, 0);
+    glUniform1i(resolve_light_, 1);
+    glUniform2f(resolve_inv_size_, 1.f / target_.width(), 1.f / target_.height());
+    cache_.bindTexture(1, light_texture_.id());
+    drawSurfaces(resolve_);
+    return {};
+  }
+  // 8-bit: each surface stores k * E in the framebuffer; the final multiply
+  // by albedo / k undoes it. headroom_[s] holds this frame's k per surface.
   constexpr double kMargin = 1.1, kMinK = 0.5, kMaxK = 16;
   for (size_t s = 0; s < scene_.surfaces.size(); ++s) {
     switch (desc_.headroom) {
@@ -264,6 +316,24 @@ Status Renderer::renderAccumulate(int frame) {
       case RendererDesc::Headroom::none: headroom_[s] = 1.0f; break;
     }
   }
+  drawAccumulatedLights(frame);
+  // Multiply by albedo / k: (GL_DST_COLOR, GL_ZERO) for k >= 1, else the 2x
+  // form (GL_DST_COLOR, GL_SRC_COLOR) with albedo / 2k, so the source stays <= 1.
+  cache_.useProgram(albedo_scaled_.program.id());
+  glUniformMatrix4fv(albedo_scaled_.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+  glUniform1i(albedo_scaled_.texture, 0);
+  for (int s : draw_order_) {
+    const float k = headroom_[s];
+    cache_.setBlend({true, GL_DST_COLOR, k >= 1.f ? GLenum(GL_ZERO) : GLenum(GL_SRC_COLOR)});
+    glUniform1f(albedo_scaled_.albedo_scale, k >= 1.f ? 1.f / k : 0.5f / k);
+    bindMaterial(albedo_scaled_, scene_.surfaces[s].material);
+    drawSurface(s);
+  }
+  return {};
+}
+
+void Renderer::drawAccumulatedLights(int frame) {
+  // Ambient (depth LESS, writes depth), then every light added on top.
   const glm::mat4 vp(camera_.view_proj);
   cache_.setBlend({});
   cache_.setDepth({true, GL_LESS, true});
@@ -279,7 +349,6 @@ Status Renderer::renderAccumulate(int frame) {
     glUniform3fv(lightmap_.floor, 1, glm::value_ptr(ambient));
     drawSurface(s);
   }
-
   cache_.setBlend({true, GL_ONE, GL_ONE});
   cache_.setDepth({true, GL_EQUAL, false});
   const size_t nL = scene_.lights.size();
@@ -290,12 +359,8 @@ Status Renderer::renderAccumulate(int frame) {
     for (int l : map_lights_) {
       const LightOnSurface& p = placed_[s * nL + l];
       if (!p.lit) continue;
-      const LightMapCache::Entry* map = maps_->lookup(p.mix);
-      if (!map) {
-        maps_->require(p.mix, p.needed_u);
-        if (Status st = maps_->build(cache_); !st) return st;
-        map = maps_->lookup(p.mix);
-      }
+      const LightMapCache::Entry* map = mapFor(p);
+      if (!map) continue;  // out of memory: this light is skipped
       const TexgenMatrix tg = lightTexgen(frames_[s], p, map->u);
       cache_.useProgram(lightmap_.program.id());
       cache_.bindTexture(0, map->texture.id());
@@ -307,20 +372,15 @@ Status Renderer::renderAccumulate(int frame) {
     }
     drawSpotFallback(s, frame, glm::vec3(0.f), glm::vec3(k));
   }
+}
 
-  // Multiply by albedo / k: (GL_DST_COLOR, GL_ZERO) for k >= 1, else the 2x
-  // form (GL_DST_COLOR, GL_SRC_COLOR) with albedo / 2k, so the source stays <= 1.
-  cache_.useProgram(albedo_scaled_.program.id());
-  glUniformMatrix4fv(albedo_scaled_.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
-  glUniform1i(albedo_scaled_.texture, 0);
-  for (int s : draw_order_) {
-    const float k = headroom_[s];
-    cache_.setBlend({true, GL_DST_COLOR, k >= 1.f ? GLenum(GL_ZERO) : GLenum(GL_SRC_COLOR)});
-    glUniform1f(albedo_scaled_.albedo_scale, k >= 1.f ? 1.f / k : 0.5f / k);
-    bindMaterial(albedo_scaled_, scene_.surfaces[s].material);
-    drawSurface(s);
-  }
-  return {};
+const LightMapCache::Entry* Renderer::mapFor(const LightOnSurface& p) {
+  const LightMapCache::Entry* map = maps_->lookup(p.mix);
+  if (map) return map;
+  // A mix the orbit samples missed: make its map now (once).
+  maps_->require(p.mix, p.needed_u);
+  if (!maps_->build(cache_)) return nullptr;
+  return maps_->lookup(p.mix);
 }
 
 Status Renderer::renderVertex(int frame) {

@@ -22,6 +22,7 @@ class RenderTarget {
   int height() const { return height_; }
   bool usesPbuffer() const { return !fbo_; }
   int depthBits() const { return depth_bits_; }
+  GLuint depthRenderbuffer() const { return depth_.id(); }
   std::size_t bytes() const;  // colour + depth storage
 
   // Reads the colour buffer, top row first.

@@ -32,6 +32,9 @@ struct RendererDesc {
   // GL_DST_COLOR, GL_SRC_COLOR) or 1 (GL_DST_COLOR, GL_ZERO).
   enum class Headroom { adaptive, overbright_2x, none };
   Headroom headroom = Headroom::adaptive;
+  // accumulate sums light in a half-float light buffer where the device can
+  // render to one (EXT_color_buffer_half_float); headroom then is not needed.
+  bool light_buffer = true;
   static constexpr int kDefaultTessellation = 8;
 };
 
@@ -58,6 +61,8 @@ class Renderer {
   std::size_t textureBytes() const { return texture_bytes_; }
   std::size_t lightMapBytes() const { return maps_ ? maps_->bytes() : 0; }
   const LightMapCache* lightMaps() const { return maps_ ? &*maps_ : nullptr; }
+  // Whether accumulate sums in a half-float light buffer (else 8-bit + headroom).
+  bool usesLightBuffer() const { return static_cast<bool>(light_fbo_); }
   const RenderTarget& target() const { return target_; }
   const CameraMatrices& camera() const { return camera_; }
   // Whether `reference` runs in fragment highp (false: mediump, lower accuracy).
@@ -96,6 +101,8 @@ class Renderer {
   int lightsReaching(int surface) const;  // map lights + 1 for any spot pass
   Status renderModulate(int frame);
   Status renderAccumulate(int frame);
+  void drawAccumulatedLights(int frame);
+  const LightMapCache::Entry* mapFor(const LightOnSurface& placed);
   Status renderVertex(int frame);
   void drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::vec3 scale);
   double estimatePeakIrradiance(int surface, int frame) const;
@@ -122,11 +129,17 @@ class Renderer {
   std::optional<LightMapCache> maps_;
   std::vector<SurfaceFrame> frames_;
   std::vector<LightOnSurface> placed_;     // surfaces x lights, this frame
+  double eps_ = kNegligible;               // per-light cut-off level
+  std::vector<double> reach_;              // influence radius per light
   std::vector<float> headroom_;            // accumulate's k per surface, this frame
   std::vector<int> spot_lights_;
   std::vector<int> map_lights_;            // point lights
   SurfaceProgram lightmap_;
   SurfaceProgram albedo_scaled_;
+  SurfaceProgram resolve_;
+  GLint resolve_light_ = -1, resolve_inv_size_ = -1;
+  Texture light_texture_;
+  Framebuffer light_fbo_;
   std::vector<SurfaceProgram> spot_pass_;  // LIGHT_PASS reference, per chunk of spots
   std::vector<SurfaceProgram> vertex_;     // per chunk of lights
   Buffer tessellated_;

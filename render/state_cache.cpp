@@ -107,7 +107,7 @@ void StateCache::setCull(bool enabled) {
 void StateCache::drawArrays(GLenum mode, GLint first, GLsizei count) {
   glDrawArrays(mode, first, count);
   ++counters_.draw_calls;
-  if (framebuffer_ == frame_target_) ++counters_.passes;
+  if (framebuffer_ == frame_target_ || framebuffer_ == light_target_) ++counters_.passes;
   if (recording_) recorded_.push_back({array_buffer_, mode, first, count});
 }
 

@@ -53,6 +53,8 @@ class StateCache {
   void bindArrayBuffer(GLuint buffer);
   void bindFramebuffer(GLuint framebuffer);
   void setFrameTarget(GLuint framebuffer) { frame_target_ = framebuffer; }
+  // A second buffer whose draws are passes of the frame (a light buffer).
+  void setLightTarget(GLuint framebuffer) { light_target_ = framebuffer; }
   void viewport(int x, int y, int w, int h);
   void setBlend(const BlendState& b);
   void setDepth(const DepthState& d);
@@ -80,6 +82,7 @@ class StateCache {
   GLuint array_buffer_ = 0;
   GLuint framebuffer_ = 0;
   GLuint frame_target_ = 0;
+  GLuint light_target_ = ~0u;
   std::array<int, 4> viewport_{-1, -1, -1, -1};
   BlendState blend_;
   DepthState depth_;

@@ -25,7 +25,7 @@ TexgenMatrix foldTexgen(const glm::dvec4& plane_s, const glm::dvec4& plane_t,
 }
 
 LightOnSurface placeLight(const Surface& surface, const SurfaceFrame& frame, const Light& light,
-                          const glm::dvec3& L) {
+                          const glm::dvec3& L, double eps) {
   LightOnSurface p;
   p.h = glm::dot(frame.n, L - frame.origin);
   if (!(p.h > kMinHeight) || !std::isfinite(p.h)) return p;
@@ -38,7 +38,7 @@ LightOnSurface placeLight(const Surface& surface, const SurfaceFrame& frame, con
   double farthest = 0;
   for (const glm::dvec3& corner : {q.origin, q.origin + q.u, q.origin + q.v, q.origin + q.u + q.v})
     farthest = std::max(farthest, glm::length(corner - p.q));
-  p.needed_u = std::min(cutoffU(p.mix, c), farthest / p.h);
+  p.needed_u = std::min(cutoffU(p.mix, c, eps), farthest / p.h);
   return p;
 }
 

@@ -45,9 +45,9 @@ struct LightOnSurface {
 };
 
 // The light's placement on the surface; needed_u is the smaller of where the
-// light fades below half a level and the farthest corner of the quad.
+// light fades below `eps` and the farthest corner of the quad.
 LightOnSurface placeLight(const Surface& surface, const SurfaceFrame& frame, const Light& light,
-                          const glm::dvec3& light_pos);
+                          const glm::dvec3& light_pos, double eps = kNegligible);
 
 // The texgen for a light placed on a surface and a map covering u in [-U, U]:
 // a translation to q and a scale of 1/(2 h U), then +0.5 into texture space.

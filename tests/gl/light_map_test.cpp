@@ -101,21 +101,21 @@ TEST_F(LightMaps, ErrorAgainstMapSizeAndFormat) {
                                     {"mixed [0.4,0.6,0.5]", &mixed}}) {
     int first = -1, last = -1;
     for (MapFormat f : {MapFormat::l8, MapFormat::f16})
-      for (auto headroom : {RendererDesc::Headroom::adaptive, RendererDesc::Headroom::overbright_2x,
-                            RendererDesc::Headroom::none})
+      for (int buffer = 0; buffer < 4; ++buffer)  // half-float light buffer, then 8-bit headrooms
         for (int size : {16, 32, 64, 128, 256}) {
           RendererDesc d = test::sized(800, 480);
           d.maps.size = size;
           d.maps.format = f;
-          d.headroom = headroom;
+          d.light_buffer = buffer == 0;
+          d.headroom = buffer == 3   ? RendererDesc::Headroom::none
+                       : buffer == 2 ? RendererDesc::Headroom::overbright_2x
+                                     : RendererDesc::Headroom::adaptive;
           const test::MethodRun r = run(*scene, Method::accumulate, d);
           char what[96];
-          const char* hr = headroom == RendererDesc::Headroom::adaptive       ? "adaptive"
-                           : headroom == RendererDesc::Headroom::overbright_2x ? "2x"
-                                                                               : "1x";
-          std::snprintf(what, sizeof what, "%s %s %s map %d", name, mapFormatName(f), hr, size);
+          const char* how[] = {"f16 buffer", "8-bit adaptive", "8-bit 2x", "8-bit 1x"};
+          std::snprintf(what, sizeof what, "%s %s map %s %d", name, how[buffer], mapFormatName(f), size);
           test::printRun(what, r);
-          const bool def = f == MapFormat::l8 && headroom == RendererDesc::Headroom::adaptive;
+          const bool def = f == MapFormat::l8 && buffer == 0;
           if (def && size == 16) first = r.err.max;
           if (def && size == 256) last = r.err.max;
         }

@@ -1,5 +1,7 @@
 #include "support/method_compare.hpp"
 
+#include <algorithm>
+
 namespace lucent::test {
 
 MethodRun runAgainstReference(Display& display, const render::Scene& scene, render::Method method,
@@ -28,6 +30,8 @@ MethodRun runAgainstReference(Display& display, const render::Scene& scene, rend
   out.fallback_passes = rr.fallbackPasses();
   out.light_map_bytes = rr.lightMapBytes();
   out.light_maps = rr.lightMaps() ? rr.lightMaps()->count() : 0;
+  if (rr.lightMaps())
+    for (const auto& e : rr.lightMaps()->entries()) out.max_u = std::max(out.max_u, e.u);
   out.fragments = rr.countFragments();
   out.err = render::compareImages(out.image, out.reference, covered);
   out.ok = true;
@@ -35,10 +39,10 @@ MethodRun runAgainstReference(Display& display, const render::Scene& scene, rend
 }
 
 void printRun(const char* what, const MethodRun& r) {
-  std::printf("%-44s max %3d  p99.9 %3d  psnr %6.2f  passes %4llu  fallback %3llu  frags %8llu  maps %d (%zu B)\n",
+  std::printf("%-44s max %3d  p99.9 %3d  psnr %6.2f  passes %4llu  fallback %3llu  frags %8llu  maps %d (%zu B, U <= %.1f)\n",
               what, r.err.max, r.err.p999, r.err.psnr, static_cast<unsigned long long>(r.passes),
               static_cast<unsigned long long>(r.fallback_passes),
-              static_cast<unsigned long long>(r.fragments), r.light_maps, r.light_map_bytes);
+              static_cast<unsigned long long>(r.fragments), r.light_maps, r.light_map_bytes, r.max_u);
 }
 
 }  // namespace lucent::test

@@ -21,6 +21,7 @@ struct MethodRun {
   std::uint64_t fragments = 0;
   std::size_t light_map_bytes = 0;
   int light_maps = 0;
+  double max_u = 0;  // largest map extent
   render::Image image;
   render::Image reference;
 };
