@@ -1,0 +1,94 @@
+// The emulated texgen (lightmap.vert.glsl with the CPU-folded 2x4 matrix)
+// against OpenGL's object-linear definition: s = dot(plane_s, P),
+// t = dot(plane_t, P), then (s, t, 0, 1) through the texture matrix.
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "render/camera.hpp"
+#include "render/evaluator.hpp"
+#include "render/render_target.hpp"
+#include "render/shader.hpp"
+#include "render/texgen.hpp"
+#include "support/gl_fixture.hpp"
+
+namespace {
+
+using namespace lucent;
+using namespace lucent::render;
+using lucent::test::GlTest;
+
+class TexgenGl : public GlTest {};
+
+TEST_F(TexgenGl, MatchesObjectLinearDefinition) {
+  Scene scene;
+  scene.materials.emplace_back();
+  Surface s;
+  s.quad = {{-1.5, -0.8, -0.4}, {2.8, 0.6, 0.9}, {-0.5, 2.0, -0.7}};
+  scene.surfaces.push_back(s);
+  scene.camera.position = {0.4, 0.8, 4.5};
+  scene.camera.target = {0, 0.2, 0};
+  const int w = 160, h = 120;
+
+  // Planes and a texture matrix that are not axis-aligned; chosen so (s, t)
+  // stays in [0, 1] on the quad.
+  const glm::dvec4 ps(0.11, 0.07, -0.05, 0.41), pt(-0.04, 0.12, 0.09, 0.52);
+  glm::dmat4 tm(1.0);
+  tm[0] = {0.9, 0.2, 0, 0};
+  tm[1] = {-0.25, 0.85, 0, 0};
+  tm[3] = {0.1, -0.05, 0, 1};
+  const TexgenMatrix folded = foldTexgen(ps, pt, tm);
+
+  auto target = RenderTarget::create(display(), w, h);
+  ASSERT_TRUE(target.ok()) << target.error().message;
+  auto prog = buildProgram({"lightmap.vert.glsl", "texgen_debug.frag.glsl", ""});
+  ASSERT_TRUE(prog.ok()) << prog.error().message;
+  const CameraMatrices cm = cameraMatrices(scene.camera, w, h);
+
+  std::vector<float> v;
+  for (glm::dvec2 ab : {glm::dvec2(0, 0), {1, 0}, {1, 1}, {0, 0}, {1, 1}, {0, 1}}) {
+    const glm::vec3 p(s.quad.origin + ab.x * s.quad.u + ab.y * s.quad.v);
+    v.insert(v.end(), {p.x, p.y, p.z, 0, 0, 1, 0, 0});
+  }
+  StateCache cache;
+  cache.reset();
+  Buffer vb = genBuffer();
+  cache.bindArrayBuffer(vb.id());
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(float)), v.data(), GL_STATIC_DRAW);
+  for (GLuint a : {kAttribPosition, kAttribNormal, kAttribUv}) glEnableVertexAttribArray(a);
+  glVertexAttribPointer(kAttribPosition, 3, GL_FLOAT, GL_FALSE, 32, nullptr);
+  glVertexAttribPointer(kAttribNormal, 3, GL_FLOAT, GL_FALSE, 32, reinterpret_cast<void*>(12));
+  glVertexAttribPointer(kAttribUv, 2, GL_FLOAT, GL_FALSE, 32, reinterpret_cast<void*>(24));
+  cache.bindFramebuffer(target->framebuffer());
+  cache.viewport(0, 0, w, h);
+  glClearColor(0, 0, 1, 1);
+  glClear(GL_COLOR_BUFFER_BIT);
+  cache.useProgram(prog->id());
+  const glm::mat4 vp(cm.view_proj);
+  glUniformMatrix4fv(glGetUniformLocation(prog->id(), "u_view_proj"), 1, GL_FALSE, glm::value_ptr(vp));
+  glUniform4fv(glGetUniformLocation(prog->id(), "u_texgen_s"), 1, glm::value_ptr(glm::vec4(folded.row_s)));
+  glUniform4fv(glGetUniformLocation(prog->id(), "u_texgen_t"), 1, glm::value_ptr(glm::vec4(folded.row_t)));
+  cache.drawArrays(GL_TRIANGLES, 0, 6);
+  const Image img = target->readback(cache);
+  for (GLuint a : {kAttribPosition, kAttribNormal, kAttribUv}) glDisableVertexAttribArray(a);
+  cache.reset();
+
+  int compared = 0, worst = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      auto hit = intersectScene(scene, cm, pixelRay(cm, x, y, w, h));
+      if (!hit || hit->ab.x < 0.02 || hit->ab.x > 0.98 || hit->ab.y < 0.02 || hit->ab.y > 0.98) continue;
+      const glm::dvec4 P(hit->p, 1);
+      const glm::dvec4 want = tm * glm::dvec4(glm::dot(ps, P), glm::dot(pt, P), 0, 1);
+      ASSERT_GT(want.x, 0);
+      ASSERT_LT(want.x, 1);
+      for (int c = 0; c < 2; ++c)
+        worst = std::max(worst, std::abs(int(img.at(x, y)[c]) - int(std::lround(want[c] * 255))));
+      ++compared;
+    }
+  EXPECT_GT(compared, 2000);
+  EXPECT_LE(worst, 1) << "texgen coordinates differ from the object-linear definition";
+}
+
+}  // namespace

@@ -1,0 +1,200 @@
+// Texgen emulation and light-map math against DESIGN section 3's formulas.
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "render/evaluator.hpp"
+#include "render/light_math.hpp"
+#include "render/texgen.hpp"
+
+namespace {
+
+using namespace lucent::render;
+
+Surface tiltedQuad() {
+  Surface s;
+  // Neither axis-aligned nor at the origin.
+  s.quad.origin = {1.0, -0.5, 2.0};
+  s.quad.u = glm::dvec3(3.0, 1.0, -0.5);
+  s.quad.v = glm::cross(glm::dvec3(0.2, 1.0, 0.4), s.quad.u);
+  return s;
+}
+
+TEST(LightMath, MixWeightsSumToOneAndShapeIsOneAtZero) {
+  for (glm::dvec3 k : {glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1), glm::dvec3(0.3, 0.2, 0.5)})
+    for (double h : {0.01, 0.5, 3.0, 100.0}) {
+      const Mix m = mixFor(k, h);
+      EXPECT_NEAR(m.wc + m.wl + m.wq, 1.0, 1e-12);
+      EXPECT_NEAR(falloffShape(m, 0), 1.0, 1e-12);
+    }
+  // Inverse square: g(u) = (1 + u^2)^(-3/2) whatever h is.
+  const Mix q = mixFor({0, 0, 1}, 7.0);
+  EXPECT_EQ(q.wq, 1.0);
+  for (double u : {0.0, 0.5, 2.0, 10.0}) EXPECT_NEAR(falloffShape(q, u), std::pow(1 + u * u, -1.5), 1e-15);
+}
+
+TEST(LightMath, ShapeTimesBrightnessIsTheDiffuseTerm) {
+  // I(p) = c (h/d) / (kc + kl d + kq d^2) = (c / D0) g(r / h).
+  Light l;
+  l.attenuation = {0.4, 0.3, 0.2};
+  l.color = {1, 1, 1};
+  const double h = 1.7;
+  l.position = {0, h, 0};
+  for (double r : {0.0, 0.3, 1.0, 4.0}) {
+    const glm::dvec3 p(r, 0, 0);
+    const double want = lightContribution(l, l.position, p, {0, 1, 0}).r;
+    const double got = falloffShape(mixFor(l.attenuation, h), r / h) / d0For(l.attenuation, h);
+    EXPECT_NEAR(got, want, 1e-12) << r;
+  }
+}
+
+TEST(LightMath, InfluenceRadiusAndCutoff) {
+  Light l;
+  l.attenuation = {0, 0, 1};
+  l.color = {2, 1, 1};
+  const double r = influenceRadius(l);
+  EXPECT_NEAR(2.0 / (r * r), kNegligible, 1e-12);
+  l.attenuation = {1, 0, 0};
+  EXPECT_TRUE(std::isinf(influenceRadius(l)));
+  l.attenuation = {0, 2, 0};
+  EXPECT_NEAR(2.0 / (2 * influenceRadius(l)), kNegligible, 1e-12);
+  const Mix m = mixFor({0, 0, 1}, 1.0);
+  const double u = cutoffU(m, 0.8);
+  EXPECT_NEAR(0.8 * falloffShape(m, u), kNegligible, 1e-9);
+  EXPECT_EQ(cutoffU(m, kNegligible / 2), 0.0);
+}
+
+TEST(LightMath, LatticeIsDenseAndNearest) {
+  const int steps = 8;
+  EXPECT_EQ(latticeIndex({0, 0}, steps), 0);
+  EXPECT_EQ(latticeIndex({steps, 0}, steps), (steps + 1) * (steps + 2) / 2 - 1);
+  EXPECT_EQ(nearestLatticePoint({0, 0, 1}, steps), (LatticePoint{0, 0}));
+  EXPECT_EQ(nearestLatticePoint({1, 0, 0}, steps), (LatticePoint{steps, 0}));
+  EXPECT_EQ(nearestLatticePoint({0.26, 0.49, 0.25}, steps), (LatticePoint{2, 4}));
+}
+
+TEST(LightMath, MapEdgesAreExactlyNoLight) {
+  const int n = 16;
+  const auto t = generateLightMap(mixFor({1, 0, 0}, 1.0), 4.0, n);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_EQ(t[i], 0.f);
+    EXPECT_EQ(t[(n - 1) * n + i], 0.f);
+    EXPECT_EQ(t[i * n], 0.f);
+    EXPECT_EQ(t[i * n + n - 1], 0.f);
+  }
+}
+
+// Bilinear reconstruction of a map at u (along s, t = the row through the
+// centre), as GL_LINEAR does it with CLAMP_TO_EDGE.
+double reconstruct(const std::vector<float>& t, int n, double U, double us, double ut) {
+  const double x = (us / (2 * U) + 0.5) * n - 0.5, y = (ut / (2 * U) + 0.5) * n - 0.5;
+  const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+  const double fx = x - x0, fy = y - y0;
+  auto at = [&](int i, int j) { return double(t[std::clamp(j, 0, n - 1) * n + std::clamp(i, 0, n - 1)]); };
+  return (at(x0, y0) * (1 - fx) + at(x0 + 1, y0) * fx) * (1 - fy) +
+         (at(x0, y0 + 1) * (1 - fx) + at(x0 + 1, y0 + 1) * fx) * fy;
+}
+
+TEST(LightMath, PrefilteredMapReconstructsThePeakBetter) {
+  const int n = 64;
+  const double U = 8;
+  const Mix m = mixFor({0, 0, 1}, 1.0);
+  const auto t = generateLightMap(m, U, n);
+  // Texels hold g - step^2/16 * laplacian(g), the laplacian by differences.
+  const double step = 2 * U / n;
+  const int i = n / 2 + 1, j = n / 2 - 2;
+  const double us = ((i + 0.5) / n - 0.5) * 2 * U, ut = ((j + 0.5) / n - 0.5) * 2 * U;
+  auto g = [&](double a, double b) { return falloffShape(m, std::sqrt(a * a + b * b)); };
+  const double lap = g(us + step, ut) + g(us - step, ut) + g(us, ut + step) + g(us, ut - step) - 4 * g(us, ut);
+  EXPECT_NEAR(t[j * n + i], g(us, ut) - lap / 16, 1e-6);
+  // Against plain samples of g, the worst reconstruction error near the peak halves or better.
+  std::vector<float> plain(t.size(), 0.f);
+  for (int y = 1; y < n - 1; ++y)
+    for (int x = 1; x < n - 1; ++x)
+      plain[y * n + x] = float(g(((x + 0.5) / n - 0.5) * 2 * U, ((y + 0.5) / n - 0.5) * 2 * U));
+  double worstPre = 0, worstPlain = 0;
+  for (double a = -2; a <= 2; a += 0.01)
+    for (double b = -2; b <= 2; b += 0.05) {
+      worstPre = std::max(worstPre, std::abs(reconstruct(t, n, U, a, b) - g(a, b)));
+      worstPlain = std::max(worstPlain, std::abs(reconstruct(plain, n, U, a, b) - g(a, b)));
+    }
+  EXPECT_LT(worstPre, 0.6 * worstPlain) << worstPre << " vs " << worstPlain;
+}
+
+TEST(Texgen, FrameIsOrthonormalAndFollowsTheQuad) {
+  const Surface s = tiltedQuad();
+  const SurfaceFrame f = surfaceFrame(s.quad);
+  EXPECT_NEAR(glm::length(f.n), 1, 1e-12);
+  EXPECT_NEAR(glm::length(f.e_s), 1, 1e-12);
+  EXPECT_NEAR(glm::length(f.e_t), 1, 1e-12);
+  EXPECT_NEAR(glm::dot(f.n, f.e_s), 0, 1e-12);
+  EXPECT_NEAR(glm::dot(f.n, f.e_t), 0, 1e-12);
+  EXPECT_NEAR(glm::dot(f.e_s, f.e_t), 0, 1e-12);
+  EXPECT_NEAR(glm::distance(f.n, quadNormal(s.quad)), 0, 1e-12);
+}
+
+TEST(Texgen, PlacementMatchesTheDefinitions) {
+  const Surface s = tiltedQuad();
+  const SurfaceFrame f = surfaceFrame(s.quad);
+  Light l;
+  l.attenuation = {0.5, 0.25, 1.0};
+  l.color = {1, 0.5, 2};
+  const glm::dvec3 L = s.quad.origin + 0.3 * s.quad.u + 0.6 * s.quad.v + 1.25 * f.n;
+  const LightOnSurface p = placeLight(s, f, l, L);
+  ASSERT_TRUE(p.lit);
+  EXPECT_NEAR(p.h, 1.25, 1e-12);
+  EXPECT_NEAR(glm::distance(p.q, L - 1.25 * f.n), 0, 1e-12);
+  const double d0 = 0.5 + 0.25 * 1.25 + 1.0 * 1.25 * 1.25;
+  EXPECT_NEAR(p.brightness.b, 2.0 / d0, 1e-12);
+  // Behind the plane, or on it: no light.
+  EXPECT_FALSE(placeLight(s, f, l, L - 2.5 * f.n).lit);
+  EXPECT_FALSE(placeLight(s, f, l, L - 1.25 * f.n).lit);
+}
+
+TEST(Texgen, TextureCoordinatesAtSampledPoints) {
+  const Surface s = tiltedQuad();
+  const SurfaceFrame f = surfaceFrame(s.quad);
+  Light l;
+  l.attenuation = {0, 0, 1};
+  const glm::dvec3 L = s.quad.origin + 0.5 * s.quad.u + 0.5 * s.quad.v + 0.8 * f.n;
+  const LightOnSurface p = placeLight(s, f, l, L);
+  const double U = 6.0;
+  const TexgenMatrix tg = lightTexgen(f, p, U);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ab(0, 1);
+  for (int i = 0; i < 100; ++i) {
+    const glm::dvec3 x = s.quad.origin + ab(rng) * s.quad.u + ab(rng) * s.quad.v;
+    const double sIn = glm::dot(x - p.q, f.e_s), tIn = glm::dot(x - p.q, f.e_t);
+    const glm::dvec2 st = tg.apply(x);
+    EXPECT_NEAR(st.x, 0.5 + sIn / (2 * p.h * U), 1e-12);
+    EXPECT_NEAR(st.y, 0.5 + tIn / (2 * p.h * U), 1e-12);
+    // The map's u at that texture coordinate is r / h.
+    const double u = glm::length((st - 0.5) * 2.0 * U);
+    EXPECT_NEAR(u, std::sqrt(sIn * sIn + tIn * tIn) / p.h, 1e-9);
+  }
+  // q maps to the map's centre; the footprint's edge, r = h U, to its border.
+  EXPECT_NEAR(glm::distance(tg.apply(p.q), glm::dvec2(0.5)), 0, 1e-12);
+  const glm::dvec3 edge = p.q + footprintRadius(p.h, U) * f.e_s;
+  EXPECT_NEAR(tg.apply(edge).x, 1.0, 1e-12);
+  EXPECT_NEAR(footprintRadius(2.0, 3.0), 6.0, 0);
+}
+
+TEST(Texgen, FoldMatchesPlanesThenTextureMatrix) {
+  const glm::dvec4 ps(0.3, -0.7, 0.2, 1.5), pt(-0.1, 0.4, 0.9, -0.25);
+  glm::dmat4 tm(1.0);
+  tm[0] = {0.8, 0.3, 0.0, 0.0};
+  tm[1] = {-0.2, 1.1, 0.0, 0.0};
+  tm[3] = {0.25, -0.5, 0.0, 1.0};
+  const TexgenMatrix m = foldTexgen(ps, pt, tm);
+  for (glm::dvec3 x : {glm::dvec3(0), glm::dvec3(1, 2, 3), glm::dvec3(-4, 0.5, 7)}) {
+    const glm::dvec4 P(x, 1);
+    const glm::dvec4 want = tm * glm::dvec4(glm::dot(ps, P), glm::dot(pt, P), 0, 1);
+    const glm::dvec2 got = m.apply(x);
+    EXPECT_NEAR(got.x, want.x, 1e-12);
+    EXPECT_NEAR(got.y, want.y, 1e-12);
+  }
+}
+
+}  // namespace
