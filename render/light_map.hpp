@@ -4,6 +4,8 @@
 // once and kept resident. Each map's extent U is the largest any of its users
 // needs, capped at max_u.
 #include <cstddef>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #include "platform/caps.hpp"
@@ -14,17 +16,22 @@
 
 namespace lucent::render {
 
-enum class MapFormat { l8, f16 };
+// automatic: 8-bit luminance, except maps whose lights are so bright that
+// one 8-bit step of the map is more than kL8MaxStepLevels output levels;
+// those are half-float where OES_texture_half_float_linear exists.
+enum class MapFormat { automatic, l8, f16 };
 const char* mapFormatName(MapFormat f);
+std::optional<MapFormat> parseMapFormat(std::string_view name);
 
 struct LightMapDesc {
   int size = 0;             // texels per side, power of two; 0: kDefaultSize
-  MapFormat format = MapFormat::l8;
+  MapFormat format = MapFormat::automatic;
   int lattice_steps = 0;    // simplex lattice resolution; 0: kDefaultSteps
   double max_u = 0;         // largest extent in u; 0: kDefaultMaxU
-  static constexpr int kDefaultSize = 128;
-  static constexpr int kDefaultSteps = 8;
-  static constexpr double kDefaultMaxU = 64;
+  static constexpr int kDefaultSize = 256;
+  static constexpr int kDefaultSteps = 16;
+  static constexpr double kDefaultMaxU = 256;
+  static constexpr double kL8MaxStepLevels = 2;
 };
 
 class LightMapCache {
@@ -33,15 +40,17 @@ class LightMapCache {
     LatticePoint point;
     Mix mix;
     double u = 0;       // the map covers u in [-U, U]
+    MapFormat format = MapFormat::l8;  // l8 or f16
     Texture texture;
   };
 
-  // Validates the descriptor. f16 without OES_texture_half_float_linear
-  // falls back to l8 (format() says which is in use).
+  // Validates the descriptor. Without OES_texture_half_float_linear every
+  // map is l8 (format() says what is in use: l8, f16 or automatic = mixed).
   static Result<LightMapCache> create(const Caps& caps, const LightMapDesc& desc);
 
-  // Before build(): records that a light with this mix needs extent u.
-  void require(const Mix& mix, double needed_u);
+  // Before build(): records that a light with this mix and brightness (the
+  // largest channel of c / D0) needs extent u.
+  void require(const Mix& mix, double needed_u, double brightness);
   // Creates the textures for every required lattice point (binds go
   // through the state cache, so its view of unit 0 stays true).
   Status build(StateCache& cache);
@@ -53,12 +62,15 @@ class LightMapCache {
   std::size_t bytes() const { return bytes_; }
   int count() const { return static_cast<int>(entries_.size()); }
   int size() const { return desc_.size; }
-  MapFormat format() const { return desc_.format; }
+  MapFormat format() const;  // of the resident maps; automatic when mixed
+  bool halfFloatAvailable() const { return f16_available_; }
   const LightMapDesc& desc() const { return desc_; }
 
  private:
   LightMapDesc desc_;
+  bool f16_available_ = false;
   std::vector<double> needed_;       // per dense lattice index; 0 = unused
+  std::vector<double> brightest_;    // per dense lattice index
   std::vector<int> entry_of_;        // dense lattice index -> entries_ or -1
   std::vector<Entry> entries_;
   std::size_t bytes_ = 0;

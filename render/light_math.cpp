@@ -85,6 +85,9 @@ std::vector<float> generateLightMap(const Mix& mix, double U, int n) {
       // Bilinear filtering undershoots a peak by about step^2/8 * laplacian(g)
       // between texels; storing g - step^2/16 * laplacian(g) splits that error
       // evenly between texels and cell centres, halving the worst case.
+      // Outside the disc of radius U the map is unlit too, so the footprint
+      // is a disc, not the map's square (within a texel of the edge, 0).
+      if (std::sqrt(us * us + ut * ut) > U - step) continue;
       const double c = g(us, ut);
       const double lap = g(us + step, ut) + g(us - step, ut) + g(us, ut + step) + g(us, ut - step) - 4 * c;
       texels[static_cast<size_t>(y) * n + x] = float(std::max(0.0, c - lap / 16.0));

@@ -52,8 +52,9 @@ int latticeIndex(LatticePoint p, int steps);  // dense index, 0..(steps+1)(steps
 namespace lucent::render {
 
 // An N x N map of g over u in [-U, U]^2 (texel centres), row-major. The
-// outermost ring of texels is exactly 0, the "no light" value, so that with
-// CLAMP_TO_EDGE everything outside the footprint is unlit.
+// outermost ring of texels and every texel past radius U - 2U/N are exactly 0,
+// the "no light" value, so with CLAMP_TO_EDGE everything outside the disc of
+// radius U (the footprint) is unlit.
 std::vector<float> generateLightMap(const Mix& mix, double U, int size);
 
 }  // namespace lucent::render

@@ -68,7 +68,7 @@ Status Renderer::initLightMethods(const RendererDesc& desc) {
       for (size_t s = 0; s < nS; ++s) {
         const LightOnSurface p = placeLight(scene_.surfaces[s], frames_[s], light, pos, eps_);
         if (p.lit && distanceToQuad(scene_.surfaces[s].quad, pos) <= reach)
-          maps_->require(p.mix, p.needed_u);
+          maps_->require(p.mix, p.needed_u, std::max({p.brightness.r, p.brightness.g, p.brightness.b}));
       }
     }
   }
@@ -378,7 +378,7 @@ const LightMapCache::Entry* Renderer::mapFor(const LightOnSurface& p) {
   const LightMapCache::Entry* map = maps_->lookup(p.mix);
   if (map) return map;
   // A mix the orbit samples missed: make its map now (once).
-  maps_->require(p.mix, p.needed_u);
+  maps_->require(p.mix, p.needed_u, std::max({p.brightness.r, p.brightness.g, p.brightness.b}));
   if (!maps_->build(cache_)) return nullptr;
   return maps_->lookup(p.mix);
 }

@@ -28,7 +28,22 @@ constexpr int kMaxLightsPerPass = 32;
 Renderer::Renderer(Display& display, const Scene& scene, RenderTarget target)
     : display_(display), scene_(scene), target_(std::move(target)) {}
 
-Renderer::~Renderer() = default;
+namespace {
+// The renderer whose state cache matches the GL state of this thread's
+// context. Another renderer (or context) in between makes it stale.
+thread_local const Renderer* tCacheOwner = nullptr;
+}  // namespace
+
+Renderer::~Renderer() {
+  if (tCacheOwner == this) tCacheOwner = nullptr;
+}
+
+void Renderer::syncState() {
+  if (tCacheOwner == this) return;
+  cache_.reset();
+  cache_.setFrameTarget(target_.framebuffer());
+  tCacheOwner = this;
+}
 
 Result<std::unique_ptr<Renderer>> Renderer::create(Display& display, const Scene& scene,
                                                    const RendererDesc& desc) {
@@ -76,8 +91,8 @@ Status Renderer::init(const RendererDesc& desc) {
   desc_ = desc;
   const Caps& caps = display_.caps();
   highp_ = caps.fragment_highp;
-  cache_.reset();
-  cache_.setFrameTarget(target_.framebuffer());
+  tCacheOwner = nullptr;
+  syncState();
   camera_ = cameraMatrices(scene_.camera, target_.width(), target_.height());
 
   // Geometry: every quad as two world-space triangles in one buffer.
@@ -181,6 +196,7 @@ void Renderer::bindGeometry(GLuint buffer) {
 }
 
 void Renderer::beginFrame() {
+  syncState();
   cache_.resetCounters();
   cache_.clearRecording();
   cache_.setRecording(true);
@@ -307,12 +323,16 @@ Status Renderer::render(Method method, int frame) {
   return {};
 }
 
-Image Renderer::readback() { return target_.readback(cache_); }
+Image Renderer::readback() {
+  syncState();
+  return target_.readback(cache_);
+}
 
 std::uint64_t Renderer::countFragments(std::vector<std::uint8_t>* covered) {
   // Each draw adds one level per fragment; read back before any pixel could
   // pass 255 (a quad covers a pixel at most once per draw).
   constexpr size_t kDrawsPerReadback = 250;
+  syncState();
   const std::vector<RecordedDraw> draws = cache_.recorded();
   const DrawCounters saved = cache_.counters();
   cache_.bindFramebuffer(target_.framebuffer());

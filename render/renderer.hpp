@@ -85,6 +85,8 @@ class Renderer {
   Status init(const RendererDesc& desc);
   Result<SurfaceProgram> makeProgram(const char* vertex, const char* fragment, int light_count,
                                      const std::string& extra_defines = "");
+  // Re-syncs the state cache with GL when another renderer used the context.
+  void syncState();
   void beginFrame();
   void bindGeometry(GLuint buffer);
   void drawSurfaces(const SurfaceProgram& p);

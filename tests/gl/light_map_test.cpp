@@ -1,11 +1,15 @@
 // Light-map methods against the reference at 800x480 (issue: canonical 2D
 // light maps). Bounds are the issue's accuracy goals; goldens are always the
 // reference method's own output.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include <gtest/gtest.h>
 
 #include "assets/scene_file.hpp"
+#include "render/evaluator.hpp"
 #include "support/gl_fixture.hpp"
 #include "support/method_compare.hpp"
 #include "support/run_command.hpp"
@@ -121,6 +125,202 @@ TEST_F(LightMaps, ErrorAgainstMapSizeAndFormat) {
         }
     EXPECT_LE(last, first) << name;
   }
+}
+
+}  // namespace
+
+namespace {
+
+// Where light maps must not break: each case has an expected result.
+class LightMapEdges : public LightMaps {
+ protected:
+  // A 10 x 10 floor seen from above at an angle, one light, ambient 0.05.
+  static Scene floorWith(const Light& l, double size = 10) {
+    Scene s = test::fullScreenQuad({0.85, 0.85, 0.85});
+    s.surfaces[0].quad = {{-size / 2, 0, size / 2}, {size, 0, 0}, {0, 0, -size}};
+    s.camera.position = {0, 6, 6};
+    s.camera.target = {0, 0, 0};
+    s.camera.fov_y_deg = 60;
+    s.camera.far = 5000;
+    s.ambient = {0.05, 0.05, 0.05};
+    s.lights = {l};
+    return s;
+  }
+  static Light point(glm::dvec3 pos, glm::dvec3 color, glm::dvec3 att = {0, 0, 1}) {
+    Light l;
+    l.position = pos;
+    l.color = color;
+    l.attenuation = att;
+    return l;
+  }
+  test::MethodRun both(const Scene& s, const char* what) {
+    test::MethodRun last;
+    for (Method m : {Method::accumulate, Method::modulate}) {
+      last = run(s, m);
+      char line[96];
+      std::snprintf(line, sizeof line, "%s %s", what, methodName(m));
+      test::printRun(line, last);
+    }
+    return last;
+  }
+};
+
+// modulate cannot exceed albedo (it multiplies by at most 1): where the
+// reference saturates past albedo, modulate must show albedo, and match
+// the reference elsewhere.
+int modulateCapError(const test::MethodRun& r, int albedo_level) {
+  int worst = 0;
+  for (size_t i = 0; i < r.image.rgba.size(); i += 4)
+    for (int c = 0; c < 3; ++c)
+      worst = std::max(worst, std::abs(int(r.image.rgba[i + c]) -
+                                       std::min(int(r.reference.rgba[i + c]), albedo_level)));
+  return worst;
+}
+
+constexpr int kAlbedoLevel = 217;  // round(0.85 * 255)
+
+TEST_F(LightMapEdges, LightJustAboveThePlane) {
+  const Scene s = floorWith(point({0.3, 0.01, 0.2}, {1, 1, 1}));
+  const test::MethodRun acc = run(s, Method::accumulate);
+  test::printRun("h = 0.01 accumulate", acc);
+  EXPECT_LE(acc.err.p999, 2);
+  EXPECT_LE(acc.err.max, 4);
+  const test::MethodRun mod = run(s, Method::modulate);
+  EXPECT_LE(modulateCapError(mod, kAlbedoLevel), 4);
+}
+
+TEST_F(LightMapEdges, LightOnOrBehindThePlaneGetsNoPass) {
+  Scene dark = floorWith(point({0, 1, 0}, {1, 1, 1}));
+  dark.lights.clear();
+  for (double h : {0.0, -0.1}) {
+    const Scene s = floorWith(point({0.3, h, 0.2}, {1, 1, 1}));
+    for (Method m : {Method::accumulate, Method::modulate}) {
+      const test::MethodRun lit = run(s, m), none = run(dark, m);
+      EXPECT_EQ(lit.passes, none.passes) << "h " << h << " " << methodName(m);
+      EXPECT_TRUE(lit.image.rgba == none.image.rgba) << "h " << h << " " << methodName(m);
+      EXPECT_LE(lit.err.max, 1);
+    }
+  }
+}
+
+TEST_F(LightMapEdges, FarLightWithAFootprintLargerThanTheSurface) {
+  const Scene s = floorWith(point({0.3, 50, 0.2}, {1200, 1200, 1200}));
+  const test::MethodRun acc = run(s, Method::accumulate), mod = run(s, Method::modulate);
+  EXPECT_LE(acc.err.p999, 2);
+  EXPECT_LE(acc.err.max, 4);
+  EXPECT_LE(mod.err.p999, 3);  // one light plus ambient, E < 1
+  EXPECT_LE(mod.err.max, 4);
+}
+
+TEST_F(LightMapEdges, SurfaceFarLargerThanTheFootprintIsUnlitOutsideIt) {
+  const Light l = point({0.3, 1, 0.2}, {0.5, 0.5, 0.5});
+  const Scene s = floorWith(l, 1000);
+  Scene dark = s;
+  dark.lights.clear();
+  for (Method m : {Method::accumulate, Method::modulate}) {
+    auto r = Renderer::create(display(), s, test::sized(400, 240));
+    auto d = Renderer::create(display(), dark, test::sized(400, 240));
+    ASSERT_TRUE(r.ok() && d.ok());
+    ASSERT_TRUE((*r)->render(m, 0).ok());
+    const Image lit = (*r)->readback();
+    ASSERT_TRUE((*d)->render(m, 0).ok());
+    const Image none = (*d)->readback();
+    ASSERT_NE((*r)->lightMaps(), nullptr);
+    ASSERT_EQ((*r)->lightMaps()->count(), 1);
+    const double radius = footprintRadius(1.0, (*r)->lightMaps()->entries()[0].u);
+    const CameraMatrices cm = cameraMatrices(s.camera, 400, 240);
+    int outside = 0, inside = 0;
+    for (int y = 0; y < 240; ++y)
+      for (int x = 0; x < 400; ++x) {
+        auto hit = intersectScene(s, cm, pixelRay(cm, x, y, 400, 240));
+        if (!hit) continue;
+        const double r2 = glm::length(glm::dvec2(hit->p.x - 0.3, hit->p.z - 0.2));
+        if (r2 > radius * 1.01) {
+          ++outside;
+          for (int c = 0; c < 3; ++c)
+            ASSERT_EQ(lit.at(x, y)[c], none.at(x, y)[c]) << x << "," << y << " r " << r2 << " footprint " << radius << " " << methodName(m);
+        } else if (r2 < radius * 0.5) {
+          ++inside;
+        }
+      }
+    EXPECT_GT(outside, 1000) << methodName(m);
+    EXPECT_GT(inside, 100) << methodName(m);
+  }
+  const test::MethodRun acc = run(s, Method::accumulate);
+  EXPECT_LE(acc.err.p999, 2);
+  EXPECT_LE(acc.err.max, 4);
+}
+
+TEST_F(LightMapEdges, VeryBrightLightSaturatesLikeTheReference) {
+  const Scene s = floorWith(point({0.3, 1, 0.2}, {50, 50, 50}));
+  const test::MethodRun acc = run(s, Method::accumulate);
+  EXPECT_LE(acc.err.p999, 2);
+  EXPECT_LE(acc.err.max, 4);
+  EXPECT_GT(std::count(acc.reference.rgba.begin(), acc.reference.rgba.end(), 255), 100000);
+  const test::MethodRun mod = run(s, Method::modulate);
+  EXPECT_LE(modulateCapError(mod, kAlbedoLevel), 4);
+}
+
+TEST_F(LightMapEdges, InfiniteInfluenceRadius) {
+  const Scene s = floorWith(point({0.3, 2, 0.2}, {0.5, 0.4, 0.3}, {1, 0, 0}));
+  EXPECT_TRUE(std::isinf(influenceRadius(s.lights[0])));
+  const test::MethodRun acc = run(s, Method::accumulate), mod = run(s, Method::modulate);
+  EXPECT_EQ(acc.passes, 3u);  // ambient, the light, albedo
+  EXPECT_LE(acc.err.p999, 3);
+  EXPECT_LE(acc.err.max, 6);
+  EXPECT_LE(mod.err.p999, 3);
+  EXPECT_LE(mod.err.max, 4);
+}
+
+TEST_F(LightMapEdges, SpotLightsFallBackToPerPixelAndAreCounted) {
+  // One spot and three point lights; untextured, so hardware texture
+  // filtering (not lighting) does not enter the error. The spot is summed
+  // per pixel; the error is the point lights' (mixed attenuation).
+  Scene s = load("tests/scenes/walls.json");
+  for (Material& m : s.materials) m.texture.reset();
+  for (Method m : {Method::accumulate, Method::modulate}) {
+    const test::MethodRun r = run(s, m);
+    EXPECT_GE(r.fallback_passes, 1u) << methodName(m);
+    EXPECT_LE(r.fallback_passes, 3u) << methodName(m);
+  }
+  const test::MethodRun acc = run(s, Method::accumulate);
+  test::printRun("walls.json accumulate (spot per pixel)", acc);
+  EXPECT_LE(acc.err.p999, 3);
+  EXPECT_LE(acc.err.max, 6);
+}
+
+// GLES2 devices without half-float textures: 8-bit maps, 8-bit framebuffer
+// sums with adaptive headroom. Goals that hold there are asserted; the
+// rest is measured (see the note) and must at least stay this side of it.
+TEST_F(LightMapEdges, EightBitFallback) {
+  ::setenv("LUCENT_DISABLE_EXTENSIONS",
+           "GL_EXT_color_buffer_half_float,GL_OES_texture_half_float,GL_OES_texture_half_float_linear", 1);
+  auto other = Display::create();
+  ::unsetenv("LUCENT_DISABLE_EXTENSIONS");
+  ASSERT_TRUE(other.ok()) << other.error().message;
+  {
+    auto probe = Renderer::create(**other, load("tests/scenes/lm_floor.json"), test::sized(64, 48));
+    ASSERT_TRUE(probe.ok());
+    EXPECT_FALSE((*probe)->usesLightBuffer());
+  }
+  auto measure = [&](const Scene& s, const char* what) {
+    test::MethodRun r = test::runAgainstReference(**other, s, Method::accumulate, test::sized(800, 480));
+    EXPECT_TRUE(r.ok) << r.error;
+    test::printRun(what, r);
+    return r;
+  };
+  const test::MethodRun mixed = measure(load("tests/scenes/lm_room_mixed.json"), "8-bit lm_room_mixed");
+  EXPECT_LE(mixed.err.p999, 3);
+  EXPECT_LE(mixed.err.max, 6);
+  const test::MethodRun one = measure(load("tests/scenes/lm_room_one.json"), "8-bit lm_room_one");
+  EXPECT_LE(one.err.p999, 2);
+  EXPECT_LE(one.err.max, 4);
+  EXPECT_EQ(one.light_maps, 1);
+  measure(load("tests/scenes/lm_floor.json"), "8-bit lm_floor (no bound)");
+  measure(load("tests/scenes/lm_room_32.json"), "8-bit lm_room_32 (no bound)");
+  measure(floorWith(point({0.3, 1, 0.2}, {50, 50, 50})), "8-bit very bright (no bound)");
+  other->reset();
+  ASSERT_TRUE(display().makeCurrent().ok());
 }
 
 }  // namespace

@@ -33,7 +33,7 @@ struct RenderOptions {
   std::string method = "auto";
   std::string size = "800x480";
   int map_size = render::LightMapDesc::kDefaultSize;
-  std::string map_format = "l8";
+  std::string map_format = "auto";
   int tessellate = render::RendererDesc::kDefaultTessellation;
   int budget = 4;
   int frames = 1;
@@ -77,7 +77,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   rdesc.width = size->first;
   rdesc.height = size->second;
   rdesc.maps.size = opt.map_size;
-  rdesc.maps.format = opt.map_format == "f16" ? render::MapFormat::f16 : render::MapFormat::l8;
+  rdesc.maps.format = *render::parseMapFormat(opt.map_format);
   rdesc.tessellate = opt.tessellate;
   auto renderer = render::Renderer::create(**display, *scene, rdesc);
   if (!renderer) return fail(renderer.error());
@@ -189,10 +189,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   render->add_option("--size", ro.size, "Image size WxH")->capture_default_str();
   render->add_option("--map-size", ro.map_size, "Light-map size (light-map methods)")
-      ->check(CLI::Range(4, 4096))
+      ->check(CLI::Range(8, 4096))
       ->capture_default_str();
-  render->add_option("--map-format", ro.map_format, "Light-map texel format: l8, or f16 where OES_texture_half_float_linear exists")
-      ->check(CLI::IsMember({"l8", "f16"}))
+  render->add_option("--map-format", ro.map_format,
+                     "Light-map texels: auto (l8, f16 for very bright lights), l8, or f16 (where "
+                     "OES_texture_half_float_linear exists; else l8)")
+      ->check(CLI::IsMember({"auto", "l8", "f16"}))
       ->capture_default_str();
   render->add_option("--tessellate", ro.tessellate, "vertex: split each quad N x N")
       ->check(CLI::Range(1, 256))
