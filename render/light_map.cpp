@@ -25,39 +25,32 @@ std::optional<MapFormat> parseMapFormat(std::string_view name) {
   return std::nullopt;
 }
 
-MapFormat LightMapCache::format() const {
-  bool l8 = false, f16 = false;
-  for (const Entry& e : entries_) (e.format == MapFormat::f16 ? f16 : l8) = true;
-  if (l8 && f16) return MapFormat::automatic;
-  return f16 ? MapFormat::f16 : MapFormat::l8;
-}
 
 Result<LightMapCache> LightMapCache::create(const Caps& caps, const LightMapDesc& in) {
   LightMapCache c;
   c.desc_ = in;
   LightMapDesc& d = c.desc_;
-  if (d.size == 0) d.size = LightMapDesc::kDefaultSize;
   if (d.lattice_steps == 0) d.lattice_steps = LightMapDesc::kDefaultSteps;
   if (d.max_u == 0) d.max_u = LightMapDesc::kDefaultMaxU;
+  c.f16_available_ = caps.hasExtension("GL_OES_texture_half_float") &&
+                     caps.hasExtension("GL_OES_texture_half_float_linear");
+  if (d.format != MapFormat::l8) d.format = c.f16_available_ ? MapFormat::f16 : MapFormat::l8;
+  if (d.size == 0) d.size = d.format == MapFormat::f16 ? LightMapDesc::kDefaultSizeF16 : LightMapDesc::kDefaultSizeL8;
   if (!isPowerOfTwo(d.size) || d.size < 8)
     return usageError("--map-size: " + std::to_string(d.size) + " is not a power of two >= 8");
   // GLES2 guarantees only 64; past the device's limit is a platform error.
   if (d.size > caps.limits.max_texture_size)
     return platformError("light map size " + std::to_string(d.size) + " exceeds GL_MAX_TEXTURE_SIZE " +
                          std::to_string(caps.limits.max_texture_size));
-  c.f16_available_ = caps.hasExtension("GL_OES_texture_half_float") &&
-                     caps.hasExtension("GL_OES_texture_half_float_linear");
   const int points = (d.lattice_steps + 1) * (d.lattice_steps + 2) / 2;
   c.needed_.assign(points, 0.0);
-  c.brightest_.assign(points, 0.0);
   c.entry_of_.assign(points, -1);
   return c;
 }
 
-void LightMapCache::require(const Mix& mix, double needed_u, double brightness) {
+void LightMapCache::require(const Mix& mix, double needed_u) {
   const int i = latticeIndex(nearestLatticePoint(mix, desc_.lattice_steps), desc_.lattice_steps);
   needed_[i] = std::max(needed_[i], std::clamp(needed_u, 0.25, desc_.max_u));
-  brightest_[i] = std::max(brightest_[i], brightness);
 }
 
 Status LightMapCache::build(StateCache& cache) {
@@ -74,12 +67,7 @@ Status LightMapCache::build(StateCache& cache) {
       // The disc of radius U ends two texels inside the map's edge; widen U
       // so the extent its users need is still covered.
       e.u = needed_[index] * n / (n - 4);
-      // One 8-bit step of the map is brightness / 255 of output: past
-      // kL8MaxStepLevels levels the map goes half-float where it can.
-      const bool wantF16 = desc_.format == MapFormat::f16 ||
-                           (desc_.format == MapFormat::automatic &&
-                            brightest_[index] > LightMapDesc::kL8MaxStepLevels);
-      e.format = wantF16 && f16_available_ ? MapFormat::f16 : MapFormat::l8;
+      e.format = desc_.format;
       const std::vector<float> g = generateLightMap(e.mix, e.u, n);
       e.texture = genTexture();
       cache.bindTexture(0, e.texture.id());

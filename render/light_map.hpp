@@ -16,22 +16,23 @@
 
 namespace lucent::render {
 
-// automatic: 8-bit luminance, except maps whose lights are so bright that
-// one 8-bit step of the map is more than kL8MaxStepLevels output levels;
-// those are half-float where OES_texture_half_float_linear exists.
+// automatic: half-float luminance where OES_texture_half_float_linear exists
+// (drivers filter it in float, so its error is the same across drivers and
+// architectures, and its range holds very bright lights), else 8-bit.
 enum class MapFormat { automatic, l8, f16 };
 const char* mapFormatName(MapFormat f);
 std::optional<MapFormat> parseMapFormat(std::string_view name);
 
 struct LightMapDesc {
-  int size = 0;             // texels per side, power of two; 0: kDefaultSize
+  int size = 0;             // texels per side, power of two; 0: by format
   MapFormat format = MapFormat::automatic;
   int lattice_steps = 0;    // simplex lattice resolution; 0: kDefaultSteps
   double max_u = 0;         // largest extent in u; 0: kDefaultMaxU
-  static constexpr int kDefaultSize = 256;
+  // Measured to meet the accuracy goals: f16 at 128 matches l8 at 256.
+  static constexpr int kDefaultSizeF16 = 128;
+  static constexpr int kDefaultSizeL8 = 256;
   static constexpr int kDefaultSteps = 16;
   static constexpr double kDefaultMaxU = 256;
-  static constexpr double kL8MaxStepLevels = 2;
 };
 
 class LightMapCache {
@@ -48,9 +49,8 @@ class LightMapCache {
   // map is l8 (format() says what is in use: l8, f16 or automatic = mixed).
   static Result<LightMapCache> create(const Caps& caps, const LightMapDesc& desc);
 
-  // Before build(): records that a light with this mix and brightness (the
-  // largest channel of c / D0) needs extent u.
-  void require(const Mix& mix, double needed_u, double brightness);
+  // Before build(): records that a light with this mix needs extent u.
+  void require(const Mix& mix, double needed_u);
   // Creates the textures for every required lattice point (binds go
   // through the state cache, so its view of unit 0 stays true).
   Status build(StateCache& cache);
@@ -62,7 +62,7 @@ class LightMapCache {
   std::size_t bytes() const { return bytes_; }
   int count() const { return static_cast<int>(entries_.size()); }
   int size() const { return desc_.size; }
-  MapFormat format() const;  // of the resident maps; automatic when mixed
+  MapFormat format() const { return desc_.format; }  // l8 or f16 once created
   bool halfFloatAvailable() const { return f16_available_; }
   const LightMapDesc& desc() const { return desc_; }
 
@@ -70,7 +70,6 @@ class LightMapCache {
   LightMapDesc desc_;
   bool f16_available_ = false;
   std::vector<double> needed_;       // per dense lattice index; 0 = unused
-  std::vector<double> brightest_;    // per dense lattice index
   std::vector<int> entry_of_;        // dense lattice index -> entries_ or -1
   std::vector<Entry> entries_;
   std::size_t bytes_ = 0;

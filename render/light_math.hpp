@@ -35,7 +35,7 @@ double cutoffU(const Mix& mix, double brightness, double eps = kNegligible);
 // The cut-off per light when n lights may overlap: what all of them leave
 // out together stays below half a level.
 inline double negligibleFor(std::size_t lights) {
-  return kNegligible / std::sqrt(static_cast<double>(lights > 1 ? lights : 1));
+  return kNegligible / std::cbrt(static_cast<double>(lights > 1 ? lights : 1));
 }
 
 // Canonical mixes: the lattice (i, j, steps-i-j)/steps on the simplex.

@@ -68,11 +68,12 @@ Status Renderer::initLightMethods(const RendererDesc& desc) {
       for (size_t s = 0; s < nS; ++s) {
         const LightOnSurface p = placeLight(scene_.surfaces[s], frames_[s], light, pos, eps_);
         if (p.lit && distanceToQuad(scene_.surfaces[s].quad, pos) <= reach)
-          maps_->require(p.mix, p.needed_u, std::max({p.brightness.r, p.brightness.g, p.brightness.b}));
+          maps_->require(p.mix, p.needed_u);
       }
     }
   }
-  if (Status s = maps_->build(cache_); !s) return s;
+  // The textures themselves are made on the first light-map frame, so
+  // reference, unlit and vertex renders do not pay for them.
 
   auto lm = makeProgram("lightmap.vert.glsl", "lightmap.frag.glsl", 0);
   if (!lm) return lm.error();
@@ -196,7 +197,14 @@ void Renderer::drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::ve
   }
 }
 
+Status Renderer::ensureLightMaps() {
+  if (maps_built_) return {};
+  maps_built_ = true;
+  return maps_->build(cache_);
+}
+
 Status Renderer::renderModulate(int frame) {
+  if (Status st = ensureLightMaps(); !st) return st;
   placeLights(frame);
   // Base pass at full albedo.
   cache_.setBlend({});
@@ -282,6 +290,7 @@ double Renderer::estimatePeakIrradiance(int surface, int frame) const {
 }
 
 Status Renderer::renderAccumulate(int frame) {
+  if (Status st = ensureLightMaps(); !st) return st;
   placeLights(frame);
   const glm::mat4 vp(camera_.view_proj);
   if (light_fbo_) {
@@ -378,7 +387,7 @@ const LightMapCache::Entry* Renderer::mapFor(const LightOnSurface& p) {
   const LightMapCache::Entry* map = maps_->lookup(p.mix);
   if (map) return map;
   // A mix the orbit samples missed: make its map now (once).
-  maps_->require(p.mix, p.needed_u, std::max({p.brightness.r, p.brightness.g, p.brightness.b}));
+  maps_->require(p.mix, p.needed_u);
   if (!maps_->build(cache_)) return nullptr;
   return maps_->lookup(p.mix);
 }

@@ -64,6 +64,10 @@ class Renderer {
   // Whether accumulate sums in a half-float light buffer (else 8-bit + headroom).
   bool usesLightBuffer() const { return static_cast<bool>(light_fbo_); }
   const RenderTarget& target() const { return target_; }
+  // Frame target plus accumulate's half-float light buffer, when made.
+  std::size_t targetBytes() const {
+    return target_.bytes() + (light_fbo_ ? std::size_t(target_.width()) * target_.height() * 8 : 0);
+  }
   const CameraMatrices& camera() const { return camera_; }
   // Whether `reference` runs in fragment highp (false: mediump, lower accuracy).
   bool referenceHighp() const { return highp_; }
@@ -99,6 +103,7 @@ class Renderer {
 
   // Light-map methods (light_passes.cpp).
   Status initLightMethods(const RendererDesc& desc);
+  Status ensureLightMaps();
   void placeLights(int frame);
   int lightsReaching(int surface) const;  // map lights + 1 for any spot pass
   Status renderModulate(int frame);
@@ -129,6 +134,7 @@ class Renderer {
   // Light-map methods.
   RendererDesc desc_;
   std::optional<LightMapCache> maps_;
+  bool maps_built_ = false;
   std::vector<SurfaceFrame> frames_;
   std::vector<LightOnSurface> placed_;     // surfaces x lights, this frame
   double eps_ = kNegligible;               // per-light cut-off level

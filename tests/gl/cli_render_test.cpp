@@ -114,3 +114,46 @@ TEST(CliRender, WithoutFragmentHighpTheReferenceSaysSo) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliRender, LightMapMethodsReportMapsAndPasses) {
+  const std::string dir = lucent::test::tempDir();
+  const std::string scene = lucent::test::sourcePath("tests/scenes/lm_room_32.json");
+  for (const char* m : {"modulate", "accumulate", "vertex"}) {
+    auto r = lucent::test::runLucent({"render", scene, "-o", dir + "/o.png", "--size", "200x120", "--method", m,
+                                      "--frames", "2", "--stats", dir + "/s.json"});
+    ASSERT_EQ(r.exit_code, 0) << m << ": " << r.err;
+    const auto j = nlohmann::json::parse(lucent::test::readFile(dir + "/s.json"));
+    EXPECT_EQ(j["rendered_method"], m);
+    EXPECT_GT(j["passes"].get<int>(), std::string(m) == "vertex" ? 3 : 32) << m;
+    EXPECT_EQ(j["fallback_passes"], 0) << m;
+    if (std::string(m) == "vertex") {
+      EXPECT_EQ(j["light_map_bytes"], 0);
+    } else {
+      EXPECT_EQ(j["light_maps"], 1) << m;
+      EXPECT_EQ(j["light_map_bytes"], 128 * 128 * 2) << m;  // one f16 map of the default size
+      EXPECT_EQ(j["map_format"], "f16");
+    }
+  }
+  auto small = lucent::test::runLucent({"render", scene, "-o", dir + "/o.png", "--size", "64x48", "--method",
+                                        "accumulate", "--map-format", "l8", "--stats", dir + "/s.json"});
+  ASSERT_EQ(small.exit_code, 0) << small.err;
+  const auto j = nlohmann::json::parse(lucent::test::readFile(dir + "/s.json"));
+  EXPECT_EQ(j["map_size"], 256);  // the l8 default
+  EXPECT_EQ(j["map_format"], "l8");
+  EXPECT_EQ(j["light_map_bytes"], 256 * 256);
+  // Without half-float textures auto falls back to l8.
+  auto fallback = lucent::test::runLucent(
+      {"render", scene, "-o", dir + "/o.png", "--size", "64x48", "--method", "modulate", "--map-size", "64",
+       "--stats", dir + "/s.json"},
+      {{"LUCENT_DISABLE_EXTENSIONS", "GL_OES_texture_half_float_linear"}});
+  ASSERT_EQ(fallback.exit_code, 0) << fallback.err;
+  const auto k = nlohmann::json::parse(lucent::test::readFile(dir + "/s.json"));
+  EXPECT_EQ(k["map_format"], "l8");
+  EXPECT_EQ(k["light_map_bytes"], 64 * 64);
+  EXPECT_EQ(lucent::test::runLucent({"render", scene, "-o", dir + "/o.png", "--map-size", "48"}).exit_code, 2);
+  EXPECT_EQ(lucent::test::runLucent({"render", scene, "-o", dir + "/o.png", "--map-format", "rgb"}).exit_code, 2);
+}
+
+}  // namespace

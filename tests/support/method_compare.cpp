@@ -39,8 +39,8 @@ MethodRun runAgainstReference(Display& display, const render::Scene& scene, rend
 }
 
 void printRun(const char* what, const MethodRun& r) {
-  std::printf("%-44s max %3d  p99.9 %3d  psnr %6.2f  passes %4llu  fallback %3llu  frags %8llu  maps %d (%zu B, U <= %.1f)\n",
-              what, r.err.max, r.err.p999, r.err.psnr, static_cast<unsigned long long>(r.passes),
+  std::printf("%-44s max %3d @%d,%d  p99.9 %3d  psnr %6.2f  passes %4llu  fallback %3llu  frags %8llu  maps %d (%zu B, U <= %.1f)\n",
+              what, r.err.max, r.err.worst_x, r.err.worst_y, r.err.p999, r.err.psnr, static_cast<unsigned long long>(r.passes),
               static_cast<unsigned long long>(r.fallback_passes),
               static_cast<unsigned long long>(r.fragments), r.light_maps, r.light_map_bytes, r.max_u);
 }

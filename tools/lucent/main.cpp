@@ -32,7 +32,7 @@ struct RenderOptions {
   std::string output;
   std::string method = "auto";
   std::string size = "800x480";
-  int map_size = render::LightMapDesc::kDefaultSize;
+  int map_size = 0;  // by format: 128 for f16, 256 for l8
   std::string map_format = "auto";
   int tessellate = render::RendererDesc::kDefaultTessellation;
   int budget = 4;
@@ -121,7 +121,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   st.map_size = usesMaps && r.lightMaps() ? r.lightMaps()->size() : 0;
   st.map_format = usesMaps && r.lightMaps() ? render::mapFormatName(r.lightMaps()->format()) : "";
   st.fallback_passes = r.fallbackPasses();
-  st.target_bytes = r.target().bytes();
+  st.target_bytes = r.targetBytes();
   st.gl_renderer = (*display)->caps().gl_renderer;
   st.gl_version = (*display)->caps().gl_version;
   st.target = r.target().usesPbuffer() ? "pbuffer" : "fbo";
@@ -188,12 +188,12 @@ int main(int argc, char** argv) {
   render->add_option("--method", ro.method, std::string("Lighting method: ") + kMethods)
       ->capture_default_str();
   render->add_option("--size", ro.size, "Image size WxH")->capture_default_str();
-  render->add_option("--map-size", ro.map_size, "Light-map size (light-map methods)")
-      ->check(CLI::Range(8, 4096))
-      ->capture_default_str();
+  render->add_option("--map-size", ro.map_size,
+                     "Light-map texels per side, a power of two (default 128 for f16 maps, 256 for l8)")
+      ->check(CLI::Range(8, 4096));
   render->add_option("--map-format", ro.map_format,
-                     "Light-map texels: auto (l8, f16 for very bright lights), l8, or f16 (where "
-                     "OES_texture_half_float_linear exists; else l8)")
+                     "Light-map texels: auto (f16 where OES_texture_half_float_linear exists, else "
+                     "l8), l8, or f16 (l8 where unsupported)")
       ->check(CLI::IsMember({"auto", "l8", "f16"}))
       ->capture_default_str();
   render->add_option("--tessellate", ro.tessellate, "vertex: split each quad N x N")
