@@ -32,8 +32,11 @@ double influenceRadius(const Light& light, double eps = kNegligible);
 // The smallest u past which (brightness * g(u)) stays below `eps`.
 double cutoffU(const Mix& mix, double brightness, double eps = kNegligible);
 
-// The cut-off per light when n lights may overlap: what all of them leave
-// out together stays below half a level.
+// The cut-off per light when n lights may overlap. Dividing half a level by
+// n bounds what all of them leave out, but widens every map's extent (and
+// so its texels) by n^(1/3) for inverse-square lights; measured on 32
+// overlapping lights, half a level / cbrt(n) keeps both the dropped tails
+// and the peak's filtering error within the accuracy goals.
 inline double negligibleFor(std::size_t lights) {
   return kNegligible / std::cbrt(static_cast<double>(lights > 1 ? lights : 1));
 }

@@ -1,14 +1,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Mesa pinned to llvmpipe, GLES capped at 2.0 (DESIGN section 7).
-set(LUCENT_GL_ENV
-  MESA_GLES_VERSION_OVERRIDE=2.0
-  LIBGL_ALWAYS_SOFTWARE=1
-  GALLIUM_DRIVER=llvmpipe
-  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0"
-  "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
-
+# The test processes set their own environment (llvmpipe, GLES 2.0, the
+# sanitizers' suppressions) in support/test_environment.cpp: ctest's
+# ENVIRONMENT property takes one variable through gtest_discover_tests.
 add_library(lucent_test_support STATIC support/pixel_compare.cpp support/gl_fixture.cpp
             support/run_command.cpp
             support/method_compare.cpp)
@@ -18,14 +13,18 @@ target_compile_definitions(lucent_test_support PUBLIC
   LUCENT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   LUCENT_BINARY="$<TARGET_FILE:lucent_cli>"
   "LUCENT_EMULATOR=\"${CMAKE_CROSSCOMPILING_EMULATOR}\"")
+if(LUCENT_SANITIZE)
+  target_compile_definitions(lucent_test_support PUBLIC LUCENT_SANITIZE)
+endif()
 
 function(lucent_test name label)
-  add_executable(${name} ${ARGN})
+  # Linked into each binary (not the archive) so its initializer always runs.
+  add_executable(${name} ${ARGN} support/test_environment.cpp)
   target_link_libraries(${name} PRIVATE lucent_test_support GTest::gtest_main)
   add_dependencies(${name} lucent_cli)
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 120
-    PROPERTIES LABELS ${label} ENVIRONMENT "${LUCENT_GL_ENV}" TIMEOUT 300)
+    PROPERTIES LABELS ${label} ENVIRONMENT MESA_GLES_VERSION_OVERRIDE=2.0 TIMEOUT 300)
 endfunction()
 
 lucent_test(unit_tests unit

@@ -10,16 +10,18 @@ status=0
 run_preset() {
   local preset=$1 start=$SECONDS
   echo "=== $preset: configure and build"
+  # Every step checks its own status: set -e does not apply inside a
+  # function called with ||.
   cmake --preset "$preset" > "build-$preset.configure.log" 2>&1 || { cat "build-$preset.configure.log"; return 1; }
-  cmake --build --preset "$preset" 2>&1 | tail -n 3
-  [ "${PIPESTATUS[0]}" -eq 0 ] || return 1
+  cmake --build --preset "$preset" > "build-$preset.build.log" 2>&1 || { tail -n 40 "build-$preset.build.log"; return 1; }
   echo "=== $preset: ctest"
-  ctest --preset "$preset"
+  ctest --preset "$preset" || return 1
   echo "=== $preset: $((SECONDS - start)) s"
 }
 
 for preset in release asan aarch64; do
   run_preset "$preset" || { echo "=== $preset: FAILED"; status=1; }
 done
-rm -f build-*.configure.log
+rm -f build-*.configure.log build-*.build.log
+[ $status -eq 0 ] && echo "=== all presets passed" || echo "=== FAILED"
 exit $status

@@ -14,8 +14,9 @@ std::unique_ptr<GlErrorTrap> GlTest::trap_;
 namespace {
 
 // Mesa dlcloses its driver at exit, after which LeakSanitizer cannot name the
-// frames of the driver's own lifetime allocations, so tests/lsan.supp cannot
-// match them. Pinning every loaded object keeps them symbolizable.
+// frames of the driver's own lifetime allocations, and the suppressions in
+// support/test_environment.cpp could not match them. Pinning every loaded
+// object keeps them symbolizable.
 void pinLoadedLibraries() {
   std::vector<std::string> paths;
   dl_iterate_phdr(
