@@ -215,7 +215,6 @@ Status Renderer::renderModulate(int frame) {
   cache_.setBlend({true, GL_ZERO, GL_SRC_COLOR});
   cache_.setDepth({true, GL_EQUAL, false});
   const glm::mat4 vp(camera_.view_proj);
-  const size_t nL = scene_.lights.size();
   for (int s : draw_order_) {
     const int n = lightsReaching(s);
     // Dynamic range compression: with n factors, a floor f = ambient^(1/n)
@@ -235,29 +234,12 @@ Status Renderer::renderModulate(int frame) {
     glUniform1i(lightmap_.map, 0);
     if (n == 0) {
       if (floor == glm::vec3(1.f)) continue;  // multiplying by 1
-      cache_.bindTexture(0, white_.id());
-      glUniform4f(lightmap_.texgen_s, 0, 0, 0, 0.5f);
-      glUniform4f(lightmap_.texgen_t, 0, 0, 0, 0.5f);
-      glUniform3f(lightmap_.color, 0, 0, 0);
-      glUniform3fv(lightmap_.floor, 1, glm::value_ptr(floor));
+      useConstantLight(floor);
       drawSurface(s);
       continue;
     }
     glUniform3fv(lightmap_.floor, 1, glm::value_ptr(floor));
-    for (int l : map_lights_) {
-      const LightOnSurface& p = placed_[s * nL + l];
-      if (!p.lit) continue;
-      const LightMapCache::Entry* map = mapFor(p);
-      if (!map) return platformError("cannot create a light map");
-      const TexgenMatrix tg = lightTexgen(frames_[s], p, map->u);
-      cache_.useProgram(lightmap_.program.id());
-      cache_.bindTexture(0, map->texture.id());
-      glUniform4fv(lightmap_.texgen_s, 1, glm::value_ptr(glm::vec4(tg.row_s)));
-      glUniform4fv(lightmap_.texgen_t, 1, glm::value_ptr(glm::vec4(tg.row_t)));
-      const glm::vec3 color = glm::vec3(p.brightness) * scale;
-      glUniform3fv(lightmap_.color, 1, glm::value_ptr(color));
-      drawSurface(s);
-    }
+    drawMapLights(s, scale);
     drawSpotFallback(s, frame, floor, scale);
   }
   return {};
@@ -349,37 +331,47 @@ void Renderer::drawAccumulatedLights(int frame) {
   cache_.useProgram(lightmap_.program.id());
   glUniformMatrix4fv(lightmap_.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
   glUniform1i(lightmap_.map, 0);
-  cache_.bindTexture(0, white_.id());
-  glUniform4f(lightmap_.texgen_s, 0, 0, 0, 0.5f);
-  glUniform4f(lightmap_.texgen_t, 0, 0, 0, 0.5f);
-  glUniform3f(lightmap_.color, 0, 0, 0);
   for (int s : draw_order_) {
-    const glm::vec3 ambient = glm::vec3(scene_.ambient) * headroom_[s];
-    glUniform3fv(lightmap_.floor, 1, glm::value_ptr(ambient));
+    useConstantLight(glm::vec3(scene_.ambient) * headroom_[s]);
     drawSurface(s);
   }
   cache_.setBlend({true, GL_ONE, GL_ONE});
   cache_.setDepth({true, GL_EQUAL, false});
-  const size_t nL = scene_.lights.size();
   for (int s : draw_order_) {
     const float k = headroom_[s];
     cache_.useProgram(lightmap_.program.id());
     glUniform3f(lightmap_.floor, 0, 0, 0);
-    for (int l : map_lights_) {
-      const LightOnSurface& p = placed_[s * nL + l];
-      if (!p.lit) continue;
-      const LightMapCache::Entry* map = mapFor(p);
-      if (!map) continue;  // out of memory: this light is skipped
-      const TexgenMatrix tg = lightTexgen(frames_[s], p, map->u);
-      cache_.useProgram(lightmap_.program.id());
-      cache_.bindTexture(0, map->texture.id());
-      glUniform4fv(lightmap_.texgen_s, 1, glm::value_ptr(glm::vec4(tg.row_s)));
-      glUniform4fv(lightmap_.texgen_t, 1, glm::value_ptr(glm::vec4(tg.row_t)));
-      const glm::vec3 color = glm::vec3(p.brightness) * k;
-      glUniform3fv(lightmap_.color, 1, glm::value_ptr(color));
-      drawSurface(s);
-    }
+    drawMapLights(s, glm::vec3(k));
     drawSpotFallback(s, frame, glm::vec3(0.f), glm::vec3(k));
+  }
+}
+
+void Renderer::useConstantLight(glm::vec3 value) {
+  // The light-map program with no map: floor only (white texture, colour 0).
+  cache_.useProgram(lightmap_.program.id());
+  cache_.bindTexture(0, white_.id());
+  glUniform4f(lightmap_.texgen_s, 0, 0, 0, 0.5f);
+  glUniform4f(lightmap_.texgen_t, 0, 0, 0, 0.5f);
+  glUniform3f(lightmap_.color, 0, 0, 0);
+  glUniform3fv(lightmap_.floor, 1, glm::value_ptr(value));
+}
+
+void Renderer::drawMapLights(int s, glm::vec3 scale) {
+  // One pass per map light reaching surface s: texgen and c / D0 * scale.
+  const size_t nL = scene_.lights.size();
+  for (int l : map_lights_) {
+    const LightOnSurface& p = placed_[s * nL + l];
+    if (!p.lit) continue;
+    const LightMapCache::Entry* map = mapFor(p);
+    if (!map) continue;  // the GL could not make its map: this light is skipped
+    const TexgenMatrix tg = lightTexgen(frames_[s], p, map->u);
+    cache_.useProgram(lightmap_.program.id());
+    cache_.bindTexture(0, map->texture.id());
+    glUniform4fv(lightmap_.texgen_s, 1, glm::value_ptr(glm::vec4(tg.row_s)));
+    glUniform4fv(lightmap_.texgen_t, 1, glm::value_ptr(glm::vec4(tg.row_t)));
+    const glm::vec3 color = glm::vec3(p.brightness) * scale;
+    glUniform3fv(lightmap_.color, 1, glm::value_ptr(color));
+    drawSurface(s);
   }
 }
 

@@ -110,6 +110,8 @@ class Renderer {
   Status renderAccumulate(int frame);
   void drawAccumulatedLights(int frame);
   const LightMapCache::Entry* mapFor(const LightOnSurface& placed);
+  void useConstantLight(glm::vec3 value);
+  void drawMapLights(int surface, glm::vec3 scale);
   Status renderVertex(int frame);
   void drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::vec3 scale);
   double estimatePeakIrradiance(int surface, int frame) const;

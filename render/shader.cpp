@@ -12,6 +12,26 @@ const char* findShaderSource(std::string_view name) {
   return nullptr;
 }
 
+std::string withIncludes(const std::string& source) {
+  // GLSL ES 1.00 has no #include: a line `#include "name"` is replaced by the
+  // embedded file of that name (one level; the snippets include nothing).
+  std::string out;
+  size_t pos = 0;
+  while (pos < source.size()) {
+    size_t eol = source.find('\n', pos);
+    if (eol == std::string::npos) eol = source.size();
+    const std::string line = source.substr(pos, eol - pos);
+    const size_t q1 = line.find('"'), q2 = line.rfind('"');
+    const char* inc = nullptr;
+    if (line.rfind("#include ", 0) == 0 && q1 != std::string::npos && q2 > q1)
+      inc = findShaderSource(line.substr(q1 + 1, q2 - q1 - 1));
+    out += inc ? std::string(inc) : line;
+    out += '\n';
+    pos = eol + 1;
+  }
+  return out;
+}
+
 std::string withDefines(const std::string& source, const std::string& defines) {
   const size_t eol = source.find('\n');
   if (source.rfind("#version", 0) != 0 || eol == std::string::npos) return defines + source;
@@ -41,7 +61,7 @@ std::string infoLog(GLuint object, bool program) {
 Result<ShaderObject> compile(GLenum type, const char* file, const ProgramDesc& desc) {
   const char* src = findShaderSource(file);
   if (!src) return platformError(std::string("shader ") + file + " is not embedded");
-  const std::string text = withDefines(src, desc.defines);
+  const std::string text = withIncludes(withDefines(src, desc.defines));
   ShaderObject shader(glCreateShader(type));
   const char* p = text.c_str();
   glShaderSource(shader.id(), 1, &p, nullptr);

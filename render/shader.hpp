@@ -16,6 +16,9 @@ struct ProgramDesc {
   std::string defines;             // "#define X 1\n" lines, the variant
 };
 
+// Replaces `#include "name"` lines with the embedded file `name`.
+std::string withIncludes(const std::string& source);
+
 // Inserts `defines` after the #version line of `source`.
 std::string withDefines(const std::string& source, const std::string& defines);
 

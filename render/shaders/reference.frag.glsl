@@ -16,12 +16,7 @@ uniform vec3 u_scale;
 #endif
 uniform sampler2D u_texture;  // 1x1 white when the material has none
 uniform vec2 u_texture_size;  // texels
-#if LIGHT_COUNT > 0
-uniform vec4 u_light_position[LIGHT_COUNT];  // xyz; w = 1 for a spot
-uniform vec4 u_light_color[LIGHT_COUNT];     // rgb; w = spot exponent
-uniform vec4 u_light_atten[LIGHT_COUNT];     // kc, kl, kq; w = cos(cutoff)
-uniform vec4 u_light_dir[LIGHT_COUNT];       // unit spot direction
-#endif
+#include "lighting.inc.glsl"
 
 varying vec3 v_world;
 varying vec3 v_normal;
@@ -48,23 +43,7 @@ vec3 albedoTexel(vec2 uv) {
 
 void main() {
   vec3 n = normalize(v_normal);
-  vec3 e = u_ambient;
-#if LIGHT_COUNT > 0
-  for (int i = 0; i < LIGHT_COUNT; ++i) {
-    vec3 to_light = u_light_position[i].xyz - v_world;
-    float d = length(to_light);
-    vec3 l = to_light / d;
-    float ndotl = max(dot(n, l), 0.0);
-    vec4 k = u_light_atten[i];
-    float spot = 1.0;
-    if (u_light_position[i].w > 0.5) {
-      float c = dot(-l, u_light_dir[i].xyz);
-      // max() keeps pow() defined; exponent 0 gives 1 inside the cone.
-      spot = c >= k.w ? pow(max(c, 1e-6), u_light_color[i].w) : 0.0;
-    }
-    e += u_light_color[i].rgb * (spot * ndotl / (k.x + k.y * d + k.z * d * d));
-  }
-#endif
+  vec3 e = u_ambient + sumLights(v_world, n);
 #ifdef LIGHT_PASS
   // The per-pixel fallback inside a light-map method (spot lights): the
   // lights alone, shaped like a light-map pass: floor + scale * E.

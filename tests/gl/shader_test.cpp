@@ -13,13 +13,22 @@ class ShaderTest : public GlTest {};
 
 TEST_F(ShaderTest, EverySourceIsGlslEs100) {
   ASSERT_FALSE(embeddedShaders().empty());
-  for (const auto& s : embeddedShaders())
+  for (const auto& s : embeddedShaders()) {
+    if (std::string(s.name).find(".inc.glsl") != std::string::npos) continue;  // snippets
     EXPECT_EQ(std::string(s.source).rfind("#version 100\n", 0), 0u) << s.name;
+  }
 }
 
 TEST_F(ShaderTest, DefinesGoAfterTheVersionLine) {
   EXPECT_EQ(withDefines("#version 100\nvoid main(){}\n", "#define A 1\n"),
             "#version 100\n#define A 1\nvoid main(){}\n");
+}
+
+TEST_F(ShaderTest, IncludesPasteEmbeddedSnippets) {
+  const std::string out = withIncludes("a\n#include \"lighting.inc.glsl\"\nb\n");
+  EXPECT_NE(out.find("vec3 sumLights(vec3 p, vec3 n)"), std::string::npos);
+  EXPECT_EQ(out.rfind("a\n", 0), 0u);
+  EXPECT_EQ(withIncludes("#include \"missing.glsl\"\n"), "#include \"missing.glsl\"\n");
 }
 
 TEST_F(ShaderTest, BuildsEachVariant) {
