@@ -87,31 +87,6 @@ Status Renderer::initLightMethods(const RendererDesc& desc) {
   resolve_ = std::move(rs.value());
   resolve_light_ = glGetUniformLocation(resolve_.program.id(), "u_light");
   resolve_inv_size_ = glGetUniformLocation(resolve_.program.id(), "u_inv_size");
-  if (desc.light_buffer && caps.half_float_target && !target_.usesPbuffer()) {
-    // The light buffer shares the frame's depth so its passes test GL_EQUAL.
-    light_texture_ = genTexture();
-    cache_.bindTexture(0, light_texture_.id());
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, target_.width(), target_.height(), 0, GL_RGBA,
-                 GL_HALF_FLOAT_OES, nullptr);
-    light_fbo_ = genFramebuffer();
-    cache_.bindFramebuffer(light_fbo_.id());
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, light_texture_.id(), 0);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
-                              target_.depthRenderbuffer());
-    const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
-    cache_.bindFramebuffer(target_.framebuffer());
-    if (glGetError() != GL_NO_ERROR || !complete) {
-      light_fbo_.reset();
-      light_texture_.reset();
-    } else {
-      cache_.setLightTarget(light_fbo_.id());
-    }
-  }
-
   const int spots = static_cast<int>(spot_lights_.size());
   for (int first = 0; first < spots; first += lights_per_pass_) {
     auto p = makeProgram("surface.vert.glsl", "reference.frag.glsl",
@@ -197,6 +172,36 @@ void Renderer::drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::ve
   }
 }
 
+void Renderer::ensureLightBuffer() {
+  // Made on the first accumulate frame: 8 bytes a pixel other methods need not hold.
+  if (light_buffer_tried_) return;
+  light_buffer_tried_ = true;
+  if (desc_.light_buffer && display_.caps().half_float_target && !target_.usesPbuffer()) {
+    // The light buffer shares the frame's depth so its passes test GL_EQUAL.
+    light_texture_ = genTexture();
+    cache_.bindTexture(0, light_texture_.id());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, target_.width(), target_.height(), 0, GL_RGBA,
+                 GL_HALF_FLOAT_OES, nullptr);
+    light_fbo_ = genFramebuffer();
+    cache_.bindFramebuffer(light_fbo_.id());
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, light_texture_.id(), 0);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                              target_.depthRenderbuffer());
+    const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+    cache_.bindFramebuffer(target_.framebuffer());
+    if (glGetError() != GL_NO_ERROR || !complete) {
+      light_fbo_.reset();
+      light_texture_.reset();
+    } else {
+      cache_.setLightTarget(light_fbo_.id());
+    }
+  }
+}
+
 Status Renderer::ensureLightMaps() {
   if (maps_built_) return {};
   maps_built_ = true;
@@ -273,6 +278,7 @@ double Renderer::estimatePeakIrradiance(int surface, int frame) const {
 
 Status Renderer::renderAccumulate(int frame) {
   if (Status st = ensureLightMaps(); !st) return st;
+  ensureLightBuffer();
   placeLights(frame);
   const glm::mat4 vp(camera_.view_proj);
   if (light_fbo_) {

@@ -61,7 +61,8 @@ class Renderer {
   std::size_t textureBytes() const { return texture_bytes_; }
   std::size_t lightMapBytes() const { return maps_ ? maps_->bytes() : 0; }
   const LightMapCache* lightMaps() const { return maps_ ? &*maps_ : nullptr; }
-  // Whether accumulate sums in a half-float light buffer (else 8-bit + headroom).
+  // Whether accumulate summed in a half-float light buffer (else 8-bit +
+  // headroom); known after the first accumulate frame.
   bool usesLightBuffer() const { return static_cast<bool>(light_fbo_); }
   const RenderTarget& target() const { return target_; }
   // Frame target plus accumulate's half-float light buffer, when made.
@@ -104,6 +105,7 @@ class Renderer {
   // Light-map methods (light_passes.cpp).
   Status initLightMethods(const RendererDesc& desc);
   Status ensureLightMaps();
+  void ensureLightBuffer();
   void placeLights(int frame);
   int lightsReaching(int surface) const;  // map lights + 1 for any spot pass
   Status renderModulate(int frame);
@@ -150,6 +152,7 @@ class Renderer {
   GLint resolve_light_ = -1, resolve_inv_size_ = -1;
   Texture light_texture_;
   Framebuffer light_fbo_;
+  bool light_buffer_tried_ = false;
   std::vector<SurfaceProgram> spot_pass_;  // LIGHT_PASS reference, per chunk of spots
   std::vector<SurfaceProgram> vertex_;     // per chunk of lights
   Buffer tessellated_;

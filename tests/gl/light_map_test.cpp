@@ -46,6 +46,19 @@ TEST_F(LightMaps, AccumulateInverseSquare) {
   }
 }
 
+TEST_F(LightMaps, AccumulateUsesTheHalfFloatLightBufferWhereItCan) {
+  auto r = Renderer::create(display(), load("tests/scenes/lm_floor.json"), test::sized(64, 48));
+  ASSERT_TRUE(r.ok());
+  const std::size_t before = (*r)->targetBytes();
+  ASSERT_TRUE((*r)->render(Method::reference, 0).ok());
+  EXPECT_EQ((*r)->targetBytes(), before) << "only accumulate needs the light buffer";
+  ASSERT_TRUE((*r)->render(Method::accumulate, 0).ok());
+  EXPECT_EQ((*r)->usesLightBuffer(), display().caps().half_float_target);
+  if ((*r)->usesLightBuffer()) {
+    EXPECT_EQ((*r)->targetBytes(), before + 64u * 48u * 8u);
+  }
+}
+
 TEST_F(LightMaps, ThirtyTwoInverseSquareLightsFitIn64KiB) {
   const test::MethodRun r = run(load("tests/scenes/lm_room_32.json"), Method::accumulate);
   EXPECT_LE(r.light_map_bytes, 64u * 1024u);
@@ -301,6 +314,7 @@ TEST_F(LightMapEdges, EightBitFallback) {
   {
     auto probe = Renderer::create(**other, load("tests/scenes/lm_floor.json"), test::sized(64, 48));
     ASSERT_TRUE(probe.ok());
+    ASSERT_TRUE((*probe)->render(Method::accumulate, 0).ok());
     EXPECT_FALSE((*probe)->usesLightBuffer());
   }
   auto measure = [&](const Scene& s, const char* what) {
