@@ -49,6 +49,8 @@ add_library(lucent STATIC
   render/light_passes.cpp
   render/texgen.cpp
   render/method.cpp
+  render/planned_passes.cpp
+  render/planner.cpp
   render/render_target.cpp
   render/renderer.cpp
   render/scene.cpp

@@ -1,6 +1,10 @@
 #include "render/frame_stats.hpp"
 
 #include <algorithm>
+#include <cmath>
+
+#include "render/method.hpp"
+#include "render/planner.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -44,6 +48,59 @@ std::string toJson(const FrameStats& s) {
   j["target"] = s.target;
   j["fragment_highp"] = s.fragment_highp;
   j["precision"] = s.precision;
+  j["budget"] = s.budget;
+  j["lights_per_pass"] = s.lights_per_pass;
+  j["merges"] = s.merges;
+  j["merged_bytes"] = s.merged_bytes;
+  j["faded"] = s.faded;
+  j["error_bound"] = s.error_bound;
+  return j.dump(2) + "\n";
+}
+
+std::string planToJson(const Plan& plan) {
+  nlohmann::ordered_json j;
+  j["frame"] = plan.frame;
+  j["budget"] = plan.budget;
+  j["lights_per_pass"] = plan.lights_per_pass;
+  nlohmann::ordered_json surfaces = nlohmann::ordered_json::array();
+  for (size_t s = 0; s < plan.surfaces.size(); ++s) {
+    const SurfacePlan& sp = plan.surfaces[s];
+    nlohmann::ordered_json js;
+    js["index"] = s;
+    js["method"] = methodName(sp.method);
+    js["reaching"] = sp.reaching;
+    nlohmann::ordered_json passes = nlohmann::ordered_json::array();
+    for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
+      const PlannedPass& p = plan.passes[i];
+      nlohmann::ordered_json jp;
+      jp["method"] = methodName(p.method);
+      std::vector<int> lights;
+      std::vector<double> weights;
+      for (int k = p.first; k < p.first + p.count; ++k) {
+        lights.push_back(plan.lights[k].light);
+        weights.push_back(std::round(plan.lights[k].weight * 1000.0) / 1000.0);
+      }
+      jp["lights"] = lights;
+      jp["weights"] = weights;
+      jp["rect"] = {p.lo.x, p.lo.y, p.hi.x, p.hi.y};
+      passes.push_back(jp);
+    }
+    js["passes"] = passes;
+    js["faded"] = std::vector<int>(plan.faded.begin() + sp.first_faded,
+                                   plan.faded.begin() + sp.first_faded + sp.faded_count);
+    js["error_bound"] = sp.error_bound;
+    if (sp.method == Method::merged) js["merged_size"] = {sp.merged_width, sp.merged_height};
+    surfaces.push_back(js);
+  }
+  j["surfaces"] = surfaces;
+  const PlanTotals& t = plan.totals;
+  j["totals"] = {{"surfaces", plan.surfaces.size()},
+                 {"passes", t.passes},
+                 {"lights_planned", t.lights_planned},
+                 {"faded", t.faded},
+                 {"merged_surfaces", t.merged_surfaces},
+                 {"merged_bytes", t.merged_bytes},
+                 {"max_error_bound", t.max_error_bound}};
   return j.dump(2) + "\n";
 }
 

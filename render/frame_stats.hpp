@@ -41,8 +41,19 @@ struct FrameStats {
   std::string target;  // "fbo" or "pbuffer"
   bool fragment_highp = false;
   std::string precision;  // "highp", or "mediump (reduced accuracy)"
+  // The planned methods (multi, merged, auto); zeros otherwise.
+  int budget = 0;               // light passes per surface
+  int lights_per_pass = 0;      // K
+  int merges = 0;               // surfaces re-merged in the last frame
+  std::uint64_t merged_bytes = 0;
+  int faded = 0;                // (surface, light) pairs faded by the budget
+  double error_bound = 0;       // largest per-surface bound, 8-bit levels
 };
 
 std::string toJson(const FrameStats& s);
+
+struct Plan;
+// `lucent plan`'s JSON (DESIGN section 9): surfaces in scene order.
+std::string planToJson(const Plan& plan);
 
 }  // namespace lucent::render

@@ -87,23 +87,9 @@ Status Renderer::initLightMethods(const RendererDesc& desc) {
   resolve_ = std::move(rs.value());
   resolve_light_ = glGetUniformLocation(resolve_.program.id(), "u_light");
   resolve_inv_size_ = glGetUniformLocation(resolve_.program.id(), "u_inv_size");
-  const int spots = static_cast<int>(spot_lights_.size());
-  for (int first = 0; first < spots; first += lights_per_pass_) {
-    auto p = makeProgram("surface.vert.glsl", "reference.frag.glsl",
-                         std::min(lights_per_pass_, spots - first), "#define LIGHT_PASS 1\n");
-    if (!p) return p.error();
-    spot_pass_.push_back(std::move(p.value()));
-  }
-
-  const int vertexCapacity = std::clamp(
+  vertex_lights_per_pass_ = std::clamp(
       (caps.limits.max_vertex_uniform_vectors - kVertexFixedUniforms) / kUniformsPerLight, 1,
       kMaxLightsPerPass);
-  const int nLights = static_cast<int>(nL);
-  for (int first = 0; first == 0 || first < nLights; first += vertexCapacity) {
-    auto p = makeProgram("vertex.vert.glsl", "vertex.frag.glsl", std::min(vertexCapacity, nLights - first));
-    if (!p) return p.error();
-    vertex_.push_back(std::move(p.value()));
-  }
 
   // Tessellated copies of the quads for `vertex`.
   const int n = desc.tessellate > 0 ? desc.tessellate : RendererDesc::kDefaultTessellation;
@@ -149,27 +135,30 @@ int Renderer::lightsReaching(int surface) const {
   for (int l : map_lights_) n += placed_[surface * nL + l].lit ? 1 : 0;
   bool spot = false;
   for (int l : spot_lights_) spot = spot || placed_[surface * nL + l].lit;
-  return n + (spot ? static_cast<int>(spot_pass_.size()) : 0);
+  const int spots = static_cast<int>(spot_lights_.size());
+  return n + (spot ? (spots + lights_per_pass_ - 1) / lights_per_pass_ : 0);
 }
 
-void Renderer::drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::vec3 scale) {
+Status Renderer::drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::vec3 scale) {
   const size_t nL = scene_.lights.size();
   bool any = false;
   for (int l : spot_lights_) any = any || placed_[surface * nL + l].lit;
-  if (!any) return;
+  if (!any) return {};
   const glm::mat4 vp(camera_.view_proj);
-  int first = 0;
-  for (const SurfaceProgram& p : spot_pass_) {
-    cache_.useProgram(p.program.id());
-    glUniformMatrix4fv(p.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
-    glUniform3f(p.ambient, 0.f, 0.f, 0.f);
-    glUniform3fv(p.floor, 1, glm::value_ptr(floor));
-    glUniform3fv(p.scale, 1, glm::value_ptr(scale));
-    setLightUniforms(p, spot_lights_, first, frame);
+  const int spots = static_cast<int>(spot_lights_.size());
+  for (int first = 0; first < spots; first += lights_per_pass_) {
+    auto p = program(Kind::spot_pass, std::min(lights_per_pass_, spots - first));
+    if (!p) return p.error();
+    cache_.useProgram((*p)->program.id());
+    glUniformMatrix4fv((*p)->view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+    glUniform3f((*p)->ambient, 0.f, 0.f, 0.f);
+    glUniform3fv((*p)->floor, 1, glm::value_ptr(floor));
+    glUniform3fv((*p)->scale, 1, glm::value_ptr(scale));
+    setLightUniforms(**p, spot_lights_.data() + first, frame);
     drawSurface(surface);
     ++fallback_passes_;
-    first += p.light_count;
   }
+  return {};
 }
 
 void Renderer::ensureLightBuffer() {
@@ -244,8 +233,8 @@ Status Renderer::renderModulate(int frame) {
       continue;
     }
     glUniform3fv(lightmap_.floor, 1, glm::value_ptr(floor));
-    drawMapLights(s, scale);
-    drawSpotFallback(s, frame, floor, scale);
+    drawMapLights(s, scale, false);
+    if (Status st = drawSpotFallback(s, frame, floor, scale); !st) return st;
   }
   return {};
 }
@@ -288,7 +277,7 @@ Status Renderer::renderAccumulate(int frame) {
     cache_.bindFramebuffer(light_fbo_.id());
     glClearColor(0.f, 0.f, 0.f, 0.f);
     glClear(GL_COLOR_BUFFER_BIT);  // depth is shared and already cleared
-    drawAccumulatedLights(frame);
+    if (Status st = drawAccumulatedLights(frame); !st) return st;
     cache_.bindFramebuffer(target_.framebuffer());
     cache_.setBlend({});
     cache_.setDepth({true, GL_EQUAL, false});
@@ -313,7 +302,7 @@ Status Renderer::renderAccumulate(int frame) {
       case RendererDesc::Headroom::none: headroom_[s] = 1.0f; break;
     }
   }
-  drawAccumulatedLights(frame);
+  if (Status st = drawAccumulatedLights(frame); !st) return st;
   // Multiply by albedo / k: (GL_DST_COLOR, GL_ZERO) for k >= 1, else the 2x
   // form (GL_DST_COLOR, GL_SRC_COLOR) with albedo / 2k, so the source stays <= 1.
   cache_.useProgram(albedo_scaled_.program.id());
@@ -329,7 +318,25 @@ Status Renderer::renderAccumulate(int frame) {
   return {};
 }
 
-void Renderer::drawAccumulatedLights(int frame) {
+Status Renderer::drawAccumulatedLights(int frame) {
+  // Footprints: each light's pass covers only the disc where it matters.
+  const size_t nL = scene_.lights.size();
+  clip_vertices_.clear();
+  clip_first_.assign(scene_.surfaces.size() * nL, -1);
+  if (desc_.clip) {
+    for (size_t s = 0; s < scene_.surfaces.size(); ++s)
+      for (int l : map_lights_) {
+        const LightOnSurface& p = placed_[s * nL + l];
+        glm::dvec2 lo, hi;
+        if (!p.lit) continue;
+        if (!footprintRect(scene_.surfaces[s].quad, p.q, p.h * p.needed_u, lo, hi)) {
+          placed_[s * nL + l].lit = false;  // nothing of it lands on the quad
+          continue;
+        }
+        if (lo != glm::dvec2(0) || hi != glm::dvec2(1)) clip_first_[s * nL + l] = appendClipRect(int(s), lo, hi);
+      }
+    uploadClipRects();
+  }
   // Ambient (depth LESS, writes depth), then every light added on top.
   const glm::mat4 vp(camera_.view_proj);
   cache_.setBlend({});
@@ -347,9 +354,11 @@ void Renderer::drawAccumulatedLights(int frame) {
     const float k = headroom_[s];
     cache_.useProgram(lightmap_.program.id());
     glUniform3f(lightmap_.floor, 0, 0, 0);
-    drawMapLights(s, glm::vec3(k));
-    drawSpotFallback(s, frame, glm::vec3(0.f), glm::vec3(k));
+    drawMapLights(s, glm::vec3(k), desc_.clip);
+    cache_.setDepth({true, GL_EQUAL, false});
+    if (Status st = drawSpotFallback(s, frame, glm::vec3(0.f), glm::vec3(k)); !st) return st;
   }
+  return {};
 }
 
 void Renderer::useConstantLight(glm::vec3 value) {
@@ -362,7 +371,7 @@ void Renderer::useConstantLight(glm::vec3 value) {
   glUniform3fv(lightmap_.floor, 1, glm::value_ptr(value));
 }
 
-void Renderer::drawMapLights(int s, glm::vec3 scale) {
+void Renderer::drawMapLights(int s, glm::vec3 scale, bool clip) {
   // One pass per map light reaching surface s: texgen and c / D0 * scale.
   const size_t nL = scene_.lights.size();
   for (int l : map_lights_) {
@@ -377,8 +386,48 @@ void Renderer::drawMapLights(int s, glm::vec3 scale) {
     glUniform4fv(lightmap_.texgen_t, 1, glm::value_ptr(glm::vec4(tg.row_t)));
     const glm::vec3 color = glm::vec3(p.brightness) * scale;
     glUniform3fv(lightmap_.color, 1, glm::value_ptr(color));
-    drawSurface(s);
+    const int first = clip ? clip_first_[s * nL + l] : -1;
+    if (first >= 0) {
+      cache_.setDepth({true, GL_LEQUAL, false, true});
+      drawClipRect(first);
+    } else {
+      cache_.setDepth({true, GL_EQUAL, false});
+      drawSurface(s);
+    }
   }
+}
+
+int Renderer::appendClipRect(int surface, glm::dvec2 lo, glm::dvec2 hi) {
+  const Surface& s = scene_.surfaces[surface];
+  const glm::vec3 n(quadNormal(s.quad));
+  const int first = static_cast<int>(clip_vertices_.size() / 8);
+  auto put = [&](double a, double b) {
+    const glm::vec3 p(s.quad.origin + a * s.quad.u + b * s.quad.v);
+    const glm::vec2 uv(glm::dvec2(a, b) * s.uv_scale);
+    clip_vertices_.insert(clip_vertices_.end(), {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y});
+  };
+  put(lo.x, lo.y), put(hi.x, lo.y), put(hi.x, hi.y);
+  put(lo.x, lo.y), put(hi.x, hi.y), put(lo.x, hi.y);
+  return first;
+}
+
+void Renderer::uploadClipRects() {
+  if (clip_vertices_.empty()) return;
+  if (!clip_buffer_) clip_buffer_ = genBuffer();
+  cache_.bindArrayBuffer(clip_buffer_.id());
+  const auto bytes = static_cast<GLsizeiptr>(clip_vertices_.size() * sizeof(float));
+  if (clip_vertices_.size() > clip_capacity_) {
+    clip_capacity_ = clip_vertices_.capacity();
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(clip_capacity_ * sizeof(float)), nullptr,
+                 GL_STREAM_DRAW);
+  }
+  glBufferSubData(GL_ARRAY_BUFFER, 0, bytes, clip_vertices_.data());
+  bindGeometry(vertices_.id());
+}
+
+void Renderer::drawClipRect(int first_vertex) {
+  if (cache_.arrayBuffer() != clip_buffer_.id()) bindGeometry(clip_buffer_.id());
+  cache_.drawArrays(GL_TRIANGLES, first_vertex, 6);
 }
 
 const LightMapCache::Entry* Renderer::mapFor(const LightOnSurface& p) {
@@ -392,9 +441,9 @@ const LightMapCache::Entry* Renderer::mapFor(const LightOnSurface& p) {
 
 Status Renderer::renderVertex(int frame) {
   bindGeometry(tessellated_.id());
-  drawLitPasses(vertex_, frame);
+  Status st = drawLitPasses(Kind::vertex, vertex_lights_per_pass_, frame);
   bindGeometry(vertices_.id());
-  return {};
+  return st;
 }
 
 }  // namespace lucent::render

@@ -30,11 +30,6 @@ const char* methodName(Method m) {
   return "unknown";
 }
 
-bool methodImplemented(Method m) {
-  return m == Method::unlit || m == Method::reference || m == Method::automatic ||
-         m == Method::modulate || m == Method::accumulate || m == Method::vertex;
-}
-
-Method resolveMethod(Method m) { return m == Method::automatic ? Method::reference : m; }
+bool methodImplemented(Method) { return true; }
 
 }  // namespace lucent::render

@@ -9,9 +9,7 @@ enum class Method { unlit, reference, vertex, modulate, accumulate, merged, mult
 
 std::optional<Method> parseMethod(std::string_view name);
 const char* methodName(Method m);
-// Whether this build can render `m` (the rest are planned, see the README).
+// Whether this build can render `m` (all of the catalogue now).
 bool methodImplemented(Method m);
-// What `auto` renders as until the planner exists: reference.
-Method resolveMethod(Method m);
 
 }  // namespace lucent::render

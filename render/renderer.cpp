@@ -1,6 +1,7 @@
 #include "render/renderer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <string>
@@ -83,6 +84,10 @@ Result<Renderer::SurfaceProgram> Renderer::makeProgram(const char* vertex, const
   p.map = glGetUniformLocation(id, "u_map");
   p.color = glGetUniformLocation(id, "u_color");
   p.albedo_scale = glGetUniformLocation(id, "u_albedo_scale");
+  p.texgen = glGetUniformLocation(id, "u_texgen");
+  p.maps = glGetUniformLocation(id, "u_maps");
+  p.colors = glGetUniformLocation(id, "u_colors");
+  p.uv_scale = glGetUniformLocation(id, "u_uv_scale");
   p.light_count = light_count;
   return p;
 }
@@ -112,6 +117,21 @@ Status Renderer::init(const RendererDesc& desc) {
   cache_.bindArrayBuffer(vertices_.id());
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(float)),
                v.empty() ? nullptr : v.data(), GL_STATIC_DRAW);
+  // The same quads with uv = (a, b), for merged textures.
+  for (size_t i = 0; i < v.size(); i += kFloatsPerVertex) {
+    const int corner = static_cast<int>((i / kFloatsPerVertex) % kVerticesPerQuad);
+    const glm::dvec2 ab = std::array<glm::dvec2, kVerticesPerQuad>{
+        glm::dvec2{0, 0}, {1, 0}, {1, 1}, {0, 0}, {1, 1}, {0, 1}}[corner];
+    v[i + 6] = float(ab.x), v[i + 7] = float(ab.y);
+  }
+  params_ = genBuffer();
+  cache_.bindArrayBuffer(params_.id());
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(float)),
+               v.empty() ? nullptr : v.data(), GL_STATIC_DRAW);
+  merged_.resize(scene_.surfaces.size());
+  // Merged textures in half-float where they can be rendered to and filtered.
+  merged_half_ = desc.merged_f16 && caps.half_float_target &&
+                 caps.hasExtension("GL_OES_texture_half_float_linear");
 
   draw_order_.resize(scene_.surfaces.size());
   std::iota(draw_order_.begin(), draw_order_.end(), 0);
@@ -165,13 +185,6 @@ Status Renderer::init(const RendererDesc& desc) {
   const int available =
       (caps.limits.max_fragment_uniform_vectors - kReferenceFixedUniforms) / kReferenceUniformsPerLight;
   lights_per_pass_ = std::clamp(available, 1, kMaxLightsPerPass);
-  const int nLights = static_cast<int>(scene_.lights.size());
-  for (int first = 0; first == 0 || first < nLights; first += lights_per_pass_) {
-    const int n = std::min(lights_per_pass_, nLights - first);
-    auto p = makeProgram("surface.vert.glsl", "reference.frag.glsl", n);
-    if (!p) return p.error();
-    reference_.push_back(std::move(p.value()));
-  }
   all_lights_.resize(scene_.lights.size());
   std::iota(all_lights_.begin(), all_lights_.end(), 0);
   light_position_.assign(static_cast<size_t>(kMaxLightsPerPass) * 4, 0.f);
@@ -221,10 +234,14 @@ void Renderer::bindMaterial(const SurfaceProgram& p, int material) {
 }
 
 void Renderer::drawSurface(int surface) {
-  if (cache_.arrayBuffer() == tessellated_.id() && tessellated_)
+  const GLuint bound = cache_.arrayBuffer();
+  if (bound == tessellated_.id() && tessellated_) {
     cache_.drawArrays(GL_TRIANGLES, surface * tess_vertices_per_surface_, tess_vertices_per_surface_);
-  else
-    cache_.drawArrays(GL_TRIANGLES, surface * kVerticesPerQuad, kVerticesPerQuad);
+    return;
+  }
+  // The quads (or their merged-uv twin); a clip buffer left bound is not.
+  if (bound != vertices_.id() && !(params_ && bound == params_.id())) bindGeometry(vertices_.id());
+  cache_.drawArrays(GL_TRIANGLES, surface * kVerticesPerQuad, kVerticesPerQuad);
 }
 
 void Renderer::drawSurfaces(const SurfaceProgram& p) {
@@ -243,18 +260,42 @@ void Renderer::drawSurfaces(const SurfaceProgram& p) {
   }
 }
 
-void Renderer::setLightUniforms(const SurfaceProgram& p, const std::vector<int>& order, int first,
-                                int frame) {
+Result<const Renderer::SurfaceProgram*> Renderer::program(Kind kind, int light_count) {
+  const auto key = std::make_pair(kind, light_count);
+  if (auto it = programs_.find(key); it != programs_.end()) return &it->second;
+  Result<SurfaceProgram> p = [&] {
+    switch (kind) {
+      case Kind::spot_pass:
+        return makeProgram("surface.vert.glsl", "reference.frag.glsl", light_count, "#define LIGHT_PASS 1\n");
+      case Kind::vertex:
+        return makeProgram("vertex.vert.glsl", "vertex.frag.glsl", light_count);
+      case Kind::multi:
+        return makeProgram("multi.vert.glsl", "multi.frag.glsl", light_count);
+      case Kind::merge:
+        return makeProgram("surface.vert.glsl", "reference.frag.glsl", light_count,
+                           "#define TEXTURE_SPACE 1\n");
+      case Kind::reference:
+        break;
+    }
+    return makeProgram("surface.vert.glsl", "reference.frag.glsl", light_count);
+  }();
+  if (!p) return p.error();
+  return &programs_.emplace(key, std::move(p.value())).first->second;
+}
+
+void Renderer::setLightUniforms(const SurfaceProgram& p, const int* lights, int frame,
+                                const float* weights) {
   for (int k = 0; k < p.light_count; ++k) {
-    const Light& l = scene_.lights[order[first + k]];
+    const Light& l = scene_.lights[lights[k]];
     const glm::dvec3 pos = lightPositionAt(l, frame);
     const bool spot = l.type == LightType::spot;
+    const double w = weights ? weights[k] : 1.0;
     float* lp = &light_position_[k * 4];
     float* lc = &light_color_[k * 4];
     float* la = &light_atten_[k * 4];
     float* ld = &light_dir_[k * 4];
     lp[0] = float(pos.x), lp[1] = float(pos.y), lp[2] = float(pos.z), lp[3] = spot ? 1.f : 0.f;
-    lc[0] = float(l.color.r), lc[1] = float(l.color.g), lc[2] = float(l.color.b);
+    lc[0] = float(l.color.r * w), lc[1] = float(l.color.g * w), lc[2] = float(l.color.b * w);
     lc[3] = float(l.exponent);
     la[0] = float(l.attenuation.x), la[1] = float(l.attenuation.y), la[2] = float(l.attenuation.z);
     la[3] = spot ? float(std::cos(glm::radians(l.cutoff_deg))) : -2.f;
@@ -268,32 +309,30 @@ void Renderer::setLightUniforms(const SurfaceProgram& p, const std::vector<int>&
   glUniform4fv(p.light_dir, p.light_count, light_dir_.data());
 }
 
-void Renderer::drawLitPasses(const std::vector<SurfaceProgram>& passes, int frame) {
+Status Renderer::drawLitPasses(Kind kind, int per_pass, int frame) {
   // Pass 0 writes ambient plus its lights; later passes add theirs on the
   // same fragments (one 8-bit rounding per extra pass).
-  int first = 0;
-  for (size_t pass = 0; pass < passes.size(); ++pass) {
-    const SurfaceProgram& p = passes[pass];
-    if (pass == 0) {
+  const int n = static_cast<int>(scene_.lights.size());
+  for (int first = 0; first == 0 || first < n; first += per_pass) {
+    auto p = program(kind, std::min(per_pass, n - first));
+    if (!p) return p.error();
+    if (first == 0) {
       cache_.setBlend({});
       cache_.setDepth({true, GL_LESS, true});
     } else {
       cache_.setBlend({true, GL_ONE, GL_ONE});
       cache_.setDepth({true, GL_EQUAL, false});
     }
-    cache_.useProgram(p.program.id());
-    const glm::dvec3 amb = pass == 0 ? scene_.ambient : glm::dvec3(0);
-    glUniform3f(p.ambient, float(amb.r), float(amb.g), float(amb.b));
-    setLightUniforms(p, all_lights_, first, frame);
-    drawSurfaces(p);
-    first += p.light_count;
+    cache_.useProgram((*p)->program.id());
+    const glm::dvec3 amb = first == 0 ? scene_.ambient : glm::dvec3(0);
+    glUniform3f((*p)->ambient, float(amb.r), float(amb.g), float(amb.b));
+    setLightUniforms(**p, all_lights_.data() + first, frame);
+    drawSurfaces(**p);
   }
+  return {};
 }
 
 Status Renderer::render(Method method, int frame) {
-  method = resolveMethod(method);
-  if (!methodImplemented(method))
-    return usageError(std::string("method '") + methodName(method) + "' is not implemented yet");
   beginFrame();
   Status st;
   switch (method) {
@@ -302,7 +341,12 @@ Status Renderer::render(Method method, int frame) {
       drawSurfaces(unlit_);
       break;
     case Method::reference:
-      drawLitPasses(reference_, frame);
+      st = drawLitPasses(Kind::reference, lights_per_pass_, frame);
+      break;
+    case Method::multi:
+    case Method::merged:
+    case Method::automatic:
+      st = renderPlanned(method, frame);
       break;
     case Method::modulate:
       st = renderModulate(frame);
@@ -312,8 +356,6 @@ Status Renderer::render(Method method, int frame) {
       break;
     case Method::vertex:
       st = renderVertex(frame);
-      break;
-    default:
       break;
   }
   if (!st) return st;

@@ -2,7 +2,10 @@
 // Draws a Scene with one of the methods into a RenderTarget. Everything GPU
 // side is built in create() from the CPU scene, so the frame loop neither
 // compiles nor allocates.
+#include <array>
+#include <cstdlib>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -14,6 +17,7 @@
 #include "render/gl_object.hpp"
 #include "render/light_map.hpp"
 #include "render/method.hpp"
+#include "render/planner.hpp"
 #include "render/render_target.hpp"
 #include "render/scene.hpp"
 #include "render/state_cache.hpp"
@@ -35,6 +39,18 @@ struct RendererDesc {
   // accumulate sums light in a half-float light buffer where the device can
   // render to one (EXT_color_buffer_half_float); headroom then is not needed.
   bool light_buffer = true;
+  // multi, merged and auto (the planner): light passes per surface (0:
+  // kDefaultBudget), lights per multi pass (0: kMaxMultiLights), merged
+  // textures' memory (0: kDefaultMergeBudgetBytes), footprint clipping.
+  int budget = 0;
+  int lights_per_pass = 0;
+  std::size_t merge_budget_bytes = 0;
+  bool clip = true;
+  // Merged textures in RGBA16F where EXT_color_buffer_half_float and
+  // OES_texture_half_float_linear allow. Off by default: a merged texel is
+  // the final colour, clamped to [0, 1], so RGBA8 needs no headroom and
+  // measured as accurate at half the memory (see the issue note).
+  bool merged_f16 = false;
   static constexpr int kDefaultTessellation = 8;
 };
 
@@ -70,6 +86,13 @@ class Renderer {
     return target_.bytes() + (light_fbo_ ? std::size_t(target_.width()) * target_.height() * 8 : 0);
   }
   const CameraMatrices& camera() const { return camera_; }
+  // The plan of the last multi, merged or auto frame (null before one).
+  const Plan* lastPlan() const { return last_plan_; }
+  // Surfaces merged (drawn into their textures) in the last frame.
+  int mergesLastFrame() const { return merges_; }
+  // Resident merged textures and whether they are half-float.
+  std::size_t mergedBytes() const { return merged_bytes_; }
+  bool mergedHalfFloat() const { return merged_half_; }
   // Whether `reference` runs in fragment highp (false: mediump, lower accuracy).
   bool referenceHighp() const { return highp_; }
   int lightsPerReferencePass() const { return lights_per_pass_; }
@@ -83,8 +106,13 @@ class Renderer {
     GLint floor = -1, scale = -1;                      // LIGHT_PASS
     GLint texgen_s = -1, texgen_t = -1, map = -1, color = -1;  // light maps
     GLint albedo_scale = -1;
+    GLint texgen = -1, maps = -1, colors = -1, uv_scale = -1;  // multi, merge
     int light_count = 0;
   };
+  // Programs by variant, compiled on first use and kept (a scene with
+  // thousands of lights must not compile a reference pass per 32 of them to
+  // render auto).
+  enum class Kind { reference, spot_pass, vertex, multi, merge };
 
   Renderer(Display& display, const Scene& scene, RenderTarget target);
   Status init(const RendererDesc& desc);
@@ -97,10 +125,13 @@ class Renderer {
   void drawSurfaces(const SurfaceProgram& p);
   void drawSurface(int surface);
   void bindMaterial(const SurfaceProgram& p, int material);
-  // Uploads lights light_order[first .. first + p.light_count) at `frame`.
-  void setLightUniforms(const SurfaceProgram& p, const std::vector<int>& light_order, int first,
-                        int frame);
-  void drawLitPasses(const std::vector<SurfaceProgram>& passes, int frame);
+  Result<const SurfaceProgram*> program(Kind kind, int light_count);
+  // Uploads p.light_count lights, lights[0..), at `frame`, colours times
+  // weights[k] when given.
+  void setLightUniforms(const SurfaceProgram& p, const int* lights, int frame,
+                        const float* weights = nullptr);
+  // Every surface with all lights, `per_pass` a pass, ambient on the first.
+  Status drawLitPasses(Kind kind, int per_pass, int frame);
 
   // Light-map methods (light_passes.cpp).
   Status initLightMethods(const RendererDesc& desc);
@@ -110,12 +141,26 @@ class Renderer {
   int lightsReaching(int surface) const;  // map lights + 1 for any spot pass
   Status renderModulate(int frame);
   Status renderAccumulate(int frame);
-  void drawAccumulatedLights(int frame);
+  Status drawAccumulatedLights(int frame);
   const LightMapCache::Entry* mapFor(const LightOnSurface& placed);
   void useConstantLight(glm::vec3 value);
-  void drawMapLights(int surface, glm::vec3 scale);
+  // clip: footprint-clipped (accumulate), else the whole surface (modulate).
+  void drawMapLights(int surface, glm::vec3 scale, bool clip);
   Status renderVertex(int frame);
-  void drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::vec3 scale);
+  Status drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::vec3 scale);
+  // Footprint clipping: the rectangle [lo, hi] of surface s's (a, b) as two
+  // triangles appended to this frame's clip buffer; returns its first vertex.
+  int appendClipRect(int surface, glm::dvec2 lo, glm::dvec2 hi);
+  void uploadClipRects();
+  void drawClipRect(int first_vertex);
+
+  // multi, merged and auto (planned_passes.cpp).
+  Status renderPlanned(Method method, int frame);
+  Status mergeSurface(int surface, const Plan& plan, const PlannedPass& pass, int frame);
+  // Sets up a multi pass (program, maps, texgen, colours) for surface s.
+  Status setupMultiPass(int surface, const Plan& plan, const PlannedPass& pass, int frame,
+                       bool with_ambient);
+  std::uint64_t mergeSignature(int surface, const Plan& plan, const PlannedPass& pass, int frame) const;
   double estimatePeakIrradiance(int surface, int frame) const;
 
   Display& display_;
@@ -133,8 +178,9 @@ class Renderer {
   std::size_t texture_bytes_ = 0;
   SurfaceProgram unlit_;
   SurfaceProgram count_;
-  std::vector<SurfaceProgram> reference_;  // one per pass of lights
+  std::map<std::pair<Kind, int>, SurfaceProgram> programs_;
   std::vector<int> all_lights_;            // 0..n-1
+  int vertex_lights_per_pass_ = 1;
   // Light-map methods.
   RendererDesc desc_;
   std::optional<LightMapCache> maps_;
@@ -153,11 +199,36 @@ class Renderer {
   Texture light_texture_;
   Framebuffer light_fbo_;
   bool light_buffer_tried_ = false;
-  std::vector<SurfaceProgram> spot_pass_;  // LIGHT_PASS reference, per chunk of spots
-  std::vector<SurfaceProgram> vertex_;     // per chunk of lights
   Buffer tessellated_;
   int tess_vertices_per_surface_ = 0;
   std::uint64_t fallback_passes_ = 0;
+  // Footprint-clipped rectangles of this frame (stream buffer, grown only).
+  std::vector<float> clip_vertices_;
+  Buffer clip_buffer_;
+  std::size_t clip_capacity_ = 0;  // floats
+  std::vector<int> clip_first_;    // per planned pass, or per (surface, light)
+  std::vector<int> folded_;        // per surface: the pass drawn as its base, or -1
+  // The planner per planned method (multi, merged, auto) and merged textures.
+  std::array<std::optional<Planner>, 3> planners_;
+  const Plan* last_plan_ = nullptr;
+  Buffer params_;  // the quads again with uv = (a, b): merged draws
+  struct MergedTexture {
+    Texture texture;
+    Framebuffer fbo;
+    int width = 0, height = 0;
+    std::uint64_t signature = 0;
+    bool valid = false;
+  };
+  std::vector<MergedTexture> merged_;
+  std::size_t merged_bytes_ = 0;
+  bool merged_half_ = false;
+  bool merged_mipmaps_ = std::getenv("LUCENT_MERGED_MIPS") != nullptr;  // measurement only
+  int merges_ = 0;
+  std::array<int, 32> merge_lights_{};
+  std::array<float, 32> merge_weights_{};
+  std::array<float, 8 * kMaxMultiLights> multi_texgen_{};
+  std::array<float, 3 * kMaxMultiLights> multi_colors_{};
+  std::array<GLint, kMaxMultiLights> multi_units_{};
   // Per-frame light uniforms, sized once.
   std::vector<float> light_position_, light_color_, light_atten_, light_dir_;
 };

@@ -9,6 +9,8 @@ void StateCache::reset() {
   glDisable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(DepthState::kOffsetFactor, DepthState::kOffsetUnits);
   glDisable(GL_CULL_FACE);
   glDisable(GL_SCISSOR_TEST);
   glDisable(GL_STENCIL_TEST);
@@ -92,6 +94,10 @@ void StateCache::setDepth(const DepthState& d) {
   }
   if (d.write != depth_.write) {
     glDepthMask(d.write ? GL_TRUE : GL_FALSE);
+    ++counters_.state_changes;
+  }
+  if (d.offset != depth_.offset) {
+    d.offset ? glEnable(GL_POLYGON_OFFSET_FILL) : glDisable(GL_POLYGON_OFFSET_FILL);
     ++counters_.state_changes;
   }
   depth_ = d;

@@ -38,6 +38,12 @@ struct DepthState {
   bool test = false;
   GLenum func = GL_LESS;
   bool write = true;
+  // Pulls coplanar geometry toward the eye by kOffsetFactor/kOffsetUnits:
+  // footprint-clipped passes have other vertices than the surface's first
+  // pass, so their depth may differ in the last bits and GL_EQUAL would drop
+  // fragments; they test GL_LEQUAL with this offset instead.
+  bool offset = false;
+  static constexpr float kOffsetFactor = -1.f, kOffsetUnits = -4.f;
   bool operator==(const DepthState&) const = default;
 };
 
@@ -68,6 +74,7 @@ class StateCache {
 
   // When recording, draws are appended (capacity is kept across frames).
   void setRecording(bool on) { recording_ = on; }
+  bool recording() const { return recording_; }
   void clearRecording() { recorded_.clear(); }
   const std::vector<RecordedDraw>& recorded() const { return recorded_; }
 

@@ -33,7 +33,8 @@ lucent_test(unit_tests unit
   unit/camera_test.cpp
   unit/image_test.cpp
   unit/cli_usage_test.cpp
-  unit/texgen_test.cpp)
+  unit/texgen_test.cpp
+  unit/planner_test.cpp)
 
 lucent_test(gl_tests gl
   gl/caps_test.cpp
@@ -45,4 +46,5 @@ lucent_test(gl_tests gl
   gl/demo_test.cpp
   gl/cli_render_test.cpp
   gl/light_map_test.cpp
-  gl/texgen_gl_test.cpp)
+  gl/texgen_gl_test.cpp
+  gl/planned_test.cpp)

@@ -9,10 +9,20 @@ attribute vec2 a_uv;
 varying highp vec3 v_world;
 varying mediump vec3 v_normal;
 varying highp vec2 v_uv;
+#ifdef TEXTURE_SPACE
+// merged: draws a surface into its own texture. a_uv holds the quad's (a, b)
+// parameters, which become the position; the albedo uv is (a, b) * scale.
+uniform highp vec2 u_uv_scale;
+#endif
 
 void main() {
   v_world = a_position;
   v_normal = a_normal;
+#ifdef TEXTURE_SPACE
+  v_uv = a_uv * u_uv_scale;
+  gl_Position = vec4(a_uv * 2.0 - 1.0, 0.0, 1.0);
+#else
   v_uv = a_uv;
   gl_Position = u_view_proj * vec4(a_position, 1.0);
+#endif
 }

@@ -17,7 +17,7 @@ const std::string kDemo = sourcePath("assets/scenes/demo.json");
 TEST(CliRender, WritesTheLastFrameAndStats) {
   const std::string dir = tempDir();
   auto r = runLucent({"render", kDemo, "-o", dir + "/demo.png", "--frames", "5", "--size", "400x240",
-                      "--stats", dir + "/stats.json"});
+                      "--method", "reference", "--stats", dir + "/stats.json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto img = assets::readPng(dir + "/demo.png");
   ASSERT_TRUE(img.ok()) << img.error().message;
@@ -35,7 +35,7 @@ TEST(CliRender, WritesTheLastFrameAndStats) {
                           "program_changes", "texture_binds", "fragments_shaded", "texture_bytes",
                           "light_map_bytes", "gl_renderer"})
     EXPECT_TRUE(j.contains(key)) << key;
-  EXPECT_EQ(j["method"], "auto");
+  EXPECT_EQ(j["method"], "reference");
   EXPECT_EQ(j["rendered_method"], "reference");
   EXPECT_EQ(j["width"], 400);
   EXPECT_EQ(j["frames"], 5);
@@ -103,8 +103,8 @@ namespace {
 
 TEST(CliRender, WithoutFragmentHighpTheReferenceSaysSo) {
   const std::string dir = lucent::test::tempDir();
-  auto r = lucent::test::runLucent({"render", kDemo, "-o", dir + "/o.png", "--size", "200x120", "--stats",
-                                    dir + "/s.json"},
+  auto r = lucent::test::runLucent({"render", kDemo, "-o", dir + "/o.png", "--size", "200x120", "--method",
+                                    "reference", "--stats", dir + "/s.json"},
                                    {{"LUCENT_DISABLE_FRAGMENT_HIGHP", "1"}});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("no fragment highp"), std::string::npos) << r.err;

@@ -24,7 +24,7 @@ TEST_F(Demo, MatchesTheCpuEvaluatorAt800x480) {
   ASSERT_TRUE(scene.ok()) << scene.error().message;
   auto r = Renderer::create(display(), *scene, test::sized(800, 480));
   ASSERT_TRUE(r.ok()) << r.error().message;
-  ASSERT_TRUE((*r)->render(Method::automatic, 0).ok());
+  ASSERT_TRUE((*r)->render(Method::reference, 0).ok());
   const test::PixelDiff d = test::compareWithEvaluator(*scene, (*r)->readback(), 0);
   std::printf("demo 800x480 vs CPU: %zu pixels, max %d, p99.9 %d, rmse %.3f, >0: %zu\n",
               d.compared, d.max, d.p999, d.rmse, d.over(0));

@@ -32,3 +32,33 @@ inline render::Scene fullScreenQuad(glm::dvec3 base_color) {
 }
 
 }  // namespace lucent::test
+
+namespace lucent::test {
+
+// A 40 x 40 floor seen from above with n dim inverse-square point lights
+// scattered over it (fixed seed), low enough that each lights a small disc.
+inline render::Scene manyLightFloor(int n, double color = 0.02) {
+  render::Scene s;
+  s.camera.position = {0, 24, 22};
+  s.camera.target = {0, 0, -1};
+  s.ambient = {0.05, 0.05, 0.05};
+  s.materials.push_back(render::Material{});
+  render::Surface floor;
+  floor.quad = {{-20, 0, 20}, {40, 0, 0}, {0, 0, -40}};
+  s.surfaces.push_back(floor);
+  unsigned state = 12345;
+  auto next = [&] {
+    state = state * 1664525u + 1013904223u;
+    return (state >> 8) / double(1 << 24);
+  };
+  for (int i = 0; i < n; ++i) {
+    render::Light l;
+    l.position = {-19 + 38 * next(), 0.2 + 0.6 * next(), -19 + 38 * next()};
+    l.color = glm::dvec3(color * (0.5 + next()), color * (0.5 + next()), color * (0.5 + next()));
+    l.attenuation = {0, 0, 1};
+    s.lights.push_back(l);
+  }
+  return s;
+}
+
+}  // namespace lucent::test

@@ -53,12 +53,14 @@ TEST(CliUsage, BadValues) {
   EXPECT_FALSE(fileExists(dir + "/o.png"));
 }
 
-TEST(CliUsage, PlannedMethodsAndCommandsSaySo) {
-  const std::string dir = tempDir();
-  auto r = runLucent({"render", kDemo, "-o", dir + "/o.png", "--method", "merged"});
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("not implemented"), std::string::npos) << r.err;
-  EXPECT_EQ(runLucent({"plan", kDemo}).exit_code, 2);
+TEST(CliUsage, BenchSaysNotImplementedAndPlanChecksItsMethod) {
+  auto b = runLucent({"bench", kDemo});
+  EXPECT_EQ(b.exit_code, 2);
+  EXPECT_NE(b.err.find("not implemented"), std::string::npos) << b.err;
+  auto p = runLucent({"plan", kDemo, "--method", "modulate"});
+  EXPECT_EQ(p.exit_code, 2);
+  EXPECT_NE(p.err.find("plans exist for multi, merged and auto"), std::string::npos) << p.err;
+  EXPECT_EQ(runLucent({"plan", "/nonexistent/scene.json"}).exit_code, 3);
 }
 
 TEST(CliUsage, BadSceneIsExitThreeWithOneLine) {

@@ -1,4 +1,4 @@
-// The lucent command: render and info (DESIGN section 9). Exit codes: 0 done,
+// The lucent command: render, plan and info (DESIGN section 9). Exit codes: 0 done,
 // 2 bad usage, 3 bad input, 4 platform or GL failure.
 #include <chrono>
 #include <cstdio>
@@ -35,9 +35,20 @@ struct RenderOptions {
   int map_size = 0;  // by format: 128 for f16, 256 for l8
   std::string map_format = "auto";
   int tessellate = render::RendererDesc::kDefaultTessellation;
-  int budget = 4;
+  int budget = render::kDefaultBudget;
+  double merge_budget_mib = double(render::kDefaultMergeBudgetBytes) / (1 << 20);
+  bool no_clip = false;
   int frames = 1;
   std::string stats;
+};
+
+struct PlanOptions {
+  std::string scene;
+  std::string method = "auto";
+  std::string size = "800x480";
+  int budget = render::kDefaultBudget;
+  double merge_budget_mib = double(render::kDefaultMergeBudgetBytes) / (1 << 20);
+  int frame = 0;
 };
 
 Result<std::pair<int, int>> parseSize(const std::string& text) {
@@ -59,9 +70,6 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
                  kMethods, sub.help().c_str());
     return 2;
   }
-  if (!render::methodImplemented(*method))
-    return fail(usageError("--method: '" + opt.method +
-                           "' is not implemented in this build yet (available: reference, vertex, modulate, accumulate, unlit, auto)"));
   auto size = parseSize(opt.size);
   if (!size) return fail(size.error());
 
@@ -79,10 +87,13 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   rdesc.maps.size = opt.map_size;
   rdesc.maps.format = *render::parseMapFormat(opt.map_format);
   rdesc.tessellate = opt.tessellate;
+  rdesc.budget = opt.budget;
+  rdesc.merge_budget_bytes = std::size_t(opt.merge_budget_mib * (1 << 20));
+  rdesc.clip = !opt.no_clip;
   auto renderer = render::Renderer::create(**display, *scene, rdesc);
   if (!renderer) return fail(renderer.error());
   render::Renderer& r = **renderer;
-  if (render::resolveMethod(*method) == render::Method::reference && !r.referenceHighp())
+  if (*method == render::Method::reference && !r.referenceHighp())
     std::fprintf(stderr,
                  "lucent: warning: this device has no fragment highp; reference runs in mediump "
                  "and its accuracy is reduced\n");
@@ -101,7 +112,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
 
   render::FrameStats st;
   st.method = opt.method;
-  st.rendered_method = render::methodName(render::resolveMethod(*method));
+  st.rendered_method = render::methodName(*method);
   st.width = size->first;
   st.height = size->second;
   st.frames = opt.frames;
@@ -114,8 +125,9 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   st.texture_binds = c.texture_binds;
   st.state_changes = c.state_changes;
   st.texture_bytes = r.textureBytes();
-  const render::Method ran = render::resolveMethod(*method);
-  const bool usesMaps = ran == render::Method::modulate || ran == render::Method::accumulate;
+  const render::Method ran = *method;
+  const bool usesMaps = ran != render::Method::reference && ran != render::Method::unlit &&
+                        ran != render::Method::vertex;
   st.light_map_bytes = usesMaps ? r.lightMapBytes() : 0;
   st.light_maps = usesMaps && r.lightMaps() ? r.lightMaps()->count() : 0;
   st.map_size = usesMaps && r.lightMaps() ? r.lightMaps()->size() : 0;
@@ -127,6 +139,14 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   st.target = r.target().usesPbuffer() ? "pbuffer" : "fbo";
   st.fragment_highp = r.referenceHighp();
   st.precision = r.referenceHighp() ? "highp" : "mediump (reduced accuracy)";
+  if (const render::Plan* plan = r.lastPlan()) {
+    st.budget = plan->budget;
+    st.lights_per_pass = plan->lights_per_pass;
+    st.merges = r.mergesLastFrame();
+    st.merged_bytes = r.mergedBytes();
+    st.faded = plan->totals.faded;
+    st.error_bound = plan->totals.max_error_bound;
+  }
 
   render::Image image = r.readback();
   st.fragments_shaded = r.countFragments();
@@ -136,6 +156,26 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   if (Status s = assets::writePng(opt.output, image); !s) return fail(s.error());
   if (!opt.stats.empty())
     if (Status s = assets::writeFileAtomic(opt.stats, render::toJson(st)); !s) return fail(s.error());
+  return 0;
+}
+
+int runPlan(const PlanOptions& opt) {
+  auto method = render::parseMethod(opt.method);
+  if (!method || (*method != render::Method::multi && *method != render::Method::merged &&
+                  *method != render::Method::automatic))
+    return fail(usageError("--method: plans exist for multi, merged and auto, not '" + opt.method + "'"));
+  auto size = parseSize(opt.size);
+  if (!size) return fail(size.error());
+  auto scene = assets::loadScene(opt.scene);
+  if (!scene) return fail(scene.error());
+  render::PlanDesc d;
+  d.method = *method;
+  d.budget = opt.budget;
+  d.width = size->first;
+  d.height = size->second;
+  d.merge_budget_bytes = std::size_t(opt.merge_budget_mib * (1 << 20));
+  render::Planner planner(*scene, d);
+  std::fputs(render::planToJson(planner.update(opt.frame)).c_str(), stdout);
   return 0;
 }
 
@@ -202,14 +242,30 @@ int main(int argc, char** argv) {
   render->add_option("--budget", ro.budget, "Light passes per surface (planner)")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
+  render->add_option("--merge-budget", ro.merge_budget_mib, "merged/auto: merged-texture memory, MiB")
+      ->check(CLI::Range(0.0, 4096.0))
+      ->capture_default_str();
+  render->add_flag("--no-clip", ro.no_clip, "Light passes cover whole surfaces, not footprints");
   render->add_option("--frames", ro.frames, "Frames to render; orbiting lights move per frame")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
   render->add_option("--stats", ro.stats, "Write frame statistics as JSON");
 
   app.add_subcommand("info", "Print the EGL/GL vendor, version, limits and extensions");
-  CLI::App* plan = app.add_subcommand("plan", "Print the per-surface pass plan (not implemented yet)");
-  plan->allow_extras();
+  PlanOptions po;
+  CLI::App* plan = app.add_subcommand("plan", "Print the per-surface pass plan as JSON");
+  plan->add_option("SCENE", po.scene, "Scene file (JSON, version 1)")->required();
+  plan->add_option("--method", po.method, "multi, merged or auto")->capture_default_str();
+  plan->add_option("--budget", po.budget, "Light passes per surface")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  plan->add_option("--size", po.size, "Frame size WxH (merged textures follow it)")->capture_default_str();
+  plan->add_option("--merge-budget", po.merge_budget_mib, "Merged-texture memory, MiB")
+      ->check(CLI::Range(0.0, 4096.0))
+      ->capture_default_str();
+  plan->add_option("--frame", po.frame, "Frame to plan (orbiting lights move)")
+      ->check(CLI::Range(0, 100000000))
+      ->capture_default_str();
   CLI::App* bench = app.add_subcommand("bench", "Chart speed against accuracy (not implemented yet)");
   bench->allow_extras();
 
@@ -222,7 +278,7 @@ int main(int argc, char** argv) {
     std::cout << "lucent 0.1.0\n";
     return 0;
   } catch (const CLI::ParseError& e) {
-    CLI::App* where = render->parsed() ? render : &app;
+    CLI::App* where = render->parsed() ? render : plan->parsed() ? plan : &app;
     std::fprintf(stderr, "lucent: %s\n%s", e.what(), where->help().c_str());
     return 2;
   }
@@ -231,7 +287,10 @@ int main(int argc, char** argv) {
     return runRender(ro, *render);
   }
   if (app.got_subcommand("info")) return runInfo();
-  std::fprintf(stderr, "lucent: '%s' is not implemented in this build yet\n",
-               plan->parsed() ? "plan" : "bench");
+  if (plan->parsed()) {
+    if (plan->get_option("--help")->count() > 0) return 0;
+    return runPlan(po);
+  }
+  std::fprintf(stderr, "lucent: 'bench' is not implemented in this build yet\n");
   return 2;
 }

@@ -1,0 +1,275 @@
+// The planned methods (DESIGN sections 4 and 6): multi, merged and auto draw
+// what the planner says, per surface: a base pass (the merged texture, or
+// albedo x ambient), then light passes of up to K lights each, clipped to
+// their footprints, added on top.
+#include <algorithm>
+#include <cstring>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "render/renderer.hpp"
+
+namespace lucent::render {
+
+namespace {
+
+void hashBytes(std::uint64_t& h, const void* data, std::size_t n) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;  // FNV-1a
+}
+template <typename T>
+void hashValue(std::uint64_t& h, const T& v) {
+  hashBytes(h, &v, sizeof v);
+}
+
+int plannerSlot(Method m) { return m == Method::multi ? 0 : m == Method::merged ? 1 : 2; }
+
+}  // namespace
+
+std::uint64_t Renderer::mergeSignature(int s, const Plan& plan, const PlannedPass& pass, int frame) const {
+  // Everything a merged texture depends on: a change in any re-merges it.
+  std::uint64_t h = 1469598103934665603ull;
+  const Surface& surface = scene_.surfaces[s];
+  const Material& m = scene_.materials[surface.material];
+  hashValue(h, scene_.ambient);
+  hashValue(h, m.base_color);
+  hashValue(h, m.texture.get());
+  hashValue(h, surface.uv_scale);
+  hashValue(h, surface.quad);
+  for (int k = 0; k < pass.count; ++k) {
+    const PlannedLight& pl = plan.lights[pass.first + k];
+    const Light& l = scene_.lights[pl.light];
+    hashValue(h, pl.light);
+    hashValue(h, pl.weight);
+    hashValue(h, lightPositionAt(l, frame));
+    hashValue(h, l.color);
+    hashValue(h, l.attenuation);
+    hashValue(h, l.type);
+    hashValue(h, l.direction);
+    hashValue(h, l.cutoff_deg);
+    hashValue(h, l.exponent);
+  }
+  return h;
+}
+
+Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, int frame) {
+  const SurfacePlan& sp = plan.surfaces[s];
+  MergedTexture& m = merged_[s];
+  const std::uint64_t sig = mergeSignature(s, plan, pass, frame);
+  if (m.valid && m.signature == sig && m.width == sp.merged_width && m.height == sp.merged_height)
+    return {};
+  if (!m.texture || m.width != sp.merged_width || m.height != sp.merged_height) {
+    const std::size_t texel = merged_half_ ? 8 : 4;
+    merged_bytes_ -= std::size_t(m.width) * m.height * texel;
+    m = {};
+    m.texture = genTexture();
+    m.width = sp.merged_width;
+    m.height = sp.merged_height;
+    cache_.bindTexture(0, m.texture.id());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                    merged_mipmaps_ ? GL_LINEAR_MIPMAP_NEAREST : GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, m.width, m.height, 0, GL_RGBA,
+                 merged_half_ ? GLenum(GL_HALF_FLOAT_OES) : GLenum(GL_UNSIGNED_BYTE), nullptr);
+    m.fbo = genFramebuffer();
+    cache_.bindFramebuffer(m.fbo.id());
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m.texture.id(), 0);
+    const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+    if (GLenum e = glGetError(); e != GL_NO_ERROR || !complete) {
+      cache_.bindFramebuffer(target_.framebuffer());
+      m = {};
+      return platformError(std::string("cannot make a ") + std::to_string(sp.merged_width) + "x" +
+                           std::to_string(sp.merged_height) + " merged texture (GL error 0x" +
+                           std::to_string(e) + ")");
+    }
+    merged_bytes_ += std::size_t(m.width) * m.height * texel;
+  }
+  // albedo x (ambient + lights) per texel, exactly as the reference computes
+  // it per pixel, in chunks of the reference's lights per pass.
+  const bool recording = cache_.recording();
+  cache_.setRecording(false);  // a merge is not a frame pass (nor counted as one)
+  cache_.bindFramebuffer(m.fbo.id());
+  cache_.viewport(0, 0, m.width, m.height);
+  cache_.setDepth({false, GL_LESS, false});
+  bindGeometry(params_.id());
+  const Surface& surface = scene_.surfaces[s];
+  for (int first = 0; first < pass.count; first += lights_per_pass_) {
+    const int n = std::min(lights_per_pass_, pass.count - first);
+    auto p = program(Kind::merge, n);
+    if (!p) return p.error();
+    cache_.setBlend(first == 0 ? BlendState{} : BlendState{true, GL_ONE, GL_ONE});
+    cache_.useProgram((*p)->program.id());
+    const glm::vec3 amb = first == 0 ? glm::vec3(scene_.ambient) : glm::vec3(0);
+    glUniform3fv((*p)->ambient, 1, glm::value_ptr(amb));
+    glUniform2f((*p)->uv_scale, float(surface.uv_scale.x), float(surface.uv_scale.y));
+    glUniform1i((*p)->texture, 0);
+    bindMaterial(**p, surface.material);
+    for (int k = 0; k < n; ++k) {
+      merge_lights_[k] = plan.lights[pass.first + first + k].light;
+      merge_weights_[k] = plan.lights[pass.first + first + k].weight;
+    }
+    setLightUniforms(**p, merge_lights_.data(), frame, merge_weights_.data());
+    drawSurface(s);
+  }
+  if (merged_mipmaps_) {
+    cache_.bindTexture(0, m.texture.id());
+    glGenerateMipmap(GL_TEXTURE_2D);
+  }
+  m.signature = sig;
+  m.valid = true;
+  ++merges_;
+  cache_.bindFramebuffer(target_.framebuffer());
+  cache_.viewport(0, 0, target_.width(), target_.height());
+  bindGeometry(vertices_.id());
+  cache_.setRecording(recording);
+  return {};
+}
+
+Status Renderer::setupMultiPass(int s, const Plan& plan, const PlannedPass& pass, int frame,
+                               bool with_ambient) {
+  auto p = program(Kind::multi, pass.count);
+  if (!p) return p.error();
+  const SurfaceProgram& prog = **p;
+  const Surface& surface = scene_.surfaces[s];
+  cache_.useProgram(prog.program.id());
+  const glm::mat4 vp(camera_.view_proj);
+  glUniformMatrix4fv(prog.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+  const glm::vec3 ambient = with_ambient ? glm::vec3(scene_.ambient) : glm::vec3(0);
+  glUniform3fv(prog.ambient, 1, glm::value_ptr(ambient));
+  glUniform1i(prog.texture, 0);
+  bindMaterial(prog, surface.material);
+  for (int k = 0; k < pass.count; ++k) {
+    const PlannedLight& pl = plan.lights[pass.first + k];
+    const Light& light = scene_.lights[pl.light];
+    const LightOnSurface placed = placeLight(surface, frames_[s], light, lightPositionAt(light, frame), eps_);
+    const LightMapCache::Entry* map = placed.lit ? mapFor(placed) : nullptr;
+    const glm::vec3 color = map ? glm::vec3(placed.brightness * double(pl.weight)) : glm::vec3(0);
+    const TexgenMatrix tg = map ? lightTexgen(frames_[s], placed, map->u) : TexgenMatrix{};
+    std::memcpy(&multi_texgen_[8 * k], glm::value_ptr(glm::vec4(tg.row_s)), 4 * sizeof(float));
+    std::memcpy(&multi_texgen_[8 * k + 4], glm::value_ptr(glm::vec4(tg.row_t)), 4 * sizeof(float));
+    std::memcpy(&multi_colors_[3 * k], glm::value_ptr(color), 3 * sizeof(float));
+    multi_units_[k] = 1 + k;
+    cache_.bindTexture(1 + k, map ? map->texture.id() : white_.id());
+  }
+  glUniform4fv(prog.texgen, 2 * pass.count, multi_texgen_.data());
+  glUniform3fv(prog.colors, pass.count, multi_colors_.data());
+  glUniform1iv(prog.maps, pass.count, multi_units_.data());
+  return {};
+}
+
+Status Renderer::renderPlanned(Method method, int frame) {
+  std::optional<Planner>& planner = planners_[plannerSlot(method)];
+  if (!planner) {
+    PlanDesc d;
+    d.method = method;
+    d.budget = desc_.budget;
+    d.lights_per_pass = desc_.lights_per_pass;
+    d.reference_lights_per_pass = lights_per_pass_;
+    d.width = target_.width();
+    d.height = target_.height();
+    d.merge_budget_bytes = desc_.merge_budget_bytes;
+    d.merged_texel_bytes = merged_half_ ? 8 : 4;
+    d.clip = desc_.clip;
+    planner.emplace(scene_, d);
+  }
+  const Plan& plan = planner->update(frame);
+  last_plan_ = &plan;
+  if (Status st = ensureLightMaps(); !st) return st;
+  const size_t nS = scene_.surfaces.size();
+
+  // Merges first (they switch framebuffers), then this frame's clip rects.
+  merges_ = 0;
+  for (size_t s = 0; s < nS; ++s) {
+    const SurfacePlan& sp = plan.surfaces[s];
+    if (sp.method == Method::merged)
+      if (Status st = mergeSurface(int(s), plan, plan.passes[sp.first_pass], frame); !st) return st;
+  }
+  clip_vertices_.clear();
+  clip_first_.assign(plan.passes.size(), -1);
+  for (size_t s = 0; s < nS; ++s) {
+    const SurfacePlan& sp = plan.surfaces[s];
+    for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
+      const PlannedPass& pass = plan.passes[i];
+      if (pass.method != Method::merged && pass.clipped())
+        clip_first_[i] = appendClipRect(int(s), pass.lo, pass.hi);
+    }
+  }
+  uploadClipRects();
+  // A surface's first multi pass becomes its base pass (ambient + its lights
+  // in one pass) when it covers at least half the surface anyway.
+  constexpr double kFoldArea = 0.5;
+  folded_.assign(nS, -1);
+  for (size_t s = 0; s < nS; ++s) {
+    const SurfacePlan& sp = plan.surfaces[s];
+    if (sp.method == Method::merged || sp.pass_count == 0) continue;
+    const PlannedPass& first = plan.passes[sp.first_pass];
+    const glm::dvec2 extent = first.hi - first.lo;
+    if (first.method == Method::multi && extent.x * extent.y >= kFoldArea) folded_[s] = sp.first_pass;
+  }
+
+  // Base passes: merged textures, else albedo x ambient (and maybe lights).
+  const glm::mat4 vp(camera_.view_proj);
+  cache_.setBlend({});
+  cache_.setDepth({true, GL_LESS, true});
+  auto base = program(Kind::multi, 0);
+  if (!base) return base.error();
+  for (const bool merged : {true, false}) {
+    const SurfaceProgram& p = merged ? unlit_ : **base;
+    cache_.useProgram(p.program.id());
+    glUniformMatrix4fv(p.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+    glUniform1i(p.texture, 0);
+    if (!merged) glUniform3fv(p.ambient, 1, glm::value_ptr(glm::vec3(scene_.ambient)));
+    else glUniform3f(p.base_color, 1.f, 1.f, 1.f);
+    bindGeometry(merged ? params_.id() : vertices_.id());
+    for (int s : draw_order_) {
+      if ((plan.surfaces[s].method == Method::merged) != merged || (!merged && folded_[s] >= 0)) continue;
+      if (merged) cache_.bindTexture(0, merged_[s].texture.id());
+      else bindMaterial(p, scene_.surfaces[s].material);
+      drawSurface(s);
+    }
+  }
+  for (int s : draw_order_) {
+    if (folded_[s] < 0) continue;
+    if (Status st = setupMultiPass(s, plan, plan.passes[folded_[s]], frame, true); !st) return st;
+    drawSurface(s);
+  }
+  bindGeometry(vertices_.id());
+
+  // Light passes, added on top.
+  cache_.setBlend({true, GL_ONE, GL_ONE});
+  for (int s : draw_order_) {
+    const SurfacePlan& sp = plan.surfaces[s];
+    for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
+      const PlannedPass& pass = plan.passes[i];
+      if (pass.method == Method::merged || i == folded_[s]) continue;
+      if (pass.method == Method::multi) {
+        if (Status st = setupMultiPass(s, plan, pass, frame, false); !st) return st;
+      } else {
+        auto p = program(Kind::reference, pass.count);
+        if (!p) return p.error();
+        cache_.useProgram((*p)->program.id());
+        glUniformMatrix4fv((*p)->view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+        glUniform3f((*p)->ambient, 0.f, 0.f, 0.f);
+        glUniform1i((*p)->texture, 0);
+        bindMaterial(**p, scene_.surfaces[s].material);
+        for (int k = 0; k < pass.count; ++k) {
+          merge_lights_[k] = plan.lights[pass.first + k].light;
+          merge_weights_[k] = plan.lights[pass.first + k].weight;
+        }
+        setLightUniforms(**p, merge_lights_.data(), frame, merge_weights_.data());
+      }
+      if (clip_first_[i] >= 0) {
+        cache_.setDepth({true, GL_LEQUAL, false, true});
+        drawClipRect(clip_first_[i]);
+      } else {
+        cache_.setDepth({true, GL_EQUAL, false});
+        drawSurface(s);
+      }
+    }
+  }
+  return {};
+}
+
+}  // namespace lucent::render

@@ -1,0 +1,340 @@
+#include "render/planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/light_math.hpp"
+
+namespace lucent::render {
+
+namespace {
+
+// A merge evaluates every merged light per texel once; past this many a
+// surface's lights are ranked with its moving ones instead.
+constexpr int kMaxMergedLights = 256;
+constexpr int kMinMergedSize = 8, kMaxMergedSize = 1024;
+// A light ranked past the budget has weight 0; lights above it reach full
+// weight once their peak is (1 + kFadeBand) times the first excluded one's.
+constexpr double kFadeBand = 1.0;
+
+// (a, b) of the point of the quad's plane nearest p: p ~ origin + a u + b v.
+struct QuadParams {
+  glm::dmat2 inv_gram{1.0};
+};
+QuadParams quadParams(const Quad& q) {
+  const glm::dmat2 g(glm::dot(q.u, q.u), glm::dot(q.u, q.v), glm::dot(q.u, q.v), glm::dot(q.v, q.v));
+  QuadParams p;
+  const double det = g[0][0] * g[1][1] - g[0][1] * g[1][0];
+  if (std::abs(det) > 0) p.inv_gram = glm::inverse(g);
+  return p;
+}
+glm::dvec2 paramsOf(const Quad& q, const QuadParams& qp, const glm::dvec3& p) {
+  const glm::dvec3 w = p - q.origin;
+  return qp.inv_gram * glm::dvec2(glm::dot(w, q.u), glm::dot(w, q.v));
+}
+
+std::uint32_t spread16(std::uint32_t x) {
+  x &= 0xffff;
+  x = (x | (x << 8)) & 0x00ff00ff;
+  x = (x | (x << 4)) & 0x0f0f0f0f;
+  x = (x | (x << 2)) & 0x33333333;
+  x = (x | (x << 1)) & 0x55555555;
+  return x;
+}
+// Morton order of a point of the unit square: neighbours share passes, so
+// each pass's footprint rectangle stays small.
+std::uint32_t mortonKey(glm::dvec2 ab) {
+  const auto q = [](double v) { return std::uint32_t(std::clamp(v, 0.0, 1.0) * 65535.0); };
+  return spread16(q(ab.x)) | (spread16(q(ab.y)) << 1);
+}
+
+int pow2Ceil(double v) {
+  int p = kMinMergedSize;
+  while (p < kMaxMergedSize && p < v) p *= 2;
+  return p;
+}
+
+double smoothstep01(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3 - 2 * x);
+}
+
+}  // namespace
+
+double peakOnQuad(const Light& light, const glm::dvec3& L, const Quad& quad, const SurfaceFrame& f) {
+  const double h = glm::dot(f.n, L - f.origin);
+  if (!(h > kMinHeight) || !std::isfinite(h)) return 0;
+  const QuadParams qp = quadParams(quad);
+  const glm::dvec2 ab = glm::clamp(paramsOf(quad, qp, L), 0.0, 1.0);
+  const double d = glm::length(L - (quad.origin + ab.x * quad.u + ab.y * quad.v));
+  const glm::dvec3 k = light.attenuation;
+  const double att = k.x + k.y * d + k.z * d * d;
+  const double c = std::max({light.color.r, light.color.g, light.color.b});
+  if (!(att > 0) || c <= 0) return 0;
+  return c * (h / std::max(d, h)) / att;
+}
+
+bool footprintRect(const Quad& quad, const glm::dvec3& center, double radius, glm::dvec2& lo,
+                   glm::dvec2& hi) {
+  const QuadParams qp = quadParams(quad);
+  const glm::dvec2 ab = paramsOf(quad, qp, center);
+  // |grad a| = sqrt(inverse Gram)_00: a disc of radius r spans a +- r |grad a|.
+  const glm::dvec2 r = radius * glm::dvec2(std::sqrt(std::max(qp.inv_gram[0][0], 0.0)),
+                                           std::sqrt(std::max(qp.inv_gram[1][1], 0.0)));
+  lo = glm::clamp(ab - r, 0.0, 1.0);
+  hi = glm::clamp(ab + r, 0.0, 1.0);
+  return lo.x < hi.x && lo.y < hi.y;
+}
+
+Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc_(desc) {
+  if (desc_.budget <= 0) desc_.budget = kDefaultBudget;
+  if (desc_.lights_per_pass <= 0) desc_.lights_per_pass = kMaxMultiLights;
+  desc_.lights_per_pass = std::min(desc_.lights_per_pass, kMaxMultiLights);
+  if (desc_.reference_lights_per_pass <= 0) desc_.reference_lights_per_pass = kMinReferenceLightsPerPass;
+  if (desc_.width <= 0) desc_.width = 800;
+  if (desc_.height <= 0) desc_.height = 480;
+  if (desc_.merge_budget_bytes == 0) desc_.merge_budget_bytes = kDefaultMergeBudgetBytes;
+  if (desc_.merged_texel_bytes <= 0) desc_.merged_texel_bytes = 4;
+  camera_ = cameraMatrices(scene.camera, desc_.width, desc_.height);
+  eps_ = negligibleFor(scene.lights.size());
+  for (const Surface& s : scene.surfaces) frames_.push_back(surfaceFrame(s.quad));
+  for (const Light& l : scene.lights) reach_.push_back(influenceRadius(l, eps_));
+  position_.resize(scene.lights.size());
+  candidates_.reserve(scene.lights.size());
+  group_.reserve(scene.lights.size());
+  keys_.reserve(scene.lights.size());
+  plan_.surfaces.resize(scene.surfaces.size());
+  plan_.budget = desc_.budget;
+  plan_.lights_per_pass = desc_.lights_per_pass;
+  mergedSizes();
+}
+
+void Planner::mergedSizes() {
+  // Merged textures follow the surface's on-screen size; the budget keeps
+  // the smallest visible ones, so the largest fall back to multi.
+  const size_t nS = scene_.surfaces.size();
+  merge_ok_.assign(nS, false);
+  by_size_.clear();
+  const glm::dvec2 px(desc_.width * 0.5, desc_.height * 0.5);
+  for (size_t s = 0; s < nS; ++s) {
+    const Quad& q = scene_.surfaces[s].quad;
+    const glm::dvec3 corners[4] = {q.origin, q.origin + q.u, q.origin + q.u + q.v, q.origin + q.v};
+    glm::dvec2 p[4] = {};
+    bool behind = false;
+    int left = 0, right = 0, below = 0, above = 0;
+    for (int i = 0; i < 4; ++i) {
+      const glm::dvec4 c = camera_.view_proj * glm::dvec4(corners[i], 1);
+      if (c.w <= 1e-9) {
+        behind = true;
+        continue;
+      }
+      p[i] = glm::dvec2(c) / c.w;
+      left += p[i].x < -1, right += p[i].x > 1, below += p[i].y < -1, above += p[i].y > 1;
+      p[i] = (p[i] + 1.0) * px;
+    }
+    SurfacePlan& sp = plan_.surfaces[s];
+    if (behind) {
+      // Crossing the camera plane: as large as it can be.
+      sp.merged_width = sp.merged_height = kMaxMergedSize;
+      sp.screen_pixels = double(desc_.width) * desc_.height;
+    } else if (left == 4 || right == 4 || below == 4 || above == 4) {
+      sp.merged_width = sp.merged_height = 0;  // off screen: never merged
+      sp.screen_pixels = 0;
+      continue;
+    } else {
+      // Texels: the larger of the on-screen size and the albedo texture's
+      // texels across the quad, so the merge keeps the texture's detail.
+      const Surface& surface = scene_.surfaces[s];
+      const Material& mat = scene_.materials[surface.material];
+      const glm::dvec2 tex = mat.texture ? glm::dvec2(mat.texture->width, mat.texture->height) *
+                                               glm::abs(surface.uv_scale)
+                                         : glm::dvec2(0);
+      const double eu = std::max({glm::length(p[1] - p[0]), glm::length(p[2] - p[3]), tex.x});
+      const double ev = std::max({glm::length(p[3] - p[0]), glm::length(p[2] - p[1]), tex.y});
+      sp.merged_width = pow2Ceil(eu);
+      sp.merged_height = pow2Ceil(ev);
+      const glm::dvec2 d1 = p[2] - p[0], d2 = p[3] - p[1];
+      sp.screen_pixels = std::min(0.5 * std::abs(d1.x * d2.y - d1.y * d2.x), double(desc_.width) * desc_.height);
+    }
+    by_size_.push_back(int(s));
+  }
+  auto bytes = [&](int s) {
+    return std::size_t(plan_.surfaces[s].merged_width) * plan_.surfaces[s].merged_height *
+           desc_.merged_texel_bytes;
+  };
+  std::stable_sort(by_size_.begin(), by_size_.end(), [&](int a, int b) { return bytes(a) < bytes(b); });
+  std::size_t total = 0;
+  for (int s : by_size_) {
+    if (total + bytes(s) > desc_.merge_budget_bytes) break;
+    total += bytes(s);
+    merge_ok_[s] = true;
+  }
+}
+
+const Plan& Planner::update(int frame) {
+  plan_.frame = frame;
+  plan_.passes.clear();
+  plan_.lights.clear();
+  plan_.faded.clear();
+  plan_.totals = {};
+  for (size_t l = 0; l < scene_.lights.size(); ++l) position_[l] = lightPositionAt(scene_.lights[l], frame);
+  for (size_t s = 0; s < scene_.surfaces.size(); ++s) planSurface(int(s));
+  for (const SurfacePlan& sp : plan_.surfaces) {
+    plan_.totals.passes += sp.pass_count;
+    plan_.totals.faded += sp.faded_count;
+    plan_.totals.max_error_bound = std::max(plan_.totals.max_error_bound, sp.error_bound);
+    if (sp.method == Method::merged) {
+      ++plan_.totals.merged_surfaces;
+      plan_.totals.merged_bytes +=
+          std::size_t(sp.merged_width) * sp.merged_height * desc_.merged_texel_bytes;
+    }
+  }
+  plan_.totals.lights_planned = int(plan_.lights.size());
+  return plan_;
+}
+
+void Planner::planSurface(int s) {
+  const Surface& surface = scene_.surfaces[s];
+  const Quad& quad = surface.quad;
+  const SurfaceFrame& f = frames_[s];
+  const QuadParams qp = quadParams(quad);
+  const glm::dvec2 radius_scale(std::sqrt(std::max(qp.inv_gram[0][0], 0.0)),
+                                std::sqrt(std::max(qp.inv_gram[1][1], 0.0)));
+  SurfacePlan& sp = plan_.surfaces[s];
+  sp.first_pass = int(plan_.passes.size());
+  sp.first_faded = int(plan_.faded.size());
+  sp.pass_count = sp.faded_count = sp.reaching = 0;
+
+  // Gather: lights in front of the plane whose influence sphere meets the quad.
+  double left_out = 0;  // irradiance the plan leaves out, at most
+  candidates_.clear();
+  for (size_t l = 0; l < scene_.lights.size(); ++l) {
+    const Light& light = scene_.lights[l];
+    const glm::dvec3& L = position_[l];
+    const double h = glm::dot(f.n, L - f.origin);
+    if (!(h > kMinHeight) || !std::isfinite(h)) continue;  // faces away: lights nothing
+    const glm::dvec2 ab = paramsOf(quad, qp, L);
+    const glm::dvec2 near = glm::clamp(ab, 0.0, 1.0);
+    const double d = glm::length(L - (quad.origin + near.x * quad.u + near.y * quad.v));
+    const double peak = peakOnQuad(light, L, quad, f);
+    if (peak <= 0) continue;
+    if (!(d <= reach_[l])) {  // below the cut-off everywhere on the quad
+      left_out += peak;
+      continue;
+    }
+    // Footprint: the disc where the influence sphere cuts the plane.
+    const double r = std::isfinite(reach_[l]) ? std::sqrt(std::max(reach_[l] * reach_[l] - h * h, 0.0))
+                                              : 1e30;
+    Candidate c;
+    c.light = int(l);
+    c.peak = peak;
+    c.lo = glm::clamp(ab - r * radius_scale, 0.0, 1.0);
+    c.hi = glm::clamp(ab + r * radius_scale, 0.0, 1.0);
+    candidates_.push_back(c);
+    left_out += eps_;  // the tail past the cut-off
+  }
+  sp.reaching = int(candidates_.size());
+  // Rank: brightest first; ties by index, so the order is stable.
+  std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) {
+    return a.peak != b.peak ? a.peak > b.peak : a.light < b.light;
+  });
+
+  // Merge: static lights in auto, every light in merged, within the budgets.
+  const bool can_merge = merge_ok_[s] && desc_.method != Method::multi;
+  int merged = 0;
+  if (can_merge) {
+    PlannedPass pass;
+    pass.method = Method::merged;
+    pass.first = int(plan_.lights.size());
+    for (Candidate& c : candidates_) {
+      const Light& light = scene_.lights[c.light];
+      // auto merges static point lights; a spot's cone edge is a step that a
+      // texel grid blurs, so its spots stay per pixel (reference passes).
+      const bool merge = desc_.method == Method::merged ||
+                         (light.is_static && !light.orbit.enabled && light.type == LightType::point);
+      if (!merge || merged == kMaxMergedLights) continue;
+      plan_.lights.push_back({c.light, 1.f});
+      c.light = -1 - c.light;  // taken
+      ++merged;
+    }
+    pass.count = merged;
+    if (merged > 0) plan_.passes.push_back(pass);
+  }
+  sp.method = merged > 0 ? Method::merged : Method::multi;
+  const int budget = desc_.budget - (merged > 0 ? 1 : 0);
+
+  // The rest in rank order while the passes they need fit the budget.
+  const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
+  int points = 0, spots = 0;
+  double threshold = 0;  // peak of the first light left out
+  group_.clear();
+  for (const Candidate& c : candidates_) {
+    if (c.light < 0) continue;
+    const bool spot = scene_.lights[c.light].type == LightType::spot;
+    const int p = points + (spot ? 0 : 1), q = spots + (spot ? 1 : 0);
+    if ((p + K - 1) / K + (q + R - 1) / R > budget) {
+      threshold = c.peak;
+      break;
+    }
+    points = p, spots = q;
+    group_.push_back(int(&c - candidates_.data()));
+  }
+  // Fade: weight 0 at the threshold, 1 from (1 + band) x threshold; it is a
+  // continuous function of continuously moving peaks, so nothing pops.
+  std::vector<PlannedLight>& out = plan_.lights;
+  auto weightOf = [&](double peak) {
+    return threshold > 0 ? float(smoothstep01((peak / threshold - 1) / kFadeBand)) : 1.f;
+  };
+  for (const Candidate& c : candidates_) {
+    if (c.light < 0) continue;
+    const bool in = std::find(group_.begin(), group_.end(), int(&c - candidates_.data())) != group_.end();
+    const double w = in ? weightOf(c.peak) : 0.0;
+    if (w < 1) {
+      plan_.faded.push_back(c.light);
+      left_out += (1 - w) * c.peak;
+    }
+  }
+  sp.faded_count = int(plan_.faded.size()) - sp.first_faded;
+
+  // Pack points into multi passes of K, spots into reference passes of R,
+  // neighbours together (Morton order of the footprint centre).
+  for (const bool spot : {false, true}) {
+    keys_.clear();
+    std::vector<int>& idx = group_;
+    const auto isSpot = [&](int i) { return scene_.lights[candidates_[i].light].type == LightType::spot; };
+    auto mid = std::stable_partition(idx.begin(), idx.end(), [&](int i) { return isSpot(i) == spot; });
+    std::sort(idx.begin(), mid, [&](int a, int b) {
+      const Candidate& ca = candidates_[a];
+      const Candidate& cb = candidates_[b];
+      const std::uint32_t ka = mortonKey(0.5 * (ca.lo + ca.hi)), kb = mortonKey(0.5 * (cb.lo + cb.hi));
+      return ka != kb ? ka < kb : ca.light < cb.light;
+    });
+    const int n = int(mid - idx.begin()), per = spot ? R : K;
+    for (int first = 0; first < n; first += per) {
+      PlannedPass pass;
+      pass.method = spot ? Method::reference : Method::multi;
+      pass.first = int(out.size());
+      pass.lo = glm::dvec2(1), pass.hi = glm::dvec2(0);
+      for (int i = first; i < std::min(n, first + per); ++i) {
+        const Candidate& c = candidates_[idx[i]];
+        out.push_back({c.light, weightOf(c.peak)});
+        pass.lo = glm::min(pass.lo, c.lo);
+        pass.hi = glm::max(pass.hi, c.hi);
+      }
+      pass.count = int(out.size()) - pass.first;
+      if (!desc_.clip) pass.lo = glm::dvec2(0), pass.hi = glm::dvec2(1);
+      plan_.passes.push_back(pass);
+    }
+    idx.erase(idx.begin(), mid);
+  }
+  sp.pass_count = int(plan_.passes.size()) - sp.first_pass;
+  if (sp.method != Method::merged && sp.pass_count > 0 &&
+      plan_.passes[sp.first_pass].method == Method::reference)
+    sp.method = Method::reference;  // spot lights only
+  const double albedo = std::max({scene_.materials[surface.material].base_color.r,
+                                  scene_.materials[surface.material].base_color.g,
+                                  scene_.materials[surface.material].base_color.b});
+  sp.error_bound = 255.0 * albedo * left_out;
+}
+
+}  // namespace lucent::render

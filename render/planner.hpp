@@ -1,0 +1,136 @@
+#pragma once
+// The pass planner of DESIGN section 6: pure CPU, no GL. Per frame and per
+// surface it gathers the lights that reach the surface, estimates each
+// one's largest contribution there, ranks them, packs them into passes of up
+// to K lights and stops at the surface's pass budget. Lights past the budget
+// fade out continuously; what they (and every cut-off tail) leave out is the
+// surface's error bound.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "render/camera.hpp"
+#include "render/method.hpp"
+#include "render/scene.hpp"
+#include "render/texgen.hpp"
+
+namespace lucent::render {
+
+// Lights per multi pass within GLES 2.0's guaranteed minimums, not what a
+// driver offers: 8 texture units (the albedo and one map per light: 7);
+// 8 varying vectors (7 texgen pairs in 4 vec4 plus the uv: 5); 16 fragment
+// uniform vectors (7 colours, base colour, ambient: 9).
+inline constexpr int kMaxMultiLights = 7;
+// Lights per per-pixel (reference) pass within 16 fragment uniform vectors:
+// 4 vectors a light after 4 fixed ones.
+inline constexpr int kMinReferenceLightsPerPass = 3;
+// Light passes per surface (see the issue note for the measurement).
+inline constexpr int kDefaultBudget = 8;
+// Merged textures in all (RGBA8 or RGBA16F), measured on the static room.
+inline constexpr std::size_t kDefaultMergeBudgetBytes = 8u << 20;
+
+struct PlanDesc {
+  Method method = Method::automatic;  // multi, merged or automatic
+  int budget = 0;                     // light passes per surface; 0: kDefaultBudget
+  int lights_per_pass = 0;            // K for multi; 0: kMaxMultiLights
+  int reference_lights_per_pass = 0;  // 0: kMinReferenceLightsPerPass
+  int width = 0, height = 0;          // frame size for on-screen sizes; 0: 800x480
+  std::size_t merge_budget_bytes = 0;  // 0: kDefaultMergeBudgetBytes
+  int merged_texel_bytes = 0;          // 4 (RGBA8) or 8 (RGBA16F); 0: 4
+  bool clip = true;                   // footprint-clipped multi passes
+};
+
+// A light in a pass: its scene index and fade weight (1 = full strength).
+struct PlannedLight {
+  int light = 0;
+  float weight = 1.f;
+};
+
+// One pass on one surface. Lights [first, first + count) of Plan::lights.
+// The pass covers the rectangle [lo, hi] of the quad's (a, b) parameters:
+// the union of its lights' footprints clipped to the quad, or all of it.
+struct PlannedPass {
+  Method method = Method::multi;  // merged (the base texture), multi or reference
+  int first = 0, count = 0;
+  glm::dvec2 lo{0, 0}, hi{1, 1};
+  bool clipped() const { return lo != glm::dvec2(0, 0) || hi != glm::dvec2(1, 1); }
+};
+
+struct SurfacePlan {
+  Method method = Method::multi;  // what auto chose: merged, multi or reference
+  int first_pass = 0, pass_count = 0;    // in Plan::passes
+  int first_faded = 0, faded_count = 0;  // in Plan::faded
+  int reaching = 0;            // lights whose influence reaches the surface
+  double error_bound = 0;      // 8-bit levels the plan may leave out, at most
+  int merged_width = 0, merged_height = 0;  // texels, when merged
+  double screen_pixels = 0;    // estimated on-screen area
+};
+
+struct PlanTotals {
+  int passes = 0;          // light passes
+  int lights_planned = 0;  // (surface, light) pairs drawn
+  int faded = 0;           // (surface, light) pairs faded out, partly or wholly
+  int merged_surfaces = 0;
+  std::size_t merged_bytes = 0;
+  double max_error_bound = 0;
+};
+
+struct Plan {
+  int frame = 0;
+  int budget = 0, lights_per_pass = 0;
+  std::vector<SurfacePlan> surfaces;  // scene order
+  std::vector<PlannedPass> passes;
+  std::vector<PlannedLight> lights;
+  std::vector<int> faded;
+  PlanTotals totals;
+};
+
+// A light's largest contribution on a quad: max(color) * (h / d) / att(d) at
+// the quad's point nearest the light's foot (exact for rectangles), and the
+// foot's distance h; 0 when the light is behind the plane.
+double peakOnQuad(const Light& light, const glm::dvec3& position, const Quad& quad,
+                  const SurfaceFrame& frame);
+
+// The rectangle of a quad's (a, b) parameters, within [0, 1]^2, that holds
+// the disc of `radius` around `center` (a point of the quad's plane); false
+// when the disc misses the quad.
+bool footprintRect(const Quad& quad, const glm::dvec3& center, double radius, glm::dvec2& lo,
+                   glm::dvec2& hi);
+
+class Planner {
+ public:
+  Planner(const Scene& scene, const PlanDesc& desc);
+  // The plan for `frame`. Buffers are kept across frames, so a steady scene
+  // plans without allocating.
+  const Plan& update(int frame);
+  const Plan& plan() const { return plan_; }
+  const PlanDesc& desc() const { return desc_; }
+  double cutoff() const { return eps_; }  // per-light cut-off level (irradiance)
+
+ private:
+  struct Candidate {
+    int light = 0;
+    double peak = 0;
+    glm::dvec2 lo{0}, hi{1};  // footprint in (a, b)
+  };
+  void planSurface(int s);
+  void mergedSizes();
+
+  const Scene& scene_;
+  PlanDesc desc_;
+  CameraMatrices camera_;
+  std::vector<SurfaceFrame> frames_;
+  std::vector<double> reach_;       // influence radius per light
+  std::vector<glm::dvec3> position_;  // per light, this frame
+  std::vector<Candidate> candidates_;
+  std::vector<int> group_;
+  std::vector<std::uint32_t> keys_;
+  std::vector<bool> merge_ok_;      // per surface, within the merge budget
+  std::vector<int> by_size_;
+  double eps_ = 0;
+  Plan plan_;
+};
+
+}  // namespace lucent::render

@@ -1,0 +1,185 @@
+// The planner on hand-made scenes (no GL).
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "render/planner.hpp"
+#include "support/scenes.hpp"
+
+namespace {
+
+using namespace lucent::render;
+
+Scene twoRooms() {
+  // A floor, and a wall at z = 0 facing +z; one light in front of the wall,
+  // one behind it (both above the floor).
+  Scene s;
+  s.materials.push_back(Material{});
+  Surface floor, wall;
+  floor.quad = {{-5, 0, 5}, {10, 0, 0}, {0, 0, -10}};
+  wall.quad = {{-5, 0, 0}, {10, 0, 0}, {0, 4, 0}};
+  s.surfaces = {floor, wall};
+  Light front, behind;
+  front.position = {0, 2, 2};
+  behind.position = {0, 2, -2};
+  front.attenuation = behind.attenuation = {0, 0, 1};
+  s.lights = {front, behind};
+  return s;
+}
+
+std::vector<int> lightsOf(const Plan& p, int surface) {
+  std::vector<int> out;
+  const SurfacePlan& sp = p.surfaces[surface];
+  for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i)
+    for (int k = 0; k < p.passes[i].count; ++k) out.push_back(p.lights[p.passes[i].first + k].light);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(Planner, ALightBehindAWallGetsNoPassOnIt) {
+  const Scene s = twoRooms();
+  Planner planner(s, PlanDesc{});
+  const Plan& p = planner.update(0);
+  ASSERT_EQ(p.surfaces.size(), 2u);
+  EXPECT_EQ(lightsOf(p, 0), (std::vector<int>{0, 1}));  // both light the floor
+  EXPECT_EQ(lightsOf(p, 1), (std::vector<int>{0}));     // only the front one the wall
+  EXPECT_EQ(p.surfaces[1].reaching, 1);
+}
+
+TEST(Planner, NoLightNoPassAndUnreachedLightsCostNothing) {
+  Scene s = twoRooms();
+  s.lights.clear();
+  Planner empty(s, PlanDesc{});
+  EXPECT_EQ(empty.update(0).totals.passes, 0);
+  Light far;
+  far.position = {0, 500, 0};
+  far.attenuation = {0, 0, 1};
+  far.color = {0.01, 0.01, 0.01};
+  s.lights = {far};
+  Planner planner(s, PlanDesc{});
+  const Plan& p = planner.update(0);
+  EXPECT_EQ(p.totals.passes, 0);
+  EXPECT_EQ(p.totals.lights_planned, 0);
+  // Its contribution stays in the bound: far below a level.
+  EXPECT_GT(p.surfaces[0].error_bound, 0);
+  EXPECT_LT(p.surfaces[0].error_bound, 0.5);
+}
+
+TEST(Planner, TheBudgetIsRespectedAndWhatItDropsIsBounded) {
+  const Scene s = lucent::test::manyLightFloor(200);
+  for (int budget : {1, 2, 4, 8}) {
+    PlanDesc d;
+    d.method = Method::multi;
+    d.budget = budget;
+    Planner planner(s, d);
+    const Plan& p = planner.update(0);
+    EXPECT_LE(p.surfaces[0].pass_count, budget);
+    EXPECT_EQ(p.totals.lights_planned, std::min(200, budget * kMaxMultiLights));
+    EXPECT_GT(p.surfaces[0].faded_count, 200 - budget * kMaxMultiLights - 1);
+    // The bound covers at least every light left out entirely.
+    double dropped = 0;
+    for (int i = 0; i < p.surfaces[0].faded_count; ++i) {
+      const int l = p.faded[p.surfaces[0].first_faded + i];
+      if (std::find_if(p.lights.begin(), p.lights.end(), [&](const PlannedLight& x) { return x.light == l; }) ==
+          p.lights.end())
+        dropped += 255 * peakOnQuad(s.lights[l], s.lights[l].position, s.surfaces[0].quad,
+                                    surfaceFrame(s.surfaces[0].quad));
+    }
+    EXPECT_GE(p.surfaces[0].error_bound, dropped) << budget;
+  }
+  PlanDesc d;
+  d.budget = 2;
+  d.lights_per_pass = 3;
+  Planner k3(s, d);
+  for (int i = 0; i < k3.update(0).surfaces[0].pass_count; ++i) EXPECT_LE(k3.plan().passes[i].count, 3);
+}
+
+TEST(Planner, OrderIsStableUnderSmallMoves) {
+  Scene s = lucent::test::manyLightFloor(60);
+  PlanDesc d;
+  d.method = Method::multi;
+  d.budget = 4;
+  Planner a(s, d);
+  const Plan pa = a.update(0);
+  for (Light& l : s.lights) l.position += glm::dvec3(1e-4, 0, -1e-4);
+  Planner b(s, d);
+  const Plan& pb = b.update(0);
+  EXPECT_EQ(lightsOf(pa, 0), lightsOf(pb, 0));
+  std::vector<int> fa(pa.faded), fb(pb.faded);
+  std::sort(fa.begin(), fa.end());
+  std::sort(fb.begin(), fb.end());
+  EXPECT_EQ(fa, fb);
+}
+
+TEST(Planner, FadingIsContinuousAcrossFrames) {
+  // 30 lights, budget for 14: one light sweeps towards the floor and back,
+  // so it crosses the cut in rank both ways.
+  Scene s = lucent::test::manyLightFloor(30);
+  Light& mover = s.lights[0];
+  mover.orbit.enabled = true;
+  mover.orbit.center = {0, 3, 0};
+  mover.orbit.axis = {1, 0, 0};
+  mover.orbit.radius = 2.8;
+  mover.orbit.period_frames = 400;
+  PlanDesc d;
+  d.method = Method::multi;
+  d.budget = 2;
+  Planner planner(s, d);
+  std::map<int, float> last;
+  float biggest_step = 0;
+  bool entered = false, left = false;
+  for (int f = 0; f <= 400; ++f) {
+    const Plan& p = planner.update(f);
+    std::map<int, float> now;
+    for (const PlannedLight& l : p.lights) now[l.light] = l.weight;
+    if (f > 0) {
+      for (int l = 0; l < 30; ++l) {
+        const float a = last.count(l) ? last[l] : 0.f, b = now.count(l) ? now[l] : 0.f;
+        biggest_step = std::max(biggest_step, std::abs(a - b));
+      }
+      entered = entered || (!last.count(0) && now.count(0));
+      left = left || (last.count(0) && !now.count(0));
+    }
+    last = now;
+  }
+  EXPECT_TRUE(entered && left) << "the mover should cross the budget";
+  EXPECT_LT(biggest_step, 0.2f) << "a weight jumped between two frames";
+}
+
+TEST(Planner, MergedTexturesStayWithinTheirBudget) {
+  Scene s = twoRooms();
+  for (Light& l : s.lights) l.is_static = true;
+  PlanDesc d;  // auto: static lights merge
+  Planner all(s, d);
+  EXPECT_EQ(all.update(0).totals.merged_surfaces, 2);
+  EXPECT_LE(all.plan().totals.merged_bytes, kDefaultMergeBudgetBytes);
+  d.merge_budget_bytes = all.plan().totals.merged_bytes - 1;  // one no longer fits
+  Planner tight(s, d);
+  const Plan& p = tight.update(0);
+  EXPECT_EQ(p.totals.merged_surfaces, 1);
+  EXPECT_LE(p.totals.merged_bytes, d.merge_budget_bytes);
+  int multi = 0;
+  for (const SurfacePlan& sp : p.surfaces) multi += sp.method == Method::multi;
+  EXPECT_EQ(multi, 1);
+}
+
+TEST(Planner, FootprintRectanglesHoldTheInfluenceDisc) {
+  const Scene s = lucent::test::manyLightFloor(20);
+  Planner planner(s, PlanDesc{});
+  const Plan& p = planner.update(0);
+  for (int i = 0; i < p.surfaces[0].pass_count; ++i) {
+    const PlannedPass& pass = p.passes[i];
+    EXPECT_TRUE(pass.clipped());
+    const glm::dvec2 extent = pass.hi - pass.lo;
+    EXPECT_LT(extent.x * extent.y, 1.0);
+  }
+  glm::dvec2 lo, hi;
+  EXPECT_TRUE(footprintRect(s.surfaces[0].quad, {0, 0, 0}, 4, lo, hi));
+  EXPECT_NEAR(lo.x, 0.4, 1e-12);
+  EXPECT_NEAR(hi.x, 0.6, 1e-12);
+  EXPECT_FALSE(footprintRect(s.surfaces[0].quad, {100, 0, 0}, 4, lo, hi));
+}
+
+}  // namespace
