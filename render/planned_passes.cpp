@@ -30,11 +30,7 @@ std::uint64_t Renderer::mergeSignature(int s, const Plan& plan, const PlannedPas
   // Everything a merged texture depends on: a change in any re-merges it.
   std::uint64_t h = 1469598103934665603ull;
   const Surface& surface = scene_.surfaces[s];
-  const Material& m = scene_.materials[surface.material];
   hashValue(h, scene_.ambient);
-  hashValue(h, m.base_color);
-  hashValue(h, m.texture.get());
-  hashValue(h, surface.uv_scale);
   hashValue(h, surface.quad);
   for (int k = 0; k < pass.count; ++k) {
     const PlannedLight& pl = plan.lights[pass.first + k];
@@ -66,8 +62,7 @@ Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, 
     m.width = sp.merged_width;
     m.height = sp.merged_height;
     cache_.bindTexture(0, m.texture.id());
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
-                    merged_mipmaps_ ? GL_LINEAR_MIPMAP_NEAREST : GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
@@ -86,15 +81,14 @@ Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, 
     }
     merged_bytes_ += std::size_t(m.width) * m.height * texel;
   }
-  // albedo x (ambient + lights) per texel, exactly as the reference computes
-  // it per pixel, in chunks of the reference's lights per pass.
+  // E = ambient + lights per texel (over the headroom in 8-bit), exactly as
+  // the reference computes it per pixel, in chunks of its lights per pass.
   const bool recording = cache_.recording();
   cache_.setRecording(false);  // a merge is not a frame pass (nor counted as one)
   cache_.bindFramebuffer(m.fbo.id());
   cache_.viewport(0, 0, m.width, m.height);
   cache_.setDepth({false, GL_LESS, false});
   bindGeometry(params_.id());
-  const Surface& surface = scene_.surfaces[s];
   for (int first = 0; first < pass.count; first += lights_per_pass_) {
     const int n = std::min(lights_per_pass_, pass.count - first);
     auto p = program(Kind::merge, n);
@@ -103,19 +97,15 @@ Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, 
     cache_.useProgram((*p)->program.id());
     const glm::vec3 amb = first == 0 ? glm::vec3(scene_.ambient) : glm::vec3(0);
     glUniform3fv((*p)->ambient, 1, glm::value_ptr(amb));
-    glUniform2f((*p)->uv_scale, float(surface.uv_scale.x), float(surface.uv_scale.y));
-    glUniform1i((*p)->texture, 0);
-    bindMaterial(**p, surface.material);
+    glUniform3f((*p)->floor, 0.f, 0.f, 0.f);
+    const float k = merged_half_ ? 1.f : 1.f / RendererDesc::kMergedHeadroom8;
+    glUniform3f((*p)->scale, k, k, k);
     for (int k = 0; k < n; ++k) {
       merge_lights_[k] = plan.lights[pass.first + first + k].light;
       merge_weights_[k] = plan.lights[pass.first + first + k].weight;
     }
     setLightUniforms(**p, merge_lights_.data(), frame, merge_weights_.data());
     drawSurface(s);
-  }
-  if (merged_mipmaps_) {
-    cache_.bindTexture(0, m.texture.id());
-    glGenerateMipmap(GL_TEXTURE_2D);
   }
   m.signature = sig;
   m.valid = true;
@@ -209,24 +199,35 @@ Status Renderer::renderPlanned(Method method, int frame) {
     if (first.method == Method::multi && extent.x * extent.y >= kFoldArea) folded_[s] = sp.first_pass;
   }
 
-  // Base passes: merged textures, else albedo x ambient (and maybe lights).
+  // Base passes: albedo x merged irradiance, else albedo x ambient (and
+  // maybe lights).
   const glm::mat4 vp(camera_.view_proj);
   cache_.setBlend({});
   cache_.setDepth({true, GL_LESS, true});
   auto base = program(Kind::multi, 0);
   if (!base) return base.error();
+  auto draw = program(Kind::merged_draw, 0);
+  if (!draw) return draw.error();
   for (const bool merged : {true, false}) {
-    const SurfaceProgram& p = merged ? unlit_ : **base;
+    const SurfaceProgram& p = merged ? **draw : **base;
     cache_.useProgram(p.program.id());
     glUniformMatrix4fv(p.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
     glUniform1i(p.texture, 0);
-    if (!merged) glUniform3fv(p.ambient, 1, glm::value_ptr(glm::vec3(scene_.ambient)));
-    else glUniform3f(p.base_color, 1.f, 1.f, 1.f);
+    if (merged) {
+      glUniform1i(p.light_texture, 1);
+      glUniform1f(p.headroom, merged_half_ ? 1.f : RendererDesc::kMergedHeadroom8);
+    } else {
+      glUniform3fv(p.ambient, 1, glm::value_ptr(glm::vec3(scene_.ambient)));
+    }
     bindGeometry(merged ? params_.id() : vertices_.id());
     for (int s : draw_order_) {
       if ((plan.surfaces[s].method == Method::merged) != merged || (!merged && folded_[s] >= 0)) continue;
-      if (merged) cache_.bindTexture(0, merged_[s].texture.id());
-      else bindMaterial(p, scene_.surfaces[s].material);
+      if (merged) {
+        cache_.bindTexture(1, merged_[s].texture.id());
+        const glm::dvec2 scale = scene_.surfaces[s].uv_scale;
+        glUniform2f(p.uv_scale, float(scale.x), float(scale.y));
+      }
+      bindMaterial(p, scene_.surfaces[s].material);
       drawSurface(s);
     }
   }

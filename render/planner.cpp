@@ -142,15 +142,10 @@ void Planner::mergedSizes() {
       sp.screen_pixels = 0;
       continue;
     } else {
-      // Texels: the larger of the on-screen size and the albedo texture's
-      // texels across the quad, so the merge keeps the texture's detail.
-      const Surface& surface = scene_.surfaces[s];
-      const Material& mat = scene_.materials[surface.material];
-      const glm::dvec2 tex = mat.texture ? glm::dvec2(mat.texture->width, mat.texture->height) *
-                                               glm::abs(surface.uv_scale)
-                                         : glm::dvec2(0);
-      const double eu = std::max({glm::length(p[1] - p[0]), glm::length(p[2] - p[3]), tex.x});
-      const double ev = std::max({glm::length(p[3] - p[0]), glm::length(p[2] - p[1]), tex.y});
+      // Texels follow the on-screen size (a merged texture holds irradiance,
+      // which is smooth; the albedo keeps its own texture).
+      const double eu = std::max(glm::length(p[1] - p[0]), glm::length(p[2] - p[3]));
+      const double ev = std::max(glm::length(p[3] - p[0]), glm::length(p[2] - p[1]));
       sp.merged_width = pow2Ceil(eu);
       sp.merged_height = pow2Ceil(ev);
       const glm::dvec2 d1 = p[2] - p[0], d2 = p[3] - p[1];

@@ -88,6 +88,8 @@ Result<Renderer::SurfaceProgram> Renderer::makeProgram(const char* vertex, const
   p.maps = glGetUniformLocation(id, "u_maps");
   p.colors = glGetUniformLocation(id, "u_colors");
   p.uv_scale = glGetUniformLocation(id, "u_uv_scale");
+  p.light_texture = glGetUniformLocation(id, "u_light");
+  p.headroom = glGetUniformLocation(id, "u_headroom");
   p.light_count = light_count;
   return p;
 }
@@ -273,7 +275,9 @@ Result<const Renderer::SurfaceProgram*> Renderer::program(Kind kind, int light_c
         return makeProgram("multi.vert.glsl", "multi.frag.glsl", light_count);
       case Kind::merge:
         return makeProgram("surface.vert.glsl", "reference.frag.glsl", light_count,
-                           "#define TEXTURE_SPACE 1\n");
+                           "#define TEXTURE_SPACE 1\n#define LIGHT_PASS 1\n");
+      case Kind::merged_draw:
+        return makeProgram("surface.vert.glsl", "merged.frag.glsl", 0, "#define MERGED_DRAW 1\n");
       case Kind::reference:
         break;
     }

@@ -3,7 +3,6 @@
 // side is built in create() from the CPU scene, so the frame loop neither
 // compiles nor allocates.
 #include <array>
-#include <cstdlib>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -46,11 +45,10 @@ struct RendererDesc {
   int lights_per_pass = 0;
   std::size_t merge_budget_bytes = 0;
   bool clip = true;
-  // Merged textures in RGBA16F where EXT_color_buffer_half_float and
-  // OES_texture_half_float_linear allow. Off by default: a merged texel is
-  // the final colour, clamped to [0, 1], so RGBA8 needs no headroom and
-  // measured as accurate at half the memory (see the issue note).
-  bool merged_f16 = false;
+  // Merged textures (irradiance) in RGBA16F where EXT_color_buffer_half_float
+  // and OES_texture_half_float_linear allow, else RGBA8 holding E / 2.
+  bool merged_f16 = true;
+  static constexpr float kMergedHeadroom8 = 2.f;
   static constexpr int kDefaultTessellation = 8;
 };
 
@@ -107,12 +105,13 @@ class Renderer {
     GLint texgen_s = -1, texgen_t = -1, map = -1, color = -1;  // light maps
     GLint albedo_scale = -1;
     GLint texgen = -1, maps = -1, colors = -1, uv_scale = -1;  // multi, merge
+    GLint light_texture = -1, headroom = -1;                     // merged draw
     int light_count = 0;
   };
   // Programs by variant, compiled on first use and kept (a scene with
   // thousands of lights must not compile a reference pass per 32 of them to
   // render auto).
-  enum class Kind { reference, spot_pass, vertex, multi, merge };
+  enum class Kind { reference, spot_pass, vertex, multi, merge, merged_draw };
 
   Renderer(Display& display, const Scene& scene, RenderTarget target);
   Status init(const RendererDesc& desc);
@@ -222,7 +221,6 @@ class Renderer {
   std::vector<MergedTexture> merged_;
   std::size_t merged_bytes_ = 0;
   bool merged_half_ = false;
-  bool merged_mipmaps_ = std::getenv("LUCENT_MERGED_MIPS") != nullptr;  // measurement only
   int merges_ = 0;
   std::array<int, 32> merge_lights_{};
   std::array<float, 32> merge_weights_{};

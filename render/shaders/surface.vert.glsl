@@ -9,10 +9,14 @@ attribute vec2 a_uv;
 varying highp vec3 v_world;
 varying mediump vec3 v_normal;
 varying highp vec2 v_uv;
-#ifdef TEXTURE_SPACE
-// merged: draws a surface into its own texture. a_uv holds the quad's (a, b)
-// parameters, which become the position; the albedo uv is (a, b) * scale.
+#if defined(TEXTURE_SPACE) || defined(MERGED_DRAW)
+// merged: a_uv holds the quad's (a, b) parameters; the albedo uv is
+// (a, b) * scale. TEXTURE_SPACE draws the surface into its own texture
+// ((a, b) becomes the position); MERGED_DRAW draws it on screen.
 uniform highp vec2 u_uv_scale;
+#endif
+#ifdef MERGED_DRAW
+varying highp vec2 v_ab;
 #endif
 
 void main() {
@@ -21,6 +25,10 @@ void main() {
 #ifdef TEXTURE_SPACE
   v_uv = a_uv * u_uv_scale;
   gl_Position = vec4(a_uv * 2.0 - 1.0, 0.0, 1.0);
+#elif defined(MERGED_DRAW)
+  v_uv = a_uv * u_uv_scale;
+  v_ab = a_uv;
+  gl_Position = u_view_proj * vec4(a_position, 1.0);
 #else
   v_uv = a_uv;
   gl_Position = u_view_proj * vec4(a_position, 1.0);

@@ -47,7 +47,8 @@ TEST_F(LightMaps, AccumulateInverseSquare) {
 }
 
 TEST_F(LightMaps, AccumulateUsesTheHalfFloatLightBufferWhereItCan) {
-  auto r = Renderer::create(display(), load("tests/scenes/lm_floor.json"), test::sized(64, 48));
+  const Scene scene = load("tests/scenes/lm_floor.json");  // outlives the renderer
+  auto r = Renderer::create(display(), scene, test::sized(64, 48));
   ASSERT_TRUE(r.ok());
   const std::size_t before = (*r)->targetBytes();
   ASSERT_TRUE((*r)->render(Method::reference, 0).ok());

@@ -30,22 +30,151 @@ class Planned : public GlTest {
   }
 };
 
-TEST_F(Planned, Survey) {
-  for (const char* file : {"tests/scenes/lm_floor.json", "tests/scenes/lm_room_32.json",
-                           "tests/scenes/lm_room_mixed.json", "tests/scenes/walls.json",
-                           "assets/scenes/demo.json"}) {
-    for (Method m : {Method::multi, Method::merged, Method::automatic, Method::accumulate}) {
-      const test::MethodRun r = run(load(file), m);
-      if (m == Method::merged) {
-        RendererDesc d = test::sized(800, 480);
-        d.merged_f16 = false;
-        test::printRun("  rgba8", run(load(file), m, d));
-      }
-      char what[256];
-      std::snprintf(what, sizeof what, "%s %s", file, methodName(m));
-      test::printRun(what, r);
-    }
+TEST_F(Planned, GoalScenesStayWithinTheTarget) {
+  // The target: 99.9th percentile <= 3 levels against the reference.
+  struct Case {
+    const char* file;
+    Method method;
+    int frame;
+  };
+  for (const Case& c : {Case{"tests/scenes/goal_floor_32.json", Method::automatic, 0},
+                        Case{"tests/scenes/goal_floor_32.json", Method::automatic, 17},
+                        Case{"tests/scenes/goal_floor_32.json", Method::multi, 17},
+                        Case{"tests/scenes/goal_room_static.json", Method::merged, 0},
+                        Case{"tests/scenes/goal_room_static.json", Method::automatic, 0},
+                        Case{"tests/scenes/goal_room_orbit.json", Method::automatic, 33},
+                        Case{"tests/scenes/lm_room_32.json", Method::automatic, 0},
+                        Case{"tests/scenes/lm_room_mixed.json", Method::automatic, 0},
+                        Case{"tests/scenes/walls.json", Method::automatic, 0}}) {
+    const test::MethodRun r = run(load(c.file), c.method, test::sized(800, 480), c.frame);
+    char what[256];
+    std::snprintf(what, sizeof what, "%s %s f%d", c.file, methodName(c.method), c.frame);
+    test::printRun(what, r);
+    EXPECT_LE(r.err.p999, 3) << what;
+    EXPECT_LE(r.err.max, 6) << what;
   }
+}
+
+TEST_F(Planned, AutoPicksPerSurface) {
+  // Static point lights merge; orbiting ones go to multi.
+  const Scene still = load("tests/scenes/goal_room_static.json");  // outlives the renderer
+  auto r = Renderer::create(display(), still, test::sized(400, 240));
+  ASSERT_TRUE(r.ok());
+  ASSERT_TRUE((*r)->render(Method::automatic, 0).ok());
+  for (const SurfacePlan& sp : (*r)->lastPlan()->surfaces) EXPECT_EQ(sp.method, Method::merged);
+  EXPECT_EQ((*r)->frameCounters().passes, 4u) << "one pass per surface";
+  const Scene moving = load("tests/scenes/goal_room_orbit.json");
+  auto o = Renderer::create(display(), moving, test::sized(400, 240));
+  ASSERT_TRUE(o.ok());
+  ASSERT_TRUE((*o)->render(Method::automatic, 0).ok());
+  for (const SurfacePlan& sp : (*o)->lastPlan()->surfaces) EXPECT_EQ(sp.method, Method::multi);
+  EXPECT_EQ((*o)->mergesLastFrame(), 0);
+}
+
+TEST_F(Planned, StaticLightsMergeOnceMovingOnesEveryFrame) {
+  const Scene still = load("tests/scenes/goal_room_static.json");
+  auto r = Renderer::create(display(), still, test::sized(400, 240));
+  ASSERT_TRUE(r.ok());
+  ASSERT_TRUE((*r)->render(Method::merged, 0).ok());
+  EXPECT_EQ((*r)->mergesLastFrame(), 4);
+  const std::uint64_t first_draws = (*r)->frameCounters().draw_calls;
+  for (int f = 1; f < 4; ++f) {
+    ASSERT_TRUE((*r)->render(Method::merged, f).ok());
+    EXPECT_EQ((*r)->mergesLastFrame(), 0) << f;
+  }
+  EXPECT_LT((*r)->frameCounters().draw_calls, first_draws);
+  EXPECT_EQ((*r)->frameCounters().passes, 4u);
+  EXPECT_GT((*r)->mergedBytes(), 0u);
+  EXPECT_LE((*r)->mergedBytes(), kDefaultMergeBudgetBytes);
+
+  const Scene moving = load("tests/scenes/goal_room_orbit.json");
+  auto m = Renderer::create(display(), moving, test::sized(400, 240));
+  ASSERT_TRUE(m.ok());
+  for (int f = 0; f < 3; ++f) {
+    ASSERT_TRUE((*m)->render(Method::merged, f).ok());
+    EXPECT_EQ((*m)->mergesLastFrame(), 4) << f;
+  }
+  // A colour change re-merges what that light reaches.
+  Scene changed = still;
+  auto c = Renderer::create(display(), changed, test::sized(400, 240));
+  ASSERT_TRUE(c.ok());
+  ASSERT_TRUE((*c)->render(Method::merged, 0).ok());
+  changed.lights[1].color *= 0.5;
+  ASSERT_TRUE((*c)->render(Method::merged, 1).ok());
+  EXPECT_GT((*c)->mergesLastFrame(), 0);
+}
+
+TEST_F(Planned, OverTheMergeBudgetSurfacesFallBackToMulti) {
+  const Scene s = load("tests/scenes/goal_room_static.json");
+  RendererDesc d = test::sized(800, 480);
+  d.merge_budget_bytes = 1u << 20;
+  const test::MethodRun r = run(s, Method::merged, d);
+  test::printRun("merged, 1 MiB budget", r);
+  EXPECT_LE(r.err.p999, 3);
+  auto rr = Renderer::create(display(), s, d);
+  ASSERT_TRUE(rr.ok());
+  ASSERT_TRUE((*rr)->render(Method::merged, 0).ok());
+  int merged = 0, multi = 0;
+  for (const SurfacePlan& sp : (*rr)->lastPlan()->surfaces)
+    (sp.method == Method::merged ? merged : multi) += 1;
+  EXPECT_GT(merged, 0);
+  EXPECT_GT(multi, 0);
+  EXPECT_LE((*rr)->mergedBytes(), d.merge_budget_bytes);
+}
+
+TEST_F(Planned, FootprintClippingShadesFewerFragments) {
+  const Scene s = load("tests/scenes/goal_floor_32.json");
+  for (Method m : {Method::multi, Method::accumulate}) {
+    RendererDesc whole = test::sized(800, 480);
+    whole.clip = false;
+    const test::MethodRun clipped = run(s, m), full = run(s, m, whole);
+    std::printf("%s fragments: clipped %llu, whole surfaces %llu\n", methodName(m),
+                (unsigned long long)clipped.fragments, (unsigned long long)full.fragments);
+    EXPECT_LT(clipped.fragments, full.fragments) << methodName(m);
+    if (m == Method::accumulate) {
+      EXPECT_LT(clipped.fragments * 4, full.fragments) << "one light a pass";
+    }
+    EXPECT_LE(clipped.err.p999, 3) << methodName(m);
+    EXPECT_LE(clipped.err.max, full.err.max + 1) << methodName(m) << ": clipping must not cost accuracy";
+  }
+}
+
+TEST_F(Planned, MultiAppliesUpToSevenLightsAPass) {
+  const Scene s = load("tests/scenes/lm_room_32.json");
+  for (int k : {1, 3, 7}) {
+    RendererDesc d = test::sized(400, 240);
+    d.lights_per_pass = k;
+    d.budget = 64;
+    const test::MethodRun r = run(s, Method::multi, d);
+    char what[64];
+    std::snprintf(what, sizeof what, "lm_room_32 multi K=%d", k);
+    test::printRun(what, r);
+    // Fewer lights a pass means more 8-bit roundings in the framebuffer.
+    EXPECT_LE(r.err.p999, k == 7 ? 3 : 8) << k;
+    auto rr = Renderer::create(display(), s, d);
+    ASSERT_TRUE(rr.ok());
+    ASSERT_TRUE((*rr)->render(Method::multi, 0).ok());
+    const Plan& p = *(*rr)->lastPlan();
+    for (const PlannedPass& pass : p.passes) EXPECT_LE(pass.count, k);
+    EXPECT_EQ(p.totals.faded, 0);
+  }
+}
+
+TEST_F(Planned, ManyLightsFadeWithinTheReportedBound) {
+  // 2000 lights on one floor, budget 8 x 7: most fade; the image stays within
+  // the plan's bound of the reference (plus a level of rounding per pass).
+  const Scene s = test::manyLightFloor(2000, 0.004);
+  RendererDesc d = test::sized(200, 120);
+  const test::MethodRun r = run(s, Method::automatic, d);
+  auto rr = Renderer::create(display(), s, d);
+  ASSERT_TRUE(rr.ok());
+  ASSERT_TRUE((*rr)->render(Method::automatic, 0).ok());
+  const Plan& p = *(*rr)->lastPlan();
+  std::printf("2000 lights: max %d p99.9 %d, bound %.1f levels, %d faded, %d passes\n", r.err.max,
+              r.err.p999, p.totals.max_error_bound, p.totals.faded, p.totals.passes);
+  EXPECT_GT(p.totals.faded, 1000);
+  EXPECT_LE(p.surfaces[0].pass_count, kDefaultBudget);
+  EXPECT_LE(r.err.max, p.totals.max_error_bound + kDefaultBudget);
 }
 
 }  // namespace

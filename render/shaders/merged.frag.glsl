@@ -1,0 +1,22 @@
+#version 100
+// merged: one pass per surface. The surface's merged texture holds its
+// irradiance E = ambient + lights (divided by the headroom in 8-bit); the
+// albedo comes from its own texture, so its detail is never resampled.
+precision mediump float;
+uniform vec3 u_base_color;
+uniform sampler2D u_texture;
+uniform sampler2D u_light;    // merged E / headroom, over the quad's (a, b)
+uniform float u_headroom;
+#ifdef GL_FRAGMENT_PRECISION_HIGH
+varying highp vec2 v_uv;
+varying highp vec2 v_ab;
+#else
+varying mediump vec2 v_uv;
+varying mediump vec2 v_ab;
+#endif
+
+void main() {
+  vec3 albedo = u_base_color * texture2D(u_texture, v_uv).rgb;
+  vec3 e = texture2D(u_light, v_ab).rgb * u_headroom;
+  gl_FragColor = vec4(albedo * e, 1.0);
+}
