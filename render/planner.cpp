@@ -97,7 +97,13 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
   if (desc_.merged_texel_bytes <= 0) desc_.merged_texel_bytes = 4;
   camera_ = cameraMatrices(scene.camera, desc_.width, desc_.height);
   eps_ = negligibleFor(scene.lights.size());
-  for (const Surface& s : scene.surfaces) frames_.push_back(surfaceFrame(s.quad));
+  for (const Surface& s : scene.surfaces) {
+    frames_.push_back(surfaceFrame(s.quad));
+    inv_gram_.push_back(quadParams(s.quad).inv_gram);
+    const glm::dvec3 c = s.quad.origin + 0.5 * (s.quad.u + s.quad.v);
+    bounds_.emplace_back(c, std::max(glm::length(0.5 * (s.quad.u + s.quad.v)),
+                                     glm::length(0.5 * (s.quad.u - s.quad.v))));
+  }
   for (const Light& l : scene.lights) reach_.push_back(influenceRadius(l, eps_));
   position_.resize(scene.lights.size());
   candidates_.reserve(scene.lights.size());
@@ -192,7 +198,7 @@ void Planner::planSurface(int s) {
   const Surface& surface = scene_.surfaces[s];
   const Quad& quad = surface.quad;
   const SurfaceFrame& f = frames_[s];
-  const QuadParams qp = quadParams(quad);
+  const QuadParams qp{inv_gram_[s]};
   const glm::dvec2 radius_scale(std::sqrt(std::max(qp.inv_gram[0][0], 0.0)),
                                 std::sqrt(std::max(qp.inv_gram[1][1], 0.0)));
   SurfacePlan& sp = plan_.surfaces[s];
@@ -203,29 +209,42 @@ void Planner::planSurface(int s) {
   // Gather: lights in front of the plane whose influence sphere meets the quad.
   double left_out = 0;  // irradiance the plan leaves out, at most
   candidates_.clear();
+  const glm::dvec3 centre = bounds_[s].first;
+  const double bound_radius = bounds_[s].second;
   for (size_t l = 0; l < scene_.lights.size(); ++l) {
-    const Light& light = scene_.lights[l];
     const glm::dvec3& L = position_[l];
     const double h = glm::dot(f.n, L - f.origin);
     if (!(h > kMinHeight) || !std::isfinite(h)) continue;  // faces away: lights nothing
+    // Past its reach from the quad's bounding sphere: below the cut-off
+    // everywhere on the quad (at most eps each).
+    const double reach = reach_[l];
+    const glm::dvec3 to_centre = L - centre;
+    const double limit = reach + bound_radius;
+    if (glm::dot(to_centre, to_centre) > limit * limit) {
+      left_out += eps_;
+      continue;
+    }
+    const Light& light = scene_.lights[l];
     const glm::dvec2 ab = paramsOf(quad, qp, L);
     const glm::dvec2 near = glm::clamp(ab, 0.0, 1.0);
     const double d = glm::length(L - (quad.origin + near.x * quad.u + near.y * quad.v));
-    const double peak = peakOnQuad(light, L, quad, f);
-    if (peak <= 0) continue;
-    if (!(d <= reach_[l])) {  // below the cut-off everywhere on the quad
-      left_out += peak;
+    if (!(d <= reach)) {
+      left_out += eps_;
       continue;
     }
+    const glm::dvec3 k = light.attenuation;
+    const double att = k.x + k.y * d + k.z * d * d;
+    const double c = std::max({light.color.r, light.color.g, light.color.b});
+    if (!(att > 0) || c <= 0) continue;
+    const double peak = c * (h / std::max(d, h)) / att;
     // Footprint: the disc where the influence sphere cuts the plane.
-    const double r = std::isfinite(reach_[l]) ? std::sqrt(std::max(reach_[l] * reach_[l] - h * h, 0.0))
-                                              : 1e30;
-    Candidate c;
-    c.light = int(l);
-    c.peak = peak;
-    c.lo = glm::clamp(ab - r * radius_scale, 0.0, 1.0);
-    c.hi = glm::clamp(ab + r * radius_scale, 0.0, 1.0);
-    candidates_.push_back(c);
+    const double r = std::isfinite(reach) ? std::sqrt(std::max(reach * reach - h * h, 0.0)) : 1e30;
+    Candidate cand;
+    cand.light = int(l);
+    cand.peak = peak;
+    cand.lo = glm::clamp(ab - r * radius_scale, 0.0, 1.0);
+    cand.hi = glm::clamp(ab + r * radius_scale, 0.0, 1.0);
+    candidates_.push_back(cand);
     left_out += eps_;  // the tail past the cut-off
   }
   sp.reaching = int(candidates_.size());
@@ -263,7 +282,7 @@ void Planner::planSurface(int s) {
   int points = 0, spots = 0;
   double threshold = 0;  // peak of the first light left out
   group_.clear();
-  for (const Candidate& c : candidates_) {
+  for (Candidate& c : candidates_) {
     if (c.light < 0) continue;
     const bool spot = scene_.lights[c.light].type == LightType::spot;
     const int p = points + (spot ? 0 : 1), q = spots + (spot ? 1 : 0);
@@ -273,6 +292,7 @@ void Planner::planSurface(int s) {
     }
     points = p, spots = q;
     group_.push_back(int(&c - candidates_.data()));
+    c.in = true;
   }
   // Fade: weight 0 at the threshold, 1 from (1 + band) x threshold; it is a
   // continuous function of continuously moving peaks, so nothing pops.
@@ -282,8 +302,7 @@ void Planner::planSurface(int s) {
   };
   for (const Candidate& c : candidates_) {
     if (c.light < 0) continue;
-    const bool in = std::find(group_.begin(), group_.end(), int(&c - candidates_.data())) != group_.end();
-    const double w = in ? weightOf(c.peak) : 0.0;
+    const double w = c.in ? weightOf(c.peak) : 0.0;
     if (w < 1) {
       plan_.faded.push_back(c.light);
       left_out += (1 - w) * c.peak;
@@ -297,12 +316,13 @@ void Planner::planSurface(int s) {
     keys_.clear();
     std::vector<int>& idx = group_;
     const auto isSpot = [&](int i) { return scene_.lights[candidates_[i].light].type == LightType::spot; };
-    auto mid = std::stable_partition(idx.begin(), idx.end(), [&](int i) { return isSpot(i) == spot; });
+    auto mid = std::partition(idx.begin(), idx.end(), [&](int i) { return isSpot(i) == spot; });
+    for (auto it = idx.begin(); it != mid; ++it)
+      candidates_[*it].key = mortonKey(0.5 * (candidates_[*it].lo + candidates_[*it].hi));
     std::sort(idx.begin(), mid, [&](int a, int b) {
       const Candidate& ca = candidates_[a];
       const Candidate& cb = candidates_[b];
-      const std::uint32_t ka = mortonKey(0.5 * (ca.lo + ca.hi)), kb = mortonKey(0.5 * (cb.lo + cb.hi));
-      return ka != kb ? ka < kb : ca.light < cb.light;
+      return ca.key != cb.key ? ca.key < cb.key : ca.light < cb.light;
     });
     const int n = int(mid - idx.begin()), per = spot ? R : K;
     for (int first = 0; first < n; first += per) {

@@ -7,6 +7,7 @@
 // surface's error bound.
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -114,6 +115,8 @@ class Planner {
     int light = 0;
     double peak = 0;
     glm::dvec2 lo{0}, hi{1};  // footprint in (a, b)
+    bool in = false;          // within the budget
+    std::uint32_t key = 0;    // Morton order of the footprint centre
   };
   void planSurface(int s);
   void mergedSizes();
@@ -122,6 +125,8 @@ class Planner {
   PlanDesc desc_;
   CameraMatrices camera_;
   std::vector<SurfaceFrame> frames_;
+  std::vector<glm::dmat2> inv_gram_;  // per quad: (a, b) from dots with u, v
+  std::vector<std::pair<glm::dvec3, double>> bounds_;  // bounding sphere per quad
   std::vector<double> reach_;       // influence radius per light
   std::vector<glm::dvec3> position_;  // per light, this frame
   std::vector<Candidate> candidates_;

@@ -54,6 +54,8 @@ struct RendererDesc {
 
 class Renderer {
  public:
+  // `scene` is kept by reference and must outlive the renderer; edits to it
+  // between frames (light colours, positions) are seen by the next frame.
   static Result<std::unique_ptr<Renderer>> create(Display& display, const Scene& scene,
                                                   const RendererDesc& desc = {});
   ~Renderer();

@@ -48,3 +48,19 @@ lucent_test(gl_tests gl
   gl/light_map_test.cpp
   gl/texgen_gl_test.cpp
   gl/planned_test.cpp)
+
+# Benchmarks (Google Benchmark; native builds, where Debian's package is).
+# ctest runs each once, briefly, so they keep building and running; the
+# figures come from running them by hand (see the README).
+find_package(benchmark QUIET)
+if(benchmark_FOUND AND NOT CMAKE_CROSSCOMPILING)
+  add_executable(planner_bench bench/planner_bench.cpp)
+  target_link_libraries(planner_bench PRIVATE lucent benchmark::benchmark)
+  add_executable(frame_bench bench/frame_bench.cpp)
+  target_link_libraries(frame_bench PRIVATE lucent benchmark::benchmark)
+  target_compile_definitions(frame_bench PRIVATE LUCENT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_test(NAME Bench.PlannerRuns COMMAND planner_bench --benchmark_min_time=0.001)
+  add_test(NAME Bench.FramesRun COMMAND frame_bench --benchmark_min_time=0.001
+           --benchmark_filter=goal_room_static)
+  set_tests_properties(Bench.PlannerRuns Bench.FramesRun PROPERTIES LABELS bench TIMEOUT 300)
+endif()

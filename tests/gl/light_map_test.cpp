@@ -313,7 +313,8 @@ TEST_F(LightMapEdges, EightBitFallback) {
   ::unsetenv("LUCENT_DISABLE_EXTENSIONS");
   ASSERT_TRUE(other.ok()) << other.error().message;
   {
-    auto probe = Renderer::create(**other, load("tests/scenes/lm_floor.json"), test::sized(64, 48));
+    const Scene floor = load("tests/scenes/lm_floor.json");  // outlives the renderer
+    auto probe = Renderer::create(**other, floor, test::sized(64, 48));
     ASSERT_TRUE(probe.ok());
     ASSERT_TRUE((*probe)->render(Method::accumulate, 0).ok());
     EXPECT_FALSE((*probe)->usesLightBuffer());

@@ -62,9 +62,10 @@ TEST(Planner, NoLightNoPassAndUnreachedLightsCostNothing) {
   const Plan& p = planner.update(0);
   EXPECT_EQ(p.totals.passes, 0);
   EXPECT_EQ(p.totals.lights_planned, 0);
-  // Its contribution stays in the bound: far below a level.
+  // Past its reach it is below the cut-off (half a level) everywhere, which
+  // the bound carries.
   EXPECT_GT(p.surfaces[0].error_bound, 0);
-  EXPECT_LT(p.surfaces[0].error_bound, 0.5);
+  EXPECT_LE(p.surfaces[0].error_bound, 0.5);
 }
 
 TEST(Planner, TheBudgetIsRespectedAndWhatItDropsIsBounded) {
