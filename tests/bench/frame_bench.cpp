@@ -40,8 +40,9 @@ const Scene& scene(const std::string& name) {
   return it->second;
 }
 
-void BM_Frame(benchmark::State& state, const char* name, Method method) {
+void BM_Frame(benchmark::State& state, const char* name, Method method, bool merged_f16 = true) {
   RendererDesc d;
+  d.merged_f16 = merged_f16;
   d.width = 800;
   d.height = 480;
   auto r = Renderer::create(display(), scene(name), d);
@@ -69,6 +70,8 @@ LUCENT_FRAME(goal_floor_32, multi);
 LUCENT_FRAME(goal_floor_32, accumulate);
 LUCENT_FRAME(goal_room_static, unlit);
 LUCENT_FRAME(goal_room_static, merged);
+BENCHMARK_CAPTURE(BM_Frame, goal_room_static_merged_rgba8, "goal_room_static", Method::merged, false)
+    ->Unit(benchmark::kMillisecond);
 LUCENT_FRAME(goal_room_static, reference);
 LUCENT_FRAME(goal_room_orbit, reference);
 LUCENT_FRAME(goal_room_orbit, automatic);
