@@ -54,20 +54,22 @@ Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, 
   const std::uint64_t sig = mergeSignature(s, plan, pass, frame);
   if (m.valid && m.signature == sig && m.width == sp.merged_width && m.height == sp.merged_height)
     return {};
-  if (!m.texture || m.width != sp.merged_width || m.height != sp.merged_height) {
-    const std::size_t texel = merged_half_ ? 8 : 4;
-    merged_bytes_ -= std::size_t(m.width) * m.height * texel;
+  if (!m.texture || m.width != sp.merged_width || m.height != sp.merged_height || m.albedo != sp.merged_albedo) {
+    merged_bytes_ -= m.bytes;
     m = {};
     m.texture = genTexture();
     m.width = sp.merged_width;
     m.height = sp.merged_height;
+    m.albedo = sp.merged_albedo;
+    const bool half = merged_half_;
+    m.half = half;
     cache_.bindTexture(0, m.texture.id());
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, m.width, m.height, 0, GL_RGBA,
-                 merged_half_ ? GLenum(GL_HALF_FLOAT_OES) : GLenum(GL_UNSIGNED_BYTE), nullptr);
+                 half ? GLenum(GL_HALF_FLOAT_OES) : GLenum(GL_UNSIGNED_BYTE), nullptr);
     m.fbo = genFramebuffer();
     cache_.bindFramebuffer(m.fbo.id());
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m.texture.id(), 0);
@@ -79,10 +81,11 @@ Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, 
                            std::to_string(sp.merged_height) + " merged texture (GL error 0x" +
                            std::to_string(e) + ")");
     }
-    merged_bytes_ += std::size_t(m.width) * m.height * texel;
+    m.bytes = std::size_t(m.width) * m.height * (half ? 8 : 4);
+    merged_bytes_ += m.bytes;
   }
-  // E = ambient + lights per texel (over the headroom in 8-bit), exactly as
-  // the reference computes it per pixel, in chunks of its lights per pass.
+  // albedo x E, or E (over the headroom in 8-bit), per texel exactly as the
+  // reference computes it per pixel, in chunks of its lights per pass.
   const bool recording = cache_.recording();
   cache_.setRecording(false);  // a merge is not a frame pass (nor counted as one)
   cache_.bindFramebuffer(m.fbo.id());
@@ -91,15 +94,26 @@ Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, 
   bindGeometry(params_.id());
   for (int first = 0; first < pass.count; first += lights_per_pass_) {
     const int n = std::min(lights_per_pass_, pass.count - first);
-    auto p = program(Kind::merge, n);
+    auto p = program(m.albedo ? Kind::merge_albedo : Kind::merge_irradiance, n);
     if (!p) return p.error();
     cache_.setBlend(first == 0 ? BlendState{} : BlendState{true, GL_ONE, GL_ONE});
     cache_.useProgram((*p)->program.id());
     const glm::vec3 amb = first == 0 ? glm::vec3(scene_.ambient) : glm::vec3(0);
     glUniform3fv((*p)->ambient, 1, glm::value_ptr(amb));
-    glUniform3f((*p)->floor, 0.f, 0.f, 0.f);
-    const float k = merged_half_ ? 1.f : 1.f / RendererDesc::kMergedHeadroom8;
-    glUniform3f((*p)->scale, k, k, k);
+    const Quad& quad = scene_.surfaces[s].quad;
+    glUniform2f((*p)->border, 1.f / float(m.width - 2), 1.f / float(m.height - 2));
+    glUniform3fv((*p)->edge_u, 1, glm::value_ptr(glm::vec3(quad.u)));
+    glUniform3fv((*p)->edge_v, 1, glm::value_ptr(glm::vec3(quad.v)));
+    glUniform2f((*p)->uv_scale, float(scene_.surfaces[s].uv_scale.x), float(scene_.surfaces[s].uv_scale.y));
+    const float k = m.half ? 1.f : 1.f / RendererDesc::kMergedHeadroom8;
+    if (m.albedo) {
+      glUniform1i((*p)->texture, 0);
+      glUniform1f((*p)->out_scale, k);
+      bindMaterial(**p, scene_.surfaces[s].material);
+    } else {
+      glUniform3f((*p)->floor, 0.f, 0.f, 0.f);
+      glUniform3f((*p)->scale, k, k, k);
+    }
     for (int k = 0; k < n; ++k) {
       merge_lights_[k] = plan.lights[pass.first + first + k].light;
       merge_weights_[k] = plan.lights[pass.first + first + k].weight;
@@ -140,12 +154,10 @@ Status Renderer::setupMultiPass(int s, const Plan& plan, const PlannedPass& pass
     std::memcpy(&multi_texgen_[8 * k], glm::value_ptr(glm::vec4(tg.row_s)), 4 * sizeof(float));
     std::memcpy(&multi_texgen_[8 * k + 4], glm::value_ptr(glm::vec4(tg.row_t)), 4 * sizeof(float));
     std::memcpy(&multi_colors_[3 * k], glm::value_ptr(color), 3 * sizeof(float));
-    multi_units_[k] = 1 + k;
     cache_.bindTexture(1 + k, map ? map->texture.id() : white_.id());
   }
   glUniform4fv(prog.texgen, 2 * pass.count, multi_texgen_.data());
   glUniform3fv(prog.colors, pass.count, multi_colors_.data());
-  glUniform1iv(prog.maps, pass.count, multi_units_.data());
   return {};
 }
 
@@ -208,35 +220,44 @@ Status Renderer::renderPlanned(Method method, int frame) {
   if (!base) return base.error();
   auto draw = program(Kind::merged_draw, 0);
   if (!draw) return draw.error();
-  for (const bool merged : {true, false}) {
-    const SurfaceProgram& p = merged ? **draw : **base;
+  auto baked = program(Kind::merged_baked, 0);
+  if (!baked) return baked.error();
+  enum class Base { baked, irradiance, ambient };
+  for (const Base kind : {Base::baked, Base::irradiance, Base::ambient}) {
+    const SurfaceProgram& p = kind == Base::baked ? **baked : kind == Base::irradiance ? **draw : **base;
     cache_.useProgram(p.program.id());
     glUniformMatrix4fv(p.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
     glUniform1i(p.texture, 0);
-    if (merged) {
+    if (kind != Base::ambient) {
       glUniform1i(p.light_texture, 1);
-      glUniform1f(p.headroom, merged_half_ ? 1.f : RendererDesc::kMergedHeadroom8);
     } else {
       glUniform3fv(p.ambient, 1, glm::value_ptr(glm::vec3(scene_.ambient)));
     }
-    bindGeometry(merged ? params_.id() : vertices_.id());
+    bindGeometry(kind != Base::ambient ? params_.id() : vertices_.id());
     for (int s : draw_order_) {
-      if ((plan.surfaces[s].method == Method::merged) != merged || (!merged && folded_[s] >= 0)) continue;
-      if (merged) {
-        cache_.bindTexture(1, merged_[s].texture.id());
+      const bool merged = plan.surfaces[s].method == Method::merged;
+      const Base is = !merged ? Base::ambient : merged_[s].albedo ? Base::baked : Base::irradiance;
+      if (is != kind || (kind == Base::ambient && folded_[s] >= 0)) continue;
+      if (kind != Base::ambient) {
+        const MergedTexture& m = merged_[s];
+        cache_.bindTexture(1, m.texture.id());
+        glUniform1f(p.headroom, m.half ? 1.f : RendererDesc::kMergedHeadroom8);
         const glm::dvec2 scale = scene_.surfaces[s].uv_scale;
         glUniform2f(p.uv_scale, float(scale.x), float(scale.y));
+        // (a, b) -> the texels inside the one-texel ring.
+        const float w = float(m.width), h = float(m.height);
+        glUniform4f(p.ab_map, (w - 2) / w, (h - 2) / h, 1 / w, 1 / h);
       }
-      bindMaterial(p, scene_.surfaces[s].material);
+      if (kind != Base::baked) bindMaterial(p, scene_.surfaces[s].material);
       drawSurface(s);
     }
   }
+  bindGeometry(vertices_.id());
   for (int s : draw_order_) {
     if (folded_[s] < 0) continue;
     if (Status st = setupMultiPass(s, plan, plan.passes[folded_[s]], frame, true); !st) return st;
     drawSurface(s);
   }
-  bindGeometry(vertices_.id());
 
   // Light passes, added on top.
   cache_.setBlend({true, GL_ONE, GL_ONE});

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "render/light_math.hpp"
 
@@ -13,6 +14,9 @@ namespace {
 // surface's lights are ranked with its moving ones instead.
 constexpr int kMaxMergedLights = 256;
 constexpr int kMinMergedSize = 8, kMaxMergedSize = 1024;
+// Measured on goal_room_static: 8 a height gave max 8 levels, 16 max 4,
+// 32 max 2 (p99.9 1).
+constexpr double kTexelsPerHeight = 32;
 // A light ranked past the budget has weight 0; lights above it reach full
 // weight once their peak is (1 + kFadeBand) times the first excluded one's.
 constexpr double kFadeBand = 1.0;
@@ -104,15 +108,40 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
     bounds_.emplace_back(c, std::max(glm::length(0.5 * (s.quad.u + s.quad.v)),
                                      glm::length(0.5 * (s.quad.u - s.quad.v))));
   }
-  for (const Light& l : scene.lights) reach_.push_back(influenceRadius(l, eps_));
+  for (const Light& l : scene.lights) {
+    reach_.push_back(influenceRadius(l, eps_));
+    color_max_.push_back(std::max({l.color.r, l.color.g, l.color.b}));
+  }
   position_.resize(scene.lights.size());
   candidates_.reserve(scene.lights.size());
   group_.reserve(scene.lights.size());
-  keys_.reserve(scene.lights.size());
   plan_.surfaces.resize(scene.surfaces.size());
   plan_.budget = desc_.budget;
   plan_.lights_per_pass = desc_.lights_per_pass;
   mergedSizes();
+}
+
+double Planner::minMergedHeight(int s) const {
+  // The lowest height over the surface of any light it would merge, over
+  // the light's whole orbit (sampled).
+  constexpr int kOrbitSamples = 32;
+  const SurfaceFrame& f = frames_[s];
+  double h_min = std::numeric_limits<double>::infinity();
+  for (size_t l = 0; l < scene_.lights.size(); ++l) {
+    const Light& light = scene_.lights[l];
+    const bool still = light.is_static && !light.orbit.enabled && light.type == LightType::point;
+    if (desc_.method != Method::merged && !still) continue;
+    const int samples = light.orbit.enabled ? kOrbitSamples : 1;
+    for (int k = 0; k < samples; ++k) {
+      const glm::dvec3 L =
+          light.orbit.enabled ? lightPositionAt(light, int(std::lround(k * light.orbit.period_frames / samples)))
+                              : light.position;
+      const double h = glm::dot(f.n, L - f.origin);
+      if (h > kMinHeight && std::isfinite(h) && glm::length(L - centreOf(s)) <= reach_[l] + bounds_[s].second)
+        h_min = std::min(h_min, h);
+    }
+  }
+  return h_min;
 }
 
 void Planner::mergedSizes() {
@@ -141,28 +170,42 @@ void Planner::mergedSizes() {
     SurfacePlan& sp = plan_.surfaces[s];
     if (behind) {
       // Crossing the camera plane: as large as it can be.
-      sp.merged_width = sp.merged_height = kMaxMergedSize;
+      sp.merged_width = sp.merged_height = kMaxMergedSize + 2;
       sp.screen_pixels = double(desc_.width) * desc_.height;
     } else if (left == 4 || right == 4 || below == 4 || above == 4) {
       sp.merged_width = sp.merged_height = 0;  // off screen: never merged
       sp.screen_pixels = 0;
       continue;
     } else {
-      // Texels follow the on-screen size (a merged texture holds irradiance,
-      // which is smooth; the albedo keeps its own texture).
+      // What a merged texture holds and how many texels (see SurfacePlan).
       const double eu = std::max(glm::length(p[1] - p[0]), glm::length(p[2] - p[3]));
       const double ev = std::max(glm::length(p[3] - p[0]), glm::length(p[2] - p[1]));
-      sp.merged_width = pow2Ceil(eu);
-      sp.merged_height = pow2Ceil(ev);
+      const Surface& surface = scene_.surfaces[s];
+      const Material& mat = scene_.materials[surface.material];
+      const glm::dvec2 scale = surface.uv_scale;
+      const auto whole = [](double v) { return v >= 1 && std::abs(v - std::round(v)) < 1e-9; };
+      sp.merged_albedo = false;
+      if (mat.texture && whole(scale.x) && whole(scale.y) &&
+          mat.texture->width * scale.x <= kMaxMergedSize && mat.texture->height * scale.y <= kMaxMergedSize) {
+        // One texel per albedo texel, centres aligned: bilinear of the merge
+        // is bilinear of the albedo times (smooth) E.
+        sp.merged_albedo = true;
+        sp.merged_width = int(mat.texture->width * std::round(scale.x)) + 2;
+        sp.merged_height = int(mat.texture->height * std::round(scale.y)) + 2;
+      } else {
+        // E is smooth on the scale of the lights' heights h: a texel of
+        // h / kTexelsPerHeight, never finer than the screen.
+        const double texel = minMergedHeight(int(s)) / kTexelsPerHeight;
+        sp.merged_albedo = !mat.texture;  // base colour x E: still one fetch
+        sp.merged_width = pow2Ceil(std::min(eu, glm::length(q.u) / texel)) + 2;
+        sp.merged_height = pow2Ceil(std::min(ev, glm::length(q.v) / texel)) + 2;
+      }
       const glm::dvec2 d1 = p[2] - p[0], d2 = p[3] - p[1];
       sp.screen_pixels = std::min(0.5 * std::abs(d1.x * d2.y - d1.y * d2.x), double(desc_.width) * desc_.height);
     }
     by_size_.push_back(int(s));
   }
-  auto bytes = [&](int s) {
-    return std::size_t(plan_.surfaces[s].merged_width) * plan_.surfaces[s].merged_height *
-           desc_.merged_texel_bytes;
-  };
+  auto bytes = [&](int s) { return mergedBytes(plan_.surfaces[s]); };
   std::stable_sort(by_size_.begin(), by_size_.end(), [&](int a, int b) { return bytes(a) < bytes(b); });
   std::size_t total = 0;
   for (int s : by_size_) {
@@ -186,8 +229,7 @@ const Plan& Planner::update(int frame) {
     plan_.totals.max_error_bound = std::max(plan_.totals.max_error_bound, sp.error_bound);
     if (sp.method == Method::merged) {
       ++plan_.totals.merged_surfaces;
-      plan_.totals.merged_bytes +=
-          std::size_t(sp.merged_width) * sp.merged_height * desc_.merged_texel_bytes;
+      plan_.totals.merged_bytes += mergedBytes(sp);
     }
   }
   plan_.totals.lights_planned = int(plan_.lights.size());
@@ -234,24 +276,39 @@ void Planner::planSurface(int s) {
     }
     const glm::dvec3 k = light.attenuation;
     const double att = k.x + k.y * d + k.z * d * d;
-    const double c = std::max({light.color.r, light.color.g, light.color.b});
+    const double c = color_max_[l];
     if (!(att > 0) || c <= 0) continue;
     const double peak = c * (h / std::max(d, h)) / att;
-    // Footprint: the disc where the influence sphere cuts the plane.
-    const double r = std::isfinite(reach) ? std::sqrt(std::max(reach * reach - h * h, 0.0)) : 1e30;
-    Candidate cand;
+    Candidate& cand = candidates_.emplace_back();
     cand.light = int(l);
     cand.peak = peak;
-    cand.lo = glm::clamp(ab - r * radius_scale, 0.0, 1.0);
-    cand.hi = glm::clamp(ab + r * radius_scale, 0.0, 1.0);
-    candidates_.push_back(cand);
+    cand.ab = ab;
+    cand.h = h;
     left_out += eps_;  // the tail past the cut-off
   }
+  // Footprints (only now, for the lights that reach): the disc where the
+  // influence sphere cuts the plane, as a rectangle of (a, b).
+  for (Candidate& cand : candidates_) {
+    const double reach = reach_[cand.light];
+    const double r = std::isfinite(reach) ? std::sqrt(std::max(reach * reach - cand.h * cand.h, 0.0)) : 1e30;
+    cand.lo = glm::clamp(cand.ab - r * radius_scale, 0.0, 1.0);
+    cand.hi = glm::clamp(cand.ab + r * radius_scale, 0.0, 1.0);
+    cand.key = mortonKey(0.5 * (cand.lo + cand.hi));
+  }
   sp.reaching = int(candidates_.size());
-  // Rank: brightest first; ties by index, so the order is stable.
-  std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) {
-    return a.peak != b.peak ? a.peak > b.peak : a.light < b.light;
-  });
+  // Rank: brightest first; ties by index, so the order is stable. When all
+  // of them fit the budget the rank changes nothing, so it is skipped.
+  int spot_count = 0;
+  for (const Candidate& c : candidates_) spot_count += scene_.lights[c.light].type == LightType::spot;
+  {
+    const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
+    const int points = int(candidates_.size()) - spot_count;
+    const bool all_fit = (points + K - 1) / K + (spot_count + R - 1) / R <= desc_.budget - 1;
+    if (!all_fit || merge_ok_[s])
+      std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) {
+        return a.peak != b.peak ? a.peak > b.peak : a.light < b.light;
+      });
+  }
 
   // Merge: static lights in auto, every light in merged, within the budgets.
   const bool can_merge = merge_ok_[s] && desc_.method != Method::multi;
@@ -313,12 +370,10 @@ void Planner::planSurface(int s) {
   // Pack points into multi passes of K, spots into reference passes of R,
   // neighbours together (Morton order of the footprint centre).
   for (const bool spot : {false, true}) {
-    keys_.clear();
     std::vector<int>& idx = group_;
     const auto isSpot = [&](int i) { return scene_.lights[candidates_[i].light].type == LightType::spot; };
-    auto mid = std::partition(idx.begin(), idx.end(), [&](int i) { return isSpot(i) == spot; });
-    for (auto it = idx.begin(); it != mid; ++it)
-      candidates_[*it].key = mortonKey(0.5 * (candidates_[*it].lo + candidates_[*it].hi));
+    auto mid = spot_count == 0 ? (spot ? idx.begin() : idx.end())
+                               : std::partition(idx.begin(), idx.end(), [&](int i) { return isSpot(i) == spot; });
     std::sort(idx.begin(), mid, [&](int a, int b) {
       const Candidate& ca = candidates_[a];
       const Candidate& cb = candidates_[b];

@@ -65,7 +65,15 @@ struct SurfacePlan {
   int first_faded = 0, faded_count = 0;  // in Plan::faded
   int reaching = 0;            // lights whose influence reaches the surface
   double error_bound = 0;      // 8-bit levels the plan may leave out, at most
-  int merged_width = 0, merged_height = 0;  // texels, when merged
+  // A merged texture holds albedo x E (one fetch to draw) when the albedo is
+  // a base colour, or a texture with whole uv scales whose texels it can
+  // align with; else irradiance E that the draw multiplies by the albedo
+  // texture. RGBA16F where it can be rendered to and filtered, else RGBA8
+  // over a headroom of 2.
+  bool merged_albedo = false;
+  // Texels, including a ring of one past the quad on every side (NPOT,
+  // CLAMP_TO_EDGE, no mipmaps: what GLES 2.0 allows any size).
+  int merged_width = 0, merged_height = 0;
   double screen_pixels = 0;    // estimated on-screen area
 };
 
@@ -107,6 +115,9 @@ class Planner {
   // plans without allocating.
   const Plan& update(int frame);
   const Plan& plan() const { return plan_; }
+  std::size_t mergedBytes(const SurfacePlan& sp) const {
+    return std::size_t(sp.merged_width) * sp.merged_height * desc_.merged_texel_bytes;
+  }
   const PlanDesc& desc() const { return desc_; }
   double cutoff() const { return eps_; }  // per-light cut-off level (irradiance)
 
@@ -114,12 +125,16 @@ class Planner {
   struct Candidate {
     int light = 0;
     double peak = 0;
+    glm::dvec2 ab{0};         // the light's foot in (a, b)
+    double h = 0;             // its height over the plane
     glm::dvec2 lo{0}, hi{1};  // footprint in (a, b)
     bool in = false;          // within the budget
     std::uint32_t key = 0;    // Morton order of the footprint centre
   };
   void planSurface(int s);
   void mergedSizes();
+  double minMergedHeight(int surface) const;
+  glm::dvec3 centreOf(int surface) const { return bounds_[surface].first; }
 
   const Scene& scene_;
   PlanDesc desc_;
@@ -128,10 +143,10 @@ class Planner {
   std::vector<glm::dmat2> inv_gram_;  // per quad: (a, b) from dots with u, v
   std::vector<std::pair<glm::dvec3, double>> bounds_;  // bounding sphere per quad
   std::vector<double> reach_;       // influence radius per light
+  std::vector<double> color_max_;   // brightest channel per light
   std::vector<glm::dvec3> position_;  // per light, this frame
   std::vector<Candidate> candidates_;
   std::vector<int> group_;
-  std::vector<std::uint32_t> keys_;
   std::vector<bool> merge_ok_;      // per surface, within the merge budget
   std::vector<int> by_size_;
   double eps_ = 0;

@@ -85,11 +85,15 @@ Result<Renderer::SurfaceProgram> Renderer::makeProgram(const char* vertex, const
   p.color = glGetUniformLocation(id, "u_color");
   p.albedo_scale = glGetUniformLocation(id, "u_albedo_scale");
   p.texgen = glGetUniformLocation(id, "u_texgen");
-  p.maps = glGetUniformLocation(id, "u_maps");
   p.colors = glGetUniformLocation(id, "u_colors");
   p.uv_scale = glGetUniformLocation(id, "u_uv_scale");
   p.light_texture = glGetUniformLocation(id, "u_light");
   p.headroom = glGetUniformLocation(id, "u_headroom");
+  p.ab_map = glGetUniformLocation(id, "u_ab_map");
+  p.out_scale = glGetUniformLocation(id, "u_out_scale");
+  p.border = glGetUniformLocation(id, "u_border");
+  p.edge_u = glGetUniformLocation(id, "u_edge_u");
+  p.edge_v = glGetUniformLocation(id, "u_edge_v");
   p.light_count = light_count;
   return p;
 }
@@ -273,17 +277,31 @@ Result<const Renderer::SurfaceProgram*> Renderer::program(Kind kind, int light_c
         return makeProgram("vertex.vert.glsl", "vertex.frag.glsl", light_count);
       case Kind::multi:
         return makeProgram("multi.vert.glsl", "multi.frag.glsl", light_count);
-      case Kind::merge:
+      case Kind::merge_irradiance:
         return makeProgram("surface.vert.glsl", "reference.frag.glsl", light_count,
                            "#define TEXTURE_SPACE 1\n#define LIGHT_PASS 1\n");
+      case Kind::merge_albedo:
+        return makeProgram("surface.vert.glsl", "reference.frag.glsl", light_count,
+                           "#define TEXTURE_SPACE 1\n#define MERGE_ALBEDO 1\n");
       case Kind::merged_draw:
         return makeProgram("surface.vert.glsl", "merged.frag.glsl", 0, "#define MERGED_DRAW 1\n");
+      case Kind::merged_baked:
+        return makeProgram("surface.vert.glsl", "merged.frag.glsl", 0,
+                           "#define MERGED_DRAW 1\n#define BAKED 1\n");
       case Kind::reference:
         break;
     }
     return makeProgram("surface.vert.glsl", "reference.frag.glsl", light_count);
   }();
   if (!p) return p.error();
+  if (kind == Kind::multi) {
+    // Map k on texture unit 1 + k, for good (unit 0 is the albedo).
+    cache_.useProgram(p->program.id());
+    for (int k = 0; k < light_count; ++k) {
+      const std::string name = "u_map" + std::to_string(k);
+      glUniform1i(glGetUniformLocation(p->program.id(), name.c_str()), 1 + k);
+    }
+  }
   return &programs_.emplace(key, std::move(p.value())).first->second;
 }
 

@@ -106,14 +106,16 @@ class Renderer {
     GLint floor = -1, scale = -1;                      // LIGHT_PASS
     GLint texgen_s = -1, texgen_t = -1, map = -1, color = -1;  // light maps
     GLint albedo_scale = -1;
-    GLint texgen = -1, maps = -1, colors = -1, uv_scale = -1;  // multi, merge
-    GLint light_texture = -1, headroom = -1;                     // merged draw
+    GLint texgen = -1, colors = -1, uv_scale = -1;  // multi, merge
+    GLint light_texture = -1, headroom = -1, ab_map = -1;        // merged draw
+    GLint border = -1, edge_u = -1, edge_v = -1, out_scale = -1;  // merge
     int light_count = 0;
   };
   // Programs by variant, compiled on first use and kept (a scene with
   // thousands of lights must not compile a reference pass per 32 of them to
   // render auto).
-  enum class Kind { reference, spot_pass, vertex, multi, merge, merged_draw };
+  enum class Kind { reference, spot_pass, vertex, multi, merge_irradiance, merge_albedo, merged_draw,
+                    merged_baked };
 
   Renderer(Display& display, const Scene& scene, RenderTarget target);
   Status init(const RendererDesc& desc);
@@ -219,6 +221,9 @@ class Renderer {
     int width = 0, height = 0;
     std::uint64_t signature = 0;
     bool valid = false;
+    bool albedo = false;  // holds albedo x E, else E
+    bool half = false;    // RGBA16F, else RGBA8 over kMergedHeadroom8
+    std::size_t bytes = 0;
   };
   std::vector<MergedTexture> merged_;
   std::size_t merged_bytes_ = 0;
@@ -228,7 +233,6 @@ class Renderer {
   std::array<float, 32> merge_weights_{};
   std::array<float, 8 * kMaxMultiLights> multi_texgen_{};
   std::array<float, 3 * kMaxMultiLights> multi_colors_{};
-  std::array<GLint, kMaxMultiLights> multi_units_{};
   // Per-frame light uniforms, sized once.
   std::vector<float> light_position_, light_color_, light_atten_, light_dir_;
 };

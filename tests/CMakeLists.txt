@@ -53,7 +53,8 @@ lucent_test(gl_tests gl
 # ctest runs each once, briefly, so they keep building and running; the
 # figures come from running them by hand (see the README).
 find_package(benchmark QUIET)
-if(benchmark_FOUND AND NOT CMAKE_CROSSCOMPILING)
+# Not under the sanitizers: the driver's allocations at exit are not suppressed there.
+if(benchmark_FOUND AND NOT CMAKE_CROSSCOMPILING AND NOT LUCENT_SANITIZE)
   add_executable(planner_bench bench/planner_bench.cpp)
   target_link_libraries(planner_bench PRIVATE lucent benchmark::benchmark)
   add_executable(frame_bench bench/frame_bench.cpp)

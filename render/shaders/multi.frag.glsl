@@ -1,7 +1,8 @@
 #version 100
 // `multi`: albedo * (ambient + the sum of LIGHT_COUNT map fetches), summed in
 // the shader (one 8-bit rounding for all of them). LIGHT_COUNT 0 is the
-// ambient base pass.
+// ambient base pass. One sampler per light, unrolled: indexing a sampler
+// array, even by a loop index, is what drivers handle worst.
 precision mediump float;
 uniform vec3 u_ambient;  // the base pass only; 0 on light passes
 uniform vec3 u_base_color;
@@ -13,25 +14,57 @@ varying mediump vec2 v_uv;
 #endif
 #if LIGHT_COUNT > 0
 #define PAIRS ((LIGHT_COUNT + 1) / 2)
-uniform sampler2D u_maps[LIGHT_COUNT];  // canonical map per light
-uniform vec3 u_colors[LIGHT_COUNT];     // c / D0 per light, times its fade
+uniform vec3 u_colors[LIGHT_COUNT];  // c / D0 per light, times its fade
 #ifdef GL_FRAGMENT_PRECISION_HIGH
 varying highp vec4 v_st[PAIRS];
 #else
 varying mediump vec4 v_st[PAIRS];
 #endif
 #endif
+#if LIGHT_COUNT > 0
+uniform sampler2D u_map0;
+#endif
+#if LIGHT_COUNT > 1
+uniform sampler2D u_map1;
+#endif
+#if LIGHT_COUNT > 2
+uniform sampler2D u_map2;
+#endif
+#if LIGHT_COUNT > 3
+uniform sampler2D u_map3;
+#endif
+#if LIGHT_COUNT > 4
+uniform sampler2D u_map4;
+#endif
+#if LIGHT_COUNT > 5
+uniform sampler2D u_map5;
+#endif
+#if LIGHT_COUNT > 6
+uniform sampler2D u_map6;
+#endif
 
 void main() {
   vec3 e = u_ambient;
 #if LIGHT_COUNT > 0
-  for (int i = 0; i < LIGHT_COUNT / 2; ++i) {
-    e += u_colors[2 * i] * texture2D(u_maps[2 * i], v_st[i].xy).r;
-    e += u_colors[2 * i + 1] * texture2D(u_maps[2 * i + 1], v_st[i].zw).r;
-  }
-#if LIGHT_COUNT - 2 * (LIGHT_COUNT / 2) == 1
-  e += u_colors[LIGHT_COUNT - 1] * texture2D(u_maps[LIGHT_COUNT - 1], v_st[PAIRS - 1].xy).r;
+  e += u_colors[0] * texture2D(u_map0, v_st[0].xy).r;
 #endif
+#if LIGHT_COUNT > 1
+  e += u_colors[1] * texture2D(u_map1, v_st[0].zw).r;
+#endif
+#if LIGHT_COUNT > 2
+  e += u_colors[2] * texture2D(u_map2, v_st[1].xy).r;
+#endif
+#if LIGHT_COUNT > 3
+  e += u_colors[3] * texture2D(u_map3, v_st[1].zw).r;
+#endif
+#if LIGHT_COUNT > 4
+  e += u_colors[4] * texture2D(u_map4, v_st[2].xy).r;
+#endif
+#if LIGHT_COUNT > 5
+  e += u_colors[5] * texture2D(u_map5, v_st[2].zw).r;
+#endif
+#if LIGHT_COUNT > 6
+  e += u_colors[6] * texture2D(u_map6, v_st[3].xy).r;
 #endif
   vec3 albedo = u_base_color * texture2D(u_texture, v_uv).rgb;
   gl_FragColor = vec4(albedo * e, 1.0);

@@ -14,6 +14,9 @@ uniform vec3 u_base_color;
 uniform vec3 u_floor;
 uniform vec3 u_scale;
 #endif
+#ifdef MERGE_ALBEDO
+uniform float u_out_scale;  // merged: 1 / headroom, unclamped before the target
+#endif
 uniform sampler2D u_texture;  // 1x1 white when the material has none
 uniform vec2 u_texture_size;  // texels
 #include "lighting.inc.glsl"
@@ -48,6 +51,10 @@ void main() {
   // The per-pixel fallback inside a light-map method (spot lights): the
   // lights alone, shaped like a light-map pass: floor + scale * E.
   gl_FragColor = vec4(u_floor + u_scale * e, 1.0);
+#elif defined(MERGE_ALBEDO)
+  // merged: albedo x E over the headroom; clamping texels before they are
+  // filtered would darken edges where the light saturates.
+  gl_FragColor = vec4(u_base_color * albedoTexel(v_uv) * e * u_out_scale, 1.0);
 #else
   vec3 albedo = u_base_color * albedoTexel(v_uv);
   gl_FragColor = vec4(clamp(albedo * e, 0.0, 1.0), 1.0);

@@ -15,7 +15,17 @@ varying highp vec2 v_uv;
 // ((a, b) becomes the position); MERGED_DRAW draws it on screen.
 uniform highp vec2 u_uv_scale;
 #endif
+#ifdef TEXTURE_SPACE
+// The texture has a ring of one texel past the quad on every side (so its
+// edge filters like the albedo's REPEAT does): the quad's corners go to the
+// texture's corners, and world position and uv reach out by u_border texels
+// of (a, b) along the quad's edges u_edge_u, u_edge_v.
+uniform highp vec2 u_border;
+uniform highp vec3 u_edge_u;
+uniform highp vec3 u_edge_v;
+#endif
 #ifdef MERGED_DRAW
+uniform highp vec4 u_ab_map;  // (a, b) -> texture: xy scale, zw offset
 varying highp vec2 v_ab;
 #endif
 
@@ -23,11 +33,13 @@ void main() {
   v_world = a_position;
   v_normal = a_normal;
 #ifdef TEXTURE_SPACE
-  v_uv = a_uv * u_uv_scale;
+  vec2 out_by = u_border * (2.0 * a_uv - 1.0);
+  v_world = a_position + out_by.x * u_edge_u + out_by.y * u_edge_v;
+  v_uv = (a_uv + out_by) * u_uv_scale;
   gl_Position = vec4(a_uv * 2.0 - 1.0, 0.0, 1.0);
 #elif defined(MERGED_DRAW)
   v_uv = a_uv * u_uv_scale;
-  v_ab = a_uv;
+  v_ab = a_uv * u_ab_map.xy + u_ab_map.zw;
   gl_Position = u_view_proj * vec4(a_position, 1.0);
 #else
   v_uv = a_uv;

@@ -15,6 +15,9 @@ struct TestEnvironment {
     // Fewer driver threads under the sanitizers: LeakSanitizer's exit-time
     // tracer has been seen to crash (signal 11) stopping llvmpipe workers.
     ::setenv("LP_NUM_THREADS", "0", 0);
+    // So is the shader disk cache's writer thread (seen when new variants
+    // were compiled; reproducible through ctest, gone with the cache off).
+    ::setenv("MESA_SHADER_CACHE_DISABLE", "true", 0);
 #endif
   }
 };
