@@ -111,6 +111,8 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
   for (const Light& l : scene.lights) {
     reach_.push_back(influenceRadius(l, eps_));
     color_max_.push_back(std::max({l.color.r, l.color.g, l.color.b}));
+    atten_.push_back(l.attenuation);
+    is_spot_.push_back(l.type == LightType::spot);
   }
   position_.resize(scene.lights.size());
   candidates_.reserve(scene.lights.size());
@@ -250,31 +252,31 @@ void Planner::planSurface(int s) {
 
   // Gather: lights in front of the plane whose influence sphere meets the quad.
   double left_out = 0;  // irradiance the plan leaves out, at most
+  int below_cutoff = 0;
   candidates_.clear();
   const glm::dvec3 centre = bounds_[s].first;
   const double bound_radius = bounds_[s].second;
   for (size_t l = 0; l < scene_.lights.size(); ++l) {
     const glm::dvec3& L = position_[l];
     const double h = glm::dot(f.n, L - f.origin);
-    if (!(h > kMinHeight) || !std::isfinite(h)) continue;  // faces away: lights nothing
     // Past its reach from the quad's bounding sphere: below the cut-off
-    // everywhere on the quad (at most eps each).
+    // everywhere on the quad (at most eps each). Tested first: it rejects most.
     const double reach = reach_[l];
     const glm::dvec3 to_centre = L - centre;
     const double limit = reach + bound_radius;
     if (glm::dot(to_centre, to_centre) > limit * limit) {
-      left_out += eps_;
+      below_cutoff += h > kMinHeight;
       continue;
     }
-    const Light& light = scene_.lights[l];
+    if (!(h > kMinHeight) || !std::isfinite(h)) continue;  // faces away: lights nothing
     const glm::dvec2 ab = paramsOf(quad, qp, L);
     const glm::dvec2 near = glm::clamp(ab, 0.0, 1.0);
     const double d = glm::length(L - (quad.origin + near.x * quad.u + near.y * quad.v));
     if (!(d <= reach)) {
-      left_out += eps_;
+      ++below_cutoff;
       continue;
     }
-    const glm::dvec3 k = light.attenuation;
+    const glm::dvec3& k = atten_[l];
     const double att = k.x + k.y * d + k.z * d * d;
     const double c = color_max_[l];
     if (!(att > 0) || c <= 0) continue;
@@ -284,8 +286,9 @@ void Planner::planSurface(int s) {
     cand.peak = peak;
     cand.ab = ab;
     cand.h = h;
-    left_out += eps_;  // the tail past the cut-off
   }
+  // Each light past its reach, and each tail past the cut-off: eps at most.
+  left_out += eps_ * double(below_cutoff + int(candidates_.size()));
   // Footprints (only now, for the lights that reach): the disc where the
   // influence sphere cuts the plane, as a rectangle of (a, b).
   for (Candidate& cand : candidates_) {
@@ -299,7 +302,7 @@ void Planner::planSurface(int s) {
   // Rank: brightest first; ties by index, so the order is stable. When all
   // of them fit the budget the rank changes nothing, so it is skipped.
   int spot_count = 0;
-  for (const Candidate& c : candidates_) spot_count += scene_.lights[c.light].type == LightType::spot;
+  for (const Candidate& c : candidates_) spot_count += is_spot_[c.light];
   {
     const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
     const int points = int(candidates_.size()) - spot_count;
@@ -341,7 +344,7 @@ void Planner::planSurface(int s) {
   group_.clear();
   for (Candidate& c : candidates_) {
     if (c.light < 0) continue;
-    const bool spot = scene_.lights[c.light].type == LightType::spot;
+    const bool spot = is_spot_[c.light];
     const int p = points + (spot ? 0 : 1), q = spots + (spot ? 1 : 0);
     if ((p + K - 1) / K + (q + R - 1) / R > budget) {
       threshold = c.peak;
@@ -371,7 +374,7 @@ void Planner::planSurface(int s) {
   // neighbours together (Morton order of the footprint centre).
   for (const bool spot : {false, true}) {
     std::vector<int>& idx = group_;
-    const auto isSpot = [&](int i) { return scene_.lights[candidates_[i].light].type == LightType::spot; };
+    const auto isSpot = [&](int i) { return bool(is_spot_[candidates_[i].light]); };
     auto mid = spot_count == 0 ? (spot ? idx.begin() : idx.end())
                                : std::partition(idx.begin(), idx.end(), [&](int i) { return isSpot(i) == spot; });
     std::sort(idx.begin(), mid, [&](int a, int b) {

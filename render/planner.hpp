@@ -143,7 +143,10 @@ class Planner {
   std::vector<glm::dmat2> inv_gram_;  // per quad: (a, b) from dots with u, v
   std::vector<std::pair<glm::dvec3, double>> bounds_;  // bounding sphere per quad
   std::vector<double> reach_;       // influence radius per light
-  std::vector<double> color_max_;   // brightest channel per light
+  // Per light, packed apart from Light (the gather reads them per pair).
+  std::vector<double> color_max_;   // brightest channel
+  std::vector<glm::dvec3> atten_;
+  std::vector<std::uint8_t> is_spot_;
   std::vector<glm::dvec3> position_;  // per light, this frame
   std::vector<Candidate> candidates_;
   std::vector<int> group_;
