@@ -30,6 +30,4 @@ const char* methodName(Method m) {
   return "unknown";
 }
 
-bool methodImplemented(Method) { return true; }
-
 }  // namespace lucent::render

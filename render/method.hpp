@@ -9,7 +9,5 @@ enum class Method { unlit, reference, vertex, modulate, accumulate, merged, mult
 
 std::optional<Method> parseMethod(std::string_view name);
 const char* methodName(Method m);
-// Whether this build can render `m` (all of the catalogue now).
-bool methodImplemented(Method m);
 
 }  // namespace lucent::render
