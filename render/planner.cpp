@@ -115,6 +115,10 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
     is_spot_.push_back(l.type == LightType::spot);
   }
   position_.resize(scene.lights.size());
+  px_.resize(scene.lights.size());
+  py_.resize(scene.lights.size());
+  pz_.resize(scene.lights.size());
+  near_.resize(scene.lights.size());
   candidates_.reserve(scene.lights.size());
   group_.reserve(scene.lights.size());
   plan_.surfaces.resize(scene.surfaces.size());
@@ -223,7 +227,10 @@ const Plan& Planner::update(int frame) {
   plan_.lights.clear();
   plan_.faded.clear();
   plan_.totals = {};
-  for (size_t l = 0; l < scene_.lights.size(); ++l) position_[l] = lightPositionAt(scene_.lights[l], frame);
+  for (size_t l = 0; l < scene_.lights.size(); ++l) {
+    position_[l] = lightPositionAt(scene_.lights[l], frame);
+    px_[l] = position_[l].x, py_[l] = position_[l].y, pz_[l] = position_[l].z;
+  }
   for (size_t s = 0; s < scene_.surfaces.size(); ++s) planSurface(int(s));
   for (const SurfacePlan& sp : plan_.surfaces) {
     plan_.totals.passes += sp.pass_count;
@@ -256,18 +263,23 @@ void Planner::planSurface(int s) {
   candidates_.clear();
   const glm::dvec3 centre = bounds_[s].first;
   const double bound_radius = bounds_[s].second;
-  for (size_t l = 0; l < scene_.lights.size(); ++l) {
+  // Past its reach from the quad's bounding sphere a light is below the
+  // cut-off everywhere on the quad (at most eps; counted, facing or not).
+  // This test rejects most pairs, so it runs first over packed arrays.
+  const size_t nL = scene_.lights.size();
+  int near_count = 0;
+  for (size_t l = 0; l < nL; ++l) {
+    const double dx = px_[l] - centre.x, dy = py_[l] - centre.y, dz = pz_[l] - centre.z;
+    const double limit = reach_[l] + bound_radius;
+    near_[l] = dx * dx + dy * dy + dz * dz <= limit * limit;
+    near_count += near_[l];
+  }
+  below_cutoff += int(nL) - near_count;
+  for (size_t l = 0; l < nL; ++l) {
+    if (!near_[l]) continue;
     const glm::dvec3& L = position_[l];
     const double h = glm::dot(f.n, L - f.origin);
-    // Past its reach from the quad's bounding sphere: below the cut-off
-    // everywhere on the quad (at most eps each). Tested first: it rejects most.
     const double reach = reach_[l];
-    const glm::dvec3 to_centre = L - centre;
-    const double limit = reach + bound_radius;
-    if (glm::dot(to_centre, to_centre) > limit * limit) {
-      below_cutoff += h > kMinHeight;
-      continue;
-    }
     if (!(h > kMinHeight) || !std::isfinite(h)) continue;  // faces away: lights nothing
     const glm::dvec2 ab = paramsOf(quad, qp, L);
     const glm::dvec2 near = glm::clamp(ab, 0.0, 1.0);

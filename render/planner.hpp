@@ -148,6 +148,8 @@ class Planner {
   std::vector<glm::dvec3> atten_;
   std::vector<std::uint8_t> is_spot_;
   std::vector<glm::dvec3> position_;  // per light, this frame
+  std::vector<double> px_, py_, pz_;  // the same, packed for the first test
+  std::vector<std::uint8_t> near_;    // per light: within reach of this quad's bounds
   std::vector<Candidate> candidates_;
   std::vector<int> group_;
   std::vector<bool> merge_ok_;      // per surface, within the merge budget
