@@ -174,6 +174,7 @@ Status Renderer::renderPlanned(Method method, int frame) {
     d.merge_budget_bytes = desc_.merge_budget_bytes;
     d.merged_texel_bytes = merged_half_ ? 8 : 4;
     d.clip = desc_.clip;
+    d.merged_texels_per_height = desc_.merged_texels_per_height;
     planner.emplace(scene_, d);
   }
   const Plan& plan = planner->update(frame);

@@ -99,6 +99,7 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
   if (desc_.height <= 0) desc_.height = 480;
   if (desc_.merge_budget_bytes == 0) desc_.merge_budget_bytes = kDefaultMergeBudgetBytes;
   if (desc_.merged_texel_bytes <= 0) desc_.merged_texel_bytes = 4;
+  if (desc_.merged_texels_per_height <= 0) desc_.merged_texels_per_height = kTexelsPerHeight;
   camera_ = cameraMatrices(scene.camera, desc_.width, desc_.height);
   eps_ = negligibleFor(scene.lights.size());
   for (const Surface& s : scene.surfaces) {
@@ -201,7 +202,7 @@ void Planner::mergedSizes() {
       } else {
         // E is smooth on the scale of the lights' heights h: a texel of
         // h / kTexelsPerHeight, never finer than the screen.
-        const double texel = minMergedHeight(int(s)) / kTexelsPerHeight;
+        const double texel = minMergedHeight(int(s)) / desc_.merged_texels_per_height;
         sp.merged_albedo = !mat.texture;  // base colour x E: still one fetch
         sp.merged_width = pow2Ceil(std::min(eu, glm::length(q.u) / texel)) + 2;
         sp.merged_height = pow2Ceil(std::min(ev, glm::length(q.v) / texel)) + 2;

@@ -40,6 +40,7 @@ struct PlanDesc {
   int width = 0, height = 0;          // frame size for on-screen sizes; 0: 800x480
   std::size_t merge_budget_bytes = 0;  // 0: kDefaultMergeBudgetBytes
   int merged_texel_bytes = 0;          // 4 (RGBA8) or 8 (RGBA16F); 0: 4
+  double merged_texels_per_height = 0;  // irradiance/base-colour merges; 0: 32
   bool clip = true;                   // footprint-clipped multi passes
 };
 

@@ -48,6 +48,7 @@ struct RendererDesc {
   // Merged textures (irradiance) in RGBA16F where EXT_color_buffer_half_float
   // and OES_texture_half_float_linear allow, else RGBA8 holding E / 2.
   bool merged_f16 = true;
+  double merged_texels_per_height = 0;  // see PlanDesc
   static constexpr float kMergedHeadroom8 = 2.f;
   static constexpr int kDefaultTessellation = 8;
 };
