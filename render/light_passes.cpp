@@ -20,14 +20,7 @@ constexpr int kUniformsPerLight = 4;
 constexpr int kMaxLightsPerPass = 32;
 constexpr int kMaxOrbitSamples = 256;
 
-// Distance from p to the parallelogram (exact for rectangles, which is what
-// quads are in practice; for skewed ones it errs on the near side).
-double distanceToQuad(const Quad& q, const glm::dvec3& p) {
-  const glm::dvec3 w = p - q.origin;
-  const double a = std::clamp(glm::dot(w, q.u) / glm::dot(q.u, q.u), 0.0, 1.0);
-  const double b = std::clamp(glm::dot(w, q.v) / glm::dot(q.v, q.v), 0.0, 1.0);
-  return glm::length(p - (q.origin + a * q.u + b * q.v));
-}
+double distanceToQuad(const Quad& q, const glm::dvec3& p) { return glm::length(p - nearestPointOnQuad(q, p)); }
 
 // Integer frames that stand for a light's whole motion.
 std::vector<int> sampleFrames(const Light& l) {
@@ -246,12 +239,6 @@ double Renderer::estimatePeakIrradiance(int surface, int frame) const {
   const size_t nL = scene_.lights.size();
   const Quad& quad = scene_.surfaces[surface].quad;
   const glm::dvec3 n = frames_[surface].n;
-  auto clampIntoQuad = [&](const glm::dvec3& p) {
-    const glm::dvec3 w = p - quad.origin;
-    const double a = std::clamp(glm::dot(w, quad.u) / glm::dot(quad.u, quad.u), 0.0, 1.0);
-    const double b = std::clamp(glm::dot(w, quad.v) / glm::dot(quad.v, quad.v), 0.0, 1.0);
-    return quad.origin + a * quad.u + b * quad.v;
-  };
   auto irradianceAt = [&](const glm::dvec3& x) {
     glm::dvec3 e = scene_.ambient;
     for (size_t l = 0; l < nL; ++l)
@@ -261,7 +248,7 @@ double Renderer::estimatePeakIrradiance(int surface, int frame) const {
   };
   double peak = irradianceAt(quad.origin + 0.5 * (quad.u + quad.v));
   for (size_t l = 0; l < nL; ++l)
-    if (placed_[surface * nL + l].lit) peak = std::max(peak, irradianceAt(clampIntoQuad(placed_[surface * nL + l].q)));
+    if (placed_[surface * nL + l].lit) peak = std::max(peak, irradianceAt(nearestPointOnQuad(quad, placed_[surface * nL + l].q)));
   return peak;
 }
 

@@ -48,6 +48,14 @@ std::uint64_t Renderer::mergeSignature(int s, const Plan& plan, const PlannedPas
   return h;
 }
 
+void Renderer::setPlannedLightUniforms(const SurfaceProgram& p, const Plan& plan, int first, int frame) {
+  for (int k = 0; k < p.light_count; ++k) {
+    planned_lights_[k] = plan.lights[first + k].light;
+    planned_weights_[k] = plan.lights[first + k].weight;
+  }
+  setLightUniforms(p, planned_lights_.data(), frame, planned_weights_.data());
+}
+
 Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, int frame) {
   const SurfacePlan& sp = plan.surfaces[s];
   MergedTexture& m = merged_[s];
@@ -114,11 +122,7 @@ Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, 
       glUniform3f((*p)->floor, 0.f, 0.f, 0.f);
       glUniform3f((*p)->scale, k, k, k);
     }
-    for (int k = 0; k < n; ++k) {
-      merge_lights_[k] = plan.lights[pass.first + first + k].light;
-      merge_weights_[k] = plan.lights[pass.first + first + k].weight;
-    }
-    setLightUniforms(**p, merge_lights_.data(), frame, merge_weights_.data());
+    setPlannedLightUniforms(**p, plan, pass.first + first, frame);
     drawSurface(s);
   }
   m.signature = sig;
@@ -277,11 +281,7 @@ Status Renderer::renderPlanned(Method method, int frame) {
         glUniform3f((*p)->ambient, 0.f, 0.f, 0.f);
         glUniform1i((*p)->texture, 0);
         bindMaterial(**p, scene_.surfaces[s].material);
-        for (int k = 0; k < pass.count; ++k) {
-          merge_lights_[k] = plan.lights[pass.first + k].light;
-          merge_weights_[k] = plan.lights[pass.first + k].weight;
-        }
-        setLightUniforms(**p, merge_lights_.data(), frame, merge_weights_.data());
+        setPlannedLightUniforms(**p, plan, pass.first, frame);
       }
       if (clip_first_[i] >= 0) {
         cache_.setDepth({true, GL_LEQUAL, false, true});

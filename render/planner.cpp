@@ -21,22 +21,6 @@ constexpr double kTexelsPerHeight = 32;
 // weight once their peak is (1 + kFadeBand) times the first excluded one's.
 constexpr double kFadeBand = 1.0;
 
-// (a, b) of the point of the quad's plane nearest p: p ~ origin + a u + b v.
-struct QuadParams {
-  glm::dmat2 inv_gram{1.0};
-};
-QuadParams quadParams(const Quad& q) {
-  const glm::dmat2 g(glm::dot(q.u, q.u), glm::dot(q.u, q.v), glm::dot(q.u, q.v), glm::dot(q.v, q.v));
-  QuadParams p;
-  const double det = g[0][0] * g[1][1] - g[0][1] * g[1][0];
-  if (std::abs(det) > 0) p.inv_gram = glm::inverse(g);
-  return p;
-}
-glm::dvec2 paramsOf(const Quad& q, const QuadParams& qp, const glm::dvec3& p) {
-  const glm::dvec3 w = p - q.origin;
-  return qp.inv_gram * glm::dvec2(glm::dot(w, q.u), glm::dot(w, q.v));
-}
-
 std::uint32_t spread16(std::uint32_t x) {
   x &= 0xffff;
   x = (x | (x << 8)) & 0x00ff00ff;
@@ -68,9 +52,7 @@ double smoothstep01(double x) {
 double peakOnQuad(const Light& light, const glm::dvec3& L, const Quad& quad, const SurfaceFrame& f) {
   const double h = glm::dot(f.n, L - f.origin);
   if (!(h > kMinHeight) || !std::isfinite(h)) return 0;
-  const QuadParams qp = quadParams(quad);
-  const glm::dvec2 ab = glm::clamp(paramsOf(quad, qp, L), 0.0, 1.0);
-  const double d = glm::length(L - (quad.origin + ab.x * quad.u + ab.y * quad.v));
+  const double d = glm::length(L - nearestPointOnQuad(quad, L));
   const glm::dvec3 k = light.attenuation;
   const double att = k.x + k.y * d + k.z * d * d;
   const double c = std::max({light.color.r, light.color.g, light.color.b});
@@ -178,10 +160,8 @@ void Planner::mergedSizes() {
     if (behind) {
       // Crossing the camera plane: as large as it can be.
       sp.merged_width = sp.merged_height = kMaxMergedSize + 2;
-      sp.screen_pixels = double(desc_.width) * desc_.height;
     } else if (left == 4 || right == 4 || below == 4 || above == 4) {
       sp.merged_width = sp.merged_height = 0;  // off screen: never merged
-      sp.screen_pixels = 0;
       continue;
     } else {
       // What a merged texture holds and how many texels (see SurfacePlan).
@@ -207,8 +187,6 @@ void Planner::mergedSizes() {
         sp.merged_width = pow2Ceil(std::min(eu, glm::length(q.u) / texel)) + 2;
         sp.merged_height = pow2Ceil(std::min(ev, glm::length(q.v) / texel)) + 2;
       }
-      const glm::dvec2 d1 = p[2] - p[0], d2 = p[3] - p[1];
-      sp.screen_pixels = std::min(0.5 * std::abs(d1.x * d2.y - d1.y * d2.x), double(desc_.width) * desc_.height);
     }
     by_size_.push_back(int(s));
   }

@@ -75,7 +75,6 @@ struct SurfacePlan {
   // Texels, including a ring of one past the quad on every side (NPOT,
   // CLAMP_TO_EDGE, no mipmaps: what GLES 2.0 allows any size).
   int merged_width = 0, merged_height = 0;
-  double screen_pixels = 0;    // estimated on-screen area
 };
 
 struct PlanTotals {

@@ -160,6 +160,8 @@ class Renderer {
 
   // multi, merged and auto (planned_passes.cpp).
   Status renderPlanned(Method method, int frame);
+  // setLightUniforms for p.light_count planned lights from plan.lights[first].
+  void setPlannedLightUniforms(const SurfaceProgram& p, const Plan& plan, int first, int frame);
   Status mergeSurface(int surface, const Plan& plan, const PlannedPass& pass, int frame);
   // Sets up a multi pass (program, maps, texgen, colours) for surface s.
   Status setupMultiPass(int surface, const Plan& plan, const PlannedPass& pass, int frame,
@@ -230,8 +232,8 @@ class Renderer {
   std::size_t merged_bytes_ = 0;
   bool merged_half_ = false;
   int merges_ = 0;
-  std::array<int, 32> merge_lights_{};
-  std::array<float, 32> merge_weights_{};
+  std::array<int, 32> planned_lights_{};  // a pass's lights and fade weights
+  std::array<float, 32> planned_weights_{};
   std::array<float, 8 * kMaxMultiLights> multi_texgen_{};
   std::array<float, 3 * kMaxMultiLights> multi_colors_{};
   // Per-frame light uniforms, sized once.

@@ -7,6 +7,19 @@ namespace lucent::render {
 
 glm::dvec3 quadNormal(const Quad& q) { return glm::normalize(glm::cross(q.u, q.v)); }
 
+QuadParams quadParams(const Quad& q) {
+  const glm::dmat2 g(glm::dot(q.u, q.u), glm::dot(q.u, q.v), glm::dot(q.u, q.v), glm::dot(q.v, q.v));
+  QuadParams p;
+  const double det = g[0][0] * g[1][1] - g[0][1] * g[1][0];
+  if (std::abs(det) > 0) p.inv_gram = glm::inverse(g);
+  return p;
+}
+
+glm::dvec3 nearestPointOnQuad(const Quad& q, const glm::dvec3& p) {
+  const glm::dvec2 ab = glm::clamp(paramsOf(q, quadParams(q), p), 0.0, 1.0);
+  return q.origin + ab.x * q.u + ab.y * q.v;
+}
+
 glm::dvec3 lightPositionAt(const Light& light, int frame) {
   if (!light.orbit.enabled) return light.position;
   const Orbit& o = light.orbit;

@@ -75,6 +75,20 @@ struct Scene {
 
 glm::dvec3 quadNormal(const Quad& q);
 
+// (a, b) of the point of a quad's plane nearest p, p ~ origin + a u + b v,
+// through the inverse Gram matrix of (u, v) (exact for skewed quads too).
+struct QuadParams {
+  glm::dmat2 inv_gram{1.0};
+};
+QuadParams quadParams(const Quad& q);
+// Inline: the planner calls it per (surface, light) pair.
+inline glm::dvec2 paramsOf(const Quad& q, const QuadParams& qp, const glm::dvec3& p) {
+  const glm::dvec3 w = p - q.origin;
+  return qp.inv_gram * glm::dvec2(glm::dot(w, q.u), glm::dot(w, q.v));
+}
+// The quad's point nearest p, for p in its plane (and for rectangles, any p).
+glm::dvec3 nearestPointOnQuad(const Quad& q, const glm::dvec3& p);
+
 // Position of `light` at frame f (DESIGN section 9, "orbit").
 glm::dvec3 lightPositionAt(const Light& light, int frame);
 

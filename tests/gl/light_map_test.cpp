@@ -21,19 +21,7 @@ using namespace lucent;
 using namespace lucent::render;
 using lucent::test::GlTest;
 
-class LightMaps : public GlTest {
- protected:
-  Scene load(const char* file) {
-    auto s = assets::loadScene(test::sourcePath(file));
-    EXPECT_TRUE(s.ok()) << s.error().message;
-    return s.ok() ? s.value() : Scene{};
-  }
-  test::MethodRun run(const Scene& s, Method m, RendererDesc d = test::sized(800, 480)) {
-    test::MethodRun r = test::runAgainstReference(display(), s, m, d);
-    EXPECT_TRUE(r.ok) << r.error;
-    return r;
-  }
-};
+class LightMaps : public test::MethodTest {};
 
 TEST_F(LightMaps, AccumulateInverseSquare) {
   for (const char* file : {"tests/scenes/lm_floor.json", "tests/scenes/lm_room_32.json"}) {

@@ -17,19 +17,7 @@ using namespace lucent;
 using namespace lucent::render;
 using lucent::test::GlTest;
 
-class Planned : public GlTest {
- protected:
-  Scene load(const char* file) {
-    auto s = assets::loadScene(test::sourcePath(file));
-    EXPECT_TRUE(s.ok()) << s.error().message;
-    return s.ok() ? s.value() : Scene{};
-  }
-  test::MethodRun run(const Scene& s, Method m, RendererDesc d = test::sized(800, 480), int frame = 0) {
-    test::MethodRun r = test::runAgainstReference(display(), s, m, d, frame);
-    EXPECT_TRUE(r.ok) << r.error;
-    return r;
-  }
-};
+class Planned : public test::MethodTest {};
 
 // llvmpipe's 128-bit path (aarch64 under qemu) filters light maps with
 // coarser weights: measured one level more at the 99.9th percentile on

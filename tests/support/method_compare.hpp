@@ -5,9 +5,15 @@
 #include <cstdint>
 #include <cstdio>
 
+#include <gtest/gtest.h>
+
+#include "assets/scene_file.hpp"
 #include "platform/display.hpp"
 #include "render/image_metrics.hpp"
 #include "render/renderer.hpp"
+#include "support/gl_fixture.hpp"
+#include "support/run_command.hpp"
+#include "support/scenes.hpp"
 
 namespace lucent::test {
 
@@ -30,5 +36,22 @@ MethodRun runAgainstReference(Display& display, const render::Scene& scene, rend
                               const render::RendererDesc& desc, int frame = 0);
 
 void printRun(const char* what, const MethodRun& r);
+
+// A GL test that loads scenes from the source tree and runs methods against
+// the reference, failing the test on a load or render error.
+class MethodTest : public GlTest {
+ protected:
+  render::Scene load(const char* file) {
+    auto s = assets::loadScene(sourcePath(file));
+    EXPECT_TRUE(s.ok()) << s.error().message;
+    return s.ok() ? s.value() : render::Scene{};
+  }
+  MethodRun run(const render::Scene& s, render::Method m, render::RendererDesc d = sized(800, 480),
+                int frame = 0) {
+    MethodRun r = runAgainstReference(display(), s, m, d, frame);
+    EXPECT_TRUE(r.ok) << r.error;
+    return r;
+  }
+};
 
 }  // namespace lucent::test
