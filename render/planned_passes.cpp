@@ -56,20 +56,54 @@ void Renderer::setPlannedLightUniforms(const SurfaceProgram& p, const Plan& plan
   setLightUniforms(p, planned_lights_.data(), frame, planned_weights_.data());
 }
 
+Status Renderer::ensureMergeScratch(int width, int height) {
+  MergeScratch& t = merge_scratch_;
+  if (t.texture && t.width >= width && t.height >= height) return {};
+  const int w = std::max(width, t.width), h = std::max(height, t.height);
+  merged_bytes_ -= t.bytes;
+  t = {};
+  t.texture = genTexture();
+  cache_.bindTexture(0, t.texture.id());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  t.fbo = genFramebuffer();
+  cache_.bindFramebuffer(t.fbo.id());
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, t.texture.id(), 0);
+  const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+  cache_.bindFramebuffer(target_.framebuffer());
+  if (GLenum e = glGetError(); e != GL_NO_ERROR || !complete) {
+    t = {};
+    return platformError("cannot make a " + std::to_string(w) + "x" + std::to_string(h) +
+                         " merge target (GL error 0x" + std::to_string(e) + ")");
+  }
+  t.width = w, t.height = h;
+  t.bytes = std::size_t(w) * h * 4;
+  merged_bytes_ += t.bytes;
+  return {};
+}
+
 Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, int frame) {
   const SurfacePlan& sp = plan.surfaces[s];
   MergedTexture& m = merged_[s];
   const std::uint64_t sig = mergeSignature(s, plan, pass, frame);
   if (m.valid && m.signature == sig && m.width == sp.merged_width && m.height == sp.merged_height)
     return {};
-  if (!m.texture || m.width != sp.merged_width || m.height != sp.merged_height || m.albedo != sp.merged_albedo) {
+  // albedo x E is a final colour: RGBA8 over the headroom holds it to a
+  // level (its filtering must see values past 1, so not clamped at 1). E
+  // alone, which the draw multiplies by a texture, goes to RGBA16F where it
+  // can.
+  const bool half = merged_half_ && !sp.merged_albedo;
+  if (!m.texture || m.width != sp.merged_width || m.height != sp.merged_height || m.albedo != sp.merged_albedo ||
+      m.half != half) {
     merged_bytes_ -= m.bytes;
     m = {};
     m.texture = genTexture();
     m.width = sp.merged_width;
     m.height = sp.merged_height;
     m.albedo = sp.merged_albedo;
-    const bool half = merged_half_;
     m.half = half;
     cache_.bindTexture(0, m.texture.id());
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
@@ -78,10 +112,13 @@ Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, 
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, m.width, m.height, 0, GL_RGBA,
                  half ? GLenum(GL_HALF_FLOAT_OES) : GLenum(GL_UNSIGNED_BYTE), nullptr);
-    m.fbo = genFramebuffer();
-    cache_.bindFramebuffer(m.fbo.id());
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m.texture.id(), 0);
-    const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+    if (half) {
+      // Copying out of a float framebuffer is not GLES2 core: render in place.
+      m.fbo = genFramebuffer();
+      cache_.bindFramebuffer(m.fbo.id());
+      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m.texture.id(), 0);
+    }
+    const bool complete = !half || glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
     if (GLenum e = glGetError(); e != GL_NO_ERROR || !complete) {
       cache_.bindFramebuffer(target_.framebuffer());
       m = {};
@@ -92,11 +129,16 @@ Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, 
     m.bytes = std::size_t(m.width) * m.height * (half ? 8 : 4);
     merged_bytes_ += m.bytes;
   }
+  // 8-bit merges render into one shared scratch target and are copied out:
+  // llvmpipe samples a texture that has been a render target markedly slower
+  // (measured: merged / unlit 1.44 against 1.12 on goal_room_static).
+  if (!half)
+    if (Status st = ensureMergeScratch(m.width, m.height); !st) return st;
   // albedo x E, or E (over the headroom in 8-bit), per texel exactly as the
   // reference computes it per pixel, in chunks of its lights per pass.
   const bool recording = cache_.recording();
   cache_.setRecording(false);  // a merge is not a frame pass (nor counted as one)
-  cache_.bindFramebuffer(m.fbo.id());
+  cache_.bindFramebuffer(half ? m.fbo.id() : merge_scratch_.fbo.id());
   cache_.viewport(0, 0, m.width, m.height);
   cache_.setDepth({false, GL_LESS, false});
   bindGeometry(params_.id());
@@ -113,7 +155,7 @@ Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, 
     glUniform3fv((*p)->edge_u, 1, glm::value_ptr(glm::vec3(quad.u)));
     glUniform3fv((*p)->edge_v, 1, glm::value_ptr(glm::vec3(quad.v)));
     glUniform2f((*p)->uv_scale, float(scene_.surfaces[s].uv_scale.x), float(scene_.surfaces[s].uv_scale.y));
-    const float k = m.half ? 1.f : 1.f / RendererDesc::kMergedHeadroom8;
+    const float k = 1.f / m.headroom();
     if (m.albedo) {
       glUniform1i((*p)->texture, 0);
       glUniform1f((*p)->out_scale, k);
@@ -124,6 +166,10 @@ Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, 
     }
     setPlannedLightUniforms(**p, plan, pass.first + first, frame);
     drawSurface(s);
+  }
+  if (!half) {
+    cache_.bindTexture(0, m.texture.id());
+    glCopyTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 0, 0, m.width, m.height);
   }
   m.signature = sig;
   m.valid = true;
@@ -183,7 +229,9 @@ Status Renderer::renderPlanned(Method method, int frame) {
   }
   const Plan& plan = planner->update(frame);
   last_plan_ = &plan;
-  if (Status st = ensureLightMaps(); !st) return st;
+  // Light maps only once a multi pass needs them (merged-only frames don't).
+  if (std::any_of(plan.passes.begin(), plan.passes.end(), [](const PlannedPass& p) { return p.method == Method::multi; }))
+    if (Status st = ensureLightMaps(); !st) return st;
   const size_t nS = scene_.surfaces.size();
 
   // Merges first (they switch framebuffers), then this frame's clip rects.
@@ -192,6 +240,11 @@ Status Renderer::renderPlanned(Method method, int frame) {
     const SurfacePlan& sp = plan.surfaces[s];
     if (sp.method == Method::merged)
       if (Status st = mergeSurface(int(s), plan, plan.passes[sp.first_pass], frame); !st) return st;
+  }
+  if (merges_ == 0 && merge_scratch_.texture) {
+    // Static merges are done: give the shared target back until one re-merges.
+    merged_bytes_ -= merge_scratch_.bytes;
+    merge_scratch_ = {};
   }
   clip_vertices_.clear();
   clip_first_.assign(plan.passes.size(), -1);
@@ -246,7 +299,7 @@ Status Renderer::renderPlanned(Method method, int frame) {
       if (kind != Base::ambient) {
         const MergedTexture& m = merged_[s];
         cache_.bindTexture(1, m.texture.id());
-        glUniform1f(p.headroom, m.half ? 1.f : RendererDesc::kMergedHeadroom8);
+        glUniform1f(p.headroom, m.headroom());
         const glm::dvec2 scale = scene_.surfaces[s].uv_scale;
         glUniform2f(p.uv_scale, float(scale.x), float(scale.y));
         // (a, b) -> the texels inside the one-texel ring.

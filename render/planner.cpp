@@ -14,9 +14,12 @@ namespace {
 // surface's lights are ranked with its moving ones instead.
 constexpr int kMaxMergedLights = 256;
 constexpr int kMinMergedSize = 8, kMaxMergedSize = 1024;
-// Measured on goal_room_static: 8 a height gave max 8 levels, 16 max 4,
-// 32 max 2 (p99.9 1).
-constexpr double kTexelsPerHeight = 32;
+// Texels per light height of E and base-colour merges. Bilinear filtering
+// misses about 3 E0 / (8 n^2) at a light's peak E0: 0.4 levels at n = 16.
+// Measured on goal_room_static (8-bit merges over headroom 2): 16 and 32
+// both max 3, p99.9 2; merged / unlit 1.15-1.19 at 16 against 1.22-1.26 at
+// 32 (walls 130x66 against 258x130).
+constexpr double kTexelsPerHeight = 16;
 // A light ranked past the budget has weight 0; lights above it reach full
 // weight once their peak is (1 + kFadeBand) times the first excluded one's.
 constexpr double kFadeBand = 1.0;
@@ -192,10 +195,17 @@ void Planner::mergedSizes() {
   }
   auto bytes = [&](int s) { return mergedBytes(plan_.surfaces[s]); };
   std::stable_sort(by_size_.begin(), by_size_.end(), [&](int a, int b) { return bytes(a) < bytes(b); });
+  // The budget holds the textures and the 8-bit merges' shared render
+  // target (as wide and as high as the largest of them).
   std::size_t total = 0;
+  int scratch_w = 0, scratch_h = 0;
   for (int s : by_size_) {
-    if (total + bytes(s) > desc_.merge_budget_bytes) break;
+    const SurfacePlan& sp = plan_.surfaces[s];
+    const int w = mergedInScratch(sp) ? std::max(scratch_w, sp.merged_width) : scratch_w;
+    const int h = mergedInScratch(sp) ? std::max(scratch_h, sp.merged_height) : scratch_h;
+    if (total + bytes(s) + std::size_t(w) * h * 4 > desc_.merge_budget_bytes) break;
     total += bytes(s);
+    scratch_w = w, scratch_h = h;
     merge_ok_[s] = true;
   }
 }
@@ -211,6 +221,7 @@ const Plan& Planner::update(int frame) {
     px_[l] = position_[l].x, py_[l] = position_[l].y, pz_[l] = position_[l].z;
   }
   for (size_t s = 0; s < scene_.surfaces.size(); ++s) planSurface(int(s));
+  int scratch_w = 0, scratch_h = 0;
   for (const SurfacePlan& sp : plan_.surfaces) {
     plan_.totals.passes += sp.pass_count;
     plan_.totals.faded += sp.faded_count;
@@ -218,8 +229,13 @@ const Plan& Planner::update(int frame) {
     if (sp.method == Method::merged) {
       ++plan_.totals.merged_surfaces;
       plan_.totals.merged_bytes += mergedBytes(sp);
+      if (mergedInScratch(sp)) {
+        scratch_w = std::max(scratch_w, sp.merged_width);
+        scratch_h = std::max(scratch_h, sp.merged_height);
+      }
     }
   }
+  plan_.totals.merged_bytes += std::size_t(scratch_w) * scratch_h * 4;
   plan_.totals.lights_planned = int(plan_.lights.size());
   return plan_;
 }

@@ -39,8 +39,8 @@ struct PlanDesc {
   int reference_lights_per_pass = 0;  // 0: kMinReferenceLightsPerPass
   int width = 0, height = 0;          // frame size for on-screen sizes; 0: 800x480
   std::size_t merge_budget_bytes = 0;  // 0: kDefaultMergeBudgetBytes
-  int merged_texel_bytes = 0;          // 4 (RGBA8) or 8 (RGBA16F); 0: 4
-  double merged_texels_per_height = 0;  // irradiance/base-colour merges; 0: 32
+  int merged_texel_bytes = 0;          // E merges: 4 (RGBA8) or 8 (RGBA16F); 0: 4
+  double merged_texels_per_height = 0;  // irradiance/base-colour merges; 0: 16
   bool clip = true;                   // footprint-clipped multi passes
 };
 
@@ -69,8 +69,9 @@ struct SurfacePlan {
   // A merged texture holds albedo x E (one fetch to draw) when the albedo is
   // a base colour, or a texture with whole uv scales whose texels it can
   // align with; else irradiance E that the draw multiplies by the albedo
-  // texture. RGBA16F where it can be rendered to and filtered, else RGBA8
-  // over a headroom of 2.
+  // texture. albedo x E is a final colour, held in RGBA8 over a headroom of
+  // 2; E is RGBA16F where it can be rendered to and filtered, else RGBA8
+  // over the same headroom.
   bool merged_albedo = false;
   // Texels, including a ring of one past the quad on every side (NPOT,
   // CLAMP_TO_EDGE, no mipmaps: what GLES 2.0 allows any size).
@@ -82,7 +83,7 @@ struct PlanTotals {
   int lights_planned = 0;  // (surface, light) pairs drawn
   int faded = 0;           // (surface, light) pairs faded out, partly or wholly
   int merged_surfaces = 0;
-  std::size_t merged_bytes = 0;
+  std::size_t merged_bytes = 0;  // merged textures and the 8-bit merges' shared target
   double max_error_bound = 0;
 };
 
@@ -115,8 +116,11 @@ class Planner {
   // plans without allocating.
   const Plan& update(int frame);
   const Plan& plan() const { return plan_; }
+  // 8-bit merges render into one shared target and are copied out.
+  bool mergedInScratch(const SurfacePlan& sp) const { return sp.merged_albedo || desc_.merged_texel_bytes == 4; }
   std::size_t mergedBytes(const SurfacePlan& sp) const {
-    return std::size_t(sp.merged_width) * sp.merged_height * desc_.merged_texel_bytes;
+    // albedo x E is always RGBA8 (see SurfacePlan::merged_albedo).
+    return std::size_t(sp.merged_width) * sp.merged_height * (sp.merged_albedo ? 4 : desc_.merged_texel_bytes);
   }
   const PlanDesc& desc() const { return desc_; }
   double cutoff() const { return eps_; }  // per-light cut-off level (irradiance)

@@ -220,15 +220,24 @@ class Renderer {
   Buffer params_;  // the quads again with uv = (a, b): merged draws
   struct MergedTexture {
     Texture texture;
-    Framebuffer fbo;
+    Framebuffer fbo;  // RGBA16F only: rendered in place (see mergeSurface)
     int width = 0, height = 0;
     std::uint64_t signature = 0;
     bool valid = false;
-    bool albedo = false;  // holds albedo x E, else E
+    bool albedo = false;  // holds albedo x E (RGBA8), else E
     bool half = false;    // RGBA16F, else RGBA8 over kMergedHeadroom8
     std::size_t bytes = 0;
+    float headroom() const { return half ? 1.f : RendererDesc::kMergedHeadroom8; }
   };
   std::vector<MergedTexture> merged_;
+  // 8-bit merges render here and are copied into their surface's texture.
+  struct MergeScratch {
+    Texture texture;
+    Framebuffer fbo;
+    int width = 0, height = 0;
+    std::size_t bytes = 0;
+  } merge_scratch_;
+  Status ensureMergeScratch(int width, int height);
   std::size_t merged_bytes_ = 0;
   bool merged_half_ = false;
   int merges_ = 0;

@@ -1,5 +1,6 @@
 // The planned methods (multi, merged, auto) against the reference, and
 // footprint clipping. Goldens are always the reference's own output.
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -98,6 +99,63 @@ TEST_F(Planned, StaticLightsMergeOnceMovingOnesEveryFrame) {
   changed.lights[1].color *= 0.5;
   ASSERT_TRUE((*c)->render(Method::merged, 1).ok());
   EXPECT_GT((*c)->mergesLastFrame(), 0);
+}
+
+TEST_F(Planned, EightBitMergesShareOneTargetGivenBackWhenIdle) {
+  // 8-bit merges render into one shared target and are copied into their
+  // surface's texture; a frame without merges gives the target back, and a
+  // later re-merge (here a colour change) makes it again and stays right.
+  Scene s = load("tests/scenes/goal_room_static.json");
+  auto r = Renderer::create(display(), s, test::sized(800, 480));
+  ASSERT_TRUE(r.ok());
+  ASSERT_TRUE((*r)->render(Method::merged, 0).ok());
+  const std::size_t with_target = (*r)->lastPlan()->totals.merged_bytes;
+  EXPECT_EQ((*r)->mergedBytes(), with_target);
+  ASSERT_TRUE((*r)->render(Method::merged, 1).ok());
+  EXPECT_EQ((*r)->mergesLastFrame(), 0);
+  std::size_t textures = 0, w = 0, h = 0;
+  for (const SurfacePlan& sp : (*r)->lastPlan()->surfaces) {
+    textures += std::size_t(sp.merged_width) * sp.merged_height * 4;
+    w = std::max<std::size_t>(w, sp.merged_width), h = std::max<std::size_t>(h, sp.merged_height);
+  }
+  EXPECT_EQ(with_target, textures + w * h * 4);
+  EXPECT_EQ((*r)->mergedBytes(), textures);
+
+  s.lights[0].color *= 0.5;
+  ASSERT_TRUE((*r)->render(Method::merged, 2).ok());
+  EXPECT_GT((*r)->mergesLastFrame(), 0);
+  EXPECT_GT((*r)->mergedBytes(), textures);
+  const render::Image got = (*r)->readback();
+  ASSERT_TRUE((*r)->render(Method::reference, 2).ok());
+  const render::Image want = (*r)->readback();
+  std::vector<std::uint8_t> covered;
+  (*r)->countFragments(&covered);
+  const render::ImageError err = render::compareImages(got, want, covered);
+  EXPECT_LE(err.p999, 3);
+  EXPECT_LE(err.max, 6);
+}
+
+TEST_F(Planned, IrradianceMergesInHalfFloatAndEightBit) {
+  // A floor texture repeated 2.5 times cannot align with merged texels: the
+  // merge holds E and the draw multiplies by the texture. RGBA16F renders in
+  // place; RGBA8 goes through the shared target over the headroom.
+  Scene s = load("tests/scenes/goal_room_static.json");
+  s.surfaces[0].uv_scale = {2.5, 2.5};
+  for (const bool f16 : {true, false}) {
+    RendererDesc d = test::sized(800, 480);
+    d.merged_f16 = f16;
+    auto r = Renderer::create(display(), s, d);
+    ASSERT_TRUE(r.ok());
+    ASSERT_TRUE((*r)->render(Method::merged, 0).ok());
+    EXPECT_FALSE((*r)->lastPlan()->surfaces[0].merged_albedo);
+    EXPECT_TRUE((*r)->lastPlan()->surfaces[1].merged_albedo);
+    EXPECT_EQ((*r)->mergedHalfFloat(), f16 && display().caps().half_float_target &&
+                                           display().caps().hasExtension("GL_OES_texture_half_float_linear"));
+    const test::MethodRun run_ = run(s, Method::merged, d);
+    test::printRun(f16 ? "E merge, RGBA16F" : "E merge, RGBA8", run_);
+    EXPECT_LE(run_.err.p999, 3);
+    EXPECT_LE(run_.err.max, 6);
+  }
 }
 
 TEST_F(Planned, OverTheMergeBudgetSurfacesFallBackToMulti) {
