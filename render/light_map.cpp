@@ -49,8 +49,11 @@ Result<LightMapCache> LightMapCache::create(const Caps& caps, const LightMapDesc
 }
 
 void LightMapCache::require(const Mix& mix, double needed_u) {
-  const int i = latticeIndex(nearestLatticePoint(mix, desc_.lattice_steps), desc_.lattice_steps);
-  needed_[i] = std::max(needed_[i], std::clamp(needed_u, 0.25, desc_.max_u));
+  const LatticePoint p = nearestLatticePoint(mix, desc_.lattice_steps);
+  const int i = latticeIndex(p, desc_.lattice_steps);
+  // The map is read at a u (see latticeFit): its extent covers a needed_u.
+  const double a = latticeFit(mix, latticeMix(p, desc_.lattice_steps), needed_u);
+  needed_[i] = std::max(needed_[i], std::clamp(a * needed_u, 0.25, desc_.max_u));
 }
 
 Status LightMapCache::build(StateCache& cache) {

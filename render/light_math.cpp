@@ -1,6 +1,7 @@
 #include "render/light_math.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -41,6 +42,40 @@ double cutoffU(const Mix& mix, double brightness, double eps) {
     (brightness * falloffShape(mix, mid) > eps ? lo : hi) = mid;
   }
   return hi;
+}
+
+double latticeFit(const Mix& mix, const Mix& lattice, double u_max) {
+  if (mix.wc == lattice.wc && mix.wl == lattice.wl && mix.wq == lattice.wq) return 1;
+  // Samples denser near the peak, where g is large and bends most.
+  constexpr int kSamples = 16;
+  std::array<double, kSamples> u{}, want{};
+  for (int k = 0; k < kSamples; ++k) {
+    const double x = double(k + 1) / kSamples;
+    u[k] = std::max(u_max, 1.0) * x * x;
+    want[k] = falloffShape(mix, u[k]);
+  }
+  const auto worst = [&](double a) {
+    double e = 0;
+    for (int k = 0; k < kSamples; ++k) e = std::max(e, std::abs(falloffShape(lattice, a * u[k]) - want[k]));
+    return e;
+  };
+  // Golden section: the worst error is unimodal in a near 1 (lattice
+  // points are 1/steps apart, so a stays within a few per cent of 1).
+  constexpr double kPhi = 0.6180339887498949;
+  double lo = 0.8, hi = 1.25;
+  double a1 = hi - kPhi * (hi - lo), a2 = lo + kPhi * (hi - lo);
+  double e1 = worst(a1), e2 = worst(a2);
+  for (int i = 0; i < 14; ++i) {
+    if (e1 < e2) {
+      hi = a2, a2 = a1, e2 = e1;
+      a1 = hi - kPhi * (hi - lo), e1 = worst(a1);
+    } else {
+      lo = a1, a1 = a2, e1 = e2;
+      a2 = lo + kPhi * (hi - lo), e2 = worst(a2);
+    }
+  }
+  const double a = 0.5 * (lo + hi);
+  return worst(a) < worst(1.0) ? a : 1.0;
 }
 
 LatticePoint nearestLatticePoint(const Mix& m, int steps) {

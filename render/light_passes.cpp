@@ -366,7 +366,7 @@ void Renderer::drawMapLights(int s, glm::vec3 scale, bool clip) {
     if (!p.lit) continue;
     const LightMapCache::Entry* map = mapFor(p);
     if (!map) continue;  // the GL could not make its map: this light is skipped
-    const TexgenMatrix tg = lightTexgen(frames_[s], p, map->u);
+    const TexgenMatrix tg = lightTexgen(frames_[s], p, fittedExtent(int(s), int(l), p, *map));
     cache_.useProgram(lightmap_.program.id());
     cache_.bindTexture(0, map->texture.id());
     glUniform4fv(lightmap_.texgen_s, 1, glm::value_ptr(glm::vec4(tg.row_s)));
@@ -415,6 +415,16 @@ void Renderer::uploadClipRects() {
 void Renderer::drawClipRect(int first_vertex) {
   if (cache_.arrayBuffer() != clip_buffer_.id()) bindGeometry(clip_buffer_.id());
   cache_.drawArrays(GL_TRIANGLES, first_vertex, 6);
+}
+
+double Renderer::fittedExtent(int s, int l, const LightOnSurface& p, const LightMapCache::Entry& map) {
+  FitMemo& m = fits_[std::uint64_t(s) * scene_.lights.size() + std::uint64_t(l)];
+  if (m.needed_u != p.needed_u || m.mix.wc != p.mix.wc || m.mix.wl != p.mix.wl || m.mix.wq != p.mix.wq) {
+    m.mix = p.mix;
+    m.needed_u = p.needed_u;
+    m.a = latticeFit(p.mix, map.mix, p.needed_u);
+  }
+  return map.u / m.a;
 }
 
 const LightMapCache::Entry* Renderer::mapFor(const LightOnSurface& p) {

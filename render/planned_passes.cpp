@@ -200,7 +200,7 @@ Status Renderer::setupMultiPass(int s, const Plan& plan, const PlannedPass& pass
     const LightOnSurface placed = placeLight(surface, frames_[s], light, lightPositionAt(light, frame), eps_);
     const LightMapCache::Entry* map = placed.lit ? mapFor(placed) : nullptr;
     const glm::vec3 color = map ? glm::vec3(placed.brightness * double(pl.weight)) : glm::vec3(0);
-    const TexgenMatrix tg = map ? lightTexgen(frames_[s], placed, map->u) : TexgenMatrix{};
+    const TexgenMatrix tg = map ? lightTexgen(frames_[s], placed, fittedExtent(s, pl.light, placed, *map)) : TexgenMatrix{};
     std::memcpy(&multi_texgen_[8 * k], glm::value_ptr(glm::vec4(tg.row_s)), 4 * sizeof(float));
     std::memcpy(&multi_texgen_[8 * k + 4], glm::value_ptr(glm::vec4(tg.row_t)), 4 * sizeof(float));
     std::memcpy(&multi_colors_[3 * k], glm::value_ptr(color), 3 * sizeof(float));

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "platform/display.hpp"
@@ -147,6 +148,14 @@ class Renderer {
   Status renderAccumulate(int frame);
   Status drawAccumulatedLights(int frame);
   const LightMapCache::Entry* mapFor(const LightOnSurface& placed);
+  // U / a for a light on a surface (see latticeFit), remembered per pair
+  // while its mix and extent stay the same (static lights, level orbits).
+  double fittedExtent(int surface, int light, const LightOnSurface& placed, const LightMapCache::Entry& map);
+  struct FitMemo {
+    Mix mix;
+    double needed_u = -1, a = 1;
+  };
+  std::unordered_map<std::uint64_t, FitMemo> fits_;
   void useConstantLight(glm::vec3 value);
   // clip: footprint-clipped (accumulate), else the whole surface (modulate).
   void drawMapLights(int surface, glm::vec3 scale, bool clip);

@@ -75,6 +75,41 @@ TEST(LightMath, LatticeIsDenseAndNearest) {
   EXPECT_EQ(nearestLatticePoint({0.26, 0.49, 0.25}, steps), (LatticePoint{2, 4}));
 }
 
+// Largest |g_lattice(a u) - g_mix(u)| over [0, u_max], sampled densely.
+double fitError(const Mix& mix, const Mix& lattice, double a, double u_max) {
+  double e = 0;
+  for (int k = 0; k <= 4000; ++k) {
+    const double u = u_max * k / 4000.0;
+    e = std::max(e, std::abs(falloffShape(lattice, a * u) - falloffShape(mix, u)));
+  }
+  return e;
+}
+
+TEST(LightMath, LatticeFitReadsTheMapAtAScaledU) {
+  constexpr int kSteps = 16;
+  // On a lattice point the map is the light's own: no scale.
+  const Mix on = latticeMix({4, 3}, kSteps);
+  EXPECT_EQ(latticeFit(on, on, 8.0), 1.0);
+  // The demo's orbiting light over the floor: kc 0.3, kq 0.2 at h = 1.
+  const Mix demo = mixFor({0.3, 0.0, 0.2}, 1.0);
+  const Mix near = latticeMix(nearestLatticePoint(demo, kSteps), kSteps);
+  const double a = latticeFit(demo, near, 10.0);
+  EXPECT_GT(a, 1.0);  // the lattice's wider quadratic share narrows less
+  EXPECT_LT(fitError(demo, near, a, 10.0), fitError(demo, near, 1.0, 10.0) / 3);
+  // Across the simplex the fit never does worse than the plain map.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    double x = unit(rng), y = unit(rng);
+    if (x > y) std::swap(x, y);
+    const Mix mix{x, y - x, 1 - y};
+    const Mix lat = latticeMix(nearestLatticePoint(mix, kSteps), kSteps);
+    const double u_max = 1 + 9 * unit(rng);
+    const double fit = latticeFit(mix, lat, u_max);
+    EXPECT_LE(fitError(mix, lat, fit, u_max), fitError(mix, lat, 1.0, u_max) * 1.02 + 1e-5) << trial;
+  }
+}
+
 TEST(LightMath, MapEdgesAreExactlyNoLight) {
   const int n = 16;
   const auto t = generateLightMap(mixFor({1, 0, 0}, 1.0), 4.0, n);
