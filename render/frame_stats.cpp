@@ -89,6 +89,7 @@ std::string planToJson(const Plan& plan) {
     js["faded"] = std::vector<int>(plan.faded.begin() + sp.first_faded,
                                    plan.faded.begin() + sp.first_faded + sp.faded_count);
     js["error_bound"] = sp.error_bound;
+    js["estimated_error"] = std::round(sp.estimated_error * 1000.0) / 1000.0;
     if (sp.method == Method::merged) js["merged_size"] = {sp.merged_width, sp.merged_height};
     surfaces.push_back(js);
   }

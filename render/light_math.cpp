@@ -44,8 +44,8 @@ double cutoffU(const Mix& mix, double brightness, double eps) {
   return hi;
 }
 
-double latticeFit(const Mix& mix, const Mix& lattice, double u_max) {
-  if (mix.wc == lattice.wc && mix.wl == lattice.wl && mix.wq == lattice.wq) return 1;
+LatticeFit fitLattice(const Mix& mix, const Mix& lattice, double u_max) {
+  if (mix.wc == lattice.wc && mix.wl == lattice.wl && mix.wq == lattice.wq) return {};
   // Samples denser near the peak, where g is large and bends most.
   constexpr int kSamples = 16;
   std::array<double, kSamples> u{}, want{};
@@ -74,9 +74,11 @@ double latticeFit(const Mix& mix, const Mix& lattice, double u_max) {
       a2 = lo + kPhi * (hi - lo), e2 = worst(a2);
     }
   }
-  const double a = 0.5 * (lo + hi);
-  return worst(a) < worst(1.0) ? a : 1.0;
+  const double a = 0.5 * (lo + hi), e = worst(a), plain = worst(1.0);
+  return e < plain ? LatticeFit{a, e} : LatticeFit{1.0, plain};
 }
+
+double latticeFit(const Mix& mix, const Mix& lattice, double u_max) { return fitLattice(mix, lattice, u_max).a; }
 
 LatticePoint nearestLatticePoint(const Mix& m, int steps) {
   LatticePoint best;

@@ -54,6 +54,11 @@ LatticePoint nearestLatticePoint(const Mix& mix, int steps);
 // the 16-step lattice the median largest error fell 6x, the worst 2x; the
 // demo's p99.9 against the reference went from 4-5 levels to 2.
 double latticeFit(const Mix& mix, const Mix& lattice, double u_max);
+// The scale and the largest error left, relative to the peak g(0) = 1.
+struct LatticeFit {
+  double a = 1, error = 0;
+};
+LatticeFit fitLattice(const Mix& mix, const Mix& lattice, double u_max);
 Mix latticeMix(LatticePoint p, int steps);
 int latticeIndex(LatticePoint p, int steps);  // dense index, 0..(steps+1)(steps+2)/2-1
 

@@ -225,6 +225,8 @@ Status Renderer::renderPlanned(Method method, int frame) {
     d.merged_texel_bytes = merged_half_ ? 8 : 4;
     d.clip = desc_.clip;
     d.merged_texels_per_height = desc_.merged_texels_per_height;
+    d.error_target = desc_.error_target;
+    d.lattice_steps = maps_->desc().lattice_steps;
     planner.emplace(scene_, d);
   }
   const Plan& plan = planner->update(frame);

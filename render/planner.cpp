@@ -23,6 +23,11 @@ constexpr double kTexelsPerHeight = 16;
 // A light ranked past the budget has weight 0; lights above it reach full
 // weight once their peak is (1 + kFadeBand) times the first excluded one's.
 constexpr double kFadeBand = 1.0;
+// auto's default target: the 99.9th percentile, in levels.
+constexpr double kDefaultErrorTarget = 3;
+// Light-map fit left-overs are looked up on a grid of mixes this fine.
+constexpr int kFitGrid = 64;
+constexpr double kFitExtent = 10;  // u over which the left-over is taken
 
 std::uint32_t spread16(std::uint32_t x) {
   x &= 0xffff;
@@ -84,6 +89,9 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
   if (desc_.height <= 0) desc_.height = 480;
   if (desc_.merge_budget_bytes == 0) desc_.merge_budget_bytes = kDefaultMergeBudgetBytes;
   if (desc_.merged_texel_bytes <= 0) desc_.merged_texel_bytes = 4;
+  if (desc_.error_target <= 0) desc_.error_target = kDefaultErrorTarget;
+  if (desc_.lattice_steps <= 0) desc_.lattice_steps = 16;
+  fit_error_.assign((kFitGrid + 1) * (kFitGrid + 1), -1.f);
   if (desc_.merged_texels_per_height <= 0) desc_.merged_texels_per_height = kTexelsPerHeight;
   camera_ = cameraMatrices(scene.camera, desc_.width, desc_.height);
   eps_ = negligibleFor(scene.lights.size());
@@ -240,6 +248,14 @@ const Plan& Planner::update(int frame) {
   return plan_;
 }
 
+double Planner::computeFitError(int i, int j) {
+  const Mix m{double(i) / kFitGrid, double(j) / kFitGrid, 1.0 - double(i + j) / kFitGrid};
+  const Mix lattice = latticeMix(nearestLatticePoint(m, desc_.lattice_steps), desc_.lattice_steps);
+  const float e = float(fitLattice(m, lattice, kFitExtent).error);
+  fit_error_[i * (kFitGrid + 1) + j] = e;
+  return e;
+}
+
 void Planner::planSurface(int s) {
   const Surface& surface = scene_.surfaces[s];
   const Quad& quad = surface.quad;
@@ -376,13 +392,49 @@ void Planner::planSurface(int s) {
     }
   }
   sp.faded_count = int(plan_.faded.size()) - sp.first_faded;
+  const double albedo = std::max({scene_.materials[surface.material].base_color.r,
+                                  scene_.materials[surface.material].base_color.g,
+                                  scene_.materials[surface.material].base_color.b});
+
+  // What the passes miss besides: each light map's fit left-over times the
+  // light's peak, and half a level of 8-bit rounding per additive pass,
+  // growing like the root of the passes (lm_room_32 measured p99.9 6, 3, 2
+  // for 32, 11, 5 passes a surface). auto draws the point lights per pixel
+  // (reference passes) when multi's estimate passes the target and they fit
+  // the budget so; that costs more, so only then.
+  const auto rounding = [](int passes) { return 0.5 * std::sqrt(double(passes)); };
+  bool points_per_pixel = false;
+  {
+    double lattice = 0;
+    for (int i : group_) {
+      const Candidate& c = candidates_[i];
+      if (is_spot_[c.light]) continue;
+      // The mix's grid cell, inline (this runs for every planned pair).
+      const glm::dvec3& k = atten_[c.light];
+      const double inv_d0 = 1.0 / (k.x + (k.y + k.z * c.h) * c.h);
+      const int ci = std::min(int(k.x * inv_d0 * kFitGrid + 0.5), kFitGrid);
+      const int cj = std::min(int(k.y * c.h * inv_d0 * kFitGrid + 0.5), kFitGrid - ci);
+      const float e = fit_error_[ci * (kFitGrid + 1) + cj];
+      lattice += c.peak * (e >= 0 ? e : computeFitError(ci, cj));
+    }
+    const int passes = (points + K - 1) / K + (spots + R - 1) / R + (merged > 0 ? 1 : 0);
+    // An 8-bit merge holds E over a headroom of 2: a level of quantization.
+    const double merge = merged > 0 && mergedInScratch(sp) ? 1.0 : 0.0;
+    sp.estimated_error = 255.0 * albedo * lattice + rounding(passes) + merge;
+    const int per_pixel = (points + spots + R - 1) / R;
+    if (desc_.method == Method::automatic && points > 0 && sp.estimated_error > desc_.error_target &&
+        per_pixel <= budget) {
+      points_per_pixel = true;
+      sp.estimated_error = rounding(per_pixel + (merged > 0 ? 1 : 0)) + merge;
+    }
+  }
 
   // Pack points into multi passes of K, spots into reference passes of R,
   // neighbours together (Morton order of the footprint centre).
   for (const bool spot : {false, true}) {
     std::vector<int>& idx = group_;
-    const auto isSpot = [&](int i) { return bool(is_spot_[candidates_[i].light]); };
-    auto mid = spot_count == 0 ? (spot ? idx.begin() : idx.end())
+    const auto isSpot = [&](int i) { return points_per_pixel || bool(is_spot_[candidates_[i].light]); };
+    auto mid = spot_count == 0 && !points_per_pixel ? (spot ? idx.begin() : idx.end())
                                : std::partition(idx.begin(), idx.end(), [&](int i) { return isSpot(i) == spot; });
     std::sort(idx.begin(), mid, [&](int a, int b) {
       const Candidate& ca = candidates_[a];
@@ -410,10 +462,7 @@ void Planner::planSurface(int s) {
   sp.pass_count = int(plan_.passes.size()) - sp.first_pass;
   if (sp.method != Method::merged && sp.pass_count > 0 &&
       plan_.passes[sp.first_pass].method == Method::reference)
-    sp.method = Method::reference;  // spot lights only
-  const double albedo = std::max({scene_.materials[surface.material].base_color.r,
-                                  scene_.materials[surface.material].base_color.g,
-                                  scene_.materials[surface.material].base_color.b});
+    sp.method = Method::reference;  // spot lights only, or points per pixel
   sp.error_bound = 255.0 * albedo * left_out;
 }
 

@@ -42,6 +42,8 @@ struct PlanDesc {
   int merged_texel_bytes = 0;          // E merges: 4 (RGBA8) or 8 (RGBA16F); 0: 4
   double merged_texels_per_height = 0;  // irradiance/base-colour merges; 0: 16
   bool clip = true;                   // footprint-clipped multi passes
+  double error_target = 0;            // auto: p99.9 levels a surface may miss; 0: 3
+  int lattice_steps = 0;              // the light maps' lattice; 0: 16
 };
 
 // A light in a pass: its scene index and fade weight (1 = full strength).
@@ -66,6 +68,9 @@ struct SurfacePlan {
   int first_faded = 0, faded_count = 0;  // in Plan::faded
   int reaching = 0;            // lights whose influence reaches the surface
   double error_bound = 0;      // 8-bit levels the plan may leave out, at most
+  // auto's estimate, in levels, of what its passes miss besides: light-map
+  // fit left-overs and 8-bit rounding per pass (see Planner::planSurface).
+  double estimated_error = 0;
   // A merged texture holds albedo x E (one fetch to draw) when the albedo is
   // a base colour, or a texture with whole uv scales whose texels it can
   // align with; else irradiance E that the draw multiplies by the albedo
@@ -136,6 +141,10 @@ class Planner {
     std::uint32_t key = 0;    // Morton order of the footprint centre
   };
   void planSurface(int s);
+  // The lattice fit's left-over at the grid mix (i, j) / kFitGrid; each is
+  // computed once, on first use (fit_error_ holds -1 until then).
+  double computeFitError(int i, int j);
+  std::vector<float> fit_error_;
   void mergedSizes();
   double minMergedHeight(int surface) const;
   glm::dvec3 centreOf(int surface) const { return bounds_[surface].first; }

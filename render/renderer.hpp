@@ -46,6 +46,7 @@ struct RendererDesc {
   int lights_per_pass = 0;
   std::size_t merge_budget_bytes = 0;
   bool clip = true;
+  double error_target = 0;  // auto: see PlanDesc
   // Merged textures (irradiance) in RGBA16F where EXT_color_buffer_half_float
   // and OES_texture_half_float_linear allow, else RGBA8 holding E / 2.
   bool merged_f16 = true;

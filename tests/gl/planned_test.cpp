@@ -52,6 +52,36 @@ TEST_F(Planned, GoalScenesStayWithinTheTarget) {
   }
 }
 
+TEST_F(Planned, AutoGoesPerPixelWhereMultiWouldMissTheTarget) {
+  // A nearly constant attenuation with a small quadratic share sits where
+  // the 16-step lattice fits worst: multi's estimate passes the target, so
+  // auto draws the floor per pixel; the measurements agree with both.
+  const Scene s = load("tests/scenes/lm_long_tail.json");
+  for (int frame : {0, 40}) {
+    Planner multi(s, [] { PlanDesc d; d.method = Method::multi; return d; }());
+    Planner automatic(s, PlanDesc{});
+    const SurfacePlan& m = multi.update(frame).surfaces[0];
+    const SurfacePlan& a = automatic.update(frame).surfaces[0];
+    EXPECT_EQ(m.method, Method::multi);
+    EXPECT_GT(m.estimated_error, 3.0);
+    EXPECT_EQ(a.method, Method::reference);
+    EXPECT_LE(a.estimated_error, 3.0);
+    const test::MethodRun rm = run(s, Method::multi, test::sized(800, 480), frame);
+    const test::MethodRun ra = run(s, Method::automatic, test::sized(800, 480), frame);
+    test::printRun("lm_long_tail multi", rm);
+    test::printRun("lm_long_tail auto", ra);
+    std::printf("estimated: multi %.2f, auto %.2f levels\n", m.estimated_error, a.estimated_error);
+    EXPECT_GT(rm.err.p999, 3);
+    EXPECT_LE(ra.err.p999, 3);
+    EXPECT_LE(ra.err.max, 6);
+  }
+  // A looser target keeps the cheaper multi pass.
+  PlanDesc loose;
+  loose.error_target = 5;
+  Planner p(s, loose);
+  EXPECT_EQ(p.update(0).surfaces[0].method, Method::multi);
+}
+
 TEST_F(Planned, AutoPicksPerSurface) {
   // Static point lights merge; orbiting ones go to multi.
   const Scene still = load("tests/scenes/goal_room_static.json");  // outlives the renderer

@@ -38,6 +38,7 @@ struct RenderOptions {
   int budget = render::kDefaultBudget;
   double merge_budget_mib = double(render::kDefaultMergeBudgetBytes) / (1 << 20);
   bool no_clip = false;
+  double error_target = 3;
   int frames = 1;
   std::string stats;
 };
@@ -48,6 +49,7 @@ struct PlanOptions {
   std::string size = "800x480";
   int budget = render::kDefaultBudget;
   double merge_budget_mib = double(render::kDefaultMergeBudgetBytes) / (1 << 20);
+  double error_target = 3;
   int frame = 0;
 };
 
@@ -90,6 +92,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   rdesc.budget = opt.budget;
   rdesc.merge_budget_bytes = std::size_t(opt.merge_budget_mib * (1 << 20));
   rdesc.clip = !opt.no_clip;
+  rdesc.error_target = opt.error_target;
   auto renderer = render::Renderer::create(**display, *scene, rdesc);
   if (!renderer) return fail(renderer.error());
   render::Renderer& r = **renderer;
@@ -174,6 +177,7 @@ int runPlan(const PlanOptions& opt) {
   d.width = size->first;
   d.height = size->second;
   d.merge_budget_bytes = std::size_t(opt.merge_budget_mib * (1 << 20));
+  d.error_target = opt.error_target;
   render::Planner planner(*scene, d);
   std::fputs(render::planToJson(planner.update(opt.frame)).c_str(), stdout);
   return 0;
@@ -246,6 +250,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 4096.0))
       ->capture_default_str();
   render->add_flag("--no-clip", ro.no_clip, "Light passes cover whole surfaces, not footprints");
+  render->add_option("--error-target", ro.error_target,
+                     "auto: estimated 99.9th-percentile levels past which a surface's lights go per pixel")
+      ->check(CLI::Range(0.01, 255.0))
+      ->capture_default_str();
   render->add_option("--frames", ro.frames, "Frames to render; orbiting lights move per frame")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
@@ -262,6 +270,10 @@ int main(int argc, char** argv) {
   plan->add_option("--size", po.size, "Frame size WxH (merged textures follow it)")->capture_default_str();
   plan->add_option("--merge-budget", po.merge_budget_mib, "Merged-texture memory, MiB")
       ->check(CLI::Range(0.0, 4096.0))
+      ->capture_default_str();
+  plan->add_option("--error-target", po.error_target,
+                   "auto: estimated 99.9th-percentile levels past which a surface's lights go per pixel")
+      ->check(CLI::Range(0.01, 255.0))
       ->capture_default_str();
   plan->add_option("--frame", po.frame, "Frame to plan (orbiting lights move)")
       ->check(CLI::Range(0, 100000000))
