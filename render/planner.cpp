@@ -14,6 +14,9 @@ namespace {
 // surface's lights are ranked with its moving ones instead.
 constexpr int kMaxMergedLights = 256;
 constexpr int kMinMergedSize = 8, kMaxMergedSize = 1024;
+// Past this many albedo texels per on-screen pixel a merge holds E rather
+// than albedo x E at the albedo's texels (memory follows the screen).
+constexpr double kAlignedTexelsPerPixel = 2;
 // Texels per light height of E and base-colour merges. Bilinear filtering
 // misses about 3 E0 / (8 n^2) at a light's peak E0: 0.4 levels at n = 16.
 // Measured on goal_room_static (8-bit merges over headroom 2): 16 and 32
@@ -183,8 +186,12 @@ void Planner::mergedSizes() {
       const glm::dvec2 scale = surface.uv_scale;
       const auto whole = [](double v) { return v >= 1 && std::abs(v - std::round(v)) < 1e-9; };
       sp.merged_albedo = false;
-      if (mat.texture && whole(scale.x) && whole(scale.y) &&
-          mat.texture->width * scale.x <= kMaxMergedSize && mat.texture->height * scale.y <= kMaxMergedSize) {
+      // Aligned texels only while they are not much finer than the screen;
+      // a distant textured surface merges E at its on-screen size instead.
+      const double tw = mat.texture ? mat.texture->width * scale.x : 0;
+      const double th = mat.texture ? mat.texture->height * scale.y : 0;
+      if (mat.texture && whole(scale.x) && whole(scale.y) && tw <= kMaxMergedSize && th <= kMaxMergedSize &&
+          tw <= kAlignedTexelsPerPixel * eu && th <= kAlignedTexelsPerPixel * ev) {
         // One texel per albedo texel, centres aligned: bilinear of the merge
         // is bilinear of the albedo times (smooth) E.
         sp.merged_albedo = true;

@@ -188,6 +188,31 @@ TEST_F(Planned, IrradianceMergesInHalfFloatAndEightBit) {
   }
 }
 
+TEST_F(Planned, MergedTexturesFollowTheOnScreenSize) {
+  // At 800x480 the tiled floor holds albedo x E at its texture's texels
+  // (128 x 4 + the ring); at 80x48 that would be far finer than the screen,
+  // so it holds E at its on-screen size, and the walls shrink too.
+  const Scene s = load("tests/scenes/goal_room_static.json");
+  PlanDesc big, small;
+  small.width = 80, small.height = 48;
+  Planner pb(s, big), ps(s, small);
+  const Plan& b = pb.update(0);
+  const Plan& m = ps.update(0);
+  EXPECT_TRUE(b.surfaces[0].merged_albedo);
+  EXPECT_EQ(b.surfaces[0].merged_width, 514);
+  EXPECT_FALSE(m.surfaces[0].merged_albedo);
+  EXPECT_LE(m.surfaces[0].merged_width, 256 + 2);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(m.surfaces[i].method, Method::merged);
+    EXPECT_LE(m.surfaces[i].merged_width, b.surfaces[i].merged_width) << i;
+  }
+  EXPECT_LT(m.totals.merged_bytes, b.totals.merged_bytes / 4);
+  // And the small frame still matches the reference.
+  const test::MethodRun r = run(s, Method::merged, test::sized(80, 48));
+  test::printRun("goal_room_static merged 80x48", r);
+  EXPECT_LE(r.err.p999, 3);
+}
+
 TEST_F(Planned, OverTheMergeBudgetSurfacesFallBackToMulti) {
   const Scene s = load("tests/scenes/goal_room_static.json");
   RendererDesc d = test::sized(800, 480);
