@@ -129,6 +129,7 @@ Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, 
     m.bytes = std::size_t(m.width) * m.height * (half ? 8 : 4);
     merged_bytes_ += m.bytes;
   }
+  m.headroom_8 = float(std::clamp(sp.merged_peak, 1.0, double(RendererDesc::kMergedHeadroom8)));
   // 8-bit merges render into one shared scratch target and are copied out:
   // llvmpipe samples a texture that has been a render target markedly slower
   // (measured: merged / unlit 1.44 against 1.12 on goal_room_static).

@@ -363,6 +363,11 @@ void Planner::planSurface(int s) {
     }
     pass.count = merged;
     if (merged > 0) plan_.passes.push_back(pass);
+    double peak = std::max({scene_.ambient.r, scene_.ambient.g, scene_.ambient.b});
+    for (const Candidate& c : candidates_)
+      if (c.light < 0) peak += c.peak;
+    const glm::dvec3 base = scene_.materials[surface.material].base_color;
+    sp.merged_peak = peak * (sp.merged_albedo ? std::max({base.r, base.g, base.b}) : 1.0);
   }
   sp.method = merged > 0 ? Method::merged : Method::multi;
   const int budget = desc_.budget - (merged > 0 ? 1 : 0);

@@ -78,6 +78,10 @@ struct SurfacePlan {
   // 2; E is RGBA16F where it can be rendered to and filtered, else RGBA8
   // over the same headroom.
   bool merged_albedo = false;
+  // What a merge holds at most: (ambient + the merged lights' peaks), times
+  // the albedo's largest channel when it holds albedo x E. An 8-bit merge
+  // takes it as its headroom (within 1..2), so dim surfaces keep every bit.
+  double merged_peak = 0;
   // Texels, including a ring of one past the quad on every side (NPOT,
   // CLAMP_TO_EDGE, no mipmaps: what GLES 2.0 allows any size).
   int merged_width = 0, merged_height = 0;

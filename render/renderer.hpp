@@ -237,7 +237,8 @@ class Renderer {
     bool albedo = false;  // holds albedo x E (RGBA8), else E
     bool half = false;    // RGBA16F, else RGBA8 over kMergedHeadroom8
     std::size_t bytes = 0;
-    float headroom() const { return half ? 1.f : RendererDesc::kMergedHeadroom8; }
+    float headroom_8 = RendererDesc::kMergedHeadroom8;  // from the plan's merged_peak
+    float headroom() const { return half ? 1.f : headroom_8; }
   };
   std::vector<MergedTexture> merged_;
   // 8-bit merges render here and are copied into their surface's texture.

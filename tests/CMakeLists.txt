@@ -45,6 +45,7 @@ lucent_test(gl_tests gl
   gl/reference_test.cpp
   gl/demo_test.cpp
   gl/cli_render_test.cpp
+  gl/cli_bench_test.cpp
   gl/light_map_test.cpp
   gl/texgen_gl_test.cpp
   gl/planned_test.cpp)

@@ -25,6 +25,10 @@ class Planned : public test::MethodTest {};
 // goal_room_orbit and walls (4 against 3 on x86), in line with DESIGN
 // section 7's cross-architecture table for sums of map fetches.
 const int kCrossArchLevels = std::string(LUCENT_EMULATOR).empty() ? 0 : 1;
+// 8-bit merges hold their values over a headroom of 2, so that coarser
+// filtering counts twice: measured p99.9 4 on aarch64 against 2 on x86 on
+// goal_room_static (5 against 3 at 80x48).
+const int kCrossArchMergeLevels = 2 * kCrossArchLevels;
 
 TEST_F(Planned, GoalScenesStayWithinTheTarget) {
   // The target: 99.9th percentile <= 3 levels against the reference
@@ -161,7 +165,7 @@ TEST_F(Planned, EightBitMergesShareOneTargetGivenBackWhenIdle) {
   std::vector<std::uint8_t> covered;
   (*r)->countFragments(&covered);
   const render::ImageError err = render::compareImages(got, want, covered);
-  EXPECT_LE(err.p999, 3);
+  EXPECT_LE(err.p999, 3 + kCrossArchMergeLevels);
   EXPECT_LE(err.max, 6);
 }
 
@@ -183,7 +187,7 @@ TEST_F(Planned, IrradianceMergesInHalfFloatAndEightBit) {
                                            display().caps().hasExtension("GL_OES_texture_half_float_linear"));
     const test::MethodRun run_ = run(s, Method::merged, d);
     test::printRun(f16 ? "E merge, RGBA16F" : "E merge, RGBA8", run_);
-    EXPECT_LE(run_.err.p999, 3);
+    EXPECT_LE(run_.err.p999, 3 + kCrossArchMergeLevels);
     EXPECT_LE(run_.err.max, 6);
   }
 }
@@ -210,7 +214,7 @@ TEST_F(Planned, MergedTexturesFollowTheOnScreenSize) {
   // And the small frame still matches the reference.
   const test::MethodRun r = run(s, Method::merged, test::sized(80, 48));
   test::printRun("goal_room_static merged 80x48", r);
-  EXPECT_LE(r.err.p999, 3);
+  EXPECT_LE(r.err.p999, 3 + kCrossArchMergeLevels);
 }
 
 TEST_F(Planned, OverTheMergeBudgetSurfacesFallBackToMulti) {
@@ -219,7 +223,7 @@ TEST_F(Planned, OverTheMergeBudgetSurfacesFallBackToMulti) {
   d.merge_budget_bytes = 1u << 20;
   const test::MethodRun r = run(s, Method::merged, d);
   test::printRun("merged, 1 MiB budget", r);
-  EXPECT_LE(r.err.p999, 3);
+  EXPECT_LE(r.err.p999, 3 + kCrossArchMergeLevels);
   auto rr = Renderer::create(display(), s, d);
   ASSERT_TRUE(rr.ok());
   ASSERT_TRUE((*rr)->render(Method::merged, 0).ok());

@@ -53,10 +53,10 @@ TEST(CliUsage, BadValues) {
   EXPECT_FALSE(fileExists(dir + "/o.png"));
 }
 
-TEST(CliUsage, BenchSaysNotImplementedAndPlanChecksItsMethod) {
+TEST(CliUsage, BenchNeedsAnOutputAndPlanChecksItsMethod) {
   auto b = runLucent({"bench", kDemo});
   EXPECT_EQ(b.exit_code, 2);
-  EXPECT_NE(b.err.find("not implemented"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("--output"), std::string::npos) << b.err;
   auto p = runLucent({"plan", kDemo, "--method", "modulate"});
   EXPECT_EQ(p.exit_code, 2);
   EXPECT_NE(p.err.find("plans exist for multi, merged and auto"), std::string::npos) << p.err;

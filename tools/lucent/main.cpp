@@ -1,4 +1,4 @@
-// The lucent command: render, plan and info (DESIGN section 9). Exit codes: 0 done,
+// The lucent command: render, plan, bench and info (DESIGN section 9). Exit codes: 0 done,
 // 2 bad usage, 3 bad input, 4 platform or GL failure.
 #include <chrono>
 #include <cstdio>
@@ -15,6 +15,7 @@
 #include "render/frame_stats.hpp"
 #include "render/method.hpp"
 #include "render/renderer.hpp"
+#include "tools/lucent/bench.hpp"
 
 namespace {
 
@@ -278,8 +279,14 @@ int main(int argc, char** argv) {
   plan->add_option("--frame", po.frame, "Frame to plan (orbiting lights move)")
       ->check(CLI::Range(0, 100000000))
       ->capture_default_str();
-  CLI::App* bench = app.add_subcommand("bench", "Chart speed against accuracy (not implemented yet)");
-  bench->allow_extras();
+  tools::BenchOptions bo;
+  CLI::App* bench = app.add_subcommand("bench", "Sweep every method and setting: speed against accuracy, as CSV");
+  bench->add_option("SCENE", bo.scenes, "Scene files (JSON, version 1)")->required()->expected(1, -1);
+  bench->add_option("-o,--output", bo.output, "Results CSV, one row per scene x method x setting")->required();
+  bench->add_option("--size", bo.size, "Image size WxH")->capture_default_str();
+  bench->add_flag("--quick", bo.quick, "A short sweep: fewer settings, 5 timed frames a row");
+  bench->add_option("--frames", bo.frames, "Timed frames per row (default 5 with --quick, else 15)")
+      ->check(CLI::Range(1, 100000));
 
   try {
     app.parse(argc, argv);
@@ -290,7 +297,7 @@ int main(int argc, char** argv) {
     std::cout << "lucent 0.1.0\n";
     return 0;
   } catch (const CLI::ParseError& e) {
-    CLI::App* where = render->parsed() ? render : plan->parsed() ? plan : &app;
+    CLI::App* where = render->parsed() ? render : plan->parsed() ? plan : bench->parsed() ? bench : &app;
     std::fprintf(stderr, "lucent: %s\n%s", e.what(), where->help().c_str());
     return 2;
   }
@@ -303,6 +310,6 @@ int main(int argc, char** argv) {
     if (plan->get_option("--help")->count() > 0) return 0;
     return runPlan(po);
   }
-  std::fprintf(stderr, "lucent: 'bench' is not implemented in this build yet\n");
-  return 2;
+  if (bench->get_option("--help")->count() > 0) return 0;
+  return tools::runBench(bo);
 }

@@ -1,0 +1,90 @@
+// `lucent bench` end to end: the CSV's columns, every method, and errors
+// measured against the reference (0 for the reference itself).
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "support/run_command.hpp"
+
+namespace {
+
+using namespace lucent::test;
+
+// Splits one CSV line; quoted fields may hold commas.
+std::vector<std::string> csvLine(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (c == '"') {
+      if (quoted && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
+      else quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      out.emplace_back();
+    } else {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+// llvmpipe's 128-bit path (aarch64 under qemu) filters 8-bit merges and
+// light maps coarser (see planned_test.cpp).
+const int kCrossArch = std::string(LUCENT_EMULATOR).empty() ? 0 : 2;
+
+TEST(CliBench, QuickSweepWritesEveryMethodAgainstTheReference) {
+  const std::string dir = tempDir();
+  const std::string scene = sourcePath("tests/scenes/lm_room_mixed.json");
+  auto r = runLucent({"bench", scene, "--quick", "--frames", "2", "--size", "200x120", "-o", dir + "/r.csv"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("bench: [1/"), std::string::npos) << "progress goes to stderr";
+  std::istringstream in(readFile(dir + "/r.csv"));
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  const std::vector<std::string> header = csvLine(line);
+  std::map<std::string, size_t> col;
+  for (size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+  // DESIGN section 9's columns, and the issue's ratios and counts.
+  for (const char* c : {"scene", "method", "map_size", "budget", "frame_ms", "max_err", "p999_err", "psnr",
+                        "passes", "fragments_shaded", "texture_bytes", "map_format", "lights_per_pass", "lights",
+                        "unlit_ms", "reference_ms", "ratio_unlit", "ratio_reference", "rmse", "draw_calls",
+                        "program_changes", "texture_binds", "resident_bytes", "gl_renderer"})
+    EXPECT_TRUE(col.count(c)) << c;
+  std::map<std::string, int> rows;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = csvLine(line);
+    ASSERT_EQ(f.size(), header.size()) << line;
+    const std::string method = f[col["method"]];
+    ++rows[method];
+    const int max_err = std::stoi(f[col["max_err"]]), p999 = std::stoi(f[col["p999_err"]]);
+    EXPECT_GT(std::stod(f[col["frame_ms"]]), 0) << line;
+    EXPECT_GT(std::stod(f[col["ratio_unlit"]]), 0) << line;
+    EXPECT_GT(std::stoull(f[col["fragments_shaded"]]), 0u) << line;
+    if (method == "reference") {
+      EXPECT_EQ(max_err, 0) << line;
+    } else if (method == "accumulate" || method == "multi" || method == "merged" || method == "auto") {
+      // The planner issue's target, except at the sweep's coarsest maps.
+      const int map_size = std::stoi(f[col["map_size"]]);
+      if (map_size == 0 || map_size >= 128) {
+        EXPECT_LE(p999, 3 + kCrossArch) << line;
+      }
+    }
+  }
+  for (const char* m : {"unlit", "vertex", "modulate", "accumulate", "multi", "merged", "auto", "reference"})
+    EXPECT_GT(rows[m], 0) << m;
+}
+
+TEST(CliBench, BadInputWritesNothing) {
+  const std::string dir = tempDir();
+  EXPECT_EQ(runLucent({"bench", sourcePath("tests/scenes/lm_floor.json")}).exit_code, 2);  // -o required
+  EXPECT_EQ(runLucent({"bench", "-o", dir + "/r.csv"}).exit_code, 2);                      // a scene required
+  auto bad = runLucent({"bench", "/nonexistent/scene.json", "-o", dir + "/r.csv"});
+  EXPECT_EQ(bad.exit_code, 3);
+  EXPECT_NE(bad.err.find("/nonexistent/scene.json"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fileExists(dir + "/r.csv"));
+}
+
+}  // namespace

@@ -1,0 +1,203 @@
+#include "tools/lucent/bench.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include "assets/png.hpp"
+#include "assets/scene_file.hpp"
+#include "platform/display.hpp"
+#include "platform/gl.hpp"
+#include "render/image_metrics.hpp"
+#include "render/method.hpp"
+#include "render/renderer.hpp"
+
+namespace lucent::tools {
+
+namespace {
+
+using render::Method;
+
+int fail(const Error& e) {
+  std::fprintf(stderr, "lucent: %s\n", e.message.c_str());
+  return e.exitCode();
+}
+
+// One row's settings; 0 (or -1 for lights) is the renderer's default.
+struct Setting {
+  Method method = Method::automatic;
+  const char* sweep = "default";  // which setting this row varies
+  int map_size = 0;
+  render::MapFormat format = render::MapFormat::automatic;
+  int budget = 0;
+  int lights_per_pass = 0;
+  int lights = -1;  // the scene's first n lights; -1: all
+};
+
+bool usesMaps(Method m) {
+  return m == Method::modulate || m == Method::accumulate || m == Method::multi || m == Method::automatic;
+}
+
+std::vector<Setting> sweepFor(int scene_lights, bool quick) {
+  std::vector<Setting> rows;
+  for (Method m : {Method::unlit, Method::vertex, Method::modulate, Method::accumulate, Method::multi,
+                   Method::merged, Method::automatic, Method::reference})
+    rows.push_back({m});
+  const std::vector<int> sizes = quick ? std::vector<int>{32, 256} : std::vector<int>{16, 32, 64, 128, 256};
+  for (Method m : {Method::accumulate, Method::multi})
+    for (int n : sizes) rows.push_back({m, "map_size", n});
+  for (render::MapFormat f : {render::MapFormat::l8, render::MapFormat::f16})
+    rows.push_back({Method::accumulate, "map_format", 0, f});
+  if (!quick) {
+    for (int b : {1, 2, 4, 16}) rows.push_back({Method::automatic, "budget", 0, render::MapFormat::automatic, b});
+    for (int k : {1, 3, 5})
+      rows.push_back({Method::multi, "k", 0, render::MapFormat::automatic, 0, k});
+  }
+  // The first n lights: frame time per added light is the slope.
+  std::vector<int> counts;
+  for (int n = 1; n < scene_lights; n *= quick ? 8 : 2) counts.push_back(n);
+  for (int n : counts)
+    for (Method m : {Method::accumulate, Method::multi, Method::automatic, Method::reference})
+      rows.push_back({m, "lights", 0, render::MapFormat::automatic, 0, 0, n});
+  return rows;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+}  // namespace
+
+const std::vector<std::string>& benchColumns() {
+  static const std::vector<std::string> columns = {
+      "scene", "method", "sweep", "map_size", "map_format", "budget", "lights_per_pass", "lights",
+      "width", "height", "frames", "frame_ms", "unlit_ms", "reference_ms", "ratio_unlit",
+      "ratio_reference", "max_err", "p999_err", "rmse", "psnr", "passes", "draw_calls",
+      "program_changes", "texture_binds", "state_changes", "fragments_shaded", "texture_bytes",
+      "light_map_bytes", "merged_bytes", "resident_bytes", "gl_renderer"};
+  return columns;
+}
+
+int runBench(const BenchOptions& opt) {
+  const size_t x = opt.size.find('x');
+  int width = 0, height = 0;
+  if (x == std::string::npos || std::sscanf(opt.size.c_str(), "%dx%d", &width, &height) != 2 || width < 1 ||
+      height < 1 || width > 16384 || height > 16384)
+    return fail(usageError("--size: expected WxH, got '" + opt.size + "'"));
+  const int frames = opt.frames > 0 ? opt.frames : opt.quick ? 5 : 15;
+
+  std::vector<render::Scene> scenes;
+  for (const std::string& file : opt.scenes) {
+    auto s = assets::loadScene(file);
+    if (!s) return fail(s.error());
+    scenes.push_back(std::move(s.value()));
+  }
+  DisplayDesc dd;
+  dd.width = width;
+  dd.height = height;
+  auto display = Display::create(dd);
+  if (!display) return fail(display.error());
+  const std::string gl_renderer = (*display)->caps().gl_renderer;
+
+  std::ostringstream csv;
+  const auto& cols = benchColumns();
+  for (size_t i = 0; i < cols.size(); ++i) csv << (i ? "," : "") << cols[i];
+  csv << "\n";
+
+  const auto t_start = std::chrono::steady_clock::now();
+  int row_count = 0, total_rows = 0;
+  for (const render::Scene& s : scenes) total_rows += int(sweepFor(int(s.lights.size()), opt.quick).size());
+  for (size_t si = 0; si < scenes.size(); ++si) {
+    for (const Setting& set : sweepFor(int(scenes[si].lights.size()), opt.quick)) {
+      ++row_count;
+      // The renderer keeps the scene by reference: this copy outlives it.
+      render::Scene scene = scenes[si];
+      if (set.lights >= 0 && set.lights < int(scene.lights.size())) scene.lights.resize(size_t(set.lights));
+      render::RendererDesc d;
+      d.width = width;
+      d.height = height;
+      d.maps.size = set.map_size;
+      d.maps.format = set.format;
+      d.budget = set.budget;
+      d.lights_per_pass = set.lights_per_pass;
+      auto r = render::Renderer::create(**display, scene, d);
+      if (!r) return fail(r.error());
+      render::Renderer& rr = **r;
+
+      // Error at frame 0: the method against the reference, over covered pixels.
+      if (Status st = rr.render(Method::reference, 0); !st) return fail(st.error());
+      const render::Image want = rr.readback();
+      std::vector<std::uint8_t> covered;
+      rr.countFragments(&covered);
+      if (Status st = rr.render(set.method, 0); !st) return fail(st.error());
+      const render::Image got = rr.readback();
+      const render::ImageError err = render::compareImages(got, want, covered);
+      const render::DrawCounters counters = rr.frameCounters();
+      const std::uint64_t fragments = rr.countFragments();
+      const std::size_t merged_bytes = rr.mergedBytes();
+
+      // Timing: method, unlit and reference frames alternate, each to
+      // glFinish, after a warm-up of each; medians of each.
+      std::vector<double> tm, tu, tr;
+      int frame = 1;
+      const auto timed = [&](Method m, std::vector<double>* out) -> Status {
+        const auto t0 = std::chrono::steady_clock::now();
+        if (Status st = rr.render(m, frame); !st) return st;
+        glFinish();
+        if (out) out->push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        return {};
+      };
+      for (int i = 0; i < frames + 1; ++i, ++frame) {
+        const bool warm = i == 0;
+        for (auto [m, out] : {std::pair{set.method, &tm}, std::pair{Method::unlit, &tu}, std::pair{Method::reference, &tr}})
+          if (Status st = timed(m, warm ? nullptr : out); !st) return fail(st.error());
+      }
+      const double ms = median(tm), unlit_ms = median(tu), ref_ms = median(tr);
+      const bool maps = usesMaps(set.method);
+      const std::size_t map_bytes = maps ? rr.lightMapBytes() : 0;
+      const std::size_t tex_bytes = rr.textureBytes();
+      const int map_size = maps && rr.lightMaps() ? rr.lightMaps()->size() : 0;
+      const std::string map_format = maps && rr.lightMaps() ? render::mapFormatName(rr.lightMaps()->format()) : "";
+      const render::Plan* plan = rr.lastPlan();
+      const bool planned = set.method == Method::multi || set.method == Method::merged || set.method == Method::automatic;
+      char buf[128];
+      const auto num = [&](double v, const char* fmt = "%.4f") {
+        std::snprintf(buf, sizeof buf, fmt, v);
+        return std::string(buf);
+      };
+      csv << csvField(opt.scenes[si]) << "," << render::methodName(set.method) << "," << set.sweep << ","
+          << map_size << "," << map_format << "," << (planned && plan ? plan->budget : 0) << ","
+          << (planned && plan ? plan->lights_per_pass : 0) << "," << scene.lights.size() << "," << width << ","
+          << height << "," << frames << "," << num(ms) << "," << num(unlit_ms) << "," << num(ref_ms) << ","
+          << num(unlit_ms > 0 ? ms / unlit_ms : 0) << "," << num(ref_ms > 0 ? ms / ref_ms : 0) << "," << err.max
+          << "," << err.p999 << "," << num(err.rmse) << "," << num(std::min(err.psnr, 99.0), "%.2f") << ","
+          << counters.passes << "," << counters.draw_calls << "," << counters.program_changes << ","
+          << counters.texture_binds << "," << counters.state_changes << "," << fragments << "," << tex_bytes
+          << "," << map_bytes << "," << merged_bytes << "," << (tex_bytes + map_bytes + merged_bytes) << ","
+          << csvField(gl_renderer) << "\n";
+      std::fprintf(stderr, "bench: [%d/%d] %s %s %s: %.2f ms (unlit %.2f, reference %.2f), p99.9 %d, max %d\n",
+                   row_count, total_rows, opt.scenes[si].c_str(), render::methodName(set.method), set.sweep, ms,
+                   unlit_ms, ref_ms, err.p999, err.max);
+    }
+  }
+  if (GLenum e = glGetError(); e != GL_NO_ERROR)
+    return fail(platformError("GL error " + std::to_string(e) + " during the bench"));
+  if (Status st = assets::writeFileAtomic(opt.output, csv.str()); !st) return fail(st.error());
+  std::fprintf(stderr, "bench: %d rows in %.1f s\n", row_count,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
+  return 0;
+}
+
+}  // namespace lucent::tools

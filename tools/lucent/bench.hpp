@@ -1,0 +1,24 @@
+#pragma once
+// `lucent bench`: every method swept against the settings that trade speed
+// for accuracy, each row timed interleaved with its unlit and reference
+// twins and measured against the reference (DESIGN sections 7 and 9).
+#include <string>
+#include <vector>
+
+namespace lucent::tools {
+
+struct BenchOptions {
+  std::vector<std::string> scenes;
+  std::string output;       // RESULTS.csv
+  std::string size = "800x480";
+  bool quick = false;       // a short sweep (minutes, not tens of minutes)
+  int frames = 0;           // timed frames per row; 0: 5 quick, 15 full
+};
+
+// The CSV's columns, in order.
+const std::vector<std::string>& benchColumns();
+
+// Exit code as DESIGN section 9: 0, 2 usage, 3 bad scene, 4 platform/GL.
+int runBench(const BenchOptions& opt);
+
+}  // namespace lucent::tools
