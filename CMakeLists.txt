@@ -68,6 +68,7 @@ target_compile_definitions(lucent PUBLIC GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENT
 
 add_executable(lucent_cli tools/lucent/main.cpp tools/lucent/bench.cpp)
 set_target_properties(lucent_cli PROPERTIES OUTPUT_NAME lucent)
+target_compile_definitions(lucent_cli PRIVATE LUCENT_CHART_SCRIPT="${CMAKE_SOURCE_DIR}/tools/chart.py")
 target_link_libraries(lucent_cli PRIVATE lucent CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(LUCENT_BUILD_TESTS)

@@ -50,19 +50,30 @@ lucent_test(gl_tests gl
   gl/texgen_gl_test.cpp
   gl/planned_test.cpp)
 
+# The chart script on a committed sample CSV (from `lucent bench --quick` on
+# the demo at 400x240); it exits non-zero on any failure.
+if(NOT CMAKE_CROSSCOMPILING AND EXISTS /usr/bin/python3)
+  add_test(NAME Chart.RunsOnTheSampleCsv
+           COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/chart.py
+                   ${CMAKE_SOURCE_DIR}/tests/data/bench_sample.csv ${CMAKE_CURRENT_BINARY_DIR}/chart_sample.png)
+  set_tests_properties(Chart.RunsOnTheSampleCsv PROPERTIES LABELS unit)
+endif()
+
 # Benchmarks (Google Benchmark; native builds, where Debian's package is).
 # ctest runs each once, briefly, so they keep building and running; the
 # figures come from running them by hand (see the README).
 find_package(benchmark QUIET)
 # Not under the sanitizers: the driver's allocations at exit are not suppressed there.
 if(benchmark_FOUND AND NOT CMAKE_CROSSCOMPILING AND NOT LUCENT_SANITIZE)
-  add_executable(planner_bench bench/planner_bench.cpp)
-  target_link_libraries(planner_bench PRIVATE lucent benchmark::benchmark)
+  add_executable(cpu_bench bench/cpu_bench.cpp)
+  target_link_libraries(cpu_bench PRIVATE lucent benchmark::benchmark)
+  target_compile_definitions(cpu_bench PRIVATE LUCENT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_executable(frame_bench bench/frame_bench.cpp)
   target_link_libraries(frame_bench PRIVATE lucent benchmark::benchmark)
   target_compile_definitions(frame_bench PRIVATE LUCENT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  add_test(NAME Bench.PlannerRuns COMMAND planner_bench --benchmark_min_time=0.001)
+  add_test(NAME Bench.CpuRuns COMMAND cpu_bench --benchmark_min_time=0.001
+           --benchmark_filter=BM_Plan/1000/64|BM_ParseScene|BM_GenerateLightMap/16|BM_TexgenSetup)
   add_test(NAME Bench.FramesRun COMMAND frame_bench --benchmark_min_time=0.001
            --benchmark_filter=goal_room_static)
-  set_tests_properties(Bench.PlannerRuns Bench.FramesRun PROPERTIES LABELS bench TIMEOUT 300)
+  set_tests_properties(Bench.CpuRuns Bench.FramesRun PROPERTIES LABELS bench TIMEOUT 300)
 endif()

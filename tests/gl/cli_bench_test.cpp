@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "assets/png.hpp"
 #include "support/run_command.hpp"
 
 namespace {
@@ -38,8 +39,14 @@ const int kCrossArch = std::string(LUCENT_EMULATOR).empty() ? 0 : 2;
 TEST(CliBench, QuickSweepWritesEveryMethodAgainstTheReference) {
   const std::string dir = tempDir();
   const std::string scene = sourcePath("tests/scenes/lm_room_mixed.json");
-  auto r = runLucent({"bench", scene, "--quick", "--frames", "2", "--size", "200x120", "-o", dir + "/r.csv"});
+  auto r = runLucent({"bench", scene, "--quick", "--frames", "2", "--size", "200x120", "-o", dir + "/r.csv",
+                      "--chart", dir + "/chart.png"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The chart: a PNG and an SVG beside it.
+  auto png = lucent::assets::readPng(dir + "/chart.png");
+  ASSERT_TRUE(png.ok()) << png.error().message;
+  EXPECT_GT(png->width, 600);
+  EXPECT_NE(readFile(dir + "/chart.svg").find("<svg"), std::string::npos);
   EXPECT_NE(r.err.find("bench: [1/"), std::string::npos) << "progress goes to stderr";
   std::istringstream in(readFile(dir + "/r.csv"));
   std::string line;

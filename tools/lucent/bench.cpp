@@ -7,6 +7,9 @@
 #include <memory>
 #include <sstream>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "assets/png.hpp"
 #include "assets/scene_file.hpp"
 #include "platform/display.hpp"
@@ -76,6 +79,27 @@ std::string csvField(const std::string& s) {
   std::string q = "\"";
   for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
   return q + "\"";
+}
+
+// The chart is drawn by tools/chart.py with Debian's python3-matplotlib;
+// the binary knows the script's place in the source tree it was built from.
+Status drawChart(const std::string& csv, const std::string& chart) {
+  const std::string python = "/usr/bin/python3", script = LUCENT_CHART_SCRIPT;
+  if (access(python.c_str(), X_OK) != 0 || access(script.c_str(), R_OK) != 0)
+    return platformError("--chart needs " + python + " (python3-matplotlib) and " + script);
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) return platformError("--chart: cannot start " + python);
+  if (pid == 0) {
+    const char* argv[] = {python.c_str(), script.c_str(), csv.c_str(), chart.c_str(), nullptr};
+    execv(python.c_str(), const_cast<char* const*>(argv));
+    _exit(127);
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return platformError("--chart: " + script + " failed on " + csv + " (exit " +
+                         std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+  return {};
 }
 
 }  // namespace
@@ -195,6 +219,8 @@ int runBench(const BenchOptions& opt) {
   if (GLenum e = glGetError(); e != GL_NO_ERROR)
     return fail(platformError("GL error " + std::to_string(e) + " during the bench"));
   if (Status st = assets::writeFileAtomic(opt.output, csv.str()); !st) return fail(st.error());
+  if (!opt.chart.empty())
+    if (Status st = drawChart(opt.output, opt.chart); !st) return fail(st.error());
   std::fprintf(stderr, "bench: %d rows in %.1f s\n", row_count,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
   return 0;

@@ -283,6 +283,7 @@ int main(int argc, char** argv) {
   CLI::App* bench = app.add_subcommand("bench", "Sweep every method and setting: speed against accuracy, as CSV");
   bench->add_option("SCENE", bo.scenes, "Scene files (JSON, version 1)")->required()->expected(1, -1);
   bench->add_option("-o,--output", bo.output, "Results CSV, one row per scene x method x setting")->required();
+  bench->add_option("--chart", bo.chart, "Chart PNG (and SVG beside it) of the results, by tools/chart.py");
   bench->add_option("--size", bo.size, "Image size WxH")->capture_default_str();
   bench->add_flag("--quick", bo.quick, "A short sweep: fewer settings, 5 timed frames a row");
   bench->add_option("--frames", bo.frames, "Timed frames per row (default 5 with --quick, else 15)")

@@ -1,0 +1,106 @@
+// The CPU parts (DESIGN sections 3, 6 and 9): scene parsing, light-map
+// generation, texgen setup per (surface, light), and the planner per frame
+// at 10 to 10000 surfaces x 1 to 1000 lights, so that its growth shows
+// (planner issue goal: 1000 surfaces x 64 lights <= 1 ms).
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "assets/scene_file.hpp"
+#include "render/light_math.hpp"
+#include "render/texgen.hpp"
+
+#include "render/planner.hpp"
+
+namespace {
+
+using namespace lucent::render;
+
+Scene grid(int surfaces, int lights) {
+  // Floor tiles in a square grid, lights orbiting above them.
+  Scene s;
+  s.materials.push_back(Material{});
+  const int side = 1;
+  int n = 1;
+  while (n * n < surfaces) ++n;
+  for (int i = 0; i < surfaces; ++i) {
+    Surface q;
+    q.quad = {{double(i % n) * side, 0, -double(i / n) * side}, {side, 0, 0}, {0, 0, -side}};
+    s.surfaces.push_back(q);
+  }
+  unsigned state = 7;
+  auto next = [&] {
+    state = state * 1664525u + 1013904223u;
+    return (state >> 8) / double(1 << 24);
+  };
+  for (int i = 0; i < lights; ++i) {
+    Light l;
+    l.color = {0.05, 0.05, 0.05};
+    l.attenuation = {0, 0, 1};
+    l.orbit.enabled = true;
+    l.orbit.center = {next() * n, 0.5 + next(), -next() * n};
+    l.orbit.radius = 1;
+    l.orbit.period_frames = 100 + i;
+    s.lights.push_back(l);
+  }
+  return s;
+}
+
+void BM_Plan(benchmark::State& state) {
+  const Scene s = grid(int(state.range(0)), int(state.range(1)));
+  PlanDesc d;
+  Planner planner(s, d);
+  int frame = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(planner.update(frame++).totals.passes);
+  state.counters["pairs"] = double(state.range(0) * state.range(1));
+}
+BENCHMARK(BM_Plan)->Args({1000, 64})->Args({100, 64})->Args({1, 20000})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Plan)
+    ->ArgsProduct({{10, 100, 1000, 10000}, {1, 10, 100, 1000}})
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_ParseScene(benchmark::State& state) {
+  const std::string file = std::string(LUCENT_SOURCE_DIR) + "/assets/scenes/demo.json";
+  for (auto _ : state) {
+    auto s = lucent::assets::loadScene(file);
+    if (!s) state.SkipWithError(s.error().message.c_str());
+    benchmark::DoNotOptimize(s);
+  }
+}
+BENCHMARK(BM_ParseScene)->Unit(benchmark::kMicrosecond);
+
+void BM_GenerateLightMap(benchmark::State& state) {
+  const int size = int(state.range(0));
+  const Mix mix = mixFor({0.3, 0.1, 0.2}, 1.0);
+  for (auto _ : state) benchmark::DoNotOptimize(generateLightMap(mix, 8.0, size));
+  state.counters["texels"] = double(size) * size;
+}
+BENCHMARK(BM_GenerateLightMap)->Arg(16)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMicrosecond);
+
+// Per (surface, light) and frame: placement, the lattice fit, the texgen.
+void BM_TexgenSetup(benchmark::State& state) {
+  const Scene s = grid(64, 64);
+  std::vector<SurfaceFrame> frames;
+  for (const Surface& q : s.surfaces) frames.push_back(surfaceFrame(q.quad));
+  constexpr int kSteps = 16;
+  int frame = 0;
+  for (auto _ : state) {
+    for (size_t l = 0; l < s.lights.size(); ++l) {
+      const glm::dvec3 pos = lightPositionAt(s.lights[l], frame);
+      for (size_t i = 0; i < s.surfaces.size(); ++i) {
+        const LightOnSurface p = placeLight(s.surfaces[i], frames[i], s.lights[l], pos);
+        if (!p.lit) continue;
+        const Mix lattice = latticeMix(nearestLatticePoint(p.mix, kSteps), kSteps);
+        benchmark::DoNotOptimize(lightTexgen(frames[i], p, 8.0 / latticeFit(p.mix, lattice, p.needed_u)));
+      }
+    }
+    ++frame;
+  }
+  state.counters["pairs"] = benchmark::Counter(double(s.surfaces.size() * s.lights.size()),
+                                               benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_TexgenSetup)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
