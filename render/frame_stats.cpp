@@ -36,6 +36,7 @@ std::string toJson(const FrameStats& s) {
   j["texture_binds"] = s.texture_binds;
   j["state_changes"] = s.state_changes;
   j["fragments_shaded"] = s.fragments_shaded;
+  j["texel_fetches"] = s.texel_fetches;
   j["texture_bytes"] = s.texture_bytes;
   j["light_map_bytes"] = s.light_map_bytes;
   j["light_maps"] = s.light_maps;

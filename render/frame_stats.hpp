@@ -29,6 +29,7 @@ struct FrameStats {
   std::uint64_t texture_binds = 0;
   std::uint64_t state_changes = 0;
   std::uint64_t fragments_shaded = 0;
+  std::uint64_t texel_fetches = 0;  // fragments x texture lookups per fragment, per draw
   std::uint64_t texture_bytes = 0;
   std::uint64_t light_map_bytes = 0;
   int light_maps = 0;        // resident canonical maps

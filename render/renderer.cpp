@@ -57,6 +57,17 @@ Result<std::unique_ptr<Renderer>> Renderer::create(Display& display, const Scene
   return Result<std::unique_ptr<Renderer>>(std::move(r));
 }
 
+int Renderer::fetchesPerFragment(const std::string& fragment, int light_count,
+                                 const std::string& defines) const {
+  // texture2D calls each shader variant makes per fragment (see the shaders).
+  if (fragment == "count.frag.glsl") return 0;
+  if (fragment == "reference.frag.glsl") return highp_ ? 4 : 1;  // its albedo filtered in the shader
+  if (fragment == "multi.frag.glsl") return light_count + 1;
+  if (fragment == "merged.frag.glsl") return defines.find("BAKED") != std::string::npos ? 1 : 2;
+  if (fragment == "resolve.frag.glsl") return 2;
+  return 1;  // unlit, vertex, lightmap
+}
+
 Result<Renderer::SurfaceProgram> Renderer::makeProgram(const char* vertex, const char* fragment,
                                                        int light_count,
                                                        const std::string& extra_defines) {
@@ -68,6 +79,7 @@ Result<Renderer::SurfaceProgram> Renderer::makeProgram(const char* vertex, const
   SurfaceProgram p;
   p.program = std::move(prog.value());
   const GLuint id = p.program.id();
+  cache_.setProgramFetches(id, fetchesPerFragment(fragment, light_count, extra_defines));
   p.view_proj = glGetUniformLocation(id, "u_view_proj");
   p.ambient = glGetUniformLocation(id, "u_ambient");
   p.base_color = glGetUniformLocation(id, "u_base_color");
@@ -408,18 +420,30 @@ std::uint64_t Renderer::countFragments(std::vector<std::uint8_t>* covered) {
   glUniformMatrix4fv(count_.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
   bindGeometry(vertices_.id());
   std::uint64_t total = 0;
+  texel_fetches_ = 0;
   std::vector<std::uint8_t> px(static_cast<size_t>(target_.width()) * target_.height() * 4);
   if (covered) covered->assign(px.size() / 4, 0);
-  for (size_t start = 0; start < draws.size(); start += kDrawsPerReadback) {
+  // Draws grouped by their program's lookups per fragment: each group's
+  // fragments times that count are its texel fetches.
+  std::vector<std::size_t> order(draws.size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return draws[a].fetches < draws[b].fetches; });
+  for (size_t start = 0; start < order.size();) {
     glClearColor(0.f, 0.f, 0.f, 0.f);
     glClear(GL_COLOR_BUFFER_BIT);
-    const size_t end = std::min(draws.size(), start + kDrawsPerReadback);
-    for (size_t i = start; i < end; ++i) {
-      if (draws[i].buffer != cache_.arrayBuffer()) bindGeometry(draws[i].buffer);
-      glDrawArrays(draws[i].mode, draws[i].first, draws[i].count);
+    const int fetches = draws[order[start]].fetches;
+    size_t end = start;
+    while (end < order.size() && end - start < kDrawsPerReadback && draws[order[end]].fetches == fetches) {
+      const RecordedDraw& d = draws[order[end++]];
+      if (d.buffer != cache_.arrayBuffer()) bindGeometry(d.buffer);
+      glDrawArrays(d.mode, d.first, d.count);
     }
+    start = end;
     glReadPixels(0, 0, target_.width(), target_.height(), GL_RGBA, GL_UNSIGNED_BYTE, px.data());
-    for (size_t i = 0; i < px.size(); i += 4) total += px[i];
+    std::uint64_t group = 0;
+    for (size_t i = 0; i < px.size(); i += 4) group += px[i];
+    total += group;
+    texel_fetches_ += group * std::uint64_t(fetches);
     // GL rows are bottom-up; the mask is top row first like Image.
     if (covered)
       for (int y = 0; y < target_.height(); ++y)

@@ -72,6 +72,9 @@ class Renderer {
   // Fragments rasterized by the last frame's draws, counted by replaying them
   // with additive one-level writes. Overwrites the target's contents.
   std::uint64_t countFragments(std::vector<std::uint8_t>* covered = nullptr);
+  // Texture lookups of the frame countFragments last counted: each draw's
+  // fragments times its program's texture2D calls per fragment.
+  std::uint64_t texelFetches() const { return texel_fetches_; }
 
   const DrawCounters& frameCounters() const { return cache_.counters(); }
   // Passes of the last frame that a light-map method drew per pixel instead
@@ -240,6 +243,8 @@ class Renderer {
     float headroom_8 = RendererDesc::kMergedHeadroom8;  // from the plan's merged_peak
     float headroom() const { return half ? 1.f : headroom_8; }
   };
+  std::uint64_t texel_fetches_ = 0;
+  int fetchesPerFragment(const std::string& fragment, int light_count, const std::string& defines) const;
   std::vector<MergedTexture> merged_;
   // 8-bit merges render here and are copied into their surface's texture.
   struct MergeScratch {

@@ -4,6 +4,7 @@
 // redundant GL calls are skipped and the costs of a frame are counted.
 #include <array>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include "platform/gl.hpp"
@@ -25,6 +26,7 @@ struct RecordedDraw {
   GLenum mode = GL_TRIANGLES;
   GLint first = 0;
   GLsizei count = 0;
+  int fetches = 0;  // texture lookups per fragment of the program drawn with
 };
 
 struct BlendState {
@@ -78,6 +80,9 @@ class StateCache {
   void clearRecording() { recorded_.clear(); }
   const std::vector<RecordedDraw>& recorded() const { return recorded_; }
 
+  // Texture lookups per fragment of a program, for the recorded draws.
+  void setProgramFetches(GLuint program, int fetches) { fetches_[program] = fetches; }
+
   GLuint program() const { return program_; }
   GLuint arrayBuffer() const { return array_buffer_; }
 
@@ -96,6 +101,7 @@ class StateCache {
   bool cull_ = false;
   bool recording_ = false;
   std::vector<RecordedDraw> recorded_;
+  std::unordered_map<GLuint, int> fetches_;
 };
 
 }  // namespace lucent::render

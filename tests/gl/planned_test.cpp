@@ -217,6 +217,29 @@ TEST_F(Planned, MergedTexturesFollowTheOnScreenSize) {
   EXPECT_LE(r.err.p999, 3 + kCrossArchMergeLevels);
 }
 
+TEST_F(Planned, TexelFetchesCountLookupsPerFragment) {
+  // Each draw's fragments times its program's texture2D calls: one for
+  // unlit and a baked merge, four for the reference (its albedo filtered in
+  // the shader, in highp), K + 1 for a multi pass of K lights.
+  const Scene room = load("tests/scenes/goal_room_static.json");
+  auto r = Renderer::create(display(), room, test::sized(800, 480));  // the floor's merge is baked
+  ASSERT_TRUE(r.ok());
+  const auto count = [&](Method m) {
+    EXPECT_TRUE((*r)->render(m, 0).ok());
+    const std::uint64_t fragments = (*r)->countFragments();
+    return std::make_pair(fragments, (*r)->texelFetches());
+  };
+  const auto unlit = count(Method::unlit);
+  EXPECT_EQ(unlit.second, unlit.first);
+  const auto merged = count(Method::merged);
+  EXPECT_EQ(merged.second, merged.first);
+  const auto ref = count(Method::reference);
+  EXPECT_EQ(ref.second, ((*r)->referenceHighp() ? 4u : 1u) * ref.first);
+  // One multi pass of all six lights per wall, folded into the base pass.
+  const auto multi = count(Method::multi);
+  EXPECT_EQ(multi.second, 7u * multi.first);
+}
+
 TEST_F(Planned, OverTheMergeBudgetSurfacesFallBackToMulti) {
   const Scene s = load("tests/scenes/goal_room_static.json");
   RendererDesc d = test::sized(800, 480);

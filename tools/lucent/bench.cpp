@@ -109,7 +109,7 @@ const std::vector<std::string>& benchColumns() {
       "scene", "method", "sweep", "map_size", "map_format", "budget", "lights_per_pass", "lights",
       "width", "height", "frames", "frame_ms", "unlit_ms", "reference_ms", "ratio_unlit",
       "ratio_reference", "max_err", "p999_err", "rmse", "psnr", "passes", "draw_calls",
-      "program_changes", "texture_binds", "state_changes", "fragments_shaded", "texture_bytes",
+      "program_changes", "texture_binds", "state_changes", "fragments_shaded", "texel_fetches", "texture_bytes",
       "light_map_bytes", "merged_bytes", "resident_bytes", "gl_renderer"};
   return columns;
 }
@@ -170,6 +170,7 @@ int runBench(const BenchOptions& opt) {
       const render::ImageError err = render::compareImages(got, want, covered);
       const render::DrawCounters counters = rr.frameCounters();
       const std::uint64_t fragments = rr.countFragments();
+      const std::uint64_t fetches = rr.texelFetches();
       const std::size_t merged_bytes = rr.mergedBytes();
 
       // Timing: method, unlit and reference frames alternate, each to
@@ -208,7 +209,7 @@ int runBench(const BenchOptions& opt) {
           << num(unlit_ms > 0 ? ms / unlit_ms : 0) << "," << num(ref_ms > 0 ? ms / ref_ms : 0) << "," << err.max
           << "," << err.p999 << "," << num(err.rmse) << "," << num(std::min(err.psnr, 99.0), "%.2f") << ","
           << counters.passes << "," << counters.draw_calls << "," << counters.program_changes << ","
-          << counters.texture_binds << "," << counters.state_changes << "," << fragments << "," << tex_bytes
+          << counters.texture_binds << "," << counters.state_changes << "," << fragments << "," << fetches << "," << tex_bytes
           << "," << map_bytes << "," << merged_bytes << "," << (tex_bytes + map_bytes + merged_bytes) << ","
           << csvField(gl_renderer) << "\n";
       std::fprintf(stderr, "bench: [%d/%d] %s %s %s: %.2f ms (unlit %.2f, reference %.2f), p99.9 %d, max %d\n",

@@ -154,6 +154,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
 
   render::Image image = r.readback();
   st.fragments_shaded = r.countFragments();
+  st.texel_fetches = r.texelFetches();
   if (GLenum e = glGetError(); e != GL_NO_ERROR)
     return fail(platformError("GL error " + std::to_string(e) + " after rendering"));
 
