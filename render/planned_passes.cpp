@@ -212,6 +212,21 @@ Status Renderer::setupMultiPass(int s, const Plan& plan, const PlannedPass& pass
   return {};
 }
 
+Status Renderer::setupReferencePass(int s, const Plan& plan, const PlannedPass& pass, int frame,
+                                    bool with_ambient) {
+  auto p = program(Kind::reference, pass.count);
+  if (!p) return p.error();
+  cache_.useProgram((*p)->program.id());
+  const glm::mat4 vp(camera_.view_proj);
+  glUniformMatrix4fv((*p)->view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+  const glm::vec3 ambient = with_ambient ? glm::vec3(scene_.ambient) : glm::vec3(0);
+  glUniform3fv((*p)->ambient, 1, glm::value_ptr(ambient));
+  glUniform1i((*p)->texture, 0);
+  bindMaterial(**p, scene_.surfaces[s].material);
+  setPlannedLightUniforms(**p, plan, pass.first, frame);
+  return {};
+}
+
 Status Renderer::renderPlanned(Method method, int frame) {
   std::optional<Planner>& planner = planners_[plannerSlot(method)];
   if (!planner) {
@@ -262,14 +277,14 @@ Status Renderer::renderPlanned(Method method, int frame) {
   uploadClipRects();
   // A surface's first multi pass becomes its base pass (ambient + its lights
   // in one pass) when it covers at least half the surface anyway.
-  constexpr double kFoldArea = 0.5;
   folded_.assign(nS, -1);
   for (size_t s = 0; s < nS; ++s) {
     const SurfacePlan& sp = plan.surfaces[s];
     if (sp.method == Method::merged || sp.pass_count == 0) continue;
     const PlannedPass& first = plan.passes[sp.first_pass];
     const glm::dvec2 extent = first.hi - first.lo;
-    if (first.method == Method::multi && extent.x * extent.y >= kFoldArea) folded_[s] = sp.first_pass;
+    if ((first.method == Method::multi || first.method == Method::reference) && extent.x * extent.y >= kFoldArea)
+      folded_[s] = sp.first_pass;
   }
 
   // Base passes: albedo x merged irradiance, else albedo x ambient (and
@@ -316,7 +331,10 @@ Status Renderer::renderPlanned(Method method, int frame) {
   bindGeometry(vertices_.id());
   for (int s : draw_order_) {
     if (folded_[s] < 0) continue;
-    if (Status st = setupMultiPass(s, plan, plan.passes[folded_[s]], frame, true); !st) return st;
+    const PlannedPass& pass = plan.passes[folded_[s]];
+    const Status st = pass.method == Method::multi ? setupMultiPass(s, plan, pass, frame, true)
+                                                   : setupReferencePass(s, plan, pass, frame, true);
+    if (!st) return st;
     drawSurface(s);
   }
 
@@ -330,14 +348,7 @@ Status Renderer::renderPlanned(Method method, int frame) {
       if (pass.method == Method::multi) {
         if (Status st = setupMultiPass(s, plan, pass, frame, false); !st) return st;
       } else {
-        auto p = program(Kind::reference, pass.count);
-        if (!p) return p.error();
-        cache_.useProgram((*p)->program.id());
-        glUniformMatrix4fv((*p)->view_proj, 1, GL_FALSE, glm::value_ptr(vp));
-        glUniform3f((*p)->ambient, 0.f, 0.f, 0.f);
-        glUniform1i((*p)->texture, 0);
-        bindMaterial(**p, scene_.surfaces[s].material);
-        setPlannedLightUniforms(**p, plan, pass.first, frame);
+        if (Status st = setupReferencePass(s, plan, pass, frame, false); !st) return st;
       }
       if (clip_first_[i] >= 0) {
         cache_.setDepth({true, GL_LEQUAL, false, true});

@@ -26,6 +26,14 @@ constexpr double kTexelsPerHeight = 16;
 // A light ranked past the budget has weight 0; lights above it reach full
 // weight once their peak is (1 + kFadeBand) times the first excluded one's.
 constexpr double kFadeBand = 1.0;
+// auto's costs, in units of an unlit pass over the surface. Measured on
+// llvmpipe (demo, 800x480: unlit 1.44 ms; reference with 1, 2, 3 lights
+// 4.01, 4.91, 5.74 ms; multi 1 and 2 lights 2.41, 3.19 ms; merged / unlit
+// 1.15 on goal_room_static). A first pass drawn as the base costs what it
+// costs; the ambient pass it replaces is saved.
+constexpr double kCostMergedDraw = 1.15;
+constexpr double kCostMultiPass = 1.15, kCostMultiLight = 0.55;
+constexpr double kCostReferencePass = 2.2, kCostReferenceLight = 0.6;
 // auto's default target: the 99.9th percentile, in levels.
 constexpr double kDefaultErrorTarget = 3;
 // Light-map fit left-overs are looked up on a grid of mixes this fine.
@@ -263,6 +271,13 @@ double Planner::computeFitError(int i, int j) {
   return e;
 }
 
+double Planner::passesCost(int lights, int per_pass, double pass, double per_light) {
+  // Full passes of per_pass lights, then the rest in one.
+  if (lights <= 0) return 0;
+  const int full = lights / per_pass, rest = lights % per_pass;
+  return full * (pass + per_light * per_pass) + (rest > 0 ? pass + per_light * rest : 0.0);
+}
+
 void Planner::planSurface(int s) {
   const Surface& surface = scene_.surfaces[s];
   const Quad& quad = surface.quad;
@@ -343,20 +358,39 @@ void Planner::planSurface(int s) {
       });
   }
 
+  // auto: the surface's lights all per pixel, when that is cheaper than
+  // merging the static ones and packing the rest (see kCost*).
+  const auto mergeable = [&](const Candidate& c) {
+    const Light& light = scene_.lights[c.light];
+    return desc_.method == Method::merged ||
+           (light.is_static && !light.orbit.enabled && light.type == LightType::point);
+  };
+  bool all_per_pixel = false;
+  if (desc_.method == Method::automatic && !candidates_.empty()) {
+    const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
+    const int n = int(candidates_.size());
+    int still = 0;
+    for (const Candidate& c : candidates_) still += !is_spot_[c.light] && mergeable(c);
+    const bool merges = merge_ok_[s] && still > 0;
+    const int points = n - spot_count - (merges ? still : 0);
+    // The first pass is drawn as the base (folded) unless a merge is.
+    const double planned = (merges ? kCostMergedDraw : 0.0) + passesCost(points, K, kCostMultiPass, kCostMultiLight) +
+                           passesCost(spot_count, R, kCostReferencePass, kCostReferenceLight);
+    const double per_pixel = passesCost(n, R, kCostReferencePass, kCostReferenceLight);
+    all_per_pixel = (n + R - 1) / R <= desc_.budget && per_pixel < planned;
+  }
+
   // Merge: static lights in auto, every light in merged, within the budgets.
-  const bool can_merge = merge_ok_[s] && desc_.method != Method::multi;
+  const bool can_merge = merge_ok_[s] && desc_.method != Method::multi && !all_per_pixel;
   int merged = 0;
   if (can_merge) {
     PlannedPass pass;
     pass.method = Method::merged;
     pass.first = int(plan_.lights.size());
     for (Candidate& c : candidates_) {
-      const Light& light = scene_.lights[c.light];
       // auto merges static point lights; a spot's cone edge is a step that a
       // texel grid blurs, so its spots stay per pixel (reference passes).
-      const bool merge = desc_.method == Method::merged ||
-                         (light.is_static && !light.orbit.enabled && light.type == LightType::point);
-      if (!merge || merged == kMaxMergedLights) continue;
+      if (!mergeable(c) || merged == kMaxMergedLights) continue;
       plan_.lights.push_back({c.light, 1.f});
       c.light = -1 - c.light;  // taken
       ++merged;
@@ -381,7 +415,7 @@ void Planner::planSurface(int s) {
     if (c.light < 0) continue;
     const bool spot = is_spot_[c.light];
     const int p = points + (spot ? 0 : 1), q = spots + (spot ? 1 : 0);
-    if ((p + K - 1) / K + (q + R - 1) / R > budget) {
+    if ((all_per_pixel ? (p + q + R - 1) / R : (p + K - 1) / K + (q + R - 1) / R) > budget) {
       threshold = c.peak;
       break;
     }
@@ -415,8 +449,10 @@ void Planner::planSurface(int s) {
   // (reference passes) when multi's estimate passes the target and they fit
   // the budget so; that costs more, so only then.
   const auto rounding = [](int passes) { return 0.5 * std::sqrt(double(passes)); };
-  bool points_per_pixel = false;
-  {
+  bool points_per_pixel = all_per_pixel;
+  if (all_per_pixel) {
+    sp.estimated_error = rounding((points + spots + R - 1) / R);
+  } else {
     double lattice = 0;
     for (int i : group_) {
       const Candidate& c = candidates_[i];

@@ -27,6 +27,10 @@ inline constexpr int kMaxMultiLights = 7;
 // Lights per per-pixel (reference) pass within 16 fragment uniform vectors:
 // 4 vectors a light after 4 fixed ones.
 inline constexpr int kMinReferenceLightsPerPass = 3;
+// A surface's first light pass is drawn as its base pass (with ambient)
+// when its footprint covers at least this share of the surface.
+inline constexpr double kFoldArea = 0.5;
+
 // Light passes per surface (see the issue note for the measurement).
 inline constexpr int kDefaultBudget = 8;
 // Merged textures in all (RGBA8 or RGBA16F), measured on the static room.
@@ -145,6 +149,7 @@ class Planner {
     std::uint32_t key = 0;    // Morton order of the footprint centre
   };
   void planSurface(int s);
+  static double passesCost(int lights, int per_pass, double pass, double per_light);
   // The lattice fit's left-over at the grid mix (i, j) / kFitGrid; each is
   // computed once, on first use (fit_error_ holds -1 until then).
   double computeFitError(int i, int j);

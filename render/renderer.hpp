@@ -177,6 +177,7 @@ class Renderer {
   void setPlannedLightUniforms(const SurfaceProgram& p, const Plan& plan, int first, int frame);
   Status mergeSurface(int surface, const Plan& plan, const PlannedPass& pass, int frame);
   // Sets up a multi pass (program, maps, texgen, colours) for surface s.
+  Status setupReferencePass(int s, const Plan& plan, const PlannedPass& pass, int frame, bool with_ambient);
   Status setupMultiPass(int surface, const Plan& plan, const PlannedPass& pass, int frame,
                        bool with_ambient);
   std::uint64_t mergeSignature(int surface, const Plan& plan, const PlannedPass& pass, int frame) const;

@@ -86,6 +86,29 @@ TEST_F(Planned, AutoGoesPerPixelWhereMultiWouldMissTheTarget) {
   EXPECT_EQ(p.update(0).surfaces[0].method, Method::multi);
 }
 
+TEST_F(Planned, AutoDrawsFewLightsPerPixelWhereThatIsCheaper) {
+  // The demo's three lights (static, orbiting, spot) fit one per-pixel pass
+  // per surface, cheaper by auto's costs than a merge, a multi pass and a
+  // spot pass; the goal room's six static lights stay merged, the floor's
+  // 32 moving lights stay in multi passes.
+  const Scene demo = load("assets/scenes/demo.json");
+  PlanDesc d;
+  d.reference_lights_per_pass = 8;
+  Planner p(demo, d);
+  for (const SurfacePlan& sp : p.update(0).surfaces) {
+    EXPECT_EQ(sp.method, Method::reference);
+    EXPECT_EQ(sp.pass_count, 1);
+  }
+  Planner room(load("tests/scenes/goal_room_static.json"), d);
+  for (const SurfacePlan& sp : room.update(0).surfaces) EXPECT_EQ(sp.method, Method::merged);
+  Planner floor(load("tests/scenes/goal_floor_32.json"), d);
+  EXPECT_EQ(floor.update(0).surfaces[0].method, Method::multi);
+  const test::MethodRun r = run(demo, Method::automatic);
+  test::printRun("demo auto", r);
+  EXPECT_EQ(r.passes, 4u);  // one per surface, ambient folded in
+  EXPECT_LE(r.err.max, 1);
+}
+
 TEST_F(Planned, AutoPicksPerSurface) {
   // Static point lights merge; orbiting ones go to multi.
   const Scene still = load("tests/scenes/goal_room_static.json");  // outlives the renderer

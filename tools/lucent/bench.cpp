@@ -120,7 +120,7 @@ int runBench(const BenchOptions& opt) {
   if (x == std::string::npos || std::sscanf(opt.size.c_str(), "%dx%d", &width, &height) != 2 || width < 1 ||
       height < 1 || width > 16384 || height > 16384)
     return fail(usageError("--size: expected WxH, got '" + opt.size + "'"));
-  const int frames = opt.frames > 0 ? opt.frames : opt.quick ? 5 : 15;
+  const int frames = opt.frames > 0 ? opt.frames : opt.quick ? 5 : 41;
 
   std::vector<render::Scene> scenes;
   for (const std::string& file : opt.scenes) {

@@ -13,7 +13,7 @@ struct BenchOptions {
   std::string chart;        // CHART.png (and .svg beside it), drawn by tools/chart.py
   std::string size = "800x480";
   bool quick = false;       // a short sweep (minutes, not tens of minutes)
-  int frames = 0;           // timed frames per row; 0: 5 quick, 15 full
+  int frames = 0;           // timed frames per row; 0: 5 quick, 41 full
 };
 
 // The CSV's columns, in order.

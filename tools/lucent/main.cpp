@@ -287,7 +287,7 @@ int main(int argc, char** argv) {
   bench->add_option("--chart", bo.chart, "Chart PNG (and SVG beside it) of the results, by tools/chart.py");
   bench->add_option("--size", bo.size, "Image size WxH")->capture_default_str();
   bench->add_flag("--quick", bo.quick, "A short sweep: fewer settings, 5 timed frames a row");
-  bench->add_option("--frames", bo.frames, "Timed frames per row (default 5 with --quick, else 15)")
+  bench->add_option("--frames", bo.frames, "Timed frames per row (default 5 with --quick, else 41)")
       ->check(CLI::Range(1, 100000));
 
   try {
