@@ -271,11 +271,19 @@ double Planner::computeFitError(int i, int j) {
   return e;
 }
 
-double Planner::passesCost(int lights, int per_pass, double pass, double per_light) {
-  // Full passes of per_pass lights, then the rest in one.
-  if (lights <= 0) return 0;
-  const int full = lights / per_pass, rest = lights % per_pass;
-  return full * (pass + per_light * per_pass) + (rest > 0 ? pass + per_light * rest : 0.0);
+double Planner::passesCost(int lights, int per_pass, double pass, double per_light, double area, bool first) {
+  // Full passes of per_pass lights, then the rest in one, each over its
+  // lights' footprints (about k x area of the surface). The first pass of a
+  // surface without a merge is its base when it covers kFoldArea; else an
+  // ambient pass (1) comes first.
+  double cost = 0;
+  for (int done = 0; done < lights; done += per_pass) {
+    const int k = std::min(per_pass, lights - done);
+    const double f = std::min(1.0, k * area);
+    const bool folds = first && done == 0 && f >= kFoldArea;
+    cost += (folds ? 1.0 : f) * (pass + per_light * k) + (first && done == 0 && !folds ? 1.0 : 0.0);
+  }
+  return cost;
 }
 
 void Planner::planSurface(int s) {
@@ -370,13 +378,18 @@ void Planner::planSurface(int s) {
     const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
     const int n = int(candidates_.size());
     int still = 0;
-    for (const Candidate& c : candidates_) still += !is_spot_[c.light] && mergeable(c);
+    double area = 0;  // mean footprint share of the surface: passes are clipped to them
+    for (const Candidate& c : candidates_) {
+      still += !is_spot_[c.light] && mergeable(c);
+      area += std::min(1.0, (c.hi.x - c.lo.x) * (c.hi.y - c.lo.y));
+    }
+    area /= n;
     const bool merges = merge_ok_[s] && still > 0;
     const int points = n - spot_count - (merges ? still : 0);
-    // The first pass is drawn as the base (folded) unless a merge is.
-    const double planned = (merges ? kCostMergedDraw : 0.0) + passesCost(points, K, kCostMultiPass, kCostMultiLight) +
-                           passesCost(spot_count, R, kCostReferencePass, kCostReferenceLight);
-    const double per_pixel = passesCost(n, R, kCostReferencePass, kCostReferenceLight);
+    const double planned = (merges ? kCostMergedDraw : 0.0) +
+                           passesCost(points, K, kCostMultiPass, kCostMultiLight, area, !merges) +
+                           passesCost(spot_count, R, kCostReferencePass, kCostReferenceLight, area, !merges && points == 0);
+    const double per_pixel = passesCost(n, R, kCostReferencePass, kCostReferenceLight, area, true);
     all_per_pixel = (n + R - 1) / R <= desc_.budget && per_pixel < planned;
   }
 

@@ -149,7 +149,7 @@ class Planner {
     std::uint32_t key = 0;    // Morton order of the footprint centre
   };
   void planSurface(int s);
-  static double passesCost(int lights, int per_pass, double pass, double per_light);
+  static double passesCost(int lights, int per_pass, double pass, double per_light, double area, bool first);
   // The lattice fit's left-over at the grid mix (i, j) / kFitGrid; each is
   // computed once, on first use (fit_error_ holds -1 until then).
   double computeFitError(int i, int j);

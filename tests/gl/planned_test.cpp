@@ -99,9 +99,12 @@ TEST_F(Planned, AutoDrawsFewLightsPerPixelWhereThatIsCheaper) {
     EXPECT_EQ(sp.method, Method::reference);
     EXPECT_EQ(sp.pass_count, 1);
   }
-  Planner room(load("tests/scenes/goal_room_static.json"), d);
+  // (A planner keeps its scene by reference: these outlive them.)
+  const Scene room_scene = load("tests/scenes/goal_room_static.json");
+  const Scene floor_scene = load("tests/scenes/goal_floor_32.json");
+  Planner room(room_scene, d);
   for (const SurfacePlan& sp : room.update(0).surfaces) EXPECT_EQ(sp.method, Method::merged);
-  Planner floor(load("tests/scenes/goal_floor_32.json"), d);
+  Planner floor(floor_scene, d);
   EXPECT_EQ(floor.update(0).surfaces[0].method, Method::multi);
   const test::MethodRun r = run(demo, Method::automatic);
   test::printRun("demo auto", r);
