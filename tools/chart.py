@@ -49,6 +49,9 @@ def main(argv):
     except (OSError, KeyError, ValueError) as e:
         sys.stderr.write(f"chart.py: {src}: {e}\n")
         return 3
+    # The lights sweep renders other scenes (the first n lights): it gives
+    # the per-light slopes (tools/bench_summary.py), not points of this front.
+    rows = [r for r in rows if r["sweep"] != "lights"]
     if not rows:
         sys.stderr.write(f"chart.py: {src}: no rows\n")
         return 3

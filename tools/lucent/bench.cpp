@@ -44,7 +44,7 @@ bool usesMaps(Method m) {
   return m == Method::modulate || m == Method::accumulate || m == Method::multi || m == Method::automatic;
 }
 
-std::vector<Setting> sweepFor(int scene_lights, bool quick) {
+std::vector<Setting> sweepFor(int scene_lights, bool quick, const std::vector<int>& light_counts) {
   std::vector<Setting> rows;
   for (Method m : {Method::unlit, Method::vertex, Method::modulate, Method::accumulate, Method::multi,
                    Method::merged, Method::automatic, Method::reference})
@@ -61,7 +61,10 @@ std::vector<Setting> sweepFor(int scene_lights, bool quick) {
   }
   // The first n lights: frame time per added light is the slope.
   std::vector<int> counts;
-  for (int n = 1; n < scene_lights; n *= quick ? 8 : 2) counts.push_back(n);
+  for (int n : light_counts)
+    if (n >= 0 && n <= scene_lights) counts.push_back(n);
+  if (light_counts.empty())
+    for (int n = 1; n < scene_lights; n *= quick ? 8 : 2) counts.push_back(n);
   for (int n : counts)
     for (Method m : {Method::accumulate, Method::multi, Method::automatic, Method::reference})
       rows.push_back({m, "lights", 0, render::MapFormat::automatic, 0, 0, n});
@@ -142,9 +145,9 @@ int runBench(const BenchOptions& opt) {
 
   const auto t_start = std::chrono::steady_clock::now();
   int row_count = 0, total_rows = 0;
-  for (const render::Scene& s : scenes) total_rows += int(sweepFor(int(s.lights.size()), opt.quick).size());
+  for (const render::Scene& s : scenes) total_rows += int(sweepFor(int(s.lights.size()), opt.quick, opt.lights).size());
   for (size_t si = 0; si < scenes.size(); ++si) {
-    for (const Setting& set : sweepFor(int(scenes[si].lights.size()), opt.quick)) {
+    for (const Setting& set : sweepFor(int(scenes[si].lights.size()), opt.quick, opt.lights)) {
       ++row_count;
       // The renderer keeps the scene by reference: this copy outlives it.
       render::Scene scene = scenes[si];

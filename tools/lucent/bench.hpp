@@ -14,6 +14,7 @@ struct BenchOptions {
   std::string size = "800x480";
   bool quick = false;       // a short sweep (minutes, not tens of minutes)
   int frames = 0;           // timed frames per row; 0: 5 quick, 41 full
+  std::vector<int> lights;  // the lights sweep's counts; empty: 1, 2, 4, ... (1, 8, 64, ... quick)
 };
 
 // The CSV's columns, in order.

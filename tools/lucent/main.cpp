@@ -286,6 +286,10 @@ int main(int argc, char** argv) {
   bench->add_option("-o,--output", bo.output, "Results CSV, one row per scene x method x setting")->required();
   bench->add_option("--chart", bo.chart, "Chart PNG (and SVG beside it) of the results, by tools/chart.py");
   bench->add_option("--size", bo.size, "Image size WxH")->capture_default_str();
+  bench->add_option("--lights", bo.lights,
+                    "Light counts for the lights sweep, e.g. 1,4,16 (default 1, 2, 4, ... below the scene's)")
+      ->delimiter(',')
+      ->check(CLI::Range(0, 1000000));
   bench->add_flag("--quick", bo.quick, "A short sweep: fewer settings, 5 timed frames a row");
   bench->add_option("--frames", bo.frames, "Timed frames per row (default 5 with --quick, else 41)")
       ->check(CLI::Range(1, 100000));
