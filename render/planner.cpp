@@ -118,6 +118,7 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
     color_max_.push_back(std::max({l.color.r, l.color.g, l.color.b}));
     atten_.push_back(l.attenuation);
     is_spot_.push_back(l.type == LightType::spot);
+    is_still_.push_back(l.is_static && !l.orbit.enabled && l.type == LightType::point);
   }
   position_.resize(scene.lights.size());
   px_.resize(scene.lights.size());
@@ -274,14 +275,17 @@ double Planner::computeFitError(int i, int j) {
 double Planner::passesCost(int lights, int per_pass, double pass, double per_light, double area, bool first) {
   // Full passes of per_pass lights, then the rest in one, each over its
   // lights' footprints (about k x area of the surface). The first pass of a
-  // surface without a merge is its base when it covers kFoldArea; else an
-  // ambient pass (1) comes first.
-  double cost = 0;
-  for (int done = 0; done < lights; done += per_pass) {
-    const int k = std::min(per_pass, lights - done);
+  // surface without a merge is its base when it covers kFoldArea (drawn over
+  // all of it); else an ambient pass (1) comes first. Closed form: this runs
+  // per surface and frame.
+  if (lights <= 0) return 0;
+  const int full = lights / per_pass, rest = lights % per_pass;
+  const auto one = [&](int k) { return std::min(1.0, k * area) * (pass + per_light * k); };
+  double cost = full * one(per_pass) + (rest > 0 ? one(rest) : 0.0);
+  if (first) {
+    const int k = full > 0 ? per_pass : rest;
     const double f = std::min(1.0, k * area);
-    const bool folds = first && done == 0 && f >= kFoldArea;
-    cost += (folds ? 1.0 : f) * (pass + per_light * k) + (first && done == 0 && !folds ? 1.0 : 0.0);
+    cost += f >= kFoldArea ? (1 - f) * (pass + per_light * k) : 1.0;
   }
   return cost;
 }
@@ -342,6 +346,8 @@ void Planner::planSurface(int s) {
   }
   // Each light past its reach, and each tail past the cut-off: eps at most.
   left_out += eps_ * double(below_cutoff + int(candidates_.size()));
+  double area_sum = 0;  // footprints' shares of the surface
+  int still_count = 0;  // point lights a merge may take
   // Footprints (only now, for the lights that reach): the disc where the
   // influence sphere cuts the plane, as a rectangle of (a, b).
   for (Candidate& cand : candidates_) {
@@ -350,6 +356,9 @@ void Planner::planSurface(int s) {
     cand.lo = glm::clamp(cand.ab - r * radius_scale, 0.0, 1.0);
     cand.hi = glm::clamp(cand.ab + r * radius_scale, 0.0, 1.0);
     cand.key = mortonKey(0.5 * (cand.lo + cand.hi));
+    // For auto's costs (below), while the candidate is at hand.
+    area_sum += std::min(1.0, (cand.hi.x - cand.lo.x) * (cand.hi.y - cand.lo.y));
+    still_count += desc_.method == Method::merged ? !is_spot_[cand.light] : is_still_[cand.light];
   }
   sp.reaching = int(candidates_.size());
   // Rank: brightest first; ties by index, so the order is stable. When all
@@ -368,22 +377,12 @@ void Planner::planSurface(int s) {
 
   // auto: the surface's lights all per pixel, when that is cheaper than
   // merging the static ones and packing the rest (see kCost*).
-  const auto mergeable = [&](const Candidate& c) {
-    const Light& light = scene_.lights[c.light];
-    return desc_.method == Method::merged ||
-           (light.is_static && !light.orbit.enabled && light.type == LightType::point);
-  };
+  const auto mergeable = [&](const Candidate& c) { return desc_.method == Method::merged || is_still_[c.light]; };
   bool all_per_pixel = false;
   if (desc_.method == Method::automatic && !candidates_.empty()) {
     const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
-    const int n = int(candidates_.size());
-    int still = 0;
-    double area = 0;  // mean footprint share of the surface: passes are clipped to them
-    for (const Candidate& c : candidates_) {
-      still += !is_spot_[c.light] && mergeable(c);
-      area += std::min(1.0, (c.hi.x - c.lo.x) * (c.hi.y - c.lo.y));
-    }
-    area /= n;
+    const int n = int(candidates_.size()), still = still_count;
+    const double area = area_sum / n;  // mean footprint share: passes are clipped to them
     const bool merges = merge_ok_[s] && still > 0;
     const int points = n - spot_count - (merges ? still : 0);
     const double planned = (merges ? kCostMergedDraw : 0.0) +

@@ -169,6 +169,7 @@ class Planner {
   std::vector<double> color_max_;   // brightest channel
   std::vector<glm::dvec3> atten_;
   std::vector<std::uint8_t> is_spot_;
+  std::vector<std::uint8_t> is_still_;  // static point lights (auto merges them)
   std::vector<glm::dvec3> position_;  // per light, this frame
   std::vector<double> px_, py_, pz_;  // the same, packed for the first test
   std::vector<std::uint8_t> near_;    // per light: within reach of this quad's bounds
