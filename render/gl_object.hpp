@@ -58,6 +58,15 @@ inline Buffer genBuffer() {
   glGenBuffers(1, &id);
   return Buffer(id);
 }
+// Filtering (min and mag alike, no mipmaps) and wrapping of the texture
+// bound to the active unit.
+inline void setTextureSampling(GLint filter, GLint wrap) {
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
+}
+
 inline Texture genTexture() {
   GLuint id = 0;
   glGenTextures(1, &id);

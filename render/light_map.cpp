@@ -74,10 +74,7 @@ Status LightMapCache::build(StateCache& cache) {
       const std::vector<float> g = generateLightMap(e.mix, e.u, n);
       e.texture = genTexture();
       cache.bindTexture(0, e.texture.id());
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      setTextureSampling(GL_LINEAR, GL_CLAMP_TO_EDGE);
       glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
       if (e.format == MapFormat::f16) {
         std::vector<std::uint16_t> half(g.size());

@@ -162,10 +162,7 @@ void Renderer::ensureLightBuffer() {
     // The light buffer shares the frame's depth so its passes test GL_EQUAL.
     light_texture_ = genTexture();
     cache_.bindTexture(0, light_texture_.id());
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    setTextureSampling(GL_NEAREST, GL_CLAMP_TO_EDGE);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, target_.width(), target_.height(), 0, GL_RGBA,
                  GL_HALF_FLOAT_OES, nullptr);
     light_fbo_ = genFramebuffer();

@@ -64,10 +64,7 @@ Status Renderer::ensureMergeScratch(int width, int height) {
   t = {};
   t.texture = genTexture();
   cache_.bindTexture(0, t.texture.id());
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  setTextureSampling(GL_NEAREST, GL_CLAMP_TO_EDGE);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
   t.fbo = genFramebuffer();
   cache_.bindFramebuffer(t.fbo.id());
@@ -106,10 +103,7 @@ Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, 
     m.albedo = sp.merged_albedo;
     m.half = half;
     cache_.bindTexture(0, m.texture.id());
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    setTextureSampling(GL_LINEAR, GL_CLAMP_TO_EDGE);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, m.width, m.height, 0, GL_RGBA,
                  half ? GLenum(GL_HALF_FLOAT_OES) : GLenum(GL_UNSIGNED_BYTE), nullptr);
     if (half) {

@@ -22,10 +22,7 @@ Result<RenderTarget> RenderTarget::create(Display& display, int width, int heigh
     t.color_ = genTexture();
     glBindTexture(GL_TEXTURE_2D, t.color_.id());
     // NPOT is fine here: no mipmaps and CLAMP_TO_EDGE (GLES 2.0 section 3.8.2).
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    setTextureSampling(GL_NEAREST, GL_CLAMP_TO_EDGE);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
     glBindTexture(GL_TEXTURE_2D, 0);
     t.depth_ = genRenderbuffer();
