@@ -141,8 +141,7 @@ double Planner::minMergedHeight(int s) const {
   double h_min = std::numeric_limits<double>::infinity();
   for (size_t l = 0; l < scene_.lights.size(); ++l) {
     const Light& light = scene_.lights[l];
-    const bool still = light.is_static && !light.orbit.enabled && light.type == LightType::point;
-    if (desc_.method != Method::merged && !still) continue;
+    if (desc_.method != Method::merged && !is_still_[l]) continue;
     const int samples = light.orbit.enabled ? kOrbitSamples : 1;
     for (int k = 0; k < samples; ++k) {
       const glm::dvec3 L =
