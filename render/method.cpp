@@ -24,6 +24,10 @@ std::optional<Method> parseMethod(std::string_view name) {
   return std::nullopt;
 }
 
+bool usesLightMaps(Method m) {
+  return m != Method::reference && m != Method::unlit && m != Method::vertex;
+}
+
 const char* methodName(Method m) {
   for (const auto& [k, n] : kNames)
     if (k == m) return n;

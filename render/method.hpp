@@ -9,5 +9,8 @@ enum class Method { unlit, reference, vertex, modulate, accumulate, merged, mult
 
 std::optional<Method> parseMethod(std::string_view name);
 const char* methodName(Method m);
+// Methods that may draw canonical light maps (merged only in its fallback
+// to multi over the merge budget).
+bool usesLightMaps(Method m);
 
 }  // namespace lucent::render

@@ -6,18 +6,10 @@ frame time per added light per method (least-squares slope of the
 
     tools/bench_summary.py RESULTS.csv
 """
-import csv
 import os
 import sys
 
-
-def pareto(rows):
-    front, best = [], float("inf")
-    for r in sorted(rows, key=lambda r: (r["ratio"], r["err"])):
-        if r["err"] < best:
-            front.append(r)
-            best = r["err"]
-    return front
+from bench_csv import load, pareto  # beside this script
 
 
 def slope(points):
@@ -50,12 +42,7 @@ def main(argv):
         sys.stderr.write("usage: bench_summary.py RESULTS.csv\n")
         return 2
     try:
-        with open(argv[1], newline="") as f:
-            rows = list(csv.DictReader(f))
-        for r in rows:
-            r["ratio"] = float(r["ratio_unlit"])
-            r["err"] = int(r["p999_err"])
-            r["ms"] = float(r["frame_ms"])
+        rows = load(argv[1])
     except (OSError, KeyError, ValueError) as e:
         sys.stderr.write(f"bench_summary.py: {argv[1]}: {e}\n")
         return 3
@@ -65,7 +52,7 @@ def main(argv):
         print(f"Pareto points, {os.path.basename(scene)} ({mine[0]['width']}x{mine[0]['height']}):\n")
         print("| method | setting | frame / unlit | frame / reference | p99.9 | max | fragments |")
         print("|---|---|---|---|---|---|---|")
-        for r in pareto(full):
+        for r in pareto(full, lambda r: r["ratio"], lambda r: r["err"]):
             print(f"| {r['method']} | {setting(r)} | {r['ratio']:.2f} | {float(r['ratio_reference']):.2f} | "
                   f"{r['err']} | {r['max_err']} | {int(r['fragments_shaded']):,} |")
         print()

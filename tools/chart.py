@@ -10,7 +10,6 @@ to GPUs where llvmpipe's prices for fetches and blending do not. One marker
 per method, points of a sweep joined, the Pareto front drawn per panel.
 Runs on Debian's python3-matplotlib (hence /usr/bin/python3).
 """
-import csv
 import datetime
 import os
 import sys
@@ -20,18 +19,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from bench_csv import load, pareto  # noqa: E402  (beside this script)
+
 MARKERS = {"unlit": "x", "vertex": "v", "modulate": "s", "accumulate": "D", "multi": "o",
            "merged": "P", "auto": "*", "reference": "^"}
-
-
-def pareto(points):
-    """Points not beaten on both axes (smaller is better), by x."""
-    front, best = [], float("inf")
-    for x, y in sorted(points):
-        if y < best:
-            front.append((x, y))
-            best = y
-    return front
 
 
 def main(argv):
@@ -40,12 +31,7 @@ def main(argv):
         return 2
     src, png = argv[1], argv[2]
     try:
-        with open(src, newline="") as f:
-            rows = list(csv.DictReader(f))
-        for r in rows:
-            r["ratio"] = float(r["ratio_unlit"])
-            r["err"] = float(r["p999_err"])
-            r["frags"] = float(r["fragments_shaded"])
+        rows = load(src)
     except (OSError, KeyError, ValueError) as e:
         sys.stderr.write(f"chart.py: {src}: {e}\n")
         return 3
@@ -71,7 +57,7 @@ def main(argv):
                     ax.plot([p[0] for p in pts], [p[1] for p in pts], linewidth=0.7, alpha=0.6)
         scene_names = sorted({r["scene"] for r in rows})
         for i, scene in enumerate(scene_names):
-            front = pareto([(r[key], r["err"]) for r in rows if r["scene"] == scene])
+            front = pareto([(r[key], r["err"]) for r in rows if r["scene"] == scene], lambda p: p[0], lambda p: p[1])
             name = "Pareto front" + (f" ({os.path.basename(scene)})" if len(scene_names) > 1 else "")
             ax.step([p[0] for p in front], [p[1] for p in front], where="post", color="black", linewidth=1.2,
                     linestyle=["-", "--", ":", "-."][i % 4], label=name)

@@ -17,17 +17,13 @@
 #include "render/image_metrics.hpp"
 #include "render/method.hpp"
 #include "render/renderer.hpp"
+#include "tools/lucent/common.hpp"
 
 namespace lucent::tools {
 
 namespace {
 
 using render::Method;
-
-int fail(const Error& e) {
-  std::fprintf(stderr, "lucent: %s\n", e.message.c_str());
-  return e.exitCode();
-}
 
 // One row's settings; 0 (or -1 for lights) is the renderer's default.
 struct Setting {
@@ -39,10 +35,6 @@ struct Setting {
   int lights_per_pass = 0;
   int lights = -1;  // the scene's first n lights; -1: all
 };
-
-bool usesMaps(Method m) {
-  return m == Method::modulate || m == Method::accumulate || m == Method::multi || m == Method::automatic;
-}
 
 std::vector<Setting> sweepFor(int scene_lights, bool quick, const std::vector<int>& light_counts) {
   std::vector<Setting> rows;
@@ -118,11 +110,9 @@ const std::vector<std::string>& benchColumns() {
 }
 
 int runBench(const BenchOptions& opt) {
-  const size_t x = opt.size.find('x');
-  int width = 0, height = 0;
-  if (x == std::string::npos || std::sscanf(opt.size.c_str(), "%dx%d", &width, &height) != 2 || width < 1 ||
-      height < 1 || width > 16384 || height > 16384)
-    return fail(usageError("--size: expected WxH, got '" + opt.size + "'"));
+  auto size = parseSize(opt.size);
+  if (!size) return fail(size.error());
+  const int width = size->first, height = size->second;
   const int frames = opt.frames > 0 ? opt.frames : opt.quick ? 5 : 41;
 
   std::vector<render::Scene> scenes;
@@ -193,7 +183,7 @@ int runBench(const BenchOptions& opt) {
           if (Status st = timed(m, warm ? nullptr : out); !st) return fail(st.error());
       }
       const double ms = median(tm), unlit_ms = median(tu), ref_ms = median(tr);
-      const bool maps = usesMaps(set.method);
+      const bool maps = render::usesLightMaps(set.method);
       const std::size_t map_bytes = maps ? rr.lightMapBytes() : 0;
       const std::size_t tex_bytes = rr.textureBytes();
       const int map_size = maps && rr.lightMaps() ? rr.lightMaps()->size() : 0;

@@ -16,6 +16,7 @@
 #include "render/method.hpp"
 #include "render/renderer.hpp"
 #include "tools/lucent/bench.hpp"
+#include "tools/lucent/common.hpp"
 
 namespace {
 
@@ -23,10 +24,8 @@ using namespace lucent;
 
 constexpr const char* kMethods = "reference, vertex, modulate, accumulate, merged, multi, auto, unlit";
 
-int fail(const Error& e) {
-  std::fprintf(stderr, "lucent: %s\n", e.message.c_str());
-  return e.exitCode();
-}
+using tools::fail;
+using tools::parseSize;
 
 struct RenderOptions {
   std::string scene;
@@ -53,18 +52,6 @@ struct PlanOptions {
   double error_target = 3;
   int frame = 0;
 };
-
-Result<std::pair<int, int>> parseSize(const std::string& text) {
-  const size_t x = text.find('x');
-  auto digits = [](const std::string& s) {
-    return !s.empty() && s.size() <= 5 && s.find_first_not_of("0123456789") == std::string::npos;
-  };
-  if (x == std::string::npos || !digits(text.substr(0, x)) || !digits(text.substr(x + 1)))
-    return usageError("--size: expected WxH, got '" + text + "'");
-  const int w = std::stoi(text.substr(0, x)), h = std::stoi(text.substr(x + 1));
-  if (w < 1 || h < 1) return usageError("--size: width and height must be at least 1");
-  return std::make_pair(w, h);
-}
 
 int runRender(const RenderOptions& opt, CLI::App& sub) {
   auto method = render::parseMethod(opt.method);
@@ -129,9 +116,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   st.texture_binds = c.texture_binds;
   st.state_changes = c.state_changes;
   st.texture_bytes = r.textureBytes();
-  const render::Method ran = *method;
-  const bool usesMaps = ran != render::Method::reference && ran != render::Method::unlit &&
-                        ran != render::Method::vertex;
+  const bool usesMaps = render::usesLightMaps(*method);
   st.light_map_bytes = usesMaps ? r.lightMapBytes() : 0;
   st.light_maps = usesMaps && r.lightMaps() ? r.lightMaps()->count() : 0;
   st.map_size = usesMaps && r.lightMaps() ? r.lightMaps()->size() : 0;
