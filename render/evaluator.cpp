@@ -32,16 +32,24 @@ glm::dvec3 irradiance(const Scene& scene, const std::vector<glm::dvec3>& light_p
   return e;
 }
 
-glm::dvec3 sampleTexture(const Image& image, glm::dvec2 uv) {
+glm::dvec3 sampleTexture(const Image& image, glm::dvec2 uv, Wrap wrap_s, Wrap wrap_t) {
+  // GL_LINEAR: the wrap applies to the texel indices (ES 2.0 section 3.7.7).
   const double x = uv.x * image.width - 0.5;
   const double y = uv.y * image.height - 0.5;
   const double fx = std::floor(x), fy = std::floor(y);
   const double tx = x - fx, ty = y - fy;
-  auto wrap = [](long long i, int n) { return static_cast<int>(((i % n) + n) % n); };
-  const int x0 = wrap(static_cast<long long>(fx), image.width);
-  const int x1 = wrap(static_cast<long long>(fx) + 1, image.width);
-  const int y0 = wrap(static_cast<long long>(fy), image.height);
-  const int y1 = wrap(static_cast<long long>(fy) + 1, image.height);
+  auto index = [](long long i, int n, Wrap w) {
+    if (w == Wrap::repeat) return static_cast<int>(((i % n) + n) % n);
+    if (w == Wrap::mirror) {
+      const long long m = ((i % (2LL * n)) + 2LL * n) % (2LL * n);
+      return static_cast<int>(m < n ? m : 2LL * n - 1 - m);
+    }
+    return static_cast<int>(std::clamp<long long>(i, 0, n - 1));
+  };
+  const int x0 = index(static_cast<long long>(fx), image.width, wrap_s);
+  const int x1 = index(static_cast<long long>(fx) + 1, image.width, wrap_s);
+  const int y0 = index(static_cast<long long>(fy), image.height, wrap_t);
+  const int y1 = index(static_cast<long long>(fy) + 1, image.height, wrap_t);
   glm::dvec3 out;
   for (int c = 0; c < 3; ++c) {
     const double top = image.at(x0, y0)[c] * (1 - tx) + image.at(x1, y0)[c] * tx;
@@ -53,11 +61,50 @@ glm::dvec3 sampleTexture(const Image& image, glm::dvec2 uv) {
 
 glm::dvec3 albedo(const Material& material, glm::dvec2 uv) {
   if (!material.texture) return material.base_color;
-  return material.base_color * sampleTexture(*material.texture, uv);
+  return material.base_color * sampleTexture(*material.texture, uv, material.wrap_s, material.wrap_t);
 }
+
+namespace {
+
+// Nearest triangle of a mesh piece along the ray (Moller-Trumbore), with its
+// normal and uv interpolated as the rasterizer does (then normalized).
+std::optional<Hit> intersectMesh(const Surface& s, int index, const Ray& ray) {
+  std::optional<Hit> best;
+  const std::vector<MeshVertex>& v = s.mesh->vertices;
+  for (size_t i = 0; i + 2 < v.size(); i += 3) {
+    const glm::dvec3 p0(v[i].position), p1(v[i + 1].position), p2(v[i + 2].position);
+    const glm::dvec3 e1 = p1 - p0, e2 = p2 - p0;
+    const glm::dvec3 pv = glm::cross(ray.dir, e2);
+    const double det = glm::dot(e1, pv);
+    if (std::abs(det) < 1e-300) continue;
+    const double inv = 1.0 / det;
+    const glm::dvec3 tv = ray.origin - p0;
+    const double b1 = glm::dot(tv, pv) * inv;
+    if (b1 < 0 || b1 > 1) continue;
+    const glm::dvec3 qv = glm::cross(tv, e1);
+    const double b2 = glm::dot(ray.dir, qv) * inv;
+    if (b2 < 0 || b1 + b2 > 1) continue;
+    const double t = glm::dot(e2, qv) * inv;
+    if (best && t >= best->t) continue;
+    const double b0 = 1 - b1 - b2;
+    Hit h;
+    h.surface = index;
+    h.t = t;
+    h.p = ray.origin + t * ray.dir;
+    const glm::dvec3 n = b0 * glm::dvec3(v[i].normal) + b1 * glm::dvec3(v[i + 1].normal) + b2 * glm::dvec3(v[i + 2].normal);
+    h.n = glm::length(n) > 0 ? glm::normalize(n) : glm::normalize(glm::cross(e1, e2));
+    h.uv = b0 * glm::dvec2(v[i].uv) + b1 * glm::dvec2(v[i + 1].uv) + b2 * glm::dvec2(v[i + 2].uv);
+    h.ab = paramsOf(s.quad, quadParams(s.quad), h.p);
+    best = h;
+  }
+  return best;
+}
+
+}  // namespace
 
 std::optional<Hit> intersectSurface(const Scene& scene, int index, const Ray& ray) {
   const Surface& s = scene.surfaces[index];
+  if (s.mesh) return intersectMesh(s, index, ray);
   const Quad& q = s.quad;
   const glm::dvec3 nraw = glm::cross(q.u, q.v);
   const double denom = glm::dot(ray.dir, nraw);

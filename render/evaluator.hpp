@@ -20,8 +20,10 @@ glm::dvec3 lightContribution(const Light& light, const glm::dvec3& light_pos,
 glm::dvec3 irradiance(const Scene& scene, const std::vector<glm::dvec3>& light_positions,
                       const glm::dvec3& p, const glm::dvec3& n);
 
-// Bilinear, REPEAT sampling as GL_LINEAR does it; t = 0 is the image's top row.
-glm::dvec3 sampleTexture(const Image& image, glm::dvec2 uv);
+// Bilinear sampling as GL_LINEAR does it, with the wraps given; t = 0 is
+// the image's top row.
+glm::dvec3 sampleTexture(const Image& image, glm::dvec2 uv, Wrap wrap_s = Wrap::repeat,
+                         Wrap wrap_t = Wrap::repeat);
 
 // a(p) = base_color * texture(uv), in [0, 1].
 glm::dvec3 albedo(const Material& material, glm::dvec2 uv);

@@ -10,6 +10,7 @@
 #include "render/evaluator.hpp"
 #include "render/renderer.hpp"
 #include "render/shader.hpp"
+#include "render/surface_geometry.hpp"
 
 namespace lucent::render {
 
@@ -59,6 +60,7 @@ Status Renderer::initLightMethods(const RendererDesc& desc) {
     for (int f : sampleFrames(light)) {
       const glm::dvec3 pos = lightPositionAt(light, f);
       for (size_t s = 0; s < nS; ++s) {
+        if (!scene_.surfaces[s].planar) continue;  // lit per pixel
         const LightOnSurface p = placeLight(scene_.surfaces[s], frames_[s], light, pos, eps_);
         if (p.lit && distanceToQuad(scene_.surfaces[s].quad, pos) <= reach)
           maps_->require(p.mix, p.needed_u);
@@ -84,24 +86,21 @@ Status Renderer::initLightMethods(const RendererDesc& desc) {
       (caps.limits.max_vertex_uniform_vectors - kVertexFixedUniforms) / kUniformsPerLight, 1,
       kMaxLightsPerPass);
 
-  // Tessellated copies of the quads for `vertex`.
+  // Tessellated copies of the quads for `vertex`; mesh pieces as they are.
   const int n = desc.tessellate > 0 ? desc.tessellate : RendererDesc::kDefaultTessellation;
-  tess_vertices_per_surface_ = 6 * n * n;
   std::vector<float> v;
-  v.reserve(nS * tess_vertices_per_surface_ * 8);
+  tess_first_.clear();
+  tess_count_.clear();
   for (const Surface& s : scene_.surfaces) {
-    const glm::vec3 nrm(quadNormal(s.quad));
-    auto put = [&](int i, int j) {
-      const glm::dvec2 ab(double(i) / n, double(j) / n);
-      const glm::vec3 p(s.quad.origin + ab.x * s.quad.u + ab.y * s.quad.v);
-      const glm::vec2 uv(ab * s.uv_scale);
-      v.insert(v.end(), {p.x, p.y, p.z, nrm.x, nrm.y, nrm.z, uv.x, uv.y});
-    };
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        put(i, j), put(i + 1, j), put(i + 1, j + 1);
-        put(i, j), put(i + 1, j + 1), put(i, j + 1);
-      }
+    tess_first_.push_back(int(v.size() / kFloatsPerVertex));
+    if (s.mesh) {
+      appendSurfaceVertices(v, s);
+    } else {
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+          appendQuadVertices(v, s, glm::dvec2(i, j) / double(n), glm::dvec2(i + 1, j + 1) / double(n));
+    }
+    tess_count_.push_back(int(v.size() / kFloatsPerVertex) - tess_first_.back());
   }
   tessellated_ = genBuffer();
   cache_.bindArrayBuffer(tessellated_.id());
@@ -112,14 +111,28 @@ Status Renderer::initLightMethods(const RendererDesc& desc) {
 
 void Renderer::placeLights(int frame) {
   const size_t nL = scene_.lights.size();
-  for (size_t s = 0; s < scene_.surfaces.size(); ++s)
+  curved_lit_.assign(scene_.surfaces.size(), false);
+  for (size_t s = 0; s < scene_.surfaces.size(); ++s) {
+    const Surface& surface = scene_.surfaces[s];
     for (size_t l = 0; l < nL; ++l) {
       const Light& light = scene_.lights[l];
       const glm::dvec3 pos = lightPositionAt(light, frame);
       LightOnSurface& p = placed_[s * nL + l];
-      p = placeLight(scene_.surfaces[s], frames_[s], light, pos, eps_);
-      if (p.lit && distanceToQuad(scene_.surfaces[s].quad, pos) > reach_[l]) p.lit = false;
+      if (!surface.planar) {
+        // No light map fits a curved piece: its lights go per pixel.
+        p = {};
+        const auto [c, r] = boundingSphere(surface);
+        if (glm::length(pos - c) <= reach_[l] + r) curved_lit_[s] = true;
+        continue;
+      }
+      p = placeLight(surface, frames_[s], light, pos, eps_);
+      if (p.lit && distanceToQuad(surface.quad, pos) > reach_[l]) p.lit = false;
     }
+  }
+}
+
+const std::vector<int>& Renderer::pixelLights(int surface) const {
+  return scene_.surfaces[surface].planar ? spot_lights_ : all_lights_;
 }
 
 int Renderer::lightsReaching(int surface) const {
@@ -128,7 +141,8 @@ int Renderer::lightsReaching(int surface) const {
   for (int l : map_lights_) n += placed_[surface * nL + l].lit ? 1 : 0;
   bool spot = false;
   for (int l : spot_lights_) spot = spot || placed_[surface * nL + l].lit;
-  const int spots = static_cast<int>(spot_lights_.size());
+  if (!scene_.surfaces[surface].planar) spot = curved_lit_[surface];
+  const int spots = static_cast<int>(pixelLights(surface).size());
   return n + (spot ? (spots + lights_per_pass_ - 1) / lights_per_pass_ : 0);
 }
 
@@ -136,9 +150,11 @@ Status Renderer::drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::
   const size_t nL = scene_.lights.size();
   bool any = false;
   for (int l : spot_lights_) any = any || placed_[surface * nL + l].lit;
+  if (!scene_.surfaces[surface].planar) any = curved_lit_[surface];
   if (!any) return {};
   const glm::mat4 vp(camera_.view_proj);
-  const int spots = static_cast<int>(spot_lights_.size());
+  const std::vector<int>& lights = pixelLights(surface);
+  const int spots = static_cast<int>(lights.size());
   for (int first = 0; first < spots; first += lights_per_pass_) {
     auto p = program(Kind::spot_pass, std::min(lights_per_pass_, spots - first));
     if (!p) return p.error();
@@ -147,7 +163,7 @@ Status Renderer::drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::
     glUniform3f((*p)->ambient, 0.f, 0.f, 0.f);
     glUniform3fv((*p)->floor, 1, glm::value_ptr(floor));
     glUniform3fv((*p)->scale, 1, glm::value_ptr(scale));
-    setLightUniforms(**p, spot_lights_.data() + first, frame);
+    setLightUniforms(**p, lights.data() + first, frame);
     drawSurface(surface);
     ++fallback_passes_;
   }
@@ -236,6 +252,19 @@ double Renderer::estimatePeakIrradiance(int surface, int frame) const {
   const size_t nL = scene_.lights.size();
   const Quad& quad = scene_.surfaces[surface].quad;
   const glm::dvec3 n = frames_[surface].n;
+  if (!scene_.surfaces[surface].planar) {
+    // A curved piece faces every way: each light's peak at the nearest
+    // point of its bounding sphere, as if head on.
+    const auto [c, r] = boundingSphere(scene_.surfaces[surface]);
+    double peak = std::max({scene_.ambient.r, scene_.ambient.g, scene_.ambient.b});
+    for (size_t l = 0; l < nL; ++l) {
+      const Light& light = scene_.lights[l];
+      const double d = std::max(glm::length(lightPositionAt(light, frame) - c) - r, 0.0);
+      const glm::dvec3 k = light.attenuation;
+      peak += std::max({light.color.r, light.color.g, light.color.b}) / std::max(k.x + k.y * d + k.z * d * d, 1e-6);
+    }
+    return peak;
+  }
   auto irradianceAt = [&](const glm::dvec3& x) {
     glm::dvec3 e = scene_.ambient;
     for (size_t l = 0; l < nL; ++l)
@@ -383,15 +412,10 @@ void Renderer::drawMapLights(int s, glm::vec3 scale, bool clip) {
 
 int Renderer::appendClipRect(int surface, glm::dvec2 lo, glm::dvec2 hi) {
   const Surface& s = scene_.surfaces[surface];
-  const glm::vec3 n(quadNormal(s.quad));
-  const int first = static_cast<int>(clip_vertices_.size() / 8);
-  auto put = [&](double a, double b) {
-    const glm::vec3 p(s.quad.origin + a * s.quad.u + b * s.quad.v);
-    const glm::vec2 uv(glm::dvec2(a, b) * s.uv_scale);
-    clip_vertices_.insert(clip_vertices_.end(), {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y});
-  };
-  put(lo.x, lo.y), put(hi.x, lo.y), put(hi.x, hi.y);
-  put(lo.x, lo.y), put(hi.x, hi.y), put(lo.x, hi.y);
+  // A mesh piece does not fill its rectangle: its passes draw its triangles.
+  if (s.mesh) return -1;
+  const int first = static_cast<int>(clip_vertices_.size() / kFloatsPerVertex);
+  appendQuadVertices(clip_vertices_, s, lo, hi);
   return first;
 }
 

@@ -136,7 +136,7 @@ Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, 
   cache_.bindFramebuffer(half ? m.fbo.id() : merge_scratch_.fbo.id());
   cache_.viewport(0, 0, m.width, m.height);
   cache_.setDepth({false, GL_LESS, false});
-  bindGeometry(params_.id());
+  bindGeometry(quads_.id());
   for (int first = 0; first < pass.count; first += lights_per_pass_) {
     const int n = std::min(lights_per_pass_, pass.count - first);
     auto p = program(m.albedo ? Kind::merge_albedo : Kind::merge_irradiance, n);
@@ -160,7 +160,7 @@ Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, 
       glUniform3f((*p)->scale, k, k, k);
     }
     setPlannedLightUniforms(**p, plan, pass.first + first, frame);
-    drawSurface(s);
+    drawQuad(s);
   }
   if (!half) {
     cache_.bindTexture(0, m.texture.id());
@@ -303,7 +303,7 @@ Status Renderer::renderPlanned(Method method, int frame) {
     } else {
       glUniform3fv(p.ambient, 1, glm::value_ptr(glm::vec3(scene_.ambient)));
     }
-    bindGeometry(kind != Base::ambient ? params_.id() : vertices_.id());
+    bindGeometry(vertices_.id());
     for (int s : draw_order_) {
       const bool merged = plan.surfaces[s].method == Method::merged;
       const Base is = !merged ? Base::ambient : merged_[s].albedo ? Base::baked : Base::irradiance;
@@ -312,8 +312,6 @@ Status Renderer::renderPlanned(Method method, int frame) {
         const MergedTexture& m = merged_[s];
         cache_.bindTexture(1, m.texture.id());
         glUniform1f(p.headroom, m.headroom());
-        const glm::dvec2 scale = scene_.surfaces[s].uv_scale;
-        glUniform2f(p.uv_scale, float(scale.x), float(scale.y));
         // (a, b) -> the texels inside the one-texel ring.
         const float w = float(m.width), h = float(m.height);
         glUniform4f(p.ab_map, (w - 2) / w, (h - 2) / h, 1 / w, 1 / h);

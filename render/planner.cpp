@@ -109,9 +109,7 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
   for (const Surface& s : scene.surfaces) {
     frames_.push_back(surfaceFrame(s.quad));
     inv_gram_.push_back(quadParams(s.quad).inv_gram);
-    const glm::dvec3 c = s.quad.origin + 0.5 * (s.quad.u + s.quad.v);
-    bounds_.emplace_back(c, std::max(glm::length(0.5 * (s.quad.u + s.quad.v)),
-                                     glm::length(0.5 * (s.quad.u - s.quad.v))));
+    bounds_.push_back(boundingSphere(s));
   }
   for (const Light& l : scene.lights) {
     reach_.push_back(influenceRadius(l, eps_));
@@ -164,6 +162,7 @@ void Planner::mergedSizes() {
   const glm::dvec2 px(desc_.width * 0.5, desc_.height * 0.5);
   for (size_t s = 0; s < nS; ++s) {
     const Quad& q = scene_.surfaces[s].quad;
+    if (!scene_.surfaces[s].planar) continue;  // lit per pixel, never merged
     const glm::dvec3 corners[4] = {q.origin, q.origin + q.u, q.origin + q.u + q.v, q.origin + q.v};
     glm::dvec2 p[4] = {};
     bool behind = false;
@@ -198,7 +197,8 @@ void Planner::mergedSizes() {
       // a distant textured surface merges E at its on-screen size instead.
       const double tw = mat.texture ? mat.texture->width * scale.x : 0;
       const double th = mat.texture ? mat.texture->height * scale.y : 0;
-      if (mat.texture && whole(scale.x) && whole(scale.y) && tw <= kMaxMergedSize && th <= kMaxMergedSize &&
+      // A mesh piece's uv need not follow (a, b): its merges hold E.
+      if (mat.texture && !surface.mesh && whole(scale.x) && whole(scale.y) && tw <= kMaxMergedSize && th <= kMaxMergedSize &&
           tw <= kAlignedTexelsPerPixel * eu && th <= kAlignedTexelsPerPixel * ev) {
         // One texel per albedo texel, centres aligned: bilinear of the merge
         // is bilinear of the albedo times (smooth) E.
@@ -321,6 +321,19 @@ void Planner::planSurface(int s) {
   below_cutoff += int(nL) - near_count;
   for (size_t l = 0; l < nL; ++l) {
     if (!near_[l]) continue;
+    if (!surface.planar) {
+      // A curved piece: every light near its bounding sphere, per pixel,
+      // its peak as if head on at the sphere's nearest point.
+      const double d = std::max(glm::length(position_[l] - centre) - bound_radius, 0.0);
+      const glm::dvec3& k = atten_[l];
+      const double att = k.x + k.y * d + k.z * d * d;
+      if (color_max_[l] <= 0) continue;
+      Candidate& cand = candidates_.emplace_back();
+      cand.light = int(l);
+      cand.peak = color_max_[l] / std::max(att, 1e-6);
+      cand.curved = true;
+      continue;
+    }
     const glm::dvec3& L = position_[l];
     const double h = glm::dot(f.n, L - f.origin);
     const double reach = reach_[l];
@@ -350,6 +363,11 @@ void Planner::planSurface(int s) {
   // Footprints (only now, for the lights that reach): the disc where the
   // influence sphere cuts the plane, as a rectangle of (a, b).
   for (Candidate& cand : candidates_) {
+    if (cand.curved) {
+      cand.lo = glm::dvec2(0), cand.hi = glm::dvec2(1);
+      area_sum += 1;
+      continue;
+    }
     const double reach = reach_[cand.light];
     const double r = std::isfinite(reach) ? std::sqrt(std::max(reach * reach - cand.h * cand.h, 0.0)) : 1e30;
     cand.lo = glm::clamp(cand.ab - r * radius_scale, 0.0, 1.0);
@@ -377,8 +395,8 @@ void Planner::planSurface(int s) {
   // auto: the surface's lights all per pixel, when that is cheaper than
   // merging the static ones and packing the rest (see kCost*).
   const auto mergeable = [&](const Candidate& c) { return desc_.method == Method::merged || is_still_[c.light]; };
-  bool all_per_pixel = false;
-  if (desc_.method == Method::automatic && !candidates_.empty()) {
+  bool all_per_pixel = !surface.planar;
+  if (desc_.method == Method::automatic && !candidates_.empty() && surface.planar) {
     const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
     const int n = int(candidates_.size()), still = still_count;
     const double area = area_sum / n;  // mean footprint share: passes are clipped to them

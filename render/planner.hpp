@@ -147,6 +147,7 @@ class Planner {
     glm::dvec2 lo{0}, hi{1};  // footprint in (a, b)
     bool in = false;          // within the budget
     std::uint32_t key = 0;    // Morton order of the footprint centre
+    bool curved = false;      // on a curved piece: per pixel, unclipped
   };
   void planSurface(int s);
   static double passesCost(int lights, int per_pass, double pass, double per_light, double area, bool first);

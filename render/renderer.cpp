@@ -10,14 +10,13 @@
 
 #include "render/evaluator.hpp"
 #include "render/shader.hpp"
+#include "render/surface_geometry.hpp"
 
 namespace lucent::render {
 
 namespace {
 
-constexpr int kFloatsPerVertex = 8;  // position, normal, uv
 constexpr int kStride = kFloatsPerVertex * sizeof(float);
-constexpr int kVerticesPerQuad = 6;
 // Uniform vectors the reference fragment shader needs besides its lights.
 constexpr int kReferenceFixedUniforms = 4;
 constexpr int kReferenceUniformsPerLight = 4;
@@ -118,34 +117,25 @@ Status Renderer::init(const RendererDesc& desc) {
   syncState();
   camera_ = cameraMatrices(scene_.camera, target_.width(), target_.height());
 
-  // Geometry: every quad as two world-space triangles in one buffer.
-  std::vector<float> v;
-  v.reserve(scene_.surfaces.size() * kVerticesPerQuad * kFloatsPerVertex);
+  // Geometry: each surface's triangles (a quad's two, a mesh piece's own)
+  // in one buffer, and every surface's quad again for merges.
+  std::vector<float> v, quads;
+  surface_first_.clear();
+  surface_count_.clear();
   for (const Surface& s : scene_.surfaces) {
-    const Quad& q = s.quad;
-    const glm::vec3 n(quadNormal(q));
-    const glm::dvec2 corners[kVerticesPerQuad] = {{0, 0}, {1, 0}, {1, 1}, {0, 0}, {1, 1}, {0, 1}};
-    for (const auto& ab : corners) {
-      const glm::vec3 p(q.origin + ab.x * q.u + ab.y * q.v);
-      const glm::vec2 uv(ab * s.uv_scale);
-      v.insert(v.end(), {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y});
-    }
+    surface_first_.push_back(int(v.size() / kFloatsPerVertex));
+    appendSurfaceVertices(v, s);
+    surface_count_.push_back(int(v.size() / kFloatsPerVertex) - surface_first_.back());
+    appendQuadVertices(quads, s, {0, 0}, {1, 1});
   }
-  vertices_ = genBuffer();
-  cache_.bindArrayBuffer(vertices_.id());
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(float)),
-               v.empty() ? nullptr : v.data(), GL_STATIC_DRAW);
-  // The same quads with uv = (a, b), for merged textures.
-  for (size_t i = 0; i < v.size(); i += kFloatsPerVertex) {
-    const int corner = static_cast<int>((i / kFloatsPerVertex) % kVerticesPerQuad);
-    const glm::dvec2 ab = std::array<glm::dvec2, kVerticesPerQuad>{
-        glm::dvec2{0, 0}, {1, 0}, {1, 1}, {0, 0}, {1, 1}, {0, 1}}[corner];
-    v[i + 6] = float(ab.x), v[i + 7] = float(ab.y);
-  }
-  params_ = genBuffer();
-  cache_.bindArrayBuffer(params_.id());
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(float)),
-               v.empty() ? nullptr : v.data(), GL_STATIC_DRAW);
+  auto uploadStatic = [&](Buffer& b, const std::vector<float>& data) {
+    b = genBuffer();
+    cache_.bindArrayBuffer(b.id());
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)),
+                 data.empty() ? nullptr : data.data(), GL_STATIC_DRAW);
+  };
+  uploadStatic(vertices_, v);
+  uploadStatic(quads_, quads);
   merged_.resize(scene_.surfaces.size());
   // Merged textures in half-float where they can be rendered to and filtered.
   merged_half_ = desc.merged_f16 && caps.half_float_target &&
@@ -159,10 +149,15 @@ Status Renderer::init(const RendererDesc& desc) {
 
   // Textures: a 1x1 white for untextured materials keeps one shader variant.
   glm::vec2 last_upload(1, 1);
-  auto upload = [&](const Image& img) {
+  auto glWrap = [](Wrap w) {
+    return w == Wrap::clamp ? GL_CLAMP_TO_EDGE : w == Wrap::mirror ? GL_MIRRORED_REPEAT : GL_REPEAT;
+  };
+  auto upload = [&](const Image& img, Wrap ws, Wrap wt) {
     Texture t = genTexture();
     cache_.bindTexture(0, t.id());
     setTextureSampling(GL_LINEAR, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, glWrap(ws));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, glWrap(wt));
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, img.width, img.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
                  img.rgba.data());
@@ -172,20 +167,34 @@ Status Renderer::init(const RendererDesc& desc) {
   };
   Image white(1, 1);
   std::fill(white.rgba.begin(), white.rgba.end(), 255);
-  white_ = upload(white);
+  white_ = upload(white, Wrap::repeat, Wrap::repeat);
   material_textures_.resize(scene_.materials.size());
   material_texture_sizes_.assign(scene_.materials.size(), glm::vec2(1, 1));
+  const auto pow2 = [](int n) { return n > 0 && (n & (n - 1)) == 0; };
   for (size_t i = 0; i < scene_.materials.size(); ++i) {
-    const auto& tex = scene_.materials[i].texture;
-    if (!tex) continue;
-    // The loader made it power-of-two; shrink only past this device's limit.
+    const Material& m = scene_.materials[i];
+    if (!m.texture) continue;
+    const Image* img = m.texture.get();
+    Image resized;
+    // GLES2 core samples non-power-of-two textures only with CLAMP_TO_EDGE
+    // on both axes (OES_texture_npot is not assumed); the loaders resample
+    // the others, and this keeps it so for scenes built by hand.
+    const bool npot_ok = m.wrap_s == Wrap::clamp && m.wrap_t == Wrap::clamp;
     const int maxSize = caps.limits.max_texture_size;
-    if (tex->width > maxSize || tex->height > maxSize)
-      material_textures_[i] = upload(toPowerOfTwo(resizeBilinear(*tex, std::min(tex->width, maxSize),
-                                                                 std::min(tex->height, maxSize)),
-                                                  maxSize));
-    else
-      material_textures_[i] = upload(*tex);
+    if (img->width > maxSize || img->height > maxSize) {
+      resized = resizeBilinear(*img, std::min(img->width, maxSize), std::min(img->height, maxSize));
+      warnings_.push_back((m.texture_path.empty() ? "material " + m.name : m.texture_path) + ": " +
+                          std::to_string(img->width) + "x" + std::to_string(img->height) +
+                          " is larger than this device's MAX_TEXTURE_SIZE " + std::to_string(maxSize) +
+                          "; downscaled to " + std::to_string(resized.width) + "x" +
+                          std::to_string(resized.height));
+      img = &resized;
+    }
+    if (!npot_ok && !(pow2(img->width) && pow2(img->height))) {
+      resized = toPowerOfTwo(*img, maxSize);
+      img = &resized;
+    }
+    material_textures_[i] = upload(*img, m.wrap_s, m.wrap_t);
     material_texture_sizes_[i] = last_upload;
   }
 
@@ -211,16 +220,42 @@ Status Renderer::init(const RendererDesc& desc) {
   return {};
 }
 
+void appendVertex(std::vector<float>& out, const glm::vec3& p, const glm::vec3& n, const glm::vec2& uv,
+                  const glm::vec2& ab) {
+  out.insert(out.end(), {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y, ab.x, ab.y});
+}
+
+void appendQuadVertices(std::vector<float>& out, const Surface& s, glm::dvec2 lo, glm::dvec2 hi) {
+  const Quad& q = s.quad;
+  const glm::vec3 n(quadNormal(q));
+  const glm::dvec2 corners[6] = {{lo.x, lo.y}, {hi.x, lo.y}, {hi.x, hi.y}, {lo.x, lo.y}, {hi.x, hi.y}, {lo.x, hi.y}};
+  for (const glm::dvec2& ab : corners)
+    appendVertex(out, glm::vec3(q.origin + ab.x * q.u + ab.y * q.v), n, glm::vec2(ab * s.uv_scale), glm::vec2(ab));
+}
+
+void appendSurfaceVertices(std::vector<float>& out, const Surface& s) {
+  if (!s.mesh) {
+    appendQuadVertices(out, s, {0, 0}, {1, 1});
+    return;
+  }
+  const QuadParams qp = quadParams(s.quad);
+  for (const MeshVertex& mv : s.mesh->vertices)
+    appendVertex(out, mv.position, mv.normal, mv.uv, glm::vec2(paramsOf(s.quad, qp, glm::dvec3(mv.position))));
+}
+
 void Renderer::bindGeometry(GLuint buffer) {
   cache_.bindArrayBuffer(buffer);
   glEnableVertexAttribArray(kAttribPosition);
   glEnableVertexAttribArray(kAttribNormal);
   glEnableVertexAttribArray(kAttribUv);
+  glEnableVertexAttribArray(kAttribAb);
   glVertexAttribPointer(kAttribPosition, 3, GL_FLOAT, GL_FALSE, kStride, nullptr);
   glVertexAttribPointer(kAttribNormal, 3, GL_FLOAT, GL_FALSE, kStride,
                         reinterpret_cast<const void*>(3 * sizeof(float)));
   glVertexAttribPointer(kAttribUv, 2, GL_FLOAT, GL_FALSE, kStride,
                         reinterpret_cast<const void*>(6 * sizeof(float)));
+  glVertexAttribPointer(kAttribAb, 2, GL_FLOAT, GL_FALSE, kStride,
+                        reinterpret_cast<const void*>(8 * sizeof(float)));
 }
 
 void Renderer::beginFrame() {
@@ -251,12 +286,17 @@ void Renderer::bindMaterial(const SurfaceProgram& p, int material) {
 void Renderer::drawSurface(int surface) {
   const GLuint bound = cache_.arrayBuffer();
   if (bound == tessellated_.id() && tessellated_) {
-    cache_.drawArrays(GL_TRIANGLES, surface * tess_vertices_per_surface_, tess_vertices_per_surface_);
+    cache_.drawArrays(GL_TRIANGLES, tess_first_[surface], tess_count_[surface]);
     return;
   }
-  // The quads (or their merged-uv twin); a clip buffer left bound is not.
-  if (bound != vertices_.id() && !(params_ && bound == params_.id())) bindGeometry(vertices_.id());
-  cache_.drawArrays(GL_TRIANGLES, surface * kVerticesPerQuad, kVerticesPerQuad);
+  // A clip buffer or the quads left bound are not the surface's triangles.
+  if (bound != vertices_.id()) bindGeometry(vertices_.id());
+  cache_.drawArrays(GL_TRIANGLES, surface_first_[surface], surface_count_[surface]);
+}
+
+void Renderer::drawQuad(int surface) {
+  if (cache_.arrayBuffer() != quads_.id()) bindGeometry(quads_.id());
+  cache_.drawArrays(GL_TRIANGLES, surface * 6, 6);
 }
 
 void Renderer::drawSurfaces(const SurfaceProgram& p) {

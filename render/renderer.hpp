@@ -103,6 +103,9 @@ class Renderer {
   bool referenceHighp() const { return highp_; }
   int lightsPerReferencePass() const { return lights_per_pass_; }
   StateCache& cache() { return cache_; }
+  // What create() changed to fit the device (a texture downscaled past
+  // MAX_TEXTURE_SIZE), one line each, for the app to report.
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
   struct SurfaceProgram {
@@ -132,7 +135,10 @@ class Renderer {
   void beginFrame();
   void bindGeometry(GLuint buffer);
   void drawSurfaces(const SurfaceProgram& p);
+  // The surface's triangles (from the tessellated buffer when it is bound).
   void drawSurface(int surface);
+  // The surface's whole quad (a mesh piece's bounding rectangle): merges.
+  void drawQuad(int surface);
   void bindMaterial(const SurfaceProgram& p, int material);
   Result<const SurfaceProgram*> program(Kind kind, int light_count);
   // Uploads p.light_count lights, lights[0..), at `frame`, colours times
@@ -148,6 +154,9 @@ class Renderer {
   void ensureLightBuffer();
   void placeLights(int frame);
   int lightsReaching(int surface) const;  // map lights + 1 for any spot pass
+  // Lights a surface takes per pixel: spots, or all on a curved piece.
+  const std::vector<int>& pixelLights(int surface) const;
+  std::vector<char> curved_lit_;  // per surface: a light reaches a curved piece
   Status renderModulate(int frame);
   Status renderAccumulate(int frame);
   Status drawAccumulatedLights(int frame);
@@ -185,12 +194,15 @@ class Renderer {
 
   Display& display_;
   const Scene& scene_;
+  std::vector<std::string> warnings_;
   RenderTarget target_;
   StateCache cache_;
   CameraMatrices camera_;
   bool highp_ = false;
   int lights_per_pass_ = 1;
-  Buffer vertices_;
+  Buffer vertices_;  // every surface's triangles: position, normal, uv, (a, b)
+  std::vector<int> surface_first_, surface_count_;  // vertices per surface
+  Buffer quads_;     // every surface's quad, 6 vertices each
   std::vector<int> draw_order_;  // surfaces sorted by material (fewer binds)
   std::vector<Texture> material_textures_;
   std::vector<glm::vec2> material_texture_sizes_;
@@ -220,7 +232,7 @@ class Renderer {
   Framebuffer light_fbo_;
   bool light_buffer_tried_ = false;
   Buffer tessellated_;
-  int tess_vertices_per_surface_ = 0;
+  std::vector<int> tess_first_, tess_count_;
   std::uint64_t fallback_passes_ = 0;
   // Footprint-clipped rectangles of this frame (stream buffer, grown only).
   std::vector<float> clip_vertices_;
@@ -231,7 +243,6 @@ class Renderer {
   // The planner per planned method (multi, merged, auto) and merged textures.
   std::array<std::optional<Planner>, 3> planners_;
   const Plan* last_plan_ = nullptr;
-  Buffer params_;  // the quads again with uv = (a, b): merged draws
   struct MergedTexture {
     Texture texture;
     Framebuffer fbo;  // RGBA16F only: rendered in place (see mergeSurface)

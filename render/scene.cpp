@@ -1,11 +1,23 @@
 #include "render/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 namespace lucent::render {
 
 glm::dvec3 quadNormal(const Quad& q) { return glm::normalize(glm::cross(q.u, q.v)); }
+
+std::pair<glm::dvec3, double> boundingSphere(const Surface& s) {
+  const Quad& q = s.quad;
+  const glm::dvec3 c = q.origin + 0.5 * (q.u + q.v);
+  double r = std::max(glm::length(0.5 * (q.u + q.v)), glm::length(0.5 * (q.u - q.v)));
+  if (s.mesh && !s.planar) {
+    r = 0;
+    for (const MeshVertex& v : s.mesh->vertices) r = std::max(r, glm::length(glm::dvec3(v.position) - c));
+  }
+  return {c, r};
+}
 
 QuadParams quadParams(const Quad& q) {
   const glm::dmat2 g(glm::dot(q.u, q.u), glm::dot(q.u, q.v), glm::dot(q.u, q.v), glm::dot(q.v, q.v));

@@ -4,6 +4,7 @@
 // can be rebuilt from it.
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -43,12 +44,19 @@ struct Light {
   Orbit orbit;
 };
 
+// Texture wrap per axis, as GLES2 has them. GLES2 core samples a
+// non-power-of-two texture only with clamp on both axes (and no mipmaps);
+// the loaders resample the others to powers of two.
+enum class Wrap { repeat, clamp, mirror };
+
 struct Material {
   std::string name;
   glm::dvec3 base_color{1, 1, 1};
-  // Power-of-two RGBA texture, or null for none (albedo = base_color).
+  // RGBA texture, or null for none (albedo = base_color). Power-of-two
+  // unless both wraps are clamp.
   std::shared_ptr<const Image> texture;
   std::string texture_path;
+  Wrap wrap_s = Wrap::repeat, wrap_t = Wrap::repeat;
 };
 
 // A parallelogram origin + a*u + b*v, a, b in [0, 1]; normal cross(u, v).
@@ -58,10 +66,29 @@ struct Quad {
   glm::dvec3 v{0, 1, 0};
 };
 
+// World-space triangles (three vertices each) of a surface from a mesh.
+struct MeshVertex {
+  glm::vec3 position{0};
+  glm::vec3 normal{0, 0, 1};  // unit
+  glm::vec2 uv{0};            // texture coordinates as the file gives them
+};
+struct Mesh {
+  std::vector<MeshVertex> vertices;  // 3 per triangle
+};
+
+// A quad, or a piece of a mesh. A planar piece (coplanar, connected
+// triangles) keeps in `quad` the rectangle that bounds it in its plane,
+// with cross(u, v) along its normal: light maps, texgen, merged textures
+// and the planner work on that rectangle exactly as on a quad, while draws
+// cover only the triangles. A curved piece (planar = false) is lit per
+// pixel; its quad is a box face that only bounds it (for culling).
 struct Surface {
   Quad quad;
   int material = 0;  // index into Scene::materials
-  glm::dvec2 uv_scale{1, 1};
+  glm::dvec2 uv_scale{1, 1};  // quads only; a mesh carries its own uv
+  std::shared_ptr<const Mesh> mesh;  // null: the quad itself
+  bool planar = true;
+  std::string source;  // mesh pieces: "file.glb mesh 2 piece 5", for plan and messages
 };
 
 struct Scene {
@@ -74,6 +101,10 @@ struct Scene {
 };
 
 glm::dvec3 quadNormal(const Quad& q);
+
+// Centre and radius of a sphere holding the surface (its quad's, or its
+// mesh's vertices for a curved piece).
+std::pair<glm::dvec3, double> boundingSphere(const Surface& s);
 
 // (a, b) of the point of a quad's plane nearest p, p ~ origin + a u + b v,
 // through the inverse Gram matrix of (u, v) (exact for skewed quads too).

@@ -87,6 +87,7 @@ Result<ProgramObject> buildProgram(const ProgramDesc& desc) {
   glBindAttribLocation(program.id(), kAttribPosition, "a_position");
   glBindAttribLocation(program.id(), kAttribNormal, "a_normal");
   glBindAttribLocation(program.id(), kAttribUv, "a_uv");
+  glBindAttribLocation(program.id(), kAttribAb, "a_ab");
   glLinkProgram(program.id());
   GLint ok = 0;
   glGetProgramiv(program.id(), GL_LINK_STATUS, &ok);

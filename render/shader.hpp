@@ -8,7 +8,8 @@
 namespace lucent::render {
 
 // Attribute locations shared by every program (bound before linking).
-enum Attrib : GLuint { kAttribPosition = 0, kAttribNormal = 1, kAttribUv = 2 };
+// a_ab: the surface's (a, b) parameters, for merged textures.
+enum Attrib : GLuint { kAttribPosition = 0, kAttribNormal = 1, kAttribUv = 2, kAttribAb = 3 };
 
 struct ProgramDesc {
   const char* vertex = nullptr;    // embedded file name

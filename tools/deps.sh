@@ -7,10 +7,12 @@ set -euo pipefail
 native=(build-essential cmake pkg-config git
         libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
         libglm-dev nlohmann-json3-dev libpng-dev libcli11-dev
-        libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib)
+        libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib
+        libdraco-dev draco libtinygltf-dev libstb-dev clang libclang-rt-dev)
 cross=(crossbuild-essential-arm64 qemu-user-static
        libegl-dev:arm64 libgles-dev:arm64 libegl-mesa0:arm64 libgl1-mesa-dri:arm64
-       libpng-dev:arm64 libgtest-dev:arm64)
+       libpng-dev:arm64 libgtest-dev:arm64
+       libdraco-dev:arm64 libtinygltf-dev:arm64 libstb-dev:arm64)
 
 want=("${native[@]}")
 if [ "${1:-all}" != native ]; then want+=("${cross[@]}"); fi

@@ -6,16 +6,15 @@ uniform highp mat4 u_view_proj;
 attribute vec3 a_position;
 attribute vec3 a_normal;
 attribute vec2 a_uv;
+attribute vec2 a_ab;  // the surface's (a, b): merged textures
 varying highp vec3 v_world;
 varying mediump vec3 v_normal;
 varying highp vec2 v_uv;
-#if defined(TEXTURE_SPACE) || defined(MERGED_DRAW)
-// merged: a_uv holds the quad's (a, b) parameters; the albedo uv is
-// (a, b) * scale. TEXTURE_SPACE draws the surface into its own texture
-// ((a, b) becomes the position); MERGED_DRAW draws it on screen.
-uniform highp vec2 u_uv_scale;
-#endif
 #ifdef TEXTURE_SPACE
+// merged: TEXTURE_SPACE draws the surface's quad into its own texture
+// ((a, b) becomes the position; the albedo uv is (a, b) * scale there);
+// MERGED_DRAW draws it on screen, sampling that texture at (a, b).
+uniform highp vec2 u_uv_scale;
 // The texture has a ring of one texel past the quad on every side (so its
 // edge filters like the albedo's REPEAT does): the quad's corners go to the
 // texture's corners, and world position and uv reach out by u_border texels
@@ -33,13 +32,13 @@ void main() {
   v_world = a_position;
   v_normal = a_normal;
 #ifdef TEXTURE_SPACE
-  vec2 out_by = u_border * (2.0 * a_uv - 1.0);
+  vec2 out_by = u_border * (2.0 * a_ab - 1.0);
   v_world = a_position + out_by.x * u_edge_u + out_by.y * u_edge_v;
-  v_uv = (a_uv + out_by) * u_uv_scale;
-  gl_Position = vec4(a_uv * 2.0 - 1.0, 0.0, 1.0);
+  v_uv = a_uv + out_by * u_uv_scale;
+  gl_Position = vec4(a_ab * 2.0 - 1.0, 0.0, 1.0);
 #elif defined(MERGED_DRAW)
-  v_uv = a_uv * u_uv_scale;
-  v_ab = a_uv * u_ab_map.xy + u_ab_map.zw;
+  v_uv = a_uv;
+  v_ab = a_ab * u_ab_map.xy + u_ab_map.zw;
   gl_Position = u_view_proj * vec4(a_position, 1.0);
 #else
   v_uv = a_uv;
