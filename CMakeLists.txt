@@ -27,6 +27,10 @@ find_package(PNG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(glm REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(draco REQUIRED)
+# tinygltf's header only (see assets/tinygltf_impl.cpp).
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 include(cmake/EmbedShaders.cmake)
 file(GLOB LUCENT_SHADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/render/shaders/*.glsl)
@@ -56,13 +60,21 @@ add_library(lucent STATIC
   render/scene.cpp
   render/shader.cpp
   render/state_cache.cpp
+  assets/draco_file.cpp
+  assets/gltf_file.cpp
+  assets/image_file.cpp
+  assets/mesh.cpp
   assets/png.cpp
   assets/scene_file.cpp
+  assets/tinygltf_impl.cpp
   ${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp
 )
 target_include_directories(lucent PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(lucent PUBLIC PkgConfig::EGL PkgConfig::GLESV2 glm::glm
-                      PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
+                      PRIVATE PNG::PNG nlohmann_json::nlohmann_json draco::draco PkgConfig::STB)
+target_include_directories(lucent PRIVATE ${TINYGLTF_INCLUDE_DIR})
+# Third-party code: its warnings are not ours to fix.
+set_source_files_properties(assets/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")
 # GLM's experimental extensions (gtx) and radians everywhere.
 target_compile_definitions(lucent PUBLIC GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
 

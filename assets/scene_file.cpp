@@ -11,6 +11,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "assets/draco_file.hpp"
+#include "assets/gltf_file.hpp"
+#include "assets/image_file.hpp"
+#include "assets/mesh.hpp"
 #include "assets/png.hpp"
 
 namespace lucent::assets {
@@ -219,25 +223,88 @@ render::Material parseMaterial(const json& j, const std::string& path, const std
     m.texture_path = string(o.get("texture"), o.at("texture"));
     if (m.texture_path.empty()) fail(o.at("texture"), "expected a file name");
     const std::string file = (base / m.texture_path).string();
-    auto img = readPng(file);
+    auto img = readImage(file);
     if (!img) fail(o.at("texture"), img.error().message);
     // GLES2 REPEAT needs power-of-two sizes; resample once here so the GPU and
     // the CPU evaluator see the same texels.
-    m.texture = std::make_shared<render::Image>(render::toPowerOfTwo(img.value(), 1 << 14));
+    m.texture = std::make_shared<render::Image>(textureForWraps(img.value(), m.wrap_s, m.wrap_t));
   }
   o.finish();
   return m;
 }
 
-render::Surface parseSurface(const json& j, const std::string& path,
-                             const std::map<std::string, int>& materials) {
+Transform parseTransform(const json& j, const std::string& path) {
+  Obj o(j, path);
+  Transform t;
+  if (o.has("translate")) t.translate = vec3(o.get("translate"), o.at("translate"));
+  if (o.has("rotate_deg")) t.rotate_deg = vec3(o.get("rotate_deg"), o.at("rotate_deg"));
+  if (o.has("scale")) {
+    const json& sj = o.get("scale");
+    t.scale = sj.is_number() ? glm::dvec3(number(sj, o.at("scale"))) : vec3(sj, o.at("scale"));
+    if (t.scale.x == 0 || t.scale.y == 0 || t.scale.z == 0) fail(o.at("scale"), "expected non-zero scales");
+  }
+  o.finish();
+  return t;
+}
+
+// A mesh, placed in the world, as surfaces: planar pieces and the curved rest.
+void addMeshSurfaces(Scene& scene, const TriangleMesh& world, int material, const std::string& source,
+                     const std::string& where) {
+  auto pieces = splitPlanar(world, material, source);
+  if (pieces.empty()) fail(where, "the mesh has no triangles with area");
+  for (render::Surface& s : pieces) scene.surfaces.push_back(std::move(s));
+}
+
+void parseSurface(const json& j, const std::string& path, const std::map<std::string, int>& materials,
+                  const std::filesystem::path& base, Scene& scene) {
   Obj o(j, path);
   render::Surface s;
   const bool quad = o.has("quad"), mesh = o.has("mesh"), gltf = o.has("gltf");
   if (int(quad) + int(mesh) + int(gltf) != 1)
     fail(path, "expected exactly one of \"quad\", \"mesh\" or \"gltf\"");
-  if (mesh) fail(o.at("mesh"), "mesh (.drc) surfaces are not supported yet");
-  if (gltf) fail(o.at("gltf"), "glTF surfaces are not supported yet");
+  if (o.has("material")) {
+    if (gltf) fail(o.at("material"), "a glTF file brings its own materials");
+    const std::string name = string(o.get("material"), o.at("material"));
+    auto it = materials.find(name);
+    if (it == materials.end()) fail(o.at("material"), "no material named \"" + name + "\"");
+    s.material = it->second;
+  }
+  if (o.has("uv_scale")) {
+    if (!quad) fail(o.at("uv_scale"), "applies to quads only (a mesh has its own texture coordinates)");
+    s.uv_scale = vec2(o.get("uv_scale"), o.at("uv_scale"));
+  }
+  Transform transform;
+  if (o.has("transform")) {
+    if (quad) fail(o.at("transform"), "applies to meshes and glTF files only");
+    transform = parseTransform(o.get("transform"), o.at("transform"));
+  }
+  if (mesh || gltf) {
+    const char* key = mesh ? "mesh" : "gltf";
+    const std::string name = string(o.get(key), o.at(key));
+    if (name.empty()) fail(o.at(key), "expected a file name");
+    o.finish();
+    const std::string file = (base / name).string();
+    if (mesh) {
+      auto m = loadDrc(file);
+      if (!m) fail(o.at(key), m.error().message);
+      transformMesh(m.value(), transformMatrix(transform));
+      if (Status st = validateMesh(m.value(), file + " (transformed)"); !st) fail(o.at(key), st.error().message);
+      addMeshSurfaces(scene, m.value(), s.material, std::filesystem::path(name).filename().string(), o.at(key));
+      return;
+    }
+    auto g = loadGltf(file, transformMatrix(transform));
+    if (!g) fail(o.at(key), g.error().message);
+    const int first_material = int(scene.materials.size());
+    for (render::Material& m : g->materials) {
+      m.name = name + ": " + m.name;
+      scene.materials.push_back(std::move(m));
+    }
+    for (const render::Light& l : g->lights) scene.lights.push_back(l);
+    for (const GltfPrimitive& p : g->primitives)
+      addMeshSurfaces(scene, p.mesh, p.material >= 0 ? first_material + p.material : 0, p.source, o.at(key));
+    for (const std::string& w : g->warnings) scene.warnings.push_back(w);
+    return;
+  }
   {
     Obj q(o.get("quad"), o.at("quad"));
     s.quad.origin = vec3(q.get("origin"), q.at("origin"));
@@ -249,15 +316,8 @@ render::Surface parseSurface(const json& j, const std::string& path,
     if (!(lu > 0 && lv > 0) || area <= 1e-9 * lu * lv || !std::isfinite(area))
       fail(o.at("quad"), "degenerate quad (u and v must be non-zero and not parallel)");
   }
-  if (o.has("material")) {
-    const std::string name = string(o.get("material"), o.at("material"));
-    auto it = materials.find(name);
-    if (it == materials.end()) fail(o.at("material"), "no material named \"" + name + "\"");
-    s.material = it->second;
-  }
-  if (o.has("uv_scale")) s.uv_scale = vec2(o.get("uv_scale"), o.at("uv_scale"));
   o.finish();
-  return s;
+  scene.surfaces.push_back(std::move(s));
 }
 
 Scene parseRoot(const json& j, const std::filesystem::path& base) {
@@ -291,7 +351,7 @@ Scene parseRoot(const json& j, const std::filesystem::path& base) {
     const json& surfaces = o.get("surfaces");
     if (!surfaces.is_array()) fail("surfaces", "expected an array, got " + typeName(surfaces));
     for (size_t i = 0; i < surfaces.size(); ++i)
-      scene.surfaces.push_back(parseSurface(surfaces[i], element("surfaces", i), names));
+      parseSurface(surfaces[i], element("surfaces", i), names, base, scene);
   }
   o.finish();
   return scene;

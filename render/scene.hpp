@@ -98,6 +98,9 @@ struct Scene {
   std::vector<Light> lights;
   std::vector<Material> materials;  // [0] is the default white material
   std::vector<Surface> surfaces;
+  // What the loaders skipped or changed (optional glTF features), one line
+  // each, for the app to print.
+  std::vector<std::string> warnings;
 };
 
 glm::dvec3 quadNormal(const Quad& q);

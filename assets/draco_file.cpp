@@ -1,0 +1,110 @@
+#include "assets/draco_file.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <draco/compression/decode.h>
+#include <draco/core/decoder_buffer.h>
+
+namespace lucent::assets {
+
+Result<std::string> readFileBytes(const std::string& path, std::size_t max_bytes) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return inputError(path + ": is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return inputError(path + ": cannot open: " + std::strerror(errno));
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) return inputError(path + ": cannot read");
+  if (std::size_t(size) > max_bytes)
+    return inputError(path + ": " + std::to_string(size) + " bytes, more than the " + std::to_string(max_bytes) +
+                      " this reader accepts");
+  std::string bytes(std::size_t(size), '\0');
+  in.seekg(0);
+  if (size > 0 && !in.read(bytes.data(), size)) return inputError(path + ": cannot read");
+  return bytes;
+}
+
+Result<TriangleMesh> decodeDraco(const void* data, std::size_t size, const std::string& what,
+                                 const DecodeLimits& limits, const DracoAttributeIds& ids) {
+  if (size > limits.max_file_bytes) return inputError(what + ": Draco data larger than the limit");
+  draco::DecoderBuffer buffer;
+  buffer.Init(static_cast<const char*>(data), size);
+  auto type = draco::Decoder::GetEncodedGeometryType(&buffer);
+  if (!type.ok()) return inputError(what + ": not Draco data (" + type.status().error_msg_string() + ")");
+  if (type.value() == draco::POINT_CLOUD)
+    return inputError(what + ": a Draco point cloud, not a mesh (lucent draws triangles)");
+  if (type.value() != draco::TRIANGULAR_MESH) return inputError(what + ": not a Draco mesh");
+  draco::Decoder decoder;
+  auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
+  if (!decoded.ok())
+    return inputError(what + ": cannot decode Draco mesh: " + decoded.status().error_msg_string());
+  const draco::Mesh& dm = *decoded.value();
+  const std::size_t points = dm.num_points(), faces = dm.num_faces();
+  if (faces == 0) return inputError(what + ": the Draco mesh has no faces");
+  if (points > limits.max_vertices || faces > limits.max_triangles)
+    return inputError(what + ": " + std::to_string(points) + " vertices and " + std::to_string(faces) +
+                      " triangles, more than this reader's limits");
+
+  auto attribute = [&](draco::GeometryAttribute::Type type, int unique_id) -> const draco::PointAttribute* {
+    return unique_id >= 0 ? dm.GetAttributeByUniqueId(std::uint32_t(unique_id)) : dm.GetNamedAttribute(type);
+  };
+  const draco::PointAttribute* pos = attribute(draco::GeometryAttribute::POSITION, ids.position);
+  if (!pos) return inputError(what + ": the Draco mesh has no position attribute");
+  const draco::PointAttribute* nrm = attribute(draco::GeometryAttribute::NORMAL, ids.normal);
+  const draco::PointAttribute* tex = ids.texcoord == -2 ? nullptr : attribute(draco::GeometryAttribute::TEX_COORD, ids.texcoord);
+  // Each attribute as floats of the expected size (ConvertValue also takes
+  // integer types, normalized or not, as the file declares them).
+  auto check = [&](const draco::PointAttribute* a, int components, const char* name) -> Status {
+    if (!a) return {};
+    if (a->num_components() != components)
+      return inputError(what + ": the " + name + " attribute has " + std::to_string(int(a->num_components())) +
+                        " components, expected " + std::to_string(components));
+    if (a->data_type() == draco::DT_INVALID || a->data_type() == draco::DT_BOOL || a->data_type() >= draco::DT_TYPES_COUNT)
+      return inputError(what + ": the " + std::string(name) + " attribute is not numeric");
+    if (a->size() == 0) return inputError(what + ": the " + std::string(name) + " attribute holds no values");
+    return {};
+  };
+  if (Status s = check(pos, 3, "position"); !s) return s.error();
+  if (Status s = check(nrm, 3, "normal"); !s) return s.error();
+  if (Status s = check(tex, 2, "texture coordinate"); !s) return s.error();
+
+  TriangleMesh mesh;
+  mesh.positions.resize(points);
+  if (nrm) mesh.normals.resize(points);
+  if (tex) mesh.uvs.resize(points);
+  for (std::size_t i = 0; i < points; ++i) {
+    const draco::PointIndex p(static_cast<std::uint32_t>(i));
+    float v[3] = {0, 0, 0};
+    if (!pos->ConvertValue<float>(pos->mapped_index(p), 3, v))
+      return inputError(what + ": cannot read position " + std::to_string(i));
+    mesh.positions[i] = glm::dvec3(v[0], v[1], v[2]);
+    if (nrm) {
+      if (!nrm->ConvertValue<float>(nrm->mapped_index(p), 3, v)) return inputError(what + ": cannot read normal " + std::to_string(i));
+      const glm::dvec3 n(v[0], v[1], v[2]);
+      mesh.normals[i] = glm::length(n) > 0 ? glm::normalize(n) : glm::dvec3(0, 0, 1);
+    }
+    if (tex) {
+      if (!tex->ConvertValue<float>(tex->mapped_index(p), 2, v)) return inputError(what + ": cannot read texture coordinate " + std::to_string(i));
+      mesh.uvs[i] = glm::dvec2(v[0], v[1]);
+    }
+  }
+  mesh.indices.reserve(faces * 3);
+  for (std::size_t f = 0; f < faces; ++f) {
+    const draco::Mesh::Face& face = dm.face(draco::FaceIndex(static_cast<std::uint32_t>(f)));
+    for (int k = 0; k < 3; ++k) mesh.indices.push_back(face[k].value());
+  }
+  if (Status s = validateMesh(mesh, what); !s) return s.error();
+  if (!nrm) computeNormals(mesh);
+  return mesh;
+}
+
+Result<TriangleMesh> loadDrc(const std::string& path, const DecodeLimits& limits) {
+  auto bytes = readFileBytes(path, limits.max_file_bytes);
+  if (!bytes) return bytes.error();
+  return decodeDraco(bytes->data(), bytes->size(), path, limits);
+}
+
+}  // namespace lucent::assets
