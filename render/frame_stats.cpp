@@ -55,10 +55,34 @@ std::string toJson(const FrameStats& s) {
   j["merged_bytes"] = s.merged_bytes;
   j["faded"] = s.faded;
   j["error_bound"] = s.error_bound;
+  j["surfaces"] = {{"total", s.surfaces.total},
+                   {"quads", s.surfaces.quads},
+                   {"planar", s.surfaces.planar},
+                   {"curved", s.surfaces.curved},
+                   {"triangles", s.surfaces.triangles}};
   return j.dump(2) + "\n";
 }
 
-std::string planToJson(const Plan& plan) {
+SurfaceCounts countSurfaces(const Scene& scene) {
+  SurfaceCounts c;
+  for (const Surface& s : scene.surfaces) {
+    ++c.total;
+    if (!s.mesh) {
+      ++c.quads;
+      c.triangles += 2;
+      continue;
+    }
+    ++(s.planar ? c.planar : c.curved);
+    c.triangles += s.mesh->vertices.size() / 3;
+  }
+  return c;
+}
+
+namespace {
+const char* surfaceKind(const Surface& s) { return !s.mesh ? "quad" : s.planar ? "planar" : "curved"; }
+}  // namespace
+
+std::string planToJson(const Plan& plan, const Scene* scene) {
   nlohmann::ordered_json j;
   j["frame"] = plan.frame;
   j["budget"] = plan.budget;
@@ -69,6 +93,10 @@ std::string planToJson(const Plan& plan) {
     nlohmann::ordered_json js;
     js["index"] = s;
     js["method"] = methodName(sp.method);
+    if (scene && s < scene->surfaces.size()) {
+      js["kind"] = surfaceKind(scene->surfaces[s]);
+      if (!scene->surfaces[s].source.empty()) js["source"] = scene->surfaces[s].source;
+    }
     js["reaching"] = sp.reaching;
     nlohmann::ordered_json passes = nlohmann::ordered_json::array();
     for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
@@ -103,6 +131,13 @@ std::string planToJson(const Plan& plan) {
                  {"merged_surfaces", t.merged_surfaces},
                  {"merged_bytes", t.merged_bytes},
                  {"max_error_bound", t.max_error_bound}};
+  if (scene) {
+    const SurfaceCounts c = countSurfaces(*scene);
+    j["totals"]["quads"] = c.quads;
+    j["totals"]["planar_surfaces"] = c.planar;
+    j["totals"]["curved_surfaces"] = c.curved;
+    j["totals"]["triangles"] = c.triangles;
+  }
   return j.dump(2) + "\n";
 }
 

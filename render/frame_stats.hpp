@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "render/scene.hpp"
+
 namespace lucent::render {
 
 struct FrameTimes {
@@ -14,6 +16,14 @@ struct FrameTimes {
 
 // Summary of per-frame times in milliseconds; zeros for an empty list.
 FrameTimes summarizeFrameTimes(std::vector<double> ms);
+
+// Surfaces by kind: quads, planar mesh pieces (light-map methods apply),
+// curved mesh pieces (lit per pixel), and the triangles drawn for them.
+struct SurfaceCounts {
+  int total = 0, quads = 0, planar = 0, curved = 0;
+  std::uint64_t triangles = 0;
+};
+SurfaceCounts countSurfaces(const Scene& scene);
 
 struct FrameStats {
   std::string method;           // as asked for ("auto")
@@ -49,12 +59,15 @@ struct FrameStats {
   std::uint64_t merged_bytes = 0;
   int faded = 0;                // (surface, light) pairs faded by the budget
   double error_bound = 0;       // largest per-surface bound, 8-bit levels
+  SurfaceCounts surfaces;
 };
 
 std::string toJson(const FrameStats& s);
 
 struct Plan;
 // `lucent plan`'s JSON (DESIGN section 9): surfaces in scene order.
-std::string planToJson(const Plan& plan);
+// With the scene, each surface also says its kind ("quad", "planar",
+// "curved") and source, and the totals count them.
+std::string planToJson(const Plan& plan, const Scene* scene = nullptr);
 
 }  // namespace lucent::render

@@ -850,7 +850,7 @@ def make_room(tmp):
 
     scene = {
         "version": 1,
-        "camera": {"position": [0, 3.2, 9.5], "target": [0, 1.4, 0], "up": [0, 1, 0],
+        "camera": {"position": [0, 3.0, 6.5], "target": [0, 1.3, -0.5], "up": [0, 1, 0],
                    "fov_y_deg": 55, "near": 0.1, "far": 100},
         "ambient": [0.05, 0.05, 0.05],
         "surfaces": [{"gltf": "../meshes/room.glb"}],

@@ -119,6 +119,7 @@ int runBench(const BenchOptions& opt) {
   for (const std::string& file : opt.scenes) {
     auto s = assets::loadScene(file);
     if (!s) return fail(s.error());
+    printWarnings(s->warnings);
     scenes.push_back(std::move(s.value()));
   }
   DisplayDesc dd;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "platform/result.hpp"
 
@@ -12,6 +13,11 @@ namespace lucent::tools {
 inline int fail(const Error& e) {
   std::fprintf(stderr, "lucent: %s\n", e.message.c_str());
   return e.exitCode();
+}
+
+// Loader and renderer notes (what was skipped or changed), one line each.
+inline void printWarnings(const std::vector<std::string>& lines) {
+  for (const std::string& w : lines) std::fprintf(stderr, "lucent: warning: %s\n", w.c_str());
 }
 
 inline Result<std::pair<int, int>> parseSize(const std::string& text) {

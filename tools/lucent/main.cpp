@@ -26,6 +26,7 @@ constexpr const char* kMethods = "reference, vertex, modulate, accumulate, merge
 
 using tools::fail;
 using tools::parseSize;
+using tools::printWarnings;
 
 struct RenderOptions {
   std::string scene;
@@ -65,6 +66,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
 
   auto scene = assets::loadScene(opt.scene);
   if (!scene) return fail(scene.error());
+  printWarnings(scene->warnings);
 
   DisplayDesc desc;
   desc.width = size->first;
@@ -84,6 +86,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   auto renderer = render::Renderer::create(**display, *scene, rdesc);
   if (!renderer) return fail(renderer.error());
   render::Renderer& r = **renderer;
+  printWarnings(r.warnings());
   if (*method == render::Method::reference && !r.referenceHighp())
     std::fprintf(stderr,
                  "lucent: warning: this device has no fragment highp; reference runs in mediump "
@@ -136,6 +139,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
     st.faded = plan->totals.faded;
     st.error_bound = plan->totals.max_error_bound;
   }
+  st.surfaces = render::countSurfaces(*scene);
 
   render::Image image = r.readback();
   st.fragments_shaded = r.countFragments();
@@ -158,6 +162,7 @@ int runPlan(const PlanOptions& opt) {
   if (!size) return fail(size.error());
   auto scene = assets::loadScene(opt.scene);
   if (!scene) return fail(scene.error());
+  printWarnings(scene->warnings);
   render::PlanDesc d;
   d.method = *method;
   d.budget = opt.budget;
@@ -166,7 +171,7 @@ int runPlan(const PlanOptions& opt) {
   d.merge_budget_bytes = std::size_t(opt.merge_budget_mib * (1 << 20));
   d.error_target = opt.error_target;
   render::Planner planner(*scene, d);
-  std::fputs(render::planToJson(planner.update(opt.frame)).c_str(), stdout);
+  std::fputs(render::planToJson(planner.update(opt.frame), &*scene).c_str(), stdout);
   return 0;
 }
 
