@@ -497,6 +497,13 @@ void stripDracoIndicesGlb(std::string& glb) {
 Result<GltfScene> loadGltf(const std::string& path, const glm::dmat4& root, const DecodeLimits& limits) {
   auto bytes = readFileBytes(path, limits.max_file_bytes);
   if (!bytes) return bytes.error();
+  return parseGltf(std::move(bytes.value()), path, root, limits);
+}
+
+Result<GltfScene> parseGltf(std::string data, const std::string& path, const glm::dmat4& root,
+                            const DecodeLimits& limits) {
+  if (data.size() > limits.max_file_bytes) return inputError(path + ": larger than this reader's limit");
+  std::string* bytes = &data;
   tg::Model model;
   tg::TinyGLTF loader;
   ImageContext ctx{path};
@@ -505,9 +512,9 @@ Result<GltfScene> loadGltf(const std::string& path, const glm::dmat4& root, cons
   const std::string base = std::filesystem::path(path).parent_path().string();
   const bool glb = bytes->size() >= 4 && std::memcmp(bytes->data(), "glTF", 4) == 0;
   if (glb) {
-    stripDracoIndicesGlb(bytes.value());
+    stripDracoIndicesGlb(*bytes);
   } else {
-    stripDracoIndices(bytes.value());
+    stripDracoIndices(*bytes);
   }
   bool ok = false;
   try {

@@ -30,4 +30,9 @@ struct GltfScene {
 Result<GltfScene> loadGltf(const std::string& path, const glm::dmat4& root = glm::dmat4(1.0),
                            const DecodeLimits& limits = {});
 
+// The same from the file's bytes (`path` names it in messages; external
+// buffers and images resolve against its folder). The fuzz target's entry.
+Result<GltfScene> parseGltf(std::string bytes, const std::string& path, const glm::dmat4& root = glm::dmat4(1.0),
+                            const DecodeLimits& limits = {});
+
 }  // namespace lucent::assets
