@@ -84,38 +84,54 @@ struct BitsEqual {
   bool operator()(const glm::dvec3& a, const glm::dvec3& b) const { return a == b; }
 };
 
-// The rectangle bounding `pieces` triangles in the plane (n, offset), its
-// first axis along the longest edge (a wall or a panel fits exactly).
+// The least-area rectangle bounding a piece's triangles in its plane, over
+// the directions of its edges (a face's rectangle has one of its sides
+// along an edge: walls, panels and box faces fit exactly). At most
+// kMaxDirections directions are tried, those of the longest edges.
 bool boundingRectangle(const TriangleMesh& m, const std::vector<int>& tris, const glm::dvec3& n,
                        render::Quad& quad) {
-  glm::dvec3 e1(0);
-  double longest = 0;
+  constexpr std::size_t kMaxDirections = 64;
+  std::vector<std::pair<double, glm::dvec3>> dirs;  // (length, unit direction)
   for (int t : tris)
     for (int k = 0; k < 3; ++k) {
       glm::dvec3 e = m.positions[m.indices[3 * t + (k + 1) % 3]] - m.positions[m.indices[3 * t + k]];
       e -= glm::dot(e, n) * n;
       const double len = glm::length(e);
-      if (len > longest) longest = len, e1 = e / len;
+      if (len > 0) dirs.emplace_back(len, e / len);
     }
-  if (!(longest > 0)) return false;
-  const glm::dvec3 e2 = glm::cross(n, e1);
-  glm::dvec2 lo(1e300), hi(-1e300);
-  double offset = 0;
-  int count = 0;
-  for (int t : tris)
-    for (int k = 0; k < 3; ++k) {
-      const glm::dvec3& p = m.positions[m.indices[3 * t + k]];
-      const glm::dvec2 q(glm::dot(p, e1), glm::dot(p, e2));
-      lo = glm::min(lo, q), hi = glm::max(hi, q);
-      offset += glm::dot(p, n), ++count;
-    }
-  offset /= count;
-  const glm::dvec2 size = hi - lo;
-  if (!(size.x > 1e-9 * longest && size.y > 1e-9 * longest)) return false;
-  quad.origin = offset * n + lo.x * e1 + lo.y * e2;
-  quad.u = size.x * e1;
-  quad.v = size.y * e2;  // cross(u, v) along n
-  return true;
+  if (dirs.empty()) return false;
+  std::sort(dirs.begin(), dirs.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  const double longest = dirs.front().first;
+  std::vector<glm::dvec3> tried;
+  double best_area = 1e300;
+  for (const auto& [len, e1] : dirs) {
+    if (tried.size() == kMaxDirections) break;
+    // Directions 90 degrees apart give the same rectangle.
+    bool seen = false;
+    for (const glm::dvec3& d : tried)
+      seen = seen || std::abs(glm::dot(d, e1)) > 1 - 1e-9 || std::abs(glm::dot(glm::cross(n, d), e1)) > 1 - 1e-9;
+    if (seen) continue;
+    tried.push_back(e1);
+    const glm::dvec3 e2 = glm::cross(n, e1);
+    glm::dvec2 lo(1e300), hi(-1e300);
+    double offset = 0;
+    int count = 0;
+    for (int t : tris)
+      for (int k = 0; k < 3; ++k) {
+        const glm::dvec3& p = m.positions[m.indices[3 * t + k]];
+        const glm::dvec2 q(glm::dot(p, e1), glm::dot(p, e2));
+        lo = glm::min(lo, q), hi = glm::max(hi, q);
+        offset += glm::dot(p, n), ++count;
+      }
+    offset /= count;
+    const glm::dvec2 size = hi - lo;
+    if (!(size.x > 1e-9 * longest && size.y > 1e-9 * longest) || size.x * size.y >= best_area) continue;
+    best_area = size.x * size.y;
+    quad.origin = offset * n + lo.x * e1 + lo.y * e2;
+    quad.u = size.x * e1;
+    quad.v = size.y * e2;  // cross(u, v) along n
+  }
+  return best_area < 1e300;
 }
 
 void appendTriangles(const TriangleMesh& m, const std::vector<int>& tris, const glm::dvec3* flat,

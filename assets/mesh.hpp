@@ -43,12 +43,14 @@ glm::dmat4 transformMatrix(const Transform& t);
 // Planar detection (render surfaces from a world-space mesh): triangles are
 // grouped into connected pieces (sharing an edge, vertices welded by
 // position) whose normals agree within kPlanarAngleDeg and whose vertices lie
-// within kPlanarDistance x the mesh's size of one plane. A piece holding at
+// within kPlanarDistance x the mesh's size of one plane (loose enough for
+// Draco's default 11-bit positions on a tilted panel: half a step is
+// 2.4e-4 of the extent). A piece holding at
 // least kPlanarMinShare of the mesh's area becomes a planar surface (its
-// bounding rectangle in the plane as the quad); the rest, together, one
+// least-area bounding rectangle in the plane as the quad); the rest, together, one
 // curved surface lit per pixel. Zero-area triangles are dropped.
 inline constexpr double kPlanarAngleDeg = 1.0;
-inline constexpr double kPlanarDistance = 1e-4;
+inline constexpr double kPlanarDistance = 1e-3;
 inline constexpr double kPlanarMinShare = 0.01;
 struct SplitStats {
   int planar = 0, curved = 0, dropped_triangles = 0;

@@ -34,7 +34,8 @@ lucent_test(unit_tests unit
   unit/image_test.cpp
   unit/cli_usage_test.cpp
   unit/texgen_test.cpp
-  unit/planner_test.cpp)
+  unit/planner_test.cpp
+  unit/assets_test.cpp)
 
 lucent_test(gl_tests gl
   gl/caps_test.cpp
