@@ -180,7 +180,8 @@ Status Renderer::init(const RendererDesc& desc) {
     // on both axes (OES_texture_npot is not assumed); the loaders resample
     // the others, and this keeps it so for scenes built by hand.
     const bool npot_ok = m.wrap_s == Wrap::clamp && m.wrap_t == Wrap::clamp;
-    const int maxSize = caps.limits.max_texture_size;
+    const int maxSize = desc.max_texture_size > 0 ? std::min(desc.max_texture_size, caps.limits.max_texture_size)
+                                                  : caps.limits.max_texture_size;
     if (img->width > maxSize || img->height > maxSize) {
       resized = resizeBilinear(*img, std::min(img->width, maxSize), std::min(img->height, maxSize));
       warnings_.push_back((m.texture_path.empty() ? "material " + m.name : m.texture_path) + ": " +

@@ -51,6 +51,9 @@ struct RendererDesc {
   // and OES_texture_half_float_linear allow, else RGBA8 holding E / 2.
   bool merged_f16 = true;
   double merged_texels_per_height = 0;  // see PlanDesc
+  // Textures larger than this per side are downscaled with a warning; 0:
+  // the device's MAX_TEXTURE_SIZE (a smaller value stands in for a smaller device).
+  int max_texture_size = 0;
   static constexpr float kMergedHeadroom8 = 2.f;
   static constexpr int kDefaultTessellation = 8;
 };

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include "assets/mesh.hpp"
 #include "render/scene.hpp"
@@ -16,6 +17,13 @@ namespace lucent::fuzz {
 [[noreturn]] inline void broken(const char* what) {
   std::fprintf(stderr, "fuzz: broken loader promise: %s\n", what);
   std::abort();
+}
+
+// LUCENT_FUZZ_VERBOSE=1 in the environment: each input's outcome on stderr
+// (to see what the seeds reach: run a target on files, not fuzzing).
+inline void report(const char* target, const std::string* error) {
+  static const bool verbose = std::getenv("LUCENT_FUZZ_VERBOSE") != nullptr;
+  if (verbose) std::fprintf(stderr, "%s: %s\n", target, error ? error->c_str() : "accepted");
 }
 
 inline bool finite3(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
@@ -74,9 +82,7 @@ inline double checkScene(const render::Scene& s) {
 }
 
 // Keeps `sum` (and so everything summed) alive.
-inline void keep(double sum) {
-  static volatile double sink;
-  sink = sum;
-}
+inline volatile double sink = 0;
+inline void keep(double sum) { sink = sum; }
 
 }  // namespace lucent::fuzz

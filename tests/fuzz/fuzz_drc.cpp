@@ -9,6 +9,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   auto mesh = lucent::assets::decodeDraco(data, size, "fuzz.drc");
+  lucent::fuzz::report("fuzz_drc", mesh ? nullptr : &mesh.error().message);
   if (mesh) {
     lucent::fuzz::keep(lucent::fuzz::checkMesh(mesh.value()));
   } else if (mesh.error().message.empty()) {

@@ -12,6 +12,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   auto scene = lucent::assets::parseGltf(std::string(reinterpret_cast<const char*>(data), size),
                                          LUCENT_SOURCE_DIR "/tests/data/gltf/fuzz.glb");
+  lucent::fuzz::report("fuzz_glb", scene ? nullptr : &scene.error().message);
   if (!scene) {
     if (scene.error().message.empty()) lucent::fuzz::broken("an error without a message");
     return 0;

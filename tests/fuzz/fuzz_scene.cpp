@@ -12,6 +12,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   auto scene = lucent::assets::parseScene(text, LUCENT_SOURCE_DIR "/assets/scenes/fuzz.json");
+  lucent::fuzz::report("fuzz_scene", scene ? nullptr : &scene.error().message);
   if (!scene) {
     if (scene.error().message.empty()) lucent::fuzz::broken("an error without a message");
     return 0;

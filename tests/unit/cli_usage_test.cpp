@@ -78,7 +78,7 @@ TEST(CliUsage, BadSceneIsExitThreeWithOneLine) {
   writeFile(dir + "/mesh.json", R"({"version": 1, "surfaces": [{"mesh": "bunny.drc"}]})");
   auto s = runLucent({"render", dir + "/mesh.json", "-o", dir + "/o.png"});
   EXPECT_EQ(s.exit_code, 3);
-  EXPECT_NE(s.err.find("not supported yet"), std::string::npos) << s.err;
+  EXPECT_EQ(s.err, "lucent: " + dir + "/mesh.json: surfaces[0].mesh: " + dir + "/bunny.drc: cannot open: No such file or directory\n");
 }
 
 }  // namespace
