@@ -235,6 +235,7 @@ std::vector<Surface> splitPlanar(const TriangleMesh& m, int material, const std:
       auto mesh = std::make_shared<render::Mesh>();
       const glm::dvec3 flat = glm::normalize(n);
       appendTriangles(m, tris, &flat, *mesh);
+      render::buildBvh(*mesh);
       s.mesh = std::move(mesh);
       s.planar = true;
       s.source = source + " piece " + std::to_string(out.size());
@@ -250,6 +251,7 @@ std::vector<Surface> splitPlanar(const TriangleMesh& m, int material, const std:
     s.material = material;
     auto mesh = std::make_shared<render::Mesh>();
     appendTriangles(m, curved, nullptr, *mesh);
+    render::buildBvh(*mesh);
     glm::dvec3 clo(1e300), chi(-1e300);
     for (const MeshVertex& v : mesh->vertices) clo = glm::min(clo, glm::dvec3(v.position)), chi = glm::max(chi, glm::dvec3(v.position));
     // Only bounds the piece (see Surface): a rectangle through its box's middle.

@@ -68,24 +68,37 @@ namespace {
 
 // Nearest triangle of a mesh piece along the ray (Moller-Trumbore), with its
 // normal and uv interpolated as the rasterizer does (then normalized).
+bool rayMeetsBox(const Ray& ray, const glm::dvec3& inv_dir, const MeshBvhNode& n, double t_max) {
+  double t0 = 0, t1 = t_max;
+  for (int a = 0; a < 3; ++a) {
+    double n0 = (n.lo[a] - ray.origin[a]) * inv_dir[a], n1 = (n.hi[a] - ray.origin[a]) * inv_dir[a];
+    if (n0 > n1) std::swap(n0, n1);
+    // NaN (a zero direction component on the box's face) keeps the bounds.
+    t0 = n0 > t0 ? n0 : t0;
+    t1 = n1 < t1 ? n1 : t1;
+    if (t0 > t1 * (1 + 1e-12) + 1e-12) return false;
+  }
+  return true;
+}
+
 std::optional<Hit> intersectMesh(const Surface& s, int index, const Ray& ray) {
   std::optional<Hit> best;
   const std::vector<MeshVertex>& v = s.mesh->vertices;
-  for (size_t i = 0; i + 2 < v.size(); i += 3) {
+  auto triangle = [&](size_t i) {
     const glm::dvec3 p0(v[i].position), p1(v[i + 1].position), p2(v[i + 2].position);
     const glm::dvec3 e1 = p1 - p0, e2 = p2 - p0;
     const glm::dvec3 pv = glm::cross(ray.dir, e2);
     const double det = glm::dot(e1, pv);
-    if (std::abs(det) < 1e-300) continue;
+    if (std::abs(det) < 1e-300) return;
     const double inv = 1.0 / det;
     const glm::dvec3 tv = ray.origin - p0;
     const double b1 = glm::dot(tv, pv) * inv;
-    if (b1 < 0 || b1 > 1) continue;
+    if (b1 < 0 || b1 > 1) return;
     const glm::dvec3 qv = glm::cross(tv, e1);
     const double b2 = glm::dot(ray.dir, qv) * inv;
-    if (b2 < 0 || b1 + b2 > 1) continue;
+    if (b2 < 0 || b1 + b2 > 1) return;
     const double t = glm::dot(e2, qv) * inv;
-    if (best && t >= best->t) continue;
+    if (t < 0 || (best && t >= best->t)) return;
     const double b0 = 1 - b1 - b2;
     Hit h;
     h.surface = index;
@@ -96,6 +109,25 @@ std::optional<Hit> intersectMesh(const Surface& s, int index, const Ray& ray) {
     h.uv = b0 * glm::dvec2(v[i].uv) + b1 * glm::dvec2(v[i + 1].uv) + b2 * glm::dvec2(v[i + 2].uv);
     h.ab = paramsOf(s.quad, quadParams(s.quad), h.p);
     best = h;
+  };
+  const Mesh& m = *s.mesh;
+  if (m.bvh.empty()) {
+    for (size_t i = 0; i + 2 < v.size(); i += 3) triangle(i);
+    return best;
+  }
+  const glm::dvec3 inv_dir = 1.0 / ray.dir;
+  int stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const MeshBvhNode& n = m.bvh[size_t(stack[--top])];
+    if (!rayMeetsBox(ray, inv_dir, n, best ? best->t : 1e300)) continue;
+    if (n.count > 0) {
+      for (int k = n.first; k < n.first + n.count; ++k) triangle(size_t(3 * m.bvh_triangles[size_t(k)]));
+    } else if (top + 2 <= 128) {
+      stack[top++] = n.right;
+      stack[top++] = int(&n - m.bvh.data()) + 1;
+    }
   }
   return best;
 }

@@ -72,9 +72,22 @@ struct MeshVertex {
   glm::vec3 normal{0, 0, 1};  // unit
   glm::vec2 uv{0};            // texture coordinates as the file gives them
 };
+// A bounding volume hierarchy over a mesh's triangles, for the CPU
+// evaluator's ray casts (the GPU never sees it). Node 0 is the root; an
+// inner node's children are the next node and `right`; a leaf holds
+// triangles[first, first + count).
+struct MeshBvhNode {
+  glm::dvec3 lo{0}, hi{0};
+  int right = -1;
+  int first = 0, count = 0;
+};
 struct Mesh {
   std::vector<MeshVertex> vertices;  // 3 per triangle
+  std::vector<MeshBvhNode> bvh;      // empty: none built (the evaluator tests every triangle)
+  std::vector<int> bvh_triangles;
 };
+// Builds mesh.bvh (median splits on the longest axis, a few triangles a leaf).
+void buildBvh(Mesh& mesh);
 
 // A quad, or a piece of a mesh. A planar piece (coplanar, connected
 // triangles) keeps in `quad` the rectangle that bounds it in its plane,
