@@ -3,11 +3,13 @@
 // against the reference, GLES2's texture rules, and bad assets through the
 // command line (exit 3, one line, nothing written).
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include <gtest/gtest.h>
 
 #include "assets/gltf_file.hpp"
+#include "assets/png.hpp"
 #include "assets/scene_file.hpp"
 #include "render/image_metrics.hpp"
 #include "render/renderer.hpp"
@@ -234,6 +236,45 @@ TEST(CliMeshes, TheGltfRoomRendersAndCountsItsSurfaces) {
   ASSERT_EQ(p.exit_code, 0) << p.err;
   EXPECT_NE(p.out.find("\"kind\": \"curved\""), std::string::npos);
   EXPECT_NE(p.out.find("\"curved_surfaces\": 1"), std::string::npos);
+}
+
+}  // namespace
+
+namespace {
+
+// The README's workflow: a glTF export compressed with Debian's
+// draco_transcoder (11-bit positions by default) renders as the original.
+TEST(CliMeshes, DracoTranscoderOutputRendersAsTheOriginal) {
+  const char* tool = "/usr/bin/draco_transcoder";
+  if (!test::fileExists(tool)) GTEST_SKIP() << "draco_transcoder missing (Debian package draco, tools/deps.sh)";
+  const std::string dir = test::tempDir();
+  const std::string glb = dir + "/room_draco.glb";
+  const std::string cmd = std::string(tool) + " -i '" + sourcePath("assets/meshes/room.glb") + "' -o '" + glb + "' > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::string scene = test::readFile(sourcePath("assets/scenes/gltf_room.json"));
+  scene.replace(scene.find("../meshes/room.glb"), std::strlen("../meshes/room.glb"), glb);
+  const std::string scene_path = dir + "/scene.json";
+  test::writeFile(scene_path, scene);
+  const auto a = test::runLucent({"render", sourcePath("assets/scenes/gltf_room.json"), "-o", dir + "/a.png"});
+  const auto b = test::runLucent({"render", scene_path, "-o", dir + "/b.png", "--stats", dir + "/s.json"});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_NE(test::readFile(dir + "/s.json").find("\"planar\": 9"), std::string::npos);  // faces still found
+  auto ia = assets::readPng(dir + "/a.png");
+  auto ib = assets::readPng(dir + "/b.png");
+  ASSERT_TRUE(ia.ok() && ib.ok());
+  const ImageError e = compareImages(ib.value(), ia.value(), {});
+  std::size_t over2 = 0;
+  for (std::size_t i = 0; i < ia->rgba.size(); i += 4) {
+    int worst = 0;
+    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int(ia->rgba[i + c]) - int(ib->rgba[i + c])));
+    over2 += worst > 2;
+  }
+  std::printf("transcoded room vs original: max %d, p99.9 %d, %zu pixels > 2\n", e.max, e.p999, over2);
+  // 11-bit positions move a vertex of the 10 m room by up to 2.4 mm: some
+  // silhouette pixels change owner (measured 60 of 384,000); the light does not.
+  EXPECT_LE(e.p999, 2);
+  EXPECT_LE(over2, ia->rgba.size() / 4 / 1000);
 }
 
 }  // namespace
