@@ -220,7 +220,17 @@ INSTANTIATE_TEST_SUITE_P(
                       BadAsset{R"({"gltf": "@data/gltf/skinned.gltf"})", "skin"},
                       BadAsset{R"({"gltf": "@data/gltf/morph.gltf"})", "morph"},
                       BadAsset{R"({"gltf": "@data/gltf/required_ext.gltf"})", "KHR_materials_made_up"},
-                      BadAsset{R"({"gltf": "@data/gltf/bad_draco.glb"})", "Draco"}));
+                      BadAsset{R"({"gltf": "@data/gltf/bad_draco.glb"})", "Draco"}),
+    [](const auto& info) {
+      // The file name, as the test's name: cube_pc_drc, random_glb_as_mesh, ...
+      std::string f = info.param.surface;
+      f = f.substr(f.rfind('/') + 1);
+      f = f.substr(0, f.find('"'));
+      if (std::string(info.param.surface).find("\"mesh\"") != std::string::npos) f += "_as_mesh";
+      for (char& c : f)
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+      return f;
+    });
 
 TEST(CliMeshes, TheGltfRoomRendersAndCountsItsSurfaces) {
   const std::string dir = test::tempDir();
