@@ -182,15 +182,23 @@ std::vector<Surface> splitPlanar(const TriangleMesh& m, int material, const std:
   std::vector<std::uint32_t> wid(m.positions.size());
   for (size_t i = 0; i < m.positions.size(); ++i)
     wid[i] = weld.emplace(m.positions[i], std::uint32_t(weld.size())).first->second;
-  std::unordered_map<std::uint64_t, std::vector<int>> edges;
+  // (edge, triangle) pairs sorted by edge: a triangle's neighbours across
+  // an edge are the run of its key (one sort, no per-edge allocations).
   const auto edgeKey = [&](size_t t, int k) {
     std::uint64_t a = wid[m.indices[3 * t + k]], b = wid[m.indices[3 * t + (k + 1) % 3]];
     if (a > b) std::swap(a, b);
     return (a << 32) | b;
   };
+  std::vector<std::pair<std::uint64_t, int>> edges;
+  edges.reserve(3 * nT);
   for (size_t t = 0; t < nT; ++t)
     if (keep[t])
-      for (int k = 0; k < 3; ++k) edges[edgeKey(t, k)].push_back(int(t));
+      for (int k = 0; k < 3; ++k) edges.emplace_back(edgeKey(t, k), int(t));
+  std::sort(edges.begin(), edges.end());
+  const auto around = [&](std::uint64_t key) {
+    return std::equal_range(edges.begin(), edges.end(), std::make_pair(key, 0),
+                            [](const auto& x, const auto& y) { return x.first < y.first; });
+  };
 
   // Grow pieces from seeds: neighbours whose normal is within the angle and
   // whose vertices lie on the seed's plane.
@@ -210,7 +218,8 @@ std::vector<Surface> splitPlanar(const TriangleMesh& m, int material, const std:
     for (size_t i = 0; i < tris.size(); ++i) {
       const int t = tris[i];
       for (int k = 0; k < 3; ++k)
-        for (int u : edges[edgeKey(size_t(t), k)]) {
+        for (auto [it, end] = around(edgeKey(size_t(t), k)); it != end; ++it) {
+          const int u = it->second;
           if (piece[u] >= 0 || glm::dot(fn[u], n0) < cos_tol) continue;
           bool on = true;
           for (int j = 0; j < 3 && on; ++j)

@@ -69,6 +69,29 @@ void BM_ParseScene(benchmark::State& state) {
 }
 BENCHMARK(BM_ParseScene)->Unit(benchmark::kMicrosecond);
 
+// Loading real assets into scene surfaces: decode, place, planar detection
+// and the evaluator's BVH (what a scene file's mesh or gltf entry costs).
+void BM_LoadAsset(benchmark::State& state, const char* file) {
+  const std::string dir = std::string(LUCENT_SOURCE_DIR) + "/../shared/data/draco/";
+  const bool gltf = std::string(file).find(".glb") != std::string::npos;
+  const std::string text = std::string(R"({"version": 1, "surfaces": [{")") + (gltf ? "gltf" : "mesh") +
+                           "\": \"" + dir + file + "\"}]}";
+  std::size_t surfaces = 0;
+  for (auto _ : state) {
+    auto s = lucent::assets::parseScene(text, dir + "bench.json");
+    if (!s) {
+      state.SkipWithError(s.error().message.c_str());
+      break;
+    }
+    surfaces = s->surfaces.size();
+    benchmark::DoNotOptimize(s);
+  }
+  state.counters["surfaces"] = double(surfaces);
+}
+BENCHMARK_CAPTURE(BM_LoadAsset, duck_glb, "Duck.glb")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_LoadAsset, bunny_drc, "bunny_gltf.drc")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_LoadAsset, box_draco_glb, "Box_Draco.glb")->Unit(benchmark::kMillisecond);
+
 void BM_GenerateLightMap(benchmark::State& state) {
   const int size = int(state.range(0));
   const Mix mix = mixFor({0.3, 0.1, 0.2}, 1.0);
