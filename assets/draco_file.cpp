@@ -4,9 +4,13 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <new>
 
 #include <draco/compression/decode.h>
 #include <draco/core/decoder_buffer.h>
+#include <draco/core/varint_decoding.h>
+#include <draco/metadata/geometry_metadata.h>
+#include <draco/metadata/metadata_decoder.h>
 
 namespace lucent::assets {
 
@@ -27,6 +31,50 @@ Result<std::string> readFileBytes(const std::string& path, std::size_t max_bytes
   return bytes;
 }
 
+namespace {
+
+// libdraco 1.5.5 sizes an edgebreaker mesh's corner table from the header's
+// face count before reading any symbol, checking the counts only against
+// each other: a 22-byte file asked for 3 GB (tests/data/fuzz/README.md). So
+// the counts are read here first and held to the limits, and to what the
+// bytes could hold (kMaxPerByte faces or vertices a byte, far past the
+// densest real file, 0.6). Anything unusual is left for libdraco to refuse.
+constexpr std::uint64_t kMaxPerByte = 256;
+
+Status checkEdgebreakerCounts(const char* data, std::size_t size, const std::string& what,
+                              const DecodeLimits& limits) {
+  if (size < 12 || std::memcmp(data, "DRACO", 5) != 0) return {};
+  const std::uint16_t version = std::uint16_t((std::uint8_t(data[5]) << 8) | std::uint8_t(data[6]));
+  if (data[7] != 1 /* mesh */ || data[8] != 1 /* edgebreaker */) return {};
+  draco::DecoderBuffer b;
+  b.Init(data, size);
+  b.set_bitstream_version(version);
+  b.StartDecodingFrom(9);
+  std::uint16_t flags = 0;
+  if (!b.Decode(&flags)) return {};
+  if ((flags & 0x8000) && version >= 0x0103) {
+    draco::GeometryMetadata metadata;
+    if (!draco::MetadataDecoder().DecodeGeometryMetadata(&b, &metadata)) return {};
+  }
+  std::uint8_t traversal = 0;
+  if (!b.Decode(&traversal)) return {};
+  auto count = [&](std::uint32_t& v) {
+    return version < 0x0200 ? b.Decode(&v) : draco::DecodeVarint(&v, &b);
+  };
+  std::uint32_t new_vertices = 0, vertices = 0, faces = 0;
+  if (version < 0x0202 && !count(new_vertices)) return {};
+  if (!count(vertices) || !count(faces)) return {};
+  const std::uint64_t dense = kMaxPerByte * size;
+  if (faces > limits.max_triangles || faces > dense || std::uint64_t(vertices) + new_vertices > limits.max_vertices ||
+      std::uint64_t(vertices) + new_vertices > dense)
+    return inputError(what + ": the Draco header claims " + std::to_string(faces) + " triangles and " +
+                      std::to_string(std::uint64_t(vertices) + new_vertices) + " vertices in " + std::to_string(size) +
+                      " bytes, more than this reader's limits");
+  return {};
+}
+
+}  // namespace
+
 Result<TriangleMesh> decodeDraco(const void* data, std::size_t size, const std::string& what,
                                  const DecodeLimits& limits, const DracoAttributeIds& ids) {
   if (size > limits.max_file_bytes) return inputError(what + ": Draco data larger than the limit");
@@ -37,11 +85,18 @@ Result<TriangleMesh> decodeDraco(const void* data, std::size_t size, const std::
   if (type.value() == draco::POINT_CLOUD)
     return inputError(what + ": a Draco point cloud, not a mesh (lucent draws triangles)");
   if (type.value() != draco::TRIANGULAR_MESH) return inputError(what + ": not a Draco mesh");
+  if (Status st = checkEdgebreakerCounts(static_cast<const char*>(data), size, what, limits); !st) return st.error();
   draco::Decoder decoder;
-  auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
-  if (!decoded.ok())
-    return inputError(what + ": cannot decode Draco mesh: " + decoded.status().error_msg_string());
-  const draco::Mesh& dm = *decoded.value();
+  std::unique_ptr<draco::Mesh> owned;
+  try {
+    auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
+    if (!decoded.ok())
+      return inputError(what + ": cannot decode Draco mesh: " + decoded.status().error_msg_string());
+    owned = std::move(decoded).value();
+  } catch (const std::bad_alloc&) {
+    return inputError(what + ": the Draco data asks for more memory than there is");
+  }
+  const draco::Mesh& dm = *owned;
   const std::size_t points = dm.num_points(), faces = dm.num_faces();
   if (faces == 0) return inputError(what + ": the Draco mesh has no faces");
   if (points > limits.max_vertices || faces > limits.max_triangles)

@@ -361,9 +361,18 @@ class Loader {
         }
         std::vector<std::uint32_t> idx;
         if (prim.indices >= 0) {
+          // glTF allows unsigned integers only (signed ones were cast from
+          // negative doubles to uint32: undefined; found by fuzz_glb).
+          if (prim.indices >= int(m_.accessors.size()))
+            fail(where + ": accessor " + std::to_string(prim.indices) + " does not exist");
+          const tg::Accessor& ia = m_.accessors[size_t(prim.indices)];
+          if ((ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+               ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+               ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) ||
+              ia.normalized)
+            fail(path_ + ": accessors[" + std::to_string(prim.indices) +
+                 "]: indices must be UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
           const std::vector<double> in = accessor(prim.indices, TINYGLTF_TYPE_SCALAR, 1, true, where);
-          if (m_.accessors[size_t(prim.indices)].componentType == TINYGLTF_COMPONENT_TYPE_FLOAT)
-            fail(where + ": indices must be integers");
           for (double v : in) idx.push_back(std::uint32_t(v));
         } else {
           for (std::size_t i = 0; i < nV; ++i) idx.push_back(std::uint32_t(i));

@@ -53,7 +53,7 @@ for t in "${targets[@]}"; do
   regress=()
   for f in "$root"/tests/data/fuzz/"$t"-*; do [ -f "$f" ] && regress+=("$f"); done
   if [ ${#regress[@]} -gt 0 ]; then
-    if "$bin" "${regress[@]}" > "$out/fuzz-$t.regress.log" 2>&1; then
+    if "$bin" -rss_limit_mb=2048 -timeout=10 "${regress[@]}" > "$out/fuzz-$t.regress.log" 2>&1; then
       echo "=== fuzz $t: ${#regress[@]} saved finding(s) in tests/data/fuzz pass"
     else
       tail -n 60 "$out/fuzz-$t.regress.log"
@@ -72,9 +72,11 @@ for t in "${targets[@]}"; do
   echo "=== fuzz $t: $seconds s, $(ls "$corpus" | wc -l) seeds, -max_len=${!max_len_var} (log $log)"
   rc=0
   "$bin" "${args[@]}" "$corpus" > "$log" 2>&1 || rc=$?
-  # libFuzzer's summary: the final status line and "Done N runs in S second(s)".
-  grep -E '^#[0-9]+[[:space:]]+DONE[[:space:]]' "$log" | tail -n 1 || true
-  grep -E '^Done [0-9]+ runs in ' "$log" || true
+  # libFuzzer's summary: its last status line (executions, cov:, corpus) and
+  # "Done N runs in S second(s)" (after a finding: the executions until then).
+  grep -E '^#[0-9]+[[:space:]]' "$log" | tail -n 1 || true
+  grep -E '^Done [0-9]+ runs in ' "$log" ||
+    sed -n 's/^stat::number_of_executed_units: *\([0-9]*\)/Stopped after \1 runs/p' "$log"
   if [ $rc -ne 0 ]; then
     # The report (the sanitizer's or libFuzzer's) from its first line.
     first=$(grep -n -m 1 -E '^==[0-9]+==|runtime error:|^fuzz: broken|^ERROR: libFuzzer' "$log" | cut -d: -f1 || true)

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # README command 2: the whole test suite. Native release build, the
 # ASan+UBSan build, and the aarch64 cross build run under qemu-user, each
-# through ctest (labels unit and gl). .ci/run runs exactly this.
+# through ctest (labels unit and gl); then the fuzz targets under ASan +
+# UBSan, LUCENT_FUZZ_SECONDS (60) each (tools/fuzz.sh). .ci/run runs exactly
+# this.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/deps.sh
@@ -22,6 +24,12 @@ run_preset() {
 for preset in release asan aarch64; do
   run_preset "$preset" || { echo "=== $preset: FAILED"; status=1; }
 done
+start=$SECONDS
+if bash tools/fuzz.sh; then
+  echo "=== fuzz: $((SECONDS - start)) s"
+else
+  echo "=== fuzz: FAILED after $((SECONDS - start)) s"; status=1
+fi
 rm -f build-*.configure.log build-*.build.log
 [ $status -eq 0 ] && echo "=== all presets passed" || echo "=== FAILED"
 exit $status

@@ -502,3 +502,27 @@ TEST(SceneMesh, BadMeshEntriesAreOneLine) {
 }
 
 }  // namespace
+
+namespace {
+
+// What the fuzzers found (tests/data/fuzz/README.md), refused cleanly now;
+// tools/fuzz.sh replays the same files under ASan and UBSan.
+TEST(FuzzFindings, EdgebreakerHeadersWithHugeCountsAreRefusedBeforeDecoding) {
+  for (const char* f : {"drc-edgebreaker-huge-face-count-v1.2.drc", "drc-edgebreaker-huge-face-count-v2.0.drc",
+                        "drc-edgebreaker-huge-face-count-v2.2.drc", "drc-edgebreaker-67m-faces-slow.drc"}) {
+    auto m = assets::loadDrc(sourcePath(std::string("tests/data/fuzz/") + f));
+    ASSERT_FALSE(m.ok()) << f;
+    EXPECT_EQ(m.error().kind, ErrorKind::input);
+    EXPECT_NE(m.error().message.find("more than this reader's limits"), std::string::npos) << m.error().message;
+  }
+}
+
+TEST(FuzzFindings, SignedIndicesAreRefused) {
+  const std::string path = sourcePath("tests/data/fuzz/glb-signed-short-indices.glb");
+  auto g = assets::loadGltf(path);
+  ASSERT_FALSE(g.ok());
+  EXPECT_NE(g.error().message.find("indices must be UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT"), std::string::npos)
+      << g.error().message;
+}
+
+}  // namespace
