@@ -39,7 +39,11 @@ Status Renderer::initLightMethods(const RendererDesc& desc) {
   const Caps& caps = display_.caps();
   const size_t nS = scene_.surfaces.size(), nL = scene_.lights.size();
   frames_.clear();
-  for (const Surface& s : scene_.surfaces) frames_.push_back(surfaceFrame(s.quad));
+  bounds_.clear();
+  for (const Surface& s : scene_.surfaces) {
+    frames_.push_back(surfaceFrame(s.quad));
+    bounds_.push_back(boundingSphere(s));  // a curved piece's visits every vertex: once
+  }
   placed_.assign(nS * nL, {});
   // Lights are cut where they fall below eps_, so that all of them together
   // leave out less than half a level.
@@ -121,7 +125,7 @@ void Renderer::placeLights(int frame) {
       if (!surface.planar) {
         // No light map fits a curved piece: its lights go per pixel.
         p = {};
-        const auto [c, r] = boundingSphere(surface);
+        const auto& [c, r] = bounds_[s];
         if (glm::length(pos - c) <= reach_[l] + r) curved_lit_[s] = true;
         continue;
       }
@@ -255,7 +259,7 @@ double Renderer::estimatePeakIrradiance(int surface, int frame) const {
   if (!scene_.surfaces[surface].planar) {
     // A curved piece faces every way: each light's peak at the nearest
     // point of its bounding sphere, as if head on.
-    const auto [c, r] = boundingSphere(scene_.surfaces[surface]);
+    const auto& [c, r] = bounds_[size_t(surface)];
     double peak = std::max({scene_.ambient.r, scene_.ambient.g, scene_.ambient.b});
     for (size_t l = 0; l < nL; ++l) {
       const Light& light = scene_.lights[l];

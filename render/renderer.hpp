@@ -221,6 +221,7 @@ class Renderer {
   std::optional<LightMapCache> maps_;
   bool maps_built_ = false;
   std::vector<SurfaceFrame> frames_;
+  std::vector<std::pair<glm::dvec3, double>> bounds_;  // per surface: boundingSphere
   std::vector<LightOnSurface> placed_;     // surfaces x lights, this frame
   double eps_ = kNegligible;               // per-light cut-off level
   std::vector<double> reach_;              // influence radius per light
