@@ -58,6 +58,37 @@ bool loadImage(tg::Image* image, const int index, std::string* err, std::string*
   return true;
 }
 
+// File access for the uris a glTF names. tinygltf's defaults expand paths
+// with wordexp (shell expansion of a string from the file) and read any
+// file whole, a FIFO (which would block) or a device included. These take
+// a path as it is and read only regular files within the size limit.
+struct FsContext {
+  std::size_t max_bytes = 0;
+};
+bool fsFileExists(const std::string& path, void*) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec);
+}
+std::string fsExpand(const std::string& path, void*) { return path; }
+bool fsRead(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    if (err) *err += path + ": not a regular file\n";
+    return false;
+  }
+  auto bytes = readFileBytes(path, static_cast<const FsContext*>(user)->max_bytes);
+  if (!bytes) {
+    if (err) *err += bytes.error().message + "\n";
+    return false;
+  }
+  out->assign(bytes->begin(), bytes->end());
+  return true;
+}
+bool fsWrite(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err += "lucent writes no glTF files\n";
+  return false;
+}
+
 class Loader {
  public:
   Loader(const tg::Model& model, std::string path, const DecodeLimits& limits)
@@ -517,6 +548,8 @@ Result<GltfScene> parseGltf(std::string data, const std::string& path, const glm
   tg::TinyGLTF loader;
   ImageContext ctx{path};
   loader.SetImageLoader(&loadImage, &ctx);
+  FsContext fs_ctx{limits.max_file_bytes};
+  loader.SetFsCallbacks(tg::FsCallbacks{&fsFileExists, &fsExpand, &fsRead, &fsWrite, &fs_ctx});
   std::string err, warn;
   const std::string base = std::filesystem::path(path).parent_path().string();
   const bool glb = bytes->size() >= 4 && std::memcmp(bytes->data(), "glTF", 4) == 0;

@@ -526,3 +526,25 @@ TEST(FuzzFindings, SignedIndicesAreRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+// A uri is a path taken as it is (no shell expansion) to a regular file:
+// a FIFO would block the reader, "$(...)" must not run anything.
+TEST(GltfUris, NamesAreNotExpandedAndOnlyRegularFilesAreRead) {
+  const std::string dir = test::tempDir();
+  auto gltfNaming = [&](const std::string& uri) {
+    return R"({"asset": {"version": "2.0"}, "buffers": [{"uri": ")" + uri + R"(", "byteLength": 12}]})";
+  };
+  const std::string marker = dir + "/ran";
+  test::writeFile(dir + "/shell.gltf", gltfNaming("$(touch " + marker + ").bin"));
+  auto a = assets::loadGltf(dir + "/shell.gltf");
+  EXPECT_FALSE(a.ok());
+  EXPECT_FALSE(test::fileExists(marker));
+  test::writeFile(dir + "/dev.gltf", gltfNaming("/dev/zero"));
+  auto b = assets::loadGltf(dir + "/dev.gltf");
+  ASSERT_FALSE(b.ok());
+  EXPECT_EQ(b.error().kind, ErrorKind::input);
+}
+
+}  // namespace
