@@ -227,9 +227,7 @@ INSTANTIATE_TEST_SUITE_P(
       f = f.substr(f.rfind('/') + 1);
       f = f.substr(0, f.find('"'));
       if (std::string(info.param.surface).find("\"mesh\"") != std::string::npos) f += "_as_mesh";
-      for (char& c : f)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-      return f;
+      return test::testName(f);
     });
 
 TEST(CliMeshes, TheGltfRoomRendersAndCountsItsSurfaces) {

@@ -21,5 +21,12 @@ std::string tempDir();
 bool fileExists(const std::string& path);
 std::string readFile(const std::string& path);
 void writeFile(const std::string& path, const std::string& text);
+// A parameterized test's name from a file name: other than letters and
+// digits, '_' ("cube_att.drc" -> "cube_att_drc").
+inline std::string testName(std::string s) {
+  for (char& c : s)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'))) c = '_';
+  return s;
+}
 
 }  // namespace lucent::test

@@ -121,12 +121,7 @@ INSTANTIATE_TEST_SUITE_P(
                       GroundTruth{"cube_att.obj.edgebreaker.cl4.2.2.drc", "cube_att.obj"},
                       GroundTruth{"cube_att.obj.sequential.cl3.2.2.drc", "cube_att.obj"},
                       GroundTruth{"octagon_preserved.drc", "octagon_preserved.obj"}),
-    [](const auto& info) {
-      std::string n = info.param.drc;
-      for (char& c : n)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-      return n;
-    });
+    [](const auto& info) { return test::testName(info.param.drc); });
 
 TEST(Draco, MeshesWithoutGroundTruthDecode) {
   for (const char* f : {"bunny_gltf.drc", "car.drc"}) {
@@ -360,12 +355,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadGltf{"random.glb", ""},
                       BadGltf{"truncated.glb", ""},
                       BadGltf{"bad_draco.glb", "Draco"}),
-    [](const auto& info) {
-      std::string n = info.param.file;
-      for (char& c : n)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-      return n;
-    });
+    [](const auto& info) { return test::testName(info.param.file); });
 
 // --- planar detection and the scene file -----------------------------------
 
