@@ -69,6 +69,7 @@ add_library(lucent STATIC
   render/shader.cpp
   render/state_cache.cpp
   assets/draco_file.cpp
+  assets/file_bytes.cpp
   assets/gltf_file.cpp
   assets/image_file.cpp
   assets/mesh.cpp

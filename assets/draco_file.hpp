@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <string>
 
+#include "assets/file_bytes.hpp"
 #include "assets/mesh.hpp"
 #include "platform/result.hpp"
 
@@ -31,8 +32,5 @@ Result<TriangleMesh> decodeDraco(const void* data, std::size_t size, const std::
 
 // Reads and decodes a .drc file.
 Result<TriangleMesh> loadDrc(const std::string& path, const DecodeLimits& limits = {});
-
-// The whole file, refusing one larger than max_bytes (ErrorKind::input).
-Result<std::string> readFileBytes(const std::string& path, std::size_t max_bytes);
 
 }  // namespace lucent::assets

@@ -5,7 +5,7 @@
 
 #include <stb_image.h>
 
-#include "assets/draco_file.hpp"
+#include "assets/file_bytes.hpp"
 
 namespace lucent::assets {
 

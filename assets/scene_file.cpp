@@ -1,21 +1,18 @@
 #include "assets/scene_file.hpp"
 
-#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "assets/draco_file.hpp"
+#include "assets/file_bytes.hpp"
 #include "assets/gltf_file.hpp"
 #include "assets/image_file.hpp"
 #include "assets/mesh.hpp"
-#include "assets/png.hpp"
 
 namespace lucent::assets {
 
@@ -401,14 +398,9 @@ Result<Scene> parseScene(const std::string& text, const std::string& path) {
 }
 
 Result<Scene> loadScene(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) return inputError(path + ": is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return inputError(path + ": cannot open: " + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return inputError(path + ": cannot read");
-  return parseScene(text.str(), path);
+  auto text = readFileBytes(path, std::size_t(1) << 30);
+  if (!text) return text.error();
+  return parseScene(text.value(), path);
 }
 
 }  // namespace lucent::assets
