@@ -67,6 +67,20 @@ Caps probeCaps() {
   l.max_vertex_uniform_vectors = glInt(GL_MAX_VERTEX_UNIFORM_VECTORS);
   l.max_fragment_uniform_vectors = glInt(GL_MAX_FRAGMENT_UNIFORM_VECTORS);
   glGetIntegerv(GL_MAX_VIEWPORT_DIMS, l.max_viewport_dims);
+  if (const char* env = std::getenv("LUCENT_GLES2_MINIMUMS"); env && std::string(env) != "0") {
+    const Limits& m = kMinimumDevice;
+    caps.minimums = true;
+    l.max_texture_size = std::min(l.max_texture_size, m.max_texture_size);
+    l.max_renderbuffer_size = std::min(l.max_renderbuffer_size, m.max_renderbuffer_size);
+    l.max_texture_image_units = std::min(l.max_texture_image_units, m.max_texture_image_units);
+    l.max_combined_texture_image_units =
+        std::min(l.max_combined_texture_image_units, m.max_combined_texture_image_units);
+    l.max_vertex_attribs = std::min(l.max_vertex_attribs, m.max_vertex_attribs);
+    l.max_varying_vectors = std::min(l.max_varying_vectors, m.max_varying_vectors);
+    l.max_vertex_uniform_vectors = std::min(l.max_vertex_uniform_vectors, m.max_vertex_uniform_vectors);
+    l.max_fragment_uniform_vectors = std::min(l.max_fragment_uniform_vectors, m.max_fragment_uniform_vectors);
+    for (int i = 0; i < 2; ++i) l.max_viewport_dims[i] = std::min(l.max_viewport_dims[i], m.max_viewport_dims[i]);
+  }
 
   // A zero precision means the format is unsupported (GLES 2.0 section 6.1.8).
   GLint range[2] = {0, 0};

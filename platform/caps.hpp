@@ -23,6 +23,13 @@ struct Limits {
 inline constexpr Limits kGles2Minimums = {
     64, 1, 8, 8, 8, 8, 128, 16, {0, 0}};
 
+// What LUCENT_GLES2_MINIMUMS=1 clamps the probed limits to: GLES 2.0's
+// minimums, except sizes. The spec's 64-texel texture and 1-pixel
+// renderbuffer no device ships; 2048 is the smallest real GLES2 GPU's
+// (PowerVR SGX530; Mali-400 has 4096), so a frame and a light map still fit.
+inline constexpr Limits kMinimumDevice = {
+    2048, 2048, 8, 8, 8, 8, 128, 16, {2048, 2048}};
+
 struct Caps {
   std::string gl_vendor;
   std::string gl_renderer;
@@ -31,6 +38,7 @@ struct Caps {
   std::vector<std::string> extensions;  // after LUCENT_DISABLE_EXTENSIONS
   std::vector<std::string> disabled;    // present but disabled by the env switch
   Limits limits;
+  bool minimums = false;  // limits clamped to kMinimumDevice (LUCENT_GLES2_MINIMUMS)
   bool fragment_highp = false;  // glGetShaderPrecisionFormat(FRAGMENT, HIGH_FLOAT)
   int fragment_highp_bits = 0;  // its precision in bits, 0 when absent
   int fragment_mediump_bits = 0;
@@ -46,7 +54,8 @@ struct Caps {
 
 // Queries the current context. LUCENT_DISABLE_EXTENSIONS (comma or space
 // separated names, or "all") hides extensions so fallbacks are testable on a
-// capable driver.
+// capable driver; LUCENT_GLES2_MINIMUMS=1 clamps the limits to
+// kMinimumDevice (and LUCENT_DISABLE_FRAGMENT_HIGHP hides fragment highp).
 Caps probeCaps();
 
 }  // namespace lucent

@@ -133,18 +133,42 @@ void Renderer::placeLights(int frame) {
       if (p.lit && distanceToQuad(surface.quad, pos) > reach_[l]) p.lit = false;
     }
   }
+  // An 8-bit map holds the falloff to 1/255; a light that brightness b
+  // scales to the surface shows that step as b * albedo / 2 levels. Past
+  // kL8MaxBrightness (a light just above its surface: b ~ c / h^2) the steps
+  // would cut its tail off in visible bands, so it is drawn per pixel
+  // instead (found by the stability table's h = 0.1 and 0.01 rows).
+  pixel_lights_.resize(scene_.surfaces.size());
+  const bool l8 = maps_ && maps_->format() == MapFormat::l8;
+  for (size_t s = 0; s < scene_.surfaces.size(); ++s) {
+    std::vector<int>& out = pixel_lights_[s];
+    if (!scene_.surfaces[s].planar) {
+      out = all_lights_;
+      continue;
+    }
+    out = spot_lights_;
+    if (!l8) continue;
+    const Material& m = scene_.materials[scene_.surfaces[s].material];
+    const double albedo = std::max({m.base_color.r, m.base_color.g, m.base_color.b});
+    for (int l : map_lights_) {
+      LightOnSurface& p = placed_[s * nL + l];
+      const double b = std::max({p.brightness.r, p.brightness.g, p.brightness.b});
+      if (p.lit && b * albedo > kL8MaxBrightness) {
+        out.push_back(l);
+        p.per_pixel = true;  // no map pass: drawSpotFallback draws it
+      }
+    }
+  }
 }
 
-const std::vector<int>& Renderer::pixelLights(int surface) const {
-  return scene_.surfaces[surface].planar ? spot_lights_ : all_lights_;
-}
+const std::vector<int>& Renderer::pixelLights(int surface) const { return pixel_lights_[surface]; }
 
 int Renderer::lightsReaching(int surface) const {
   const size_t nL = scene_.lights.size();
   int n = 0;
-  for (int l : map_lights_) n += placed_[surface * nL + l].lit ? 1 : 0;
+  for (int l : map_lights_) n += placed_[surface * nL + l].lit && !placed_[surface * nL + l].per_pixel ? 1 : 0;
   bool spot = false;
-  for (int l : spot_lights_) spot = spot || placed_[surface * nL + l].lit;
+  for (int l : pixelLights(surface)) spot = spot || placed_[surface * nL + l].lit;
   if (!scene_.surfaces[surface].planar) spot = curved_lit_[surface];
   const int spots = static_cast<int>(pixelLights(surface).size());
   return n + (spot ? (spots + lights_per_pass_ - 1) / lights_per_pass_ : 0);
@@ -153,7 +177,7 @@ int Renderer::lightsReaching(int surface) const {
 Status Renderer::drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::vec3 scale) {
   const size_t nL = scene_.lights.size();
   bool any = false;
-  for (int l : spot_lights_) any = any || placed_[surface * nL + l].lit;
+  for (int l : pixelLights(surface)) any = any || placed_[surface * nL + l].lit;
   if (!scene_.surfaces[surface].planar) any = curved_lit_[surface];
   if (!any) return {};
   const glm::mat4 vp(camera_.view_proj);
@@ -393,7 +417,7 @@ void Renderer::drawMapLights(int s, glm::vec3 scale, bool clip) {
   const size_t nL = scene_.lights.size();
   for (int l : map_lights_) {
     const LightOnSurface& p = placed_[s * nL + l];
-    if (!p.lit) continue;
+    if (!p.lit || p.per_pixel) continue;
     const LightMapCache::Entry* map = mapFor(p);
     if (!map) continue;  // the GL could not make its map: this light is skipped
     const TexgenMatrix tg = lightTexgen(frames_[s], p, fittedExtent(int(s), int(l), p, *map));

@@ -237,6 +237,7 @@ Status Renderer::renderPlanned(Method method, int frame) {
     d.merged_texels_per_height = desc_.merged_texels_per_height;
     d.error_target = desc_.error_target;
     d.lattice_steps = maps_->desc().lattice_steps;
+    d.l8_maps = maps_->format() == MapFormat::l8;
     planner.emplace(scene_, d);
   }
   const Plan& plan = planner->update(frame);

@@ -291,6 +291,8 @@ double Planner::passesCost(int lights, int per_pass, double pass, double per_lig
 
 void Planner::planSurface(int s) {
   const Surface& surface = scene_.surfaces[s];
+  const glm::dvec3& base_color = scene_.materials[surface.material].base_color;
+  const double surface_albedo = std::max({base_color.r, base_color.g, base_color.b});
   const Quad& quad = surface.quad;
   const SurfaceFrame& f = frames_[s];
   const QuadParams qp{inv_gram_[s]};
@@ -332,6 +334,7 @@ void Planner::planSurface(int s) {
       cand.light = int(l);
       cand.peak = color_max_[l] / std::max(att, 1e-6);
       cand.curved = true;
+      cand.pixel = true;
       continue;
     }
     const glm::dvec3& L = position_[l];
@@ -355,6 +358,11 @@ void Planner::planSurface(int s) {
     cand.peak = peak;
     cand.ab = ab;
     cand.h = h;
+    cand.pixel = is_spot_[l];
+    if (desc_.l8_maps && !cand.pixel) {
+      const double brightness = c / std::max(k.x + (k.y + k.z * h) * h, 1e-12);
+      cand.pixel = brightness * surface_albedo > kL8MaxBrightness;
+    }
   }
   // Each light past its reach, and each tail past the cut-off: eps at most.
   left_out += eps_ * double(below_cutoff + int(candidates_.size()));
@@ -381,7 +389,7 @@ void Planner::planSurface(int s) {
   // Rank: brightest first; ties by index, so the order is stable. When all
   // of them fit the budget the rank changes nothing, so it is skipped.
   int spot_count = 0;
-  for (const Candidate& c : candidates_) spot_count += is_spot_[c.light];
+  for (const Candidate& c : candidates_) spot_count += c.pixel;
   {
     const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
     const int points = int(candidates_.size()) - spot_count;
@@ -442,7 +450,7 @@ void Planner::planSurface(int s) {
   group_.clear();
   for (Candidate& c : candidates_) {
     if (c.light < 0) continue;
-    const bool spot = is_spot_[c.light];
+    const bool spot = c.pixel;
     const int p = points + (spot ? 0 : 1), q = spots + (spot ? 1 : 0);
     if ((all_per_pixel ? (p + q + R - 1) / R : (p + K - 1) / K + (q + R - 1) / R) > budget) {
       threshold = c.peak;
@@ -485,7 +493,7 @@ void Planner::planSurface(int s) {
     double lattice = 0;
     for (int i : group_) {
       const Candidate& c = candidates_[i];
-      if (is_spot_[c.light]) continue;
+      if (c.pixel) continue;
       // The mix's grid cell, inline (this runs for every planned pair).
       const glm::dvec3& k = atten_[c.light];
       const double inv_d0 = 1.0 / (k.x + (k.y + k.z * c.h) * c.h);
@@ -510,7 +518,7 @@ void Planner::planSurface(int s) {
   // neighbours together (Morton order of the footprint centre).
   for (const bool spot : {false, true}) {
     std::vector<int>& idx = group_;
-    const auto isSpot = [&](int i) { return points_per_pixel || bool(is_spot_[candidates_[i].light]); };
+    const auto isSpot = [&](int i) { return points_per_pixel || candidates_[i].pixel; };
     auto mid = spot_count == 0 && !points_per_pixel ? (spot ? idx.begin() : idx.end())
                                : std::partition(idx.begin(), idx.end(), [&](int i) { return isSpot(i) == spot; });
     std::sort(idx.begin(), mid, [&](int a, int b) {

@@ -48,7 +48,15 @@ struct PlanDesc {
   bool clip = true;                   // footprint-clipped multi passes
   double error_target = 0;            // auto: p99.9 levels a surface may miss; 0: 3
   int lattice_steps = 0;              // the light maps' lattice; 0: 16
+  // The light maps are 8-bit: a light brighter than kL8MaxBrightness on a
+  // surface (b = c / att(h), times its albedo) shows their 1/255 steps, so
+  // it is lit per pixel (reference passes) instead.
+  bool l8_maps = false;
 };
+
+// b * albedo past which an 8-bit map's steps (b / 255 in irradiance, half a
+// level of rounding each) show as bands: 2 keeps them within one level.
+inline constexpr double kL8MaxBrightness = 2.0;
 
 // A light in a pass: its scene index and fade weight (1 = full strength).
 struct PlannedLight {
@@ -148,6 +156,7 @@ class Planner {
     bool in = false;          // within the budget
     std::uint32_t key = 0;    // Morton order of the footprint centre
     bool curved = false;      // on a curved piece: per pixel, unclipped
+    bool pixel = false;       // per pixel: a spot, curved, or too bright for l8 maps
   };
   void planSurface(int s);
   static double passesCost(int lights, int per_pass, double pass, double per_light, double area, bool first);

@@ -157,9 +157,11 @@ class Renderer {
   void ensureLightBuffer();
   void placeLights(int frame);
   int lightsReaching(int surface) const;  // map lights + 1 for any spot pass
-  // Lights a surface takes per pixel: spots, or all on a curved piece.
+  // Lights a surface takes per pixel this frame: spots, point lights too
+  // bright for an 8-bit map, or all on a curved piece.
   const std::vector<int>& pixelLights(int surface) const;
   std::vector<char> curved_lit_;  // per surface: a light reaches a curved piece
+  std::vector<std::vector<int>> pixel_lights_;  // per surface, this frame (see placeLights)
   Status renderModulate(int frame);
   Status renderAccumulate(int frame);
   Status drawAccumulatedLights(int frame);

@@ -42,6 +42,7 @@ struct LightOnSurface {
   Mix mix;                // falloff mix at h
   glm::dvec3 brightness{0};  // c / D0 per channel
   double needed_u = 0;    // extent in u that matters on this surface
+  bool per_pixel = false;  // the renderer draws it per pixel instead of from a map
 };
 
 // The light's placement on the surface; needed_u is the smaller of where the

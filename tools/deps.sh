@@ -8,7 +8,7 @@ native=(build-essential cmake pkg-config git
         libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
         libglm-dev nlohmann-json3-dev libpng-dev libcli11-dev
         libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib
-        libdraco-dev draco libtinygltf-dev libstb-dev clang libclang-rt-dev)
+        libdraco-dev draco libtinygltf-dev libstb-dev clang libclang-rt-dev apitrace)
 cross=(crossbuild-essential-arm64 qemu-user-static
        libegl-dev:arm64 libgles-dev:arm64 libegl-mesa0:arm64 libgl1-mesa-dri:arm64
        libpng-dev:arm64 libgtest-dev:arm64

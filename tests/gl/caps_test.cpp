@@ -5,6 +5,7 @@
 
 #include "platform/gl.hpp"
 #include "support/gl_fixture.hpp"
+#include "support/scoped_env.hpp"
 
 namespace {
 
@@ -40,9 +41,10 @@ TEST_F(Caps, LoadsExtensionEntryPointsWhenPresent) {
 }
 
 TEST_F(Caps, EnvironmentSwitchHidesExtensions) {
-  ::setenv("LUCENT_DISABLE_EXTENSIONS", "GL_KHR_debug,GL_OES_depth24", 1);
-  const lucent::Caps c = probeCaps();
-  ::unsetenv("LUCENT_DISABLE_EXTENSIONS");
+  const lucent::Caps c = [] {
+    test::ScopedEnv off("LUCENT_DISABLE_EXTENSIONS", "GL_KHR_debug,GL_OES_depth24");
+    return probeCaps();
+  }();
   EXPECT_FALSE(c.hasExtension("GL_KHR_debug"));
   EXPECT_FALSE(c.khr_debug);
   EXPECT_FALSE(c.oes_depth24);
@@ -50,6 +52,29 @@ TEST_F(Caps, EnvironmentSwitchHidesExtensions) {
     ASSERT_EQ(c.disabled.size(), display().caps().oes_depth24 ? 2u : 1u);
   }
   EXPECT_EQ(loadGlExt(c).debugMessageCallback, nullptr);
+}
+
+TEST_F(Caps, MinimumsSwitchClampsTheLimits) {
+  const lucent::Caps c = [] {
+    test::ScopedEnv on("LUCENT_GLES2_MINIMUMS", "1");
+    return probeCaps();
+  }();
+  EXPECT_TRUE(c.minimums);
+  const Limits& l = c.limits;
+  const Limits& m = kMinimumDevice;
+  EXPECT_EQ(l.max_texture_size, m.max_texture_size);  // llvmpipe offers 16384
+  EXPECT_EQ(l.max_renderbuffer_size, m.max_renderbuffer_size);
+  EXPECT_EQ(l.max_texture_image_units, 8);
+  EXPECT_EQ(l.max_combined_texture_image_units, 8);
+  EXPECT_EQ(l.max_varying_vectors, 8);
+  EXPECT_EQ(l.max_vertex_uniform_vectors, 128);
+  EXPECT_EQ(l.max_fragment_uniform_vectors, 16);
+  EXPECT_EQ(l.max_viewport_dims[0], 2048);
+  const lucent::Caps off = [] {
+    test::ScopedEnv zero("LUCENT_GLES2_MINIMUMS", "0");
+    return probeCaps();
+  }();
+  EXPECT_FALSE(off.minimums);
 }
 
 TEST_F(Caps, ErrorTrapSeesGlErrors) {
@@ -61,9 +86,10 @@ TEST_F(Caps, ErrorTrapSeesGlErrors) {
 }
 
 TEST(Platform, MissingSurfacelessPlatformIsAPlatformError) {
-  ::setenv("LUCENT_DISABLE_EXTENSIONS", "EGL_MESA_platform_surfaceless", 1);
-  auto d = Display::create();
-  ::unsetenv("LUCENT_DISABLE_EXTENSIONS");
+  auto d = [] {
+    test::ScopedEnv off("LUCENT_DISABLE_EXTENSIONS", "EGL_MESA_platform_surfaceless");
+    return Display::create();
+  }();
   ASSERT_FALSE(d.ok());
   EXPECT_EQ(d.error().kind, ErrorKind::platform);
   EXPECT_NE(d.error().message.find("EGL_MESA_platform_surfaceless"), std::string::npos);

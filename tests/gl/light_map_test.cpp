@@ -11,6 +11,7 @@
 #include "assets/scene_file.hpp"
 #include "render/evaluator.hpp"
 #include "support/gl_fixture.hpp"
+#include "support/scoped_env.hpp"
 #include "support/method_compare.hpp"
 #include "support/run_command.hpp"
 #include "support/scenes.hpp"
@@ -295,10 +296,11 @@ TEST_F(LightMapEdges, SpotLightsFallBackToPerPixelAndAreCounted) {
 // sums with adaptive headroom. Goals that hold there are asserted; the
 // rest is measured (see the note) and must at least stay this side of it.
 TEST_F(LightMapEdges, EightBitFallback) {
-  ::setenv("LUCENT_DISABLE_EXTENSIONS",
-           "GL_EXT_color_buffer_half_float,GL_OES_texture_half_float,GL_OES_texture_half_float_linear", 1);
-  auto other = Display::create();
-  ::unsetenv("LUCENT_DISABLE_EXTENSIONS");
+  auto other = [] {
+    test::ScopedEnv off("LUCENT_DISABLE_EXTENSIONS",
+                        "GL_EXT_color_buffer_half_float,GL_OES_texture_half_float,GL_OES_texture_half_float_linear");
+    return Display::create();
+  }();
   ASSERT_TRUE(other.ok()) << other.error().message;
   {
     const Scene floor = load("tests/scenes/lm_floor.json");  // outlives the renderer

@@ -1,10 +1,13 @@
 // The frame target: FBO and pbuffer give the same image, rows come back top
 // first, and fragment counting is exact.
+#include <optional>
+
 #include <gtest/gtest.h>
 
 #include "assets/scene_file.hpp"
 #include "render/renderer.hpp"
 #include "support/gl_fixture.hpp"
+#include "support/scoped_env.hpp"
 #include "support/pixel_compare.hpp"
 #include "support/run_command.hpp"
 #include "support/scenes.hpp"
@@ -53,11 +56,11 @@ TEST_F(RenderTargetTest, FboAndPbufferAgree) {
 
   Image b;
   {
-    ::setenv("LUCENT_FORCE_PBUFFER", "1", 1);
+    auto force = std::make_optional<test::ScopedEnv>("LUCENT_FORCE_PBUFFER", "1");
     auto other = Display::create();
     ASSERT_TRUE(other.ok()) << other.error().message;
     auto pb = Renderer::create(**other, *scene, test::sized(160, 96));
-    ::unsetenv("LUCENT_FORCE_PBUFFER");
+    force.reset();
     ASSERT_TRUE(pb.ok()) << pb.error().message;
     EXPECT_TRUE((*pb)->target().usesPbuffer());
     ASSERT_TRUE((*pb)->render(Method::reference, 0).ok());

@@ -187,7 +187,8 @@ int runInfo() {
               d.egl().version.c_str(), d.egl().client_apis.c_str());
   std::printf("GL_VENDOR: %s\nGL_RENDERER: %s\nGL_VERSION: %s\nGL_SHADING_LANGUAGE_VERSION: %s\n",
               c.gl_vendor.c_str(), c.gl_renderer.c_str(), c.gl_version.c_str(), c.glsl_version.c_str());
-  std::printf("limits (this device / GLES 2.0 minimum):\n");
+  std::printf("limits (this device / GLES 2.0 minimum)%s:\n",
+              c.minimums ? ", clamped by LUCENT_GLES2_MINIMUMS" : "");
   auto row = [](const char* name, int have, int min) { std::printf("  %-34s %6d / %d\n", name, have, min); };
   row("GL_MAX_TEXTURE_SIZE", l.max_texture_size, m.max_texture_size);
   row("GL_MAX_RENDERBUFFER_SIZE", l.max_renderbuffer_size, m.max_renderbuffer_size);
