@@ -1,9 +1,12 @@
 // `lucent render` and `lucent info` end to end, through Mesa's EGL.
+#include <cstdlib>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "assets/png.hpp"
 #include "assets/scene_file.hpp"
+#include "platform/display.hpp"
 #include "support/pixel_compare.hpp"
 #include "support/run_command.hpp"
 
@@ -13,6 +16,12 @@ using namespace lucent;
 using namespace lucent::test;
 
 const std::string kDemo = sourcePath("assets/scenes/demo.json");
+
+// Whether this run's driver (after LUCENT_DISABLE_EXTENSIONS) has `name`.
+bool driverHas(const char* name) {
+  auto d = Display::create();
+  return d.ok() && (*d)->caps().hasExtension(name);
+}
 
 TEST(CliRender, WritesTheLastFrameAndStats) {
   const std::string dir = tempDir();
@@ -48,7 +57,9 @@ TEST(CliRender, WritesTheLastFrameAndStats) {
   EXPECT_EQ(j["light_map_bytes"], 0);
   EXPECT_GT(j["frame_ms"]["median"].get<double>(), 0);
   EXPECT_LE(j["frame_ms"]["min"].get<double>(), j["frame_ms"]["median"].get<double>());
-  EXPECT_NE(j["gl_renderer"].get<std::string>().find("llvmpipe"), std::string::npos);
+  // The Gallium driver the run asked for (llvmpipe, or softpipe in tools/test.sh's rerun).
+  const char* driver = std::getenv("GALLIUM_DRIVER");
+  EXPECT_NE(j["gl_renderer"].get<std::string>().find(driver ? driver : "llvmpipe"), std::string::npos);
   EXPECT_EQ(j["target"], "fbo");
 }
 
@@ -126,14 +137,18 @@ TEST(CliRender, LightMapMethodsReportMapsAndPasses) {
     ASSERT_EQ(r.exit_code, 0) << m << ": " << r.err;
     const auto j = nlohmann::json::parse(lucent::test::readFile(dir + "/s.json"));
     EXPECT_EQ(j["rendered_method"], m);
+    // f16 where OES_texture_half_float_linear is (llvmpipe), l8 under the
+    // tools/test.sh rerun that hides it.
+    const bool f16 = driverHas("GL_OES_texture_half_float_linear");
     EXPECT_GT(j["passes"].get<int>(), std::string(m) == "vertex" ? 3 : 32) << m;
     EXPECT_EQ(j["fallback_passes"], 0) << m;
     if (std::string(m) == "vertex") {
       EXPECT_EQ(j["light_map_bytes"], 0);
     } else {
       EXPECT_EQ(j["light_maps"], 1) << m;
-      EXPECT_EQ(j["light_map_bytes"], 128 * 128 * 2) << m;  // one f16 map of the default size
-      EXPECT_EQ(j["map_format"], "f16");
+      // One map of the default size: 128^2 f16 or 256^2 l8.
+      EXPECT_EQ(j["light_map_bytes"], f16 ? 128 * 128 * 2 : 256 * 256) << m;
+      EXPECT_EQ(j["map_format"], f16 ? "f16" : "l8");
     }
   }
   auto small = lucent::test::runLucent({"render", scene, "-o", dir + "/o.png", "--size", "64x48", "--method",

@@ -28,8 +28,12 @@ TEST_F(LightMaps, AccumulateInverseSquare) {
   for (const char* file : {"tests/scenes/lm_floor.json", "tests/scenes/lm_room_32.json"}) {
     const test::MethodRun r = run(load(file), Method::accumulate);
     test::printRun(file, r);
-    EXPECT_LE(r.err.p999, 2) << file;
-    EXPECT_LE(r.err.max, 4) << file;
+    EXPECT_EQ(r.light_maps, 1) << "all inverse-square: exactly one map";
+    // These bounds are the half-float light buffer's; the 8-bit sums' are
+    // LightMapEdges.EightBitFallback's.
+    if (!display().caps().half_float_target) continue;
+    EXPECT_LE(r.err.p999, 2 + test::referenceRoundingP999(r)) << file;
+    EXPECT_LE(r.err.max, 4 + test::referenceRoundingMax(r)) << file;
     EXPECT_EQ(r.light_maps, 1) << "all inverse-square: exactly one map";
     EXPECT_EQ(r.fallback_passes, 0u);
   }
@@ -269,8 +273,8 @@ TEST_F(LightMapEdges, InfiniteInfluenceRadius) {
   EXPECT_TRUE(std::isinf(influenceRadius(s.lights[0])));
   const test::MethodRun acc = run(s, Method::accumulate), mod = run(s, Method::modulate);
   EXPECT_EQ(acc.passes, 3u);  // ambient, the light, albedo
-  EXPECT_LE(acc.err.p999, 3);
-  EXPECT_LE(acc.err.max, 6);
+  EXPECT_LE(acc.err.p999, 3 + test::referenceRoundingP999(acc));
+  EXPECT_LE(acc.err.max, 6 + test::referenceRoundingMax(acc));
   EXPECT_LE(mod.err.p999, 3);
   EXPECT_LE(mod.err.max, 4);
 }
@@ -288,8 +292,8 @@ TEST_F(LightMapEdges, SpotLightsFallBackToPerPixelAndAreCounted) {
   }
   const test::MethodRun acc = run(s, Method::accumulate);
   test::printRun("walls.json accumulate (spot per pixel)", acc);
-  EXPECT_LE(acc.err.p999, 3);
-  EXPECT_LE(acc.err.max, 6);
+  EXPECT_LE(acc.err.p999, 3 + test::referenceRoundingP999(acc));
+  EXPECT_LE(acc.err.max, 6 + test::referenceRoundingMax(acc));
 }
 
 // GLES2 devices without half-float textures: 8-bit maps, 8-bit framebuffer

@@ -108,8 +108,13 @@ TEST_F(Meshes, EveryMethodOnTheGltfRoom) {
     test::printRun(methodName(m), r);
     // The planar pieces get light maps (or merges) exactly as quads do; the
     // sphere (curved) and the spot are drawn per pixel.
-    if (m == Method::automatic || m == Method::multi || m == Method::accumulate) {
-      EXPECT_LE(r.err.p999, 3) << methodName(m);
+    // accumulate's 8-bit sums (no half-float light buffer) cap irradiance at
+    // 2 (k >= 1/2), which the red sphere under the spot passes: 14 levels on
+    // G and B there, a limit the stability table records; bounded here only
+    // with the light buffer.
+    const bool capped = m == Method::accumulate && !display().caps().half_float_target;
+    if ((m == Method::automatic || m == Method::multi || m == Method::accumulate) && !capped) {
+      EXPECT_LE(r.err.p999, 3 + test::referenceRoundingP999(r)) << methodName(m);
     }
     if (m == Method::multi || m == Method::accumulate) {
       EXPECT_GT(r.light_maps, 0) << methodName(m);

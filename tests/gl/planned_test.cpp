@@ -51,8 +51,8 @@ TEST_F(Planned, GoalScenesStayWithinTheTarget) {
     char what[256];
     std::snprintf(what, sizeof what, "%s %s f%d", c.file, methodName(c.method), c.frame);
     test::printRun(what, r);
-    EXPECT_LE(r.err.p999, 3 + kCrossArchLevels) << what;
-    EXPECT_LE(r.err.max, 6) << what;
+    EXPECT_LE(r.err.p999, 3 + kCrossArchLevels + test::referenceRoundingP999(r)) << what;
+    EXPECT_LE(r.err.max, 6 + test::referenceRoundingMax(r)) << what;
   }
 }
 
@@ -312,7 +312,7 @@ TEST_F(Planned, MultiAppliesUpToSevenLightsAPass) {
     std::snprintf(what, sizeof what, "lm_room_32 multi K=%d", k);
     test::printRun(what, r);
     // Fewer lights a pass means more 8-bit roundings in the framebuffer.
-    EXPECT_LE(r.err.p999, k == 7 ? 3 : 8) << k;
+    EXPECT_LE(r.err.p999, (k == 7 ? 3 : 8) + test::referenceRoundingP999(r)) << k;
     auto rr = Renderer::create(display(), s, d);
     ASSERT_TRUE(rr.ok());
     ASSERT_TRUE((*rr)->render(Method::multi, 0).ok());

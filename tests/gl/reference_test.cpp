@@ -8,6 +8,7 @@
 #include "assets/scene_file.hpp"
 #include "render/renderer.hpp"
 #include "support/gl_fixture.hpp"
+#include "support/method_compare.hpp"
 #include "support/scenes.hpp"
 #include "support/pixel_compare.hpp"
 #include "support/run_command.hpp"
@@ -27,6 +28,7 @@ class Reference : public GlTest {
     EXPECT_TRUE((*r)->referenceHighp());
     EXPECT_TRUE((*r)->render(Method::reference, frame).ok());
     passes_ = (*r)->frameCounters().passes;
+    lightsPerPass_ = (*r)->lightsPerReferencePass();
     return test::compareWithEvaluator(scene, (*r)->readback(), frame, stride);
   }
   static void report(const char* what, const test::PixelDiff& d) {
@@ -39,6 +41,7 @@ class Reference : public GlTest {
     return s.ok() ? s.value() : Scene{};
   }
   std::uint64_t passes_ = 0;
+  int lightsPerPass_ = 1;
 };
 
 TEST_F(Reference, FloorWithPointAndSpotLights) {
@@ -82,8 +85,10 @@ TEST_F(Reference, ManyLightsSpanSeveralPasses) {
   report("reference 48 lights", d);
   EXPECT_GE(passes_, 2u);
   EXPECT_GE(d.compared, 1000u);
-  EXPECT_LE(d.max, 2) << d.worst;
-  EXPECT_LE(d.p999, 1);
+  // Under LUCENT_GLES2_MINIMUMS a pass holds 3 lights, not 32: 16 passes.
+  const int per_pass = (48 + lightsPerPass_ - 1) / lightsPerPass_;
+  EXPECT_LE(d.max, 2 + test::referenceRoundingMax(per_pass)) << d.worst;
+  EXPECT_LE(d.p999, 1 + test::referenceRoundingP999(per_pass));
 }
 
 TEST_F(Reference, NoLightsIsAmbientTimesAlbedo) {

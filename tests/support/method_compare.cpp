@@ -1,6 +1,7 @@
 #include "support/method_compare.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace lucent::test {
 
@@ -18,6 +19,8 @@ MethodRun runAgainstReference(Display& display, const render::Scene& scene, rend
     return out;
   }
   out.reference = rr.readback();
+  const int lpp = std::max(rr.lightsPerReferencePass(), 1);
+  out.reference_passes = std::max(1, int((scene.lights.size() + lpp - 1) / lpp));
   std::vector<std::uint8_t> covered;
   rr.countFragments(&covered);
   if (Status s = rr.render(method, frame); !s) {
@@ -36,6 +39,12 @@ MethodRun runAgainstReference(Display& display, const render::Scene& scene, rend
   out.err = render::compareImages(out.image, out.reference, covered);
   out.ok = true;
   return out;
+}
+
+int referenceRoundingMax(int passes) { return std::max(passes - 1, 0) / 2; }
+
+int referenceRoundingP999(int passes) {
+  return passes > 1 ? int(std::ceil(3.3 * std::sqrt((passes - 1) / 12.0))) : 0;
 }
 
 void printRun(const char* what, const MethodRun& r) {

@@ -28,6 +28,7 @@ struct MethodRun {
   std::size_t light_map_bytes = 0;
   int light_maps = 0;
   double max_u = 0;  // largest map extent
+  int reference_passes = 1;  // the golden's passes a surface: lights / its lights per pass
   render::Image image;
   render::Image reference;
 };
@@ -36,6 +37,19 @@ MethodRun runAgainstReference(Display& display, const render::Scene& scene, rend
                               const render::RendererDesc& desc, int frame = 0);
 
 void printRun(const char* what, const MethodRun& r);
+
+// What a reference of P additive passes may add to a comparison beyond a
+// one-pass reference: each pass rounds to the nearest level (+-1/2), so P
+// of them drift up to (P - 1) / 2 levels more at worst, and, as a sum of
+// P - 1 independent uniform errors (variance 1/12 each), past
+// 3.3 sigma = 3.3 sqrt((P - 1) / 12) once in a thousand pixels. P is 1 on
+// llvmpipe (32 lights a pass), so these are 0 there; under
+// LUCENT_GLES2_MINIMUMS (16 fragment uniform vectors: 3 lights a pass) the
+// golden itself needs them.
+int referenceRoundingMax(int passes);
+int referenceRoundingP999(int passes);
+inline int referenceRoundingMax(const MethodRun& r) { return referenceRoundingMax(r.reference_passes); }
+inline int referenceRoundingP999(const MethodRun& r) { return referenceRoundingP999(r.reference_passes); }
 
 // A GL test that loads scenes from the source tree and runs methods against
 // the reference, failing the test on a load or render error.
