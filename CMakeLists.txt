@@ -87,7 +87,7 @@ set_source_files_properties(assets/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS 
 # GLM's experimental extensions (gtx) and radians everywhere.
 target_compile_definitions(lucent PUBLIC GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
 
-add_executable(lucent_cli tools/lucent/main.cpp tools/lucent/bench.cpp)
+add_executable(lucent_cli tools/lucent/main.cpp tools/lucent/bench.cpp tools/lucent/stability.cpp)
 set_target_properties(lucent_cli PROPERTIES OUTPUT_NAME lucent)
 target_compile_definitions(lucent_cli PRIVATE LUCENT_CHART_SCRIPT="${CMAKE_SOURCE_DIR}/tools/chart.py")
 target_link_libraries(lucent_cli PRIVATE lucent CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -6,7 +6,7 @@
 namespace lucent::render {
 
 namespace {
-constexpr std::array<std::pair<Method, const char*>, 8> kNames{{
+constexpr std::array<std::pair<Method, const char*>, 9> kNames{{
     {Method::unlit, "unlit"},
     {Method::reference, "reference"},
     {Method::vertex, "vertex"},
@@ -15,6 +15,7 @@ constexpr std::array<std::pair<Method, const char*>, 8> kNames{{
     {Method::merged, "merged"},
     {Method::multi, "multi"},
     {Method::automatic, "auto"},
+    {Method::reference_mediump, "reference_mediump"},
 }};
 }  // namespace
 
@@ -25,7 +26,7 @@ std::optional<Method> parseMethod(std::string_view name) {
 }
 
 bool usesLightMaps(Method m) {
-  return m != Method::reference && m != Method::unlit && m != Method::vertex;
+  return m != Method::reference && m != Method::reference_mediump && m != Method::unlit && m != Method::vertex;
 }
 
 const char* methodName(Method m) {

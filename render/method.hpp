@@ -5,7 +5,10 @@
 
 namespace lucent::render {
 
-enum class Method { unlit, reference, vertex, modulate, accumulate, merged, multi, automatic };
+// reference_mediump: the per-pixel method as an application without
+// fragment highp would write it (world positions and lights in mediump);
+// the stability table's witness of what mediump loses at large coordinates.
+enum class Method { unlit, reference, vertex, modulate, accumulate, merged, multi, automatic, reference_mediump };
 
 std::optional<Method> parseMethod(std::string_view name);
 const char* methodName(Method m);

@@ -60,7 +60,8 @@ int Renderer::fetchesPerFragment(const std::string& fragment, int light_count,
                                  const std::string& defines) const {
   // texture2D calls each shader variant makes per fragment (see the shaders).
   if (fragment == "count.frag.glsl") return 0;
-  if (fragment == "reference.frag.glsl") return highp_ ? 4 : 1;  // its albedo filtered in the shader
+  if (fragment == "reference.frag.glsl")  // its albedo filtered in the shader in highp
+    return highp_ && defines.find("MEDIUMP") == std::string::npos ? 4 : 1;
   if (fragment == "multi.frag.glsl") return light_count + 1;
   if (fragment == "merged.frag.glsl") return defines.find("BAKED") != std::string::npos ? 1 : 2;
   if (fragment == "resolve.frag.glsl") return 2;
@@ -71,7 +72,8 @@ Result<Renderer::SurfaceProgram> Renderer::makeProgram(const char* vertex, const
                                                        int light_count,
                                                        const std::string& extra_defines) {
   std::string defines;
-  if (highp_) defines += "#define HIGHP 1\n";
+  // MEDIUMP (reference_mediump) asks for the fragment shader without highp.
+  if (highp_ && extra_defines.find("#define MEDIUMP") == std::string::npos) defines += "#define HIGHP 1\n";
   defines += "#define LIGHT_COUNT " + std::to_string(light_count) + "\n" + extra_defines;
   auto prog = buildProgram({vertex, fragment, defines});
   if (!prog) return prog.error();
@@ -338,6 +340,8 @@ Result<const Renderer::SurfaceProgram*> Renderer::program(Kind kind, int light_c
       case Kind::merged_baked:
         return makeProgram("surface.vert.glsl", "merged.frag.glsl", 0,
                            "#define MERGED_DRAW 1\n#define BAKED 1\n");
+      case Kind::reference_mediump:
+        return makeProgram("surface.vert.glsl", "reference.frag.glsl", light_count, "#define MEDIUMP 1\n");
       case Kind::reference:
         break;
     }
@@ -414,6 +418,9 @@ Status Renderer::render(Method method, int frame) {
       break;
     case Method::reference:
       st = drawLitPasses(Kind::reference, lights_per_pass_, frame);
+      break;
+    case Method::reference_mediump:
+      st = drawLitPasses(Kind::reference_mediump, lights_per_pass_, frame);
       break;
     case Method::multi:
     case Method::merged:

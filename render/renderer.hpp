@@ -126,7 +126,7 @@ class Renderer {
   // Programs by variant, compiled on first use and kept (a scene with
   // thousands of lights must not compile a reference pass per 32 of them to
   // render auto).
-  enum class Kind { reference, spot_pass, vertex, multi, merge_irradiance, merge_albedo, merged_draw,
+  enum class Kind { reference, reference_mediump, spot_pass, vertex, multi, merge_irradiance, merge_albedo, merged_draw,
                     merged_baked };
 
   Renderer(Display& display, const Scene& scene, RenderTarget target);

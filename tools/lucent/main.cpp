@@ -17,12 +17,13 @@
 #include "render/renderer.hpp"
 #include "tools/lucent/bench.hpp"
 #include "tools/lucent/common.hpp"
+#include "tools/lucent/stability.hpp"
 
 namespace {
 
 using namespace lucent;
 
-constexpr const char* kMethods = "reference, vertex, modulate, accumulate, merged, multi, auto, unlit";
+constexpr const char* kMethods = "reference, vertex, modulate, accumulate, merged, multi, auto, unlit, reference_mediump";
 
 using tools::fail;
 using tools::parseSize;
@@ -273,8 +274,16 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   tools::BenchOptions bo;
   CLI::App* bench = app.add_subcommand("bench", "Sweep every method and setting: speed against accuracy, as CSV");
-  bench->add_option("SCENE", bo.scenes, "Scene files (JSON, version 1)")->required()->expected(1, -1);
-  bench->add_option("-o,--output", bo.output, "Results CSV, one row per scene x method x setting")->required();
+  bench->add_option("SCENE", bo.scenes, "Scene files (JSON, version 1); with --stability, the cases file")
+      ->required()
+      ->expected(1, -1);
+  bench->add_option("-o,--output", bo.output,
+                    "Results CSV, one row per scene x method x setting (with --stability: the table, Markdown)")
+      ->required();
+  bool stability = false;
+  bench->add_flag("--stability", stability,
+                  "The stability table instead: every case of CASES.json (tests/stability/cases.json) by every "
+                  "method against reference, on this driver and as a GLES2-minimum device");
   bench->add_option("--chart", bo.chart, "Chart PNG (and SVG beside it) of the results, by tools/chart.py");
   bench->add_option("--size", bo.size, "Image size WxH")->capture_default_str();
   bench->add_option("--lights", bo.lights,
@@ -308,5 +317,17 @@ int main(int argc, char** argv) {
     return runPlan(po);
   }
   if (bench->get_option("--help")->count() > 0) return 0;
+  if (stability) {
+    if (bo.scenes.size() != 1 || !bo.chart.empty() || bo.quick || bo.frames > 0 || !bo.lights.empty()) {
+      std::fprintf(stderr, "lucent: --stability takes one cases file and -o (and --size), no sweep options\n%s",
+                   bench->help().c_str());
+      return 2;
+    }
+    tools::StabilityOptions so;
+    so.cases = bo.scenes[0];
+    so.output = bo.output;
+    so.size = bo.size;
+    return tools::runStability(so);
+  }
   return tools::runBench(bo);
 }
