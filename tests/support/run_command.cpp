@@ -49,7 +49,10 @@ CommandResult runLucent(const std::vector<std::string>& args,
     if (!part.empty()) argv.push_back(part);
   argv.push_back(LUCENT_BINARY);
   argv.insert(argv.end(), args.begin(), args.end());
+  return runCommand(argv, extra_env);
+}
 
+CommandResult runCommand(std::vector<std::string> argv, const std::map<std::string, std::string>& extra_env) {
   std::map<std::string, std::string> env;
   for (char** e = environ; *e; ++e) {
     const char* eq = std::strchr(*e, '=');

@@ -14,6 +14,8 @@ struct CommandResult {
 
 CommandResult runLucent(const std::vector<std::string>& args,
                         const std::map<std::string, std::string>& extra_env = {});
+// Any program (argv[0] a path), with this process's environment plus extra_env.
+CommandResult runCommand(std::vector<std::string> argv, const std::map<std::string, std::string>& extra_env = {});
 
 std::string sourcePath(const std::string& relative);
 // A fresh empty folder for one test's files.
