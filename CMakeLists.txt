@@ -49,6 +49,7 @@ add_library(lucent STATIC
   platform/caps.cpp
   platform/display.cpp
   platform/egl_surfaceless.cpp
+  platform/gl_context.cpp
   platform/gl_debug.cpp
   platform/gl_ext.cpp
   render/camera.cpp

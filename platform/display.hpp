@@ -14,6 +14,10 @@ namespace lucent {
 
 enum class Backend { surfaceless };
 
+// What glGetGraphicsResetStatus says about the current context.
+enum class ContextReset { none, guilty, innocent, unknown };
+const char* contextResetName(ContextReset r);
+
 const char* backendName(Backend b);
 
 struct DisplayDesc {
@@ -51,6 +55,21 @@ class Display {
   virtual Status usePbuffer(int width, int height) = 0;
   // True while a pbuffer (not an FBO-less surfaceless context) is current.
   virtual bool hasPbuffer() const = 0;
+  // Destroys the GLES2 context and creates and makes current a new one (the
+  // surface stays), as an app does after a reset; capabilities are probed
+  // again. Every GL object of the old context is gone: renderers built on it
+  // report contextLost() and must rebuild().
+  virtual Status recreateContext() = 0;
+
+  // Whether the context was reset (GL_KHR_robustness or GL_EXT_robustness,
+  // on a context created with EGL_EXT_create_context_robustness's
+  // lose-context-on-reset strategy where EGL offers it); none when neither
+  // extension exists. resetDetection() says whether it can ever report one.
+  ContextReset resetStatus();
+  bool resetDetection() const { return ext_.getGraphicsResetStatus != nullptr; }
+  // Makes the next resetStatus() report `r` once, as a driver would after a
+  // GPU reset: for testing an app's recovery on drivers that never reset.
+  void injectResetForTesting(ContextReset r) { injected_reset_ = r; }
 
   const Caps& caps() const { return caps_; }
   const GlExt& ext() const { return ext_; }
@@ -61,6 +80,7 @@ class Display {
   Caps caps_;
   GlExt ext_;
   EglInfo egl_;
+  ContextReset injected_reset_ = ContextReset::none;
 };
 
 }  // namespace lucent

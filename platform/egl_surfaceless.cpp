@@ -9,6 +9,8 @@
 #include <sstream>
 #include <string>
 
+#include "platform/gl_context.hpp"
+
 namespace lucent {
 
 namespace {
@@ -69,6 +71,7 @@ class SurfacelessDisplay final : public Display {
   ~SurfacelessDisplay() override {
     if (dpy_ == EGL_NO_DISPLAY) return;
     eglMakeCurrent(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    if (currentContextToken() == token_) setCurrentContextToken(0);
     if (surface_ != EGL_NO_SURFACE) eglDestroySurface(dpy_, surface_);
     if (context_ != EGL_NO_CONTEXT) eglDestroyContext(dpy_, context_);
     std::lock_guard<std::mutex> lock(gDisplayMutex);
@@ -79,10 +82,35 @@ class SurfacelessDisplay final : public Display {
     eglReleaseThread();
   }
 
-  Status init(const DisplayDesc& desc) {
-    const EGLint ctxAttribs[] = {EGL_CONTEXT_CLIENT_VERSION, 2, EGL_NONE};
-    context_ = eglCreateContext(dpy_, config_, EGL_NO_CONTEXT, ctxAttribs);
+  Status createContext() {
+    // Lose the context on a GPU reset (and say so) where EGL can ask for it;
+    // the default strategy never reports one.
+    const bool robust = hasEglExtension(egl_.display_extensions, "EGL_EXT_create_context_robustness");
+    const EGLint robustAttribs[] = {EGL_CONTEXT_CLIENT_VERSION, 2, EGL_CONTEXT_OPENGL_RESET_NOTIFICATION_STRATEGY_EXT,
+                                    EGL_LOSE_CONTEXT_ON_RESET_EXT, EGL_NONE};
+    const EGLint plainAttribs[] = {EGL_CONTEXT_CLIENT_VERSION, 2, EGL_NONE};
+    context_ = robust ? eglCreateContext(dpy_, config_, EGL_NO_CONTEXT, robustAttribs) : EGL_NO_CONTEXT;
+    if (context_ == EGL_NO_CONTEXT) context_ = eglCreateContext(dpy_, config_, EGL_NO_CONTEXT, plainAttribs);
     if (context_ == EGL_NO_CONTEXT) return eglFailure("eglCreateContext(GLES 2)");
+    token_ = newContextToken();
+    return {};
+  }
+
+  Status recreateContext() override {
+    eglMakeCurrent(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    if (currentContextToken() == token_) setCurrentContextToken(0);
+    if (context_ != EGL_NO_CONTEXT) eglDestroyContext(dpy_, context_);
+    context_ = EGL_NO_CONTEXT;
+    if (Status s = createContext(); !s) return s;
+    if (Status s = makeCurrent(); !s) return s;
+    caps_ = probeCaps();
+    ext_ = loadGlExt(caps_);
+    injected_reset_ = ContextReset::none;
+    return {};
+  }
+
+  Status init(const DisplayDesc& desc) {
+    if (Status s = createContext(); !s) return s;
     const bool surfacelessCtx =
         hasEglExtension(egl_.display_extensions, "EGL_KHR_surfaceless_context");
     if (desc.force_pbuffer || !surfacelessCtx) {
@@ -100,6 +128,7 @@ class SurfacelessDisplay final : public Display {
 
   Status makeCurrent() override {
     if (!eglMakeCurrent(dpy_, surface_, surface_, context_)) return eglFailure("eglMakeCurrent");
+    setCurrentContextToken(token_);
     return {};
   }
 
@@ -123,6 +152,7 @@ class SurfacelessDisplay final : public Display {
   EGLConfig config_ = nullptr;
   EGLContext context_ = EGL_NO_CONTEXT;
   EGLSurface surface_ = EGL_NO_SURFACE;
+  std::uint64_t token_ = 0;
 };
 
 }  // namespace

@@ -23,6 +23,11 @@ GlExt loadGlExt(const Caps& caps) {
   if (caps.hasExtension("GL_EXT_discard_framebuffer")) {
     ext.discardFramebuffer = load<PFNGLDISCARDFRAMEBUFFEREXTPROC>("glDiscardFramebufferEXT");
   }
+  // The two have the same signature and status values.
+  if (caps.hasExtension("GL_KHR_robustness"))
+    ext.getGraphicsResetStatus = load<PFNGLGETGRAPHICSRESETSTATUSKHRPROC>("glGetGraphicsResetStatusKHR");
+  else if (caps.hasExtension("GL_EXT_robustness"))
+    ext.getGraphicsResetStatus = load<PFNGLGETGRAPHICSRESETSTATUSKHRPROC>("glGetGraphicsResetStatusEXT");
   return ext;
 }
 

@@ -15,6 +15,9 @@ struct GlExt {
   PFNGLGETDEBUGMESSAGELOGKHRPROC getDebugMessageLog = nullptr;
   // EXT_discard_framebuffer: lets tilers skip storing depth after a frame.
   PFNGLDISCARDFRAMEBUFFEREXTPROC discardFramebuffer = nullptr;
+  // KHR_robustness (glGetGraphicsResetStatusKHR) or EXT_robustness (...EXT):
+  // whether the context was lost to a GPU reset.
+  PFNGLGETGRAPHICSRESETSTATUSKHRPROC getGraphicsResetStatus = nullptr;
 };
 
 // Loads the entry points of the extensions `caps` reports present.

@@ -1,23 +1,34 @@
 #pragma once
 // Move-only owners of GL names. A destructor never fails; a zero name is
-// "none". The context must be current when an owner dies.
+// "none". A name is deleted only while the context it was made in is
+// current (platform/gl_context.hpp): one from a lost context is dropped.
+#include <atomic>
+#include <cstdint>
 #include <utility>
 
 #include "platform/gl.hpp"
+#include "platform/gl_context.hpp"
 
 namespace lucent::render {
+
+// GL names lucent holds, all kinds and contexts: tests check that it returns
+// to its baseline (context loss, soak).
+inline std::atomic<std::int64_t> gLiveGlNames{0};
 
 template <void (*Delete)(GLuint)>
 class GlName {
  public:
   GlName() = default;
-  explicit GlName(GLuint id) : id_(id) {}
+  explicit GlName(GLuint id) : id_(id), context_(id ? currentContextToken() : 0) {
+    if (id_) ++gLiveGlNames;
+  }
   ~GlName() { reset(); }
-  GlName(GlName&& o) noexcept : id_(std::exchange(o.id_, 0)) {}
+  GlName(GlName&& o) noexcept : id_(std::exchange(o.id_, 0)), context_(std::exchange(o.context_, 0)) {}
   GlName& operator=(GlName&& o) noexcept {
     if (this != &o) {
       reset();
       id_ = std::exchange(o.id_, 0);
+      context_ = std::exchange(o.context_, 0);
     }
     return *this;
   }
@@ -27,14 +38,23 @@ class GlName {
   GLuint id() const { return id_; }
   explicit operator bool() const { return id_ != 0; }
   void reset() {
-    if (id_) Delete(id_);
+    if (id_) {
+      if (context_ == currentContextToken()) Delete(id_);
+      --gLiveGlNames;
+    }
     id_ = 0;
+    context_ = 0;
   }
-  // Forgets the name without deleting it (after context loss, say).
-  GLuint release() { return std::exchange(id_, 0); }
+  // Forgets the name without deleting it.
+  GLuint release() {
+    if (id_) --gLiveGlNames;
+    context_ = 0;
+    return std::exchange(id_, 0);
+  }
 
  private:
   GLuint id_ = 0;
+  std::uint64_t context_ = 0;
 };
 
 namespace detail {

@@ -8,7 +8,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "render/evaluator.hpp"
-#include "render/renderer.hpp"
+#include "render/renderer_core.hpp"
 #include "render/shader.hpp"
 #include "render/surface_geometry.hpp"
 
@@ -35,7 +35,7 @@ std::vector<int> sampleFrames(const Light& l) {
 
 }  // namespace
 
-Status Renderer::initLightMethods(const RendererDesc& desc) {
+Status RendererCore::initLightMethods(const RendererDesc& desc) {
   const Caps& caps = display_.caps();
   const size_t nS = scene_.surfaces.size(), nL = scene_.lights.size();
   frames_.clear();
@@ -113,7 +113,7 @@ Status Renderer::initLightMethods(const RendererDesc& desc) {
   return {};
 }
 
-void Renderer::placeLights(int frame) {
+void RendererCore::placeLights(int frame) {
   const size_t nL = scene_.lights.size();
   curved_lit_.assign(scene_.surfaces.size(), false);
   for (size_t s = 0; s < scene_.surfaces.size(); ++s) {
@@ -161,9 +161,9 @@ void Renderer::placeLights(int frame) {
   }
 }
 
-const std::vector<int>& Renderer::pixelLights(int surface) const { return pixel_lights_[surface]; }
+const std::vector<int>& RendererCore::pixelLights(int surface) const { return pixel_lights_[surface]; }
 
-int Renderer::lightsReaching(int surface) const {
+int RendererCore::lightsReaching(int surface) const {
   const size_t nL = scene_.lights.size();
   int n = 0;
   for (int l : map_lights_) n += placed_[surface * nL + l].lit && !placed_[surface * nL + l].per_pixel ? 1 : 0;
@@ -174,7 +174,7 @@ int Renderer::lightsReaching(int surface) const {
   return n + (spot ? (spots + lights_per_pass_ - 1) / lights_per_pass_ : 0);
 }
 
-Status Renderer::drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::vec3 scale) {
+Status RendererCore::drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::vec3 scale) {
   const size_t nL = scene_.lights.size();
   bool any = false;
   for (int l : pixelLights(surface)) any = any || placed_[surface * nL + l].lit;
@@ -198,7 +198,7 @@ Status Renderer::drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::
   return {};
 }
 
-void Renderer::ensureLightBuffer() {
+void RendererCore::ensureLightBuffer() {
   // Made on the first accumulate frame: 8 bytes a pixel other methods need not hold.
   if (light_buffer_tried_) return;
   light_buffer_tried_ = true;
@@ -225,13 +225,13 @@ void Renderer::ensureLightBuffer() {
   }
 }
 
-Status Renderer::ensureLightMaps() {
+Status RendererCore::ensureLightMaps() {
   if (maps_built_) return {};
   maps_built_ = true;
   return maps_->build(cache_);
 }
 
-Status Renderer::renderModulate(int frame) {
+Status RendererCore::renderModulate(int frame) {
   if (Status st = ensureLightMaps(); !st) return st;
   placeLights(frame);
   // Base pass at full albedo.
@@ -273,7 +273,7 @@ Status Renderer::renderModulate(int frame) {
   return {};
 }
 
-double Renderer::estimatePeakIrradiance(int surface, int frame) const {
+double RendererCore::estimatePeakIrradiance(int surface, int frame) const {
   // E peaks at or near a light's foot point; sample those (clamped into the
   // quad) and the quad's centre. An estimate: where it is low the clamp at
   // 1/k shows, which the accuracy tests measure.
@@ -306,7 +306,7 @@ double Renderer::estimatePeakIrradiance(int surface, int frame) const {
   return peak;
 }
 
-Status Renderer::renderAccumulate(int frame) {
+Status RendererCore::renderAccumulate(int frame) {
   if (Status st = ensureLightMaps(); !st) return st;
   ensureLightBuffer();
   placeLights(frame);
@@ -359,7 +359,7 @@ Status Renderer::renderAccumulate(int frame) {
   return {};
 }
 
-Status Renderer::drawAccumulatedLights(int frame) {
+Status RendererCore::drawAccumulatedLights(int frame) {
   // Footprints: each light's pass covers only the disc where it matters.
   const size_t nL = scene_.lights.size();
   clip_vertices_.clear();
@@ -402,7 +402,7 @@ Status Renderer::drawAccumulatedLights(int frame) {
   return {};
 }
 
-void Renderer::useConstantLight(glm::vec3 value) {
+void RendererCore::useConstantLight(glm::vec3 value) {
   // The light-map program with no map: floor only (white texture, colour 0).
   cache_.useProgram(lightmap_.program.id());
   cache_.bindTexture(0, white_.id());
@@ -412,7 +412,7 @@ void Renderer::useConstantLight(glm::vec3 value) {
   glUniform3fv(lightmap_.floor, 1, glm::value_ptr(value));
 }
 
-void Renderer::drawMapLights(int s, glm::vec3 scale, bool clip) {
+void RendererCore::drawMapLights(int s, glm::vec3 scale, bool clip) {
   // One pass per map light reaching surface s: texgen and c / D0 * scale.
   const size_t nL = scene_.lights.size();
   for (int l : map_lights_) {
@@ -438,7 +438,7 @@ void Renderer::drawMapLights(int s, glm::vec3 scale, bool clip) {
   }
 }
 
-int Renderer::appendClipRect(int surface, glm::dvec2 lo, glm::dvec2 hi) {
+int RendererCore::appendClipRect(int surface, glm::dvec2 lo, glm::dvec2 hi) {
   const Surface& s = scene_.surfaces[surface];
   // A mesh piece does not fill its rectangle: its passes draw its triangles.
   if (s.mesh) return -1;
@@ -447,7 +447,7 @@ int Renderer::appendClipRect(int surface, glm::dvec2 lo, glm::dvec2 hi) {
   return first;
 }
 
-void Renderer::uploadClipRects() {
+void RendererCore::uploadClipRects() {
   if (clip_vertices_.empty()) return;
   if (!clip_buffer_) clip_buffer_ = genBuffer();
   cache_.bindArrayBuffer(clip_buffer_.id());
@@ -461,12 +461,12 @@ void Renderer::uploadClipRects() {
   bindGeometry(vertices_.id());
 }
 
-void Renderer::drawClipRect(int first_vertex) {
+void RendererCore::drawClipRect(int first_vertex) {
   if (cache_.arrayBuffer() != clip_buffer_.id()) bindGeometry(clip_buffer_.id());
   cache_.drawArrays(GL_TRIANGLES, first_vertex, 6);
 }
 
-double Renderer::fittedExtent(int s, int l, const LightOnSurface& p, const LightMapCache::Entry& map) {
+double RendererCore::fittedExtent(int s, int l, const LightOnSurface& p, const LightMapCache::Entry& map) {
   FitMemo& m = fits_[std::uint64_t(s) * scene_.lights.size() + std::uint64_t(l)];
   if (m.needed_u != p.needed_u || m.mix.wc != p.mix.wc || m.mix.wl != p.mix.wl || m.mix.wq != p.mix.wq) {
     m.mix = p.mix;
@@ -476,7 +476,7 @@ double Renderer::fittedExtent(int s, int l, const LightOnSurface& p, const Light
   return map.u / m.a;
 }
 
-const LightMapCache::Entry* Renderer::mapFor(const LightOnSurface& p) {
+const LightMapCache::Entry* RendererCore::mapFor(const LightOnSurface& p) {
   const LightMapCache::Entry* map = maps_->lookup(p.mix);
   if (map) return map;
   // A mix the orbit samples missed: make its map now (once).
@@ -485,7 +485,7 @@ const LightMapCache::Entry* Renderer::mapFor(const LightOnSurface& p) {
   return maps_->lookup(p.mix);
 }
 
-Status Renderer::renderVertex(int frame) {
+Status RendererCore::renderVertex(int frame) {
   bindGeometry(tessellated_.id());
   Status st = drawLitPasses(Kind::vertex, vertex_lights_per_pass_, frame);
   bindGeometry(vertices_.id());

@@ -7,7 +7,7 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
-#include "render/renderer.hpp"
+#include "render/renderer_core.hpp"
 
 namespace lucent::render {
 
@@ -26,7 +26,7 @@ int plannerSlot(Method m) { return m == Method::multi ? 0 : m == Method::merged 
 
 }  // namespace
 
-std::uint64_t Renderer::mergeSignature(int s, const Plan& plan, const PlannedPass& pass, int frame) const {
+std::uint64_t RendererCore::mergeSignature(int s, const Plan& plan, const PlannedPass& pass, int frame) const {
   // Everything a merged texture depends on: a change in any re-merges it.
   std::uint64_t h = 1469598103934665603ull;
   const Surface& surface = scene_.surfaces[s];
@@ -48,7 +48,7 @@ std::uint64_t Renderer::mergeSignature(int s, const Plan& plan, const PlannedPas
   return h;
 }
 
-void Renderer::setPlannedLightUniforms(const SurfaceProgram& p, const Plan& plan, int first, int frame) {
+void RendererCore::setPlannedLightUniforms(const SurfaceProgram& p, const Plan& plan, int first, int frame) {
   for (int k = 0; k < p.light_count; ++k) {
     planned_lights_[k] = plan.lights[first + k].light;
     planned_weights_[k] = plan.lights[first + k].weight;
@@ -56,7 +56,7 @@ void Renderer::setPlannedLightUniforms(const SurfaceProgram& p, const Plan& plan
   setLightUniforms(p, planned_lights_.data(), frame, planned_weights_.data());
 }
 
-Status Renderer::ensureMergeScratch(int width, int height) {
+Status RendererCore::ensureMergeScratch(int width, int height) {
   MergeScratch& t = merge_scratch_;
   if (t.texture && t.width >= width && t.height >= height) return {};
   const int w = std::max(width, t.width), h = std::max(height, t.height);
@@ -82,7 +82,7 @@ Status Renderer::ensureMergeScratch(int width, int height) {
   return {};
 }
 
-Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, int frame) {
+Status RendererCore::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, int frame) {
   const SurfacePlan& sp = plan.surfaces[s];
   MergedTexture& m = merged_[s];
   const std::uint64_t sig = mergeSignature(s, plan, pass, frame);
@@ -176,7 +176,7 @@ Status Renderer::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, 
   return {};
 }
 
-Status Renderer::setupMultiPass(int s, const Plan& plan, const PlannedPass& pass, int frame,
+Status RendererCore::setupMultiPass(int s, const Plan& plan, const PlannedPass& pass, int frame,
                                bool with_ambient) {
   auto p = program(Kind::multi, pass.count);
   if (!p) return p.error();
@@ -206,7 +206,7 @@ Status Renderer::setupMultiPass(int s, const Plan& plan, const PlannedPass& pass
   return {};
 }
 
-Status Renderer::setupReferencePass(int s, const Plan& plan, const PlannedPass& pass, int frame,
+Status RendererCore::setupReferencePass(int s, const Plan& plan, const PlannedPass& pass, int frame,
                                     bool with_ambient) {
   auto p = program(Kind::reference, pass.count);
   if (!p) return p.error();
@@ -221,7 +221,7 @@ Status Renderer::setupReferencePass(int s, const Plan& plan, const PlannedPass& 
   return {};
 }
 
-Status Renderer::renderPlanned(Method method, int frame) {
+Status RendererCore::renderPlanned(Method method, int frame) {
   std::optional<Planner>& planner = planners_[plannerSlot(method)];
   if (!planner) {
     PlanDesc d;

@@ -1,4 +1,4 @@
-#include "render/renderer.hpp"
+#include "render/renderer_core.hpp"
 
 #include <algorithm>
 #include <array>
@@ -25,38 +25,38 @@ constexpr int kMaxLightsPerPass = 32;
 
 }  // namespace
 
-Renderer::Renderer(Display& display, const Scene& scene, RenderTarget target)
-    : display_(display), scene_(scene), target_(std::move(target)) {}
+RendererCore::RendererCore(Display& display, const Scene& scene, RenderTarget target)
+    : display_(display), context_(currentContextToken()), scene_(scene), target_(std::move(target)) {}
 
 namespace {
 // The renderer whose state cache matches the GL state of this thread's
 // context. Another renderer (or context) in between makes it stale.
-thread_local const Renderer* tCacheOwner = nullptr;
+thread_local const RendererCore* tCacheOwner = nullptr;
 }  // namespace
 
-Renderer::~Renderer() {
+RendererCore::~RendererCore() {
   if (tCacheOwner == this) tCacheOwner = nullptr;
 }
 
-void Renderer::syncState() {
+void RendererCore::syncState() {
   if (tCacheOwner == this) return;
   cache_.reset();
   cache_.setFrameTarget(target_.framebuffer());
   tCacheOwner = this;
 }
 
-Result<std::unique_ptr<Renderer>> Renderer::create(Display& display, const Scene& scene,
+Result<std::unique_ptr<RendererCore>> RendererCore::create(Display& display, const Scene& scene,
                                                    const RendererDesc& desc) {
   const int w = desc.width > 0 ? desc.width : 800;
   const int h = desc.height > 0 ? desc.height : 480;
   auto target = RenderTarget::create(display, w, h);
   if (!target) return target.error();
-  std::unique_ptr<Renderer> r(new Renderer(display, scene, std::move(target.value())));
+  std::unique_ptr<RendererCore> r(new RendererCore(display, scene, std::move(target.value())));
   if (Status s = r->init(desc); !s) return s.error();
-  return Result<std::unique_ptr<Renderer>>(std::move(r));
+  return Result<std::unique_ptr<RendererCore>>(std::move(r));
 }
 
-int Renderer::fetchesPerFragment(const std::string& fragment, int light_count,
+int RendererCore::fetchesPerFragment(const std::string& fragment, int light_count,
                                  const std::string& defines) const {
   // texture2D calls each shader variant makes per fragment (see the shaders).
   if (fragment == "count.frag.glsl") return 0;
@@ -68,7 +68,7 @@ int Renderer::fetchesPerFragment(const std::string& fragment, int light_count,
   return 1;  // unlit, vertex, lightmap
 }
 
-Result<Renderer::SurfaceProgram> Renderer::makeProgram(const char* vertex, const char* fragment,
+Result<RendererCore::SurfaceProgram> RendererCore::makeProgram(const char* vertex, const char* fragment,
                                                        int light_count,
                                                        const std::string& extra_defines) {
   std::string defines;
@@ -111,7 +111,7 @@ Result<Renderer::SurfaceProgram> Renderer::makeProgram(const char* vertex, const
   return p;
 }
 
-Status Renderer::init(const RendererDesc& desc) {
+Status RendererCore::init(const RendererDesc& desc) {
   desc_ = desc;
   const Caps& caps = display_.caps();
   highp_ = caps.fragment_highp;
@@ -246,7 +246,7 @@ void appendSurfaceVertices(std::vector<float>& out, const Surface& s) {
     appendVertex(out, mv.position, mv.normal, mv.uv, glm::vec2(paramsOf(s.quad, qp, glm::dvec3(mv.position))));
 }
 
-void Renderer::bindGeometry(GLuint buffer) {
+void RendererCore::bindGeometry(GLuint buffer) {
   cache_.bindArrayBuffer(buffer);
   glEnableVertexAttribArray(kAttribPosition);
   glEnableVertexAttribArray(kAttribNormal);
@@ -261,7 +261,7 @@ void Renderer::bindGeometry(GLuint buffer) {
                         reinterpret_cast<const void*>(8 * sizeof(float)));
 }
 
-void Renderer::beginFrame() {
+void RendererCore::beginFrame() {
   syncState();
   cache_.resetCounters();
   cache_.clearRecording();
@@ -276,7 +276,7 @@ void Renderer::beginFrame() {
   fallback_passes_ = 0;
 }
 
-void Renderer::bindMaterial(const SurfaceProgram& p, int material) {
+void RendererCore::bindMaterial(const SurfaceProgram& p, int material) {
   const Material& m = scene_.materials[material];
   const GLuint tex = material_textures_[material] ? material_textures_[material].id() : white_.id();
   cache_.bindTexture(0, tex);
@@ -286,7 +286,7 @@ void Renderer::bindMaterial(const SurfaceProgram& p, int material) {
     glUniform3f(p.base_color, float(m.base_color.r), float(m.base_color.g), float(m.base_color.b));
 }
 
-void Renderer::drawSurface(int surface) {
+void RendererCore::drawSurface(int surface) {
   const GLuint bound = cache_.arrayBuffer();
   if (bound == tessellated_.id() && tessellated_) {
     cache_.drawArrays(GL_TRIANGLES, tess_first_[surface], tess_count_[surface]);
@@ -297,12 +297,12 @@ void Renderer::drawSurface(int surface) {
   cache_.drawArrays(GL_TRIANGLES, surface_first_[surface], surface_count_[surface]);
 }
 
-void Renderer::drawQuad(int surface) {
+void RendererCore::drawQuad(int surface) {
   if (cache_.arrayBuffer() != quads_.id()) bindGeometry(quads_.id());
   cache_.drawArrays(GL_TRIANGLES, surface * 6, 6);
 }
 
-void Renderer::drawSurfaces(const SurfaceProgram& p) {
+void RendererCore::drawSurfaces(const SurfaceProgram& p) {
   cache_.useProgram(p.program.id());
   const glm::mat4 vp(camera_.view_proj);
   glUniformMatrix4fv(p.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
@@ -318,7 +318,7 @@ void Renderer::drawSurfaces(const SurfaceProgram& p) {
   }
 }
 
-Result<const Renderer::SurfaceProgram*> Renderer::program(Kind kind, int light_count) {
+Result<const RendererCore::SurfaceProgram*> RendererCore::program(Kind kind, int light_count) {
   const auto key = std::make_pair(kind, light_count);
   if (auto it = programs_.find(key); it != programs_.end()) return &it->second;
   Result<SurfaceProgram> p = [&] {
@@ -359,7 +359,7 @@ Result<const Renderer::SurfaceProgram*> Renderer::program(Kind kind, int light_c
   return &programs_.emplace(key, std::move(p.value())).first->second;
 }
 
-void Renderer::setLightUniforms(const SurfaceProgram& p, const int* lights, int frame,
+void RendererCore::setLightUniforms(const SurfaceProgram& p, const int* lights, int frame,
                                 const float* weights) {
   for (int k = 0; k < p.light_count; ++k) {
     const Light& l = scene_.lights[lights[k]];
@@ -385,7 +385,7 @@ void Renderer::setLightUniforms(const SurfaceProgram& p, const int* lights, int 
   glUniform4fv(p.light_dir, p.light_count, light_dir_.data());
 }
 
-Status Renderer::drawLitPasses(Kind kind, int per_pass, int frame) {
+Status RendererCore::drawLitPasses(Kind kind, int per_pass, int frame) {
   // Pass 0 writes ambient plus its lights; later passes add theirs on the
   // same fragments (one 8-bit rounding per extra pass).
   const int n = static_cast<int>(scene_.lights.size());
@@ -408,7 +408,7 @@ Status Renderer::drawLitPasses(Kind kind, int per_pass, int frame) {
   return {};
 }
 
-Status Renderer::render(Method method, int frame) {
+Status RendererCore::render(Method method, int frame) {
   beginFrame();
   Status st;
   switch (method) {
@@ -444,12 +444,12 @@ Status Renderer::render(Method method, int frame) {
   return {};
 }
 
-Image Renderer::readback() {
+Image RendererCore::readback() {
   syncState();
   return target_.readback(cache_);
 }
 
-std::uint64_t Renderer::countFragments(std::vector<std::uint8_t>* covered) {
+std::uint64_t RendererCore::countFragments(std::vector<std::uint8_t>* covered) {
   // Each draw adds one level per fragment; read back before any pixel could
   // pass 255 (a quad covers a pixel at most once per draw).
   constexpr size_t kDrawsPerReadback = 250;
@@ -499,5 +499,76 @@ std::uint64_t Renderer::countFragments(std::vector<std::uint8_t>* covered) {
   cache_.setCounters(saved);  // counting is not part of the frame
   return total;
 }
+
+}  // namespace lucent::render
+
+namespace lucent::render {
+
+// The public handle: a RendererCore and what rebuilding one needs.
+
+Renderer::Renderer(Display& display, const Scene& scene, const RendererDesc& desc, std::unique_ptr<RendererCore> core)
+    : display_(display), scene_(scene), desc_(desc), core_(std::move(core)) {}
+
+Result<std::unique_ptr<Renderer>> Renderer::create(Display& display, const Scene& scene, const RendererDesc& desc) {
+  auto core = RendererCore::create(display, scene, desc);
+  if (!core) return core.error();
+  return std::unique_ptr<Renderer>(new Renderer(display, scene, desc, std::move(core.value())));
+}
+
+Renderer::~Renderer() {
+  // Its names are deleted only while their context is current: make it so
+  // when another display's context is (a lost one's are dropped regardless).
+  if (core_ && currentContextToken() != core_->context()) (void)display_.makeCurrent();
+}
+
+Status Renderer::render(Method method, int frame) {
+  if (!lost_) {
+    if (currentContextToken() != core_->context()) (void)display_.makeCurrent();
+    if (currentContextToken() != core_->context()) {
+      lost_ = true;
+    } else if (const ContextReset r = display_.resetStatus(); r != ContextReset::none) {
+      lost_ = true;
+      last_reset_ = r;
+    }
+  }
+  if (lost_) {
+    const std::string why = last_reset_ != ContextReset::none
+                                ? std::string("the GL context was reset (") + contextResetName(last_reset_) + ")"
+                                : std::string("the GL context this renderer was built on is gone");
+    return platformError(why + "; recreate the context (Display::recreateContext) and call Renderer::rebuild()");
+  }
+  return core_->render(method, frame);
+}
+
+Status Renderer::rebuild() {
+  auto core = RendererCore::create(display_, scene_, desc_);
+  if (!core) return core.error();
+  core_ = std::move(core.value());  // the old core's names belong to the lost context: dropped
+  lost_ = false;
+  last_reset_ = ContextReset::none;
+  ++rebuilds_;
+  return {};
+}
+
+Image Renderer::readback() { return core_->readback(); }
+std::uint64_t Renderer::countFragments(std::vector<std::uint8_t>* covered) { return core_->countFragments(covered); }
+std::uint64_t Renderer::texelFetches() const { return core_->texelFetches(); }
+const DrawCounters& Renderer::frameCounters() const { return core_->frameCounters(); }
+std::uint64_t Renderer::fallbackPasses() const { return core_->fallbackPasses(); }
+std::size_t Renderer::textureBytes() const { return core_->textureBytes(); }
+std::size_t Renderer::lightMapBytes() const { return core_->lightMapBytes(); }
+const LightMapCache* Renderer::lightMaps() const { return core_->lightMaps(); }
+bool Renderer::usesLightBuffer() const { return core_->usesLightBuffer(); }
+const RenderTarget& Renderer::target() const { return core_->target(); }
+std::size_t Renderer::targetBytes() const { return core_->targetBytes(); }
+const CameraMatrices& Renderer::camera() const { return core_->camera(); }
+const Plan* Renderer::lastPlan() const { return core_->lastPlan(); }
+int Renderer::mergesLastFrame() const { return core_->mergesLastFrame(); }
+std::size_t Renderer::mergedBytes() const { return core_->mergedBytes(); }
+bool Renderer::mergedHalfFloat() const { return core_->mergedHalfFloat(); }
+bool Renderer::referenceHighp() const { return core_->referenceHighp(); }
+int Renderer::lightsPerReferencePass() const { return core_->lightsPerReferencePass(); }
+StateCache& Renderer::cache() { return core_->cache(); }
+const std::vector<std::string>& Renderer::warnings() const { return core_->warnings(); }
 
 }  // namespace lucent::render

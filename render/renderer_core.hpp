@@ -1,0 +1,258 @@
+#pragma once
+// The renderer's state and methods, all built on one GL context from the
+// CPU-side scene and descriptor. Internal: the public Renderer (renderer.hpp)
+// holds one and builds a fresh one on rebuild(), so nothing is left behind.
+#include <array>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "render/renderer.hpp"
+
+#include "platform/display.hpp"
+#include "platform/result.hpp"
+#include "render/camera.hpp"
+#include "render/gl_object.hpp"
+#include "render/light_map.hpp"
+#include "render/method.hpp"
+#include "render/planner.hpp"
+#include "render/render_target.hpp"
+#include "render/scene.hpp"
+#include "render/state_cache.hpp"
+#include "render/texgen.hpp"
+
+namespace lucent::render {
+
+class RendererCore {
+ public:
+  // `scene` is kept by reference and must outlive the renderer; edits to it
+  // between frames (light colours, positions) are seen by the next frame.
+  static Result<std::unique_ptr<RendererCore>> create(Display& display, const Scene& scene,
+                                                      const RendererDesc& desc = {});
+  ~RendererCore();
+  RendererCore(const RendererCore&) = delete;
+  RendererCore& operator=(const RendererCore&) = delete;
+  // The context token it was built under (platform/gl_context.hpp).
+  std::uint64_t context() const { return context_; }
+
+  // Renders frame `frame` (orbiting lights move with it) with `method`.
+  Status render(Method method, int frame);
+  // The last frame, top row first.
+  Image readback();
+  // Fragments rasterized by the last frame's draws, counted by replaying them
+  // with additive one-level writes. Overwrites the target's contents.
+  std::uint64_t countFragments(std::vector<std::uint8_t>* covered = nullptr);
+  // Texture lookups of the frame countFragments last counted: each draw's
+  // fragments times its program's texture2D calls per fragment.
+  std::uint64_t texelFetches() const { return texel_fetches_; }
+
+  const DrawCounters& frameCounters() const { return cache_.counters(); }
+  // Passes of the last frame that a light-map method drew per pixel instead
+  // (spot lights until projective spots exist).
+  std::uint64_t fallbackPasses() const { return fallback_passes_; }
+  std::size_t textureBytes() const { return texture_bytes_; }
+  std::size_t lightMapBytes() const { return maps_ ? maps_->bytes() : 0; }
+  const LightMapCache* lightMaps() const { return maps_ ? &*maps_ : nullptr; }
+  // Whether accumulate summed in a half-float light buffer (else 8-bit +
+  // headroom); known after the first accumulate frame.
+  bool usesLightBuffer() const { return static_cast<bool>(light_fbo_); }
+  const RenderTarget& target() const { return target_; }
+  // Frame target plus accumulate's half-float light buffer, when made.
+  std::size_t targetBytes() const {
+    return target_.bytes() + (light_fbo_ ? std::size_t(target_.width()) * target_.height() * 8 : 0);
+  }
+  const CameraMatrices& camera() const { return camera_; }
+  // The plan of the last multi, merged or auto frame (null before one).
+  const Plan* lastPlan() const { return last_plan_; }
+  // Surfaces merged (drawn into their textures) in the last frame.
+  int mergesLastFrame() const { return merges_; }
+  // Resident merged textures and whether they are half-float.
+  std::size_t mergedBytes() const { return merged_bytes_; }
+  bool mergedHalfFloat() const { return merged_half_; }
+  // Whether `reference` runs in fragment highp (false: mediump, lower accuracy).
+  bool referenceHighp() const { return highp_; }
+  int lightsPerReferencePass() const { return lights_per_pass_; }
+  StateCache& cache() { return cache_; }
+  // What create() changed to fit the device (a texture downscaled past
+  // MAX_TEXTURE_SIZE), one line each, for the app to report.
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+ private:
+  struct SurfaceProgram {
+    ProgramObject program;
+    GLint view_proj = -1, ambient = -1, base_color = -1, texture = -1, texture_size = -1;
+    GLint light_position = -1, light_color = -1, light_atten = -1, light_dir = -1;
+    GLint floor = -1, scale = -1;                      // LIGHT_PASS
+    GLint texgen_s = -1, texgen_t = -1, map = -1, color = -1;  // light maps
+    GLint albedo_scale = -1;
+    GLint texgen = -1, colors = -1, uv_scale = -1;  // multi, merge
+    GLint light_texture = -1, headroom = -1, ab_map = -1;        // merged draw
+    GLint border = -1, edge_u = -1, edge_v = -1, out_scale = -1;  // merge
+    int light_count = 0;
+  };
+  // Programs by variant, compiled on first use and kept (a scene with
+  // thousands of lights must not compile a reference pass per 32 of them to
+  // render auto).
+  enum class Kind { reference, reference_mediump, spot_pass, vertex, multi, merge_irradiance, merge_albedo, merged_draw,
+                    merged_baked };
+
+  RendererCore(Display& display, const Scene& scene, RenderTarget target);
+  Status init(const RendererDesc& desc);
+  Result<SurfaceProgram> makeProgram(const char* vertex, const char* fragment, int light_count,
+                                     const std::string& extra_defines = "");
+  // Re-syncs the state cache with GL when another renderer used the context.
+  void syncState();
+  void beginFrame();
+  void bindGeometry(GLuint buffer);
+  void drawSurfaces(const SurfaceProgram& p);
+  // The surface's triangles (from the tessellated buffer when it is bound).
+  void drawSurface(int surface);
+  // The surface's whole quad (a mesh piece's bounding rectangle): merges.
+  void drawQuad(int surface);
+  void bindMaterial(const SurfaceProgram& p, int material);
+  Result<const SurfaceProgram*> program(Kind kind, int light_count);
+  // Uploads p.light_count lights, lights[0..), at `frame`, colours times
+  // weights[k] when given.
+  void setLightUniforms(const SurfaceProgram& p, const int* lights, int frame,
+                        const float* weights = nullptr);
+  // Every surface with all lights, `per_pass` a pass, ambient on the first.
+  Status drawLitPasses(Kind kind, int per_pass, int frame);
+
+  // Light-map methods (light_passes.cpp).
+  Status initLightMethods(const RendererDesc& desc);
+  Status ensureLightMaps();
+  void ensureLightBuffer();
+  void placeLights(int frame);
+  int lightsReaching(int surface) const;  // map lights + 1 for any spot pass
+  // Lights a surface takes per pixel this frame: spots, point lights too
+  // bright for an 8-bit map, or all on a curved piece.
+  const std::vector<int>& pixelLights(int surface) const;
+  std::vector<char> curved_lit_;  // per surface: a light reaches a curved piece
+  std::vector<std::vector<int>> pixel_lights_;  // per surface, this frame (see placeLights)
+  Status renderModulate(int frame);
+  Status renderAccumulate(int frame);
+  Status drawAccumulatedLights(int frame);
+  const LightMapCache::Entry* mapFor(const LightOnSurface& placed);
+  // U / a for a light on a surface (see latticeFit), remembered per pair
+  // while its mix and extent stay the same (static lights, level orbits).
+  double fittedExtent(int surface, int light, const LightOnSurface& placed, const LightMapCache::Entry& map);
+  struct FitMemo {
+    Mix mix;
+    double needed_u = -1, a = 1;
+  };
+  std::unordered_map<std::uint64_t, FitMemo> fits_;
+  void useConstantLight(glm::vec3 value);
+  // clip: footprint-clipped (accumulate), else the whole surface (modulate).
+  void drawMapLights(int surface, glm::vec3 scale, bool clip);
+  Status renderVertex(int frame);
+  Status drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::vec3 scale);
+  // Footprint clipping: the rectangle [lo, hi] of surface s's (a, b) as two
+  // triangles appended to this frame's clip buffer; returns its first vertex.
+  int appendClipRect(int surface, glm::dvec2 lo, glm::dvec2 hi);
+  void uploadClipRects();
+  void drawClipRect(int first_vertex);
+
+  // multi, merged and auto (planned_passes.cpp).
+  Status renderPlanned(Method method, int frame);
+  // setLightUniforms for p.light_count planned lights from plan.lights[first].
+  void setPlannedLightUniforms(const SurfaceProgram& p, const Plan& plan, int first, int frame);
+  Status mergeSurface(int surface, const Plan& plan, const PlannedPass& pass, int frame);
+  // Sets up a multi pass (program, maps, texgen, colours) for surface s.
+  Status setupReferencePass(int s, const Plan& plan, const PlannedPass& pass, int frame, bool with_ambient);
+  Status setupMultiPass(int surface, const Plan& plan, const PlannedPass& pass, int frame,
+                       bool with_ambient);
+  std::uint64_t mergeSignature(int surface, const Plan& plan, const PlannedPass& pass, int frame) const;
+  double estimatePeakIrradiance(int surface, int frame) const;
+
+  Display& display_;
+  std::uint64_t context_ = 0;
+  const Scene& scene_;
+  std::vector<std::string> warnings_;
+  RenderTarget target_;
+  StateCache cache_;
+  CameraMatrices camera_;
+  bool highp_ = false;
+  int lights_per_pass_ = 1;
+  Buffer vertices_;  // every surface's triangles: position, normal, uv, (a, b)
+  std::vector<int> surface_first_, surface_count_;  // vertices per surface
+  Buffer quads_;     // every surface's quad, 6 vertices each
+  std::vector<int> draw_order_;  // surfaces sorted by material (fewer binds)
+  std::vector<Texture> material_textures_;
+  std::vector<glm::vec2> material_texture_sizes_;
+  Texture white_;
+  std::size_t texture_bytes_ = 0;
+  SurfaceProgram unlit_;
+  SurfaceProgram count_;
+  std::map<std::pair<Kind, int>, SurfaceProgram> programs_;
+  std::vector<int> all_lights_;            // 0..n-1
+  int vertex_lights_per_pass_ = 1;
+  // Light-map methods.
+  RendererDesc desc_;
+  std::optional<LightMapCache> maps_;
+  bool maps_built_ = false;
+  std::vector<SurfaceFrame> frames_;
+  std::vector<std::pair<glm::dvec3, double>> bounds_;  // per surface: boundingSphere
+  std::vector<LightOnSurface> placed_;     // surfaces x lights, this frame
+  double eps_ = kNegligible;               // per-light cut-off level
+  std::vector<double> reach_;              // influence radius per light
+  std::vector<float> headroom_;            // accumulate's k per surface, this frame
+  std::vector<int> spot_lights_;
+  std::vector<int> map_lights_;            // point lights
+  SurfaceProgram lightmap_;
+  SurfaceProgram albedo_scaled_;
+  SurfaceProgram resolve_;
+  GLint resolve_light_ = -1, resolve_inv_size_ = -1;
+  Texture light_texture_;
+  Framebuffer light_fbo_;
+  bool light_buffer_tried_ = false;
+  Buffer tessellated_;
+  std::vector<int> tess_first_, tess_count_;
+  std::uint64_t fallback_passes_ = 0;
+  // Footprint-clipped rectangles of this frame (stream buffer, grown only).
+  std::vector<float> clip_vertices_;
+  Buffer clip_buffer_;
+  std::size_t clip_capacity_ = 0;  // floats
+  std::vector<int> clip_first_;    // per planned pass, or per (surface, light)
+  std::vector<int> folded_;        // per surface: the pass drawn as its base, or -1
+  // The planner per planned method (multi, merged, auto) and merged textures.
+  std::array<std::optional<Planner>, 3> planners_;
+  const Plan* last_plan_ = nullptr;
+  struct MergedTexture {
+    Texture texture;
+    Framebuffer fbo;  // RGBA16F only: rendered in place (see mergeSurface)
+    int width = 0, height = 0;
+    std::uint64_t signature = 0;
+    bool valid = false;
+    bool albedo = false;  // holds albedo x E (RGBA8), else E
+    bool half = false;    // RGBA16F, else RGBA8 over kMergedHeadroom8
+    std::size_t bytes = 0;
+    float headroom_8 = RendererDesc::kMergedHeadroom8;  // from the plan's merged_peak
+    float headroom() const { return half ? 1.f : headroom_8; }
+  };
+  std::uint64_t texel_fetches_ = 0;
+  int fetchesPerFragment(const std::string& fragment, int light_count, const std::string& defines) const;
+  std::vector<MergedTexture> merged_;
+  // 8-bit merges render here and are copied into their surface's texture.
+  struct MergeScratch {
+    Texture texture;
+    Framebuffer fbo;
+    int width = 0, height = 0;
+    std::size_t bytes = 0;
+  } merge_scratch_;
+  Status ensureMergeScratch(int width, int height);
+  std::size_t merged_bytes_ = 0;
+  bool merged_half_ = false;
+  int merges_ = 0;
+  std::array<int, 32> planned_lights_{};  // a pass's lights and fade weights
+  std::array<float, 32> planned_weights_{};
+  std::array<float, 8 * kMaxMultiLights> multi_texgen_{};
+  std::array<float, 3 * kMaxMultiLights> multi_colors_{};
+  // Per-frame light uniforms, sized once.
+  std::vector<float> light_position_, light_color_, light_atten_, light_dir_;
+};
+
+}  // namespace lucent::render
