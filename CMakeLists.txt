@@ -50,6 +50,7 @@ add_library(lucent STATIC
   platform/display.cpp
   platform/egl_surfaceless.cpp
   platform/gl_context.cpp
+  platform/gl_alloc.cpp
   platform/gl_debug.cpp
   platform/gl_ext.cpp
   render/camera.cpp

@@ -6,6 +6,7 @@
 
 #include <glm/gtc/packing.hpp>
 
+#include "platform/gl_alloc.hpp"
 #include "render/image.hpp"
 
 namespace lucent::render {
@@ -90,8 +91,20 @@ Status LightMapCache::build(StateCache& cache) {
         bytes_ += l8.size();
       }
       glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-      if (GLenum err = glGetError(); err != GL_NO_ERROR)
-        return platformError("GL error " + std::to_string(err) + " creating a light map");
+      if (GLenum err = allocationError(GlAlloc::light_map); err != GL_NO_ERROR) {
+        // Out of memory: every map again at half the size (a coarser
+        // falloff, still within a few levels at 32), down to 16 texels.
+        entries_.clear();
+        std::fill(entry_of_.begin(), entry_of_.end(), -1);
+        bytes_ = 0;
+        if (err != GL_OUT_OF_MEMORY || desc_.size <= kMinSize)
+          return platformError(glErrorString(err) + " creating a " + std::to_string(n) + "x" +
+                               std::to_string(n) + " light map");
+        notes_.push_back("light maps: GL_OUT_OF_MEMORY at " + std::to_string(n) + "x" + std::to_string(n) +
+                         "; made at " + std::to_string(n / 2) + "x" + std::to_string(n / 2) + " instead");
+        desc_.size = n / 2;
+        return build(cache);
+      }
       entry_of_[index] = static_cast<int>(entries_.size());
       entries_.push_back(std::move(e));
     }

@@ -5,6 +5,7 @@
 // needs, capped at max_u.
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -65,6 +66,9 @@ class LightMapCache {
   MapFormat format() const { return desc_.format; }  // l8 or f16 once created
   bool halfFloatAvailable() const { return f16_available_; }
   const LightMapDesc& desc() const { return desc_; }
+  // What build() changed to fit (smaller maps after GL_OUT_OF_MEMORY).
+  const std::vector<std::string>& notes() const { return notes_; }
+  static constexpr int kMinSize = 16;
 
  private:
   LightMapDesc desc_;
@@ -73,6 +77,7 @@ class LightMapCache {
   std::vector<int> entry_of_;        // dense lattice index -> entries_ or -1
   std::vector<Entry> entries_;
   std::size_t bytes_ = 0;
+  std::vector<std::string> notes_;
 };
 
 }  // namespace lucent::render

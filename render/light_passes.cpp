@@ -7,6 +7,7 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "platform/gl_alloc.hpp"
 #include "render/evaluator.hpp"
 #include "render/renderer_core.hpp"
 #include "render/shader.hpp"
@@ -147,13 +148,21 @@ void RendererCore::placeLights(int frame) {
       continue;
     }
     out = spot_lights_;
+    // No map for a light (the maps ran out of GPU memory): per pixel.
+    for (int l : map_lights_) {
+      LightOnSurface& p = placed_[s * nL + l];
+      if (p.lit && maps_built_ && !mapFor(p)) {
+        out.push_back(l);
+        p.per_pixel = true;
+      }
+    }
     if (!l8) continue;
     const Material& m = scene_.materials[scene_.surfaces[s].material];
     const double albedo = std::max({m.base_color.r, m.base_color.g, m.base_color.b});
     for (int l : map_lights_) {
       LightOnSurface& p = placed_[s * nL + l];
       const double b = std::max({p.brightness.r, p.brightness.g, p.brightness.b});
-      if (p.lit && b * albedo > kL8MaxBrightness) {
+      if (p.lit && !p.per_pixel && b * albedo > kL8MaxBrightness) {
         out.push_back(l);
         p.per_pixel = true;  // no map pass: drawSpotFallback draws it
       }
@@ -216,7 +225,10 @@ void RendererCore::ensureLightBuffer() {
                               target_.depthRenderbuffer());
     const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
     cache_.bindFramebuffer(target_.framebuffer());
-    if (glGetError() != GL_NO_ERROR || !complete) {
+    if (const GLenum e = allocationError(GlAlloc::light_buffer); e != GL_NO_ERROR || !complete) {
+      warnings_.push_back("accumulate: no half-float light buffer (" +
+                          (e != GL_NO_ERROR ? glErrorString(e) : std::string("incomplete")) +
+                          "); summing in the 8-bit framebuffer with headroom");
       light_fbo_.reset();
       light_texture_.reset();
     } else {
@@ -228,7 +240,21 @@ void RendererCore::ensureLightBuffer() {
 Status RendererCore::ensureLightMaps() {
   if (maps_built_) return {};
   maps_built_ = true;
-  return maps_->build(cache_);
+  buildLightMaps();
+  return {};
+}
+
+bool RendererCore::buildLightMaps() {
+  // Out of GPU memory even at the smallest size: the lights the maps would
+  // draw go per pixel (placeLights, and the planner without maps).
+  const Status st = maps_->build(cache_);
+  for (size_t i = map_notes_; i < maps_->notes().size(); ++i) warnings_.push_back(maps_->notes()[i]);
+  map_notes_ = maps_->notes().size();
+  if (!st && !maps_failed_) {
+    maps_failed_ = true;
+    warnings_.push_back(st.error().message + "; the lights it was for are drawn per pixel");
+  }
+  return st.ok();
 }
 
 Status RendererCore::renderModulate(int frame) {
@@ -477,11 +503,12 @@ double RendererCore::fittedExtent(int s, int l, const LightOnSurface& p, const L
 }
 
 const LightMapCache::Entry* RendererCore::mapFor(const LightOnSurface& p) {
+  if (maps_failed_) return nullptr;
   const LightMapCache::Entry* map = maps_->lookup(p.mix);
   if (map) return map;
   // A mix the orbit samples missed: make its map now (once).
   maps_->require(p.mix, p.needed_u);
-  if (!maps_->build(cache_)) return nullptr;
+  if (!buildLightMaps()) return nullptr;
   return maps_->lookup(p.mix);
 }
 

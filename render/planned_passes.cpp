@@ -7,6 +7,7 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "platform/gl_alloc.hpp"
 #include "render/renderer_core.hpp"
 
 namespace lucent::render {
@@ -71,10 +72,11 @@ Status RendererCore::ensureMergeScratch(int width, int height) {
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, t.texture.id(), 0);
   const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
   cache_.bindFramebuffer(target_.framebuffer());
-  if (GLenum e = glGetError(); e != GL_NO_ERROR || !complete) {
+  if (GLenum e = allocationError(GlAlloc::merged); e != GL_NO_ERROR || !complete) {
     t = {};
+    merge_alloc_failed_ = true;
     return platformError("cannot make a " + std::to_string(w) + "x" + std::to_string(h) +
-                         " merge target (GL error 0x" + std::to_string(e) + ")");
+                         " merge target (" + glErrorString(e) + ")");
   }
   t.width = w, t.height = h;
   t.bytes = std::size_t(w) * h * 4;
@@ -113,12 +115,12 @@ Status RendererCore::mergeSurface(int s, const Plan& plan, const PlannedPass& pa
       glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m.texture.id(), 0);
     }
     const bool complete = !half || glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
-    if (GLenum e = glGetError(); e != GL_NO_ERROR || !complete) {
+    if (GLenum e = allocationError(GlAlloc::merged); e != GL_NO_ERROR || !complete) {
       cache_.bindFramebuffer(target_.framebuffer());
       m = {};
+      merge_alloc_failed_ = true;
       return platformError(std::string("cannot make a ") + std::to_string(sp.merged_width) + "x" +
-                           std::to_string(sp.merged_height) + " merged texture (GL error 0x" +
-                           std::to_string(e) + ")");
+                           std::to_string(sp.merged_height) + " merged texture (" + glErrorString(e) + ")");
     }
     m.bytes = std::size_t(m.width) * m.height * (half ? 8 : 4);
     merged_bytes_ += m.bytes;
@@ -238,21 +240,36 @@ Status RendererCore::renderPlanned(Method method, int frame) {
     d.error_target = desc_.error_target;
     d.lattice_steps = maps_->desc().lattice_steps;
     d.l8_maps = maps_->format() == MapFormat::l8;
+    d.maps = !maps_failed_;
     planner.emplace(scene_, d);
   }
   const Plan& plan = planner->update(frame);
   last_plan_ = &plan;
   // Light maps only once a multi pass needs them (merged-only frames don't).
-  if (std::any_of(plan.passes.begin(), plan.passes.end(), [](const PlannedPass& p) { return p.method == Method::multi; }))
+  if (std::any_of(plan.passes.begin(), plan.passes.end(), [](const PlannedPass& p) { return p.method == Method::multi; })) {
     if (Status st = ensureLightMaps(); !st) return st;
+    if (maps_failed_ && planner->desc().maps) {
+      // No maps after all (out of GPU memory): plan again without them.
+      planner.reset();
+      return renderPlanned(method, frame);
+    }
+  }
   const size_t nS = scene_.surfaces.size();
 
   // Merges first (they switch framebuffers), then this frame's clip rects.
   merges_ = 0;
   for (size_t s = 0; s < nS; ++s) {
     const SurfacePlan& sp = plan.surfaces[s];
-    if (sp.method == Method::merged)
-      if (Status st = mergeSurface(int(s), plan, plan.passes[sp.first_pass], frame); !st) return st;
+    if (sp.method != Method::merged) continue;
+    merge_alloc_failed_ = false;
+    if (Status st = mergeSurface(int(s), plan, plan.passes[sp.first_pass], frame); !st) {
+      if (!merge_alloc_failed_) return st;
+      // Out of GPU memory for its texture: this surface is not merged again
+      // (multi or per pixel instead), and the frame is planned anew.
+      warnings_.push_back("surface " + std::to_string(s) + ": " + st.error().message + "; drawn unmerged");
+      planner->forbidMerge(int(s));
+      return renderPlanned(method, frame);
+    }
   }
   if (merges_ == 0 && merge_scratch_.texture) {
     // Static merges are done: give the shared target back until one re-merges.

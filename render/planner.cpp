@@ -358,7 +358,7 @@ void Planner::planSurface(int s) {
     cand.peak = peak;
     cand.ab = ab;
     cand.h = h;
-    cand.pixel = is_spot_[l];
+    cand.pixel = is_spot_[l] || !desc_.maps;
     if (desc_.l8_maps && !cand.pixel) {
       const double brightness = c / std::max(k.x + (k.y + k.z * h) * h, 1e-12);
       cand.pixel = brightness * surface_albedo > kL8MaxBrightness;

@@ -52,6 +52,8 @@ struct PlanDesc {
   // surface (b = c / att(h), times its albedo) shows their 1/255 steps, so
   // it is lit per pixel (reference passes) instead.
   bool l8_maps = false;
+  // No light maps at all (they could not be made): every light per pixel.
+  bool maps = true;
 };
 
 // b * albedo past which an 8-bit map's steps (b / 255 in irradiance, half a
@@ -144,6 +146,8 @@ class Planner {
     return std::size_t(sp.merged_width) * sp.merged_height * (sp.merged_albedo ? 4 : desc_.merged_texel_bytes);
   }
   const PlanDesc& desc() const { return desc_; }
+  // Never merges surface s again (its texture could not be made).
+  void forbidMerge(int s) { merge_ok_[s] = false; }
   double cutoff() const { return eps_; }  // per-light cut-off level (irradiance)
 
  private:

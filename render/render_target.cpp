@@ -5,6 +5,8 @@
 #include <cstring>
 #include <string>
 
+#include "platform/gl_alloc.hpp"
+
 namespace lucent::render {
 
 Result<RenderTarget> RenderTarget::create(Display& display, int width, int height) {
@@ -39,7 +41,10 @@ Result<RenderTarget> RenderTarget::create(Display& display, int width, int heigh
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.depth_.id());
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    if (status == GL_FRAMEBUFFER_COMPLETE && glGetError() == GL_NO_ERROR) return t;
+    // Incomplete, or out of memory for it: the pbuffer below instead.
+    if (const GLenum e = allocationError(GlAlloc::frame); status == GL_FRAMEBUFFER_COMPLETE && e == GL_NO_ERROR)
+      return t;
+    t.fbo_failed_ = true;
     t.fbo_.reset();
     t.color_.reset();
     t.depth_.reset();

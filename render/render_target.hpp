@@ -21,6 +21,8 @@ class RenderTarget {
   int width() const { return width_; }
   int height() const { return height_; }
   bool usesPbuffer() const { return !fbo_; }
+  // The FBO could not be made (incomplete or GL_OUT_OF_MEMORY): on the pbuffer.
+  bool fboFailed() const { return fbo_failed_; }
   int depthBits() const { return depth_bits_; }
   GLuint depthRenderbuffer() const { return depth_.id(); }
   std::size_t bytes() const;  // colour + depth storage
@@ -35,6 +37,7 @@ class RenderTarget {
   int width_ = 0;
   int height_ = 0;
   int depth_bits_ = 0;
+  bool fbo_failed_ = false;
 };
 
 }  // namespace lucent::render

@@ -8,6 +8,7 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "platform/gl_alloc.hpp"
 #include "render/evaluator.hpp"
 #include "render/shader.hpp"
 #include "render/surface_geometry.hpp"
@@ -118,6 +119,10 @@ Status RendererCore::init(const RendererDesc& desc) {
   tCacheOwner = nullptr;
   syncState();
   camera_ = cameraMatrices(scene_.camera, target_.width(), target_.height());
+  if (target_.fboFailed())
+    warnings_.push_back("frame target: the " + std::to_string(target_.width()) + "x" +
+                        std::to_string(target_.height()) + " FBO could not be made (out of memory or incomplete); "
+                        "rendering into a pbuffer");
 
   // Geometry: each surface's triangles (a quad's two, a mesh piece's own)
   // in one buffer, and every surface's quad again for merges.
@@ -154,22 +159,37 @@ Status RendererCore::init(const RendererDesc& desc) {
   auto glWrap = [](Wrap w) {
     return w == Wrap::clamp ? GL_CLAMP_TO_EDGE : w == Wrap::mirror ? GL_MIRRORED_REPEAT : GL_REPEAT;
   };
-  auto upload = [&](const Image& img, Wrap ws, Wrap wt) {
-    Texture t = genTexture();
-    cache_.bindTexture(0, t.id());
-    setTextureSampling(GL_LINEAR, GL_REPEAT);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, glWrap(ws));
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, glWrap(wt));
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, img.width, img.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-                 img.rgba.data());
-    texture_bytes_ += img.rgba.size();
-    last_upload = glm::vec2(img.width, img.height);
-    return t;
+  // Out of GPU memory for a texture: the same at half the size (a power of
+  // two stays one), down to 1x1, with a warning.
+  auto upload = [&](const Image& first, Wrap ws, Wrap wt, const std::string& what) -> Result<Texture> {
+    Image smaller;
+    const Image* img = &first;
+    for (;;) {
+      Texture t = genTexture();
+      cache_.bindTexture(0, t.id());
+      setTextureSampling(GL_LINEAR, GL_REPEAT);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, glWrap(ws));
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, glWrap(wt));
+      glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, img->width, img->height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                   img->rgba.data());
+      const GLenum e = allocationError(GlAlloc::texture);
+      if (e == GL_NO_ERROR) {
+        texture_bytes_ += img->rgba.size();
+        last_upload = glm::vec2(img->width, img->height);
+        return t;
+      }
+      if (e != GL_OUT_OF_MEMORY || (img->width == 1 && img->height == 1))
+        return platformError(what + ": " + glErrorString(e) + " uploading a " + std::to_string(img->width) + "x" +
+                             std::to_string(img->height) + " texture");
+      Image half = resizeBilinear(*img, std::max(img->width / 2, 1), std::max(img->height / 2, 1));
+      warnings_.push_back(what + ": GL_OUT_OF_MEMORY for its " + std::to_string(img->width) + "x" +
+                          std::to_string(img->height) + " texture; uploaded at " + std::to_string(half.width) +
+                          "x" + std::to_string(half.height));
+      smaller = std::move(half);
+      img = &smaller;
+    }
   };
-  Image white(1, 1);
-  std::fill(white.rgba.begin(), white.rgba.end(), 255);
-  white_ = upload(white, Wrap::repeat, Wrap::repeat);
   material_textures_.resize(scene_.materials.size());
   material_texture_sizes_.assign(scene_.materials.size(), glm::vec2(1, 1));
   const auto pow2 = [](int n) { return n > 0 && (n & (n - 1)) == 0; };
@@ -197,9 +217,17 @@ Status RendererCore::init(const RendererDesc& desc) {
       resized = toPowerOfTwo(*img, maxSize);
       img = &resized;
     }
-    material_textures_[i] = upload(*img, m.wrap_s, m.wrap_t);
+    auto t = upload(*img, m.wrap_s, m.wrap_t, m.texture_path.empty() ? "material " + m.name : m.texture_path);
+    if (!t) return t.error();
+    material_textures_[i] = std::move(t.value());
     material_texture_sizes_[i] = last_upload;
   }
+  // After the materials, so LUCENT_INJECT_OOM=texture:1 hits the first of them.
+  Image white(1, 1);
+  std::fill(white.rgba.begin(), white.rgba.end(), 255);
+  auto white_texture = upload(white, Wrap::repeat, Wrap::repeat, "the 1x1 white texture");
+  if (!white_texture) return white_texture.error();
+  white_ = std::move(white_texture.value());
 
   // Programs. The reference uses what the device offers, in passes if needed.
   auto unlit = makeProgram("surface.vert.glsl", "unlit.frag.glsl", 0);
@@ -219,7 +247,7 @@ Status RendererCore::init(const RendererDesc& desc) {
   if (Status s = initLightMethods(desc); !s) return s;
 
   if (GLenum e = glGetError(); e != GL_NO_ERROR)
-    return platformError("GL error 0x" + std::to_string(e) + " while uploading the scene");
+    return platformError(glErrorString(e) + " while uploading the scene");
   return {};
 }
 
@@ -440,7 +468,7 @@ Status RendererCore::render(Method method, int frame) {
   if (!st) return st;
   cache_.setRecording(false);
   if (GLenum e = glGetError(); e != GL_NO_ERROR)
-    return platformError("GL error 0x" + std::to_string(e) + " while rendering");
+    return platformError(glErrorString(e) + " while rendering");
   return {};
 }
 

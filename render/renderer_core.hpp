@@ -125,6 +125,11 @@ class RendererCore {
   // Light-map methods (light_passes.cpp).
   Status initLightMethods(const RendererDesc& desc);
   Status ensureLightMaps();
+  // Builds what the maps lack; false (with a warning) when the GL could not.
+  bool buildLightMaps();
+  bool maps_failed_ = false;   // out of memory even at the smallest size
+  std::size_t map_notes_ = 0;  // maps_->notes() already in warnings_
+  bool merge_alloc_failed_ = false;  // mergeSurface's last error was an allocation
   void ensureLightBuffer();
   void placeLights(int frame);
   int lightsReaching(int surface) const;  // map lights + 1 for any spot pass

@@ -53,7 +53,8 @@ lucent_test(gl_tests gl
   gl/mesh_test.cpp
   gl/stability_test.cpp
   gl/gles2_api_test.cpp
-  gl/context_loss_test.cpp)
+  gl/context_loss_test.cpp
+  gl/out_of_memory_test.cpp)
 
 # The chart script on a committed sample CSV (from `lucent bench --quick` on
 # the demo at 400x240); it exits non-zero on any failure.

@@ -3,10 +3,10 @@
 // gl* call must be a GLES 2.0 core entry point (GLES2/gl2.h) or belong to an
 // extension (GLES2/gl2ext.h) that lucent saw on the context (after
 // LUCENT_DISABLE_EXTENSIONS, as `lucent info` lists them).
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -18,15 +18,36 @@ namespace {
 
 using namespace lucent::test;
 
+// The gl* name a GL_APICALL declaration declares, or "" (no std::regex:
+// GCC 12's warns under the sanitizers).
+std::string declaredEntryPoint(const std::string& line) {
+  if (line.rfind("GL_APICALL", 0) != 0) return "";
+  const size_t at = line.find("GL_APIENTRY gl");
+  if (at == std::string::npos) return "";
+  const size_t begin = at + 12, end = line.find_first_of(" (", begin);
+  return line.substr(begin, end - begin);
+}
+
+// "123 glFoo(..." -> "glFoo": apitrace dump's call lines.
+std::string tracedCall(const std::string& line) {
+  size_t i = 0;
+  while (i < line.size() && line[i] >= '0' && line[i] <= '9') ++i;
+  if (i == 0 || i >= line.size() || line[i] != ' ') return "";
+  const size_t end = line.find('(', i + 1);
+  if (end == std::string::npos) return "";
+  const std::string name = line.substr(i + 1, end - i - 1);
+  for (char c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return "";
+  return name;
+}
+
 constexpr const char* kApitrace = "/usr/bin/apitrace";
 
 std::set<std::string> coreEntryPoints() {
   std::set<std::string> out;
   std::ifstream in("/usr/include/GLES2/gl2.h");
-  const std::regex api(R"(GL_APICALL .*GL_APIENTRY (gl\w+) ?\()");
-  std::smatch m;
   for (std::string line; std::getline(in, line);)
-    if (std::regex_search(line, m, api)) out.insert(m[1]);
+    if (const std::string fn = declaredEntryPoint(line); !fn.empty()) out.insert(fn);
   return out;
 }
 
@@ -34,12 +55,11 @@ std::set<std::string> coreEntryPoints() {
 std::map<std::string, std::string> extensionEntryPoints() {
   std::map<std::string, std::string> out;
   std::ifstream in("/usr/include/GLES2/gl2ext.h");
-  const std::regex block(R"(^#ifndef (GL_[A-Z0-9]+_\w+)$)"), api(R"(GL_APICALL .*GL_APIENTRY (gl\w+) ?\()");
-  std::smatch m;
   std::string current;
   for (std::string line; std::getline(in, line);) {
-    if (std::regex_search(line, m, block)) current = m[1];
-    else if (std::regex_search(line, m, api) && !current.empty()) out[m[1]] = current;
+    // "#ifndef GL_KHR_debug" opens an extension's block ("#ifndef GL_APIENTRYP" does not).
+    if (line.rfind("#ifndef GL_", 0) == 0 && line.find('_', 11) != std::string::npos) current = line.substr(8);
+    else if (const std::string fn = declaredEntryPoint(line); !fn.empty() && !current.empty()) out[fn] = current;
   }
   return out;
 }
@@ -79,7 +99,6 @@ TEST_F(Gles2Api, EveryMethodCallsOnlyGles2CoreOrAdvertisedExtensions) {
   ASSERT_FALSE(have.empty());
 
   const std::string dir = tempDir();
-  const std::regex call(R"(^\d+ (\w+)\()");
   std::set<std::string> seen;
   // The room: textures, a Draco mesh (curved, per pixel), planar pieces,
   // a spot; merged bakes, accumulate makes its light buffer.
@@ -95,10 +114,9 @@ TEST_F(Gles2Api, EveryMethodCallsOnlyGles2CoreOrAdvertisedExtensions) {
     ASSERT_EQ(d.exit_code, 0) << d.err;
     std::istringstream in(d.out);
     int calls = 0;
-    std::smatch mm;
     for (std::string line; std::getline(in, line);) {
-      if (!std::regex_search(line, mm, call)) continue;
-      const std::string fn = mm[1];
+      const std::string fn = tracedCall(line);
+      if (fn.empty()) continue;
       ++calls;
       if (fn.rfind("egl", 0) == 0) continue;  // EGL is the platform's, not GLES
       seen.insert(fn);
@@ -113,6 +131,9 @@ TEST_F(Gles2Api, EveryMethodCallsOnlyGles2CoreOrAdvertisedExtensions) {
     EXPECT_GT(calls, 50) << m << ": the trace holds the render";
   }
   EXPECT_TRUE(seen.count("glDrawArrays"));
+  // An extension entry point the checker must have let through: the reset
+  // query each frame, called only where GL_KHR_robustness is seen.
+  EXPECT_EQ(seen.count("glGetGraphicsResetStatusKHR") > 0, have.count("GL_KHR_robustness") > 0);
   EXPECT_TRUE(seen.count("glBlendFunc"));
   std::filesystem::remove_all(dir);
 }

@@ -31,8 +31,11 @@ TEST_F(Stability, MediumpFailsAtLargeCoordinatesWhereLightMapsHold) {
     const test::MethodRun m = run(s, Method::reference_mediump, test::sized(400, 240));
     test::printRun(file, m);
     // llvmpipe runs mediump at fp16: at 10 000 a position steps by 8.
-    if (far) EXPECT_GT(m.err.p999, 100) << "mediump at 10000 must fail here (fp16)";
-    else EXPECT_LE(m.err.max, 1);
+    if (far) {
+      EXPECT_GT(m.err.p999, 100) << "mediump at 10000 must fail here (fp16)";
+    } else {
+      EXPECT_LE(m.err.max, 1);
+    }
     for (Method lm : {Method::accumulate, Method::multi, Method::merged, Method::automatic}) {
       const test::MethodRun x = run(s, lm, test::sized(400, 240));
       EXPECT_LE(x.err.p999, 2) << file << " " << methodName(lm);

@@ -14,6 +14,7 @@
 #include "assets/scene_file.hpp"
 #include "platform/display.hpp"
 #include "platform/gl.hpp"
+#include "platform/gl_alloc.hpp"
 #include "render/image_metrics.hpp"
 #include "render/method.hpp"
 #include "render/renderer.hpp"
@@ -212,7 +213,7 @@ int runBench(const BenchOptions& opt) {
     }
   }
   if (GLenum e = glGetError(); e != GL_NO_ERROR)
-    return fail(platformError("GL error " + std::to_string(e) + " during the bench"));
+    return fail(platformError(glErrorString(e) + " during the bench"));
   if (Status st = assets::writeFileAtomic(opt.output, csv.str()); !st) return fail(st.error());
   if (!opt.chart.empty())
     if (Status st = drawChart(opt.output, opt.chart); !st) return fail(st.error());

@@ -12,6 +12,7 @@
 #include "assets/scene_file.hpp"
 #include "platform/display.hpp"
 #include "platform/gl.hpp"
+#include "platform/gl_alloc.hpp"
 #include "render/frame_stats.hpp"
 #include "render/method.hpp"
 #include "render/renderer.hpp"
@@ -88,6 +89,12 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   if (!renderer) return fail(renderer.error());
   render::Renderer& r = **renderer;
   printWarnings(r.warnings());
+  // Fallbacks taken while rendering (out of GPU memory) warn as they happen.
+  size_t warned = r.warnings().size();
+  auto warnNew = [&] {
+    printWarnings({r.warnings().begin() + std::ptrdiff_t(warned), r.warnings().end()});
+    warned = r.warnings().size();
+  };
   if (*method == render::Method::reference && !r.referenceHighp())
     std::fprintf(stderr,
                  "lucent: warning: this device has no fragment highp; reference runs in mediump "
@@ -97,7 +104,17 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   times.reserve(static_cast<size_t>(opt.frames));
   for (int f = 0; f < opt.frames; ++f) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (Status s = r.render(*method, f); !s) return fail(s.error());
+    Status s = r.render(*method, f);
+    if (!s && r.contextLost()) {
+      // A GPU reset: a new context, everything rebuilt, the frame again.
+      std::fprintf(stderr, "lucent: warning: %s; rebuilding\n", s.error().message.c_str());
+      if (Status rc = (*display)->recreateContext(); !rc) return fail(rc.error());
+      if (Status rb = r.rebuild(); !rb) return fail(rb.error());
+      warned = r.warnings().size();  // create-time notes, printed once already
+      s = r.render(*method, f);
+    }
+    if (!s) return fail(s.error());
+    warnNew();
     glFinish();
     const auto t1 = std::chrono::steady_clock::now();
     // The first frame pays for shader JIT and uploads; it is left out.
@@ -146,7 +163,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   st.fragments_shaded = r.countFragments();
   st.texel_fetches = r.texelFetches();
   if (GLenum e = glGetError(); e != GL_NO_ERROR)
-    return fail(platformError("GL error " + std::to_string(e) + " after rendering"));
+    return fail(platformError(glErrorString(e) + " after rendering"));
 
   if (Status s = assets::writePng(opt.output, image); !s) return fail(s.error());
   if (!opt.stats.empty())
