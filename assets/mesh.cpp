@@ -14,9 +14,13 @@ using render::Surface;
 
 Status validateMesh(const TriangleMesh& mesh, const std::string& what) {
   const auto finite3 = [](const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
-  for (size_t i = 0; i < mesh.positions.size(); ++i)
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
     if (!finite3(mesh.positions[i]))
       return inputError(what + ": position " + std::to_string(i) + " is not a finite number (NaN or infinity)");
+    const glm::dvec3 a = glm::abs(mesh.positions[i]);
+    if (std::max({a.x, a.y, a.z}) > render::kMaxCoordinate)
+      return inputError(what + ": position " + std::to_string(i) + " is beyond +-2^62, GLES2's highp range");
+  }
   for (size_t i = 0; i < mesh.normals.size(); ++i)
     if (!finite3(mesh.normals[i]))
       return inputError(what + ": normal " + std::to_string(i) + " is not a finite number");

@@ -19,6 +19,10 @@ std::string tempPathFor(const std::string& path) {
 
 Status renameInto(const std::string& tmp, const std::string& path) {
   std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    std::filesystem::remove(tmp, ec);
+    return usageError(path + ": is a directory");
+  }
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::filesystem::remove(tmp, ec);
@@ -28,6 +32,18 @@ Status renameInto(const std::string& tmp, const std::string& path) {
 }
 
 }  // namespace
+
+Status checkOutputPath(const std::string& path) {
+  if (path.empty()) return usageError("an output path is empty");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return usageError(path + ": is a directory");
+  const std::string tmp = tempPathFor(path);
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) return usageError(path + ": cannot write: " + std::strerror(errno));
+  std::fclose(f);
+  std::filesystem::remove(tmp, ec);
+  return {};
+}
 
 Result<render::Image> readPng(const std::string& path) {
   png_image png;

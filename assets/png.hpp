@@ -16,4 +16,9 @@ Status writePng(const std::string& path, const render::Image& image);
 // Writes `text` to `path` atomically (temporary file + rename).
 Status writeFileAtomic(const std::string& path, const std::string& text);
 
+// Whether an output can be written there (its temporary file can be made and
+// it is not a directory), checked before the work that produces it; a usage
+// error naming the path otherwise. Writes nothing that stays.
+Status checkOutputPath(const std::string& path);
+
 }  // namespace lucent::assets

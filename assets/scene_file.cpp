@@ -98,6 +98,15 @@ glm::dvec3 vec3(const json& j, const std::string& where) {
   return v;
 }
 
+// A position or extent: within +-kMaxCoordinate (GLES2's highp range).
+glm::dvec3 coords3(const json& j, const std::string& where) {
+  const glm::dvec3 v = vec3(j, where);
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(v[i]) > render::kMaxCoordinate)
+      fail(element(where, i), "beyond +-2^62, the range GLES2 guarantees a highp float");
+  return v;
+}
+
 glm::dvec2 vec2(const json& j, const std::string& where) {
   if (!j.is_array() || j.size() != 2) fail(where, "expected 2 numbers");
   glm::dvec2 v;
@@ -135,8 +144,8 @@ glm::dvec3 unitRange3(const json& j, const std::string& where) {
 render::Camera parseCamera(const json& j) {
   Obj o(j, "camera");
   render::Camera c;
-  if (o.has("position")) c.position = vec3(o.get("position"), o.at("position"));
-  if (o.has("target")) c.target = vec3(o.get("target"), o.at("target"));
+  if (o.has("position")) c.position = coords3(o.get("position"), o.at("position"));
+  if (o.has("target")) c.target = coords3(o.get("target"), o.at("target"));
   if (o.has("up")) c.up = vec3(o.get("up"), o.at("up"));
   if (o.has("fov_y_deg")) c.fov_y_deg = number(o.get("fov_y_deg"), o.at("fov_y_deg"));
   if (o.has("near")) c.near = number(o.get("near"), o.at("near"));
@@ -157,9 +166,10 @@ render::Orbit parseOrbit(const json& j, const std::string& path) {
   Obj o(j, path);
   render::Orbit orbit;
   orbit.enabled = true;
-  orbit.center = vec3(o.get("center"), o.at("center"));
+  orbit.center = coords3(o.get("center"), o.at("center"));
   orbit.radius = number(o.get("radius"), o.at("radius"));
-  if (orbit.radius < 0) fail(o.at("radius"), "expected a distance >= 0");
+  if (!(orbit.radius >= 0 && orbit.radius <= render::kMaxCoordinate))
+    fail(o.at("radius"), "expected a distance in [0, 2^62]");
   if (o.has("axis")) orbit.axis = vec3(o.get("axis"), o.at("axis"));
   if (glm::length(orbit.axis) < 1e-9) fail(o.at("axis"), "expected a non-zero vector");
   orbit.period_frames = number(o.get("period_frames"), o.at("period_frames"));
@@ -182,7 +192,7 @@ render::Light parseLight(const json& j, const std::string& path) {
   const bool hasPos = o.has("position"), hasOrbit = o.has("orbit");
   if (hasPos && hasOrbit) fail(o.at("orbit"), "give either position or orbit, not both");
   if (!hasPos && !hasOrbit) fail(o.at("position"), "is required (or an orbit)");
-  if (hasPos) l.position = vec3(o.get("position"), o.at("position"));
+  if (hasPos) l.position = coords3(o.get("position"), o.at("position"));
   if (hasOrbit) l.orbit = parseOrbit(o.get("orbit"), o.at("orbit"));
   if (o.has("color")) l.color = nonNegative3(o.get("color"), o.at("color"));
   if (o.has("attenuation")) {
@@ -233,7 +243,7 @@ render::Material parseMaterial(const json& j, const std::string& path, const std
 Transform parseTransform(const json& j, const std::string& path) {
   Obj o(j, path);
   Transform t;
-  if (o.has("translate")) t.translate = vec3(o.get("translate"), o.at("translate"));
+  if (o.has("translate")) t.translate = coords3(o.get("translate"), o.at("translate"));
   if (o.has("rotate_deg")) t.rotate_deg = vec3(o.get("rotate_deg"), o.at("rotate_deg"));
   if (o.has("scale")) {
     const json& sj = o.get("scale");
@@ -304,9 +314,9 @@ void parseSurface(const json& j, const std::string& path, const std::map<std::st
   }
   {
     Obj q(o.get("quad"), o.at("quad"));
-    s.quad.origin = vec3(q.get("origin"), q.at("origin"));
-    s.quad.u = vec3(q.get("u"), q.at("u"));
-    s.quad.v = vec3(q.get("v"), q.at("v"));
+    s.quad.origin = coords3(q.get("origin"), q.at("origin"));
+    s.quad.u = coords3(q.get("u"), q.at("u"));
+    s.quad.v = coords3(q.get("v"), q.at("v"));
     q.finish();
     const double lu = glm::length(s.quad.u), lv = glm::length(s.quad.v);
     const double area = glm::length(glm::cross(s.quad.u, s.quad.v));

@@ -13,6 +13,11 @@
 
 namespace lucent::render {
 
+// Positions and extents are refused beyond 2^62: the range GLES 2.0
+// guarantees a highp float (section 4.5.2 of the GLSL ES 1.00 spec); past it
+// a device may hold infinity, and nothing would be drawn.
+inline constexpr double kMaxCoordinate = 4611686018427387904.0;
+
 struct Camera {
   glm::dvec3 position{0, 6, 6};
   glm::dvec3 target{0, 0, 0};

@@ -54,7 +54,8 @@ lucent_test(gl_tests gl
   gl/stability_test.cpp
   gl/gles2_api_test.cpp
   gl/context_loss_test.cpp
-  gl/out_of_memory_test.cpp)
+  gl/out_of_memory_test.cpp
+  gl/cli_input_test.cpp)
 
 # The chart script on a committed sample CSV (from `lucent bench --quick` on
 # the demo at 400x240); it exits non-zero on any failure.
@@ -77,9 +78,13 @@ if(benchmark_FOUND AND NOT CMAKE_CROSSCOMPILING AND NOT LUCENT_SANITIZE)
   add_executable(frame_bench bench/frame_bench.cpp)
   target_link_libraries(frame_bench PRIVATE lucent benchmark::benchmark)
   target_compile_definitions(frame_bench PRIVATE LUCENT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_executable(soak bench/soak.cpp)
+  target_link_libraries(soak PRIVATE lucent)
+  target_compile_definitions(soak PRIVATE LUCENT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_test(NAME Bench.SoakRuns COMMAND soak --frames 2000)
   add_test(NAME Bench.CpuRuns COMMAND cpu_bench --benchmark_min_time=0.001
            --benchmark_filter=BM_Plan/1000/64|BM_ParseScene|BM_GenerateLightMap/16|BM_TexgenSetup)
   add_test(NAME Bench.FramesRun COMMAND frame_bench --benchmark_min_time=0.001
            --benchmark_filter=goal_room_static)
-  set_tests_properties(Bench.CpuRuns Bench.FramesRun PROPERTIES LABELS bench TIMEOUT 300)
+  set_tests_properties(Bench.CpuRuns Bench.FramesRun Bench.SoakRuns PROPERTIES LABELS bench TIMEOUT 300)
 endif()

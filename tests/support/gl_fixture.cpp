@@ -11,8 +11,6 @@ namespace lucent::test {
 std::unique_ptr<Display> GlTest::display_;
 std::unique_ptr<GlErrorTrap> GlTest::trap_;
 
-namespace {
-
 // Mesa dlcloses its driver at exit, after which LeakSanitizer cannot name the
 // frames of the driver's own lifetime allocations, and the suppressions in
 // support/test_environment.cpp could not match them. Pinning every loaded
@@ -28,8 +26,6 @@ void pinLoadedLibraries() {
       &paths);
   for (const auto& p : paths) dlopen(p.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
 }
-
-}  // namespace
 
 void GlTest::SetUpTestSuite() {
   if (display_) return;

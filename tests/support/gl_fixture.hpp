@@ -10,6 +10,11 @@
 
 namespace lucent::test {
 
+// Keeps every loaded library (Mesa's driver) mapped past exit, so the leak
+// checker's frames in it stay symbolized and its suppressions match: call it
+// after creating a Display outside GlTest.
+void pinLoadedLibraries();
+
 class GlTest : public ::testing::Test {
  public:
   static void SetUpTestSuite();

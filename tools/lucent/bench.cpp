@@ -115,6 +115,9 @@ int runBench(const BenchOptions& opt) {
   if (!size) return fail(size.error());
   const int width = size->first, height = size->second;
   const int frames = opt.frames > 0 ? opt.frames : opt.quick ? 5 : 41;
+  for (const std::string& out : {opt.output, opt.chart})
+    if (!out.empty())
+      if (Status s = assets::checkOutputPath(out); !s) return fail(s.error());
 
   std::vector<render::Scene> scenes;
   for (const std::string& file : opt.scenes) {

@@ -22,8 +22,10 @@ inline void printWarnings(const std::vector<std::string>& lines) {
 
 inline Result<std::pair<int, int>> parseSize(const std::string& text) {
   const size_t x = text.find('x');
+  // Up to 9 digits: a size past the device's limits is the platform's to
+  // refuse (exit 4), with the limit in the message.
   auto digits = [](const std::string& s) {
-    return !s.empty() && s.size() <= 5 && s.find_first_not_of("0123456789") == std::string::npos;
+    return !s.empty() && s.size() <= 9 && s.find_first_not_of("0123456789") == std::string::npos;
   };
   if (x == std::string::npos || !digits(text.substr(0, x)) || !digits(text.substr(x + 1)))
     return usageError("--size: expected WxH, got '" + text + "'");

@@ -65,6 +65,10 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   }
   auto size = parseSize(opt.size);
   if (!size) return fail(size.error());
+  // Before any work: an output that cannot be written is bad usage.
+  for (const std::string& out : {opt.output, opt.stats})
+    if (!out.empty())
+      if (Status s = assets::checkOutputPath(out); !s) return fail(s.error());
 
   auto scene = assets::loadScene(opt.scene);
   if (!scene) return fail(scene.error());

@@ -82,6 +82,7 @@ std::string measure(render::Renderer& r, render::Method m, const render::Image& 
 int runStability(const StabilityOptions& opt) {
   auto size = parseSize(opt.size);
   if (!size) return fail(size.error());
+  if (Status s = assets::checkOutputPath(opt.output); !s) return fail(s.error());
   auto cases = readCases(opt.cases);
   if (!cases) return fail(cases.error());
   const std::filesystem::path dir = std::filesystem::path(opt.cases).parent_path();

@@ -1,0 +1,125 @@
+// Input validation through the command line (issue 7, item 9): sizes, output
+// paths, thousands of lights, coordinates past GLES2's highp range. Each ends
+// in its DESIGN section 9 exit code with one line naming the problem, and
+// leaves no output (or temporary file) behind.
+#include <algorithm>
+#include <filesystem>
+#include <functional>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "assets/png.hpp"
+#include "support/run_command.hpp"
+
+namespace {
+
+using namespace lucent;
+using namespace lucent::test;
+
+const std::string kScene = sourcePath("tests/stability/h_1.json");
+
+bool emptyDir(const std::string& dir) { return std::filesystem::is_empty(dir); }
+
+int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
+
+TEST(CliInput, SizesOutsideOneToTheDeviceLimit) {
+  const std::string dir = tempDir();
+  struct Case {
+    const char* size;
+    int code;
+    const char* says;
+  };
+  for (const Case& c : {Case{"0x0", 2, "at least 1"}, Case{"-5x10", 2, "expected WxH"}, Case{"8x", 2, "expected WxH"},
+                        Case{"100000x100000", 4, "outside this device's limits (1.."},
+                        Case{"16x100000", 4, "outside this device's limits"}}) {
+    auto r = runLucent({"render", kScene, "-o", dir + "/o.png", "--size", c.size});
+    EXPECT_EQ(r.exit_code, c.code) << c.size << ": " << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.size << ": " << r.err;
+    EXPECT_TRUE(emptyDir(dir)) << c.size;
+  }
+  auto b = runLucent({"bench", kScene, "-o", dir + "/b.csv", "--size", "0x4", "--quick"});
+  EXPECT_EQ(b.exit_code, 2) << b.err;
+}
+
+TEST(CliInput, UnwritableOutputsAreUsageErrorsBeforeAnyWork) {
+  const std::string dir = tempDir();
+  // A directory as the image; a missing folder; stats that cannot be
+  // written (checked before rendering, so no image is left either).
+  auto a = runLucent({"render", kScene, "-o", dir, "--size", "8x8"});
+  EXPECT_EQ(a.exit_code, 2);
+  EXPECT_NE(a.err.find(dir + ": is a directory"), std::string::npos) << a.err;
+  auto b = runLucent({"render", "no-such-scene.json", "-o", dir + "/missing/o.png"});
+  EXPECT_EQ(b.exit_code, 2) << "the output is checked before the scene is read: " << b.err;
+  EXPECT_NE(b.err.find("missing/o.png: cannot write: No such file or directory"), std::string::npos) << b.err;
+  auto c = runLucent({"render", kScene, "-o", dir + "/o.png", "--size", "8x8", "--stats", dir + "/nope/s.json"});
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_EQ(lines(c.err), 1) << c.err;
+  EXPECT_TRUE(emptyDir(dir)) << "no image, no temporary file";
+  auto d = runLucent({"bench", kScene, "-o", dir + "/x/r.csv", "--quick"});
+  EXPECT_EQ(d.exit_code, 2) << d.err;
+  auto e = runLucent({"bench", "--stability", sourcePath("tests/stability/cases.json"), "-o", dir});
+  EXPECT_EQ(e.exit_code, 2) << e.err;
+  EXPECT_TRUE(emptyDir(dir));
+}
+
+TEST(CliInput, CoordinatesPastTheHighpRangeAreRefused) {
+  const std::string dir = tempDir();
+  auto base = nlohmann::json::parse(readFile(kScene));
+  struct Case {
+    const char* what;
+    std::function<void(nlohmann::json&)> edit;
+    const char* says;
+  };
+  for (const Case& c : {Case{"quad", [](nlohmann::json& j) { j["surfaces"][0]["quad"]["u"][0] = 1e19; },
+                             "surfaces[0].quad.u[0]: beyond +-2^62"},
+                        Case{"light", [](nlohmann::json& j) { j["lights"][0]["position"][1] = -1e30; },
+                             "lights[0].position[1]: beyond +-2^62"},
+                        Case{"camera", [](nlohmann::json& j) { j["camera"]["position"][2] = 1e300; },
+                             "camera.position[2]: beyond +-2^62"}}) {
+    nlohmann::json j = base;
+    c.edit(j);
+    writeFile(dir + "/s.json", j.dump());
+    auto r = runLucent({"render", dir + "/s.json", "-o", dir + "/o.png", "--size", "8x8"});
+    EXPECT_EQ(r.exit_code, 3) << c.what << ": " << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.what << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_FALSE(fileExists(dir + "/o.png"));
+  }
+}
+
+TEST(CliInput, ThousandsOfLightsRenderInEveryMethod) {
+  const std::string dir = tempDir();
+  auto j = nlohmann::json::parse(readFile(kScene));
+  j["lights"] = nlohmann::json::array();
+  for (int i = 0; i < 3000; ++i)
+    j["lights"].push_back({{"type", "point"},
+                           {"position", {(i % 60) / 6.0 - 5, 0.5 + (i % 13) / 10.0, (i / 60) / 5.0 - 5}},
+                           {"color", {0.01, 0.01, 0.01}},
+                           {"attenuation", {0, 0, 1}}});
+  writeFile(dir + "/many.json", j.dump());
+  for (const char* m : {"reference", "reference_mediump", "vertex", "modulate", "accumulate", "merged", "multi",
+                        "auto"}) {
+    auto r = runLucent({"render", dir + "/many.json", "-o", dir + "/o.png", "--size", "64x40", "--method", m,
+                        "--stats", dir + "/s.json"});
+    ASSERT_EQ(r.exit_code, 0) << m << ": " << r.err;
+    auto img = assets::readPng(dir + "/o.png");
+    ASSERT_TRUE(img.ok());
+    int lit = 0;
+    for (size_t i = 0; i < img->rgba.size(); i += 4) lit += img->rgba[i] > 20;
+    const std::string method = m;
+    if (method == "multi" || method == "auto" || method == "merged") {
+      // The planned methods keep their pass budget (8 a surface) and fade
+      // the rest: 3000 equal lights mostly fade, and the stats say by how
+      // much (the bound is a sum of the faded peaks) instead of hiding it.
+      const auto st = nlohmann::json::parse(readFile(dir + "/s.json"));
+      EXPECT_EQ(st["passes"], 8) << m;
+      EXPECT_GT(st["faded"].get<int>(), 2000) << m;
+      EXPECT_GT(st["error_bound"].get<double>(), 1000) << m;
+    } else {
+      EXPECT_GT(lit, 64 * 40 / 4) << m << ": the floor is lit";
+    }
+  }
+}
+
+}  // namespace
