@@ -76,7 +76,9 @@ Result<RendererCore::SurfaceProgram> RendererCore::makeProgram(const char* verte
   // MEDIUMP (reference_mediump) asks for the fragment shader without highp.
   if (highp_ && extra_defines.find("#define MEDIUMP") == std::string::npos) defines += "#define HIGHP 1\n";
   defines += "#define LIGHT_COUNT " + std::to_string(light_count) + "\n" + extra_defines;
-  auto prog = buildProgram({vertex, fragment, defines});
+  const Limits& limits = display_.caps().limits;
+  auto prog = buildProgram({vertex, fragment, defines, limits.max_vertex_uniform_vectors,
+                            limits.max_fragment_uniform_vectors});
   if (!prog) return prog.error();
   SurfaceProgram p;
   p.program = std::move(prog.value());
@@ -467,6 +469,10 @@ Status RendererCore::render(Method method, int frame) {
   }
   if (!st) return st;
   cache_.setRecording(false);
+  // Submit the frame. A loop that never swaps (headless, FBO only) would
+  // otherwise leave it to the driver when to: llvmpipe queued frames
+  // without bound, +1.3 GB resident over 20 000 frames in the soak run.
+  glFlush();
   if (GLenum e = glGetError(); e != GL_NO_ERROR)
     return platformError(glErrorString(e) + " while rendering");
   return {};

@@ -1,5 +1,7 @@
 #include "render/shader.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <vector>
 
 #include "render/shader_sources.hpp"
@@ -58,10 +60,25 @@ std::string infoLog(GLuint object, bool program) {
   return s;
 }
 
+std::string stageText(const char* file, const ProgramDesc& desc) {
+  const char* src = findShaderSource(file);
+  return src ? withIncludes(withDefines(src, desc.defines)) : std::string();
+}
+
+bool wordIn(const std::string& text, const std::string& word) {
+  const auto isWord = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+  for (size_t at = text.find(word); at != std::string::npos; at = text.find(word, at + 1)) {
+    const bool left = at == 0 || !isWord(text[at - 1]);
+    const bool right = at + word.size() >= text.size() || !isWord(text[at + word.size()]);
+    if (left && right) return true;
+  }
+  return false;
+}
+
 Result<ShaderObject> compile(GLenum type, const char* file, const ProgramDesc& desc) {
   const char* src = findShaderSource(file);
   if (!src) return platformError(std::string("shader ") + file + " is not embedded");
-  const std::string text = withIncludes(withDefines(src, desc.defines));
+  const std::string text = stageText(file, desc);
   ShaderObject shader(glCreateShader(type));
   const char* p = text.c_str();
   glShaderSource(shader.id(), 1, &p, nullptr);
@@ -75,6 +92,33 @@ Result<ShaderObject> compile(GLenum type, const char* file, const ProgramDesc& d
 }
 
 }  // namespace
+
+int uniformRows(GLuint program, const std::string& stage_source) {
+  GLint count = 0, longest = 0;
+  glGetProgramiv(program, GL_ACTIVE_UNIFORMS, &count);
+  glGetProgramiv(program, GL_ACTIVE_UNIFORM_MAX_LENGTH, &longest);
+  std::vector<char> name(static_cast<size_t>(std::max(longest, 1)));
+  int rows = 0;
+  for (GLint i = 0; i < count; ++i) {
+    GLint size = 0;
+    GLenum type = 0;
+    glGetActiveUniform(program, GLuint(i), GLsizei(name.size()), nullptr, &size, &type, name.data());
+    std::string n(name.data());
+    if (const size_t b = n.find('['); b != std::string::npos) n.resize(b);
+    if (!wordIn(stage_source, n)) continue;
+    int per = 1;
+    switch (type) {
+      case GL_SAMPLER_2D:
+      case GL_SAMPLER_CUBE: per = 0; break;  // texture units, not uniform storage
+      case GL_FLOAT_MAT2: per = 2; break;
+      case GL_FLOAT_MAT3: per = 3; break;
+      case GL_FLOAT_MAT4: per = 4; break;
+      default: break;
+    }
+    rows += per * size;
+  }
+  return rows;
+}
 
 Result<ProgramObject> buildProgram(const ProgramDesc& desc) {
   auto vs = compile(GL_VERTEX_SHADER, desc.vertex, desc);
@@ -94,6 +138,19 @@ Result<ProgramObject> buildProgram(const ProgramDesc& desc) {
   if (!ok)
     return platformError(std::string("program ") + desc.vertex + " + " + desc.fragment + " [" +
                          variantName(desc) + "] failed to link: " + infoLog(program.id(), true));
+  const struct {
+    const char* file;
+    int limit;
+    const char* stage;
+  } stages[] = {{desc.vertex, desc.max_vertex_vectors, "vertex"}, {desc.fragment, desc.max_fragment_vectors, "fragment"}};
+  for (const auto& st : stages) {
+    if (st.limit <= 0) continue;
+    const int rows = uniformRows(program.id(), stageText(st.file, desc));
+    if (rows > st.limit)
+      return platformError(std::string("program ") + desc.vertex + " + " + desc.fragment + " [" + variantName(desc) +
+                           "] needs " + std::to_string(rows) + " " + st.stage + " uniform vectors; this device has " +
+                           std::to_string(st.limit));
+  }
   return program;
 }
 

@@ -4,7 +4,7 @@
 // end that the last frame matches `reference` within the goal bounds
 // (p99.9 <= 3, max <= 6). Prints one line per tenth and a summary; exits 1
 // when a check fails. ctest runs it briefly; the figures come from
-//   build/bin/soak [--frames N] [--size WxH] [SCENE]
+//   build/bin/soak [--frames N] [--size WxH] [--method M] [SCENE]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -48,15 +48,24 @@ int main(int argc, char** argv) {
   setenv("LIBGL_ALWAYS_SOFTWARE", "1", 0);
   setenv("GALLIUM_DRIVER", "llvmpipe", 0);
   long frames = 100000;
+  Method method = Method::automatic;
   int width = 320, height = 192;
   std::string file = std::string(LUCENT_SOURCE_DIR) + "/tests/scenes/goal_room_orbit.json";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::strtol(argv[++i], nullptr, 10);
     else if (!std::strcmp(argv[i], "--size") && i + 1 < argc) std::sscanf(argv[++i], "%dx%d", &width, &height);
+    else if (!std::strcmp(argv[i], "--method") && i + 1 < argc) {
+      auto m = parseMethod(argv[++i]);
+      if (!m) {
+        std::fprintf(stderr, "soak: unknown method %s\n", argv[i]);
+        return 2;
+      }
+      method = *m;
+    }
     else file = argv[i];
   }
   if (frames < 10 || width < 1 || height < 1) {
-    std::fprintf(stderr, "soak: usage: soak [--frames N >= 10] [--size WxH] [SCENE]\n");
+    std::fprintf(stderr, "soak: usage: soak [--frames N >= 10] [--size WxH] [--method M] [SCENE]\n");
     return 2;
   }
   auto scene = assets::loadScene(file);
@@ -80,7 +89,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "soak: %s\n", r.error().message.c_str());
     return 4;
   }
-  std::printf("soak: %s, %ld frames of auto at %dx%d on %s\n", file.c_str(), frames, width, height,
+  std::printf("soak: %s, %ld frames of %s at %dx%d on %s\n", file.c_str(), frames, methodName(method), width, height,
               (*display)->caps().gl_renderer.c_str());
 
   // The baseline after a warm-up tenth: every orbit position's maps made.
@@ -90,7 +99,7 @@ int main(int argc, char** argv) {
   bool ok = true;
   const auto t0 = std::chrono::steady_clock::now();
   for (long f = 0; f < frames; ++f) {
-    if (Status s = (*r)->render(Method::automatic, int(f)); !s) {
+    if (Status s = (*r)->render(method, int(f)); !s) {
       std::fprintf(stderr, "soak: frame %ld: %s\n", f, s.error().message.c_str());
       return 1;
     }

@@ -59,3 +59,31 @@ TEST_F(ShaderTest, MissingFileIsAnError) {
 }
 
 }  // namespace
+
+namespace {
+
+// Uniform storage is counted per stage and held to the device's limits, so
+// a variant llvmpipe links but a 16-vector Mali-400 would refuse fails here
+// too (tools/test.sh's GLES2-minimum rerun runs every program so).
+TEST_F(ShaderTest, UniformVectorsAreCountedPerStageAndHeldToTheLimit) {
+  const ProgramDesc three{"surface.vert.glsl", "reference.frag.glsl", "#define HIGHP 1\n#define LIGHT_COUNT 3\n"};
+  auto p = buildProgram(three);
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  // 3 lights x 4 vec4 + ambient, base colour, texture size; the sampler
+  // is a texture unit, not storage.
+  EXPECT_EQ(uniformRows(p->id(), withIncludes(withDefines(findShaderSource("reference.frag.glsl"), three.defines))),
+            15);
+  // The vertex stage: u_view_proj (mat4) and the merge-only uniforms are inactive there.
+  EXPECT_EQ(uniformRows(p->id(), withIncludes(withDefines(findShaderSource("surface.vert.glsl"), three.defines))), 4);
+  ProgramDesc tight = three;
+  tight.max_fragment_vectors = 14;
+  auto refused = buildProgram(tight);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("needs 15 fragment uniform vectors; this device has 14"), std::string::npos)
+      << refused.error().message;
+  tight.max_fragment_vectors = 16;
+  tight.max_vertex_vectors = 128;
+  EXPECT_TRUE(buildProgram(tight).ok());
+}
+
+}  // namespace
