@@ -98,8 +98,11 @@ TEST(ContextLoss, AReportedResetStopsRenderingUntilRebuilt) {
   auto display = Display::create();
   ASSERT_TRUE(display.ok()) << display.error().message;
   test::pinLoadedLibraries();
-  // llvmpipe has GL_KHR_robustness, and the context asked for lose-on-reset.
-  EXPECT_TRUE((*display)->resetDetection());
+  // llvmpipe has GL_KHR_robustness (and the context asked for lose-on-reset);
+  // softpipe has neither robustness extension, and so no detection.
+  const Caps& caps = (*display)->caps();
+  EXPECT_EQ((*display)->resetDetection(),
+            caps.hasExtension("GL_KHR_robustness") || caps.hasExtension("GL_EXT_robustness"));
   EXPECT_EQ((*display)->resetStatus(), ContextReset::none);
   const Scene scene = loadScene("assets/scenes/demo.json");
   auto r = Renderer::create(**display, scene, test::sized(96, 64));

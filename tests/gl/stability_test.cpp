@@ -30,11 +30,13 @@ TEST_F(Stability, MediumpFailsAtLargeCoordinatesWhereLightMapsHold) {
 
     const test::MethodRun m = run(s, Method::reference_mediump, test::sized(400, 240));
     test::printRun(file, m);
-    // llvmpipe runs mediump at fp16: at 10 000 a position steps by 8.
-    if (far) {
+    // llvmpipe runs mediump at fp16 (10 bits): at 10 000 a position steps
+    // by 8. softpipe runs it at fp32 (23 bits), where it holds.
+    const bool fp16 = display().caps().fragment_mediump_bits <= 10;
+    if (far && fp16) {
       EXPECT_GT(m.err.p999, 100) << "mediump at 10000 must fail here (fp16)";
     } else {
-      EXPECT_LE(m.err.max, 1);
+      EXPECT_LE(m.err.max, 1) << file;
     }
     for (Method lm : {Method::accumulate, Method::multi, Method::merged, Method::automatic}) {
       const test::MethodRun x = run(s, lm, test::sized(400, 240));
@@ -97,7 +99,7 @@ TEST(StabilityCommand, WritesBothTablesAndRefusesBadInput) {
   const std::string md = test::readFile(dir + "/t.md");
   EXPECT_NE(md.find("## On this driver"), std::string::npos);
   EXPECT_NE(md.find("## On a GLES2-minimum device"), std::string::npos);
-  EXPECT_NE(md.find("16 fragment uniform vectors; maps l8"), std::string::npos);
+  EXPECT_NE(md.find("16 fragment uniform vectors; maps l8"), std::string::npos) << md;
   EXPECT_NE(md.find("| h1 | "), std::string::npos);
   EXPECT_NE(md.find("| empty | 0 | = reference |"), std::string::npos);
   EXPECT_NE(md.find("| missing | - | refused (exit 3) |"), std::string::npos);

@@ -117,6 +117,7 @@ int runStability(const StabilityOptions& opt) {
     const Caps& caps = (*display)->caps();
     md << "\n## On " << dev.title << "\n\n"
        << "GL_RENDERER " << caps.gl_renderer << "; fragment highp " << (caps.fragment_highp ? "yes" : "no")
+       << ", mediump " << caps.fragment_mediump_bits << " bits"
        << "; " << caps.limits.max_fragment_uniform_vectors << " fragment uniform vectors; maps "
        << (caps.hasExtension("GL_OES_texture_half_float_linear") ? "f16" : "l8") << "; accumulate sums in "
        << (caps.half_float_target ? "a half-float light buffer" : "the 8-bit framebuffer") << ".\n\n"
