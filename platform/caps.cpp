@@ -67,7 +67,7 @@ Caps probeCaps() {
   l.max_vertex_uniform_vectors = glInt(GL_MAX_VERTEX_UNIFORM_VECTORS);
   l.max_fragment_uniform_vectors = glInt(GL_MAX_FRAGMENT_UNIFORM_VECTORS);
   glGetIntegerv(GL_MAX_VIEWPORT_DIMS, l.max_viewport_dims);
-  if (const char* env = std::getenv("LUCENT_GLES2_MINIMUMS"); env && std::string(env) != "0") {
+  if (const char* env = std::getenv("LUCENT_GLES2_MINIMUMS"); env && *env && std::string(env) != "0") {
     const Limits& m = kMinimumDevice;
     caps.minimums = true;
     l.max_texture_size = std::min(l.max_texture_size, m.max_texture_size);

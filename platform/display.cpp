@@ -1,6 +1,5 @@
 #include "platform/display.hpp"
 
-#include <utility>
 
 #include "platform/egl_surfaceless.hpp"
 #include "platform/gl.hpp"
@@ -25,14 +24,14 @@ const char* contextResetName(ContextReset r) {
 }
 
 ContextReset Display::resetStatus() {
-  if (injected_reset_ != ContextReset::none) return std::exchange(injected_reset_, ContextReset::none);
-  if (!ext_.getGraphicsResetStatus) return ContextReset::none;
+  if (reset_ != ContextReset::none || !ext_.getGraphicsResetStatus) return reset_;
   switch (ext_.getGraphicsResetStatus()) {
-    case GL_NO_ERROR: return ContextReset::none;
-    case GL_GUILTY_CONTEXT_RESET_KHR: return ContextReset::guilty;
-    case GL_INNOCENT_CONTEXT_RESET_KHR: return ContextReset::innocent;
-    default: return ContextReset::unknown;
+    case GL_NO_ERROR: break;
+    case GL_GUILTY_CONTEXT_RESET_KHR: reset_ = ContextReset::guilty; break;
+    case GL_INNOCENT_CONTEXT_RESET_KHR: reset_ = ContextReset::innocent; break;
+    default: reset_ = ContextReset::unknown; break;
   }
+  return reset_;
 }
 
 Result<std::unique_ptr<Display>> Display::create(const DisplayDesc& desc) {

@@ -67,9 +67,11 @@ class Display {
   // extension exists. resetDetection() says whether it can ever report one.
   ContextReset resetStatus();
   bool resetDetection() const { return ext_.getGraphicsResetStatus != nullptr; }
-  // Makes the next resetStatus() report `r` once, as a driver would after a
-  // GPU reset: for testing an app's recovery on drivers that never reset.
-  void injectResetForTesting(ContextReset r) { injected_reset_ = r; }
+  // Once a reset is seen it is reported until recreateContext(), to every
+  // renderer on this display.
+  // Makes resetStatus() report `r`, as a driver would after a GPU reset:
+  // for testing an app's recovery on drivers that never reset.
+  void injectResetForTesting(ContextReset r) { reset_ = r; }
 
   const Caps& caps() const { return caps_; }
   const GlExt& ext() const { return ext_; }
@@ -80,7 +82,7 @@ class Display {
   Caps caps_;
   GlExt ext_;
   EglInfo egl_;
-  ContextReset injected_reset_ = ContextReset::none;
+  ContextReset reset_ = ContextReset::none;  // seen (or injected), until a new context
 };
 
 }  // namespace lucent

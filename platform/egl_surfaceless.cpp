@@ -70,8 +70,9 @@ class SurfacelessDisplay final : public Display {
 
   ~SurfacelessDisplay() override {
     if (dpy_ == EGL_NO_DISPLAY) return;
+    // This releases whichever context is current on the thread.
     eglMakeCurrent(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    if (currentContextToken() == token_) setCurrentContextToken(0);
+    setCurrentContextToken(0);
     if (surface_ != EGL_NO_SURFACE) eglDestroySurface(dpy_, surface_);
     if (context_ != EGL_NO_CONTEXT) eglDestroyContext(dpy_, context_);
     std::lock_guard<std::mutex> lock(gDisplayMutex);
@@ -98,14 +99,14 @@ class SurfacelessDisplay final : public Display {
 
   Status recreateContext() override {
     eglMakeCurrent(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    if (currentContextToken() == token_) setCurrentContextToken(0);
+    setCurrentContextToken(0);
     if (context_ != EGL_NO_CONTEXT) eglDestroyContext(dpy_, context_);
     context_ = EGL_NO_CONTEXT;
     if (Status s = createContext(); !s) return s;
     if (Status s = makeCurrent(); !s) return s;
     caps_ = probeCaps();
     ext_ = loadGlExt(caps_);
-    injected_reset_ = ContextReset::none;
+    reset_ = ContextReset::none;
     return {};
   }
 

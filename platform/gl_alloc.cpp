@@ -62,7 +62,8 @@ const char* glAllocName(GlAlloc kind) {
 
 GLenum allocationError(GlAlloc kind) {
   GLenum e = glGetError();
-  while (glGetError() != GL_NO_ERROR) {
+  // Drained (bounded: a lost context may report GL_CONTEXT_LOST forever).
+  for (int i = 0; i < 16 && glGetError() != GL_NO_ERROR; ++i) {
   }
   if (injected(glAllocName(kind))) e = GL_OUT_OF_MEMORY;
   return e;

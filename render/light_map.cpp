@@ -74,7 +74,7 @@ Status LightMapCache::build(StateCache& cache) {
       e.format = desc_.format;
       const std::vector<float> g = generateLightMap(e.mix, e.u, n);
       e.texture = genTexture();
-      cache.bindTexture(0, e.texture.id());
+      cache.bindNewTexture(0, e.texture.id());
       setTextureSampling(GL_LINEAR, GL_CLAMP_TO_EDGE);
       glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
       if (e.format == MapFormat::f16) {

@@ -141,6 +141,14 @@ void RendererCore::placeLights(int frame) {
   // instead (found by the stability table's h = 0.1 and 0.01 rows).
   pixel_lights_.resize(scene_.surfaces.size());
   const bool l8 = maps_ && maps_->format() == MapFormat::l8;
+  // Every map this frame needs, made first: a build that runs out of memory
+  // remakes all of them (smaller) or gives up on all, so no surface is
+  // marked against maps that a later one's build replaced.
+  if (maps_built_)
+    for (size_t s = 0; s < scene_.surfaces.size() && !maps_failed_; ++s)
+      if (scene_.surfaces[s].planar)
+        for (int l : map_lights_)
+          if (placed_[s * nL + l].lit) (void)mapFor(placed_[s * nL + l]);
   for (size_t s = 0; s < scene_.surfaces.size(); ++s) {
     std::vector<int>& out = pixel_lights_[s];
     if (!scene_.surfaces[s].planar) {
@@ -214,12 +222,12 @@ void RendererCore::ensureLightBuffer() {
   if (desc_.light_buffer && display_.caps().half_float_target && !target_.usesPbuffer()) {
     // The light buffer shares the frame's depth so its passes test GL_EQUAL.
     light_texture_ = genTexture();
-    cache_.bindTexture(0, light_texture_.id());
+    cache_.bindNewTexture(0, light_texture_.id());
     setTextureSampling(GL_NEAREST, GL_CLAMP_TO_EDGE);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, target_.width(), target_.height(), 0, GL_RGBA,
                  GL_HALF_FLOAT_OES, nullptr);
     light_fbo_ = genFramebuffer();
-    cache_.bindFramebuffer(light_fbo_.id());
+    cache_.bindNewFramebuffer(light_fbo_.id());
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, light_texture_.id(), 0);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
                               target_.depthRenderbuffer());

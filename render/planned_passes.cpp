@@ -64,11 +64,11 @@ Status RendererCore::ensureMergeScratch(int width, int height) {
   merged_bytes_ -= t.bytes;
   t = {};
   t.texture = genTexture();
-  cache_.bindTexture(0, t.texture.id());
+  cache_.bindNewTexture(0, t.texture.id());
   setTextureSampling(GL_NEAREST, GL_CLAMP_TO_EDGE);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
   t.fbo = genFramebuffer();
-  cache_.bindFramebuffer(t.fbo.id());
+  cache_.bindNewFramebuffer(t.fbo.id());
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, t.texture.id(), 0);
   const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
   cache_.bindFramebuffer(target_.framebuffer());
@@ -104,14 +104,14 @@ Status RendererCore::mergeSurface(int s, const Plan& plan, const PlannedPass& pa
     m.height = sp.merged_height;
     m.albedo = sp.merged_albedo;
     m.half = half;
-    cache_.bindTexture(0, m.texture.id());
+    cache_.bindNewTexture(0, m.texture.id());
     setTextureSampling(GL_LINEAR, GL_CLAMP_TO_EDGE);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, m.width, m.height, 0, GL_RGBA,
                  half ? GLenum(GL_HALF_FLOAT_OES) : GLenum(GL_UNSIGNED_BYTE), nullptr);
     if (half) {
       // Copying out of a float framebuffer is not GLES2 core: render in place.
       m.fbo = genFramebuffer();
-      cache_.bindFramebuffer(m.fbo.id());
+      cache_.bindNewFramebuffer(m.fbo.id());
       glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m.texture.id(), 0);
     }
     const bool complete = !half || glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
@@ -130,7 +130,11 @@ Status RendererCore::mergeSurface(int s, const Plan& plan, const PlannedPass& pa
   // llvmpipe samples a texture that has been a render target markedly slower
   // (measured: merged / unlit 1.44 against 1.12 on goal_room_static).
   if (!half)
-    if (Status st = ensureMergeScratch(m.width, m.height); !st) return st;
+    if (Status st = ensureMergeScratch(m.width, m.height); !st) {
+      merged_bytes_ -= m.bytes;  // the texture is no use without it
+      m = {};
+      return st;
+    }
   // albedo x E, or E (over the headroom in 8-bit), per texel exactly as the
   // reference computes it per pixel, in chunks of its lights per pass.
   const bool recording = cache_.recording();
@@ -242,12 +246,28 @@ Status RendererCore::renderPlanned(Method method, int frame) {
     d.l8_maps = maps_->format() == MapFormat::l8;
     d.maps = !maps_failed_;
     planner.emplace(scene_, d);
+    for (size_t s = 0; s < merge_forbidden_.size(); ++s)
+      if (merge_forbidden_[s]) planner->forbidMerge(int(s));
   }
   const Plan& plan = planner->update(frame);
   last_plan_ = &plan;
   // Light maps only once a multi pass needs them (merged-only frames don't).
   if (std::any_of(plan.passes.begin(), plan.passes.end(), [](const PlannedPass& p) { return p.method == Method::multi; })) {
     if (Status st = ensureLightMaps(); !st) return st;
+    // Every map this frame's multi passes read, made before any is bound: a
+    // build that runs out of memory remakes them all (smaller), or fails.
+    for (const SurfacePlan& sp : plan.surfaces)
+      for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count && !maps_failed_; ++i) {
+        const PlannedPass& pass = plan.passes[i];
+        if (pass.method != Method::multi) continue;
+        const Surface& surface = scene_.surfaces[&sp - plan.surfaces.data()];
+        const SurfaceFrame& sf = frames_[&sp - plan.surfaces.data()];
+        for (int k = 0; k < pass.count; ++k) {
+          const Light& light = scene_.lights[plan.lights[pass.first + k].light];
+          const LightOnSurface placed = placeLight(surface, sf, light, lightPositionAt(light, frame), eps_);
+          if (placed.lit) (void)mapFor(placed);
+        }
+      }
     if (maps_failed_ && planner->desc().maps) {
       // No maps after all (out of GPU memory): plan again without them.
       planner.reset();
@@ -257,7 +277,6 @@ Status RendererCore::renderPlanned(Method method, int frame) {
   const size_t nS = scene_.surfaces.size();
 
   // Merges first (they switch framebuffers), then this frame's clip rects.
-  merges_ = 0;
   for (size_t s = 0; s < nS; ++s) {
     const SurfacePlan& sp = plan.surfaces[s];
     if (sp.method != Method::merged) continue;
@@ -267,7 +286,10 @@ Status RendererCore::renderPlanned(Method method, int frame) {
       // Out of GPU memory for its texture: this surface is not merged again
       // (multi or per pixel instead), and the frame is planned anew.
       warnings_.push_back("surface " + std::to_string(s) + ": " + st.error().message + "; drawn unmerged");
-      planner->forbidMerge(int(s));
+      merge_forbidden_.resize(nS, 0);
+      merge_forbidden_[s] = 1;  // for every planner, now and made later
+      for (std::optional<Planner>& p : planners_)
+        if (p) p->forbidMerge(int(s));
       return renderPlanned(method, frame);
     }
   }

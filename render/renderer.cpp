@@ -50,6 +50,8 @@ Result<std::unique_ptr<RendererCore>> RendererCore::create(Display& display, con
                                                    const RendererDesc& desc) {
   const int w = desc.width > 0 ? desc.width : 800;
   const int h = desc.height > 0 ? desc.height : 480;
+  // Built on this display's context, whichever was current.
+  if (Status s = display.makeCurrent(); !s) return s.error();
   auto target = RenderTarget::create(display, w, h);
   if (!target) return target.error();
   std::unique_ptr<RendererCore> r(new RendererCore(display, scene, std::move(target.value())));
@@ -168,7 +170,7 @@ Status RendererCore::init(const RendererDesc& desc) {
     const Image* img = &first;
     for (;;) {
       Texture t = genTexture();
-      cache_.bindTexture(0, t.id());
+      cache_.bindNewTexture(0, t.id());
       setTextureSampling(GL_LINEAR, GL_REPEAT);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, glWrap(ws));
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, glWrap(wt));
@@ -293,6 +295,7 @@ void RendererCore::bindGeometry(GLuint buffer) {
 
 void RendererCore::beginFrame() {
   syncState();
+  merges_ = 0;
   cache_.resetCounters();
   cache_.clearRecording();
   cache_.setRecording(true);
@@ -565,13 +568,19 @@ Status Renderer::render(Method method, int frame) {
       last_reset_ = r;
     }
   }
-  if (lost_) {
-    const std::string why = last_reset_ != ContextReset::none
-                                ? std::string("the GL context was reset (") + contextResetName(last_reset_) + ")"
-                                : std::string("the GL context this renderer was built on is gone");
-    return platformError(why + "; recreate the context (Display::recreateContext) and call Renderer::rebuild()");
+  if (!lost_) {
+    Status st = core_->render(method, frame);
+    if (st) return st;
+    // A reset during the frame shows as its GL errors: report it as one.
+    const ContextReset r = display_.resetStatus();
+    if (r == ContextReset::none) return st;
+    lost_ = true;
+    last_reset_ = r;
   }
-  return core_->render(method, frame);
+  const std::string why = last_reset_ != ContextReset::none
+                              ? std::string("the GL context was reset (") + contextResetName(last_reset_) + ")"
+                              : std::string("the GL context this renderer was built on is gone");
+  return platformError(why + "; recreate the context (Display::recreateContext) and call Renderer::rebuild()");
 }
 
 Status Renderer::rebuild() {

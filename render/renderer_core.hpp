@@ -130,6 +130,7 @@ class RendererCore {
   bool maps_failed_ = false;   // out of memory even at the smallest size
   std::size_t map_notes_ = 0;  // maps_->notes() already in warnings_
   bool merge_alloc_failed_ = false;  // mergeSurface's last error was an allocation
+  std::vector<char> merge_forbidden_;  // per surface: its merged texture could not be made
   void ensureLightBuffer();
   void placeLights(int frame);
   int lightsReaching(int surface) const;  // map lights + 1 for any spot pass

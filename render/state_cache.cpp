@@ -50,6 +50,17 @@ void StateCache::bindTexture(int unit, GLuint texture) {
   ++counters_.texture_binds;
 }
 
+void StateCache::bindNewTexture(int unit, GLuint texture) {
+  for (GLuint& t : textures_)
+    if (t == texture) t = ~0u;  // stale: whatever GL has there now
+  bindTexture(unit, texture);
+}
+
+void StateCache::bindNewFramebuffer(GLuint framebuffer) {
+  framebuffer_ = ~0u;
+  bindFramebuffer(framebuffer);
+}
+
 void StateCache::bindArrayBuffer(GLuint buffer) {
   if (buffer == array_buffer_) return;
   glBindBuffer(GL_ARRAY_BUFFER, buffer);

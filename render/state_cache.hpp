@@ -58,6 +58,12 @@ class StateCache {
 
   void useProgram(GLuint program);
   void bindTexture(int unit, GLuint texture);
+  // Binds a name just made by glGen*. GL may hand out a deleted name again,
+  // and deleting a bound name unbinds it without the cache knowing: a fresh
+  // name is bound whatever the cache believes, and no other unit is taken
+  // to hold it.
+  void bindNewTexture(int unit, GLuint texture);
+  void bindNewFramebuffer(GLuint framebuffer);
   void bindArrayBuffer(GLuint buffer);
   void bindFramebuffer(GLuint framebuffer);
   void setFrameTarget(GLuint framebuffer) { frame_target_ = framebuffer; }

@@ -94,6 +94,23 @@ TEST(ContextLoss, HundredCyclesLeaveTheObjectCountAtItsBaseline) {
   EXPECT_EQ(gLiveGlNames.load(), empty) << "every name is given back";
 }
 
+TEST(ContextLoss, RebuildOnALiveContextGivesItsNamesBack) {
+  auto display = Display::create();
+  ASSERT_TRUE(display.ok()) << display.error().message;
+  test::pinLoadedLibraries();
+  const Scene scene = loadScene("assets/scenes/demo.json");
+  auto r = Renderer::create(**display, scene, test::sized(96, 64));
+  ASSERT_TRUE(r.ok());
+  ASSERT_TRUE((*r)->render(Method::automatic, 0).ok());
+  const Image before = (*r)->readback();
+  const std::int64_t names = gLiveGlNames.load();
+  ASSERT_TRUE((*r)->rebuild().ok());  // the old core's names are deleted, in their own context
+  ASSERT_TRUE((*r)->render(Method::automatic, 0).ok());
+  EXPECT_EQ(gLiveGlNames.load(), names);
+  EXPECT_EQ(compareImages((*r)->readback(), before, {}).max, 0);
+  EXPECT_EQ(glGetError(), GLenum(GL_NO_ERROR));
+}
+
 TEST(ContextLoss, AReportedResetStopsRenderingUntilRebuilt) {
   auto display = Display::create();
   ASSERT_TRUE(display.ok()) << display.error().message;

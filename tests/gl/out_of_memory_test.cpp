@@ -68,9 +68,10 @@ TEST_F(OutOfMemory, LightMapsShrinkThenGoPerPixel) {
     EXPECT_TRUE(warned(smaller, "GL_OUT_OF_MEMORY at")) << methodName(m);
     EXPECT_LT(smaller.map_bytes, full.map_bytes) << methodName(m);
     EXPECT_GT(smaller.map_bytes, 0u);
-    if (m != Method::modulate) {
-      EXPECT_LE(smaller.err.p999, full.err.p999 + 3) << methodName(m);
-    }
+    // Half-size maps (64 texels f16) meet the light-map goals of p99.9 <= 3
+    // on their own; measured equal to the full size here. modulate's error
+    // is its overlaps' (DRC), the same with either map.
+    EXPECT_LE(smaller.err.p999, full.err.p999 + 3) << methodName(m);
     // Every map fails: no maps, every light per pixel.
     const Outcome none = run(s, m, "light_map");
     EXPECT_TRUE(warned(none, "drawn per pixel")) << methodName(m);
@@ -79,7 +80,10 @@ TEST_F(OutOfMemory, LightMapsShrinkThenGoPerPixel) {
       EXPECT_LE(none.err.p999, 2) << methodName(m);
       EXPECT_LE(none.err.max, 3) << methodName(m);
     } else {
+      // Per pixel, modulate's passes are its spot fallback's: exact where
+      // one light reaches, so no worse than with maps (measured 1 vs 123).
       EXPECT_GT(none.fallback, 0u);
+      EXPECT_LE(none.err.p999, full.err.p999);
     }
   }
 }

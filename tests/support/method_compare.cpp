@@ -41,7 +41,7 @@ MethodRun runAgainstReference(Display& display, const render::Scene& scene, rend
   return out;
 }
 
-int referenceRoundingMax(int passes) { return std::max(passes - 1, 0) / 2; }
+int referenceRoundingMax(int passes) { return passes > 1 ? (passes + 1) / 2 : 0; }
 
 int referenceRoundingP999(int passes) {
   return passes > 1 ? int(std::ceil(3.3 * std::sqrt((passes - 1) / 12.0))) : 0;

@@ -40,7 +40,8 @@ void printRun(const char* what, const MethodRun& r);
 
 // What a reference of P additive passes may add to a comparison beyond a
 // one-pass reference: each pass rounds to the nearest level (+-1/2), so P
-// of them drift up to (P - 1) / 2 levels more at worst, and, as a sum of
+// of them land within P / 2 of the exact value, and so within
+// floor((P + 1) / 2) levels of the one-pass round(exact) at worst; as a sum of
 // P - 1 independent uniform errors (variance 1/12 each), past
 // 3.3 sigma = 3.3 sqrt((P - 1) / 12) once in a thousand pixels. P is 1 on
 // llvmpipe (32 lights a pass), so these are 0 there; under
