@@ -93,7 +93,8 @@ def main():
     for n in (2, 8, 32, 128):
         scenes["overlap_%d" % n] = overlapping(n)
     # Looking straight down from 0.6 at the foot of a light 2 up: 480 pixels
-    # span 0.69 units, a map texel (2 h U / 128 with U about 15) 0.47.
+    # span 0.69 units, a map texel (2 h U / 128 with U about 8.2) 0.26: about
+    # 180 pixels a texel.
     scenes["magnified"] = floor_scene([point((0.3, 2, 0.2), 4.0)],
                                       camera={"position": [0.3, 0.6, 0.2], "target": [0.3, 0, 0.2],
                                               "up": [0, 0, -1], "near": 0.01})
