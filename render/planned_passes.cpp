@@ -182,8 +182,7 @@ Status RendererCore::mergeSurface(int s, const Plan& plan, const PlannedPass& pa
   return {};
 }
 
-Status RendererCore::setupMultiPass(int s, const Plan& plan, const PlannedPass& pass, int frame,
-                               bool with_ambient) {
+Status RendererCore::setupMultiPass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient) {
   auto p = program(Kind::multi, pass.count);
   if (!p) return p.error();
   const SurfaceProgram& prog = **p;
@@ -197,8 +196,7 @@ Status RendererCore::setupMultiPass(int s, const Plan& plan, const PlannedPass& 
   bindMaterial(prog, surface.material);
   for (int k = 0; k < pass.count; ++k) {
     const PlannedLight& pl = plan.lights[pass.first + k];
-    const Light& light = scene_.lights[pl.light];
-    const LightOnSurface placed = placeLight(surface, frames_[s], light, lightPositionAt(light, frame), eps_);
+    const LightOnSurface& placed = planned_placed_[pass.first + k];  // placed by renderPlanned
     const LightMapCache::Entry* map = placed.lit ? mapFor(placed) : nullptr;
     const glm::vec3 color = map ? glm::vec3(placed.brightness * double(pl.weight)) : glm::vec3(0);
     const TexgenMatrix tg = map ? lightTexgen(frames_[s], placed, fittedExtent(s, pl.light, placed, *map)) : TexgenMatrix{};
@@ -254,20 +252,23 @@ Status RendererCore::renderPlanned(Method method, int frame) {
   // Light maps only once a multi pass needs them (merged-only frames don't).
   if (std::any_of(plan.passes.begin(), plan.passes.end(), [](const PlannedPass& p) { return p.method == Method::multi; })) {
     if (Status st = ensureLightMaps(); !st) return st;
-    // Every map this frame's multi passes read, made before any is bound: a
-    // build that runs out of memory remakes them all (smaller), or fails.
-    for (const SurfacePlan& sp : plan.surfaces)
-      for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count && !maps_failed_; ++i) {
+    // Each multi light placed once, and every map the passes read made
+    // before any is bound: a build that runs out of memory remakes them all
+    // (smaller), or fails.
+    planned_placed_.resize(plan.lights.size());
+    for (size_t s = 0; s < plan.surfaces.size(); ++s) {
+      const SurfacePlan& sp = plan.surfaces[s];
+      for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
         const PlannedPass& pass = plan.passes[i];
         if (pass.method != Method::multi) continue;
-        const Surface& surface = scene_.surfaces[&sp - plan.surfaces.data()];
-        const SurfaceFrame& sf = frames_[&sp - plan.surfaces.data()];
-        for (int k = 0; k < pass.count; ++k) {
-          const Light& light = scene_.lights[plan.lights[pass.first + k].light];
-          const LightOnSurface placed = placeLight(surface, sf, light, lightPositionAt(light, frame), eps_);
+        for (int k = pass.first; k < pass.first + pass.count; ++k) {
+          const Light& light = scene_.lights[plan.lights[k].light];
+          LightOnSurface& placed = planned_placed_[k];
+          placed = placeLight(scene_.surfaces[s], frames_[s], light, lightPositionAt(light, frame), eps_);
           if (placed.lit) (void)mapFor(placed);
         }
       }
+    }
     if (maps_failed_ && planner->desc().maps) {
       // No maps after all (out of GPU memory): plan again without them.
       planner.reset();
@@ -364,7 +365,7 @@ Status RendererCore::renderPlanned(Method method, int frame) {
   for (int s : draw_order_) {
     if (folded_[s] < 0) continue;
     const PlannedPass& pass = plan.passes[folded_[s]];
-    const Status st = pass.method == Method::multi ? setupMultiPass(s, plan, pass, frame, true)
+    const Status st = pass.method == Method::multi ? setupMultiPass(s, plan, pass, true)
                                                    : setupReferencePass(s, plan, pass, frame, true);
     if (!st) return st;
     drawSurface(s);
@@ -378,7 +379,7 @@ Status RendererCore::renderPlanned(Method method, int frame) {
       const PlannedPass& pass = plan.passes[i];
       if (pass.method == Method::merged || i == folded_[s]) continue;
       if (pass.method == Method::multi) {
-        if (Status st = setupMultiPass(s, plan, pass, frame, false); !st) return st;
+        if (Status st = setupMultiPass(s, plan, pass, false); !st) return st;
       } else {
         if (Status st = setupReferencePass(s, plan, pass, frame, false); !st) return st;
       }

@@ -131,6 +131,7 @@ class RendererCore {
   std::size_t map_notes_ = 0;  // maps_->notes() already in warnings_
   bool merge_alloc_failed_ = false;  // mergeSurface's last error was an allocation
   std::vector<char> merge_forbidden_;  // per surface: its merged texture could not be made
+  std::vector<LightOnSurface> planned_placed_;  // per Plan::lights entry of a multi pass, this frame
   void ensureLightBuffer();
   void placeLights(int frame);
   int lightsReaching(int surface) const;  // map lights + 1 for any spot pass
@@ -167,10 +168,10 @@ class RendererCore {
   // setLightUniforms for p.light_count planned lights from plan.lights[first].
   void setPlannedLightUniforms(const SurfaceProgram& p, const Plan& plan, int first, int frame);
   Status mergeSurface(int surface, const Plan& plan, const PlannedPass& pass, int frame);
-  // Sets up a multi pass (program, maps, texgen, colours) for surface s.
+  // Sets up a multi pass (program, maps, texgen, colours) for surface s,
+  // its lights as renderPlanned placed them (planned_placed_).
   Status setupReferencePass(int s, const Plan& plan, const PlannedPass& pass, int frame, bool with_ambient);
-  Status setupMultiPass(int surface, const Plan& plan, const PlannedPass& pass, int frame,
-                       bool with_ambient);
+  Status setupMultiPass(int surface, const Plan& plan, const PlannedPass& pass, bool with_ambient);
   std::uint64_t mergeSignature(int surface, const Plan& plan, const PlannedPass& pass, int frame) const;
   double estimatePeakIrradiance(int surface, int frame) const;
 
