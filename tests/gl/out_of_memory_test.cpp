@@ -2,6 +2,8 @@
 // each kind of allocation: the documented fallback is taken with a warning,
 // and the frame stays within the fallback's bounds of the reference (rendered
 // by a renderer without injection), never black, never a crash.
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "platform/gl_alloc.hpp"
@@ -96,8 +98,11 @@ TEST_F(OutOfMemory, MergedTexturesFallBackToUnmergedPasses) {
     const Outcome o = run(s, Method::merged, inject);
     EXPECT_TRUE(warned(o, "drawn unmerged")) << inject;
     EXPECT_LT(o.merges, full.merges) << inject;
-    EXPECT_LE(o.err.p999, 3) << inject;
-    EXPECT_LE(o.err.max, 6) << inject;
+    // Unmerged surfaces are drawn by multi (the goal bound, p99.9 <= 3, max
+    // <= 6); merged ones keep merged's own error (2 / 3 on x86, 4 / 5 on
+    // aarch64's 128-bit filtering: see kCrossArchLevels in planned_test).
+    EXPECT_LE(o.err.p999, std::max(3, full.err.p999)) << inject;
+    EXPECT_LE(o.err.max, std::max(6, full.err.max)) << inject;
   }
   const Outcome a = run(s, Method::automatic, "merged");
   EXPECT_EQ(a.merges, 0);
