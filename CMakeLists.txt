@@ -40,6 +40,70 @@ find_package(draco REQUIRED)
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
+# Display backends beside surfaceless, each where its libraries are found
+# (LUCENT_X11, LUCENT_WAYLAND, LUCENT_KMS: AUTO, ON to require, OFF).
+set(LUCENT_X11 AUTO CACHE STRING "X11 window backend: AUTO, ON or OFF")
+set(LUCENT_WAYLAND AUTO CACHE STRING "Wayland (xdg-shell) backend: AUTO, ON or OFF")
+set(LUCENT_KMS AUTO CACHE STRING "GBM/KMS backend: AUTO, ON or OFF")
+set(LUCENT_BACKEND_SOURCES "")
+set(LUCENT_BACKEND_LIBS "")
+set(LUCENT_BACKEND_DEFS "")
+set(LUCENT_BACKENDS surfaceless)
+set(LUCENT_PC_REQUIRES "")
+function(lucent_backend_req var name)
+  if("${${var}}" STREQUAL "ON")
+    message(FATAL_ERROR "${var}=ON but ${name} was not found")
+  endif()
+endfunction()
+if(NOT LUCENT_X11 STREQUAL "OFF")
+  pkg_check_modules(X11 IMPORTED_TARGET x11)
+  if(X11_FOUND)
+    list(APPEND LUCENT_BACKEND_SOURCES platform/x11_display.cpp)
+    list(APPEND LUCENT_BACKEND_LIBS PkgConfig::X11)
+    list(APPEND LUCENT_BACKEND_DEFS LUCENT_HAVE_X11)
+    list(APPEND LUCENT_BACKENDS x11)
+    string(APPEND LUCENT_PC_REQUIRES " x11")
+  else()
+    lucent_backend_req(LUCENT_X11 "x11 (libx11-dev)")
+  endif()
+endif()
+if(NOT LUCENT_WAYLAND STREQUAL "OFF")
+  pkg_check_modules(WAYLAND IMPORTED_TARGET wayland-client wayland-egl)
+  pkg_get_variable(WAYLAND_PROTOCOLS_DIR wayland-protocols pkgdatadir)
+  # The scanner runs on the build machine (cross builds too).
+  find_program(WAYLAND_SCANNER wayland-scanner)
+  if(WAYLAND_FOUND AND WAYLAND_SCANNER AND WAYLAND_PROTOCOLS_DIR)
+    set(xdg_xml ${WAYLAND_PROTOCOLS_DIR}/stable/xdg-shell/xdg-shell.xml)
+    set(gen ${CMAKE_BINARY_DIR}/generated)
+    add_custom_command(OUTPUT ${gen}/xdg-shell-client-protocol.h ${gen}/xdg-shell-protocol.c
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${gen}
+      COMMAND ${WAYLAND_SCANNER} client-header ${xdg_xml} ${gen}/xdg-shell-client-protocol.h
+      COMMAND ${WAYLAND_SCANNER} private-code ${xdg_xml} ${gen}/xdg-shell-protocol.c
+      DEPENDS ${xdg_xml} VERBATIM)
+    list(APPEND LUCENT_BACKEND_SOURCES platform/wayland_display.cpp ${gen}/xdg-shell-protocol.c
+                                       ${gen}/xdg-shell-client-protocol.h)
+    list(APPEND LUCENT_BACKEND_LIBS PkgConfig::WAYLAND)
+    list(APPEND LUCENT_BACKEND_DEFS LUCENT_HAVE_WAYLAND)
+    list(APPEND LUCENT_BACKENDS wayland)
+    string(APPEND LUCENT_PC_REQUIRES " wayland-client wayland-egl")
+  else()
+    lucent_backend_req(LUCENT_WAYLAND "wayland-client, wayland-egl, wayland-protocols and wayland-scanner")
+  endif()
+endif()
+if(NOT LUCENT_KMS STREQUAL "OFF")
+  pkg_check_modules(KMS IMPORTED_TARGET gbm libdrm)
+  if(KMS_FOUND)
+    list(APPEND LUCENT_BACKEND_SOURCES platform/kms_display.cpp)
+    list(APPEND LUCENT_BACKEND_LIBS PkgConfig::KMS)
+    list(APPEND LUCENT_BACKEND_DEFS LUCENT_HAVE_KMS)
+    list(APPEND LUCENT_BACKENDS kms)
+    string(APPEND LUCENT_PC_REQUIRES " gbm libdrm")
+  else()
+    lucent_backend_req(LUCENT_KMS "gbm and libdrm (libgbm-dev, libdrm-dev)")
+  endif()
+endif()
+message(STATUS "lucent display backends: ${LUCENT_BACKENDS}")
+
 include(cmake/EmbedShaders.cmake)
 file(GLOB LUCENT_SHADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/render/shaders/*.glsl)
 lucent_embed_shaders(${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp ${LUCENT_SHADERS})
@@ -48,7 +112,9 @@ lucent_embed_shaders(${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp ${LUCENT
 add_library(lucent STATIC
   platform/caps.cpp
   platform/display.cpp
+  platform/egl_display.cpp
   platform/egl_surfaceless.cpp
+  ${LUCENT_BACKEND_SOURCES}
   platform/gl_context.cpp
   platform/gl_alloc.cpp
   platform/gl_debug.cpp
@@ -83,13 +149,16 @@ add_library(lucent STATIC
 target_include_directories(lucent PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(lucent PUBLIC PkgConfig::EGL PkgConfig::GLESV2 glm::glm
                       PRIVATE PNG::PNG nlohmann_json::nlohmann_json draco::draco PkgConfig::STB)
-target_include_directories(lucent PRIVATE ${TINYGLTF_INCLUDE_DIR})
+target_include_directories(lucent PRIVATE ${TINYGLTF_INCLUDE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(lucent PRIVATE ${LUCENT_BACKEND_LIBS})
+target_compile_definitions(lucent PRIVATE ${LUCENT_BACKEND_DEFS})
 # Third-party code: its warnings are not ours to fix.
 set_source_files_properties(assets/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")
 # GLM's experimental extensions (gtx) and radians everywhere.
 target_compile_definitions(lucent PUBLIC GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
 
-add_executable(lucent_cli tools/lucent/main.cpp tools/lucent/bench.cpp tools/lucent/stability.cpp)
+add_executable(lucent_cli tools/lucent/main.cpp tools/lucent/bench.cpp tools/lucent/kiosk.cpp
+               tools/lucent/stability.cpp)
 set_target_properties(lucent_cli PROPERTIES OUTPUT_NAME lucent)
 target_compile_definitions(lucent_cli PRIVATE LUCENT_CHART_SCRIPT="${CMAKE_SOURCE_DIR}/tools/chart.py")
 target_link_libraries(lucent_cli PRIVATE lucent CLI11::CLI11 nlohmann_json::nlohmann_json)

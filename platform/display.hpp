@@ -1,8 +1,10 @@
 #pragma once
 // The platform seam: an EGL display with a current GLES2 context. Backends
-// (surfaceless today; X11, Wayland and GBM/KMS later) differ only in how they
-// get the EGLDisplay and which surface they make current. The platform layer
-// renders nothing itself.
+// (surfaceless, X11, Wayland, GBM/KMS) differ only in how they get the
+// EGLDisplay and which surface they make current; the window backends also
+// show framebuffer 0 with swapBuffers(). The platform layer renders nothing
+// itself.
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -12,21 +14,41 @@
 
 namespace lucent {
 
-enum class Backend { surfaceless };
+enum class Backend { surfaceless, x11, wayland, kms };
 
 // What glGetGraphicsResetStatus says about the current context.
 enum class ContextReset { none, guilty, innocent, unknown };
 const char* contextResetName(ContextReset r);
 
 const char* backendName(Backend b);
+// "surfaceless", "x11", "wayland" or "kms"; false for anything else.
+bool parseBackend(const std::string& name, Backend* out);
+// Whether this build has the backend (X11, Wayland and KMS need their
+// libraries at build time).
+bool backendBuilt(Backend b);
 
 struct DisplayDesc {
   Backend backend = Backend::surfaceless;
-  // Size of the pbuffer fallback; 0 means "only if needed, 1x1".
+  // surfaceless: size of the pbuffer fallback; 0 means "only if needed, 1x1".
+  // x11, wayland: the window's size (0: 800 x 480), unless fullscreen.
+  // kms: ignored (the mode sets it).
   int width = 0;
   int height = 0;
   // Always render into a pbuffer instead of relying on surfaceless contexts.
   bool force_pbuffer = false;
+  // x11, wayland: ask for a fullscreen window (its size is the output's).
+  bool fullscreen = false;
+  const char* title = nullptr;  // window title; null: "lucent"
+  // kms: the DRM device ("/dev/dri/card0"); empty: the first card with a
+  // connected connector. The connector by name ("HDMI-A-1", "Virtual-1") or
+  // index among the card's connectors ("0"); empty: the first connected.
+  // The mode as "WxH" or "WxH@Hz"; empty: the connector's preferred mode.
+  std::string device;
+  std::string connector;
+  std::string mode;
+  // Window backends: 1 waits for vertical blank in swapBuffers() (vsync);
+  // 0 does not where the backend allows.
+  int swap_interval = 1;
 };
 
 struct EglInfo {
@@ -72,6 +94,28 @@ class Display {
   // Makes resetStatus() report `r`, as a driver would after a GPU reset:
   // for testing an app's recovery on drivers that never reset.
   void injectResetForTesting(ContextReset r) { reset_ = r; }
+
+  // Window backends (x11, wayland, kms) show framebuffer 0 of their surface.
+  virtual bool hasWindow() const { return false; }
+  // The window's size in pixels (the mode's on kms); 0 x 0 without one.
+  virtual int windowWidth() const { return 0; }
+  virtual int windowHeight() const { return 0; }
+  // Shows framebuffer 0: eglSwapBuffers, then on kms a page flip. At swap
+  // interval 1 it waits for the previous frame to be taken (vsync pacing).
+  virtual Status swapBuffers() { return platformError("this display has no window to show"); }
+  // Frames the window system said were shown: Wayland frame callbacks,
+  // KMS page-flip events, X11 swaps that returned (X has no such event
+  // without the Present extension). 0 without a window.
+  virtual std::uint64_t framesPresented() const { return 0; }
+  // Handles pending window-system events without blocking.
+  virtual Status pollEvents() { return {}; }
+  // The window system asked the window to close (xdg_toplevel.close,
+  // WM_DELETE_WINDOW).
+  virtual bool closeRequested() const { return false; }
+  // The output's refresh rate where the backend knows it (kms), else 0.
+  virtual double refreshHz() const { return 0; }
+  // What is shown where: "Virtual-1 1280x800@60 on /dev/dri/card0".
+  virtual std::string outputName() const { return ""; }
 
   const Caps& caps() const { return caps_; }
   const GlExt& ext() const { return ext_; }

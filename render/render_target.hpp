@@ -18,6 +18,7 @@ class RenderTarget {
   static Result<RenderTarget> create(Display& display, int width, int height);
 
   GLuint framebuffer() const { return fbo_.id(); }  // 0 when on the pbuffer
+  GLuint colorTexture() const { return color_.id(); }  // 0 when on the pbuffer
   int width() const { return width_; }
   int height() const { return height_; }
   bool usesPbuffer() const { return !fbo_; }

@@ -558,6 +558,49 @@ Renderer::~Renderer() {
   if (core_ && currentContextToken() != core_->context()) (void)display_.makeCurrent();
 }
 
+Status Renderer::present(int width, int height, GLuint framebuffer) {
+  if (!lost_ && currentContextToken() != core_->context()) (void)display_.makeCurrent();
+  if (!lost_ && currentContextToken() != core_->context()) lost_ = true;
+  if (lost_) return platformError("the GL context this renderer was built on is gone; rebuild() before present()");
+  return core_->present(width, height, framebuffer);
+}
+
+Status RendererCore::present(int width, int height, GLuint framebuffer) {
+  if (width < 1 || height < 1) return usageError("present: the viewport must be at least 1x1");
+  if (target_.usesPbuffer()) {
+    if (framebuffer == 0) return {};
+    return platformError("present: the frame is on framebuffer 0 (its FBO could not be made); it cannot be drawn "
+                         "into another framebuffer");
+  }
+  syncState();
+  if (!present_program_) {
+    auto p = buildProgram({"present.vert.glsl", "present.frag.glsl", "", 0, 0});
+    if (!p) return p.error();
+    present_program_ = std::move(p.value());
+    std::vector<float> v;
+    const glm::vec2 corner[6] = {{0, 0}, {1, 0}, {1, 1}, {0, 0}, {1, 1}, {0, 1}};
+    for (const glm::vec2& c : corner)
+      appendVertex(v, glm::vec3(c * 2.f - 1.f, 0.f), glm::vec3(0, 0, 1), c, c);
+    present_quad_ = genBuffer();
+    cache_.bindArrayBuffer(present_quad_.id());
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(float)), v.data(), GL_STATIC_DRAW);
+  }
+  cache_.bindFramebuffer(framebuffer);
+  cache_.viewport(0, 0, width, height);
+  cache_.setBlend({});
+  cache_.setDepth({});
+  cache_.setCull(false);
+  cache_.useProgram(present_program_.id());
+  glUniform1i(glGetUniformLocation(present_program_.id(), "u_texture"), 0);
+  cache_.bindTexture(0, target_.colorTexture());
+  bindGeometry(present_quad_.id());
+  // Not through the cache's drawArrays: presenting is no pass of the frame.
+  glDrawArrays(GL_TRIANGLES, 0, 6);
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+    return platformError("present: " + glErrorString(e));
+  return {};
+}
+
 Status Renderer::render(Method method, int frame) {
   if (!lost_) {
     if (currentContextToken() != core_->context()) (void)display_.makeCurrent();

@@ -78,6 +78,14 @@ class Renderer {
   // contextLost() then says so until rebuild().
   Status render(Method method, int frame);
   bool contextLost() const { return lost_; }
+  // Draws the last frame over (0, 0, width, height) of `framebuffer` (0: the
+  // window's or the app's default framebuffer), texel for texel when the
+  // sizes match (nearest filtering otherwise), leaving blend, depth and
+  // culling off. The caller then swaps (Display::swapBuffers or its own
+  // eglSwapBuffers). Nothing to do when the frame is already on framebuffer
+  // 0 (a window standing in for a failed FBO). Its first call compiles a
+  // small program. Fails as render() does once the context is lost.
+  Status present(int width, int height, GLuint framebuffer = 0);
   // What the driver reported, when a reset (not a replacement) was the cause.
   ContextReset lastReset() const { return last_reset_; }
   // Builds every GL resource again, on the display's current context, from

@@ -41,6 +41,8 @@ class RendererCore {
 
   // Renders frame `frame` (orbiting lights move with it) with `method`.
   Status render(Method method, int frame);
+  // See Renderer::present.
+  Status present(int width, int height, GLuint framebuffer);
   // The last frame, top row first.
   Image readback();
   // Fragments rasterized by the last frame's draws, counted by replaying them
@@ -187,6 +189,9 @@ class RendererCore {
   Buffer vertices_;  // every surface's triangles: position, normal, uv, (a, b)
   std::vector<int> surface_first_, surface_count_;  // vertices per surface
   Buffer quads_;     // every surface's quad, 6 vertices each
+  // present(): made on its first call.
+  ProgramObject present_program_;
+  Buffer present_quad_;
   std::vector<int> draw_order_;  // surfaces sorted by material (fewer binds)
   std::vector<Texture> material_textures_;
   std::vector<glm::vec2> material_texture_sizes_;

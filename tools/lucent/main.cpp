@@ -1,4 +1,4 @@
-// The lucent command: render, plan, bench and info (DESIGN section 9). Exit codes: 0 done,
+// The lucent command: render, plan, bench, kiosk and info (DESIGN section 9). Exit codes: 0 done,
 // 2 bad usage, 3 bad input, 4 platform or GL failure.
 #include <chrono>
 #include <cstdio>
@@ -18,6 +18,7 @@
 #include "render/renderer.hpp"
 #include "tools/lucent/bench.hpp"
 #include "tools/lucent/common.hpp"
+#include "tools/lucent/kiosk.hpp"
 #include "tools/lucent/stability.hpp"
 
 namespace {
@@ -293,6 +294,31 @@ int main(int argc, char** argv) {
   plan->add_option("--frame", po.frame, "Frame to plan (orbiting lights move)")
       ->check(CLI::Range(0, 100000000))
       ->capture_default_str();
+  tools::KioskOptions ko;
+  CLI::App* kiosk = app.add_subcommand("kiosk", "Animate a scene on a display until stopped (SIGINT, SIGTERM)");
+  kiosk->add_option("SCENE", ko.scene, "Scene file (JSON, version 1)")->required();
+  kiosk->add_option("--platform", ko.platform, "surfaceless, x11, wayland or kms")
+      ->check(CLI::IsMember({"surfaceless", "x11", "wayland", "kms"}))
+      ->capture_default_str();
+  kiosk->add_option("--device", ko.device, "kms: DRM device (default: the first card with a connected connector)");
+  kiosk->add_option("--connector", ko.connector, "kms: connector name (HDMI-A-1) or index (default: first connected)");
+  kiosk->add_option("--mode", ko.mode, "kms: mode WxH or WxH@Hz (default: the preferred mode)");
+  kiosk->add_option("--method", ko.method, std::string("Lighting method: ") + kMethods)->capture_default_str();
+  kiosk->add_option("--size", ko.size, "surfaceless: frame size; x11, wayland: window size, WxH")
+      ->capture_default_str();
+  kiosk->add_flag("--fullscreen", ko.fullscreen, "x11, wayland: a fullscreen window (the output's size)");
+  kiosk->add_option("--frames", ko.frames, "Stop after N frames (default: run until stopped)")
+      ->check(CLI::Range(1, 2000000000));
+  kiosk->add_option("--seconds", ko.seconds, "Stop after S seconds")->check(CLI::Range(0.001, 1e9));
+  kiosk->add_option("--fps", ko.fps,
+                    "Pace to F frames a second (default 60 on surfaceless; windows are paced by vsync; 0: unpaced)")
+      ->check(CLI::Range(0.0, 10000.0));
+  kiosk->add_option("--swap-interval", ko.swap_interval, "Windows: 1 waits for vsync, 0 does not")
+      ->check(CLI::Range(0, 1))
+      ->capture_default_str();
+  kiosk->add_option("--stats", ko.stats, "Write the run's summary as JSON");
+  kiosk->add_option("--screenshot", ko.screenshot,
+                    "With --frames: the last frame as shown (read from the window before its swap), PNG");
   tools::BenchOptions bo;
   CLI::App* bench = app.add_subcommand("bench", "Sweep every method and setting: speed against accuracy, as CSV");
   bench->add_option("SCENE", bo.scenes, "Scene files (JSON, version 1); with --stability, the cases file")
@@ -324,7 +350,11 @@ int main(int argc, char** argv) {
     std::cout << "lucent 0.1.0\n";
     return 0;
   } catch (const CLI::ParseError& e) {
-    CLI::App* where = render->parsed() ? render : plan->parsed() ? plan : bench->parsed() ? bench : &app;
+    CLI::App* where = render->parsed()  ? render
+                      : plan->parsed()  ? plan
+                      : bench->parsed() ? bench
+                      : kiosk->parsed() ? kiosk
+                                        : &app;
     std::fprintf(stderr, "lucent: %s\n%s", e.what(), where->help().c_str());
     return 2;
   }
@@ -333,6 +363,10 @@ int main(int argc, char** argv) {
     return runRender(ro, *render);
   }
   if (app.got_subcommand("info")) return runInfo();
+  if (kiosk->parsed()) {
+    if (kiosk->get_option("--help")->count() > 0) return 0;
+    return tools::runKiosk(ko);
+  }
   if (plan->parsed()) {
     if (plan->get_option("--help")->count() > 0) return 0;
     return runPlan(po);

@@ -1,0 +1,219 @@
+#include "tools/lucent/kiosk.hpp"
+
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "assets/png.hpp"
+#include "assets/scene_file.hpp"
+#include "platform/display.hpp"
+#include "platform/gl.hpp"
+#include "platform/gl_alloc.hpp"
+#include "render/method.hpp"
+#include "render/renderer.hpp"
+#include "tools/lucent/common.hpp"
+
+namespace lucent::tools {
+
+namespace {
+
+volatile sig_atomic_t gStop = 0;
+void onSignal(int sig) { gStop = sig; }
+
+using Clock = std::chrono::steady_clock;
+double msBetween(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, size_t(std::ceil(p * double(v.size()))) - (p > 0 ? 1 : 0));
+  return v[i];
+}
+
+// Framebuffer 0 (the window's back buffer, before its swap), top row first.
+render::Image readWindow(int w, int h) {
+  render::Image img(w, h);
+  std::vector<std::uint8_t> rows(img.rgba.size());
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+  const size_t stride = size_t(w) * 4;
+  for (int y = 0; y < h; ++y) std::memcpy(&img.rgba[y * stride], &rows[(h - 1 - y) * stride], stride);
+  // A window without alpha reads back whatever; the frame is opaque.
+  for (size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
+  return img;
+}
+
+struct Window {  // per-second report
+  Clock::time_point start;
+  int frames = 0;
+  std::vector<double> work_ms;
+};
+
+}  // namespace
+
+int runKiosk(const KioskOptions& opt) {
+  Backend backend{};
+  if (!parseBackend(opt.platform, &backend))
+    return fail(usageError("--platform: unknown platform '" + opt.platform + "' (surfaceless, x11, wayland, kms)"));
+  auto method = render::parseMethod(opt.method);
+  if (!method) return fail(usageError("--method: unknown method '" + opt.method + "'"));
+  auto size = parseSize(opt.size);
+  if (!size) return fail(size.error());
+  for (const std::string& out : {opt.stats, opt.screenshot})
+    if (!out.empty())
+      if (Status s = assets::checkOutputPath(out); !s) return fail(s.error());
+  auto scene = assets::loadScene(opt.scene);
+  if (!scene) return fail(scene.error());
+  printWarnings(scene->warnings);
+
+  // Stop cleanly on SIGINT and SIGTERM: the loop ends, destructors restore
+  // the CRTC and free every GL and window-system object, exit 0.
+  gStop = 0;
+  struct sigaction sa {};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  DisplayDesc dd;
+  dd.backend = backend;
+  dd.width = size->first;
+  dd.height = size->second;
+  dd.fullscreen = opt.fullscreen;
+  dd.title = "lucent kiosk";
+  dd.device = opt.device;
+  dd.connector = opt.connector;
+  dd.mode = opt.mode;
+  dd.swap_interval = opt.swap_interval;
+  auto display = Display::create(dd);
+  if (!display) return fail(display.error());
+  Display& d = **display;
+  const bool window = d.hasWindow();
+  const int w = window ? d.windowWidth() : size->first;
+  const int h = window ? d.windowHeight() : size->second;
+  render::RendererDesc rd;
+  rd.width = w;
+  rd.height = h;
+  auto renderer = render::Renderer::create(d, *scene, rd);
+  if (!renderer) return fail(renderer.error());
+  render::Renderer& r = **renderer;
+  printWarnings(r.warnings());
+  const double fps = opt.fps >= 0 ? opt.fps : (window ? 0 : 60);
+  std::fprintf(stderr, "lucent kiosk: %s, %s, %dx%d%s, %s\n", backendName(backend),
+               window ? d.outputName().c_str() : "offscreen", w, h,
+               fps > 0 ? (", paced to " + std::to_string(int(fps)) + " fps").c_str()
+                       : (window ? ", paced by swaps (vsync)" : ", unpaced"),
+               opt.method.c_str());
+
+  const Clock::time_point start = Clock::now();
+  Clock::time_point next = start;
+  Window second{start, 0, {}};
+  std::vector<double> intervals, work;
+  Clock::time_point last = start;
+  int frame = 0;
+  std::string ended = "frames";
+  render::Image shot;
+  for (;; ++frame) {
+    if (gStop) {
+      ended = gStop == SIGINT ? "SIGINT" : "SIGTERM";
+      break;
+    }
+    if (opt.frames > 0 && frame >= opt.frames) break;
+    if (opt.seconds > 0 && msBetween(start, Clock::now()) >= opt.seconds * 1000) {
+      ended = "seconds";
+      break;
+    }
+    const Clock::time_point t0 = Clock::now();
+    Status s = r.render(*method, frame);
+    if (!s && r.contextLost()) {
+      std::fprintf(stderr, "lucent: warning: %s; rebuilding\n", s.error().message.c_str());
+      if (Status rc = d.recreateContext(); !rc) return fail(rc.error());
+      if (Status rb = r.rebuild(); !rb) return fail(rb.error());
+      s = r.render(*method, frame);
+    }
+    if (!s) return fail(s.error());
+    const bool lastFrame = opt.frames > 0 && frame + 1 == opt.frames;
+    if (window) {
+      if (Status p = r.present(w, h); !p) return fail(p.error());
+      if (lastFrame && !opt.screenshot.empty()) shot = readWindow(w, h);
+      if (Status sw = d.swapBuffers(); !sw) return fail(sw.error());
+    } else {
+      // Offscreen nothing else waits for the GPU: wait here, so the frame
+      // time is the frame's work.
+      glFinish();
+      if (lastFrame && !opt.screenshot.empty()) shot = r.readback();
+    }
+    // Start of the frame to the end of its swap (with any wait for vsync in
+    // it) or of its glFinish.
+    work.push_back(msBetween(t0, Clock::now()));
+    second.work_ms.push_back(work.back());
+    if (fps > 0) {
+      next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / fps));
+      if (next < Clock::now()) next = Clock::now();  // late: no catching up in a burst
+      std::this_thread::sleep_until(next);
+    }
+    if (Status e = d.pollEvents(); !e) return fail(e.error());
+    if (d.closeRequested()) {
+      ended = "closed";
+      ++frame;
+      break;
+    }
+    const Clock::time_point now = Clock::now();
+    if (frame > 0) intervals.push_back(msBetween(last, now));
+    last = now;
+    ++second.frames;
+    const double span = msBetween(second.start, now);
+    if (span >= 1000) {
+      std::fprintf(stderr, "lucent kiosk: %.1f s: %.1f fps, frame %.2f ms (median) %.2f ms (max), %llu shown\n",
+                   msBetween(start, now) / 1000, second.frames * 1000 / span,
+                   percentile(second.work_ms, 0.5), percentile(second.work_ms, 1.0),
+                   static_cast<unsigned long long>(d.framesPresented()));
+      second = Window{now, 0, {}};
+    }
+  }
+  const double total = msBetween(start, Clock::now()) / 1000;
+  if (GLenum e = glGetError(); e != GL_NO_ERROR) return fail(platformError(glErrorString(e) + " after the kiosk loop"));
+  const double meanFps = total > 0 ? frame / total : 0;
+  std::fprintf(stderr,
+               "lucent kiosk: done (%s): %d frames in %.2f s, %.1f fps, frame %.2f ms (median) %.2f ms (p99), "
+               "interval %.2f ms (median), %llu shown\n",
+               ended.c_str(), frame, total, meanFps, percentile(work, 0.5), percentile(work, 0.99),
+               percentile(intervals, 0.5), static_cast<unsigned long long>(d.framesPresented()));
+  if (!opt.screenshot.empty() && !shot.rgba.empty())
+    if (Status s = assets::writePng(opt.screenshot, shot); !s) return fail(s.error());
+  if (!opt.stats.empty()) {
+    nlohmann::json j;
+    j["platform"] = backendName(backend);
+    j["output"] = window ? d.outputName() : "offscreen";
+    j["method"] = opt.method;
+    j["width"] = w;
+    j["height"] = h;
+    j["frames"] = frame;
+    j["seconds"] = total;
+    j["fps"] = meanFps;
+    j["ended"] = ended;
+    j["frames_shown"] = d.framesPresented();
+    j["refresh_hz"] = d.refreshHz();
+    j["paced_fps"] = fps;
+    j["frame_ms"] = {{"median", percentile(work, 0.5)}, {"p99", percentile(work, 0.99)},
+                     {"max", percentile(work, 1.0)}};
+    j["interval_ms"] = {{"median", percentile(intervals, 0.5)}, {"p99", percentile(intervals, 0.99)},
+                        {"max", percentile(intervals, 1.0)}};
+    j["gl_renderer"] = d.caps().gl_renderer;
+    j["light_map_bytes"] = render::usesLightMaps(*method) ? r.lightMapBytes() : 0;
+    if (Status s = assets::writeFileAtomic(opt.stats, j.dump(2) + "\n"); !s) return fail(s.error());
+  }
+  return 0;
+}
+
+}  // namespace lucent::tools
