@@ -57,6 +57,29 @@ lucent_test(gl_tests gl
   gl/out_of_memory_test.cpp
   gl/cli_input_test.cpp)
 
+# Display backends against servers each test starts and stops (Xvfb,
+# weston, a QEMU VM for KMS); label display. Native builds only.
+if(NOT CMAKE_CROSSCOMPILING)
+  add_executable(display_tests gl/display_test.cpp support/background_process.cpp support/test_environment.cpp)
+  target_link_libraries(display_tests PRIVATE lucent_test_support GTest::gtest_main)
+  add_dependencies(display_tests lucent_cli)
+  if(X11_FOUND)
+    target_sources(display_tests PRIVATE support/x11_capture.cpp)
+    target_link_libraries(display_tests PRIVATE PkgConfig::X11)
+  endif()
+  set(kms_crtc "")
+  if(KMS_FOUND)
+    add_executable(kms_crtc kms/kms_crtc.cpp)
+    target_link_libraries(kms_crtc PRIVATE PkgConfig::KMS)
+    add_dependencies(display_tests kms_crtc)
+    set(kms_crtc $<TARGET_FILE:kms_crtc>)
+  endif()
+  target_compile_definitions(display_tests PRIVATE "LUCENT_KMS_CRTC=\"${kms_crtc}\"")
+  gtest_discover_tests(display_tests
+    DISCOVERY_TIMEOUT 120
+    PROPERTIES LABELS display ENVIRONMENT MESA_GLES_VERSION_OVERRIDE=2.0 TIMEOUT 400)
+endif()
+
 # The chart script on a committed sample CSV (from `lucent bench --quick` on
 # the demo at 400x240); it exits non-zero on any failure.
 if(NOT CMAKE_CROSSCOMPILING AND EXISTS /usr/bin/python3)
