@@ -119,6 +119,7 @@ add_library(lucent STATIC
   platform/gl_alloc.cpp
   platform/gl_debug.cpp
   platform/gl_ext.cpp
+  api/view.cpp
   render/camera.cpp
   render/evaluator.cpp
   render/frame_stats.cpp
@@ -146,9 +147,15 @@ add_library(lucent STATIC
   assets/tinygltf_impl.cpp
   ${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp
 )
-target_include_directories(lucent PUBLIC ${CMAKE_SOURCE_DIR})
+# Inside the build every folder is reachable from the root; installed, only
+# include/ (lucent/lucent.hpp and lucent/result.hpp) is.
+target_include_directories(lucent PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+                           $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+# Header-only dependencies stay out of the installed link interface.
 target_link_libraries(lucent PUBLIC PkgConfig::EGL PkgConfig::GLESV2 glm::glm
-                      PRIVATE PNG::PNG nlohmann_json::nlohmann_json draco::draco PkgConfig::STB)
+                      PRIVATE PNG::PNG draco::draco $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+                              $<BUILD_INTERFACE:PkgConfig::STB>)
+target_compile_definitions(lucent PRIVATE LUCENT_VERSION="${PROJECT_VERSION}")
 target_include_directories(lucent PRIVATE ${TINYGLTF_INCLUDE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(lucent PRIVATE ${LUCENT_BACKEND_LIBS})
 target_compile_definitions(lucent PRIVATE ${LUCENT_BACKEND_DEFS})
@@ -162,6 +169,24 @@ add_executable(lucent_cli tools/lucent/main.cpp tools/lucent/bench.cpp tools/luc
 set_target_properties(lucent_cli PROPERTIES OUTPUT_NAME lucent)
 target_compile_definitions(lucent_cli PRIVATE LUCENT_CHART_SCRIPT="${CMAKE_SOURCE_DIR}/tools/chart.py")
 target_link_libraries(lucent_cli PRIVATE lucent CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# cmake --install: the library, its headers, lucentConfig.cmake and its
+# version file, lucent.pc and the lucent command.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS lucent EXPORT lucentTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS lucent_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/lucent DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES tools/chart.py DESTINATION ${CMAKE_INSTALL_DATADIR}/lucent)
+install(EXPORT lucentTargets NAMESPACE lucent:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lucent)
+configure_package_config_file(cmake/lucentConfig.cmake.in ${CMAKE_BINARY_DIR}/lucentConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lucent)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/lucentConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/lucentConfig.cmake ${CMAKE_BINARY_DIR}/lucentConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lucent)
+file(RELATIVE_PATH LUCENT_PC_TO_PREFIX /root/${CMAKE_INSTALL_LIBDIR}/pkgconfig /root)
+configure_file(cmake/lucent.pc.in ${CMAKE_BINARY_DIR}/lucent.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/lucent.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 if(LUCENT_BUILD_TESTS)
   enable_testing()

@@ -1,6 +1,7 @@
 #include "platform/display.hpp"
 
 
+#include "platform/egl_display.hpp"
 #include "platform/egl_surfaceless.hpp"
 #include "platform/gl.hpp"
 #ifdef LUCENT_HAVE_X11
@@ -21,6 +22,7 @@ const char* backendName(Backend b) {
     case Backend::x11: return "x11";
     case Backend::wayland: return "wayland";
     case Backend::kms: return "kms";
+    case Backend::external: return "external";
   }
   return "unknown";
 }
@@ -83,6 +85,7 @@ Result<std::unique_ptr<Display>> Display::create(const DisplayDesc& desc) {
 #ifdef LUCENT_HAVE_KMS
     case Backend::kms: return createKmsDisplay(desc);
 #endif
+    case Backend::external: return wrapCurrent();
     default: break;
   }
   return platformError(std::string("the ") + backendName(desc.backend) +

@@ -14,7 +14,9 @@
 
 namespace lucent {
 
-enum class Backend { surfaceless, x11, wayland, kms };
+// external: the app's own EGL context, current on the creating thread;
+// lucent makes no display, context or surface and destroys none.
+enum class Backend { surfaceless, x11, wayland, kms, external };
 
 // What glGetGraphicsResetStatus says about the current context.
 enum class ContextReset { none, guilty, innocent, unknown };
@@ -69,6 +71,9 @@ class Display {
   // Creates the display, a config and a GLES2 context, and makes it current.
   // Errors are ErrorKind::platform (exit 4).
   static Result<std::unique_ptr<Display>> create(const DisplayDesc& desc = {});
+  // Backend::external: wraps the EGL context current on this thread (the
+  // app's); makeCurrent() makes it current again with the surfaces it had.
+  static Result<std::unique_ptr<Display>> wrapCurrent();
 
   virtual Backend backend() const = 0;
   virtual Status makeCurrent() = 0;

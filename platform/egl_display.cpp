@@ -193,6 +193,66 @@ Status EglDisplay::usePbuffer(int width, int height) {
   return {};
 }
 
+namespace {
+
+// The app's context: lucent borrows it and gives nothing back to EGL.
+class ExternalDisplay final : public Display {
+ public:
+  ExternalDisplay() { adopt(); }
+  Backend backend() const override { return Backend::external; }
+  Status makeCurrent() override {
+    if (eglGetCurrentContext() != context_ && !eglMakeCurrent(dpy_, draw_, read_, context_))
+      return eglFailure("eglMakeCurrent (the app's context)");
+    setCurrentContextToken(token_);
+    return {};
+  }
+  Status usePbuffer(int, int) override {
+    return platformError("the frame target could not be made, and lucent makes no surface in the app's context");
+  }
+  bool hasPbuffer() const override { return false; }
+  // The app made a new context current (after a reset): lucent adopts it.
+  Status recreateContext() override {
+    if (eglGetCurrentContext() == EGL_NO_CONTEXT) return platformError("no EGL context is current on this thread");
+    adopt();
+    reset_ = ContextReset::none;
+    return {};
+  }
+
+ private:
+  void adopt() {
+    dpy_ = eglGetCurrentDisplay();
+    context_ = eglGetCurrentContext();
+    draw_ = eglGetCurrentSurface(EGL_DRAW);
+    read_ = eglGetCurrentSurface(EGL_READ);
+    token_ = newContextToken();
+    setCurrentContextToken(token_);
+    egl_.vendor = eglString(dpy_, EGL_VENDOR);
+    egl_.version = eglString(dpy_, EGL_VERSION);
+    egl_.client_apis = eglString(dpy_, EGL_CLIENT_APIS);
+    egl_.client_extensions = eglString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+    egl_.display_extensions = eglString(dpy_, EGL_EXTENSIONS);
+    egl_.platform = "external";
+    caps_ = probeCaps();
+    ext_ = loadGlExt(caps_);
+  }
+  EGLDisplay dpy_ = EGL_NO_DISPLAY;
+  EGLContext context_ = EGL_NO_CONTEXT;
+  EGLSurface draw_ = EGL_NO_SURFACE, read_ = EGL_NO_SURFACE;
+  std::uint64_t token_ = 0;
+};
+
+}  // namespace
+
+Result<std::unique_ptr<Display>> Display::wrapCurrent() {
+  if (eglGetCurrentContext() == EGL_NO_CONTEXT)
+    return platformError("no EGL context is current on this thread (make the app's GLES2 context current first)");
+  EGLint client = 0;
+  eglQueryContext(eglGetCurrentDisplay(), eglGetCurrentContext(), EGL_CONTEXT_CLIENT_VERSION, &client);
+  if (eglQueryAPI() != EGL_OPENGL_ES_API || client < 2)
+    return platformError("the current EGL context is not OpenGL ES 2 or later");
+  return Result<std::unique_ptr<Display>>(std::unique_ptr<Display>(new ExternalDisplay()));
+}
+
 Status EglWindowDisplay::usePbuffer(int width, int height) {
   if (width != width_ || height != height_)
     return platformError("the " + std::to_string(width) + "x" + std::to_string(height) +

@@ -111,13 +111,7 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
     inv_gram_.push_back(quadParams(s.quad).inv_gram);
     bounds_.push_back(boundingSphere(s));
   }
-  for (const Light& l : scene.lights) {
-    reach_.push_back(influenceRadius(l, eps_));
-    color_max_.push_back(std::max({l.color.r, l.color.g, l.color.b}));
-    atten_.push_back(l.attenuation);
-    is_spot_.push_back(l.type == LightType::spot);
-    is_still_.push_back(l.is_static && !l.orbit.enabled && l.type == LightType::point);
-  }
+  refreshLights();
   position_.resize(scene.lights.size());
   px_.resize(scene.lights.size());
   py_.resize(scene.lights.size());
@@ -129,6 +123,34 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
   plan_.budget = desc_.budget;
   plan_.lights_per_pass = desc_.lights_per_pass;
   mergedSizes();
+}
+
+namespace {
+bool sameLight(const Light& a, const Light& b) {
+  return a.type == b.type && a.position == b.position && a.direction == b.direction && a.cutoff_deg == b.cutoff_deg &&
+         a.exponent == b.exponent && a.color == b.color && a.attenuation == b.attenuation &&
+         a.is_static == b.is_static && a.orbit.enabled == b.orbit.enabled && a.orbit.center == b.orbit.center &&
+         a.orbit.radius == b.orbit.radius && a.orbit.axis == b.orbit.axis &&
+         a.orbit.period_frames == b.orbit.period_frames;
+}
+}  // namespace
+
+void Planner::refreshLights() {
+  const std::vector<Light>& lights = scene_.lights;
+  if (lights.size() == lights_seen_.size() &&
+      std::equal(lights.begin(), lights.end(), lights_seen_.begin(), sameLight))
+    return;
+  const bool first = lights_seen_.empty() && reach_.empty();
+  reach_.clear(), color_max_.clear(), atten_.clear(), is_spot_.clear(), is_still_.clear();
+  for (const Light& l : lights) {
+    reach_.push_back(influenceRadius(l, eps_));
+    color_max_.push_back(std::max({l.color.r, l.color.g, l.color.b}));
+    atten_.push_back(l.attenuation);
+    is_spot_.push_back(l.type == LightType::spot);
+    is_still_.push_back(l.is_static && !l.orbit.enabled && l.type == LightType::point);
+  }
+  lights_seen_ = lights;
+  if (!first) mergedSizes();  // the constructor sizes them once its state is whole
 }
 
 double Planner::minMergedHeight(int s) const {
@@ -234,6 +256,7 @@ void Planner::mergedSizes() {
 }
 
 const Plan& Planner::update(int frame) {
+  refreshLights();
   plan_.frame = frame;
   plan_.passes.clear();
   plan_.lights.clear();

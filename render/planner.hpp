@@ -184,6 +184,11 @@ class Planner {
   std::vector<glm::dvec3> atten_;
   std::vector<std::uint8_t> is_spot_;
   std::vector<std::uint8_t> is_still_;  // static point lights (auto merges them)
+  // The lights these were computed from: the app may edit the scene's
+  // lights between frames (colour, position, on/off), and update() redoes
+  // them, and the merged sizes that follow from them, when it has.
+  std::vector<Light> lights_seen_;
+  void refreshLights();
   std::vector<glm::dvec3> position_;  // per light, this frame
   std::vector<double> px_, py_, pz_;  // the same, packed for the first test
   std::vector<std::uint8_t> near_;    // per light: within reach of this quad's bounds

@@ -559,9 +559,7 @@ Renderer::~Renderer() {
 }
 
 Status Renderer::present(int width, int height, GLuint framebuffer) {
-  if (!lost_ && currentContextToken() != core_->context()) (void)display_.makeCurrent();
-  if (!lost_ && currentContextToken() != core_->context()) lost_ = true;
-  if (lost_) return platformError("the GL context this renderer was built on is gone; rebuild() before present()");
+  if (!makeCurrent()) return platformError("the GL context this renderer was built on is gone; rebuild() before present()");
   return core_->present(width, height, framebuffer);
 }
 
@@ -636,8 +634,17 @@ Status Renderer::rebuild() {
   return {};
 }
 
-Image Renderer::readback() { return core_->readback(); }
-std::uint64_t Renderer::countFragments(std::vector<std::uint8_t>* covered) { return core_->countFragments(covered); }
+bool Renderer::makeCurrent() {
+  if (!lost_ && currentContextToken() != core_->context()) (void)display_.makeCurrent();
+  if (!lost_ && currentContextToken() != core_->context()) lost_ = true;
+  return !lost_;
+}
+
+// Another renderer's display may have been made current since the frame.
+Image Renderer::readback() { return makeCurrent() ? core_->readback() : Image(); }
+std::uint64_t Renderer::countFragments(std::vector<std::uint8_t>* covered) {
+  return makeCurrent() ? core_->countFragments(covered) : 0;
+}
 std::uint64_t Renderer::texelFetches() const { return core_->texelFetches(); }
 const DrawCounters& Renderer::frameCounters() const { return core_->frameCounters(); }
 std::uint64_t Renderer::fallbackPasses() const { return core_->fallbackPasses(); }

@@ -95,7 +95,7 @@ class Renderer {
   Status rebuild();
   int rebuilds() const { return rebuilds_; }
 
-  // The last frame, top row first.
+  // The last frame, top row first (empty once the context is lost).
   Image readback();
   // Fragments rasterized by the last frame's draws, counted by replaying them
   // with additive one-level writes. Overwrites the target's contents.
@@ -136,6 +136,8 @@ class Renderer {
 
  private:
   Renderer(Display& display, const Scene& scene, const RendererDesc& desc, std::unique_ptr<RendererCore> core);
+  // Makes its context current again if another was; false once lost.
+  bool makeCurrent();
   Display& display_;
   const Scene& scene_;
   RendererDesc desc_;

@@ -57,6 +57,11 @@ lucent_test(gl_tests gl
   gl/out_of_memory_test.cpp
   gl/cli_input_test.cpp)
 
+# The app-facing API, and the installed package built against (gl label:
+# it runs in the GLES2-minimum and softpipe reruns too).
+lucent_test(api_tests gl gl/api_test.cpp)
+target_compile_definitions(api_tests PRIVATE LUCENT_BUILD_DIR="${CMAKE_BINARY_DIR}")
+
 # Display backends against servers each test starts and stops (Xvfb,
 # weston, a QEMU VM for KMS); label display. Native builds only.
 if(NOT CMAKE_CROSSCOMPILING)

@@ -77,10 +77,23 @@ std::string csvField(const std::string& s) {
   return q + "\"";
 }
 
-// The chart is drawn by tools/chart.py with Debian's python3-matplotlib;
-// the binary knows the script's place in the source tree it was built from.
+// The chart is drawn by tools/chart.py with Debian's python3-matplotlib:
+// from the source tree the binary was built from, else where `cmake
+// --install` put it (PREFIX/share/lucent beside PREFIX/bin).
+std::string chartScript() {
+  std::string script = LUCENT_CHART_SCRIPT;
+  if (access(script.c_str(), R_OK) == 0) return script;
+  char exe[4096];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n <= 0) return script;
+  std::string dir(exe, size_t(n));
+  dir = dir.substr(0, dir.rfind('/'));
+  const std::string installed = dir + "/../share/lucent/chart.py";
+  return access(installed.c_str(), R_OK) == 0 ? installed : script;
+}
+
 Status drawChart(const std::string& csv, const std::string& chart) {
-  const std::string python = "/usr/bin/python3", script = LUCENT_CHART_SCRIPT;
+  const std::string python = "/usr/bin/python3", script = chartScript();
   if (access(python.c_str(), X_OK) != 0 || access(script.c_str(), R_OK) != 0)
     return platformError("--chart needs " + python + " (python3-matplotlib) and " + script);
   std::fflush(nullptr);
