@@ -13,6 +13,11 @@ option(LUCENT_WERROR "Treat warnings as errors" OFF)
 option(LUCENT_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; see tools/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra)
+# GCC 12's -Wrestrict misfires on std::string concatenation at -O2 (GCC bug
+# 105651, fixed in 13): seen on armhf in platform/ and tests/.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(LUCENT_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -82,3 +82,24 @@ TEST(CliUsage, BadSceneIsExitThreeWithOneLine) {
 }
 
 }  // namespace
+
+TEST(CliUsage, KioskBadOptionsAreUsageErrors) {
+  const std::string scene = sourcePath("assets/scenes/kiosk.json");
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"kiosk", scene, "--platform", "fbdev"},
+        std::vector<std::string>{"kiosk", scene, "--method", "shiny"},
+        std::vector<std::string>{"kiosk", scene, "--size", "0x10"},
+        std::vector<std::string>{"kiosk", scene, "--swap-interval", "2"},
+        std::vector<std::string>{"kiosk", scene, "--stats", "/nonexistent/dir/s.json"},
+        std::vector<std::string>{"kiosk", scene, "--screenshot", "/tmp/lucent-unused.png"},
+        std::vector<std::string>{"kiosk"}}) {
+    auto r = runLucent(args);
+    EXPECT_EQ(r.exit_code, 2) << args.back() << ": " << r.err;
+    EXPECT_NE(r.err.find("lucent: "), std::string::npos) << r.err;
+  }
+  auto h = runLucent({"kiosk", "--help"});
+  EXPECT_EQ(h.exit_code, 0);
+  EXPECT_NE(h.out.find("--platform"), std::string::npos);
+  auto bad = runLucent({"kiosk", "/nonexistent/scene.json", "--frames", "1"});
+  EXPECT_EQ(bad.exit_code, 3) << bad.err;
+}

@@ -69,6 +69,8 @@ int runKiosk(const KioskOptions& opt) {
   if (!method) return fail(usageError("--method: unknown method '" + opt.method + "'"));
   auto size = parseSize(opt.size);
   if (!size) return fail(size.error());
+  if (!opt.screenshot.empty() && opt.frames <= 0)
+    return fail(usageError("--screenshot saves the last of --frames N; give --frames"));
   for (const std::string& out : {opt.stats, opt.screenshot})
     if (!out.empty())
       if (Status s = assets::checkOutputPath(out); !s) return fail(s.error());

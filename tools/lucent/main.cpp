@@ -206,6 +206,10 @@ int runInfo() {
   const Limits& l = c.limits;
   const Limits& m = kGles2Minimums;
   std::printf("EGL platform: %s\n", d.egl().platform.c_str());
+  std::string backends;
+  for (Backend b : {Backend::surfaceless, Backend::x11, Backend::wayland, Backend::kms})
+    if (backendBuilt(b)) backends += std::string(backends.empty() ? "" : ", ") + backendName(b);
+  std::printf("display backends built: %s\n", backends.c_str());
   std::printf("EGL vendor: %s\nEGL version: %s\nEGL client APIs: %s\n", d.egl().vendor.c_str(),
               d.egl().version.c_str(), d.egl().client_apis.c_str());
   std::printf("GL_VENDOR: %s\nGL_RENDERER: %s\nGL_VERSION: %s\nGL_SHADING_LANGUAGE_VERSION: %s\n",
