@@ -57,10 +57,9 @@ lucent_test(gl_tests gl
   gl/out_of_memory_test.cpp
   gl/cli_input_test.cpp)
 
-# The app-facing API, and the installed package built against (gl label:
-# it runs in the GLES2-minimum and softpipe reruns too).
+# The app-facing API (gl label: it runs in the GLES2-minimum and softpipe
+# reruns too).
 lucent_test(api_tests gl gl/api_test.cpp)
-target_compile_definitions(api_tests PRIVATE LUCENT_BUILD_DIR="${CMAKE_BINARY_DIR}")
 
 # Display backends against servers each test starts and stops (Xvfb,
 # weston, a QEMU VM for KMS); label display. Native builds only.
@@ -79,7 +78,8 @@ if(NOT CMAKE_CROSSCOMPILING)
     add_dependencies(display_tests kms_crtc)
     set(kms_crtc $<TARGET_FILE:kms_crtc>)
   endif()
-  target_compile_definitions(display_tests PRIVATE "LUCENT_KMS_CRTC=\"${kms_crtc}\"")
+  target_compile_definitions(display_tests PRIVATE "LUCENT_KMS_CRTC=\"${kms_crtc}\""
+                             LUCENT_BUILD_DIR="${CMAKE_BINARY_DIR}")
   gtest_discover_tests(display_tests
     DISCOVERY_TIMEOUT 120
     PROPERTIES LABELS display ENVIRONMENT MESA_GLES_VERSION_OVERRIDE=2.0 TIMEOUT 400)

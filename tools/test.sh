@@ -14,10 +14,12 @@ cd "$(dirname "$0")/.."
 bash tools/deps.sh
 
 status=0
-# armhf under qemu-arm (llvmpipe's 32-bit JIT emulated: about 6x aarch64's
-# time, Planned alone over 5 minutes): the unit suite and the GL suites of
-# the reference, the demo against the CPU evaluator, unlit and caps; the
-# packaged example runs the API there too. The whole GL suite runs on aarch64.
+# armhf under qemu-arm: the unit suite, and the GL suites of the reference,
+# the demo against the CPU evaluator, unlit and caps on softpipe. llvmpipe's
+# armhf JIT under qemu-arm draws wrong frames (textures missing, 215 levels
+# off on the demo's reference; the same binary on softpipe is within 1 level
+# of x86), and runs about 6x slower than aarch64's. The packaged example runs
+# the API there too. The whole GL suite runs on aarch64.
 ARMHF_GL_TESTS='^(Reference|Caps|Unlit|Demo)\.'
 run_preset() {
   local preset=$1 start=$SECONDS
@@ -29,7 +31,7 @@ run_preset() {
   echo "=== $preset: ctest"
   if [ "$preset" = armhf ]; then
     ctest --preset armhf -L unit || return 1
-    ctest --preset armhf -L gl -R "$ARMHF_GL_TESTS" || return 1
+    GALLIUM_DRIVER=softpipe ctest --preset armhf -L gl -R "$ARMHF_GL_TESTS" || return 1
   else
     ctest --preset "$preset" || return 1
   fi
@@ -64,7 +66,7 @@ for preset in release asan aarch64 armhf; do
       rerun_gl softpipe GALLIUM_DRIVER=softpipe || { echo "=== softpipe: FAILED"; status=1; }
     fi
     case $preset in
-      armhf) cross_install armhf arm-linux-gnueabihf qemu-arm-static || { echo "=== armhf install: FAILED"; status=1; } ;;
+      armhf) GALLIUM_DRIVER=softpipe cross_install armhf arm-linux-gnueabihf qemu-arm-static || { echo "=== armhf install: FAILED"; status=1; } ;;
     esac
   else
     echo "=== $preset: FAILED"; status=1

@@ -1,12 +1,11 @@
 // The app-facing API (include/lucent/lucent.hpp): a View on lucent's own
 // display and on the app's EGL context, lights switched, moved and
 // recoloured against the reference of the scene so changed, errors as
-// values; and the installed package, built against both ways.
+// values. (The installed package is built against in display_test.cpp.)
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 
 #include <cstring>
-#include <fstream>
 
 #include <gtest/gtest.h>
 
@@ -51,11 +50,13 @@ render::Scene loadScene() {
   return s.ok() ? s.value() : render::Scene{};
 }
 
-// planned_test's bounds for auto on this scene.
+// planned_test's bounds for auto on this scene, with its cross-architecture
+// level (aarch64 under qemu measures p99.9 4 here, x86 2; DESIGN section 7).
+const int kCrossArchLevels = std::string(LUCENT_EMULATOR).empty() ? 0 : 1;
 void expectNearReference(const render::Image& got, const render::Image& want, const char* what) {
   const render::ImageError e = render::compareImages(got, want, {});
   std::printf("%s: p99.9 %d, max %d levels against reference\n", what, e.p999, e.max);
-  EXPECT_LE(e.p999, 3) << what;
+  EXPECT_LE(e.p999, 3 + kCrossArchLevels) << what;
   EXPECT_LE(e.max, 6) << what;
 }
 
@@ -190,50 +191,6 @@ TEST(Api, RendersIntoTheAppsOwnContextAndFramebuffer) {
   for (size_t i = 3; i < fb.rgba.size(); i += 4) fb.rgba[i] = 255;
   EXPECT_EQ(render::compareImages(fb, toImage(frame, 800, 480), {}).max, 0);
   expectNearReference(fb, referenceOf(loadScene()), "app framebuffer");
-}
-
-render::Image readPpm(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::string magic;
-  int w = 0, h = 0, maxv = 0;
-  f >> magic >> w >> h >> maxv;
-  f.get();
-  if (magic != "P6" || w <= 0 || h <= 0 || maxv != 255) return {};
-  render::Image img(w, h);
-  std::vector<char> rgb(size_t(w) * h * 3);
-  f.read(rgb.data(), std::streamsize(rgb.size()));
-  for (size_t i = 0; i < size_t(w) * h; ++i) {
-    for (int c = 0; c < 3; ++c) img.rgba[i * 4 + c] = std::uint8_t(rgb[i * 3 + c]);
-    img.rgba[i * 4 + 3] = 255;
-  }
-  return img;
-}
-
-TEST(Install, TheExampleBuildsAgainstThePackageBothWaysAndRenders) {
-#ifdef LUCENT_SANITIZE
-  GTEST_SKIP() << "the example links without the sanitizers";
-#endif
-  // Cross builds check their package in tools/test.sh (cross_install).
-  if (!std::string(LUCENT_EMULATOR).empty()) GTEST_SKIP() << "native builds";
-  const std::string work = test::tempDir();
-  const test::CommandResult r = test::runCommand(
-      {"/bin/bash", test::sourcePath("tests/install/check_install.sh"), LUCENT_BUILD_DIR, work, test::sourcePath(kScene)});
-  ASSERT_EQ(r.exit_code, 0) << r.out << r.err << test::readFile(work + "/find_package.log")
-                            << test::readFile(work + "/pkg_config.log");
-  const std::string files = test::readFile(work + "/files.txt");
-  std::printf("installed:\n%s", files.c_str());
-  for (const char* f : {"./bin/lucent", "./include/lucent/lucent.hpp", "./include/lucent/result.hpp",
-                        "./lib/liblucent.a", "./lib/cmake/lucent/lucentConfig.cmake",
-                        "./lib/cmake/lucent/lucentConfigVersion.cmake", "./lib/cmake/lucent/lucentTargets.cmake",
-                        "./lib/pkgconfig/lucent.pc"})
-    EXPECT_NE(files.find(std::string(f) + "\n"), std::string::npos) << f;
-  const render::Image want = referenceOf(loadScene());
-  auto png = assets::readPng(work + "/find_package.png");
-  ASSERT_TRUE(png.ok()) << png.error().message;
-  expectNearReference(*png, want, "example (find_package, lucent's display)");
-  const render::Image ppm = readPpm(work + "/pkg_config.ppm");
-  ASSERT_EQ(ppm.width, 800);
-  expectNearReference(ppm, want, "example (pkg-config, the app's context)");
 }
 
 }  // namespace

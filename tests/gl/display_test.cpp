@@ -214,6 +214,25 @@ TEST_F(X11, KioskStartsStopsAndRestarts) {
   kioskStartsStopsAndRestarts("x11", {{"DISPLAY", x.display}});
 }
 
+// --fullscreen takes the output's size (Xvfb's screen, weston's output).
+void expectFullscreen(const std::string& platform, const std::map<std::string, std::string>& env) {
+  const std::string stats = test::tempDir() + "/full.json";
+  const test::CommandResult r = test::runLucent({"kiosk", test::sourcePath(kScene), "--platform", platform,
+                                                 "--fullscreen", "--frames", "2", "--stats", stats},
+                                                env);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = readJson(stats);
+  EXPECT_EQ(j.value("width", 0), 1280) << j.dump();
+  EXPECT_EQ(j.value("height", 0), 800) << j.dump();
+}
+
+TEST_F(X11, FullscreenTakesTheScreen) {
+  if (!backendBuilt(Backend::x11)) GTEST_SKIP() << "built without X11";
+  test::Xvfb x = test::startXvfb(1280, 800, dir_);
+  ASSERT_FALSE(x.display.empty()) << test::readFile(dir_ + "/xvfb.log");
+  expectFullscreen("x11", {{"DISPLAY", x.display}});
+}
+
 TEST_F(X11, NoServerIsAPlatformError) {
   const test::CommandResult r =
       test::runLucent({"kiosk", test::sourcePath(kScene), "--platform", "x11", "--frames", "1"}, {{"DISPLAY", ":987"}});
@@ -258,6 +277,13 @@ TEST_F(Wayland, KioskStartsStopsAndRestarts) {
   test::Weston w = test::startWeston(1280, 800, dir_);
   ASSERT_FALSE(w.socket.empty()) << test::readFile(dir_ + "/weston.log");
   kioskStartsStopsAndRestarts("wayland", w.env());
+}
+
+TEST_F(Wayland, FullscreenTakesTheOutput) {
+  if (!backendBuilt(Backend::wayland)) GTEST_SKIP() << "built without Wayland";
+  test::Weston w = test::startWeston(1280, 800, dir_);
+  ASSERT_FALSE(w.socket.empty()) << test::readFile(dir_ + "/weston.log");
+  expectFullscreen("wayland", w.env());
 }
 
 TEST_F(Wayland, NoCompositorIsAPlatformError) {
@@ -327,7 +353,7 @@ TEST_F(Kms, ShowsTheFrameOnRealKmsInAVm) {
       k + " --mode 123x45 --frames 1; echo NOMODE-RC=$?\n" +
       k + " --connector HDMI-A-9 --frames 1; echo NOCONN-RC=$?\n" +
       "echo CRTC-BEFORE=$(" + crtc + ")\n" +
-      k + " --mode 640x480 --frames 2 --stats /run/a.json; echo RUN1-RC=$?\n" +
+      k + " --connector 0 --mode 640x480 --frames 2 --stats /run/a.json; echo RUN1-RC=$?\n" +
       "echo CRTC-BETWEEN=$(" + crtc + ")\n" +
       k + " --mode 640x480 --stats /run/b.json 2>/run/b.log & p=$!\n" +
       "i=0; while ! grep -q ' s: ' /run/b.log && [ $i -lt 300 ]; do sleep 0.5; i=$((i+1)); done\n"
@@ -376,6 +402,40 @@ TEST_F(Kms, ShowsTheFrameOnRealKmsInAVm) {
   ASSERT_TRUE(ref.ok());
   ASSERT_TRUE((*ref)->render(Method::reference, 0).ok());
   expectWithinReference(screen, (*ref)->readback(), "KMS screen (QEMU screendump)");
+}
+
+// The installed package: examples/ built against it with find_package and
+// with pkg-config (tests/install/check_install.sh), both builds run, both
+// images held to the reference. In the display label (native, not rerun
+// under the GL reruns' switches: it builds two projects).
+TEST(Install, TheExampleBuildsAgainstThePackageBothWaysAndRenders) {
+#ifdef LUCENT_SANITIZE
+  GTEST_SKIP() << "the example links without the sanitizers";
+#endif
+  const std::string work = test::tempDir();
+  const test::CommandResult r = test::runCommand({"/bin/bash", test::sourcePath("tests/install/check_install.sh"),
+                                                  LUCENT_BUILD_DIR, work, test::sourcePath(kScene)});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err << test::readFile(work + "/find_package.log")
+                            << test::readFile(work + "/pkg_config.log");
+  const std::string files = test::readFile(work + "/files.txt");
+  std::printf("installed:\n%s", files.c_str());
+  for (const char* f : {"./bin/lucent", "./include/lucent/lucent.hpp", "./include/lucent/result.hpp",
+                        "./lib/liblucent.a", "./lib/cmake/lucent/lucentConfig.cmake",
+                        "./lib/cmake/lucent/lucentConfigVersion.cmake", "./lib/cmake/lucent/lucentTargets.cmake",
+                        "./lib/pkgconfig/lucent.pc"})
+    EXPECT_NE(files.find(std::string(f) + "\n"), std::string::npos) << f;
+  auto d = Display::create();
+  ASSERT_TRUE(d.ok());
+  test::pinLoadedLibraries();
+  const render::Scene s = loadScene();
+  auto ref = render::Renderer::create(**d, s, sized(kW, kH));
+  ASSERT_TRUE(ref.ok());
+  ASSERT_TRUE((*ref)->render(Method::reference, 0).ok());
+  const Image want = (*ref)->readback();
+  auto png = assets::readPng(work + "/find_package.png");
+  ASSERT_TRUE(png.ok()) << png.error().message;
+  expectWithinReference(*png, want, "example (find_package, lucent's display)");
+  expectWithinReference(readPpm(work + "/pkg_config.ppm"), want, "example (pkg-config, the app's context)");
 }
 
 }  // namespace
