@@ -10,6 +10,9 @@ set -euo pipefail
 build=$1 work=$2 scene=$3 toolchain=${4:-} emulator=${5:-}
 src=$(cd "$(dirname "$0")/../.." && pwd)
 rm -rf "$work"; mkdir -p "$work"
+# Absolute: CMake reads a relative CMAKE_PREFIX_PATH against the example's
+# build folder, and then found the config but not its version file.
+work=$(cd "$work" && pwd)
 cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
 (cd "$work/prefix" && find . -type f | sort) > "$work/files.txt"
 tc=(); [ -n "$toolchain" ] && tc=(-DCMAKE_TOOLCHAIN_FILE="$toolchain")
