@@ -600,11 +600,8 @@ Status RendererCore::present(int width, int height, GLuint framebuffer) {
 }
 
 Status Renderer::render(Method method, int frame) {
-  if (!lost_) {
-    if (currentContextToken() != core_->context()) (void)display_.makeCurrent();
-    if (currentContextToken() != core_->context()) {
-      lost_ = true;
-    } else if (const ContextReset r = display_.resetStatus(); r != ContextReset::none) {
+  if (makeCurrent()) {
+    if (const ContextReset r = display_.resetStatus(); r != ContextReset::none) {
       lost_ = true;
       last_reset_ = r;
     }

@@ -1,5 +1,7 @@
 #include "support/background_process.hpp"
 
+#include "support/run_command.hpp"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -12,22 +14,12 @@
 #include <filesystem>
 #include <thread>
 
-extern char** environ;
-
 namespace lucent::test {
 
 BackgroundProcess::BackgroundProcess(std::vector<std::string> argv, const std::string& log,
                                      const std::map<std::string, std::string>& extra_env)
     : log_(log) {
-  std::map<std::string, std::string> env;
-  for (char** e = environ; *e; ++e) {
-    const std::string kv = *e;
-    const size_t eq = kv.find('=');
-    if (eq != std::string::npos) env[kv.substr(0, eq)] = kv.substr(eq + 1);
-  }
-  for (const auto& [k, v] : extra_env) env[k] = v;
-  std::vector<std::string> envStrings;
-  for (const auto& [k, v] : env) envStrings.push_back(k + "=" + v);
+  std::vector<std::string> envStrings = environmentWith(extra_env);
   std::vector<char*> cargv, cenv;
   for (auto& a : argv) cargv.push_back(a.data());
   cargv.push_back(nullptr);

@@ -52,19 +52,25 @@ CommandResult runLucent(const std::vector<std::string>& args,
   return runCommand(argv, extra_env);
 }
 
-CommandResult runCommand(std::vector<std::string> argv, const std::map<std::string, std::string>& extra_env) {
+std::vector<std::string> environmentWith(const std::map<std::string, std::string>& overrides) {
   std::map<std::string, std::string> env;
   for (char** e = environ; *e; ++e) {
     const char* eq = std::strchr(*e, '=');
     if (eq) env[std::string(*e, static_cast<size_t>(eq - *e))] = eq + 1;
   }
+  for (const auto& [k, v] : overrides) env[k] = v;
+  std::vector<std::string> out;
+  for (const auto& [k, v] : env) out.push_back(k + "=" + v);
+  return out;
+}
+
+CommandResult runCommand(std::vector<std::string> argv, const std::map<std::string, std::string>& extra_env) {
   // Leak checks run in the test processes, which pin Mesa's driver so its
   // exit-time allocations can be suppressed by name; the child does not pin
   // it, so its report would be unsymbolized driver frames.
-  env["ASAN_OPTIONS"] = "detect_leaks=0";
-  for (const auto& [k, v] : extra_env) env[k] = v;
-  std::vector<std::string> envStrings;
-  for (const auto& [k, v] : env) envStrings.push_back(k + "=" + v);
+  std::map<std::string, std::string> overrides = {{"ASAN_OPTIONS", "detect_leaks=0"}};
+  for (const auto& [k, v] : extra_env) overrides[k] = v;
+  std::vector<std::string> envStrings = environmentWith(overrides);
 
   std::vector<char*> cargv, cenv;
   for (auto& a : argv) cargv.push_back(a.data());

@@ -17,6 +17,10 @@ CommandResult runLucent(const std::vector<std::string>& args,
 // Any program (argv[0] a path), with this process's environment plus extra_env.
 CommandResult runCommand(std::vector<std::string> argv, const std::map<std::string, std::string>& extra_env = {});
 
+// This process's environment with `overrides` set, as "NAME=value" strings
+// for posix_spawn (runCommand and BackgroundProcess).
+std::vector<std::string> environmentWith(const std::map<std::string, std::string>& overrides);
+
 std::string sourcePath(const std::string& relative);
 // A fresh empty folder for one test's files.
 std::string tempDir();
