@@ -28,6 +28,7 @@ GlExt loadGlExt(const Caps& caps) {
     ext.getGraphicsResetStatus = load<PFNGLGETGRAPHICSRESETSTATUSKHRPROC>("glGetGraphicsResetStatusKHR");
   else if (caps.hasExtension("GL_EXT_robustness"))
     ext.getGraphicsResetStatus = load<PFNGLGETGRAPHICSRESETSTATUSKHRPROC>("glGetGraphicsResetStatusEXT");
+  if (caps.hasExtension("GL_OES_texture_3D")) ext.texImage3D = load<PFNGLTEXIMAGE3DOESPROC>("glTexImage3DOES");
   return ext;
 }
 

@@ -18,6 +18,8 @@ struct GlExt {
   // KHR_robustness (glGetGraphicsResetStatusKHR) or EXT_robustness (...EXT):
   // whether the context was lost to a GPU reset.
   PFNGLGETGRAPHICSRESETSTATUSKHRPROC getGraphicsResetStatus = nullptr;
+  // OES_texture_3D: falloff volumes (render/light_shapes).
+  PFNGLTEXIMAGE3DOESPROC texImage3D = nullptr;
 };
 
 // Loads the entry points of the extensions `caps` reports present.

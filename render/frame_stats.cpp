@@ -110,6 +110,8 @@ std::string planToJson(const Plan& plan, const Scene* scene) {
         weights.push_back(std::round(plan.lights[k].weight * 1000.0) / 1000.0);
       }
       jp["lights"] = lights;
+      // Projective spots (cookies) among them: the first `spots` lights.
+      if (p.spots > 0) jp["spots"] = p.spots;
       jp["weights"] = weights;
       jp["rect"] = {p.lo.x, p.lo.y, p.hi.x, p.hi.y};
       passes.push_back(jp);

@@ -58,6 +58,7 @@ Status RendererCore::initLightMethods(const RendererDesc& desc) {
   auto maps = LightMapCache::create(caps, desc.maps);
   if (!maps) return maps.error();
   maps_.emplace(std::move(maps.value()));
+  shapes_.emplace(caps, display_.ext(), desc.shapes);
   // Every map a light will use, over its whole orbit, is made now.
   for (int l : map_lights_) {
     const Light& light = scene_.lights[l];

@@ -6,7 +6,7 @@
 namespace lucent::render {
 
 namespace {
-constexpr std::array<std::pair<Method, const char*>, 9> kNames{{
+constexpr std::array<std::pair<Method, const char*>, 11> kNames{{
     {Method::unlit, "unlit"},
     {Method::reference, "reference"},
     {Method::vertex, "vertex"},
@@ -16,6 +16,8 @@ constexpr std::array<std::pair<Method, const char*>, 9> kNames{{
     {Method::multi, "multi"},
     {Method::automatic, "auto"},
     {Method::reference_mediump, "reference_mediump"},
+    {Method::radial, "radial"},
+    {Method::volume, "volume"},
 }};
 }  // namespace
 

@@ -23,7 +23,15 @@ void hashValue(std::uint64_t& h, const T& v) {
   hashBytes(h, &v, sizeof v);
 }
 
-int plannerSlot(Method m) { return m == Method::multi ? 0 : m == Method::merged ? 1 : 2; }
+int plannerSlot(Method m) {
+  switch (m) {
+    case Method::multi: return 0;
+    case Method::merged: return 1;
+    case Method::radial: return 3;
+    case Method::volume: return 4;
+    default: return 2;  // auto
+  }
+}
 
 }  // namespace
 
@@ -182,12 +190,91 @@ Status RendererCore::mergeSurface(int s, const Plan& plan, const PlannedPass& pa
   return {};
 }
 
-Status RendererCore::setupMultiPass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient) {
-  auto p = program(Kind::multi, pass.count);
+void RendererCore::bindCookies(const SurfaceProgram& p, const Plan& plan, const PlannedPass& pass, int frame,
+                               int first_unit) {
+  if (pass.spots == 0) return;
+  const int size = shapes_->desc().cookie_size;
+  for (int j = 0; j < pass.spots; ++j) {
+    const Light& light = scene_.lights[plan.lights[pass.first + j].light];
+    const glm::mat4 m(spotProjector(light, lightPositionAt(light, frame), size));
+    std::memcpy(&projectors_[16 * j], glm::value_ptr(m), 16 * sizeof(float));
+    const LightShapeCache::Shape* cookie = shapes_->cookie(light, cache_);  // made by ensureShapes
+    cache_.bindTexture(first_unit + j, cookie ? cookie->texture.id() : white_.id());
+  }
+  glUniformMatrix4fv(p.projector, pass.spots, GL_FALSE, projectors_.data());
+}
+
+bool RendererCore::ensureShapes(const Plan& plan, int frame) {
+  (void)frame;
+  for (const PlannedPass& pass : plan.passes) {
+    if (pass.method != Method::multi && pass.method != Method::radial && pass.method != Method::volume) continue;
+    for (int k = 0; k < pass.count; ++k) {
+      const Light& light = scene_.lights[plan.lights[pass.first + k].light];
+      if (k < pass.spots && !shapes_->cookie(light, cache_)) return false;
+      if (pass.method == Method::multi) continue;
+      const double R = plan.light_extent[plan.lights[pass.first + k].light];
+      if (!(pass.method == Method::radial
+                ? shapes_->radial(light.attenuation, R, cache_)
+                : shapes_->volume(light.attenuation, volumeExtent(R, shapes_->desc().volume_size), cache_)))
+        return false;
+    }
+  }
+  return true;
+}
+
+Status RendererCore::setupPass(int s, const Plan& plan, const PlannedPass& pass, int frame, bool with_ambient) {
+  switch (pass.method) {
+    case Method::multi: return setupMultiPass(s, plan, pass, frame, with_ambient);
+    case Method::radial:
+    case Method::volume: return setupRadialPass(s, plan, pass, frame, with_ambient);
+    default: return setupReferencePass(s, plan, pass, frame, with_ambient);
+  }
+}
+
+Status RendererCore::setupRadialPass(int s, const Plan& plan, const PlannedPass& pass, int frame, bool with_ambient) {
+  const bool volume = pass.method == Method::volume;
+  const int variant = pass.count + kSpotVariant * pass.spots + (desc_.lambert_per_vertex ? kLambertVertexVariant : 0);
+  auto p = program(volume ? Kind::volume : Kind::radial, variant);
+  if (!p) return p.error();
+  const SurfaceProgram& prog = **p;
+  cache_.useProgram(prog.program.id());
+  const glm::mat4 vp(camera_.view_proj);
+  glUniformMatrix4fv(prog.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+  const glm::vec3 ambient = with_ambient ? glm::vec3(scene_.ambient) : glm::vec3(0);
+  glUniform3fv(prog.ambient, 1, glm::value_ptr(ambient));
+  glUniform1i(prog.texture, 0);
+  for (int k = 0; k < pass.count; ++k) {
+    const PlannedLight& pl = plan.lights[pass.first + k];
+    const Light& light = scene_.lights[pl.light];
+    const double R = volume ? volumeExtent(plan.light_extent[pl.light], shapes_->desc().volume_size)
+                            : plan.light_extent[pl.light];
+    const LightShapeCache::Shape* shape =
+        volume ? shapes_->volume(light.attenuation, R, cache_) : shapes_->radial(light.attenuation, R, cache_);
+    const glm::dvec3 pos = lightPositionAt(light, frame);
+    const glm::vec4 rel(glm::vec3(pos), float(1.0 / (volume ? 2 * R : R)));
+    std::memcpy(&light_rel_[4 * k], glm::value_ptr(rel), 4 * sizeof(float));
+    const glm::vec3 color = shape ? glm::vec3(light.color * (double(pl.weight) * shape->scale)) : glm::vec3(0);
+    std::memcpy(&multi_colors_[3 * k], glm::value_ptr(color), 3 * sizeof(float));
+    const GLuint id = shape ? shape->texture.id() : 0;
+    if (volume)
+      cache_.bindTexture3D(1 + k, id);
+    else
+      cache_.bindTexture(1 + k, shape ? id : white_.id());
+  }
+  glUniform4fv(prog.light_rel, pass.count, light_rel_.data());
+  glUniform3fv(prog.colors, pass.count, multi_colors_.data());
+  bindCookies(prog, plan, pass, frame, 1 + pass.count);
+  bindMaterial(prog, scene_.surfaces[s].material);
+  return {};
+}
+
+Status RendererCore::setupMultiPass(int s, const Plan& plan, const PlannedPass& pass, int frame, bool with_ambient) {
+  auto p = program(Kind::multi, pass.count + kSpotVariant * pass.spots);
   if (!p) return p.error();
   const SurfaceProgram& prog = **p;
   const Surface& surface = scene_.surfaces[s];
   cache_.useProgram(prog.program.id());
+  bindCookies(prog, plan, pass, frame, 1 + pass.count);
   const glm::mat4 vp(camera_.view_proj);
   glUniformMatrix4fv(prog.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
   const glm::vec3 ambient = with_ambient ? glm::vec3(scene_.ambient) : glm::vec3(0);
@@ -243,6 +330,10 @@ Status RendererCore::renderPlanned(Method method, int frame) {
     d.lattice_steps = maps_->desc().lattice_steps;
     d.l8_maps = maps_->format() == MapFormat::l8;
     d.maps = !maps_failed_;
+    d.shapes = !shapes_failed_;
+    d.volumes = shapes_->volumesAvailable() && (desc_.volumes || method == Method::volume);
+    d.table_size = shapes_->desc().table_size;
+    d.volume_size = shapes_->desc().volume_size;
     planner.emplace(scene_, d);
     for (size_t s = 0; s < merge_forbidden_.size(); ++s)
       if (merge_forbidden_[s]) planner->forbidMerge(int(s));
@@ -274,6 +365,13 @@ Status RendererCore::renderPlanned(Method method, int frame) {
       planner.reset();
       return renderPlanned(method, frame);
     }
+  }
+  if (!shapes_failed_ && !ensureShapes(plan, frame)) {
+    // Out of GPU memory for a cookie, table or volume: those lights per pixel.
+    shapes_failed_ = true;
+    warnings_.push_back("GL_OUT_OF_MEMORY creating a spot cookie or falloff table; spots and curved pieces are drawn per pixel");
+    for (std::optional<Planner>& p : planners_) p.reset();
+    return renderPlanned(method, frame);
   }
   const size_t nS = scene_.surfaces.size();
 
@@ -318,7 +416,7 @@ Status RendererCore::renderPlanned(Method method, int frame) {
     if (sp.method == Method::merged || sp.pass_count == 0) continue;
     const PlannedPass& first = plan.passes[sp.first_pass];
     const glm::dvec2 extent = first.hi - first.lo;
-    if ((first.method == Method::multi || first.method == Method::reference) && extent.x * extent.y >= kFoldArea)
+    if (first.method != Method::merged && extent.x * extent.y >= kFoldArea)
       folded_[s] = sp.first_pass;
   }
 
@@ -365,9 +463,7 @@ Status RendererCore::renderPlanned(Method method, int frame) {
   for (int s : draw_order_) {
     if (folded_[s] < 0) continue;
     const PlannedPass& pass = plan.passes[folded_[s]];
-    const Status st = pass.method == Method::multi ? setupMultiPass(s, plan, pass, true)
-                                                   : setupReferencePass(s, plan, pass, frame, true);
-    if (!st) return st;
+    if (Status st = setupPass(s, plan, pass, frame, true); !st) return st;
     drawSurface(s);
   }
 
@@ -378,11 +474,7 @@ Status RendererCore::renderPlanned(Method method, int frame) {
     for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
       const PlannedPass& pass = plan.passes[i];
       if (pass.method == Method::merged || i == folded_[s]) continue;
-      if (pass.method == Method::multi) {
-        if (Status st = setupMultiPass(s, plan, pass, false); !st) return st;
-      } else {
-        if (Status st = setupReferencePass(s, plan, pass, frame, false); !st) return st;
-      }
+      if (Status st = setupPass(s, plan, pass, frame, false); !st) return st;
       if (clip_first_[i] >= 0) {
         cache_.setDepth({true, GL_LEQUAL, false, true});
         drawClipRect(clip_first_[i]);

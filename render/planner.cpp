@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "render/light_math.hpp"
+#include "render/light_shapes.hpp"
 
 namespace lucent::render {
 
@@ -34,6 +35,10 @@ constexpr double kFadeBand = 1.0;
 constexpr double kCostMergedDraw = 1.15;
 constexpr double kCostMultiPass = 1.15, kCostMultiLight = 0.55;
 constexpr double kCostReferencePass = 2.2, kCostReferenceLight = 0.6;
+// A static spot merges (auto) where its step at the cone's edge, on this
+// surface, is at most this many levels: bilinear filtering of the merge
+// spreads the step over a texel, so a pixel there may be off by it.
+constexpr double kMergedSpotEdgeLevels = 3;
 // auto's default target: the 99.9th percentile, in levels.
 constexpr double kDefaultErrorTarget = 3;
 // Light-map fit left-overs are looked up on a grid of mixes this fine.
@@ -111,6 +116,22 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
     inv_gram_.push_back(quadParams(s.quad).inv_gram);
     bounds_.push_back(boundingSphere(s));
   }
+  // A sphere around every surface's: the Ritter-style grow of the first.
+  if (!bounds_.empty()) {
+    scene_bounds_ = bounds_[0];
+    for (const auto& [c, r] : bounds_) {
+      auto& [C, R] = scene_bounds_;
+      const double d = glm::length(c - C);
+      if (d + r <= R) continue;
+      if (d + R <= r) {
+        scene_bounds_ = {c, r};
+        continue;
+      }
+      const double grown = 0.5 * (d + r + R);
+      C += (c - C) * ((grown - R) / d);
+      R = grown;
+    }
+  }
   refreshLights();
   position_.resize(scene.lights.size());
   px_.resize(scene.lights.size());
@@ -141,13 +162,15 @@ void Planner::refreshLights() {
       std::equal(lights.begin(), lights.end(), lights_seen_.begin(), sameLight))
     return;
   const bool first = lights_seen_.empty() && reach_.empty();
-  reach_.clear(), color_max_.clear(), atten_.clear(), is_spot_.clear(), is_still_.clear();
+  reach_.clear(), color_max_.clear(), atten_.clear(), is_spot_.clear(), is_still_.clear(), spot_edge_.clear();
   for (const Light& l : lights) {
     reach_.push_back(influenceRadius(l, eps_));
     color_max_.push_back(std::max({l.color.r, l.color.g, l.color.b}));
     atten_.push_back(l.attenuation);
-    is_spot_.push_back(l.type == LightType::spot);
-    is_still_.push_back(l.is_static && !l.orbit.enabled && l.type == LightType::point);
+    const bool spot = l.type == LightType::spot;
+    is_spot_.push_back(spot);
+    is_still_.push_back(l.is_static && !l.orbit.enabled);
+    spot_edge_.push_back(spot ? std::pow(std::max(std::cos(glm::radians(l.cutoff_deg)), 0.0), l.exponent) : 0.0);
   }
   lights_seen_ = lights;
   if (!first) mergedSizes();  // the constructor sizes them once its state is whole
@@ -262,9 +285,17 @@ const Plan& Planner::update(int frame) {
   plan_.lights.clear();
   plan_.faded.clear();
   plan_.totals = {};
+  plan_.light_extent.resize(scene_.lights.size());
   for (size_t l = 0; l < scene_.lights.size(); ++l) {
     position_[l] = lightPositionAt(scene_.lights[l], frame);
     px_[l] = position_[l].x, py_[l] = position_[l].y, pz_[l] = position_[l].z;
+    // A table spans r in [0, 1] of R: R no longer than the light's farthest
+    // surface keeps its texels where the light lands (the falloff is
+    // steepest near the light, and a reach of 25 over a scene of 3 would
+    // leave it a few texels). Rounded (radialExtent) so moving lights reuse
+    // a few tables.
+    const double to_far = glm::length(position_[l] - scene_bounds_.first) + scene_bounds_.second;
+    plan_.light_extent[l] = radialExtent(std::min(reach_[l], to_far));
   }
   for (size_t s = 0; s < scene_.surfaces.size(); ++s) planSurface(int(s));
   int scratch_w = 0, scratch_h = 0;
@@ -312,6 +343,40 @@ double Planner::passesCost(int lights, int per_pass, double pass, double per_lig
   return cost;
 }
 
+int packedPasses(int spots, int points, int slots) {
+  if (spots + points <= 0) return 0;
+  const int per = std::min(slots / 2, kMaxSpotsPerPass);
+  const int by_spots = per > 0 ? (spots + per - 1) / per : (spots > 0 ? 1 << 20 : 0);
+  return std::max(by_spots, (2 * spots + points + slots - 1) / slots);
+}
+
+Method Planner::curvedMethod(int l, double d_lo, double d_hi, double albedo, double peak, double& error,
+                             double& radial_error) const {
+  // Tables and volumes need a finite reach (they span it) and, for spots, a
+  // cone a cookie can hold.
+  error = 0;
+  const Light& light = scene_.lights[l];
+  const double R = plan_.light_extent[l];
+  if (!desc_.shapes || !std::isfinite(R) || !(R > 0) || (is_spot_[l] && (!projectable(light) || desc_.lights_per_pass < 2)))
+    return Method::reference;
+  if (desc_.l8_maps && peak * albedo > kL8MaxBrightness) return Method::reference;  // 8-bit steps would show
+  const int table = desc_.table_size > 0 ? desc_.table_size : ShapeDesc::kDefaultTable;
+  const int volume = desc_.volume_size > 0 ? desc_.volume_size : ShapeDesc::kDefaultVolume;
+  const double c = color_max_[l];
+  const double target = desc_.error_target / (255.0 * std::max(albedo, 1e-3));  // irradiance
+  radial_error = c * radialTableError(atten_[l], R, table, d_lo, std::min(d_hi, R));
+  if (desc_.volumes && desc_.method != Method::radial) {
+    const double e = c * volumeError(atten_[l], volumeExtent(R, volume), volume, d_lo, std::min(d_hi, R));
+    if (desc_.method == Method::volume || e <= 0.5 * target) {
+      error = e;
+      return Method::volume;
+    }
+  }
+  error = radial_error;
+  if (desc_.method == Method::automatic && error > target) return Method::reference;
+  return Method::radial;
+}
+
 void Planner::planSurface(int s) {
   const Surface& surface = scene_.surfaces[s];
   const glm::dvec3& base_color = scene_.materials[surface.material].base_color;
@@ -325,6 +390,8 @@ void Planner::planSurface(int s) {
   sp.first_pass = int(plan_.passes.size());
   sp.first_faded = int(plan_.faded.size());
   sp.pass_count = sp.faded_count = sp.reaching = 0;
+  // radial and volume light planar surfaces as they do curved ones.
+  const bool curved = !surface.planar || desc_.method == Method::radial || desc_.method == Method::volume;
 
   // Gather: lights in front of the plane whose influence sphere meets the quad.
   double left_out = 0;  // irradiance the plan leaves out, at most
@@ -344,12 +411,19 @@ void Planner::planSurface(int s) {
     near_count += near_[l];
   }
   below_cutoff += int(nL) - near_count;
+  const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
   for (size_t l = 0; l < nL; ++l) {
     if (!near_[l]) continue;
-    if (!surface.planar) {
-      // A curved piece: every light near its bounding sphere, per pixel,
-      // its peak as if head on at the sphere's nearest point.
-      const double d = std::max(glm::length(position_[l] - centre) - bound_radius, 0.0);
+    // A spot whose cone misses the surface's bounds lights none of it: no
+    // pass, and nothing left out.
+    if (is_spot_[l] && (!coneMeetsSphere(scene_.lights[l], position_[l], centre, bound_radius) ||
+                        (!curved && !coneMeetsQuad(scene_.lights[l], position_[l], quad))))
+      continue;
+    if (curved) {
+      // Every light near the bounding sphere, its peak as if head on at the
+      // sphere's nearest point.
+      const double dc = glm::length(position_[l] - centre);
+      const double d = std::max(dc - bound_radius, 0.0);
       const glm::dvec3& k = atten_[l];
       const double att = k.x + k.y * d + k.z * d * d;
       if (color_max_[l] <= 0) continue;
@@ -357,7 +431,9 @@ void Planner::planSurface(int s) {
       cand.light = int(l);
       cand.peak = color_max_[l] / std::max(att, 1e-6);
       cand.curved = true;
-      cand.pixel = true;
+      cand.pass = curvedMethod(int(l), d, dc + bound_radius, surface_albedo, cand.peak, cand.shape_error,
+                               cand.radial_error);
+      cand.spot = is_spot_[l] && cand.pass != Method::reference;
       continue;
     }
     const glm::dvec3& L = position_[l];
@@ -381,18 +457,34 @@ void Planner::planSurface(int s) {
     cand.peak = peak;
     cand.ab = ab;
     cand.h = h;
-    cand.pixel = is_spot_[l] || !desc_.maps;
-    if (desc_.l8_maps && !cand.pixel) {
+    // A spot is a map light times its cookie (two slots of a pass).
+    bool pixel = !desc_.maps ||
+                 (is_spot_[l] && (!desc_.shapes || !projectable(scene_.lights[l]) || K < 2));
+    if (desc_.l8_maps && !pixel) {
       const double brightness = c / std::max(k.x + (k.y + k.z * h) * h, 1e-12);
-      cand.pixel = brightness * surface_albedo > kL8MaxBrightness;
+      pixel = brightness * surface_albedo > kL8MaxBrightness;
     }
+    cand.pass = pixel ? Method::reference : Method::multi;
+    cand.spot = is_spot_[l] && !pixel;
   }
+  // One kind of pass a curved piece: volumes only where all of its lights
+  // may take them (a second kind would cost a pass).
+  if (curved && desc_.method != Method::volume &&
+      std::any_of(candidates_.begin(), candidates_.end(), [](const Candidate& c) { return c.pass == Method::radial; }))
+    for (Candidate& c : candidates_)
+      if (c.pass == Method::volume) c.pass = Method::radial, c.shape_error = c.radial_error;
   // Each light past its reach, and each tail past the cut-off: eps at most.
   left_out += eps_ * double(below_cutoff + int(candidates_.size()));
   double area_sum = 0;  // footprints' shares of the surface
-  int still_count = 0;  // point lights a merge may take
+  int still_count = 0;  // lights a merge may take
   // Footprints (only now, for the lights that reach): the disc where the
   // influence sphere cuts the plane, as a rectangle of (a, b).
+  const auto mergeable = [&](const Candidate& c) {
+    if (desc_.method == Method::merged) return true;  // every light, its spots' edges blurred
+    // auto: static lights, spots among them where their edge's step is small.
+    return is_still_[c.light] &&
+           (!is_spot_[c.light] || c.peak * spot_edge_[c.light] * surface_albedo * 255.0 <= kMergedSpotEdgeLevels);
+  };
   for (Candidate& cand : candidates_) {
     if (cand.curved) {
       cand.lo = glm::dvec2(0), cand.hi = glm::dvec2(1);
@@ -406,17 +498,37 @@ void Planner::planSurface(int s) {
     cand.key = mortonKey(0.5 * (cand.lo + cand.hi));
     // For auto's costs (below), while the candidate is at hand.
     area_sum += std::min(1.0, (cand.hi.x - cand.lo.x) * (cand.hi.y - cand.lo.y));
-    still_count += desc_.method == Method::merged ? !is_spot_[cand.light] : is_still_[cand.light];
+    still_count += mergeable(cand);
   }
   sp.reaching = int(candidates_.size());
+  // Passes a set of lights needs: per method, spots first (see packedPasses).
+  struct Counts {
+    int spots[3] = {0, 0, 0}, points[3] = {0, 0, 0};  // multi, radial, volume
+    int pixel = 0;
+    void add(const Candidate& c, int sign) {
+      if (c.pass == Method::reference) {
+        pixel += sign;
+        return;
+      }
+      const int m = c.pass == Method::multi ? 0 : c.pass == Method::radial ? 1 : 2;
+      (c.spot ? spots : points)[m] += sign;
+    }
+  };
+  const int radial_slots = std::min(K, kMaxRadialSlots);
+  const auto passesFor = [&](const Counts& n, bool per_pixel) {
+    if (per_pixel) {
+      const int all = n.pixel + n.spots[0] + n.points[0] + n.spots[1] + n.points[1] + n.spots[2] + n.points[2];
+      return (all + R - 1) / R;
+    }
+    return packedPasses(n.spots[0], n.points[0], K) + packedPasses(n.spots[1], n.points[1], radial_slots) +
+           packedPasses(n.spots[2], n.points[2], radial_slots) + (n.pixel + R - 1) / R;
+  };
+  Counts total;
+  for (const Candidate& c : candidates_) total.add(c, 1);
   // Rank: brightest first; ties by index, so the order is stable. When all
   // of them fit the budget the rank changes nothing, so it is skipped.
-  int spot_count = 0;
-  for (const Candidate& c : candidates_) spot_count += c.pixel;
   {
-    const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
-    const int points = int(candidates_.size()) - spot_count;
-    const bool all_fit = (points + K - 1) / K + (spot_count + R - 1) / R <= desc_.budget - 1;
+    const bool all_fit = passesFor(total, false) <= desc_.budget - 1;
     if (!all_fit || merge_ok_[s])
       std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) {
         return a.peak != b.peak ? a.peak > b.peak : a.light < b.light;
@@ -425,31 +537,33 @@ void Planner::planSurface(int s) {
 
   // auto: the surface's lights all per pixel, when that is cheaper than
   // merging the static ones and packing the rest (see kCost*).
-  const auto mergeable = [&](const Candidate& c) { return desc_.method == Method::merged || is_still_[c.light]; };
-  bool all_per_pixel = !surface.planar;
-  if (desc_.method == Method::automatic && !candidates_.empty() && surface.planar) {
-    const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
+  bool all_per_pixel = false;
+  if (desc_.method == Method::automatic && !candidates_.empty() && !curved) {
     const int n = int(candidates_.size()), still = still_count;
     const double area = area_sum / n;  // mean footprint share: passes are clipped to them
     const bool merges = merge_ok_[s] && still > 0;
-    const int points = n - spot_count - (merges ? still : 0);
+    // What is left to draw after the merge: map slots and per-pixel lights.
+    int map_slots = 0, pixel = 0;
+    for (const Candidate& c : candidates_) {
+      if (merges && mergeable(c)) continue;
+      (c.pass == Method::reference ? pixel : map_slots) += c.pass == Method::reference ? 1 : c.slots();
+    }
     const double planned = (merges ? kCostMergedDraw : 0.0) +
-                           passesCost(points, K, kCostMultiPass, kCostMultiLight, area, !merges) +
-                           passesCost(spot_count, R, kCostReferencePass, kCostReferenceLight, area, !merges && points == 0);
+                           passesCost(map_slots, K, kCostMultiPass, kCostMultiLight, area, !merges) +
+                           passesCost(pixel, R, kCostReferencePass, kCostReferenceLight, area,
+                                      !merges && map_slots == 0);
     const double per_pixel = passesCost(n, R, kCostReferencePass, kCostReferenceLight, area, true);
     all_per_pixel = (n + R - 1) / R <= desc_.budget && per_pixel < planned;
   }
 
-  // Merge: static lights in auto, every light in merged, within the budgets.
-  const bool can_merge = merge_ok_[s] && desc_.method != Method::multi && !all_per_pixel;
+  // Merge: static lights in auto, every point light in merged, within the budgets.
+  const bool can_merge = merge_ok_[s] && desc_.method != Method::multi && !all_per_pixel && !curved;
   int merged = 0;
   if (can_merge) {
     PlannedPass pass;
     pass.method = Method::merged;
     pass.first = int(plan_.lights.size());
     for (Candidate& c : candidates_) {
-      // auto merges static point lights; a spot's cone edge is a step that a
-      // texel grid blurs, so its spots stay per pixel (reference passes).
       if (!mergeable(c) || merged == kMaxMergedLights) continue;
       plan_.lights.push_back({c.light, 1.f});
       c.light = -1 - c.light;  // taken
@@ -467,19 +581,18 @@ void Planner::planSurface(int s) {
   const int budget = desc_.budget - (merged > 0 ? 1 : 0);
 
   // The rest in rank order while the passes they need fit the budget.
-  const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
-  int points = 0, spots = 0;
+  Counts taken;
   double threshold = 0;  // peak of the first light left out
   group_.clear();
   for (Candidate& c : candidates_) {
     if (c.light < 0) continue;
-    const bool spot = c.pixel;
-    const int p = points + (spot ? 0 : 1), q = spots + (spot ? 1 : 0);
-    if ((all_per_pixel ? (p + q + R - 1) / R : (p + K - 1) / K + (q + R - 1) / R) > budget) {
+    Counts next = taken;
+    next.add(c, 1);
+    if (passesFor(next, all_per_pixel) > budget) {
       threshold = c.peak;
       break;
     }
-    points = p, spots = q;
+    taken = next;
     group_.push_back(int(&c - candidates_.data()));
     c.in = true;
   }
@@ -498,25 +611,25 @@ void Planner::planSurface(int s) {
     }
   }
   sp.faded_count = int(plan_.faded.size()) - sp.first_faded;
-  const double albedo = std::max({scene_.materials[surface.material].base_color.r,
-                                  scene_.materials[surface.material].base_color.g,
-                                  scene_.materials[surface.material].base_color.b});
+  const double albedo = surface_albedo;
 
   // What the passes miss besides: each light map's fit left-over times the
-  // light's peak, and half a level of 8-bit rounding per additive pass,
-  // growing like the root of the passes (lm_room_32 measured p99.9 6, 3, 2
-  // for 32, 11, 5 passes a surface). auto draws the point lights per pixel
-  // (reference passes) when multi's estimate passes the target and they fit
-  // the budget so; that costs more, so only then.
+  // light's peak (a table's or volume's filtering error for radial and
+  // volume), and half a level of 8-bit rounding per additive pass, growing
+  // like the root of the passes (lm_room_32 measured p99.9 6, 3, 2 for 32,
+  // 11, 5 passes a surface). auto draws the map lights per pixel (reference
+  // passes) when that estimate passes the target and they fit the budget
+  // so; that costs more, so only then.
   const auto rounding = [](int passes) { return 0.5 * std::sqrt(double(passes)); };
-  bool points_per_pixel = all_per_pixel;
+  bool maps_per_pixel = all_per_pixel;
   if (all_per_pixel) {
-    sp.estimated_error = rounding((points + spots + R - 1) / R);
+    sp.estimated_error = rounding(passesFor(taken, true));
   } else {
-    double lattice = 0;
+    double lattice = 0, shapes = 0;
     for (int i : group_) {
       const Candidate& c = candidates_[i];
-      if (c.pixel) continue;
+      if (c.pass == Method::radial || c.pass == Method::volume) shapes += c.shape_error;
+      if (c.pass != Method::multi) continue;
       // The mix's grid cell, inline (this runs for every planned pair).
       const glm::dvec3& k = atten_[c.light];
       const double inv_d0 = 1.0 / (k.x + (k.y + k.z * c.h) * c.h);
@@ -525,52 +638,71 @@ void Planner::planSurface(int s) {
       const float e = fit_error_[ci * (kFitGrid + 1) + cj];
       lattice += c.peak * (e >= 0 ? e : computeFitError(ci, cj));
     }
-    const int passes = (points + K - 1) / K + (spots + R - 1) / R + (merged > 0 ? 1 : 0);
+    const int passes = passesFor(taken, false) + (merged > 0 ? 1 : 0);
     // An 8-bit merge holds E over a headroom of 2: a level of quantization.
     const double merge = merged > 0 && mergedInScratch(sp) ? 1.0 : 0.0;
-    sp.estimated_error = 255.0 * albedo * lattice + rounding(passes) + merge;
-    const int per_pixel = (points + spots + R - 1) / R;
-    if (desc_.method == Method::automatic && points > 0 && sp.estimated_error > desc_.error_target &&
-        per_pixel <= budget) {
-      points_per_pixel = true;
-      sp.estimated_error = rounding(per_pixel + (merged > 0 ? 1 : 0)) + merge;
+    sp.estimated_error = 255.0 * albedo * (lattice + shapes) + rounding(passes) + merge;
+    const int map_lights = taken.spots[0] + taken.points[0];
+    Counts pixel = taken;
+    pixel.pixel += map_lights, pixel.spots[0] = pixel.points[0] = 0;
+    if (desc_.method == Method::automatic && map_lights > 0 && sp.estimated_error > desc_.error_target &&
+        passesFor(pixel, false) <= budget) {
+      maps_per_pixel = true;
+      sp.estimated_error = 255.0 * albedo * shapes + rounding(passesFor(pixel, false) + (merged > 0 ? 1 : 0)) + merge;
     }
   }
 
-  // Pack points into multi passes of K, spots into reference passes of R,
-  // neighbours together (Morton order of the footprint centre).
-  for (const bool spot : {false, true}) {
+  // Pack: per method, spots first, each in Morton order of the footprint
+  // centre (neighbours together, so clipped passes stay small).
+  const auto passOf = [&](const Candidate& c) {
+    return all_per_pixel || (maps_per_pixel && c.pass == Method::multi) ? Method::reference : c.pass;
+  };
+  for (const Method m : {Method::multi, Method::radial, Method::volume, Method::reference}) {
     std::vector<int>& idx = group_;
-    const auto isSpot = [&](int i) { return points_per_pixel || candidates_[i].pixel; };
-    auto mid = spot_count == 0 && !points_per_pixel ? (spot ? idx.begin() : idx.end())
-                               : std::partition(idx.begin(), idx.end(), [&](int i) { return isSpot(i) == spot; });
+    auto mid = std::partition(idx.begin(), idx.end(), [&](int i) { return passOf(candidates_[i]) == m; });
+    if (mid == idx.begin()) continue;
+    const bool pixel = m == Method::reference;
+    const auto spotOf = [&](int i) { return !pixel && candidates_[i].spot; };
     std::sort(idx.begin(), mid, [&](int a, int b) {
       const Candidate& ca = candidates_[a];
       const Candidate& cb = candidates_[b];
+      if (spotOf(a) != spotOf(b)) return spotOf(a);
       return ca.key != cb.key ? ca.key < cb.key : ca.light < cb.light;
     });
-    const int n = int(mid - idx.begin()), per = spot ? R : K;
-    for (int first = 0; first < n; first += per) {
-      PlannedPass pass;
-      pass.method = spot ? Method::reference : Method::multi;
-      pass.first = int(out.size());
-      pass.lo = glm::dvec2(1), pass.hi = glm::dvec2(0);
-      for (int i = first; i < std::min(n, first + per); ++i) {
-        const Candidate& c = candidates_[idx[i]];
-        out.push_back({c.light, weightOf(c.peak)});
-        pass.lo = glm::min(pass.lo, c.lo);
-        pass.hi = glm::max(pass.hi, c.hi);
-      }
-      pass.count = int(out.size()) - pass.first;
-      if (!desc_.clip) pass.lo = glm::dvec2(0), pass.hi = glm::dvec2(1);
+    const int n = int(mid - idx.begin());
+    const int slots = pixel ? R : m == Method::multi ? K : radial_slots;
+    const int per_spots = std::min(slots / 2, kMaxSpotsPerPass);
+    PlannedPass pass;
+    int used = 0;
+    const auto flush = [&] {
+      if (pass.count == 0) return;
+      if (!desc_.clip || curved) pass.lo = glm::dvec2(0), pass.hi = glm::dvec2(1);
       plan_.passes.push_back(pass);
+      pass.count = 0;
+    };
+    for (int i = 0; i < n; ++i) {
+      const Candidate& c = candidates_[idx[i]];
+      const int need = pixel ? 1 : c.slots();
+      if (pass.count > 0 && (used + need > slots || (spotOf(idx[i]) && pass.spots == per_spots))) flush();
+      if (pass.count == 0) {
+        pass = {};
+        pass.method = m;
+        pass.first = int(out.size());
+        pass.lo = glm::dvec2(1), pass.hi = glm::dvec2(0);
+        used = 0;
+      }
+      out.push_back({c.light, weightOf(c.peak)});
+      pass.lo = glm::min(pass.lo, c.lo);
+      pass.hi = glm::max(pass.hi, c.hi);
+      ++pass.count;
+      pass.spots += spotOf(idx[i]);
+      used += need;
     }
+    flush();
     idx.erase(idx.begin(), mid);
   }
   sp.pass_count = int(plan_.passes.size()) - sp.first_pass;
-  if (sp.method != Method::merged && sp.pass_count > 0 &&
-      plan_.passes[sp.first_pass].method == Method::reference)
-    sp.method = Method::reference;  // spot lights only, or points per pixel
+  if (sp.method != Method::merged && sp.pass_count > 0) sp.method = plan_.passes[sp.first_pass].method;
   sp.error_bound = 255.0 * albedo * left_out;
 }
 

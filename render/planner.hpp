@@ -27,6 +27,15 @@ inline constexpr int kMaxMultiLights = 7;
 // Lights per per-pixel (reference) pass within 16 fragment uniform vectors:
 // 4 vectors a light after 4 fixed ones.
 inline constexpr int kMinReferenceLightsPerPass = 3;
+// Light slots per radial or volume pass within the same minimums: 8 varying
+// vectors hold the uv, the normal and one vec3 a light plus one a spot's
+// cookie; 8 texture units the albedo, one falloff a light and one cookie a
+// spot. A spot takes two slots (in multi passes too), and at most 3 spots
+// go in a pass (the shaders' cookies).
+inline constexpr int kMaxRadialSlots = 6;
+inline constexpr int kMaxSpotsPerPass = 3;
+// Passes for `spots` (two slots each) and `points` (one) in passes of `slots`.
+int packedPasses(int spots, int points, int slots);
 // A surface's first light pass is drawn as its base pass (with ambient)
 // when its footprint covers at least this share of the surface.
 inline constexpr double kFoldArea = 0.5;
@@ -37,7 +46,7 @@ inline constexpr int kDefaultBudget = 8;
 inline constexpr std::size_t kDefaultMergeBudgetBytes = 8u << 20;
 
 struct PlanDesc {
-  Method method = Method::automatic;  // multi, merged or automatic
+  Method method = Method::automatic;  // multi, merged, automatic, radial or volume
   int budget = 0;                     // light passes per surface; 0: kDefaultBudget
   int lights_per_pass = 0;            // K for multi; 0: kMaxMultiLights
   int reference_lights_per_pass = 0;  // 0: kMinReferenceLightsPerPass
@@ -54,6 +63,13 @@ struct PlanDesc {
   bool l8_maps = false;
   // No light maps at all (they could not be made): every light per pixel.
   bool maps = true;
+  // Cookies and radial tables (render/light_shapes); false (they could not
+  // be made): spots and curved pieces are lit per pixel.
+  bool shapes = true;
+  // Falloff volumes (OES_texture_3D): curved pieces use them where their
+  // estimated error is within the target, else radial tables.
+  bool volumes = false;
+  int table_size = 0, volume_size = 0;  // 0: ShapeDesc's defaults
 };
 
 // b * albedo past which an 8-bit map's steps (b / 255 in irradiance, half a
@@ -70,14 +86,17 @@ struct PlannedLight {
 // The pass covers the rectangle [lo, hi] of the quad's (a, b) parameters:
 // the union of its lights' footprints clipped to the quad, or all of it.
 struct PlannedPass {
-  Method method = Method::multi;  // merged (the base texture), multi or reference
+  // merged (the base texture), multi (2D maps, times cookies for its spots),
+  // radial, volume or reference. Spots come first among a pass's lights.
+  Method method = Method::multi;
   int first = 0, count = 0;
+  int spots = 0;  // multi, radial, volume: the first `spots` lights are projective spots
   glm::dvec2 lo{0, 0}, hi{1, 1};
   bool clipped() const { return lo != glm::dvec2(0, 0) || hi != glm::dvec2(1, 1); }
 };
 
 struct SurfacePlan {
-  Method method = Method::multi;  // what auto chose: merged, multi or reference
+  Method method = Method::multi;  // what auto chose: merged, or its first pass's method
   int first_pass = 0, pass_count = 0;    // in Plan::passes
   int first_faded = 0, faded_count = 0;  // in Plan::faded
   int reaching = 0;            // lights whose influence reaches the surface
@@ -117,6 +136,9 @@ struct Plan {
   std::vector<PlannedPass> passes;
   std::vector<PlannedLight> lights;
   std::vector<int> faded;
+  // Per scene light: the R its radial table or volume spans this frame (its
+  // reach, or less where the scene ends sooner; see Planner::update).
+  std::vector<double> light_extent;
   PlanTotals totals;
 };
 
@@ -159,9 +181,19 @@ class Planner {
     glm::dvec2 lo{0}, hi{1};  // footprint in (a, b)
     bool in = false;          // within the budget
     std::uint32_t key = 0;    // Morton order of the footprint centre
-    bool curved = false;      // on a curved piece: per pixel, unclipped
-    bool pixel = false;       // per pixel: a spot, curved, or too bright for l8 maps
+    bool curved = false;      // on a curved piece (or radial, volume): unclipped
+    bool spot = false;        // drawn with a cookie
+    // multi (2D map), radial, volume, or reference: per pixel (a spot that
+    // cannot be projected, too bright for 8-bit maps, no maps or shapes)
+    Method pass = Method::multi;
+    double shape_error = 0;   // radial or volume: estimated error, irradiance
+    double radial_error = 0;  // a volume candidate's error as radial (see planSurface)
+    int slots() const { return spot ? 2 : 1; }
   };
+  // radial, volume or reference for light l on a curved piece whose points
+  // lie between d_lo and d_hi from it; its estimated error in `error`.
+  Method curvedMethod(int l, double d_lo, double d_hi, double albedo, double peak, double& error,
+                      double& radial_error) const;
   void planSurface(int s);
   static double passesCost(int lights, int per_pass, double pass, double per_light, double area, bool first);
   // The lattice fit's left-over at the grid mix (i, j) / kFitGrid; each is
@@ -178,12 +210,14 @@ class Planner {
   std::vector<SurfaceFrame> frames_;
   std::vector<glm::dmat2> inv_gram_;  // per quad: (a, b) from dots with u, v
   std::vector<std::pair<glm::dvec3, double>> bounds_;  // bounding sphere per quad
+  std::pair<glm::dvec3, double> scene_bounds_;          // a sphere holding all of them
   std::vector<double> reach_;       // influence radius per light
   // Per light, packed apart from Light (the gather reads them per pair).
   std::vector<double> color_max_;   // brightest channel
   std::vector<glm::dvec3> atten_;
   std::vector<std::uint8_t> is_spot_;
-  std::vector<std::uint8_t> is_still_;  // static point lights (auto merges them)
+  std::vector<std::uint8_t> is_still_;  // static lights (auto merges them; spots with soft edges)
+  std::vector<double> spot_edge_;       // cos(cutoff)^exponent: a spot's step at its edge; 0 for points
   // The lights these were computed from: the app may edit the scene's
   // lights between frames (colour, position, on/off), and update() redoes
   // them, and the merged sizes that follow from them, when it has.

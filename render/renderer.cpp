@@ -65,7 +65,11 @@ int RendererCore::fetchesPerFragment(const std::string& fragment, int light_coun
   if (fragment == "count.frag.glsl") return 0;
   if (fragment == "reference.frag.glsl")  // its albedo filtered in the shader in highp
     return highp_ && defines.find("MEDIUMP") == std::string::npos ? 4 : 1;
-  if (fragment == "multi.frag.glsl") return light_count + 1;
+  // Spots add one texture2DProj each (SPOT_COUNT).
+  int spots = 0;
+  if (const auto at = defines.find("#define SPOT_COUNT "); at != std::string::npos)
+    spots = std::atoi(defines.c_str() + at + 19);
+  if (fragment == "multi.frag.glsl" || fragment == "radial.frag.glsl") return light_count + spots + 1;
   if (fragment == "merged.frag.glsl") return defines.find("BAKED") != std::string::npos ? 1 : 2;
   if (fragment == "resolve.frag.glsl") return 2;
   return 1;  // unlit, vertex, lightmap
@@ -109,6 +113,8 @@ Result<RendererCore::SurfaceProgram> RendererCore::makeProgram(const char* verte
   p.headroom = glGetUniformLocation(id, "u_headroom");
   p.ab_map = glGetUniformLocation(id, "u_ab_map");
   p.out_scale = glGetUniformLocation(id, "u_out_scale");
+  p.projector = glGetUniformLocation(id, "u_projector");
+  p.light_rel = glGetUniformLocation(id, "u_light_rel");
   p.border = glGetUniformLocation(id, "u_border");
   p.edge_u = glGetUniformLocation(id, "u_edge_u");
   p.edge_v = glGetUniformLocation(id, "u_edge_v");
@@ -351,9 +357,19 @@ void RendererCore::drawSurfaces(const SurfaceProgram& p) {
   }
 }
 
-Result<const RendererCore::SurfaceProgram*> RendererCore::program(Kind kind, int light_count) {
-  const auto key = std::make_pair(kind, light_count);
+Result<const RendererCore::SurfaceProgram*> RendererCore::program(Kind kind, int variant) {
+  const auto key = std::make_pair(kind, variant);
   if (auto it = programs_.find(key); it != programs_.end()) return &it->second;
+  const bool variants = kind == Kind::multi || kind == Kind::radial || kind == Kind::volume;
+  const int light_count = variants ? variant % kSpotVariant : variant;
+  const int spots = variants ? (variant % kLambertVertexVariant) / kSpotVariant : 0;
+  std::string spot_define = "#define SPOT_COUNT " + std::to_string(spots) + "\n";
+  if (spots > 0 && shapes_) {
+    char edge[64];
+    std::snprintf(edge, sizeof edge, "#define COOKIE_EDGE %.9f\n", cookieEdge(shapes_->desc().cookie_size));
+    spot_define += edge;
+  }
+  if (variant >= kLambertVertexVariant) spot_define += "#define LAMBERT_VERTEX 1\n";
   Result<SurfaceProgram> p = [&] {
     switch (kind) {
       case Kind::spot_pass:
@@ -361,7 +377,11 @@ Result<const RendererCore::SurfaceProgram*> RendererCore::program(Kind kind, int
       case Kind::vertex:
         return makeProgram("vertex.vert.glsl", "vertex.frag.glsl", light_count);
       case Kind::multi:
-        return makeProgram("multi.vert.glsl", "multi.frag.glsl", light_count);
+        return makeProgram("multi.vert.glsl", "multi.frag.glsl", light_count, spot_define);
+      case Kind::radial:
+        return makeProgram("radial.vert.glsl", "radial.frag.glsl", light_count, spot_define);
+      case Kind::volume:
+        return makeProgram("radial.vert.glsl", "radial.frag.glsl", light_count, spot_define + "#define VOLUME 1\n");
       case Kind::merge_irradiance:
         return makeProgram("surface.vert.glsl", "reference.frag.glsl", light_count,
                            "#define TEXTURE_SPACE 1\n#define LIGHT_PASS 1\n");
@@ -381,12 +401,17 @@ Result<const RendererCore::SurfaceProgram*> RendererCore::program(Kind kind, int
     return makeProgram("surface.vert.glsl", "reference.frag.glsl", light_count);
   }();
   if (!p) return p.error();
-  if (kind == Kind::multi) {
-    // Map k on texture unit 1 + k, for good (unit 0 is the albedo).
+  if (variants) {
+    // Map (or table, volume) k on texture unit 1 + k, the cookies after
+    // them, for good (unit 0 is the albedo).
     cache_.useProgram(p->program.id());
     for (int k = 0; k < light_count; ++k) {
       const std::string name = "u_map" + std::to_string(k);
       glUniform1i(glGetUniformLocation(p->program.id(), name.c_str()), 1 + k);
+    }
+    for (int k = 0; k < spots; ++k) {
+      const std::string name = "u_cookie" + std::to_string(k);
+      glUniform1i(glGetUniformLocation(p->program.id(), name.c_str()), 1 + light_count + k);
     }
   }
   return &programs_.emplace(key, std::move(p.value())).first->second;
@@ -458,6 +483,8 @@ Status RendererCore::render(Method method, int frame) {
     case Method::multi:
     case Method::merged:
     case Method::automatic:
+    case Method::radial:
+    case Method::volume:
       st = renderPlanned(method, frame);
       break;
     case Method::modulate:
@@ -648,6 +675,7 @@ std::uint64_t Renderer::fallbackPasses() const { return core_->fallbackPasses();
 std::size_t Renderer::textureBytes() const { return core_->textureBytes(); }
 std::size_t Renderer::lightMapBytes() const { return core_->lightMapBytes(); }
 const LightMapCache* Renderer::lightMaps() const { return core_->lightMaps(); }
+const LightShapeCache* Renderer::lightShapes() const { return core_->lightShapes(); }
 bool Renderer::usesLightBuffer() const { return core_->usesLightBuffer(); }
 const RenderTarget& Renderer::target() const { return core_->target(); }
 std::size_t Renderer::targetBytes() const { return core_->targetBytes(); }

@@ -17,6 +17,7 @@
 #include "render/camera.hpp"
 #include "render/gl_object.hpp"
 #include "render/light_map.hpp"
+#include "render/light_shapes.hpp"
 #include "render/method.hpp"
 #include "render/planner.hpp"
 #include "render/render_target.hpp"
@@ -55,6 +56,14 @@ struct RendererDesc {
   // Textures larger than this per side are downscaled with a warning; 0:
   // the device's MAX_TEXTURE_SIZE (a smaller value stands in for a smaller device).
   int max_texture_size = 0;
+  // Cookies, radial tables and volumes (render/light_shapes.hpp).
+  ShapeDesc shapes;
+  // Falloff volumes for curved pieces where OES_texture_3D exists (the
+  // planned methods; `volume` itself uses them regardless).
+  bool volumes = true;
+  // radial and volume: Lambert's term per vertex (interpolated) instead of
+  // per fragment from the interpolated normal.
+  bool lambert_per_vertex = false;
   static constexpr float kMergedHeadroom8 = 2.f;
   static constexpr int kDefaultTessellation = 8;
 };
@@ -109,8 +118,9 @@ class Renderer {
   // (spot lights, lights too bright for 8-bit maps, curved pieces).
   std::uint64_t fallbackPasses() const;
   std::size_t textureBytes() const;
-  std::size_t lightMapBytes() const;
+  std::size_t lightMapBytes() const;  // 2D maps, cookies, radial tables, volumes
   const LightMapCache* lightMaps() const;
+  const LightShapeCache* lightShapes() const;
   // Whether accumulate summed in a half-float light buffer (else 8-bit +
   // headroom); known after the first accumulate frame.
   bool usesLightBuffer() const;

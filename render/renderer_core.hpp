@@ -18,6 +18,7 @@
 #include "render/camera.hpp"
 #include "render/gl_object.hpp"
 #include "render/light_map.hpp"
+#include "render/light_shapes.hpp"
 #include "render/method.hpp"
 #include "render/planner.hpp"
 #include "render/render_target.hpp"
@@ -57,8 +58,10 @@ class RendererCore {
   // (spot lights until projective spots exist).
   std::uint64_t fallbackPasses() const { return fallback_passes_; }
   std::size_t textureBytes() const { return texture_bytes_; }
-  std::size_t lightMapBytes() const { return maps_ ? maps_->bytes() : 0; }
+  // 2D maps plus cookies, radial tables and volumes.
+  std::size_t lightMapBytes() const { return (maps_ ? maps_->bytes() : 0) + (shapes_ ? shapes_->bytes() : 0); }
   const LightMapCache* lightMaps() const { return maps_ ? &*maps_ : nullptr; }
+  const LightShapeCache* lightShapes() const { return shapes_ ? &*shapes_ : nullptr; }
   // Whether accumulate summed in a half-float light buffer (else 8-bit +
   // headroom); known after the first accumulate frame.
   bool usesLightBuffer() const { return static_cast<bool>(light_fbo_); }
@@ -94,13 +97,17 @@ class RendererCore {
     GLint texgen = -1, colors = -1, uv_scale = -1;  // multi, merge
     GLint light_texture = -1, headroom = -1, ab_map = -1;        // merged draw
     GLint border = -1, edge_u = -1, edge_v = -1, out_scale = -1;  // merge
+    GLint projector = -1, light_rel = -1;  // spots' cookies; radial and volume
     int light_count = 0;
   };
   // Programs by variant, compiled on first use and kept (a scene with
   // thousands of lights must not compile a reference pass per 32 of them to
   // render auto).
   enum class Kind { reference, reference_mediump, spot_pass, vertex, multi, merge_irradiance, merge_albedo, merged_draw,
-                    merged_baked };
+                    merged_baked, radial, volume };
+  // A program variant: light_count + kSpotVariant * spots (multi, radial,
+  // volume) + kLambertVertexVariant (radial and volume, per-vertex Lambert).
+  static constexpr int kSpotVariant = 16, kLambertVertexVariant = 256;
 
   RendererCore(Display& display, const Scene& scene, RenderTarget target);
   Status init(const RendererDesc& desc);
@@ -116,7 +123,7 @@ class RendererCore {
   // The surface's whole quad (a mesh piece's bounding rectangle): merges.
   void drawQuad(int surface);
   void bindMaterial(const SurfaceProgram& p, int material);
-  Result<const SurfaceProgram*> program(Kind kind, int light_count);
+  Result<const SurfaceProgram*> program(Kind kind, int variant);  // variant: light count, or see kSpotVariant
   // Uploads p.light_count lights, lights[0..), at `frame`, colours times
   // weights[k] when given.
   void setLightUniforms(const SurfaceProgram& p, const int* lights, int frame,
@@ -173,7 +180,19 @@ class RendererCore {
   // Sets up a multi pass (program, maps, texgen, colours) for surface s,
   // its lights as renderPlanned placed them (planned_placed_).
   Status setupReferencePass(int s, const Plan& plan, const PlannedPass& pass, int frame, bool with_ambient);
-  Status setupMultiPass(int surface, const Plan& plan, const PlannedPass& pass, bool with_ambient);
+  Status setupMultiPass(int surface, const Plan& plan, const PlannedPass& pass, int frame, bool with_ambient);
+  // radial and volume passes: any geometry, from light-relative coordinates.
+  Status setupRadialPass(int surface, const Plan& plan, const PlannedPass& pass, int frame, bool with_ambient);
+  // The pass's spots' cookies on units first_unit.., their projectors.
+  void bindCookies(const SurfaceProgram& p, const Plan& plan, const PlannedPass& pass, int frame, int first_unit);
+  Status setupPass(int surface, const Plan& plan, const PlannedPass& pass, int frame, bool with_ambient);
+  // Makes every cookie, table and volume the plan reads; false when one
+  // could not be (the plan is then made again without them).
+  bool ensureShapes(const Plan& plan, int frame);
+  std::optional<LightShapeCache> shapes_;
+  bool shapes_failed_ = false;
+  std::array<float, 16 * kMaxSpotsPerPass> projectors_{};
+  std::array<float, 4 * kMaxRadialSlots> light_rel_{};
   std::uint64_t mergeSignature(int surface, const Plan& plan, const PlannedPass& pass, int frame) const;
   double estimatePeakIrradiance(int surface, int frame) const;
 
@@ -231,7 +250,7 @@ class RendererCore {
   std::vector<int> clip_first_;    // per planned pass, or per (surface, light)
   std::vector<int> folded_;        // per surface: the pass drawn as its base, or -1
   // The planner per planned method (multi, merged, auto) and merged textures.
-  std::array<std::optional<Planner>, 3> planners_;
+  std::array<std::optional<Planner>, 5> planners_;  // multi, merged, auto, radial, volume
   const Plan* last_plan_ = nullptr;
   struct MergedTexture {
     Texture texture;

@@ -24,6 +24,7 @@ void StateCache::reset() {
   program_ = 0;
   active_unit_ = 0;
   textures_.fill(0);
+  textures_3d_.fill(~0u);  // not touched here (GL_TEXTURE_3D_OES may not exist): unknown
   array_buffer_ = 0;
   framebuffer_ = 0;
   viewport_ = {-1, -1, -1, -1};
@@ -48,6 +49,23 @@ void StateCache::bindTexture(int unit, GLuint texture) {
   glBindTexture(GL_TEXTURE_2D, texture);
   textures_[unit] = texture;
   ++counters_.texture_binds;
+}
+
+void StateCache::bindTexture3D(int unit, GLuint texture) {
+  if (textures_3d_[unit] == texture) return;
+  if (active_unit_ != unit) {
+    glActiveTexture(GL_TEXTURE0 + unit);
+    active_unit_ = unit;
+  }
+  glBindTexture(GL_TEXTURE_3D_OES, texture);
+  textures_3d_[unit] = texture;
+  ++counters_.texture_binds;
+}
+
+void StateCache::bindNewTexture3D(int unit, GLuint texture) {
+  for (GLuint& t : textures_3d_)
+    if (t == texture) t = ~0u;
+  bindTexture3D(unit, texture);
 }
 
 void StateCache::bindNewTexture(int unit, GLuint texture) {

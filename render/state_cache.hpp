@@ -63,6 +63,9 @@ class StateCache {
   // name is bound whatever the cache believes, and no other unit is taken
   // to hold it.
   void bindNewTexture(int unit, GLuint texture);
+  // GL_TEXTURE_3D_OES (falloff volumes), a binding of its own per unit.
+  void bindTexture3D(int unit, GLuint texture);
+  void bindNewTexture3D(int unit, GLuint texture);
   void bindNewFramebuffer(GLuint framebuffer);
   void bindArrayBuffer(GLuint buffer);
   void bindFramebuffer(GLuint framebuffer);
@@ -97,6 +100,7 @@ class StateCache {
   GLuint program_ = 0;
   int active_unit_ = 0;
   std::array<GLuint, kMaxUnits> textures_{};
+  std::array<GLuint, kMaxUnits> textures_3d_{};
   GLuint array_buffer_ = 0;
   GLuint framebuffer_ = 0;
   GLuint frame_target_ = 0;

@@ -35,6 +35,7 @@ lucent_test(unit_tests unit
   unit/cli_usage_test.cpp
   unit/texgen_test.cpp
   unit/planner_test.cpp
+  unit/light_shapes_test.cpp
   unit/assets_test.cpp)
 
 lucent_test(gl_tests gl

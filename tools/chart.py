@@ -22,7 +22,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from bench_csv import load, pareto  # noqa: E402  (beside this script)
 
 MARKERS = {"unlit": "x", "vertex": "v", "modulate": "s", "accumulate": "D", "multi": "o",
-           "merged": "P", "auto": "*", "reference": "^"}
+           "merged": "P", "radial": "h", "volume": "8", "auto": "*", "reference": "^"}
 
 
 def main(argv):

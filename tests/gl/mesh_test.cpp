@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -131,21 +132,41 @@ TEST_F(Meshes, EveryMethodOnTheGltfRoom) {
   EXPECT_LE(merged.err.p999, 3);
 }
 
-TEST_F(Meshes, CurvedPiecesArePerPixelInEveryPlan) {
+TEST_F(Meshes, CurvedPiecesTakeRadialOrVolumePasses) {
+  // The sphere (curved) under the room's point light and spot: radial
+  // tables without OES_texture_3D, volumes where their estimated error is
+  // within the target, per pixel only without either (shapes off).
   const Scene room = load("assets/scenes/gltf_room.json");
-  PlanDesc d;
-  d.method = Method::automatic;
-  Planner planner(room, d);
-  const Plan& plan = planner.update(0);
-  int curved = 0;
-  for (std::size_t s = 0; s < room.surfaces.size(); ++s) {
-    if (room.surfaces[s].planar) continue;
-    ++curved;
-    EXPECT_EQ(plan.surfaces[s].method, Method::reference);
-    for (int p = 0; p < plan.surfaces[s].pass_count; ++p)
-      EXPECT_EQ(plan.passes[std::size_t(plan.surfaces[s].first_pass + p)].method, Method::reference);
+  for (const auto& [volumes, shapes, want] :
+       {std::tuple{false, true, Method::radial}, std::tuple{true, true, Method::volume},
+        std::tuple{false, false, Method::reference}}) {
+    PlanDesc d;
+    d.method = Method::automatic;
+    d.volumes = volumes;
+    d.shapes = shapes;
+    Planner planner(room, d);
+    const Plan& plan = planner.update(0);
+    int curved = 0;
+    for (std::size_t s = 0; s < room.surfaces.size(); ++s) {
+      if (room.surfaces[s].planar) continue;
+      ++curved;
+      const SurfacePlan& sp = plan.surfaces[s];
+      ASSERT_GE(sp.pass_count, 1);
+      for (int p = 0; p < sp.pass_count; ++p) {
+        const PlannedPass& pass = plan.passes[std::size_t(sp.first_pass + p)];
+        // The spot's pass carries it first, with its cookie.
+        if (want != Method::reference && volumes) {
+          EXPECT_TRUE(pass.method == Method::volume || pass.method == Method::radial) << methodName(pass.method);
+        } else {
+          EXPECT_EQ(pass.method, want) << methodName(pass.method);
+        }
+        if (want != Method::reference) {
+          EXPECT_EQ(pass.spots, 1);
+        }
+      }
+    }
+    EXPECT_EQ(curved, 1);
   }
-  EXPECT_EQ(curved, 1);
 }
 
 TEST_F(Meshes, NonPowerOfTwoClampTextureSamplesAsTheEvaluatorSays) {

@@ -86,19 +86,31 @@ TEST_F(Planned, AutoGoesPerPixelWhereMultiWouldMissTheTarget) {
   EXPECT_EQ(p.update(0).surfaces[0].method, Method::multi);
 }
 
-TEST_F(Planned, AutoDrawsFewLightsPerPixelWhereThatIsCheaper) {
-  // The demo's three lights (static, orbiting, spot) fit one per-pixel pass
-  // per surface, cheaper by auto's costs than a merge, a multi pass and a
-  // spot pass; the goal room's six static lights stay merged, the floor's
-  // 32 moving lights stay in multi passes.
+TEST_F(Planned, AutoChoosesByItsCosts) {
+  // The demo's three lights (static, orbiting, spot): the static one
+  // merges, the orbiting one and the spot (a cookie, two slots) share one
+  // multi pass where the spot's cone meets the surface (the floor only).
+  // Per pixel was auto's choice while spots had no texture method (one
+  // reference pass of all three: 5.6 ms against the reference's 4.9 here;
+  // this plan 3.7 against 5.3, one run each). The goal room's six static
+  // lights stay merged, the floor's 32 moving lights stay in multi passes.
   const Scene demo = load("assets/scenes/demo.json");
   PlanDesc d;
   d.reference_lights_per_pass = 8;
   Planner p(demo, d);
-  for (const SurfacePlan& sp : p.update(0).surfaces) {
-    EXPECT_EQ(sp.method, Method::reference);
-    EXPECT_EQ(sp.pass_count, 1);
+  const Plan& dp = p.update(0);
+  int spot_passes = 0;
+  for (const SurfacePlan& sp : dp.surfaces) {
+    EXPECT_EQ(sp.method, Method::merged);
+    ASSERT_EQ(sp.pass_count, 2);
+    const PlannedPass& rest = dp.passes[std::size_t(sp.first_pass + 1)];
+    EXPECT_EQ(rest.method, Method::multi);
+    spot_passes += rest.spots;
+    if (rest.spots > 0) {
+      EXPECT_EQ(demo.lights[std::size_t(dp.lights[std::size_t(rest.first)].light)].type, LightType::spot);
+    }
   }
+  EXPECT_EQ(spot_passes, 1);
   // (A planner keeps its scene by reference: these outlive them.)
   const Scene room_scene = load("tests/scenes/goal_room_static.json");
   const Scene floor_scene = load("tests/scenes/goal_floor_32.json");
@@ -108,8 +120,9 @@ TEST_F(Planned, AutoDrawsFewLightsPerPixelWhereThatIsCheaper) {
   EXPECT_EQ(floor.update(0).surfaces[0].method, Method::multi);
   const test::MethodRun r = run(demo, Method::automatic);
   test::printRun("demo auto", r);
-  EXPECT_EQ(r.passes, 4u);  // one per surface, ambient folded in
-  EXPECT_LE(r.err.max, 1);
+  EXPECT_EQ(r.passes, 8u);  // the merged draw and one multi pass per surface
+  EXPECT_LE(r.err.p999, 2);
+  EXPECT_LE(r.err.max, 3);
 }
 
 TEST_F(Planned, AutoPicksPerSurface) {

@@ -59,7 +59,7 @@ TEST(CliUsage, BenchNeedsAnOutputAndPlanChecksItsMethod) {
   EXPECT_NE(b.err.find("--output"), std::string::npos) << b.err;
   auto p = runLucent({"plan", kDemo, "--method", "modulate"});
   EXPECT_EQ(p.exit_code, 2);
-  EXPECT_NE(p.err.find("plans exist for multi, merged and auto"), std::string::npos) << p.err;
+  EXPECT_NE(p.err.find("plans exist for multi, merged, radial, volume and auto"), std::string::npos) << p.err;
   EXPECT_EQ(runLucent({"plan", "/nonexistent/scene.json"}).exit_code, 3);
 }
 

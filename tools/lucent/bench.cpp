@@ -35,13 +35,32 @@ struct Setting {
   int budget = 0;
   int lights_per_pass = 0;
   int lights = -1;  // the scene's first n lights; -1: all
+  int shape_size = 0;  // cookie_size, table_size, volume_size sweeps
+  bool lambert_vertex = false;
 };
 
 std::vector<Setting> sweepFor(int scene_lights, bool quick, const std::vector<int>& light_counts) {
   std::vector<Setting> rows;
   for (Method m : {Method::unlit, Method::vertex, Method::modulate, Method::accumulate, Method::multi,
-                   Method::merged, Method::automatic, Method::reference})
+                   Method::merged, Method::radial, Method::volume, Method::automatic, Method::reference})
     rows.push_back({m});
+  // Lambert's term per vertex instead of per fragment (radial, volume).
+  for (Method m : {Method::radial, Method::volume}) {
+    Setting s{m, "lambert"};
+    s.lambert_vertex = true;
+    rows.push_back(s);
+  }
+  // Cookie, radial table and volume sizes (each at the others' defaults).
+  const auto shapeRows = [&](Method m, const char* sweep, std::vector<int> sizes) {
+    for (int n : sizes) {
+      Setting s{m, sweep};
+      s.shape_size = n;
+      rows.push_back(s);
+    }
+  };
+  shapeRows(Method::multi, "cookie_size", quick ? std::vector<int>{16, 64} : std::vector<int>{16, 32, 64, 128});
+  shapeRows(Method::radial, "table_size", quick ? std::vector<int>{64, 1024} : std::vector<int>{64, 256, 1024, 2048});
+  shapeRows(Method::volume, "volume_size", quick ? std::vector<int>{8, 32} : std::vector<int>{8, 16, 32, 64});
   const std::vector<int> sizes = quick ? std::vector<int>{32, 256} : std::vector<int>{16, 32, 64, 128, 256};
   for (Method m : {Method::accumulate, Method::multi})
     for (int n : sizes) rows.push_back({m, "map_size", n});
@@ -115,7 +134,8 @@ Status drawChart(const std::string& csv, const std::string& chart) {
 
 const std::vector<std::string>& benchColumns() {
   static const std::vector<std::string> columns = {
-      "scene", "method", "sweep", "map_size", "map_format", "budget", "lights_per_pass", "lights",
+      "scene", "method", "sweep", "map_size", "map_format", "shape_size", "shape_format", "lambert", "budget",
+      "lights_per_pass", "lights",
       "width", "height", "frames", "frame_ms", "unlit_ms", "reference_ms", "ratio_unlit",
       "ratio_reference", "max_err", "p999_err", "rmse", "psnr", "passes", "draw_calls",
       "program_changes", "texture_binds", "state_changes", "fragments_shaded", "texel_fetches", "texture_bytes",
@@ -167,6 +187,11 @@ int runBench(const BenchOptions& opt) {
       d.maps.format = set.format;
       d.budget = set.budget;
       d.lights_per_pass = set.lights_per_pass;
+      d.lambert_per_vertex = set.lambert_vertex;
+      const std::string sweep = set.sweep;
+      if (sweep == "cookie_size") d.shapes.cookie_size = set.shape_size;
+      if (sweep == "table_size") d.shapes.table_size = set.shape_size;
+      if (sweep == "volume_size") d.shapes.volume_size = set.shape_size;
       auto r = render::Renderer::create(**display, scene, d);
       if (!r) return fail(r.error());
       render::Renderer& rr = **r;
@@ -207,14 +232,25 @@ int runBench(const BenchOptions& opt) {
       const int map_size = maps && rr.lightMaps() ? rr.lightMaps()->size() : 0;
       const std::string map_format = maps && rr.lightMaps() ? render::mapFormatName(rr.lightMaps()->format()) : "";
       const render::Plan* plan = rr.lastPlan();
-      const bool planned = set.method == Method::multi || set.method == Method::merged || set.method == Method::automatic;
+      const bool planned = set.method == Method::multi || set.method == Method::merged || set.method == Method::automatic ||
+                           set.method == Method::radial || set.method == Method::volume;
+      // The size the row's cookies, tables or volumes were made at.
+      const render::LightShapeCache* shapes = maps ? rr.lightShapes() : nullptr;
+      const int shape_size = !shapes                        ? 0
+                             : sweep == "cookie_size"       ? shapes->desc().cookie_size
+                             : set.method == Method::volume ? shapes->desc().volume_size
+                             : set.method == Method::radial ? shapes->desc().table_size
+                                                            : 0;
+      const bool made = shapes && shapes->cookies() + shapes->tables() + shapes->volumes() > 0;
+      const std::string shape_format = made ? (shapes->halfFloat() ? "f16" : "l8") : "";
       char buf[128];
       const auto num = [&](double v, const char* fmt = "%.4f") {
         std::snprintf(buf, sizeof buf, fmt, v);
         return std::string(buf);
       };
       csv << csvField(opt.scenes[si]) << "," << render::methodName(set.method) << "," << set.sweep << ","
-          << map_size << "," << map_format << "," << (planned && plan ? plan->budget : 0) << ","
+          << map_size << "," << map_format << "," << shape_size << "," << shape_format << ","
+          << (set.lambert_vertex ? "vertex" : "fragment") << "," << (planned && plan ? plan->budget : 0) << ","
           << (planned && plan ? plan->lights_per_pass : 0) << "," << scene.lights.size() << "," << width << ","
           << height << "," << frames << "," << num(ms) << "," << num(unlit_ms) << "," << num(ref_ms) << ","
           << num(unlit_ms > 0 ? ms / unlit_ms : 0) << "," << num(ref_ms > 0 ? ms / ref_ms : 0) << "," << err.max

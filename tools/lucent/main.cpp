@@ -25,7 +25,8 @@ namespace {
 
 using namespace lucent;
 
-constexpr const char* kMethods = "reference, vertex, modulate, accumulate, merged, multi, auto, unlit, reference_mediump";
+constexpr const char* kMethods =
+    "reference, vertex, modulate, accumulate, merged, multi, radial, volume, auto, unlit, reference_mediump";
 
 using tools::fail;
 using tools::parseSize;
@@ -45,6 +46,9 @@ struct RenderOptions {
   double error_target = 3;
   int frames = 1;
   std::string stats;
+  std::string lambert = "fragment";
+  int cookie_size = 0, table_size = 0, volume_size = 0;  // 0: ShapeDesc's defaults
+  bool no_volumes = false;
 };
 
 struct PlanOptions {
@@ -55,6 +59,7 @@ struct PlanOptions {
   double merge_budget_mib = double(render::kDefaultMergeBudgetBytes) / (1 << 20);
   double error_target = 3;
   int frame = 0;
+  bool volumes = false;
 };
 
 int runRender(const RenderOptions& opt, CLI::App& sub) {
@@ -90,6 +95,11 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   rdesc.merge_budget_bytes = std::size_t(opt.merge_budget_mib * (1 << 20));
   rdesc.clip = !opt.no_clip;
   rdesc.error_target = opt.error_target;
+  rdesc.lambert_per_vertex = opt.lambert == "vertex";
+  rdesc.shapes.cookie_size = opt.cookie_size;
+  rdesc.shapes.table_size = opt.table_size;
+  rdesc.shapes.volume_size = opt.volume_size;
+  rdesc.volumes = !opt.no_volumes;
   auto renderer = render::Renderer::create(**display, *scene, rdesc);
   if (!renderer) return fail(renderer.error());
   render::Renderer& r = **renderer;
@@ -179,8 +189,9 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
 int runPlan(const PlanOptions& opt) {
   auto method = render::parseMethod(opt.method);
   if (!method || (*method != render::Method::multi && *method != render::Method::merged &&
-                  *method != render::Method::automatic))
-    return fail(usageError("--method: plans exist for multi, merged and auto, not '" + opt.method + "'"));
+                  *method != render::Method::automatic && *method != render::Method::radial &&
+                  *method != render::Method::volume))
+    return fail(usageError("--method: plans exist for multi, merged, radial, volume and auto, not '" + opt.method + "'"));
   auto size = parseSize(opt.size);
   if (!size) return fail(size.error());
   auto scene = assets::loadScene(opt.scene);
@@ -193,6 +204,7 @@ int runPlan(const PlanOptions& opt) {
   d.height = size->second;
   d.merge_budget_bytes = std::size_t(opt.merge_budget_mib * (1 << 20));
   d.error_target = opt.error_target;
+  d.volumes = opt.volumes;
   render::Planner planner(*scene, d);
   std::fputs(render::planToJson(planner.update(opt.frame), &*scene).c_str(), stdout);
   return 0;
@@ -278,12 +290,26 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
   render->add_option("--stats", ro.stats, "Write frame statistics as JSON");
+  render->add_option("--lambert", ro.lambert,
+                     "radial, volume: Lambert's term per fragment (from the interpolated normal) or per vertex")
+      ->check(CLI::IsMember({"fragment", "vertex"}))
+      ->capture_default_str();
+  render->add_option("--cookie-size", ro.cookie_size, "Spot cookie texels per side, a power of two (default 64)")
+      ->check(CLI::IsMember({8, 16, 32, 64, 128, 256}));
+  render->add_option("--table-size", ro.table_size, "Radial falloff table texels (default 1024)")
+      ->check(CLI::IsMember({16, 32, 64, 128, 256, 512, 1024, 2048, 4096}));
+  render->add_option("--volume-size", ro.volume_size, "Falloff volume texels per side (default 32)")
+      ->check(CLI::IsMember({4, 8, 16, 32, 64}));
+  render->add_flag("--no-volumes", ro.no_volumes,
+                   "Planned methods light curved pieces with radial tables even where OES_texture_3D exists");
 
   app.add_subcommand("info", "Print the EGL/GL vendor, version, limits and extensions");
   PlanOptions po;
   CLI::App* plan = app.add_subcommand("plan", "Print the per-surface pass plan as JSON");
   plan->add_option("SCENE", po.scene, "Scene file (JSON, version 1)")->required();
-  plan->add_option("--method", po.method, "multi, merged or auto")->capture_default_str();
+  plan->add_option("--method", po.method, "multi, merged, radial, volume or auto")->capture_default_str();
+  plan->add_flag("--volumes", po.volumes,
+                 "Plan for a device with OES_texture_3D (curved pieces may take falloff volumes)");
   plan->add_option("--budget", po.budget, "Light passes per surface")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
