@@ -224,6 +224,7 @@ LightShapeCache::Shape* LightShapeCache::upload(std::map<Key, Shape>& into, cons
   std::vector<std::uint8_t> l8;
   const void* pixels = nullptr;
   GLenum type = GL_UNSIGNED_BYTE;
+  const GLenum format = GL_LUMINANCE;
   if (half_) {
     half.resize(data.size());
     for (size_t i = 0; i < data.size(); ++i) half[i] = glm::packHalf1x16(data[i]);
@@ -234,9 +235,9 @@ LightShapeCache::Shape* LightShapeCache::upload(std::map<Key, Shape>& into, cons
     pixels = l8.data();
   }
   if (d > 0)
-    ext_.texImage3D(target, 0, GL_LUMINANCE, w, h, d, 0, GL_LUMINANCE, type, pixels);
+    ext_.texImage3D(target, 0, format, w, h, d, 0, format, type, pixels);
   else
-    glTexImage2D(target, 0, GL_LUMINANCE, w, h, 0, GL_LUMINANCE, type, pixels);
+    glTexImage2D(target, 0, format, w, h, 0, format, type, pixels);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   if (allocationError(GlAlloc::light_map) != GL_NO_ERROR) {
     failed_ = true;

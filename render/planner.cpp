@@ -359,10 +359,17 @@ Method Planner::curvedMethod(int l, double d_lo, double d_hi, double albedo, dou
   const double R = plan_.light_extent[l];
   if (!desc_.shapes || !std::isfinite(R) || !(R > 0) || (is_spot_[l] && (!projectable(light) || desc_.lights_per_pass < 2)))
     return Method::reference;
-  if (desc_.l8_maps && peak * albedo > kL8MaxBrightness) return Method::reference;  // 8-bit steps would show
   const int table = desc_.table_size > 0 ? desc_.table_size : ShapeDesc::kDefaultTable;
   const int volume = desc_.volume_size > 0 ? desc_.volume_size : ShapeDesc::kDefaultVolume;
   const double c = color_max_[l];
+  // Without half-float textures, tables and volumes are 8-bit: they step by
+  // colour / A / 255 (A: see radialScale), half a level of rounding at
+  // albedo x colour / A <= 2; brighter (most lights with a small kc), the
+  // steps would show (27 levels for kc = 0 in the stability table), so such
+  // lights go per pixel. (Luminance + alpha pairs do not give 16 bits:
+  // llvmpipe returns each filtered channel at 8 bits, 9 levels off.)
+  const double top = c / radialScale(atten_[l], R, table) * albedo;
+  if (desc_.l8_maps && (peak * albedo > kL8MaxBrightness || top > kL8MaxBrightness)) return Method::reference;
   const double target = desc_.error_target / (255.0 * std::max(albedo, 1e-3));  // irradiance
   radial_error = c * radialTableError(atten_[l], R, table, d_lo, std::min(d_hi, R));
   if (desc_.volumes && desc_.method != Method::radial) {
@@ -419,20 +426,21 @@ void Planner::planSurface(int s) {
     if (is_spot_[l] && (!coneMeetsSphere(scene_.lights[l], position_[l], centre, bound_radius) ||
                         (!curved && !coneMeetsQuad(scene_.lights[l], position_[l], quad))))
       continue;
-    if (curved) {
-      // Every light near the bounding sphere, its peak as if head on at the
-      // sphere's nearest point.
+    if (!surface.planar) {
+      // A curved piece: every light near its bounding sphere, its peak as if
+      // head on at the sphere's nearest point (a light inside it: at a
+      // thousandth of its distance to the centre, so that peaks still rank).
       const double dc = glm::length(position_[l] - centre);
-      const double d = std::max(dc - bound_radius, 0.0);
+      const double d = std::max(dc - bound_radius, 1e-3 * dc);
       const glm::dvec3& k = atten_[l];
       const double att = k.x + k.y * d + k.z * d * d;
       if (color_max_[l] <= 0) continue;
       Candidate& cand = candidates_.emplace_back();
       cand.light = int(l);
-      cand.peak = color_max_[l] / std::max(att, 1e-6);
+      cand.peak = color_max_[l] / std::max(att, 1e-12);
       cand.curved = true;
-      cand.pass = curvedMethod(int(l), d, dc + bound_radius, surface_albedo, cand.peak, cand.shape_error,
-                               cand.radial_error);
+      cand.pass = curvedMethod(int(l), std::max(dc - bound_radius, 0.0), dc + bound_radius, surface_albedo,
+                               cand.peak, cand.shape_error, cand.radial_error);
       cand.spot = is_spot_[l] && cand.pass != Method::reference;
       continue;
     }
@@ -466,6 +474,16 @@ void Planner::planSurface(int s) {
     }
     cand.pass = pixel ? Method::reference : Method::multi;
     cand.spot = is_spot_[l] && !pixel;
+    if (curved) {
+      // radial and volume on a planar surface: gathered and ranked as on any
+      // plane (facing, reach, peak), drawn from light-relative coordinates.
+      double far = 0;
+      for (const glm::dvec3& corner : {quad.origin, quad.origin + quad.u, quad.origin + quad.v, quad.origin + quad.u + quad.v})
+        far = std::max(far, glm::length(L - corner));
+      cand.curved = true;
+      cand.pass = curvedMethod(int(l), d, far, surface_albedo, peak, cand.shape_error, cand.radial_error);
+      cand.spot = is_spot_[l] && cand.pass != Method::reference;
+    }
   }
   // One kind of pass a curved piece: volumes only where all of its lights
   // may take them (a second kind would cost a pass).

@@ -50,6 +50,7 @@ lucent_test(gl_tests gl
   gl/cli_bench_test.cpp
   gl/light_map_test.cpp
   gl/texgen_gl_test.cpp
+  gl/light_models_test.cpp
   gl/planned_test.cpp
   gl/mesh_test.cpp
   gl/stability_test.cpp

@@ -38,7 +38,9 @@ TEST_F(Stability, MediumpFailsAtLargeCoordinatesWhereLightMapsHold) {
     } else {
       EXPECT_LE(m.err.max, 1) << file;
     }
-    for (Method lm : {Method::accumulate, Method::multi, Method::merged, Method::automatic}) {
+    // radial too: v = (p - L) / R is made in the vertex shader (highp) and
+    // stays within [-1, 1], so its mediump fragment shader holds at 10 000.
+    for (Method lm : {Method::accumulate, Method::multi, Method::merged, Method::radial, Method::automatic}) {
       const test::MethodRun x = run(s, lm, test::sized(400, 240));
       EXPECT_LE(x.err.p999, 2) << file << " " << methodName(lm);
       EXPECT_LE(x.err.max, 3) << file << " " << methodName(lm);

@@ -29,6 +29,7 @@ struct Case {
 constexpr render::Method kMethods[] = {render::Method::reference_mediump, render::Method::vertex,
                                        render::Method::modulate,          render::Method::accumulate,
                                        render::Method::merged,            render::Method::multi,
+                                       render::Method::radial,            render::Method::volume,
                                        render::Method::automatic};
 
 // The two devices of the table. The second hides what a Mali-400 class
