@@ -204,8 +204,7 @@ void RendererCore::bindCookies(const SurfaceProgram& p, const Plan& plan, const 
   glUniformMatrix4fv(p.projector, pass.spots, GL_FALSE, projectors_.data());
 }
 
-bool RendererCore::ensureShapes(const Plan& plan, int frame) {
-  (void)frame;
+bool RendererCore::ensureShapes(const Plan& plan) {
   for (const PlannedPass& pass : plan.passes) {
     if (pass.method != Method::multi && pass.method != Method::radial && pass.method != Method::volume) continue;
     for (int k = 0; k < pass.count; ++k) {
@@ -366,7 +365,7 @@ Status RendererCore::renderPlanned(Method method, int frame) {
       return renderPlanned(method, frame);
     }
   }
-  if (!shapes_failed_ && !ensureShapes(plan, frame)) {
+  if (!shapes_failed_ && !ensureShapes(plan)) {
     // Out of GPU memory for a cookie, table or volume: those lights per pixel.
     shapes_failed_ = true;
     warnings_.push_back("GL_OUT_OF_MEMORY creating a spot cookie or falloff table; spots and curved pieces are drawn per pixel");

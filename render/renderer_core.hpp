@@ -54,8 +54,8 @@ class RendererCore {
   std::uint64_t texelFetches() const { return texel_fetches_; }
 
   const DrawCounters& frameCounters() const { return cache_.counters(); }
-  // Passes of the last frame that a light-map method drew per pixel instead
-  // (spot lights until projective spots exist).
+  // Passes of the last frame that modulate or accumulate drew per pixel
+  // instead (spot lights, lights too bright for 8-bit maps, curved pieces).
   std::uint64_t fallbackPasses() const { return fallback_passes_; }
   std::size_t textureBytes() const { return texture_bytes_; }
   // 2D maps plus cookies, radial tables and volumes.
@@ -188,7 +188,7 @@ class RendererCore {
   Status setupPass(int surface, const Plan& plan, const PlannedPass& pass, int frame, bool with_ambient);
   // Makes every cookie, table and volume the plan reads; false when one
   // could not be (the plan is then made again without them).
-  bool ensureShapes(const Plan& plan, int frame);
+  bool ensureShapes(const Plan& plan);
   std::optional<LightShapeCache> shapes_;
   bool shapes_failed_ = false;
   std::array<float, 16 * kMaxSpotsPerPass> projectors_{};

@@ -90,6 +90,20 @@ TEST_F(OutOfMemory, LightMapsShrinkThenGoPerPixel) {
   }
 }
 
+TEST_F(OutOfMemory, CookiesAndTablesThatCannotBeMadeSendTheirLightsPerPixel) {
+  // The glTF room with two spots: every light-map allocation fails, cookies
+  // and radial tables among them (they share the kind), so the spots and
+  // the Duck's curved piece are drawn per pixel, with a warning.
+  const Scene s = load("tests/scenes/gltf_room_spots.json");
+  for (Method m : {Method::multi, Method::radial, Method::automatic}) {
+    const Outcome o = run(s, m, "light_map");
+    EXPECT_TRUE(warned(o, "spot cookie or falloff table")) << methodName(m);
+    EXPECT_EQ(o.map_bytes, 0u) << methodName(m);
+    EXPECT_LE(o.err.p999, 2) << methodName(m);
+    EXPECT_LE(o.err.max, 3) << methodName(m);
+  }
+}
+
 TEST_F(OutOfMemory, MergedTexturesFallBackToUnmergedPasses) {
   const Scene s = load("tests/scenes/goal_room_static.json");
   const Outcome full = run(s, Method::merged, "");

@@ -50,6 +50,9 @@ TEST(CliUsage, BadValues) {
   EXPECT_EQ(runLucent({"render", kDemo, "-o", dir + "/o.png", "--frames", "0"}).exit_code, 2);
   EXPECT_EQ(runLucent({"render", kDemo, "-o", dir + "/o.png", "--frames", "ten"}).exit_code, 2);
   EXPECT_EQ(runLucent({"render", kDemo}).exit_code, 2);  // -o is required
+  EXPECT_EQ(runLucent({"render", kDemo, "-o", dir + "/o.png", "--lambert", "sideways"}).exit_code, 2);
+  EXPECT_EQ(runLucent({"render", kDemo, "-o", dir + "/o.png", "--cookie-size", "48"}).exit_code, 2);
+  EXPECT_EQ(runLucent({"render", kDemo, "-o", dir + "/o.png", "--volume-size", "128"}).exit_code, 2);
   EXPECT_FALSE(fileExists(dir + "/o.png"));
 }
 
