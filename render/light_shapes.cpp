@@ -138,13 +138,19 @@ std::vector<float> generateFalloffVolume(const glm::dvec3& k, double R, int size
 }
 
 double radialTableError(const glm::dvec3& k, double R, int size, double d_lo, double d_hi) {
+  // The table's texels as generateRadialTable makes them, computed where
+  // needed: the planner calls this per (curved piece, light) each frame.
   const double A = radialScale(k, R, size);
-  const std::vector<float> table = generateRadialTable(k, R, size);
+  const auto texel = [&](int j) {
+    if (j >= size - 1) return 0.0;
+    const double att = attAt(k, R * std::sqrt((j + 0.5) / size));
+    return att > 0 ? std::min(1.0, A / att) : 1.0;
+  };
   const auto lerp = [&](double x) {
     const double f = std::clamp(x * size - 0.5, 0.0, size - 1.0);
     const int j = std::min(int(f), size - 2);
     const double w = f - j;
-    return (table[j] * (1 - w) + table[j + 1] * w) / A;
+    return (texel(j) * (1 - w) + texel(j + 1) * w) / A;
   };
   const double x_lo = std::clamp(d_lo / R, 0.0, 1.0), x_hi = std::clamp(d_hi / R, 0.0, 1.0);
   double worst = 0;

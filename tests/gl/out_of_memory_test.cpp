@@ -99,8 +99,9 @@ TEST_F(OutOfMemory, CookiesAndTablesThatCannotBeMadeSendTheirLightsPerPixel) {
     const Outcome o = run(s, m, "light_map");
     EXPECT_TRUE(warned(o, "spot cookie or falloff table")) << methodName(m);
     EXPECT_EQ(o.map_bytes, 0u) << methodName(m);
-    EXPECT_LE(o.err.p999, 2) << methodName(m);
-    EXPECT_LE(o.err.max, 3) << methodName(m);
+    // auto merges the room's quads: 4 / 5 on aarch64 (kCrossArchMergeLevels).
+    EXPECT_LE(o.err.p999, 2 + test::kCrossArchMergeLevels) << methodName(m);
+    EXPECT_LE(o.err.max, 3 + test::kCrossArchMergeLevels) << methodName(m);
   }
 }
 
@@ -114,7 +115,7 @@ TEST_F(OutOfMemory, MergedTexturesFallBackToUnmergedPasses) {
     EXPECT_LT(o.merges, full.merges) << inject;
     // Unmerged surfaces are drawn by multi (the goal bound, p99.9 <= 3, max
     // <= 6); merged ones keep merged's own error (2 / 3 on x86, 4 / 5 on
-    // aarch64's 128-bit filtering: see kCrossArchLevels in planned_test).
+    // aarch64's 128-bit filtering: see kCrossArchLevels in support/method_compare.hpp).
     EXPECT_LE(o.err.p999, std::max(3, full.err.p999)) << inject;
     EXPECT_LE(o.err.max, std::max(6, full.err.max)) << inject;
   }

@@ -20,19 +20,9 @@ using lucent::test::GlTest;
 
 class Planned : public test::MethodTest {};
 
-// llvmpipe's 128-bit path (aarch64 under qemu) filters light maps with
-// coarser weights: measured one level more at the 99.9th percentile on
-// goal_room_orbit and walls (4 against 3 on x86), in line with DESIGN
-// section 7's cross-architecture table for sums of map fetches.
-const int kCrossArchLevels = std::string(LUCENT_EMULATOR).empty() ? 0 : 1;
-// 8-bit merges hold their values over a headroom of 2, so that coarser
-// filtering counts twice: measured p99.9 4 on aarch64 against 2 on x86 on
-// goal_room_static (5 against 3 at 80x48).
-const int kCrossArchMergeLevels = 2 * kCrossArchLevels;
-
 TEST_F(Planned, GoalScenesStayWithinTheTarget) {
   // The target: 99.9th percentile <= 3 levels against the reference
-  // (measured on x86 llvmpipe; see kCrossArchLevels).
+  // (measured on x86 llvmpipe; see test::kCrossArchLevels in support/method_compare.hpp).
   struct Case {
     const char* file;
     Method method;
@@ -51,7 +41,7 @@ TEST_F(Planned, GoalScenesStayWithinTheTarget) {
     char what[256];
     std::snprintf(what, sizeof what, "%s %s f%d", c.file, methodName(c.method), c.frame);
     test::printRun(what, r);
-    EXPECT_LE(r.err.p999, 3 + kCrossArchLevels + test::referenceRoundingP999(r)) << what;
+    EXPECT_LE(r.err.p999, 3 + test::kCrossArchLevels + test::referenceRoundingP999(r)) << what;
     EXPECT_LE(r.err.max, 6 + test::referenceRoundingMax(r)) << what;
   }
 }
@@ -121,8 +111,10 @@ TEST_F(Planned, AutoChoosesByItsCosts) {
   const test::MethodRun r = run(demo, Method::automatic);
   test::printRun("demo auto", r);
   EXPECT_EQ(r.passes, 8u);  // the merged draw and one multi pass per surface
-  EXPECT_LE(r.err.p999, 3);  // 2 / 3 here, 3 / 4 on the GLES2-minimum rerun (8-bit maps)
-  EXPECT_LE(r.err.max, 5);
+  // 2 / 3 here, 3 / 4 on the GLES2-minimum rerun (8-bit maps), 4 / 6 on
+  // aarch64 (its merge, see test::kCrossArchLevels).
+  EXPECT_LE(r.err.p999, 3 + test::kCrossArchLevels);
+  EXPECT_LE(r.err.max, 5 + test::kCrossArchLevels);
 }
 
 TEST_F(Planned, AutoPicksPerSurface) {
@@ -204,7 +196,7 @@ TEST_F(Planned, EightBitMergesShareOneTargetGivenBackWhenIdle) {
   std::vector<std::uint8_t> covered;
   (*r)->countFragments(&covered);
   const render::ImageError err = render::compareImages(got, want, covered);
-  EXPECT_LE(err.p999, 3 + kCrossArchMergeLevels);
+  EXPECT_LE(err.p999, 3 + test::kCrossArchMergeLevels);
   EXPECT_LE(err.max, 6);
 }
 
@@ -226,7 +218,7 @@ TEST_F(Planned, IrradianceMergesInHalfFloatAndEightBit) {
                                            display().caps().hasExtension("GL_OES_texture_half_float_linear"));
     const test::MethodRun run_ = run(s, Method::merged, d);
     test::printRun(f16 ? "E merge, RGBA16F" : "E merge, RGBA8", run_);
-    EXPECT_LE(run_.err.p999, 3 + kCrossArchMergeLevels);
+    EXPECT_LE(run_.err.p999, 3 + test::kCrossArchMergeLevels);
     EXPECT_LE(run_.err.max, 6);
   }
 }
@@ -253,7 +245,7 @@ TEST_F(Planned, MergedTexturesFollowTheOnScreenSize) {
   // And the small frame still matches the reference.
   const test::MethodRun r = run(s, Method::merged, test::sized(80, 48));
   test::printRun("goal_room_static merged 80x48", r);
-  EXPECT_LE(r.err.p999, 3 + kCrossArchMergeLevels);
+  EXPECT_LE(r.err.p999, 3 + test::kCrossArchMergeLevels);
 }
 
 TEST_F(Planned, TexelFetchesCountLookupsPerFragment) {
@@ -285,7 +277,7 @@ TEST_F(Planned, OverTheMergeBudgetSurfacesFallBackToMulti) {
   d.merge_budget_bytes = 1u << 20;
   const test::MethodRun r = run(s, Method::merged, d);
   test::printRun("merged, 1 MiB budget", r);
-  EXPECT_LE(r.err.p999, 3 + kCrossArchMergeLevels);
+  EXPECT_LE(r.err.p999, 3 + test::kCrossArchMergeLevels);
   auto rr = Renderer::create(display(), s, d);
   ASSERT_TRUE(rr.ok());
   ASSERT_TRUE((*rr)->render(Method::merged, 0).ok());

@@ -12,6 +12,7 @@
 #include "render/shader.hpp"
 #include "render/texgen.hpp"
 #include "support/gl_fixture.hpp"
+#include "support/hand_draw.hpp"
 
 namespace {
 
@@ -46,24 +47,9 @@ TEST_F(TexgenGl, MatchesObjectLinearDefinition) {
   ASSERT_TRUE(prog.ok()) << prog.error().message;
   const CameraMatrices cm = cameraMatrices(scene.camera, w, h);
 
-  std::vector<float> v;
-  for (glm::dvec2 ab : {glm::dvec2(0, 0), {1, 0}, {1, 1}, {0, 0}, {1, 1}, {0, 1}}) {
-    const glm::vec3 p(s.quad.origin + ab.x * s.quad.u + ab.y * s.quad.v);
-    v.insert(v.end(), {p.x, p.y, p.z, 0, 0, 1, 0, 0});
-  }
   StateCache cache;
   cache.reset();
-  Buffer vb = genBuffer();
-  cache.bindArrayBuffer(vb.id());
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(float)), v.data(), GL_STATIC_DRAW);
-  for (GLuint a : {kAttribPosition, kAttribNormal, kAttribUv}) glEnableVertexAttribArray(a);
-  glVertexAttribPointer(kAttribPosition, 3, GL_FLOAT, GL_FALSE, 32, nullptr);
-  glVertexAttribPointer(kAttribNormal, 3, GL_FLOAT, GL_FALSE, 32, reinterpret_cast<void*>(12));
-  glVertexAttribPointer(kAttribUv, 2, GL_FLOAT, GL_FALSE, 32, reinterpret_cast<void*>(24));
-  cache.bindFramebuffer(target->framebuffer());
-  cache.viewport(0, 0, w, h);
-  glClearColor(0, 0, 1, 1);
-  glClear(GL_COLOR_BUFFER_BIT);
+  const Buffer vb = test::bindQuadTriangles(cache, s.quad, glm::vec3(0, 0, 1), *target);
   cache.useProgram(prog->id());
   const glm::mat4 vp(cm.view_proj);
   glUniformMatrix4fv(glGetUniformLocation(prog->id(), "u_view_proj"), 1, GL_FALSE, glm::value_ptr(vp));
@@ -71,7 +57,7 @@ TEST_F(TexgenGl, MatchesObjectLinearDefinition) {
   glUniform4fv(glGetUniformLocation(prog->id(), "u_texgen_t"), 1, glm::value_ptr(glm::vec4(folded.row_t)));
   cache.drawArrays(GL_TRIANGLES, 0, 6);
   const Image img = target->readback(cache);
-  for (GLuint a : {kAttribPosition, kAttribNormal, kAttribUv}) glDisableVertexAttribArray(a);
+  test::unbindQuadTriangles();
   cache.reset();
 
   int compared = 0, worst = 0;

@@ -4,6 +4,7 @@
 // reference's own output.
 #include <cstdint>
 #include <cstdio>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -51,6 +52,16 @@ int referenceRoundingMax(int passes);
 int referenceRoundingP999(int passes);
 inline int referenceRoundingMax(const MethodRun& r) { return referenceRoundingMax(r.reference_passes); }
 inline int referenceRoundingP999(const MethodRun& r) { return referenceRoundingP999(r.reference_passes); }
+
+// llvmpipe's 128-bit path (aarch64 under qemu) filters light maps with
+// coarser weights: measured one level more at the 99.9th percentile on
+// goal_room_orbit and walls (4 against 3 on x86), in line with DESIGN
+// section 7's cross-architecture table for sums of map fetches.
+inline const int kCrossArchLevels = std::string(LUCENT_EMULATOR).empty() ? 0 : 1;
+// 8-bit merges hold their values over a headroom of 2, so that coarser
+// filtering counts twice: measured p99.9 4 on aarch64 against 2 on x86 on
+// goal_room_static (5 against 3 at 80x48).
+inline const int kCrossArchMergeLevels = 2 * kCrossArchLevels;
 
 // A GL test that loads scenes from the source tree and runs methods against
 // the reference, failing the test on a load or render error.
