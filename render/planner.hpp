@@ -66,8 +66,9 @@ struct PlanDesc {
   // Cookies and radial tables (render/light_shapes); false (they could not
   // be made): spots and curved pieces are lit per pixel.
   bool shapes = true;
-  // Falloff volumes (OES_texture_3D): curved pieces use them where their
-  // estimated error is within the target, else radial tables.
+  // Falloff volumes (OES_texture_3D): a curved piece takes them where the
+  // estimated error of every light on it is within half the target (auto,
+  // multi, merged; `volume` always), else radial tables.
   bool volumes = false;
   int table_size = 0, volume_size = 0;  // 0: ShapeDesc's defaults
 };
