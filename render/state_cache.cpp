@@ -40,26 +40,21 @@ void StateCache::useProgram(GLuint program) {
   ++counters_.program_changes;
 }
 
-void StateCache::bindTexture(int unit, GLuint texture) {
-  if (textures_[unit] == texture) return;
+void StateCache::bindTarget(GLenum target, std::array<GLuint, kMaxUnits>& bound, int unit, GLuint texture) {
+  if (bound[unit] == texture) return;
   if (active_unit_ != unit) {
     glActiveTexture(GL_TEXTURE0 + unit);
     active_unit_ = unit;
   }
-  glBindTexture(GL_TEXTURE_2D, texture);
-  textures_[unit] = texture;
+  glBindTexture(target, texture);
+  bound[unit] = texture;
   ++counters_.texture_binds;
 }
 
+void StateCache::bindTexture(int unit, GLuint texture) { bindTarget(GL_TEXTURE_2D, textures_, unit, texture); }
+
 void StateCache::bindTexture3D(int unit, GLuint texture) {
-  if (textures_3d_[unit] == texture) return;
-  if (active_unit_ != unit) {
-    glActiveTexture(GL_TEXTURE0 + unit);
-    active_unit_ = unit;
-  }
-  glBindTexture(GL_TEXTURE_3D_OES, texture);
-  textures_3d_[unit] = texture;
-  ++counters_.texture_binds;
+  bindTarget(GL_TEXTURE_3D_OES, textures_3d_, unit, texture);
 }
 
 void StateCache::bindNewTexture3D(int unit, GLuint texture) {

@@ -96,6 +96,8 @@ class StateCache {
   GLuint arrayBuffer() const { return array_buffer_; }
 
  private:
+  // One unit's binding of `target`, skipped when `bound` already holds it.
+  void bindTarget(GLenum target, std::array<GLuint, kMaxUnits>& bound, int unit, GLuint texture);
   DrawCounters counters_;
   GLuint program_ = 0;
   int active_unit_ = 0;

@@ -14,10 +14,7 @@ uniform highp mat4 u_view_proj;
 uniform highp vec4 u_texgen[2 * LIGHT_COUNT];  // rows s, t per light
 varying highp vec4 v_st[PAIRS];
 #endif
-#if SPOT_COUNT > 0
-uniform highp mat4 u_projector[SPOT_COUNT];
-varying highp vec3 v_cookie[SPOT_COUNT];
-#endif
+#include "spot_texgen.inc.glsl"
 attribute vec3 a_position;
 attribute vec3 a_normal;
 attribute vec2 a_uv;
@@ -34,9 +31,7 @@ void main() {
                          0.0, 0.0);
 #endif
 #endif
-#if SPOT_COUNT > 0
-  for (int i = 0; i < SPOT_COUNT; ++i) v_cookie[i] = (u_projector[i] * p).xyw;
-#endif
+  spotTexgen(p);
   v_uv = a_uv;
   gl_Position = u_view_proj * p;
 }

@@ -16,10 +16,7 @@ varying mediump vec4 v_rel[LIGHT_COUNT];
 varying mediump vec3 v_rel[LIGHT_COUNT];
 varying mediump vec3 v_normal;
 #endif
-#if SPOT_COUNT > 0
-uniform highp mat4 u_projector[SPOT_COUNT];
-varying highp vec3 v_cookie[SPOT_COUNT];
-#endif
+#include "spot_texgen.inc.glsl"
 attribute vec3 a_position;
 attribute vec3 a_normal;
 attribute vec2 a_uv;
@@ -43,9 +40,7 @@ void main() {
 #ifndef LAMBERT_VERTEX
   v_normal = a_normal;
 #endif
-#if SPOT_COUNT > 0
-  for (int i = 0; i < SPOT_COUNT; ++i) v_cookie[i] = (u_projector[i] * p).xyw;
-#endif
+  spotTexgen(p);
   v_uv = a_uv;
   gl_Position = u_view_proj * p;
 }
