@@ -170,11 +170,16 @@ set_source_files_properties(assets/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS 
 # GLM's experimental extensions (gtx) and radians everywhere.
 target_compile_definitions(lucent PUBLIC GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
 
+# The random scene corpus (docs/corpus.md) and its scoring: the sweep and the
+# differential test share it.
+add_library(lucent_corpus STATIC tools/corpus/scene_corpus.cpp tools/corpus/corpus_score.cpp)
+target_link_libraries(lucent_corpus PUBLIC lucent PRIVATE nlohmann_json::nlohmann_json)
+
 add_executable(lucent_cli tools/lucent/main.cpp tools/lucent/bench.cpp tools/lucent/kiosk.cpp
-               tools/lucent/stability.cpp)
+               tools/lucent/stability.cpp tools/lucent/corpus_sweep.cpp)
 set_target_properties(lucent_cli PROPERTIES OUTPUT_NAME lucent)
 target_compile_definitions(lucent_cli PRIVATE LUCENT_CHART_SCRIPT="${CMAKE_SOURCE_DIR}/tools/chart.py")
-target_link_libraries(lucent_cli PRIVATE lucent CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(lucent_cli PRIVATE lucent lucent_corpus CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # cmake --install: the library, its headers, lucentConfig.cmake and its
 # version file, lucent.pc and the lucent command.

@@ -20,6 +20,7 @@
 #include "tools/lucent/common.hpp"
 #include "tools/lucent/kiosk.hpp"
 #include "tools/lucent/stability.hpp"
+#include "tools/lucent/corpus_sweep.hpp"
 
 namespace {
 
@@ -352,8 +353,7 @@ int main(int argc, char** argv) {
   tools::BenchOptions bo;
   CLI::App* bench = app.add_subcommand("bench", "Sweep every method and setting: speed against accuracy, as CSV");
   bench->add_option("SCENE", bo.scenes, "Scene files (JSON, version 1); with --stability, the cases file")
-      ->required()
-      ->expected(1, -1);
+      ->expected(0, -1);
   bench->add_option("-o,--output", bo.output,
                     "Results CSV, one row per scene x method x setting (with --stability: the table, Markdown)")
       ->required();
@@ -361,6 +361,17 @@ int main(int argc, char** argv) {
   bench->add_flag("--stability", stability,
                   "The stability table instead: every case of CASES.json (tests/stability/cases.json) by every "
                   "method against reference, on this driver and as a GLES2-minimum device");
+  tools::CorpusOptions co;
+  bench->add_option("--corpus", co.count,
+                    "The accuracy sweep instead: N scenes of the random corpus (docs/corpus.md), every lit method "
+                    "against reference on three devices, written to -o as Markdown (docs/accuracy.md)")
+      ->check(CLI::Range(1, 1000000));
+  bench->add_option("--seed", co.seed, "--corpus: the first scene's seed")->capture_default_str();
+  bench->add_option("--csv", co.csv, "--corpus: every (device, scene, method) row as CSV");
+  bench->add_option("--root", co.root, "--corpus: the folder holding assets/ (and ../shared/data)")
+      ->capture_default_str();
+  bench->add_option("--devices", co.devices, "--corpus: all, driver, minimum or mali400")->capture_default_str();
+  bench->add_flag("--many", co.many, "--corpus: the many-lights tier (256 to 20 000 lights)");
   bench->add_option("--chart", bo.chart, "Chart PNG (and SVG beside it) of the results, by tools/chart.py");
   bench->add_option("--size", bo.size, "Image size WxH")->capture_default_str();
   bench->add_option("--lights", bo.lights,
@@ -402,6 +413,20 @@ int main(int argc, char** argv) {
     return runPlan(po);
   }
   if (bench->get_option("--help")->count() > 0) return 0;
+  if (co.count > 0) {
+    if (stability || !bo.scenes.empty() || bo.quick || bo.frames > 0 || !bo.lights.empty()) {
+      std::fprintf(stderr, "lucent: --corpus takes no scenes and no sweep options\n");
+      return 2;
+    }
+    co.output = bo.output;
+    if (bench->get_option("--size")->count() > 0) co.size = bo.size;
+    co.chart = bo.chart;
+    return tools::runCorpus(co);
+  }
+  if (bo.scenes.empty()) {
+    std::fprintf(stderr, "lucent: bench: SCENE is required (or --corpus N)\n");
+    return 2;
+  }
   if (stability) {
     if (bo.scenes.size() != 1 || !bo.chart.empty() || bo.quick || bo.frames > 0 || !bo.lights.empty()) {
       std::fprintf(stderr, "lucent: --stability takes one cases file and -o (and --size), no sweep options\n%s",

@@ -1,0 +1,228 @@
+#include "tools/lucent/corpus_sweep.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <vector>
+
+#include "assets/png.hpp"
+#include "assets/scene_file.hpp"
+#include "platform/display.hpp"
+#include "tools/corpus/bounds.hpp"
+#include "tools/corpus/corpus_score.hpp"
+#include "tools/corpus/scene_corpus.hpp"
+#include "tools/lucent/common.hpp"
+
+namespace lucent::tools {
+
+namespace {
+
+using render::Method;
+
+struct Device {
+  const char* key;
+  const char* title;
+  std::vector<std::pair<const char*, const char*>> env;
+};
+const char* const kNoOptional =
+    "GL_OES_texture_half_float,GL_OES_texture_half_float_linear,GL_EXT_color_buffer_half_float,"
+    "GL_OES_texture_npot,GL_OES_texture_3D,GL_OES_standard_derivatives";
+const Device kDevices[] = {
+    {"driver", "this driver", {}},
+    {"minimum", "a GLES2-minimum device (LUCENT_GLES2_MINIMUMS=1, the optional extensions hidden)",
+     {{"LUCENT_GLES2_MINIMUMS", "1"}, {"LUCENT_DISABLE_EXTENSIONS", kNoOptional}}},
+    {"mali400", "a Mali-400-class device (the minimums, no half-float textures, no fragment highp)",
+     {{"LUCENT_GLES2_MINIMUMS", "1"}, {"LUCENT_DISABLE_EXTENSIONS", kNoOptional},
+      {"LUCENT_DISABLE_FRAGMENT_HIGHP", "1"}}},
+};
+
+// A display made with the device's switches set, then put back.
+Result<std::unique_ptr<Display>> deviceDisplay(const Device& dev, int w, int h) {
+  std::vector<std::pair<const char*, std::optional<std::string>>> saved;
+  for (const auto& [k, v] : dev.env) {
+    const char* old = std::getenv(k);
+    saved.emplace_back(k, old ? std::optional<std::string>(old) : std::nullopt);
+    ::setenv(k, v, 1);
+  }
+  DisplayDesc dd;
+  dd.width = w;
+  dd.height = h;
+  auto display = Display::create(dd);
+  for (const auto& [k, v] : saved) {
+    if (v) ::setenv(k, v->c_str(), 1);
+    else ::unsetenv(k);
+  }
+  return display;
+}
+
+// The q-quantile of `v` (nearest rank), or 0 for none.
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t i = std::min(v.size() - 1, std::size_t(std::ceil(q * double(v.size()))) - (q > 0 ? 1 : 0));
+  return v[i];
+}
+
+struct Tally {
+  std::vector<double> p999, max, bytes;
+  int scenes = 0, over = 0, bounded = 0, failed = 0;
+  // (scene, surface) pairs of the planned methods: estimate >= measured.
+  int pairs = 0, estimate_holds = 0;
+  std::vector<double> looseness;  // estimate / measured where measured > 0
+  std::vector<std::string> worst;  // seeds over the bound, first few
+};
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, v == std::floor(v) && std::abs(v) < 1e9 ? "%.0f" : "%.2f", v);
+  return b;
+}
+
+std::string kib(double bytes) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.0f", bytes / 1024.0);
+  return b;
+}
+
+}  // namespace
+
+int runCorpus(const CorpusOptions& opt) {
+  auto size = parseSize(opt.size);
+  if (!size) return fail(size.error());
+  if (opt.count < 1) return fail(usageError("--corpus: expected a number of scenes >= 1"));
+  if (Status s = assets::checkOutputPath(opt.output); !s) return fail(s.error());
+  if (!opt.csv.empty())
+    if (Status s = assets::checkOutputPath(opt.csv); !s) return fail(s.error());
+  std::vector<const Device*> devices;
+  for (const Device& d : kDevices)
+    if (opt.devices == "all" || opt.devices == d.key) devices.push_back(&d);
+  if (devices.empty())
+    return fail(usageError("--devices: expected all, driver, minimum or mali400, got '" + opt.devices + "'"));
+  corpus::CorpusDesc cd;
+  cd.root = opt.root;
+  cd.tier = opt.many ? corpus::Tier::many : corpus::Tier::lights;
+  const std::vector<Method>& methods = corpus::scoredMethods();
+
+  std::ostringstream csv;
+  csv << "device,seed,method,ok,p999,max,worst_surface,light_map_bytes,faded,fallback_passes,pixels\n";
+  std::ostringstream md;
+  const auto started = std::chrono::steady_clock::now();
+  std::map<std::string, std::map<Method, Tally>> tallies;
+  int load_failures = 0;
+  for (const Device* dev : devices) {
+    auto display = deviceDisplay(*dev, size->first, size->second);
+    if (!display) return fail(display.error());
+    auto& by_method = tallies[dev->key];
+    for (int k = 0; k < opt.count; ++k) {
+      const std::uint64_t seed = opt.seed + std::uint64_t(k);
+      if (k % 50 == 0)
+        std::fprintf(stderr, "lucent: corpus: %s: scene %d of %d (seed %llu)\n", dev->key, k + 1, opt.count,
+                     static_cast<unsigned long long>(seed));
+      const std::string text = corpus::generateScene(seed, cd);
+      auto scene = assets::parseScene(text, opt.root + "/corpus-" + std::to_string(seed) + ".json");
+      if (!scene) {
+        ++load_failures;
+        std::fprintf(stderr, "lucent: corpus: seed %llu: %s\n", static_cast<unsigned long long>(seed),
+                     scene.error().message.c_str());
+        continue;
+      }
+      render::RendererDesc rd;
+      rd.width = size->first;
+      rd.height = size->second;
+      const corpus::SceneScore score = corpus::scoreScene(**display, *scene, methods, rd, 0);
+      if (!score.ok) {
+        ++load_failures;
+        std::fprintf(stderr, "lucent: corpus: seed %llu: %s\n", static_cast<unsigned long long>(seed),
+                     score.error.c_str());
+        continue;
+      }
+      for (const corpus::MethodScore& ms : score.methods) {
+        Tally& t = by_method[ms.method];
+        csv << dev->key << "," << seed << "," << render::methodName(ms.method) << "," << ms.ok << ","
+            << ms.err.p999 << "," << ms.err.max << "," << ms.worst_surface << "," << ms.light_map_bytes << ","
+            << ms.faded << "," << ms.fallback_passes << "," << score.covered << "\n";
+        if (!ms.ok) {
+          ++t.failed;
+          continue;
+        }
+        ++t.scenes;
+        t.p999.push_back(ms.err.p999);
+        t.max.push_back(ms.err.max);
+        t.bytes.push_back(double(ms.light_map_bytes));
+        if (auto b = corpus::boundFor(ms.method); b && !(b->unless_faded && ms.faded)) {
+          ++t.bounded;
+          if (ms.err.p999 > b->p999 || ms.err.max > b->max) {
+            ++t.over;
+            if (t.worst.size() < 8)
+              t.worst.push_back(std::to_string(seed) + " (" + std::to_string(ms.err.p999) + "/" +
+                                std::to_string(ms.err.max) + ")");
+          }
+        }
+        for (const corpus::SurfaceScore& ss : ms.surfaces) {
+          if (ss.estimated_error < 0) continue;
+          ++t.pairs;
+          t.estimate_holds += ss.estimated_error + 1e-9 >= ss.p999;
+          if (ss.p999 > 0) t.looseness.push_back(ss.estimated_error / ss.p999);
+        }
+      }
+    }
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+
+  md << "# Accuracy over the random scene corpus\n\n"
+     << "Generated by `lucent bench --corpus " << opt.count << " --seed " << opt.seed << " --size " << opt.size
+     << (opt.many ? " --many" : "") << " -o " << opt.output << "` in " << fmt(std::round(seconds))
+     << " s. The scenes are those of docs/corpus.md (seeds " << opt.seed << " to " << opt.seed + opt.count - 1
+     << "); each method is rendered at frame 0 and compared with `reference` on the same device, in 8-bit "
+     << "levels over the pixels the scene covers. The bounds are in the section \"Bounds\" below; "
+     << "`modulate`, `vertex` and `reference_mediump` are baselines with none. Scenes that failed to load or "
+     << "render: " << load_failures << ".\n";
+  for (const Device* dev : devices) {
+    auto& by_method = tallies[dev->key];
+    md << "\n## On " << dev->title << "\n\n"
+       << "| method | scenes | p99.9: median | 90th | 99th | worst | max: median | 90th | 99th | worst | "
+          "over bound | light maps KiB: median | 99th | worst |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (Method m : methods) {
+      const Tally& t = by_method[m];
+      const auto b = corpus::boundFor(m);
+      std::string over = "-";
+      if (b) {
+        over = std::to_string(t.over) + " of " + std::to_string(t.bounded);
+        if (!t.worst.empty()) {
+          over += ": ";
+          for (std::size_t i = 0; i < t.worst.size(); ++i) over += (i ? ", " : "") + t.worst[i];
+        }
+      }
+      md << "| " << render::methodName(m) << " | " << t.scenes << (t.failed ? " (" + std::to_string(t.failed) + " failed)" : "")
+         << " | " << fmt(quantile(t.p999, 0.5)) << " | " << fmt(quantile(t.p999, 0.9)) << " | "
+         << fmt(quantile(t.p999, 0.99)) << " | " << fmt(quantile(t.p999, 1)) << " | " << fmt(quantile(t.max, 0.5))
+         << " | " << fmt(quantile(t.max, 0.9)) << " | " << fmt(quantile(t.max, 0.99)) << " | "
+         << fmt(quantile(t.max, 1)) << " | " << over << " | " << kib(quantile(t.bytes, 0.5)) << " | "
+         << kib(quantile(t.bytes, 0.99)) << " | " << kib(quantile(t.bytes, 1)) << " |\n";
+    }
+    md << "\nThe planned methods' estimate (`estimated_error`, per surface) against the measured p99.9 of "
+          "that surface:\n\n| method | (scene, surface) pairs | estimate >= measured | median estimate / measured |\n"
+          "|---|---|---|---|\n";
+    for (Method m : {Method::multi, Method::merged, Method::automatic}) {
+      const Tally& t = by_method[m];
+      char rate[32];
+      std::snprintf(rate, sizeof rate, "%.2f%%", t.pairs ? 100.0 * t.estimate_holds / t.pairs : 0.0);
+      md << "| " << render::methodName(m) << " | " << t.pairs << " | " << rate << " | "
+         << fmt(quantile(t.looseness, 0.5)) << " |\n";
+    }
+  }
+  if (!opt.csv.empty())
+    if (Status st = assets::writeFileAtomic(opt.csv, csv.str()); !st) return fail(st.error());
+  if (Status st = assets::writeFileAtomic(opt.output, md.str()); !st) return fail(st.error());
+  std::fprintf(stderr, "lucent: corpus: %d scenes x %zu devices in %.0f s\n", opt.count, devices.size(), seconds);
+  return 0;
+}
+
+}  // namespace lucent::tools
