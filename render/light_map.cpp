@@ -44,33 +44,108 @@ Result<LightMapCache> LightMapCache::create(const Caps& caps, const LightMapDesc
     return platformError("light map size " + std::to_string(d.size) + " exceeds GL_MAX_TEXTURE_SIZE " +
                          std::to_string(caps.limits.max_texture_size));
   const int points = (d.lattice_steps + 1) * (d.lattice_steps + 2) / 2;
-  c.needed_.assign(points, 0.0);
-  c.entry_of_.assign(points, -1);
+  c.classes_ = 1 + int(std::ceil(std::log(std::max(d.max_u, LightMapDesc::kMinExtent) / LightMapDesc::kMinExtent) /
+                                 std::log(LightMapDesc::kExtentRatio) - 1e-9));
+  c.needed_.assign(std::size_t(points) * c.classes_, 0);
+  c.entry_of_.assign(std::size_t(points) * c.classes_, -1);
   return c;
 }
 
-void LightMapCache::require(const Mix& mix, double needed_u) {
+std::size_t LightMapCache::KeyHash::operator()(const Key& k) const {
+  const std::hash<double> h;
+  return h(k.wc) ^ (h(k.wl) * 31) ^ (h(k.u) * 1009) ^ (h(k.b) * 7919);
+}
+
+double LightMapCache::extentOf(int k) const {
+  return std::min(desc_.max_u, LightMapDesc::kMinExtent * std::pow(LightMapDesc::kExtentRatio, k));
+}
+
+double LightMapCache::filterLevels(const Mix& mix, double U, int size, double needed_u, double b) {
+  // Bilinear filtering of a smooth g over spacing d misses about
+  // d^2 / 8 * |laplacian g|; the map stores g - d^2/16 laplacian (see
+  // generateLightMap), which halves that. Only where b g < 1 can it show:
+  // past that the pixel is saturated anyway.
+  const double d = 2 * U / size;
+  // The cells that straddle the saturated disc filter with its texels too.
+  const double from = b > 1 ? std::max(0.0, cutoffU(mix, b, 1.0) - 2 * d) : 0.0;
+  if (from >= needed_u) return 0;
+  double lap = 0;
+  constexpr int kSamples = 24;
+  for (int i = 0; i <= kSamples; ++i) {
+    const double u = from + (needed_u - from) * double(i * i) / (kSamples * kSamples);
+    const double e = std::max(1e-3, 0.05 * std::max(u, d));
+    const double g0 = falloffShape(mix, u), gp = falloffShape(mix, u + e), gm = falloffShape(mix, std::abs(u - e));
+    const double g2 = (gp - 2 * g0 + gm) / (e * e);
+    const double g1 = u > e ? (gp - gm) / (2 * e * u) : g2;  // g'/u; -> g'' at the peak
+    lap = std::max(lap, std::abs(g2 + g1));
+  }
+  return 255.0 * b * lap * d * d / 16.0;
+}
+
+LightMapCache::Use LightMapCache::useOf(const Mix& mix, double needed_u, double brightness) const {
+  const Key key{mix.wc, mix.wl, needed_u, brightness};
+  if (auto it = uses_.find(key); it != uses_.end()) return it->second;
   const LatticePoint p = nearestLatticePoint(mix, desc_.lattice_steps);
-  const int i = latticeIndex(p, desc_.lattice_steps);
+  Use use;
+  use.point = latticeIndex(p, desc_.lattice_steps);
   // The map is read at a u (see latticeFit): its extent covers a needed_u.
-  const double a = latticeFit(mix, latticeMix(p, desc_.lattice_steps), needed_u);
-  needed_[i] = std::max(needed_[i], std::clamp(a * needed_u, 0.25, desc_.max_u));
+  const Mix lattice = latticeMix(p, desc_.lattice_steps);
+  const double a = latticeFit(mix, lattice, needed_u);
+  const double u = std::clamp(a * needed_u, LightMapDesc::kMinExtent, desc_.max_u);
+  use.lo = std::clamp(int(std::ceil(std::log(u / LightMapDesc::kMinExtent) / std::log(LightMapDesc::kExtentRatio) - 1e-9)),
+                      0, classes_ - 1);
+  use.hi = use.lo;
+  // Larger classes while their texels stay fine enough for this light.
+  const int n = desc_.size;
+  while (use.hi + 1 < classes_ && extentOf(use.hi + 1) > extentOf(use.hi) &&
+         filterLevels(lattice, extentOf(use.hi + 1) * n / (n - 4), n, a * needed_u, brightness) <=
+             kFilterLevels)
+    ++use.hi;
+  uses_.emplace(key, use);
+  return use;
+}
+
+int LightMapCache::entryFor(const Use& u) const {
+  for (int k = u.lo; k <= u.hi; ++k)
+    if (int e = entry_of_[std::size_t(u.point) * classes_ + k]; e >= 0) return e;
+  return -1;
+}
+
+void LightMapCache::require(const Mix& mix, double needed_u, double brightness) {
+  pending_.push_back(useOf(mix, needed_u, brightness));
 }
 
 Status LightMapCache::build(StateCache& cache) {
+  // Fewest maps for the uses: per lattice point, uses by their largest
+  // class; each one that no chosen class serves yet chooses its largest
+  // (interval stabbing, which is optimal), so one map serves every use
+  // whose range holds it.
+  std::sort(pending_.begin(), pending_.end(),
+            [](const Use& x, const Use& y) { return x.point != y.point ? x.point < y.point : x.hi < y.hi; });
+  for (const Use& u : pending_) {
+    bool served = false;
+    for (int k = u.lo; k <= u.hi && !served; ++k) {
+      const std::size_t slot = std::size_t(u.point) * classes_ + k;
+      served = needed_[slot] || entry_of_[slot] >= 0;
+    }
+    if (!served) needed_[std::size_t(u.point) * classes_ + u.hi] = 1;
+  }
+  pending_.clear();
   const int steps = desc_.lattice_steps;
   const int n = desc_.size;
   for (int i = 0; i <= steps; ++i)
-    for (int j = 0; i + j <= steps; ++j) {
+    for (int j = 0; i + j <= steps; ++j)
+      for (int k = 0; k < classes_; ++k) {
       const LatticePoint p{i, j};
-      const int index = latticeIndex(p, steps);
-      if (needed_[index] <= 0 || entry_of_[index] >= 0) continue;
+      const int index = latticeIndex(p, steps) * classes_ + k;
+      if (!needed_[index] || entry_of_[index] >= 0) continue;
       Entry e;
       e.point = p;
+      e.extent_class = k;
       e.mix = latticeMix(p, steps);
       // The disc of radius U ends two texels inside the map's edge; widen U
       // so the extent its users need is still covered.
-      e.u = needed_[index] * n / (n - 4);
+      e.u = extentOf(k) * n / (n - 4);
       e.format = desc_.format;
       const std::vector<float> g = generateLightMap(e.mix, e.u, n);
       e.texture = genTexture();
@@ -103,6 +178,7 @@ Status LightMapCache::build(StateCache& cache) {
         notes_.push_back("light maps: GL_OUT_OF_MEMORY at " + std::to_string(n) + "x" + std::to_string(n) +
                          "; made at " + std::to_string(n / 2) + "x" + std::to_string(n / 2) + " instead");
         desc_.size = n / 2;
+        uses_.clear();  // their class ranges follow the size
         return build(cache);
       }
       entry_of_[index] = static_cast<int>(entries_.size());
@@ -111,9 +187,9 @@ Status LightMapCache::build(StateCache& cache) {
   return {};
 }
 
-const LightMapCache::Entry* LightMapCache::lookup(const Mix& mix) const {
-  const int i = latticeIndex(nearestLatticePoint(mix, desc_.lattice_steps), desc_.lattice_steps);
-  return entry_of_[i] >= 0 ? &entries_[entry_of_[i]] : nullptr;
+const LightMapCache::Entry* LightMapCache::lookup(const Mix& mix, double needed_u, double brightness) const {
+  const int e = entryFor(useOf(mix, needed_u, brightness));
+  return e >= 0 ? &entries_[e] : nullptr;
 }
 
 }  // namespace lucent::render

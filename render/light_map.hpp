@@ -1,12 +1,16 @@
 #pragma once
-// The light-map cache: a few canonical falloff maps, one per lattice point of
-// the simplex of mixes that the scene's (surface, light) pairs need, created
-// once and kept resident. Each map's extent U is the largest any of its users
-// needs, capped at max_u.
+// The light-map cache: a few canonical falloff maps, one per (lattice point
+// of the simplex of mixes, extent class) that the scene's (surface, light)
+// pairs need, created once and kept resident. Extent classes step by
+// kExtentRatio, so every use reads a map whose extent U is at most that much
+// larger than it needs (capped at max_u): its footprint always spans most of
+// the map's texels (docs/accuracy.md, "Map extents").
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "platform/caps.hpp"
@@ -34,12 +38,16 @@ struct LightMapDesc {
   static constexpr int kDefaultSizeL8 = 256;
   static constexpr int kDefaultSteps = 16;
   static constexpr double kDefaultMaxU = 256;
+  // Extent classes U_k = kMinExtent * kExtentRatio^k.
+  static constexpr double kMinExtent = 0.25;
+  static constexpr double kExtentRatio = 1.4142135623730951;
 };
 
 class LightMapCache {
  public:
   struct Entry {
     LatticePoint point;
+    int extent_class = 0;
     Mix mix;
     double u = 0;       // the map covers u in [-U, U]
     MapFormat format = MapFormat::l8;  // l8 or f16
@@ -50,14 +58,28 @@ class LightMapCache {
   // map is l8 (format() says what is in use: l8, f16 or automatic = mixed).
   static Result<LightMapCache> create(const Caps& caps, const LightMapDesc& desc);
 
-  // Before build(): records that a light with this mix needs extent u.
-  void require(const Mix& mix, double needed_u);
+  // Before build(): records that a light with this mix and brightness
+  // (b = c / D0, its brightest channel) needs extent u on a surface.
+  void require(const Mix& mix, double needed_u, double brightness);
   // Creates the textures for every required lattice point (binds go
   // through the state cache, so its view of unit 0 stays true).
   Status build(StateCache& cache);
 
-  // The map for a mix (its nearest lattice point), or null if never required.
-  const Entry* lookup(const Mix& mix) const;
+  // The map for a use (its mix's nearest lattice point, the extent class
+  // that holds needed_u), or null if never required.
+  const Entry* lookup(const Mix& mix, double needed_u, double brightness) const;
+  // The extent classes a use may read: from the smallest that holds its
+  // needed u to the largest whose texel spacing keeps the map's filtering
+  // error within kFilterLevels (where the light is not saturated).
+  struct Use {
+    int point = 0;  // dense lattice index
+    int lo = 0, hi = 0;
+  };
+  Use useOf(const Mix& mix, double needed_u, double brightness) const;
+  // What bilinear filtering of a map of `size` texels over [-U, U] leaves,
+  // in 8-bit levels, on a light of brightness b read at u up to needed_u.
+  static double filterLevels(const Mix& mix, double U, int size, double needed_u, double brightness);
+  static constexpr double kFilterLevels = 0.5;
 
   const std::vector<Entry>& entries() const { return entries_; }
   std::size_t bytes() const { return bytes_; }
@@ -73,8 +95,23 @@ class LightMapCache {
  private:
   LightMapDesc desc_;
   bool f16_available_ = false;
-  std::vector<double> needed_;       // per dense lattice index; 0 = unused
-  std::vector<int> entry_of_;        // dense lattice index -> entries_ or -1
+  double extentOf(int k) const;
+  // The entry a use reads: the smallest made class in [lo, hi], or -1.
+  int entryFor(const Use& u) const;
+  int classes_ = 0;                  // extent classes up to max_u
+  std::vector<Use> pending_;         // required, not yet given a class
+  std::vector<std::uint8_t> needed_;  // per slot (lattice index * classes + class): to be made
+  std::vector<int> entry_of_;        // slot -> entries_ or -1
+  // Uses already resolved, by their exact inputs: the renderer looks its
+  // maps up per (surface, light) every frame.
+  struct Key {
+    double wc, wl, u, b;
+    bool operator==(const Key&) const = default;
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const;
+  };
+  mutable std::unordered_map<Key, Use, KeyHash> uses_;
   std::vector<Entry> entries_;
   std::size_t bytes_ = 0;
   std::vector<std::string> notes_;

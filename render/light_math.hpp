@@ -1,6 +1,7 @@
 #pragma once
 // Light-map math of DESIGN section 3, pure C++ over GLM (no GL): falloff
 // mixes on the simplex, the shape g(u), influence radii and map extents.
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <vector>
@@ -10,6 +11,9 @@
 #include "render/scene.hpp"
 
 namespace lucent::render {
+
+// The brightest channel of a colour or brightness.
+inline double maxChannel(const glm::dvec3& c) { return std::max(c.r, std::max(c.g, c.b)); }
 
 // Half an 8-bit level: below this a contribution cannot change a pixel.
 inline constexpr double kNegligible = 0.5 / 255.0;

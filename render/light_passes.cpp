@@ -69,7 +69,7 @@ Status RendererCore::initLightMethods(const RendererDesc& desc) {
         if (!scene_.surfaces[s].planar) continue;  // lit per pixel
         const LightOnSurface p = placeLight(scene_.surfaces[s], frames_[s], light, pos, eps_);
         if (p.lit && distanceToQuad(scene_.surfaces[s].quad, pos) <= reach)
-          maps_->require(p.mix, p.needed_u);
+          maps_->require(p.mix, p.needed_u, maxChannel(p.brightness));
       }
     }
   }
@@ -513,12 +513,12 @@ double RendererCore::fittedExtent(int s, int l, const LightOnSurface& p, const L
 
 const LightMapCache::Entry* RendererCore::mapFor(const LightOnSurface& p) {
   if (maps_failed_) return nullptr;
-  const LightMapCache::Entry* map = maps_->lookup(p.mix);
+  const LightMapCache::Entry* map = maps_->lookup(p.mix, p.needed_u, maxChannel(p.brightness));
   if (map) return map;
   // A mix the orbit samples missed: make its map now (once).
-  maps_->require(p.mix, p.needed_u);
+  maps_->require(p.mix, p.needed_u, maxChannel(p.brightness));
   if (!buildLightMaps()) return nullptr;
-  return maps_->lookup(p.mix);
+  return maps_->lookup(p.mix, p.needed_u, maxChannel(p.brightness));
 }
 
 Status RendererCore::renderVertex(int frame) {

@@ -36,7 +36,9 @@ lucent_test(unit_tests unit
   unit/texgen_test.cpp
   unit/planner_test.cpp
   unit/light_shapes_test.cpp
-  unit/assets_test.cpp)
+  unit/assets_test.cpp
+  unit/corpus_generator_test.cpp)
+target_link_libraries(unit_tests PRIVATE lucent_corpus)
 
 lucent_test(gl_tests gl
   gl/caps_test.cpp
@@ -58,6 +60,19 @@ lucent_test(gl_tests gl
   gl/context_loss_test.cpp
   gl/out_of_memory_test.cpp
   gl/cli_input_test.cpp)
+
+# The differential test over the random scene corpus (docs/accuracy.md):
+# label corpus, so the GLES2-minimum and softpipe reruns of the gl label
+# leave it out. The release build runs all 150 seeds, ASan the first 20.
+# The cross builds run only the generator's unit test: their figures were
+# never measured under qemu, and the known-failure list is x86's.
+if(NOT CMAKE_CROSSCOMPILING)
+  lucent_test(corpus_tests corpus gl/corpus_test.cpp)
+  target_link_libraries(corpus_tests PRIVATE lucent_corpus)
+  if(LUCENT_SANITIZE)
+    target_compile_definitions(corpus_tests PRIVATE LUCENT_CORPUS_SEEDS=20)
+  endif()
+endif()
 
 # The app-facing API (gl label: it runs in the GLES2-minimum and softpipe
 # reruns too).

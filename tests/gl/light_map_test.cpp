@@ -28,13 +28,15 @@ TEST_F(LightMaps, AccumulateInverseSquare) {
   for (const char* file : {"tests/scenes/lm_floor.json", "tests/scenes/lm_room_32.json"}) {
     const test::MethodRun r = run(load(file), Method::accumulate);
     test::printRun(file, r);
-    EXPECT_EQ(r.light_maps, 1) << "all inverse-square: exactly one map";
+    // All inverse-square: one mix, with a map per extent class its uses
+    // need (docs/accuracy.md, "Map extents").
+    EXPECT_EQ(r.lattice_points, 1) << "all inverse-square: one mix";
+    EXPECT_LE(r.light_maps, 3);
     // These bounds are the half-float light buffer's; the 8-bit sums' are
     // LightMapEdges.EightBitFallback's.
     if (!display().caps().half_float_target) continue;
     EXPECT_LE(r.err.p999, 2 + test::referenceRoundingP999(r)) << file;
     EXPECT_LE(r.err.max, 4 + test::referenceRoundingMax(r)) << file;
-    EXPECT_EQ(r.light_maps, 1) << "all inverse-square: exactly one map";
     EXPECT_EQ(r.fallback_passes, 0u);
   }
 }

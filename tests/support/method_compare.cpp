@@ -33,8 +33,15 @@ MethodRun runAgainstReference(Display& display, const render::Scene& scene, rend
   out.fallback_passes = rr.fallbackPasses();
   out.light_map_bytes = rr.lightMapBytes();
   out.light_maps = rr.lightMaps() ? rr.lightMaps()->count() : 0;
-  if (rr.lightMaps())
-    for (const auto& e : rr.lightMaps()->entries()) out.max_u = std::max(out.max_u, e.u);
+  if (rr.lightMaps()) {
+    std::vector<std::pair<int, int>> points;
+    for (const auto& e : rr.lightMaps()->entries()) {
+      out.max_u = std::max(out.max_u, e.u);
+      if (std::find(points.begin(), points.end(), std::make_pair(e.point.i, e.point.j)) == points.end())
+        points.emplace_back(e.point.i, e.point.j);
+    }
+    out.lattice_points = int(points.size());
+  }
   out.fragments = rr.countFragments();
   out.err = render::compareImages(out.image, out.reference, covered);
   out.ok = true;

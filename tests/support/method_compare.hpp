@@ -28,6 +28,7 @@ struct MethodRun {
   std::uint64_t fragments = 0;
   std::size_t light_map_bytes = 0;
   int light_maps = 0;
+  int lattice_points = 0;  // distinct mixes among the maps (each has a map per extent class it needs)
   double max_u = 0;  // largest map extent
   int reference_passes = 1;  // the golden's passes a surface: lights / its lights per pass
   render::Image image;

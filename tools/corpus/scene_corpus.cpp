@@ -23,9 +23,11 @@ constexpr double kPi = 3.14159265358979323846;
 // implementation-defined, so it could not name a scene for ever).
 class Rng {
  public:
-  explicit Rng(std::uint64_t seed) : state_(seed * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+  // The start is the seed scrambled (a bijection), so neighbouring seeds'
+  // streams are not shifts of one another.
+  explicit Rng(std::uint64_t seed) : state_(mix(seed ^ 0x632BE59BD9B4E019ull)) {}
+  std::uint64_t next() { return mix(state_ += 0x9E3779B97F4A7C15ull); }
+  static std::uint64_t mix(std::uint64_t z) {
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
     return z ^ (z >> 31);
@@ -89,7 +91,7 @@ std::vector<Q> boxFaces(V3 centre, V3 half, double yaw, bool inward, int materia
       {centre - ex - ey - ez, 2 * ez, 2 * ex},  // bottom (outward: -y)
       {centre - ex + ey - ez, 2 * ex, 2 * ez},  // top (+y)
       {centre - ex - ey - ez, 2 * ex, 2 * ey},  // back (-z)
-      {centre - ex - ey + ez, 2 * ey, 2 * ex},  // front (+z) -- fixed below
+      {centre - ex - ey + ez, 2 * ey, 2 * ex},  // front (+z)
       {centre - ex - ey - ez, 2 * ey, 2 * ez},  // left (-x)
       {centre + ex - ey - ez, 2 * ez, 2 * ey},  // right (+x)
   }};
@@ -229,7 +231,6 @@ class Generator {
     // Inside, 10% from the walls, looking at a random point of the room.
     eye_ = {r_.uniform(-0.4, 0.4) * w, r_.uniform(0.1, 0.9) * h, r_.uniform(-0.4, 0.4) * d};
     look_ = {r_.uniform(-0.5, 0.5) * w, r_.uniform(0, 1) * h, r_.uniform(-0.5, 0.5) * d};
-    host_bias_ = 0;
   }
 
   // A closed box on a ground plane, seen from outside.
@@ -300,7 +301,6 @@ class Generator {
     const double elev = r_.uniform(0.15, 1.3), az = r_.uniform(0, 2 * kPi);
     eye_ = {dist * std::cos(elev) * std::cos(az), dist * std::sin(elev) + 0.1 * g, dist * std::cos(elev) * std::sin(az)};
     look_ = {r_.uniform(-0.2, 0.2) * g, r_.uniform(0, 0.1) * g, r_.uniform(-0.2, 0.2) * g};
-    host_bias_ = 0;
   }
 
   json camera() {
@@ -428,7 +428,6 @@ class Generator {
   std::vector<Q> quads_;
   double size_ = 10;
   V3 eye_{0, 5, 5}, look_{0, 0, 0}, offset_{0, 0, 0}, mesh_translate_{0, 0, 0};
-  int host_bias_ = 0;
   std::string mesh_name_;
 };
 

@@ -124,6 +124,9 @@ int runCorpus(const CorpusOptions& opt) {
         std::fprintf(stderr, "lucent: corpus: %s: scene %d of %d (seed %llu)\n", dev->key, k + 1, opt.count,
                      static_cast<unsigned long long>(seed));
       const std::string text = corpus::generateScene(seed, cd);
+      if (!opt.scenes_dir.empty() && dev == devices.front())
+        if (Status st = assets::writeFileAtomic(opt.scenes_dir + "/seed-" + std::to_string(seed) + ".json", text); !st)
+          return fail(st.error());
       auto scene = assets::parseScene(text, opt.root + "/corpus-" + std::to_string(seed) + ".json");
       if (!scene) {
         ++load_failures;

@@ -20,6 +20,7 @@ struct CorpusOptions {
   std::string size = "320x192";
   std::string root = ".";  // where assets/ and ../shared/data are found
   bool many = false;       // the many-lights tier
+  std::string scenes_dir;  // optional: each scene file written there
   std::string devices = "all";  // all, or one of driver, minimum, mali400
 };
 

@@ -371,6 +371,7 @@ int main(int argc, char** argv) {
   bench->add_option("--root", co.root, "--corpus: the folder holding assets/ (and ../shared/data)")
       ->capture_default_str();
   bench->add_option("--devices", co.devices, "--corpus: all, driver, minimum or mali400")->capture_default_str();
+  bench->add_option("--scenes", co.scenes_dir, "--corpus: write each scene file into this folder");
   bench->add_flag("--many", co.many, "--corpus: the many-lights tier (256 to 20 000 lights)");
   bench->add_option("--chart", bo.chart, "Chart PNG (and SVG beside it) of the results, by tools/chart.py");
   bench->add_option("--size", bo.size, "Image size WxH")->capture_default_str();

@@ -1,0 +1,147 @@
+// The differential test over the random scene corpus (docs/corpus.md,
+// docs/accuracy.md): fixed seeds at a small size, every lit method against
+// `reference` on the same device, each held to the bound its documentation
+// states (tools/corpus/bounds.hpp), and `reference` against the CPU
+// evaluator on every fifth seed. A failing seed prints the seed, the
+// method, the surface and the figures, and writes the scene file to
+// corpus-failures/ in the test's working folder (render it with
+// `lucent render corpus-failures/seed-N.json -o out.png --method M`).
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <utility>
+
+#include <gtest/gtest.h>
+
+#include "assets/scene_file.hpp"
+#include "support/gl_fixture.hpp"
+#include "support/pixel_compare.hpp"
+#include "support/run_command.hpp"
+#include "support/scenes.hpp"
+#include "tools/corpus/bounds.hpp"
+#include "tools/corpus/corpus_score.hpp"
+#include "tools/corpus/scene_corpus.hpp"
+
+#ifndef LUCENT_CORPUS_SEEDS
+#define LUCENT_CORPUS_SEEDS 150
+#endif
+
+namespace {
+
+using namespace lucent;
+using render::Method;
+
+// The CI seeds are 1..N; the sweep's (docs/accuracy.md) start at 1000000.
+constexpr int kSeeds = LUCENT_CORPUS_SEEDS;
+constexpr int kChunk = 10;
+constexpr int kWidth = 160, kHeight = 96;
+
+std::string writeFailure(std::uint64_t seed, const std::string& text) {
+  std::filesystem::create_directories("corpus-failures");
+  const std::string path = "corpus-failures/seed-" + std::to_string(seed) + ".json";
+  std::ofstream(path) << text;
+  return std::filesystem::absolute(path).string();
+}
+
+// The ratchet (docs/accuracy.md, "Known failures"): (seed, method) pairs
+// measured over their bound when this test came in, each held to the
+// figures it had then instead, until a fix brings it within its bound.
+struct Known {
+  int p999 = 0, max = 0;
+};
+const std::map<std::pair<int, std::string>, Known>& knownFailures() {
+  static const std::map<std::pair<int, std::string>, Known> known = [] {
+    std::map<std::pair<int, std::string>, Known> out;
+    std::ifstream in(test::sourcePath("tests/corpus/known_failures.txt"));
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream ls(line);
+      int seed = 0;
+      std::string method;
+      Known k;
+      if (ls >> seed >> method >> k.p999 >> k.max) out[{seed, method}] = k;
+    }
+    return out;
+  }();
+  return known;
+}
+
+// Seeds whose scene names a file of ../shared/data, where a clone lacks it.
+bool sharedDataMissing(const std::string& text) {
+  return text.find("/../shared/data/") != std::string::npos &&
+         !std::filesystem::exists(test::sourcePath("../shared/data/draco"));
+}
+
+void checkSeed(Display& display, std::uint64_t seed, const std::vector<Method>& methods, bool against_cpu) {
+  corpus::CorpusDesc cd;
+  cd.root = LUCENT_SOURCE_DIR;
+  const std::string text = corpus::generateScene(seed, cd);
+  if (sharedDataMissing(text)) {
+    std::printf("seed %llu: skipped, ../shared/data is missing\n", static_cast<unsigned long long>(seed));
+    return;
+  }
+  const std::string what = "seed " + std::to_string(seed) + " (" + corpus::describeScene(seed, cd) + ")";
+  auto scene = assets::parseScene(text, cd.root + "/corpus-" + std::to_string(seed) + ".json");
+  ASSERT_TRUE(scene.ok()) << what << ": " << scene.error().message << "; scene in " << writeFailure(seed, text);
+  const corpus::SceneScore score = corpus::scoreScene(display, *scene, methods, test::sized(kWidth, kHeight), 0);
+  ASSERT_TRUE(score.ok) << what << ": " << score.error << "; scene in " << writeFailure(seed, text);
+  bool failed = false;
+  for (const corpus::MethodScore& ms : score.methods) {
+    if (!ms.ok) {
+      ADD_FAILURE() << what << ": " << render::methodName(ms.method) << " failed: " << ms.error;
+      failed = true;
+      continue;
+    }
+    const auto bound = corpus::boundFor(ms.method);
+    if (!bound || (bound->unless_faded && ms.faded)) continue;
+    const auto known = knownFailures().find({int(seed), render::methodName(ms.method)});
+    if (ms.err.p999 <= bound->p999 && ms.err.max <= bound->max) {
+      if (known != knownFailures().end())
+        std::printf("%s: %s is within its bound now (p99.9 %d, max %d): take it off the known failures\n",
+                    what.c_str(), render::methodName(ms.method), ms.err.p999, ms.err.max);
+      continue;
+    }
+    if (known != knownFailures().end()) {
+      std::printf("%s: %s known failure: p99.9 %d max %d (held to %d / %d)\n", what.c_str(),
+                  render::methodName(ms.method), ms.err.p999, ms.err.max, known->second.p999, known->second.max);
+      if (ms.err.p999 <= known->second.p999 && ms.err.max <= known->second.max) continue;
+    }
+    failed = true;
+    ADD_FAILURE() << what << ": " << render::methodName(ms.method) << " p99.9 " << ms.err.p999 << " max "
+                  << ms.err.max << " (bound " << bound->p999 << " / " << bound->max << "), worst pixel ("
+                  << ms.err.worst_x << ", " << ms.err.worst_y << ") on surface " << ms.worst_surface << " of "
+                  << scene->surfaces.size() << ", " << score.covered << " pixels covered";
+  }
+  if (against_cpu) {
+    // The golden of every comparison above is the GPU reference; it is held
+    // to the double-precision evaluator here.
+    const test::PixelDiff d = test::compareWithEvaluator(*scene, score.reference, 0);
+    if (d.compared > 0 && (d.p999 > 1 || d.max > 2)) {
+      failed = true;
+      ADD_FAILURE() << what << ": reference against the CPU evaluator: p99.9 " << d.p999 << " max " << d.max
+                    << " over " << d.compared << " pixels; " << d.worst;
+    }
+  }
+  if (failed) std::printf("%s: scene in %s\n", what.c_str(), writeFailure(seed, text).c_str());
+}
+
+class Corpus : public test::GlTest, public ::testing::WithParamInterface<int> {};
+
+TEST_P(Corpus, EveryMethodWithinItsBound) {
+  const int first = 1 + GetParam() * kChunk;
+  for (int seed = first; seed < first + kChunk && seed <= kSeeds; ++seed)
+    checkSeed(display(), std::uint64_t(seed), corpus::scoredMethods(), seed % 5 == 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, Corpus, ::testing::Range(0, (kSeeds + kChunk - 1) / kChunk),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           const int first = 1 + i.param * kChunk;
+                           return "seeds_" + std::to_string(first) + "_" +
+                                  std::to_string(std::min(first + kChunk - 1, kSeeds));
+                         });
+
+}  // namespace
