@@ -36,7 +36,11 @@ using render::Method;
 
 // The CI seeds are 1..N; the sweep's (docs/accuracy.md) start at 1000000.
 constexpr int kSeeds = LUCENT_CORPUS_SEEDS;
+#ifdef LUCENT_SANITIZE
+constexpr int kChunk = 5;  // shaders compile uncached there: keep each test well inside its timeout
+#else
 constexpr int kChunk = 10;
+#endif
 constexpr int kWidth = 160, kHeight = 96;
 
 std::string writeFailure(std::uint64_t seed, const std::string& text) {

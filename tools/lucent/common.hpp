@@ -6,6 +6,11 @@
 #include <utility>
 #include <vector>
 
+#include <cstdlib>
+#include <memory>
+#include <optional>
+
+#include "platform/display.hpp"
 #include "platform/result.hpp"
 
 namespace lucent::tools {
@@ -18,6 +23,28 @@ inline int fail(const Error& e) {
 // Loader and renderer notes (what was skipped or changed), one line each.
 inline void printWarnings(const std::vector<std::string>& lines) {
   for (const std::string& w : lines) std::fprintf(stderr, "lucent: warning: %s\n", w.c_str());
+}
+
+// A surfaceless display made with these environment switches set (the
+// capability probe reads them), then put back as they were: how the bench
+// stands in for another device.
+using EnvSwitches = std::vector<std::pair<const char*, const char*>>;
+inline Result<std::unique_ptr<Display>> displayAs(const EnvSwitches& env, int width, int height) {
+  std::vector<std::pair<const char*, std::optional<std::string>>> saved;
+  for (const auto& [k, v] : env) {
+    const char* old = std::getenv(k);
+    saved.emplace_back(k, old ? std::optional<std::string>(old) : std::nullopt);
+    ::setenv(k, v, 1);
+  }
+  DisplayDesc dd;
+  dd.width = width;
+  dd.height = height;
+  auto display = Display::create(dd);
+  for (const auto& [k, v] : saved) {
+    if (v) ::setenv(k, v->c_str(), 1);
+    else ::unsetenv(k);
+  }
+  return display;
 }
 
 inline Result<std::pair<int, int>> parseSize(const std::string& text) {

@@ -41,25 +41,6 @@ const Device kDevices[] = {
       {"LUCENT_DISABLE_FRAGMENT_HIGHP", "1"}}},
 };
 
-// A display made with the device's switches set, then put back.
-Result<std::unique_ptr<Display>> deviceDisplay(const Device& dev, int w, int h) {
-  std::vector<std::pair<const char*, std::optional<std::string>>> saved;
-  for (const auto& [k, v] : dev.env) {
-    const char* old = std::getenv(k);
-    saved.emplace_back(k, old ? std::optional<std::string>(old) : std::nullopt);
-    ::setenv(k, v, 1);
-  }
-  DisplayDesc dd;
-  dd.width = w;
-  dd.height = h;
-  auto display = Display::create(dd);
-  for (const auto& [k, v] : saved) {
-    if (v) ::setenv(k, v->c_str(), 1);
-    else ::unsetenv(k);
-  }
-  return display;
-}
-
 // The q-quantile of `v` (nearest rank), or 0 for none.
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
@@ -115,7 +96,7 @@ int runCorpus(const CorpusOptions& opt) {
   std::map<std::string, std::map<Method, Tally>> tallies;
   int load_failures = 0;
   for (const Device* dev : devices) {
-    auto display = deviceDisplay(*dev, size->first, size->second);
+    auto display = displayAs(dev->env, size->first, size->second);
     if (!display) return fail(display.error());
     auto& by_method = tallies[dev->key];
     for (int k = 0; k < opt.count; ++k) {
@@ -221,6 +202,38 @@ int runCorpus(const CorpusOptions& opt) {
          << fmt(quantile(t.looseness, 0.5)) << " |\n";
     }
   }
+  md << R"(
+## Bounds
+
+What each method's documentation states, in 8-bit levels against `reference` on the same device
+(tools/corpus/bounds.hpp holds them; the differential test, tests/gl/corpus_test.cpp, and the
+"over bound" column above use them):
+
+| method | p99.9 | max | held |
+|---|---|---|---|
+| `auto` | 3 (its default `--error-target`) | 12 | on every scene |
+| `accumulate` | 3 | - | on every scene (it never fades) |
+| `multi`, `merged` | 3 | - | on scenes where the plan fades nothing |
+| `radial`, `volume` | - | - | not yet bounded: measured only |
+| `modulate`, `vertex`, `reference_mediump` | - | - | baselines: measured only |
+
+These are the goals, and the renderer does not meet them yet on every scene: the "over bound"
+column counts the scenes over them. The differential test holds the CI seeds (1 to 150) to them
+except the (seed, method) pairs listed in tests/corpus/known_failures.txt, a ratchet: each listed
+pair is held to the figures it had when the test came in, and the test says when one is within its
+bound again.
+
+## Map extents
+
+A canonical map covers u in [-U, U] (u = distance in the plane / height) with N texels a side. Up to
+this sweep every mix had one map, whose U was the largest that any of its users needed: a light 0.05
+above a floor needs u out to about 50, so the same light's map on a wall 1 away spanned the wall's
+whole footprint with a few texels (27% too dark at the peak, in blocky cells). Now a map is made per
+(mix, extent class), classes U_k = 0.25 sqrt(2)^k up to 256: a use reads the smallest class that holds
+its extent, or a larger one whose texel spacing d still filters its light within half a level
+(255 b |laplacian g| d^2 / 16, where b g < 1), and the classes are chosen per mix by interval stabbing,
+the fewest maps that serve every use.
+)";
   if (!opt.csv.empty())
     if (Status st = assets::writeFileAtomic(opt.csv, csv.str()); !st) return fail(st.error());
   if (Status st = assets::writeFileAtomic(opt.output, md.str()); !st) return fail(st.error());

@@ -99,21 +99,7 @@ int runStability(const StabilityOptions& opt) {
      << "for why each method behaves so.\n";
 
   for (const Device& dev : kDevices) {
-    // Set the device's switches for the display's probe, then put back what was there.
-    std::vector<std::pair<const char*, std::optional<std::string>>> saved;
-    for (const auto& [k, v] : dev.env) {
-      const char* old = std::getenv(k);
-      saved.emplace_back(k, old ? std::optional<std::string>(old) : std::nullopt);
-      ::setenv(k, v, 1);
-    }
-    DisplayDesc dd;
-    dd.width = size->first;
-    dd.height = size->second;
-    auto display = Display::create(dd);
-    for (const auto& [k, v] : saved) {
-      if (v) ::setenv(k, v->c_str(), 1);
-      else ::unsetenv(k);
-    }
+    auto display = displayAs(dev.env, size->first, size->second);
     if (!display) return fail(display.error());
     const Caps& caps = (*display)->caps();
     md << "\n## On " << dev.title << "\n\n"
