@@ -16,7 +16,6 @@ struct CorpusOptions {
   std::uint64_t seed = 0;
   std::string output;  // Markdown
   std::string csv;     // optional: one row per device x scene x method
-  std::string chart;   // optional: PNG by tools/accuracy_chart.py
   std::string size = "320x192";
   std::string root = ".";  // where assets/ and ../shared/data are found
   bool many = false;       // the many-lights tier

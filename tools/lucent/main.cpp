@@ -374,7 +374,7 @@ int main(int argc, char** argv) {
   bench->add_option("--scenes", co.scenes_dir, "--corpus: write each scene file into this folder");
   bench->add_flag("--many", co.many, "--corpus: the many-lights tier (256 to 20 000 lights)");
   bench->add_option("--chart", bo.chart, "Chart PNG (and SVG beside it) of the results, by tools/chart.py");
-  bench->add_option("--size", bo.size, "Image size WxH")->capture_default_str();
+  bench->add_option("--size", bo.size, "Image size WxH (--corpus: default 320x192)")->capture_default_str();
   bench->add_option("--lights", bo.lights,
                     "Light counts for the lights sweep, e.g. 1,4,16 (default 1, 2, 4, ... below the scene's)")
       ->delimiter(',')
@@ -415,13 +415,12 @@ int main(int argc, char** argv) {
   }
   if (bench->get_option("--help")->count() > 0) return 0;
   if (co.count > 0) {
-    if (stability || !bo.scenes.empty() || bo.quick || bo.frames > 0 || !bo.lights.empty()) {
-      std::fprintf(stderr, "lucent: --corpus takes no scenes and no sweep options\n");
+    if (stability || !bo.scenes.empty() || bo.quick || bo.frames > 0 || !bo.lights.empty() || !bo.chart.empty()) {
+      std::fprintf(stderr, "lucent: --corpus takes no scenes, no --chart and no sweep options\n");
       return 2;
     }
     co.output = bo.output;
     if (bench->get_option("--size")->count() > 0) co.size = bo.size;
-    co.chart = bo.chart;
     return tools::runCorpus(co);
   }
   if (bo.scenes.empty()) {
