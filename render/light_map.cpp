@@ -60,28 +60,6 @@ double LightMapCache::extentOf(int k) const {
   return std::min(desc_.max_u, LightMapDesc::kMinExtent * std::pow(LightMapDesc::kExtentRatio, k));
 }
 
-double LightMapCache::filterLevels(const Mix& mix, double U, int size, double needed_u, double b) {
-  // Bilinear filtering of a smooth g over spacing d misses about
-  // d^2 / 8 * |laplacian g|; the map stores g - d^2/16 laplacian (see
-  // generateLightMap), which halves that. Only where b g < 1 can it show:
-  // past that the pixel is saturated anyway.
-  const double d = 2 * U / size;
-  // The cells that straddle the saturated disc filter with its texels too.
-  const double from = b > 1 ? std::max(0.0, cutoffU(mix, b, 1.0) - 2 * d) : 0.0;
-  if (from >= needed_u) return 0;
-  double lap = 0;
-  constexpr int kSamples = 24;
-  for (int i = 0; i <= kSamples; ++i) {
-    const double u = from + (needed_u - from) * double(i * i) / (kSamples * kSamples);
-    const double e = std::max(1e-3, 0.05 * std::max(u, d));
-    const double g0 = falloffShape(mix, u), gp = falloffShape(mix, u + e), gm = falloffShape(mix, std::abs(u - e));
-    const double g2 = (gp - 2 * g0 + gm) / (e * e);
-    const double g1 = u > e ? (gp - gm) / (2 * e * u) : g2;  // g'/u; -> g'' at the peak
-    lap = std::max(lap, std::abs(g2 + g1));
-  }
-  return 255.0 * b * lap * d * d / 16.0;
-}
-
 LightMapCache::Use LightMapCache::useOf(const Mix& mix, double needed_u, double brightness) const {
   const Key key{mix.wc, mix.wl, needed_u, brightness};
   if (auto it = uses_.find(key); it != uses_.end()) return it->second;
@@ -98,7 +76,7 @@ LightMapCache::Use LightMapCache::useOf(const Mix& mix, double needed_u, double 
   // Larger classes while their texels stay fine enough for this light.
   const int n = desc_.size;
   while (use.hi + 1 < classes_ && extentOf(use.hi + 1) > extentOf(use.hi) &&
-         filterLevels(lattice, extentOf(use.hi + 1) * n / (n - 4), n, a * needed_u, brightness) <=
+         mapFilterLevels(lattice, extentOf(use.hi + 1) * n / (n - 4), n, a * needed_u, brightness) <=
              kFilterLevels)
     ++use.hi;
   uses_.emplace(key, use);

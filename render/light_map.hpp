@@ -40,7 +40,7 @@ struct LightMapDesc {
   static constexpr double kDefaultMaxU = 256;
   // Extent classes U_k = kMinExtent * kExtentRatio^k.
   static constexpr double kMinExtent = 0.25;
-  static constexpr double kExtentRatio = 1.4142135623730951;
+  static constexpr double kExtentRatio = kMapExtentRatio;
 };
 
 class LightMapCache {
@@ -76,9 +76,8 @@ class LightMapCache {
     int lo = 0, hi = 0;
   };
   Use useOf(const Mix& mix, double needed_u, double brightness) const;
-  // What bilinear filtering of a map of `size` texels over [-U, U] leaves,
-  // in 8-bit levels, on a light of brightness b read at u up to needed_u.
-  static double filterLevels(const Mix& mix, double U, int size, double needed_u, double brightness);
+  // A larger class than needed must keep its filtering error (see
+  // mapFilterLevels) within this.
   static constexpr double kFilterLevels = 0.5;
 
   const std::vector<Entry>& entries() const { return entries_; }

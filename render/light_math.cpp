@@ -44,6 +44,41 @@ double cutoffU(const Mix& mix, double brightness, double eps) {
   return hi;
 }
 
+double mapFilterLevels(const Mix& mix, double U, int size, double needed_u, double b) {
+  const double d = 2 * U / size;
+  // The cells that straddle the saturated disc filter with its texels too.
+  const double from = b > 1 ? std::max(0.0, cutoffU(mix, b, 1.0) - 2 * d) : 0.0;
+  if (from >= needed_u) return 0;
+  double lap = 0;
+  constexpr int kSamples = 24;
+  for (int i = 0; i <= kSamples; ++i) {
+    const double u = from + (needed_u - from) * double(i * i) / (kSamples * kSamples);
+    const double e = std::max(1e-3, 0.05 * std::max(u, d));
+    const double g0 = falloffShape(mix, u), gp = falloffShape(mix, u + e), gm = falloffShape(mix, std::abs(u - e));
+    const double g2 = (gp - 2 * g0 + gm) / (e * e);
+    const double g1 = u > e ? (gp - gm) / (2 * e * u) : g2;  // g'/u; -> g'' at the peak
+    lap = std::max(lap, std::abs(g2 + g1));
+  }
+  return 255.0 * b * lap * d * d / 16.0;
+}
+
+bool mapCanDraw(const Mix& mix, double needed_u, double b, int size, double max_u, double levels,
+                int lattice_steps, double* error) {
+  if (error) *error = 0;
+  if (!(needed_u <= max_u)) return false;
+  const Mix lattice = latticeMix(nearestLatticePoint(mix, lattice_steps), lattice_steps);
+  const LatticeFit fit = fitLattice(mix, lattice, needed_u);
+  // The tightest class is within kMapExtentRatio of needed_u; maps end two
+  // texels inside their edge.
+  const double U = std::max(fit.a * needed_u, 0.25) * kMapExtentRatio * size / (size - 4);
+  // The filtering model bounds the peak's worst texel cell, a few pixels
+  // that a 99.9th percentile rarely sees (the demo's orbiting light measures
+  // p99.9 2 where it says 11): it refuses only past kMapFilterPixelLevels.
+  const double filtering = mapFilterLevels(lattice, U, size, fit.a * needed_u, b);
+  if (error) *error = filtering;
+  return 255.0 * b * fit.error <= levels && filtering <= kMapFilterPixelLevels;
+}
+
 LatticeFit fitLattice(const Mix& mix, const Mix& lattice, double u_max) {
   if (mix.wc == lattice.wc && mix.wl == lattice.wl && mix.wq == lattice.wq) return {};
   // Samples denser near the peak, where g is large and bends most.

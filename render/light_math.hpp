@@ -45,6 +45,32 @@ inline double negligibleFor(std::size_t lights) {
   return kNegligible / std::cbrt(static_cast<double>(lights > 1 ? lights : 1));
 }
 
+// What bilinear filtering of a map of `size` texels over [-U, U] (texels
+// prefiltered as generateLightMap does) leaves, in 8-bit levels at albedo 1,
+// on a light of brightness b = c / D0 read at u up to needed_u: about
+// 255 b |laplacian g| d^2 / 16 for spacing d, where the light is not
+// saturated (b g < 1) and in the cells that straddle that edge.
+double mapFilterLevels(const Mix& mix, double U, int size, double needed_u, double brightness);
+
+// Whether a light map of `size` texels with extent at most max_u can draw a
+// (surface, light) use: its needed extent fits (else its tail past max_u
+// would be cut, as a constant-attenuation light's is), and the lattice's map
+// for the mix (`lattice_steps`, read at its fitted scale) matches the
+// light's own falloff within `levels`. Near a corner of the simplex a small
+// weight decides the tail: a light 0.13 above a wall with kc = 0.12,
+// kq = 0.15 is 97% constant at its foot yet quadratic 3 m away, where the
+// nearest lattice point (pure constant) is 12 times too bright. `error` gets
+// the map's filtering error at the tightest extent class (mapFilterLevels).
+inline constexpr double kMapExtentRatio = 1.4142135623730951;
+// A light whose lattice map misses its falloff by more than this (levels,
+// at its surface's albedo) is drawn per pixel instead, by every light-map
+// method.
+inline constexpr double kMapPixelLevels = 6.0;
+// And one whose map's filtering model (mapFilterLevels) says more than this.
+inline constexpr double kMapFilterPixelLevels = 16.0;
+bool mapCanDraw(const Mix& mix, double needed_u, double brightness, int size, double max_u, double levels,
+                int lattice_steps, double* error = nullptr);
+
 // Canonical mixes: the lattice (i, j, steps-i-j)/steps on the simplex.
 struct LatticePoint {
   int i = 0, j = 0;  // w_c = i/steps, w_l = j/steps

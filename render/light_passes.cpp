@@ -68,7 +68,11 @@ Status RendererCore::initLightMethods(const RendererDesc& desc) {
       for (size_t s = 0; s < nS; ++s) {
         if (!scene_.surfaces[s].planar) continue;  // lit per pixel
         const LightOnSurface p = placeLight(scene_.surfaces[s], frames_[s], light, pos, eps_);
-        if (p.lit && distanceToQuad(scene_.surfaces[s].quad, pos) <= reach)
+        // Not for a light the maps cannot draw there: it is lit per pixel.
+        const Material& m = scene_.materials[scene_.surfaces[s].material];
+        if (p.lit && distanceToQuad(scene_.surfaces[s].quad, pos) <= reach &&
+            mapCanDraw(p.mix, p.needed_u, maxChannel(p.brightness) * maxChannel(m.base_color), maps_->size(),
+                       maps_->desc().max_u, kMapPixelLevels, maps_->desc().lattice_steps))
           maps_->require(p.mix, p.needed_u, maxChannel(p.brightness));
       }
     }
@@ -165,9 +169,18 @@ void RendererCore::placeLights(int frame) {
         p.per_pixel = true;
       }
     }
-    if (!l8) continue;
     const Material& m = scene_.materials[scene_.surfaces[s].material];
     const double albedo = std::max({m.base_color.r, m.base_color.g, m.base_color.b});
+    // A light its maps cannot draw (its tail past the largest extent, or
+    // too fine a peak for the map's texels): per pixel.
+    for (int l : map_lights_) {
+      LightOnSurface& p = placed_[s * nL + l];
+      if (p.lit && !p.per_pixel && !mapCanDrawPair(s, std::size_t(l), p, albedo)) {
+        out.push_back(l);
+        p.per_pixel = true;
+      }
+    }
+    if (!l8) continue;
     for (int l : map_lights_) {
       LightOnSurface& p = placed_[s * nL + l];
       const double b = std::max({p.brightness.r, p.brightness.g, p.brightness.b});
@@ -509,6 +522,17 @@ double RendererCore::fittedExtent(int s, int l, const LightOnSurface& p, const L
     m.a = latticeFit(p.mix, map.mix, p.needed_u);
   }
   return map.u / m.a;
+}
+
+bool RendererCore::mapCanDrawPair(std::size_t s, std::size_t l, const LightOnSurface& p, double albedo) {
+  CanDrawMemo& m = can_draw_[std::uint64_t(s) * scene_.lights.size() + l];
+  const double b = maxChannel(p.brightness) * albedo;
+  if (m.wc != p.mix.wc || m.wl != p.mix.wl || m.u != p.needed_u || m.b != b) {
+    m = {p.mix.wc, p.mix.wl, p.needed_u, b,
+         mapCanDraw(p.mix, p.needed_u, b, maps_->size(), maps_->desc().max_u, kMapPixelLevels,
+                    maps_->desc().lattice_steps)};
+  }
+  return m.ok;
 }
 
 const LightMapCache::Entry* RendererCore::mapFor(const LightOnSurface& p) {

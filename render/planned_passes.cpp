@@ -328,6 +328,8 @@ Status RendererCore::renderPlanned(Method method, int frame) {
     d.error_target = desc_.error_target;
     d.lattice_steps = maps_->desc().lattice_steps;
     d.l8_maps = maps_->format() == MapFormat::l8;
+    d.map_size = maps_->size();
+    d.map_max_u = maps_->desc().max_u;
     d.maps = !maps_failed_;
     d.shapes = !shapes_failed_;
     d.volumes = shapes_->volumesAvailable() && (desc_.volumes || method == Method::volume);

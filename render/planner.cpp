@@ -1,6 +1,8 @@
 #include "render/planner.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 
@@ -384,6 +386,25 @@ Method Planner::curvedMethod(int l, double d_lo, double d_hi, double albedo, dou
   return Method::radial;
 }
 
+const Planner::MapCheck& Planner::mapCheck(int s, int l, double h, double c, const glm::dvec3& k, double albedo) {
+  MapCheck& m = map_checks_[std::uint64_t(s) * scene_.lights.size() + std::uint64_t(l)];
+  if (m.h == h && m.c == c && m.k == k) return m;
+  m.h = h, m.c = c, m.k = k;
+  const Quad& q = scene_.surfaces[s].quad;
+  const glm::dvec3 foot = position_[l] - h * frames_[s].n;
+  double farthest = 0;
+  for (const glm::dvec3& corner : {q.origin, q.origin + q.u, q.origin + q.v, q.origin + q.u + q.v})
+    farthest = std::max(farthest, glm::length(corner - foot));
+  const Mix mix = mixFor(k, h);
+  const double b = c / d0For(k, h);
+  const double needed = std::min(cutoffU(mix, b, eps_), farthest / h);
+  const int size = desc_.map_size > 0 ? desc_.map_size : 128;
+  const double max_u = desc_.map_max_u > 0 ? desc_.map_max_u : 256;
+  m.pixel = !mapCanDraw(mix, needed, b * albedo, size, max_u, kMapPixelLevels,
+                       desc_.lattice_steps > 0 ? desc_.lattice_steps : 16);
+  return m;
+}
+
 void Planner::planSurface(int s) {
   const Surface& surface = scene_.surfaces[s];
   const glm::dvec3& base_color = scene_.materials[surface.material].base_color;
@@ -472,6 +493,12 @@ void Planner::planSurface(int s) {
       const double brightness = c / std::max(k.x + (k.y + k.z * h) * h, 1e-12);
       pixel = brightness * surface_albedo > kL8MaxBrightness;
     }
+    if (!pixel && !curved && desc_.maps) {
+      // A light its maps cannot draw (its tail past the largest extent, or
+      // too fine a peak for the map's texels) is lit per pixel.
+      const MapCheck& mc = mapCheck(s, int(l), h, c, k, surface_albedo);
+      pixel = mc.pixel;
+    }
     cand.pass = pixel ? Method::reference : Method::multi;
     cand.spot = is_spot_[l] && !pixel;
     if (curved) {
@@ -498,10 +525,13 @@ void Planner::planSurface(int s) {
   // Footprints (only now, for the lights that reach): the disc where the
   // influence sphere cuts the plane, as a rectangle of (a, b).
   const auto mergeable = [&](const Candidate& c) {
-    if (desc_.method == Method::merged) return true;  // every light, its spots' edges blurred
-    // auto: static lights, spots among them where their edge's step is small.
-    return is_still_[c.light] &&
-           (!is_spot_[c.light] || c.peak * spot_edge_[c.light] * surface_albedo * 255.0 <= kMergedSpotEdgeLevels);
+    // A merge's texels would blur a spot's step at its cone's edge: spots
+    // merge only where that step is small (a hard-edged spot took the
+    // corpus' seed 5001 to p99.9 211 under merged), else they get passes.
+    const bool soft = !is_spot_[c.light] ||
+                      c.peak * spot_edge_[c.light] * surface_albedo * 255.0 <= kMergedSpotEdgeLevels;
+    // merged: every such light; auto: the static ones.
+    return soft && (desc_.method == Method::merged || is_still_[c.light]);
   };
   for (Candidate& cand : candidates_) {
     if (cand.curved) {
@@ -659,6 +689,9 @@ void Planner::planSurface(int s) {
     const int passes = passesFor(taken, false) + (merged > 0 ? 1 : 0);
     // An 8-bit merge holds E over a headroom of 2: a level of quantization.
     const double merge = merged > 0 && mergedInScratch(sp) ? 1.0 : 0.0;
+    // Not the maps' filtering model (mapFilterLevels): it bounds the worst
+    // texel cell of a peak, and added here it sent the demo's floor per
+    // pixel (2 levels predicted, p99.9 2 measured with maps).
     sp.estimated_error = 255.0 * albedo * (lattice + shapes) + rounding(passes) + merge;
     const int map_lights = taken.spots[0] + taken.points[0];
     Counts pixel = taken;

@@ -7,6 +7,7 @@
 // surface's error bound.
 #include <cstddef>
 #include <cstdint>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -71,6 +72,10 @@ struct PlanDesc {
   // multi, merged; `volume` always), else radial tables.
   bool volumes = false;
   int table_size = 0, volume_size = 0;  // 0: ShapeDesc's defaults
+  // The 2D light maps' texels a side and largest extent (0: 128 and 256): a
+  // light its maps cannot draw (mapCanDraw) is lit per pixel.
+  int map_size = 0;
+  double map_max_u = 0;
 };
 
 // b * albedo past which an 8-bit map's steps (b / 255 in irradiance, half a
@@ -201,6 +206,15 @@ class Planner {
   // computed once, on first use (fit_error_ holds -1 until then).
   double computeFitError(int i, int j);
   std::vector<float> fit_error_;
+  // mapCanDraw per (surface, light), kept while the light's height,
+  // attenuation and colour stay (static lights: computed once).
+  struct MapCheck {
+    double h = -1, c = 0;
+    glm::dvec3 k{0};
+    bool pixel = false;
+  };
+  std::unordered_map<std::uint64_t, MapCheck> map_checks_;
+  const MapCheck& mapCheck(int s, int l, double h, double c, const glm::dvec3& k, double albedo);
   void mergedSizes();
   double minMergedHeight(int surface) const;
   glm::dvec3 centreOf(int surface) const { return bounds_[surface].first; }

@@ -161,6 +161,13 @@ class RendererCore {
     double needed_u = -1, a = 1;
   };
   std::unordered_map<std::uint64_t, FitMemo> fits_;
+  // mapCanDraw per (surface, light), kept while its inputs stay.
+  struct CanDrawMemo {
+    double wc = -1, wl = -1, u = -1, b = -1;
+    bool ok = true;
+  };
+  std::unordered_map<std::uint64_t, CanDrawMemo> can_draw_;
+  bool mapCanDrawPair(std::size_t s, std::size_t l, const LightOnSurface& p, double albedo);
   void useConstantLight(glm::vec3 value);
   // clip: footprint-clipped (accumulate), else the whole surface (modulate).
   void drawMapLights(int surface, glm::vec3 scale, bool clip);
