@@ -233,6 +233,24 @@ whole footprint with a few texels (27% too dark at the peak, in blocky cells). N
 its extent, or a larger one whose texel spacing d still filters its light within half a level
 (255 b |laplacian g| d^2 / 16, where b g < 1), and the classes are chosen per mix by interval stabbing,
 the fewest maps that serve every use.
+
+## What the maps cannot draw
+
+Some (surface, light) pairs no canonical map draws within the bounds, whatever its size; every
+light-map method (modulate, accumulate, multi, merged, auto) lights them per pixel instead (counted
+as `fallback_passes` for modulate and accumulate, `reference` passes in plans):
+
+- a tail past the largest extent (u = 256): a constant or linear attenuation on a surface the light
+  nearly touches. Cut there, a bright constant light left surfaces unlit that the reference
+  saturates (seed 1000023: accumulate 255 / 255);
+- a mix the lattice's nearest map misses by more than 6 levels (times the light's brightness), near
+  the corners of the simplex, where a small weight decides the tail: a light 0.13 above a wall with
+  kc = 0.12, kq = 0.15 is 97% constant at its foot and quadratic 3 m away, where the pure-constant
+  lattice map is 12 times too bright (seed 5069: accumulate and multi 183 / 186);
+- a peak finer than the map's texels, where the filtering model passes 16 levels.
+
+`merged` merges a spot only where its step at the cone's edge is at most 3 levels on the surface
+(as `auto` does); a merge's texels blurred a hard edge to 211 levels (seed 5001).
 )";
   if (!opt.csv.empty())
     if (Status st = assets::writeFileAtomic(opt.csv, csv.str()); !st) return fail(st.error());
