@@ -46,8 +46,8 @@ Result<LightMapCache> LightMapCache::create(const Caps& caps, const LightMapDesc
   const int points = (d.lattice_steps + 1) * (d.lattice_steps + 2) / 2;
   c.classes_ = 1 + int(std::ceil(std::log(std::max(d.max_u, LightMapDesc::kMinExtent) / LightMapDesc::kMinExtent) /
                                  std::log(LightMapDesc::kExtentRatio) - 1e-9));
-  c.needed_.assign(std::size_t(points) * c.classes_, 0);
-  c.entry_of_.assign(std::size_t(points) * c.classes_, -1);
+  c.needed_.assign(std::size_t(points) * c.classes_ * kTiers, 0);
+  c.entry_of_.assign(std::size_t(points) * c.classes_ * kTiers, -1);
   return c;
 }
 
@@ -63,29 +63,49 @@ double LightMapCache::extentOf(int k) const {
 LightMapCache::Use LightMapCache::useOf(const Mix& mix, double needed_u, double brightness) const {
   const Key key{mix.wc, mix.wl, needed_u, brightness};
   if (auto it = uses_.find(key); it != uses_.end()) return it->second;
-  const LatticePoint p = nearestLatticePoint(mix, desc_.lattice_steps);
+  // The coarsest lattice (1, 2, 4, ... steps, whose points are points of
+  // the full one) whose nearest point's map still fits this light within
+  // kShareLevels: dim lights share a few maps at the simplex' corners.
+  const int steps = desc_.lattice_steps;
+  LatticePoint p = nearestLatticePoint(mix, steps);
+  Mix lattice = latticeMix(p, steps);
+  double a = latticeFit(mix, lattice, needed_u);
+  for (int coarse = 1; coarse < steps; coarse *= 2) {
+    if (steps % coarse != 0) continue;
+    const LatticePoint q = nearestLatticePoint(mix, coarse);
+    const LatticeFit fit = fitLattice(mix, latticeMix(q, coarse), needed_u);
+    if (255.0 * brightness * fit.error > kShareLevels) continue;
+    p = {q.i * (steps / coarse), q.j * (steps / coarse)};
+    lattice = latticeMix(p, steps);
+    a = fit.a;
+    break;
+  }
   Use use;
-  use.point = latticeIndex(p, desc_.lattice_steps);
+  use.point = latticeIndex(p, steps);
   // The map is read at a u (see latticeFit): its extent covers a needed_u.
-  const Mix lattice = latticeMix(p, desc_.lattice_steps);
-  const double a = latticeFit(mix, lattice, needed_u);
   const double u = std::clamp(a * needed_u, LightMapDesc::kMinExtent, desc_.max_u);
   use.lo = std::clamp(int(std::ceil(std::log(u / LightMapDesc::kMinExtent) / std::log(LightMapDesc::kExtentRatio) - 1e-9)),
                       0, classes_ - 1);
-  use.hi = use.lo;
-  // Larger classes while their texels stay fine enough for this light.
-  const int n = desc_.size;
-  while (use.hi + 1 < classes_ && extentOf(use.hi + 1) > extentOf(use.hi) &&
-         mapFilterLevels(lattice, extentOf(use.hi + 1) * n / (n - 4), n, a * needed_u, brightness) <=
-             kFilterLevels)
-    ++use.hi;
+  // Per size tier (n, n/2, n/4): the largest class whose texels stay fine
+  // enough for this light (the full size always takes the smallest class).
+  for (int t = 0; t < kTiers; ++t) {
+    const int n = desc_.size >> t;
+    const auto fine = [&](int k) {
+      return mapFilterLevels(lattice, extentOf(k) * n / (n - 4), n, a * needed_u, brightness) <= kFilterLevels;
+    };
+    int hi = t == 0 || (n >= kMinSize && fine(use.lo)) ? use.lo : use.lo - 1;
+    while (hi >= use.lo && hi + 1 < classes_ && extentOf(hi + 1) > extentOf(hi) && fine(hi + 1)) ++hi;
+    use.hi[t] = hi;
+  }
   uses_.emplace(key, use);
   return use;
 }
 
 int LightMapCache::entryFor(const Use& u) const {
-  for (int k = u.lo; k <= u.hi; ++k)
-    if (int e = entry_of_[std::size_t(u.point) * classes_ + k]; e >= 0) return e;
+  // The smallest map that serves it.
+  for (int t = kTiers - 1; t >= 0; --t)
+    for (int k = u.lo; k <= u.hi[t]; ++k)
+      if (int e = entry_of_[slotOf(u.point, k, t)]; e >= 0) return e;
   return -1;
 }
 
@@ -94,32 +114,38 @@ void LightMapCache::require(const Mix& mix, double needed_u, double brightness) 
 }
 
 Status LightMapCache::build(StateCache& cache) {
-  // Fewest maps for the uses: per lattice point, uses by their largest
-  // class; each one that no chosen class serves yet chooses its largest
-  // (interval stabbing, which is optimal), so one map serves every use
-  // whose range holds it.
+  // Few maps, small ones first: per lattice point, uses by their largest
+  // class; each one that no chosen map serves yet chooses the smallest
+  // size tier that can, at that tier's largest class (interval stabbing,
+  // optimal per tier), so one map serves every use whose range holds it.
   std::sort(pending_.begin(), pending_.end(),
-            [](const Use& x, const Use& y) { return x.point != y.point ? x.point < y.point : x.hi < y.hi; });
+            [](const Use& x, const Use& y) { return x.point != y.point ? x.point < y.point : x.hi[0] < y.hi[0]; });
   for (const Use& u : pending_) {
     bool served = false;
-    for (int k = u.lo; k <= u.hi && !served; ++k) {
-      const std::size_t slot = std::size_t(u.point) * classes_ + k;
-      served = needed_[slot] || entry_of_[slot] >= 0;
-    }
-    if (!served) needed_[std::size_t(u.point) * classes_ + u.hi] = 1;
+    for (int t = 0; t < kTiers && !served; ++t)
+      for (int k = u.lo; k <= u.hi[t] && !served; ++k) {
+        const std::size_t slot = slotOf(u.point, k, t);
+        served = needed_[slot] || entry_of_[slot] >= 0;
+      }
+    if (served) continue;
+    int t = kTiers - 1;
+    while (t > 0 && u.hi[t] < u.lo) --t;
+    needed_[slotOf(u.point, u.hi[t], t)] = 1;
   }
   pending_.clear();
   const int steps = desc_.lattice_steps;
-  const int n = desc_.size;
   for (int i = 0; i <= steps; ++i)
     for (int j = 0; i + j <= steps; ++j)
-      for (int k = 0; k < classes_; ++k) {
+      for (int k = 0; k < classes_; ++k)
+        for (int t = 0; t < kTiers; ++t) {
       const LatticePoint p{i, j};
-      const int index = latticeIndex(p, steps) * classes_ + k;
+      const std::size_t index = slotOf(latticeIndex(p, steps), k, t);
       if (!needed_[index] || entry_of_[index] >= 0) continue;
+      const int n = desc_.size >> t;
       Entry e;
       e.point = p;
       e.extent_class = k;
+      e.size = n;
       e.mix = latticeMix(p, steps);
       // The disc of radius U ends two texels inside the map's edge; widen U
       // so the extent its users need is still covered.
@@ -153,9 +179,10 @@ Status LightMapCache::build(StateCache& cache) {
         if (err != GL_OUT_OF_MEMORY || desc_.size <= kMinSize)
           return platformError(glErrorString(err) + " creating a " + std::to_string(n) + "x" +
                                std::to_string(n) + " light map");
-        notes_.push_back("light maps: GL_OUT_OF_MEMORY at " + std::to_string(n) + "x" + std::to_string(n) +
-                         "; made at " + std::to_string(n / 2) + "x" + std::to_string(n / 2) + " instead");
-        desc_.size = n / 2;
+        const int full = desc_.size;
+        notes_.push_back("light maps: GL_OUT_OF_MEMORY at " + std::to_string(full) + "x" + std::to_string(full) +
+                         "; made at " + std::to_string(full / 2) + "x" + std::to_string(full / 2) + " instead");
+        desc_.size = full / 2;
         uses_.clear();  // their class ranges follow the size
         return build(cache);
       }

@@ -34,6 +34,8 @@ struct LightMapDesc {
   int lattice_steps = 0;    // simplex lattice resolution; 0: kDefaultSteps
   double max_u = 0;         // largest extent in u; 0: kDefaultMaxU
   // Measured to meet the accuracy goals: f16 at 128 matches l8 at 256.
+  // (Over the corpus, 64 f16 is as accurate at a quarter of the memory, but
+  // it sends tuned scenes' lights per pixel: docs/accuracy.md, "Map sizes".)
   static constexpr int kDefaultSizeF16 = 128;
   static constexpr int kDefaultSizeL8 = 256;
   static constexpr int kDefaultSteps = 16;
@@ -48,6 +50,7 @@ class LightMapCache {
   struct Entry {
     LatticePoint point;
     int extent_class = 0;
+    int size = 0;  // texels a side: the cache's size, or a half or a quarter of it
     Mix mix;
     double u = 0;       // the map covers u in [-U, U]
     MapFormat format = MapFormat::l8;  // l8 or f16
@@ -71,14 +74,22 @@ class LightMapCache {
   // The extent classes a use may read: from the smallest that holds its
   // needed u to the largest whose texel spacing keeps the map's filtering
   // error within kFilterLevels (where the light is not saturated).
+  // Maps come in size tiers: the cache's size n, n/2 and n/4 (at least
+  // kMinSize); a smaller one serves the uses whose lights its texels
+  // still filter within kFilterLevels.
+  static constexpr int kTiers = 3;
   struct Use {
     int point = 0;  // dense lattice index
-    int lo = 0, hi = 0;
+    int lo = 0;
+    int hi[kTiers] = {0, -1, -1};  // per tier; below lo: that tier cannot serve it
   };
   Use useOf(const Mix& mix, double needed_u, double brightness) const;
   // A larger class than needed must keep its filtering error (see
   // mapFilterLevels) within this.
   static constexpr double kFilterLevels = 0.5;
+  // A use may read a coarser lattice point's map where that map's shape
+  // misses its light by at most this (levels at its peak brightness).
+  static constexpr double kShareLevels = 0.5;
 
   const std::vector<Entry>& entries() const { return entries_; }
   std::size_t bytes() const { return bytes_; }
@@ -95,11 +106,14 @@ class LightMapCache {
   LightMapDesc desc_;
   bool f16_available_ = false;
   double extentOf(int k) const;
+  std::size_t slotOf(int point, int k, int tier) const {
+    return (std::size_t(point) * classes_ + k) * kTiers + tier;
+  }
   // The entry a use reads: the smallest made class in [lo, hi], or -1.
   int entryFor(const Use& u) const;
   int classes_ = 0;                  // extent classes up to max_u
   std::vector<Use> pending_;         // required, not yet given a class
-  std::vector<std::uint8_t> needed_;  // per slot (lattice index * classes + class): to be made
+  std::vector<std::uint8_t> needed_;  // per slot (lattice point, class, tier): to be made
   std::vector<int> entry_of_;        // slot -> entries_ or -1
   // Uses already resolved, by their exact inputs: the renderer looks its
   // maps up per (surface, light) every frame.

@@ -145,12 +145,15 @@ TEST(CliRender, LightMapMethodsReportMapsAndPasses) {
     if (std::string(m) == "vertex") {
       EXPECT_EQ(j["light_map_bytes"], 0);
     } else {
-      // One mix (inverse-square), a map of the default size (128^2 f16 or
-      // 256^2 l8) per extent class its uses need: the floor's and the walls'.
+      // One mix (inverse-square), a map per extent class its uses need (the
+      // floor's and the walls'), each of the default size (128^2 f16 or
+      // 256^2 l8) or a half or a quarter of it per side.
       const int maps = j["light_maps"];
+      const int full = f16 ? 128 * 128 * 2 : 256 * 256;
       EXPECT_GE(maps, 1) << m;
       EXPECT_LE(maps, 3) << m;
-      EXPECT_EQ(j["light_map_bytes"], maps * (f16 ? 128 * 128 * 2 : 256 * 256)) << m;
+      EXPECT_LE(j["light_map_bytes"].get<int>(), maps * full) << m;
+      EXPECT_GE(j["light_map_bytes"].get<int>(), maps * full / 16) << m;
       EXPECT_EQ(j["map_format"], f16 ? "f16" : "l8");
     }
   }
@@ -160,7 +163,8 @@ TEST(CliRender, LightMapMethodsReportMapsAndPasses) {
   const auto j = nlohmann::json::parse(lucent::test::readFile(dir + "/s.json"));
   EXPECT_EQ(j["map_size"], 256);  // the l8 default
   EXPECT_EQ(j["map_format"], "l8");
-  EXPECT_EQ(j["light_map_bytes"], j["light_maps"].get<int>() * 256 * 256);
+  EXPECT_LE(j["light_map_bytes"].get<int>(), j["light_maps"].get<int>() * 256 * 256);
+  EXPECT_GE(j["light_map_bytes"].get<int>(), j["light_maps"].get<int>() * 64 * 64);
   // Without half-float textures auto falls back to l8.
   auto fallback = lucent::test::runLucent(
       {"render", scene, "-o", dir + "/o.png", "--size", "64x48", "--method", "modulate", "--map-size", "64",
@@ -169,7 +173,8 @@ TEST(CliRender, LightMapMethodsReportMapsAndPasses) {
   ASSERT_EQ(fallback.exit_code, 0) << fallback.err;
   const auto k = nlohmann::json::parse(lucent::test::readFile(dir + "/s.json"));
   EXPECT_EQ(k["map_format"], "l8");
-  EXPECT_EQ(k["light_map_bytes"], k["light_maps"].get<int>() * 64 * 64);
+  EXPECT_LE(k["light_map_bytes"].get<int>(), k["light_maps"].get<int>() * 64 * 64);
+  EXPECT_GE(k["light_map_bytes"].get<int>(), k["light_maps"].get<int>() * 16 * 16);
   EXPECT_EQ(lucent::test::runLucent({"render", scene, "-o", dir + "/o.png", "--map-size", "48"}).exit_code, 2);
   EXPECT_EQ(lucent::test::runLucent({"render", scene, "-o", dir + "/o.png", "--map-format", "rgb"}).exit_code, 2);
 }

@@ -14,9 +14,12 @@ namespace lucent::corpus {
 using render::Method;
 
 const std::vector<Method>& scoredMethods() {
-  static const std::vector<Method> kMethods = {Method::reference_mediump, Method::vertex, Method::modulate,
-                                               Method::accumulate,        Method::multi,  Method::merged,
-                                               Method::radial,            Method::volume, Method::automatic};
+  // auto first after the two that make no maps: its light-map bytes are
+  // then its own (the renderer keeps every method's maps, so each later
+  // method's count includes those before it).
+  static const std::vector<Method> kMethods = {Method::reference_mediump, Method::vertex,  Method::automatic,
+                                               Method::modulate,          Method::accumulate, Method::multi,
+                                               Method::merged,            Method::radial,  Method::volume};
   return kMethods;
 }
 

@@ -18,6 +18,7 @@ struct CorpusOptions {
   std::string csv;     // optional: one row per device x scene x method
   std::string size = "320x192";
   std::string root = ".";  // where assets/ and ../shared/data are found
+  int map_size = 0;        // 0: the renderer's default (for the accuracy-for-memory table)
   bool many = false;       // the many-lights tier
   std::string scenes_dir;  // optional: each scene file written there
   std::string devices = "all";  // all, or one of driver, minimum, mali400
