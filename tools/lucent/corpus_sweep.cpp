@@ -210,7 +210,9 @@ int runCorpus(const CorpusOptions& opt) {
 
 What each method's documentation states, in 8-bit levels against `reference` on the same device
 (tools/corpus/bounds.hpp holds them; the differential test, tests/gl/corpus_test.cpp, and the
-"over bound" column above use them):
+"over bound" column above use them). The light-map column counts a renderer's resident 2D maps,
+cookies, radial tables and volumes after each method; the methods run in the table's order on one
+renderer, so `auto`'s figure is its own and each later one includes those before it:
 
 | method | p99.9 | max | held |
 |---|---|---|---|
@@ -235,7 +237,11 @@ whole footprint with a few texels (27% too dark at the peak, in blocky cells). N
 (mix, extent class), classes U_k = 0.25 sqrt(2)^k up to 256: a use reads the smallest class that holds
 its extent, or a larger one whose texel spacing d still filters its light within half a level
 (255 b |laplacian g| d^2 / 16, where b g < 1), and the classes are chosen per mix by interval stabbing,
-the fewest maps that serve every use.
+the fewest maps that serve every use. Each map is made at the map size N, or at N/2 or N/4 where every
+light it serves still filters within half a level at that size; and a dim light reads the map of the
+coarsest lattice (1, 2, 4 or 8 steps, whose points are points of the 16-step one) whose shape fits it
+within half a level, so dim lights share a few maps near the simplex' corners. docs/map_sizes.md
+holds the accuracy-for-memory trade of N.
 
 ## What the maps cannot draw
 
