@@ -63,6 +63,9 @@ double LightMapCache::extentOf(int k) const {
 LightMapCache::Use LightMapCache::useOf(const Mix& mix, double needed_u, double brightness) const {
   const Key key{mix.wc, mix.wl, needed_u, brightness};
   if (auto it = uses_.find(key); it != uses_.end()) return it->second;
+  // Orbiting lights bring new inputs every frame: the memo is bounded, so
+  // a kiosk running for days does not grow it.
+  if (uses_.size() >= kMaxRememberedUses) uses_.clear();
   // The coarsest lattice (1, 2, 4, ... steps, whose points are points of
   // the full one) whose nearest point's map still fits this light within
   // kShareLevels: dim lights share a few maps at the simplex' corners.

@@ -125,6 +125,7 @@ class LightMapCache {
     std::size_t operator()(const Key& k) const;
   };
   mutable std::unordered_map<Key, Use, KeyHash> uses_;
+  static constexpr std::size_t kMaxRememberedUses = 1 << 14;
   std::vector<Entry> entries_;
   std::size_t bytes_ = 0;
   std::vector<std::string> notes_;

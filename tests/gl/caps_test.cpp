@@ -102,6 +102,7 @@ TEST(Platform, PbufferContextWorks) {
   desc.height = 8;
   auto d = Display::create(desc);
   ASSERT_TRUE(d.ok()) << d.error().message;
+  test::pinLoadedLibraries();  // see driverHas in cli_render_test.cpp
   EXPECT_TRUE((*d)->hasPbuffer());
   glClearColor(1, 0, 0, 1);
   glClear(GL_COLOR_BUFFER_BIT);

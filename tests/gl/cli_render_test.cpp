@@ -7,6 +7,7 @@
 #include "assets/png.hpp"
 #include "assets/scene_file.hpp"
 #include "platform/display.hpp"
+#include "support/gl_fixture.hpp"
 #include "support/pixel_compare.hpp"
 #include "support/run_command.hpp"
 
@@ -20,6 +21,10 @@ const std::string kDemo = sourcePath("assets/scenes/demo.json");
 // Whether this run's driver (after LUCENT_DISABLE_EXTENSIONS) has `name`.
 bool driverHas(const char* name) {
   auto d = Display::create();
+  // The driver stays mapped past exit, so LeakSanitizer can match its
+  // suppressions (unpinned, libc 2.36-9+deb12u15 showed its frames as
+  // "<unknown module>").
+  lucent::test::pinLoadedLibraries();
   return d.ok() && (*d)->caps().hasExtension(name);
 }
 

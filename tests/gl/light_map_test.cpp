@@ -102,7 +102,9 @@ namespace {
 
 // The measurement behind the defaults: error against map size and format,
 // for one inverse-square light and one mixed light, accumulate with and
-// without 2x overbright. Larger maps must not be worse than the smallest.
+// without 2x overbright. Larger maps must not be worse than the smallest
+// that draws the light from a map (below that it is drawn per pixel: its
+// filtering passes what mapCanDraw allows).
 TEST_F(LightMaps, ErrorAgainstMapSizeAndFormat) {
   Scene base = load("tests/scenes/lm_floor.json");
   base.lights.resize(1);
@@ -129,9 +131,10 @@ TEST_F(LightMaps, ErrorAgainstMapSizeAndFormat) {
           std::snprintf(what, sizeof what, "%s %s map %s %d", name, how[buffer], mapFormatName(f), size);
           test::printRun(what, r);
           const bool def = f == MapFormat::l8 && buffer == 0;
-          if (def && size == 16) first = r.err.max;
+          if (def && first < 0 && r.fallback_passes == 0) first = r.err.max;
           if (def && size == 256) last = r.err.max;
         }
+    ASSERT_GE(first, 0) << name << ": no size drew from a map";
     EXPECT_LE(last, first) << name;
   }
 }
