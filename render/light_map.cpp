@@ -44,8 +44,7 @@ Result<LightMapCache> LightMapCache::create(const Caps& caps, const LightMapDesc
     return platformError("light map size " + std::to_string(d.size) + " exceeds GL_MAX_TEXTURE_SIZE " +
                          std::to_string(caps.limits.max_texture_size));
   const int points = (d.lattice_steps + 1) * (d.lattice_steps + 2) / 2;
-  c.classes_ = 1 + int(std::ceil(std::log(std::max(d.max_u, LightMapDesc::kMinExtent) / LightMapDesc::kMinExtent) /
-                                 std::log(LightMapDesc::kExtentRatio) - 1e-9));
+  c.classes_ = 1 + classOf(std::max(d.max_u, LightMapDesc::kMinExtent));
   c.needed_.assign(std::size_t(points) * c.classes_ * kTiers, 0);
   c.entry_of_.assign(std::size_t(points) * c.classes_ * kTiers, -1);
   return c;
@@ -54,6 +53,10 @@ Result<LightMapCache> LightMapCache::create(const Caps& caps, const LightMapDesc
 std::size_t LightMapCache::KeyHash::operator()(const Key& k) const {
   const std::hash<double> h;
   return h(k.wc) ^ (h(k.wl) * 31) ^ (h(k.u) * 1009) ^ (h(k.b) * 7919);
+}
+
+int LightMapCache::classOf(double u) {
+  return int(std::ceil(std::log(u / LightMapDesc::kMinExtent) / std::log(LightMapDesc::kExtentRatio) - 1e-9));
 }
 
 double LightMapCache::extentOf(int k) const {
@@ -87,8 +90,7 @@ LightMapCache::Use LightMapCache::useOf(const Mix& mix, double needed_u, double 
   use.point = latticeIndex(p, steps);
   // The map is read at a u (see latticeFit): its extent covers a needed_u.
   const double u = std::clamp(a * needed_u, LightMapDesc::kMinExtent, desc_.max_u);
-  use.lo = std::clamp(int(std::ceil(std::log(u / LightMapDesc::kMinExtent) / std::log(LightMapDesc::kExtentRatio) - 1e-9)),
-                      0, classes_ - 1);
+  use.lo = std::clamp(classOf(u), 0, classes_ - 1);
   // Per size tier (n, n/2, n/4): the largest class whose texels stay fine
   // enough for this light (the full size always takes the smallest class).
   for (int t = 0; t < kTiers; ++t) {
@@ -147,7 +149,6 @@ Status LightMapCache::build(StateCache& cache) {
       const int n = desc_.size >> t;
       Entry e;
       e.point = p;
-      e.extent_class = k;
       e.size = n;
       e.mix = latticeMix(p, steps);
       // The disc of radius U ends two texels inside the map's edge; widen U

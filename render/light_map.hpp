@@ -49,7 +49,6 @@ class LightMapCache {
  public:
   struct Entry {
     LatticePoint point;
-    int extent_class = 0;
     int size = 0;  // texels a side: the cache's size, or a half or a quarter of it
     Mix mix;
     double u = 0;       // the map covers u in [-U, U]
@@ -106,6 +105,7 @@ class LightMapCache {
   LightMapDesc desc_;
   bool f16_available_ = false;
   double extentOf(int k) const;
+  static int classOf(double u);  // the smallest class holding u >= kMinExtent
   std::size_t slotOf(int point, int k, int tier) const {
     return (std::size_t(point) * classes_ + k) * kTiers + tier;
   }

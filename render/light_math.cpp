@@ -63,8 +63,7 @@ double mapFilterLevels(const Mix& mix, double U, int size, double needed_u, doub
 }
 
 bool mapCanDraw(const Mix& mix, double needed_u, double b, int size, double max_u, double levels,
-                int lattice_steps, double* error) {
-  if (error) *error = 0;
+                int lattice_steps) {
   if (!(needed_u <= max_u)) return false;
   const Mix lattice = latticeMix(nearestLatticePoint(mix, lattice_steps), lattice_steps);
   const LatticeFit fit = fitLattice(mix, lattice, needed_u);
@@ -74,9 +73,8 @@ bool mapCanDraw(const Mix& mix, double needed_u, double b, int size, double max_
   // The filtering model bounds the peak's worst texel cell, a few pixels
   // that a 99.9th percentile rarely sees (the demo's orbiting light measures
   // p99.9 2 where it says 11): it refuses only past kMapFilterPixelLevels.
-  const double filtering = mapFilterLevels(lattice, U, size, fit.a * needed_u, b);
-  if (error) *error = filtering;
-  return 255.0 * b * fit.error <= levels && filtering <= kMapFilterPixelLevels;
+  return 255.0 * b * fit.error <= levels &&
+         mapFilterLevels(lattice, U, size, fit.a * needed_u, b) <= kMapFilterPixelLevels;
 }
 
 LatticeFit fitLattice(const Mix& mix, const Mix& lattice, double u_max) {

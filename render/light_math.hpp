@@ -59,8 +59,9 @@ double mapFilterLevels(const Mix& mix, double U, int size, double needed_u, doub
 // light's own falloff within `levels`. Near a corner of the simplex a small
 // weight decides the tail: a light 0.13 above a wall with kc = 0.12,
 // kq = 0.15 is 97% constant at its foot yet quadratic 3 m away, where the
-// nearest lattice point (pure constant) is 12 times too bright. `error` gets
-// the map's filtering error at the tightest extent class (mapFilterLevels).
+// nearest lattice point (pure constant) is 12 times too bright; and the
+// map's filtering model (mapFilterLevels) at the tightest extent class is
+// within kMapFilterPixelLevels.
 inline constexpr double kMapExtentRatio = 1.4142135623730951;
 // A light whose lattice map misses its falloff by more than this (levels,
 // at its surface's albedo) is drawn per pixel instead, by every light-map
@@ -69,7 +70,7 @@ inline constexpr double kMapPixelLevels = 6.0;
 // And one whose map's filtering model (mapFilterLevels) says more than this.
 inline constexpr double kMapFilterPixelLevels = 16.0;
 bool mapCanDraw(const Mix& mix, double needed_u, double brightness, int size, double max_u, double levels,
-                int lattice_steps, double* error = nullptr);
+                int lattice_steps);
 
 // Canonical mixes: the lattice (i, j, steps-i-j)/steps on the simplex.
 struct LatticePoint {

@@ -46,6 +46,7 @@ Status RendererCore::initLightMethods(const RendererDesc& desc) {
     bounds_.push_back(boundingSphere(s));  // a curved piece's visits every vertex: once
   }
   placed_.assign(nS * nL, {});
+  can_draw_.clear();  // its answers follow the maps' size, which a rebuild may change
   // Lights are cut where they fall below eps_, so that all of them together
   // leave out less than half a level.
   eps_ = negligibleFor(nL);
@@ -71,8 +72,7 @@ Status RendererCore::initLightMethods(const RendererDesc& desc) {
         // Not for a light the maps cannot draw there: it is lit per pixel.
         const Material& m = scene_.materials[scene_.surfaces[s].material];
         if (p.lit && distanceToQuad(scene_.surfaces[s].quad, pos) <= reach &&
-            mapCanDraw(p.mix, p.needed_u, maxChannel(p.brightness) * maxChannel(m.base_color), maps_->size(),
-                       maps_->desc().max_u, kMapPixelLevels, maps_->desc().lattice_steps))
+            mapCanDrawPair(s, std::size_t(l), p, maxChannel(m.base_color)))
           maps_->require(p.mix, p.needed_u, maxChannel(p.brightness));
       }
     }

@@ -1,8 +1,6 @@
 #include "render/planner.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 
@@ -386,23 +384,20 @@ Method Planner::curvedMethod(int l, double d_lo, double d_hi, double albedo, dou
   return Method::radial;
 }
 
-const Planner::MapCheck& Planner::mapCheck(int s, int l, double h, double c, const glm::dvec3& k, double albedo) {
+bool Planner::mapCanDrawPair(int s, int l, double albedo) {
   MapCheck& m = map_checks_[std::uint64_t(s) * scene_.lights.size() + std::uint64_t(l)];
-  if (m.h == h && m.c == c && m.k == k) return m;
-  m.h = h, m.c = c, m.k = k;
-  const Quad& q = scene_.surfaces[s].quad;
-  const glm::dvec3 foot = position_[l] - h * frames_[s].n;
-  double farthest = 0;
-  for (const glm::dvec3& corner : {q.origin, q.origin + q.u, q.origin + q.v, q.origin + q.u + q.v})
-    farthest = std::max(farthest, glm::length(corner - foot));
-  const Mix mix = mixFor(k, h);
-  const double b = c / d0For(k, h);
-  const double needed = std::min(cutoffU(mix, b, eps_), farthest / h);
+  const Light& light = scene_.lights[l];
+  // Its extent depends on where the light stands over the plane, not only
+  // its height: keyed by the position.
+  if (m.position == position_[l] && m.color == light.color && m.k == light.attenuation) return m.ok;
+  m.position = position_[l], m.color = light.color, m.k = light.attenuation;
+  // The renderer's own placement, so both decide on the same extent.
+  const LightOnSurface p = placeLight(scene_.surfaces[s], frames_[s], light, position_[l], eps_);
   const int size = desc_.map_size > 0 ? desc_.map_size : 128;
   const double max_u = desc_.map_max_u > 0 ? desc_.map_max_u : 256;
-  m.pixel = !mapCanDraw(mix, needed, b * albedo, size, max_u, kMapPixelLevels,
-                       desc_.lattice_steps > 0 ? desc_.lattice_steps : 16);
-  return m;
+  m.ok = mapCanDraw(p.mix, p.needed_u, maxChannel(p.brightness) * albedo, size, max_u, kMapPixelLevels,
+                    desc_.lattice_steps > 0 ? desc_.lattice_steps : 16);
+  return m.ok;
 }
 
 void Planner::planSurface(int s) {
@@ -496,8 +491,7 @@ void Planner::planSurface(int s) {
     if (!pixel && !curved && desc_.maps) {
       // A light its maps cannot draw (its tail past the largest extent, or
       // too fine a peak for the map's texels) is lit per pixel.
-      const MapCheck& mc = mapCheck(s, int(l), h, c, k, surface_albedo);
-      pixel = mc.pixel;
+      pixel = !mapCanDrawPair(s, int(l), surface_albedo);
     }
     cand.pass = pixel ? Method::reference : Method::multi;
     cand.spot = is_spot_[l] && !pixel;

@@ -7,6 +7,7 @@
 // surface's error bound.
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -206,15 +207,14 @@ class Planner {
   // computed once, on first use (fit_error_ holds -1 until then).
   double computeFitError(int i, int j);
   std::vector<float> fit_error_;
-  // mapCanDraw per (surface, light), kept while the light's height,
-  // attenuation and colour stay (static lights: computed once).
+  // mapCanDraw per (surface, light), kept while the light's position,
+  // colour and attenuation stay (static lights: computed once).
   struct MapCheck {
-    double h = -1, c = 0;
-    glm::dvec3 k{0};
-    bool pixel = false;
+    glm::dvec3 position{std::numeric_limits<double>::quiet_NaN()}, color{0}, k{0};
+    bool ok = true;
   };
   std::unordered_map<std::uint64_t, MapCheck> map_checks_;
-  const MapCheck& mapCheck(int s, int l, double h, double c, const glm::dvec3& k, double albedo);
+  bool mapCanDrawPair(int s, int l, double albedo);
   void mergedSizes();
   double minMergedHeight(int surface) const;
   glm::dvec3 centreOf(int surface) const { return bounds_[surface].first; }
