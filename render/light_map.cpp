@@ -33,6 +33,7 @@ Result<LightMapCache> LightMapCache::create(const Caps& caps, const LightMapDesc
   LightMapDesc& d = c.desc_;
   if (d.lattice_steps == 0) d.lattice_steps = LightMapDesc::kDefaultSteps;
   if (d.max_u == 0) d.max_u = LightMapDesc::kDefaultMaxU;
+  if (d.budget == 0) d.budget = LightMapDesc::kDefaultBudget;
   c.f16_available_ = caps.hasExtension("GL_OES_texture_half_float") &&
                      caps.hasExtension("GL_OES_texture_half_float_linear");
   if (d.format != MapFormat::l8) d.format = c.f16_available_ ? MapFormat::f16 : MapFormat::l8;
@@ -118,26 +119,78 @@ void LightMapCache::require(const Mix& mix, double needed_u, double brightness) 
   pending_.push_back(useOf(mix, needed_u, brightness));
 }
 
-Status LightMapCache::build(StateCache& cache) {
+bool LightMapCache::served(const Use& u) const {
+  for (int t = 0; t < kTiers; ++t)
+    for (int k = u.lo; k <= u.hi[t]; ++k) {
+      const std::size_t slot = slotOf(u.point, k, t);
+      if (needed_[slot] || entry_of_[slot] >= 0) return true;
+    }
+  return false;
+}
+
+std::size_t LightMapCache::slotFor(const Use& u) const {
+  int t = kTiers - 1;
+  while (t > 0 && u.hi[t] < u.lo) --t;
+  return slotOf(u.point, u.hi[t], t);
+}
+
+std::size_t LightMapCache::slotBytes(std::size_t slot) const {
+  const std::size_t n = std::size_t(desc_.size >> (slot % kTiers));
+  return n * n * (desc_.format == MapFormat::f16 ? 2 : 1);
+}
+
+void LightMapCache::choose() {
+  if (pending_.empty()) return;
   // Few maps, small ones first: per lattice point, uses by their largest
   // class; each one that no chosen map serves yet chooses the smallest
   // size tier that can, at that tier's largest class (interval stabbing,
   // optimal per tier), so one map serves every use whose range holds it.
   std::sort(pending_.begin(), pending_.end(),
             [](const Use& x, const Use& y) { return x.point != y.point ? x.point < y.point : x.hi[0] < y.hi[0]; });
+  std::vector<std::size_t> fresh;  // slots chosen now
   for (const Use& u : pending_) {
-    bool served = false;
-    for (int t = 0; t < kTiers && !served; ++t)
-      for (int k = u.lo; k <= u.hi[t] && !served; ++k) {
-        const std::size_t slot = slotOf(u.point, k, t);
-        served = needed_[slot] || entry_of_[slot] >= 0;
-      }
-    if (served) continue;
-    int t = kTiers - 1;
-    while (t > 0 && u.hi[t] < u.lo) --t;
-    needed_[slotOf(u.point, u.hi[t], t)] = 1;
+    if (served(u)) continue;
+    const std::size_t slot = slotFor(u);
+    needed_[slot] = 1;
+    chosen_bytes_ += slotBytes(slot);
+    fresh.push_back(slot);
+  }
+  // Over the budget: drop the fresh maps that serve fewest uses per byte.
+  if (chosen_bytes_ > desc_.budget) {
+    std::unordered_map<std::size_t, int> users;
+    for (const Use& u : pending_)
+      for (int t = 0; t < kTiers; ++t)
+        for (int k = u.lo; k <= u.hi[t]; ++k)
+          if (const std::size_t slot = slotOf(u.point, k, t); needed_[slot] && entry_of_[slot] < 0) ++users[slot];
+    std::sort(fresh.begin(), fresh.end(), [&](std::size_t a, std::size_t b) {
+      const double ra = double(users[a]) / double(slotBytes(a)), rb = double(users[b]) / double(slotBytes(b));
+      return ra != rb ? ra < rb : a < b;
+    });
+    for (std::size_t i = 0; i < fresh.size() && chosen_bytes_ > desc_.budget; ++i) {
+      needed_[fresh[i]] = 0;
+      chosen_bytes_ -= slotBytes(fresh[i]);
+    }
+    for (const Use& u : pending_) refused_ += !served(u);
   }
   pending_.clear();
+}
+
+bool LightMapCache::admit(const Mix& mix, double needed_u, double brightness) {
+  choose();
+  const Use u = useOf(mix, needed_u, brightness);
+  if (served(u)) return true;
+  const std::size_t slot = slotFor(u);
+  if (chosen_bytes_ + slotBytes(slot) > desc_.budget) {
+    ++refused_;
+    return false;
+  }
+  needed_[slot] = 1;
+  chosen_bytes_ += slotBytes(slot);
+  return true;
+}
+
+Status LightMapCache::build(StateCache& cache) {
+  choose();
   const int steps = desc_.lattice_steps;
   for (int i = 0; i <= steps; ++i)
     for (int j = 0; i + j <= steps; ++j)
@@ -180,6 +233,7 @@ Status LightMapCache::build(StateCache& cache) {
         entries_.clear();
         std::fill(entry_of_.begin(), entry_of_.end(), -1);
         bytes_ = 0;
+        chosen_bytes_ /= 4;  // the same slots at half the size
         if (err != GL_OUT_OF_MEMORY || desc_.size <= kMinSize)
           return platformError(glErrorString(err) + " creating a " + std::to_string(n) + "x" +
                                std::to_string(n) + " light map");

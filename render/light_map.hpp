@@ -33,6 +33,11 @@ struct LightMapDesc {
   MapFormat format = MapFormat::automatic;
   int lattice_steps = 0;    // simplex lattice resolution; 0: kDefaultSteps
   double max_u = 0;         // largest extent in u; 0: kDefaultMaxU
+  // Resident bytes of 2D maps at most; 0: kDefaultBudget. A use that no map
+  // within the budget serves is lit per pixel (docs/accuracy.md, "Map
+  // memory"): a scene of many distinct falloffs costs time, not memory.
+  std::size_t budget = 0;
+  static constexpr std::size_t kDefaultBudget = 256 * 1024;
   // Measured to meet the accuracy goals: f16 at 128 matches l8 at 256.
   // (Over the corpus, 64 f16 is as accurate at a quarter of the memory, but
   // it sends tuned scenes' lights per pixel: docs/accuracy.md, "Map sizes".)
@@ -60,10 +65,19 @@ class LightMapCache {
   // map is l8 (format() says what is in use: l8, f16 or automatic = mixed).
   static Result<LightMapCache> create(const Caps& caps, const LightMapDesc& desc);
 
-  // Before build(): records that a light with this mix and brightness
-  // (b = c / D0, its brightest channel) needs extent u on a surface.
+  // Before choose(): records that a light with this mix and brightness
+  // (b = c / D0 times the surface's albedo, brightest channels: what its
+  // filtering error and saturation are measured in) needs extent u on a
+  // surface.
   void require(const Mix& mix, double needed_u, double brightness);
-  // Creates the textures for every required lattice point (binds go
+  // Chooses the maps the required uses read, as few and small as serve
+  // them all, then drops those that serve fewest uses per byte until the
+  // chosen ones fit the budget. No GL: what serves() answers from now on.
+  void choose();
+  // Whether a map is (or will be) made for this use; a new use takes a map
+  // of its own if it still fits the budget.
+  bool admit(const Mix& mix, double needed_u, double brightness);
+  // choose(), then creates the textures of the chosen maps (binds go
   // through the state cache, so its view of unit 0 stays true).
   Status build(StateCache& cache);
 
@@ -92,6 +106,9 @@ class LightMapCache {
 
   const std::vector<Entry>& entries() const { return entries_; }
   std::size_t bytes() const { return bytes_; }
+  std::size_t budget() const { return desc_.budget; }
+  // Uses choose() or admit() refused for the budget (each time asked).
+  std::uint64_t refused() const { return refused_; }
   int count() const { return static_cast<int>(entries_.size()); }
   int size() const { return desc_.size; }
   MapFormat format() const { return desc_.format; }  // l8 or f16 once created
@@ -126,8 +143,15 @@ class LightMapCache {
   };
   mutable std::unordered_map<Key, Use, KeyHash> uses_;
   static constexpr std::size_t kMaxRememberedUses = 1 << 14;
+  // The slot choose() or admit() would make a use: the smallest tier that
+  // serves it, at that tier's largest class; and whether one already does.
+  std::size_t slotFor(const Use& u) const;
+  bool served(const Use& u) const;
+  std::size_t slotBytes(std::size_t slot) const;
   std::vector<Entry> entries_;
   std::size_t bytes_ = 0;
+  std::size_t chosen_bytes_ = 0;  // of the slots needed or made
+  std::uint64_t refused_ = 0;
   std::vector<std::string> notes_;
 };
 

@@ -69,6 +69,13 @@ inline constexpr double kMapExtentRatio = 1.4142135623730951;
 inline constexpr double kMapPixelLevels = 6.0;
 // And one whose map's filtering model (mapFilterLevels) says more than this.
 inline constexpr double kMapFilterPixelLevels = 16.0;
+// And one whose colour (c / D0, its brightest channel) passes this: the
+// light-map shaders take it as a mediump uniform, whose range GLES2
+// guarantees only to 2^14. Past 65504 a driver that computes mediump in
+// half floats makes it infinite, and infinity times a spot's zero outside
+// its cone is NaN: black (the corpus' seed 103, a spot of c / D0 = 4e5:
+// max 255 under multi).
+inline constexpr double kMaxMapColor = 16384.0;
 bool mapCanDraw(const Mix& mix, double needed_u, double brightness, int size, double max_u, double levels,
                 int lattice_steps);
 

@@ -72,11 +72,13 @@ Status RendererCore::initLightMethods(const RendererDesc& desc) {
         // Not for a light the maps cannot draw there: it is lit per pixel.
         const Material& m = scene_.materials[scene_.surfaces[s].material];
         if (p.lit && distanceToQuad(scene_.surfaces[s].quad, pos) <= reach &&
-            mapCanDrawPair(s, std::size_t(l), p, maxChannel(m.base_color)))
-          maps_->require(p.mix, p.needed_u, maxChannel(p.brightness));
+            mapFits(p, maxChannel(m.base_color)))
+          maps_->require(p.mix, p.needed_u, maxChannel(p.brightness) * maxChannel(m.base_color));
       }
     }
   }
+  // Which of them the memory budget holds, before anything is planned.
+  maps_->choose();
   // The textures themselves are made on the first light-map frame, so
   // reference, unlit and vertex renders do not pay for them.
 
@@ -153,7 +155,7 @@ void RendererCore::placeLights(int frame) {
     for (size_t s = 0; s < scene_.surfaces.size() && !maps_failed_; ++s)
       if (scene_.surfaces[s].planar)
         for (int l : map_lights_)
-          if (placed_[s * nL + l].lit) (void)mapFor(placed_[s * nL + l]);
+          if (placed_[s * nL + l].lit) (void)mapFor(s, placed_[s * nL + l]);
   for (size_t s = 0; s < scene_.surfaces.size(); ++s) {
     std::vector<int>& out = pixel_lights_[s];
     if (!scene_.surfaces[s].planar) {
@@ -164,7 +166,7 @@ void RendererCore::placeLights(int frame) {
     // No map for a light (the maps ran out of GPU memory): per pixel.
     for (int l : map_lights_) {
       LightOnSurface& p = placed_[s * nL + l];
-      if (p.lit && maps_built_ && !mapFor(p)) {
+      if (p.lit && maps_built_ && !mapFor(s, p)) {
         out.push_back(l);
         p.per_pixel = true;
       }
@@ -466,7 +468,7 @@ void RendererCore::drawMapLights(int s, glm::vec3 scale, bool clip) {
   for (int l : map_lights_) {
     const LightOnSurface& p = placed_[s * nL + l];
     if (!p.lit || p.per_pixel) continue;
-    const LightMapCache::Entry* map = mapFor(p);
+    const LightMapCache::Entry* map = mapFor(s, p);
     if (!map) continue;  // the GL could not make its map: this light is skipped
     const TexgenMatrix tg = lightTexgen(frames_[s], p, fittedExtent(int(s), int(l), p, *map));
     cache_.useProgram(lightmap_.program.id());
@@ -527,22 +529,28 @@ double RendererCore::fittedExtent(int s, int l, const LightOnSurface& p, const L
 bool RendererCore::mapCanDrawPair(std::size_t s, std::size_t l, const LightOnSurface& p, double albedo) {
   CanDrawMemo& m = can_draw_[std::uint64_t(s) * scene_.lights.size() + l];
   const double b = maxChannel(p.brightness) * albedo;
-  if (m.wc != p.mix.wc || m.wl != p.mix.wl || m.u != p.needed_u || m.b != b) {
+  if (m.wc != p.mix.wc || m.wl != p.mix.wl || m.u != p.needed_u || m.b != b)
     m = {p.mix.wc, p.mix.wl, p.needed_u, b,
-         mapCanDraw(p.mix, p.needed_u, b, maps_->size(), maps_->desc().max_u, kMapPixelLevels,
-                    maps_->desc().lattice_steps)};
-  }
+         mapFits(p, albedo) && maps_->admit(p.mix, p.needed_u, b)};
   return m.ok;
 }
 
-const LightMapCache::Entry* RendererCore::mapFor(const LightOnSurface& p) {
+bool RendererCore::mapFits(const LightOnSurface& p, double albedo) const {
+  return maxChannel(p.brightness) <= kMaxMapColor &&
+         mapCanDraw(p.mix, p.needed_u, maxChannel(p.brightness) * albedo, maps_->size(), maps_->desc().max_u,
+                    kMapPixelLevels, maps_->desc().lattice_steps);
+}
+
+const LightMapCache::Entry* RendererCore::mapFor(std::size_t s, const LightOnSurface& p) {
   if (maps_failed_) return nullptr;
-  const LightMapCache::Entry* map = maps_->lookup(p.mix, p.needed_u, maxChannel(p.brightness));
+  // Uses are keyed by what the surface shows: c / D0 times its albedo.
+  const double b = maxChannel(p.brightness) * maxChannel(scene_.materials[scene_.surfaces[s].material].base_color);
+  const LightMapCache::Entry* map = maps_->lookup(p.mix, p.needed_u, b);
   if (map) return map;
-  // A mix the orbit samples missed: make its map now (once).
-  maps_->require(p.mix, p.needed_u, maxChannel(p.brightness));
-  if (!buildLightMaps()) return nullptr;
-  return maps_->lookup(p.mix, p.needed_u, maxChannel(p.brightness));
+  // A mix the orbit samples missed: make its map now (once), if it fits
+  // the budget.
+  if (!maps_->admit(p.mix, p.needed_u, b) || !buildLightMaps()) return nullptr;
+  return maps_->lookup(p.mix, p.needed_u, b);
 }
 
 Status RendererCore::renderVertex(int frame) {

@@ -283,7 +283,7 @@ Status RendererCore::setupMultiPass(int s, const Plan& plan, const PlannedPass& 
   for (int k = 0; k < pass.count; ++k) {
     const PlannedLight& pl = plan.lights[pass.first + k];
     const LightOnSurface& placed = planned_placed_[pass.first + k];  // placed by renderPlanned
-    const LightMapCache::Entry* map = placed.lit ? mapFor(placed) : nullptr;
+    const LightMapCache::Entry* map = placed.lit ? mapFor(std::size_t(s), placed) : nullptr;
     const glm::vec3 color = map ? glm::vec3(placed.brightness * double(pl.weight)) : glm::vec3(0);
     const TexgenMatrix tg = map ? lightTexgen(frames_[s], placed, fittedExtent(s, pl.light, placed, *map)) : TexgenMatrix{};
     std::memcpy(&multi_texgen_[8 * k], glm::value_ptr(glm::vec4(tg.row_s)), 4 * sizeof(float));
@@ -330,10 +330,12 @@ Status RendererCore::renderPlanned(Method method, int frame) {
     d.l8_maps = maps_->format() == MapFormat::l8;
     d.map_size = maps_->size();
     d.map_max_u = maps_->desc().max_u;
+    d.map_admits = [this](const Mix& mix, double u, double b) { return maps_->admit(mix, u, b); };
     d.maps = !maps_failed_;
     d.shapes = !shapes_failed_;
     d.volumes = shapes_->volumesAvailable() && (desc_.volumes || method == Method::volume);
     d.table_size = shapes_->desc().table_size;
+    d.cookie_size = shapes_->desc().cookie_size;
     d.volume_size = shapes_->desc().volume_size;
     planner.emplace(scene_, d);
     for (size_t s = 0; s < merge_forbidden_.size(); ++s)
@@ -357,7 +359,7 @@ Status RendererCore::renderPlanned(Method method, int frame) {
           const Light& light = scene_.lights[plan.lights[k].light];
           LightOnSurface& placed = planned_placed_[k];
           placed = placeLight(scene_.surfaces[s], frames_[s], light, lightPositionAt(light, frame), eps_);
-          if (placed.lit) (void)mapFor(placed);
+          if (placed.lit) (void)mapFor(s, placed);
         }
       }
     }

@@ -11,6 +11,14 @@ namespace lucent::render {
 
 namespace {
 
+// Images are compared in whole levels: two values that differ by any
+// delta > 0 may round floor(delta) + 1 levels apart (a difference of 0.1
+// flips a level on one pixel in ten). Most of the corpus' estimates under
+// the measured p99.9 were 0.5 against 1. Even a surface no light reaches
+// is drawn by another program than the reference's and measured a level
+// off on 24 of 1471 corpus surfaces: so never less than 1.
+double wholeLevels(double delta) { return std::floor(std::max(delta, 0.0)) + 1; }
+
 // A merge evaluates every merged light per texel once; past this many a
 // surface's lights are ranked with its moving ones instead.
 constexpr int kMaxMergedLights = 256;
@@ -39,6 +47,28 @@ constexpr double kCostReferencePass = 2.2, kCostReferenceLight = 0.6;
 // surface, is at most this many levels: bilinear filtering of the merge
 // spreads the step over a texel, so a pixel there may be off by it.
 constexpr double kMergedSpotEdgeLevels = 3;
+// A light merges only where its merge's texels miss it by at most this
+// (levels at its peak, the worst cell: gltf_room_spots' wall spot, 3.9 by
+// this model, measures max 3 merged).
+constexpr double kMergedTexelLevels = 4;
+// Past this many lights cut inside a quad, their tails count eps each
+// instead of being summed over samples of it.
+constexpr int kMaxTailLights = 256;
+
+// What bilinear filtering of a merge with texels `texel` apart misses of a
+// light at height h: E is point-sampled at texel centres, so a cell's
+// centre misses laplacian(E) texel^2 / 8, and at the peak E = b g(u) with
+// g ~ 1 - kappa u^2 (kappa = (1 + w_l) / 2 + w_q for the light's mix), so
+// laplacian(E) = 4 kappa b / h^2. Capped at the peak itself. A texel of
+// one screen pixel over a 50 m floor is 75 heights of a light 0.005 above
+// it: the corpus' seed 1000287 measured p99.9 12, max 183 under auto.
+// A spot's lobe cos^n adds n / 2 to kappa (as if it pointed at its foot).
+double mergedTexelLevels(double peak_levels, const glm::dvec3& k, double h, double texel, double lobe) {
+  const double d0 = k.x + (k.y + k.z * h) * h;
+  const double kappa = (d0 > 0 ? 0.5 + (0.5 * k.y * h + k.z * h * h) / d0 : 1.5) + lobe;
+  const double du = texel / h;
+  return peak_levels * std::min(1.0, kappa * du * du / 2);
+}
 // auto's default target: the 99.9th percentile, in levels.
 constexpr double kDefaultErrorTarget = 3;
 // Light-map fit left-overs are looked up on a grid of mixes this fine.
@@ -162,7 +192,8 @@ void Planner::refreshLights() {
       std::equal(lights.begin(), lights.end(), lights_seen_.begin(), sameLight))
     return;
   const bool first = lights_seen_.empty() && reach_.empty();
-  reach_.clear(), color_max_.clear(), atten_.clear(), is_spot_.clear(), is_still_.clear(), spot_edge_.clear();
+  reach_.clear(), color_max_.clear(), atten_.clear(), is_spot_.clear(), is_still_.clear(), spot_edge_.clear(),
+      cookie_error_.clear();
   for (const Light& l : lights) {
     reach_.push_back(influenceRadius(l, eps_));
     color_max_.push_back(std::max({l.color.r, l.color.g, l.color.b}));
@@ -171,6 +202,21 @@ void Planner::refreshLights() {
     is_spot_.push_back(spot);
     is_still_.push_back(l.is_static && !l.orbit.enabled);
     spot_edge_.push_back(spot ? std::pow(std::max(std::cos(glm::radians(l.cutoff_deg)), 0.0), l.exponent) : 0.0);
+    // What a cookie's texels miss of its lobe, relative to its peak: it is
+    // point-sampled at texel centres d apart (in tan units), and near the
+    // axis cos^n ~ 1 - n r^2 / 2 has a laplacian of 2n, so a cell's centre
+    // misses n d^2 / 4. An exponent of 128 in a 64-degree cookie of 64
+    // texels measured p99.9 16, max 32 (the corpus' seed 63). (The step at
+    // its edge, spread over a texel, is a curve of a few pixels that a
+    // 99.9th percentile rarely sees: the demo's spot, a step of 30% of its
+    // peak, measures p99.9 2.)
+    double cookie = 0;
+    if (spot && projectable(l)) {
+      const int n = desc_.cookie_size > 0 ? desc_.cookie_size : ShapeDesc::kDefaultCookie;
+      const double d = std::tan(glm::radians(l.cutoff_deg)) / (cookieEdge(n) * n);
+      cookie = std::min(1.0, l.exponent * d * d / 4);
+    }
+    cookie_error_.push_back(cookie);
   }
   lights_seen_ = lights;
   if (!first) mergedSizes();  // the constructor sizes them once its state is whole
@@ -395,9 +441,17 @@ bool Planner::mapCanDrawPair(int s, int l, double albedo) {
   const LightOnSurface p = placeLight(scene_.surfaces[s], frames_[s], light, position_[l], eps_);
   const int size = desc_.map_size > 0 ? desc_.map_size : 128;
   const double max_u = desc_.map_max_u > 0 ? desc_.map_max_u : 256;
-  m.ok = mapCanDraw(p.mix, p.needed_u, maxChannel(p.brightness) * albedo, size, max_u, kMapPixelLevels,
-                    desc_.lattice_steps > 0 ? desc_.lattice_steps : 16);
+  m.ok = maxChannel(p.brightness) <= kMaxMapColor &&
+         mapCanDraw(p.mix, p.needed_u, maxChannel(p.brightness) * albedo, size, max_u, kMapPixelLevels,
+                    desc_.lattice_steps > 0 ? desc_.lattice_steps : 16) &&
+         (!desc_.map_admits || desc_.map_admits(p.mix, p.needed_u, maxChannel(p.brightness) * albedo));
   return m.ok;
+}
+
+double Planner::tailPast(int l, double d) const {
+  const glm::dvec3& k = atten_[l];
+  d = std::max(d, 0.0);
+  return std::min(eps_, color_max_[l] / std::max(k.x + (k.y + k.z * d) * d, 1e-12));
 }
 
 void Planner::planSurface(int s) {
@@ -416,6 +470,9 @@ void Planner::planSurface(int s) {
   // radial and volume light planar surfaces as they do curved ones.
   const bool curved = !surface.planar || desc_.method == Method::radial || desc_.method == Method::volume;
 
+  // The merge's texel spacing (for merged lights' filtering error).
+  const double merge_texel = std::max(glm::length(quad.u) / std::max(sp.merged_width - 2, 1),
+                                      glm::length(quad.v) / std::max(sp.merged_height - 2, 1));
   // Gather: lights in front of the plane whose influence sphere meets the quad.
   double left_out = 0;  // irradiance the plan leaves out, at most
   int below_cutoff = 0;
@@ -427,11 +484,18 @@ void Planner::planSurface(int s) {
   // This test rejects most pairs, so it runs first over packed arrays.
   const size_t nL = scene_.lights.size();
   int near_count = 0;
+  // The tails the plan cuts off, summed (irradiance): what a light past its
+  // reach still gives at the quad's nearest point (below eps), and eps for
+  // each light cut inside the quad. Many lights just past their reach add
+  // up to a near-constant offset over a wall (the corpus' seed 1000012).
+  double tails = 0;
   for (size_t l = 0; l < nL; ++l) {
     const double dx = px_[l] - centre.x, dy = py_[l] - centre.y, dz = pz_[l] - centre.z;
     const double limit = reach_[l] + bound_radius;
-    near_[l] = dx * dx + dy * dy + dz * dz <= limit * limit;
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    near_[l] = d2 <= limit * limit;
     near_count += near_[l];
+    if (!near_[l]) tails += tailPast(int(l), std::sqrt(d2) - bound_radius);
   }
   below_cutoff += int(nL) - near_count;
   const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
@@ -455,6 +519,7 @@ void Planner::planSurface(int s) {
       cand.light = int(l);
       cand.peak = color_max_[l] / std::max(att, 1e-12);
       cand.curved = true;
+      tails += eps_;  // cut somewhere on the piece, at most eps
       cand.pass = curvedMethod(int(l), std::max(dc - bound_radius, 0.0), dc + bound_radius, surface_albedo,
                                cand.peak, cand.shape_error, cand.radial_error);
       cand.spot = is_spot_[l] && cand.pass != Method::reference;
@@ -469,6 +534,7 @@ void Planner::planSurface(int s) {
     const double d = glm::length(L - (quad.origin + near.x * quad.u + near.y * quad.v));
     if (!(d <= reach)) {
       ++below_cutoff;
+      tails += tailPast(int(l), d);
       continue;
     }
     const glm::dvec3& k = atten_[l];
@@ -481,6 +547,23 @@ void Planner::planSurface(int s) {
     cand.peak = peak;
     cand.ab = ab;
     cand.h = h;
+    // A spot's lobe bends its light most where its axis meets the plane:
+    // counted where that is on the quad.
+    double lobe = 0;
+    if (is_spot_[l]) {
+      const glm::dvec3 D = glm::normalize(scene_.lights[l].direction);
+      const double down = -glm::dot(D, f.n);
+      if (down > 0) {
+        const glm::dvec2 hit = paramsOf(quad, qp, L + (h / down) * D);
+        if (hit.x >= 0 && hit.x <= 1 && hit.y >= 0 && hit.y <= 1) lobe = 0.5 * scene_.lights[l].exponent;
+      }
+    }
+    cand.merge_error = mergedTexelLevels(255.0 * surface_albedo * peak, atten_[l], h, merge_texel, lobe);
+    // Cut inside the quad unless its reach holds every corner (its tail is
+    // summed over samples of the quad below).
+    cand.cut = false;
+    for (const glm::dvec3& corner : {quad.origin, quad.origin + quad.u, quad.origin + quad.v, quad.origin + quad.u + quad.v})
+      cand.cut = cand.cut || glm::length(L - corner) > reach;
     // A spot is a map light times its cookie (two slots of a pass).
     bool pixel = !desc_.maps ||
                  (is_spot_[l] && (!desc_.shapes || !projectable(scene_.lights[l]) || K < 2));
@@ -506,6 +589,31 @@ void Planner::planSurface(int s) {
       cand.spot = is_spot_[l] && cand.pass != Method::reference;
     }
   }
+  // The tails the candidates leave past their reach, where they add most:
+  // their sum at a 7 x 7 grid of the quad (each at most eps, and far less
+  // away from its cut, so n eps would send a floor of 32 lights per pixel).
+  if (!curved) {
+    int cut = 0;
+    for (const Candidate& c : candidates_) cut += c.cut;
+    if (cut > kMaxTailLights) {
+      tails += eps_ * cut;
+    } else if (cut > 0) {
+      constexpr int kGrid = 7;
+      double worst = 0;
+      for (int i = 0; i < kGrid; ++i)
+        for (int j = 0; j < kGrid; ++j) {
+          const glm::dvec3 p = quad.origin + (double(i) / (kGrid - 1)) * quad.u + (double(j) / (kGrid - 1)) * quad.v;
+          double sum = 0;
+          for (const Candidate& c : candidates_) {
+            if (!c.cut) continue;
+            const double d = glm::length(position_[c.light] - p);
+            if (d > reach_[c.light]) sum += std::min(eps_, tailPast(c.light, d) * c.h / d);
+          }
+          worst = std::max(worst, sum);
+        }
+      tails += worst;
+    }
+  }
   // One kind of pass a curved piece: volumes only where all of its lights
   // may take them (a second kind would cost a pass).
   if (curved && desc_.method != Method::volume &&
@@ -522,8 +630,11 @@ void Planner::planSurface(int s) {
     // A merge's texels would blur a spot's step at its cone's edge: spots
     // merge only where that step is small (a hard-edged spot took the
     // corpus' seed 5001 to p99.9 211 under merged), else they get passes.
-    const bool soft = !is_spot_[c.light] ||
-                      c.peak * spot_edge_[c.light] * surface_albedo * 255.0 <= kMergedSpotEdgeLevels;
+    const bool soft = (!is_spot_[c.light] ||
+                       c.peak * spot_edge_[c.light] * surface_albedo * 255.0 <= kMergedSpotEdgeLevels) &&
+                      (c.merge_error <= kMergedTexelLevels ||
+                       // or no worse than its cookie would draw it
+                       (is_spot_[c.light] && c.merge_error <= 255.0 * surface_albedo * c.peak * cookie_error_[c.light]));
     // merged: every such light; auto: the static ones.
     return soft && (desc_.method == Method::merged || is_still_[c.light]);
   };
@@ -601,6 +712,7 @@ void Planner::planSurface(int s) {
   // Merge: static lights in auto, every point light in merged, within the budgets.
   const bool can_merge = merge_ok_[s] && desc_.method != Method::multi && !all_per_pixel && !curved;
   int merged = 0;
+  double merge_texels = 0;  // levels the merge's texels miss, summed over its lights
   if (can_merge) {
     PlannedPass pass;
     pass.method = Method::merged;
@@ -613,6 +725,8 @@ void Planner::planSurface(int s) {
     }
     pass.count = merged;
     if (merged > 0) plan_.passes.push_back(pass);
+    for (const Candidate& c : candidates_)
+      if (c.light < 0) merge_texels += c.merge_error;
     double peak = std::max({scene_.ambient.r, scene_.ambient.g, scene_.ambient.b});
     for (const Candidate& c : candidates_)
       if (c.light < 0) peak += c.peak;
@@ -655,23 +769,34 @@ void Planner::planSurface(int s) {
   sp.faded_count = int(plan_.faded.size()) - sp.first_faded;
   const double albedo = surface_albedo;
 
-  // What the passes miss besides: each light map's fit left-over times the
-  // light's peak (a table's or volume's filtering error for radial and
-  // volume), and half a level of 8-bit rounding per additive pass, growing
-  // like the root of the passes (lm_room_32 measured p99.9 6, 3, 2 for 32,
-  // 11, 5 passes a surface). auto draws the map lights per pixel (reference
-  // passes) when that estimate passes the target and they fit the budget
-  // so; that costs more, so only then.
+  // What the passes miss besides (docs/accuracy.md, "The estimate"): each
+  // light map's fit left-over times the light's peak (a table's or volume's
+  // filtering error for radial and volume); half a level of 8-bit rounding
+  // per additive pass, growing like the root of the passes (lm_room_32
+  // measured p99.9 6, 3, 2 for 32, 11, 5 passes a surface); the merge's
+  // texels and 8-bit quantization; the tails cut past the lights' reach;
+  // and, as whole levels, the one level any difference may flip. auto draws
+  // the map lights per pixel (reference passes) when that estimate passes
+  // the target and they fit the budget so; that costs more, so only then.
   const auto rounding = [](int passes) { return 0.5 * std::sqrt(double(passes)); };
+  const double tail_levels = 255.0 * albedo * tails;
   bool maps_per_pixel = all_per_pixel;
   if (all_per_pixel) {
-    sp.estimated_error = rounding(passesFor(taken, true));
+    sp.estimated_error = wholeLevels(rounding(passesFor(taken, true)) + tail_levels);
   } else {
-    double lattice = 0, shapes = 0;
+    // Cookies' left-overs sit at their lobes' peaks, which seldom meet:
+    // the largest of them, not their sum.
+    double lattice = 0, shapes = 0, cookies = 0;
     for (int i : group_) {
       const Candidate& c = candidates_[i];
       if (c.pass == Method::radial || c.pass == Method::volume) shapes += c.shape_error;
       if (c.pass != Method::multi) continue;
+      if (c.spot) {
+        // Largest where the spot is unsaturated: at its peak, or past a
+        // saturated one where the lobe still bends (1 + ln of its excess).
+        const double a = albedo * c.peak;
+        cookies = std::max(cookies, (a <= 1 ? a : 1 + std::log(a)) * cookie_error_[c.light]);
+      }
       // The mix's grid cell, inline (this runs for every planned pair).
       const glm::dvec3& k = atten_[c.light];
       const double inv_d0 = 1.0 / (k.x + (k.y + k.z * c.h) * c.h);
@@ -682,18 +807,26 @@ void Planner::planSurface(int s) {
     }
     const int passes = passesFor(taken, false) + (merged > 0 ? 1 : 0);
     // An 8-bit merge holds E over a headroom of 2: a level of quantization.
-    const double merge = merged > 0 && mergedInScratch(sp) ? 1.0 : 0.0;
+    const double merge = (merged > 0 && mergedInScratch(sp) ? 1.0 : 0.0) + merge_texels;
     // Not the maps' filtering model (mapFilterLevels): it bounds the worst
     // texel cell of a peak, and added here it sent the demo's floor per
     // pixel (2 levels predicted, p99.9 2 measured with maps).
-    sp.estimated_error = 255.0 * albedo * (lattice + shapes) + rounding(passes) + merge;
+    sp.estimated_error =
+        wholeLevels(255.0 * (albedo * (lattice + shapes) + cookies) + rounding(passes) + merge + tail_levels);
     const int map_lights = taken.spots[0] + taken.points[0];
     Counts pixel = taken;
     pixel.pixel += map_lights, pixel.spots[0] = pixel.points[0] = 0;
+    // Only where that meets the target, or gains more than the target:
+    // per pixel does not bring back cut tails or merges' texels (3000
+    // lights over a floor sent their 8 multi passes to 2 per-pixel ones).
+    const double pixel_error =
+        wholeLevels(255.0 * albedo * shapes + rounding(passesFor(pixel, false) + (merged > 0 ? 1 : 0)) + merge +
+                    tail_levels);
     if (desc_.method == Method::automatic && map_lights > 0 && sp.estimated_error > desc_.error_target &&
-        passesFor(pixel, false) <= budget) {
+        passesFor(pixel, false) <= budget &&
+        (pixel_error <= desc_.error_target || sp.estimated_error - pixel_error > desc_.error_target)) {
       maps_per_pixel = true;
-      sp.estimated_error = 255.0 * albedo * shapes + rounding(passesFor(pixel, false) + (merged > 0 ? 1 : 0)) + merge;
+      sp.estimated_error = pixel_error;
     }
   }
 

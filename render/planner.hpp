@@ -7,6 +7,7 @@
 // surface's error bound.
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <unordered_map>
 #include <utility>
@@ -59,6 +60,10 @@ struct PlanDesc {
   bool clip = true;                   // footprint-clipped multi passes
   double error_target = 0;            // auto: p99.9 levels a surface may miss; 0: 3
   int lattice_steps = 0;              // the light maps' lattice; 0: 16
+  // Whether the light maps hold (or may still make, within their memory
+  // budget) a map for this use (mix, needed u, brightness); empty: always.
+  // A use they refuse is lit per pixel.
+  std::function<bool(const Mix&, double, double)> map_admits;
   // The light maps are 8-bit: a light brighter than kL8MaxBrightness on a
   // surface (b = c / att(h), times its albedo) shows their 1/255 steps, so
   // it is lit per pixel (reference passes) instead.
@@ -73,6 +78,7 @@ struct PlanDesc {
   // multi, merged; `volume` always), else radial tables.
   bool volumes = false;
   int table_size = 0, volume_size = 0;  // 0: ShapeDesc's defaults
+  int cookie_size = 0;                  // 0: ShapeDesc's default
   // The 2D light maps' texels a side and largest extent (0: 128 and 256): a
   // light its maps cannot draw (mapCanDraw) is lit per pixel.
   int map_size = 0;
@@ -108,8 +114,10 @@ struct SurfacePlan {
   int first_faded = 0, faded_count = 0;  // in Plan::faded
   int reaching = 0;            // lights whose influence reaches the surface
   double error_bound = 0;      // 8-bit levels the plan may leave out, at most
-  // auto's estimate, in levels, of what its passes miss besides: light-map
-  // fit left-overs and 8-bit rounding per pass (see Planner::planSurface).
+  // auto's estimate, in whole levels, of the surface's p99.9 against the
+  // reference: light-map fit left-overs, 8-bit rounding per pass and the
+  // tails cut past each light's reach, plus the level that any difference
+  // can flip (see Planner::planSurface).
   double estimated_error = 0;
   // A merged texture holds albedo x E (one fetch to draw) when the albedo is
   // a base colour, or a texture with whole uv scales whose texels it can
@@ -195,6 +203,8 @@ class Planner {
     Method pass = Method::multi;
     double shape_error = 0;   // radial or volume: estimated error, irradiance
     double radial_error = 0;  // a volume candidate's error as radial (see planSurface)
+    double merge_error = 0;   // levels its merge's texels miss (see mergedTexelLevels)
+    bool cut = false;         // its reach ends inside the quad
     int slots() const { return spot ? 2 : 1; }
   };
   // radial, volume or reference for light l on a curved piece whose points
@@ -215,6 +225,8 @@ class Planner {
   };
   std::unordered_map<std::uint64_t, MapCheck> map_checks_;
   bool mapCanDrawPair(int s, int l, double albedo);
+  // What light l gives at distance d, head on, capped at eps (a cut tail).
+  double tailPast(int l, double d) const;
   void mergedSizes();
   double minMergedHeight(int surface) const;
   glm::dvec3 centreOf(int surface) const { return bounds_[surface].first; }
@@ -232,6 +244,7 @@ class Planner {
   std::vector<glm::dvec3> atten_;
   std::vector<std::uint8_t> is_spot_;
   std::vector<std::uint8_t> is_still_;  // static lights (auto merges them; spots with soft edges)
+  std::vector<double> cookie_error_;    // a spot's cookie's left-overs, relative to its peak; 0 for points
   std::vector<double> spot_edge_;       // cos(cutoff)^exponent: a spot's step at its edge; 0 for points
   // The lights these were computed from: the app may edit the scene's
   // lights between frames (colour, position, on/off), and update() redoes

@@ -152,7 +152,7 @@ class RendererCore {
   Status renderModulate(int frame);
   Status renderAccumulate(int frame);
   Status drawAccumulatedLights(int frame);
-  const LightMapCache::Entry* mapFor(const LightOnSurface& placed);
+  const LightMapCache::Entry* mapFor(std::size_t surface, const LightOnSurface& placed);
   // U / a for a light on a surface (see latticeFit), remembered per pair
   // while its mix and extent stay the same (static lights, level orbits).
   double fittedExtent(int surface, int light, const LightOnSurface& placed, const LightMapCache::Entry& map);
@@ -168,6 +168,8 @@ class RendererCore {
   };
   std::unordered_map<std::uint64_t, CanDrawMemo> can_draw_;
   bool mapCanDrawPair(std::size_t s, std::size_t l, const LightOnSurface& p, double albedo);
+  // mapCanDraw at the maps' size, without the budget.
+  bool mapFits(const LightOnSurface& p, double albedo) const;
   void useConstantLight(glm::vec3 value);
   // clip: footprint-clipped (accumulate), else the whole surface (modulate).
   void drawMapLights(int surface, glm::vec3 scale, bool clip);

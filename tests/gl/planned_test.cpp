@@ -126,7 +126,12 @@ TEST_F(Planned, AutoPicksPerSurface) {
   for (const SurfacePlan& sp : (*r)->lastPlan()->surfaces) EXPECT_EQ(sp.method, Method::merged);
   EXPECT_EQ((*r)->frameCounters().passes, 4u) << "one pass per surface";
   const Scene moving = load("tests/scenes/goal_room_orbit.json");
-  auto o = Renderer::create(display(), moving, test::sized(400, 240));
+  // Its maps over every orbit pass the default memory budget, which sends
+  // some of the lights per pixel (LightMaps.MemoryBudget*): not the choice
+  // this tests.
+  RendererDesc unbounded = test::sized(400, 240);
+  unbounded.maps.budget = 16u << 20;
+  auto o = Renderer::create(display(), moving, unbounded);
   ASSERT_TRUE(o.ok());
   ASSERT_TRUE((*o)->render(Method::automatic, 0).ok());
   for (const SurfacePlan& sp : (*o)->lastPlan()->surfaces) EXPECT_EQ(sp.method, Method::multi);

@@ -5,7 +5,8 @@
 // Mali-400-class one, the minimums without fragment highp). Writes the
 // distributions of per-scene p99.9 and max, the scenes over each method's
 // bound (docs/accuracy.md states them), light-map bytes and how often
-// auto's estimate holds; --csv keeps every (scene, method, device) row.
+// auto's estimate holds; --csv keeps every (scene, method, device) row,
+// --surface-csv every surface of those (its figures and the plan's estimate).
 #include <cstdint>
 #include <string>
 
@@ -16,9 +17,11 @@ struct CorpusOptions {
   std::uint64_t seed = 0;
   std::string output;  // Markdown
   std::string csv;     // optional: one row per device x scene x method
+  std::string surface_csv;  // optional: one row per device x scene x method x surface
   std::string size = "320x192";
   std::string root = ".";  // where assets/ and ../shared/data are found
   int map_size = 0;        // 0: the renderer's default (for the accuracy-for-memory table)
+  double map_budget_kib = 0;  // 0: the renderer's default
   bool many = false;       // the many-lights tier
   std::string scenes_dir;  // optional: each scene file written there
   std::string devices = "all";  // all, or one of driver, minimum, mali400

@@ -39,6 +39,7 @@ struct RenderOptions {
   std::string method = "auto";
   std::string size = "800x480";
   int map_size = 0;  // by format: 128 for f16, 256 for l8
+  double map_budget_kib = double(render::LightMapDesc::kDefaultBudget) / 1024;
   std::string map_format = "auto";
   int tessellate = render::RendererDesc::kDefaultTessellation;
   int budget = render::kDefaultBudget;
@@ -91,6 +92,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   rdesc.height = size->second;
   rdesc.maps.size = opt.map_size;
   rdesc.maps.format = *render::parseMapFormat(opt.map_format);
+  rdesc.maps.budget = std::size_t(opt.map_budget_kib * 1024);
   rdesc.tessellate = opt.tessellate;
   rdesc.budget = opt.budget;
   rdesc.merge_budget_bytes = std::size_t(opt.merge_budget_mib * (1 << 20));
@@ -268,6 +270,10 @@ int main(int argc, char** argv) {
   render->add_option("--map-size", ro.map_size,
                      "Light-map texels per side, a power of two (default 128 for f16 maps, 256 for l8)")
       ->check(CLI::Range(8, 4096));
+  render->add_option("--map-budget", ro.map_budget_kib,
+                     "Light-map memory, KiB: uses past it are lit per pixel")
+      ->check(CLI::Range(1.0, 1048576.0))
+      ->capture_default_str();
   render->add_option("--map-format", ro.map_format,
                      "Light-map texels: auto (f16 where OES_texture_half_float_linear exists, else "
                      "l8), l8, or f16 (l8 where unsupported)")
@@ -368,11 +374,15 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000));
   bench->add_option("--seed", co.seed, "--corpus: the first scene's seed")->capture_default_str();
   bench->add_option("--csv", co.csv, "--corpus: every (device, scene, method) row as CSV");
+  bench->add_option("--surface-csv", co.surface_csv,
+                    "--corpus: every (device, scene, method, surface) row as CSV, with the plan's estimate");
   bench->add_option("--root", co.root, "--corpus: the folder holding assets/ (and ../shared/data)")
       ->capture_default_str();
   bench->add_option("--devices", co.devices, "--corpus: all, driver, minimum or mali400")->capture_default_str();
   bench->add_option("--scenes", co.scenes_dir, "--corpus: write each scene file into this folder");
   bench->add_option("--map-size", co.map_size, "--corpus: light-map texels a side (a power of two >= 8; default 128 f16, 256 l8)");
+  bench->add_option("--map-budget", co.map_budget_kib, "--corpus: light-map memory, KiB (default 256)")
+      ->check(CLI::Range(1.0, 1048576.0));
   bench->add_flag("--many", co.many, "--corpus: the many-lights tier (256 to 20 000 lights)");
   bench->add_option("--chart", bo.chart, "Chart PNG (and SVG beside it) of the results, by tools/chart.py");
   bench->add_option("--size", bo.size, "Image size WxH (--corpus: default 320x192)")->capture_default_str();
