@@ -233,8 +233,42 @@ renderer, so `auto`'s figure is its own and each later one includes those before
 These are the goals, and the renderer does not meet them yet on every scene: the "over bound"
 column counts the scenes over them. The differential test holds the CI seeds (1 to 150) to them
 except the (seed, method) pairs listed in tests/corpus/known_failures.txt, a ratchet: each listed
-pair is held to the figures it had when the test came in, and the test says when one is within its
-bound again.
+pair is held to the figures it last measured, and the test says when one is within its bound again.
+
+## The estimate
+
+`estimated_error` (plan JSON, per surface) is what `auto` decides by: past its `--error-target` a
+surface's map lights go per pixel, where that meets the target or gains more than the target. It is
+a 99.9th percentile in whole levels, the sum of:
+
+- each map light's lattice fit left-over times its peak;
+- the largest of the spots' cookie left-overs: a cookie is point-sampled at texel centres d apart,
+  and its lobe cos^n bends by 2n at the axis, so a cell misses n d^2 / 4 of the peak (an exponent of
+  128 in a 64-degree cookie of 64 texels measured p99.9 16, max 32: seed 63 of the CI corpus);
+- radial tables' and volumes' filtering errors;
+- half a level of 8-bit rounding per additive pass, growing like the root of the passes;
+- a merge's 8-bit quantization (one level) and its texels: E is point-sampled texels t apart, so a
+  light at height h with g ~ 1 - kappa u^2 (kappa = (1 + w_l) / 2 + w_q, plus n / 2 for a spot whose
+  axis meets the surface) is missed by kappa (t / h)^2 / 2 of its peak, at most the peak;
+- the tails cut past each light's reach: below eps each, summed at the quad's nearest point for the
+  lights that miss it and over a 7 x 7 grid of the quad for those cut inside it;
+- then one level, because two values that differ at all may round a level apart (most estimates
+  under the measured figure were 0.5 against 1, and even a surface no light reaches measured 1).
+
+A light whose merge texels miss it by more than 4 levels (at its peak, the worst cell) is not merged
+but drawn in passes: a merge one screen pixel a texel over a 50 m floor missed a light 0.005 above it
+by 75 heights a texel (seed 1000287: auto p99.9 12, max 183).
+
+## Map memory
+
+Resident 2D maps are held to a budget, `LightMapDesc::budget` (`render --map-budget`, KiB; default
+256 KiB). The maps the scene's uses need are chosen first (fewest and smallest, below); past the
+budget the ones that serve fewest uses per byte are dropped, and the uses left without a map are lit
+per pixel, by every light-map method. A light that starts to need a new map later (an orbit the
+samples missed, an edit) gets one only while it fits. So a scene of many distinct falloffs costs
+time, not memory: tests/scenes/goal_room_orbit.json's maps over its orbits took 544 KiB unbounded;
+under a 64 KiB budget its images match the reference as closely (LightMaps.MemoryBudget*). Cookies,
+radial tables and volumes are not in the budget yet; the sweep's light-map column counts them too.
 
 ## Map extents
 
@@ -244,7 +278,8 @@ above a floor needs u out to about 50, so the same light's map on a wall 1 away 
 whole footprint with a few texels (27% too dark at the peak, in blocky cells). Now a map is made per
 (mix, extent class), classes U_k = 0.25 sqrt(2)^k up to 256: a use reads the smallest class that holds
 its extent, or a larger one whose texel spacing d still filters its light within half a level
-(255 b |laplacian g| d^2 / 16, where b g < 1), and the classes are chosen per mix by interval stabbing,
+(255 b |laplacian g| d^2 / 16, where b g < 1, b being c / D0 times the surface's albedo: the
+saturation that hides the error is the albedo's), and the classes are chosen per mix by interval stabbing,
 the fewest maps that serve every use. Each map is made at the map size N, or at N/2 or N/4 where every
 light it serves still filters within half a level at that size; and a dim light reads the map of the
 coarsest lattice (1, 2, 4 or 8 steps, whose points are points of the 16-step one) whose shape fits it
@@ -264,7 +299,12 @@ as `fallback_passes` for modulate and accumulate, `reference` passes in plans):
   the corners of the simplex, where a small weight decides the tail: a light 0.13 above a wall with
   kc = 0.12, kq = 0.15 is 97% constant at its foot and quadratic 3 m away, where the pure-constant
   lattice map is 12 times too bright (seed 5069: accumulate and multi 183 / 186);
-- a peak finer than the map's texels, where the filtering model passes 16 levels.
+- a peak finer than the map's texels, where the filtering model passes 16 levels;
+- a colour c / D0 past 16384 (GLES2's guaranteed mediump range): the map shaders take it as a mediump
+  uniform, and a driver that computes mediump in half floats makes it infinite past 65504, which
+  times a spot's zero outside its cone is black (seed 103 of the CI corpus, a spot 15.8 above a room
+  of c / D0 = 4e5: multi 255 / 255, now 1 / 2);
+- a use that the maps' memory budget refuses (above).
 
 `merged` merges a spot only where its step at the cone's edge is at most 3 levels on the surface
 (as `auto` does); a merge's texels blurred a hard edge to 211 levels (seed 5001).
