@@ -416,6 +416,12 @@ Method Planner::curvedMethod(int l, double d_lo, double d_hi, double albedo, dou
   // llvmpipe returns each filtered channel at 8 bits, 9 levels off.)
   const double top = c / radialScale(atten_[l], R, table) * albedo;
   if (desc_.l8_maps && (peak * albedo > kL8MaxBrightness || top > kL8MaxBrightness)) return Method::reference;
+  // Their colour uniform (colour / A) is mediump, as the maps' is (see
+  // kMaxMapColor): a light of kc = 0.0017, c = 122 was black on a bunny
+  // (the corpus' seed 1000717: auto p99.9 211).
+  if (c / radialScale(atten_[l], R, table) > kMaxMapColor ||
+      c / radialScale(atten_[l], volumeExtent(R, volume), volume) > kMaxMapColor)
+    return Method::reference;
   const double target = desc_.error_target / (255.0 * std::max(albedo, 1e-3));  // irradiance
   radial_error = c * radialTableError(atten_[l], R, table, d_lo, std::min(d_hi, R));
   if (desc_.volumes && desc_.method != Method::radial) {

@@ -48,6 +48,49 @@ TEST(Planner, ALightBehindAWallGetsNoPassOnIt) {
   EXPECT_EQ(p.surfaces[1].reaching, 1);
 }
 
+TEST(Planner, ColoursPastTheMediumpRangeAreDrawnPerPixel) {
+  // The map shaders take c / D0 as a mediump uniform (kMaxMapColor): a
+  // light brighter than that on a surface gets reference passes there, one
+  // just within it a map.
+  for (const double scale : {0.5, 2.0}) {
+    Scene s = twoRooms();
+    s.lights.resize(1);
+    const double h = 2;  // the front light's height over the floor
+    s.lights[0].color = glm::dvec3(scale * kMaxMapColor * h * h);
+    PlanDesc d;
+    d.method = Method::multi;
+    Planner p(s, d);
+    const Plan& plan = p.update(0);
+    const SurfacePlan& floor = plan.surfaces[0];
+    ASSERT_EQ(floor.pass_count, 1);
+    EXPECT_EQ(plan.passes[floor.first_pass].method, scale > 1 ? Method::reference : Method::multi) << scale;
+  }
+}
+
+TEST(Planner, EstimatesAreWholeLevelsAndCountCutTails) {
+  // Any difference may round a level apart: never below 1. Many dim lights
+  // just past their reach from a wall add up: the estimate grows with them.
+  Scene s = twoRooms();
+  s.lights.resize(1);
+  PlanDesc d;
+  d.method = Method::multi;
+  Planner one(s, d);
+  EXPECT_GE(one.update(0).surfaces[0].estimated_error, 1.0);
+  EXPECT_EQ(one.update(0).surfaces[0].estimated_error, std::floor(one.update(0).surfaces[0].estimated_error));
+  Scene many = twoRooms();
+  many.lights.clear();
+  for (int i = 0; i < 400; ++i) {
+    Light l;
+    l.position = {-5 + 0.025 * i, 2, 3.5};  // in front of the wall, far from its reach
+    l.attenuation = {0, 0, 1};
+    l.color = glm::dvec3(0.02);
+    many.lights.push_back(l);
+  }
+  Planner p(many, d);
+  const Plan& plan = p.update(0);
+  EXPECT_GT(plan.surfaces[1].estimated_error, one.update(0).surfaces[1].estimated_error);
+}
+
 TEST(Planner, NoLightNoPassAndUnreachedLightsCostNothing) {
   Scene s = twoRooms();
   s.lights.clear();
