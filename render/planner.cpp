@@ -491,9 +491,10 @@ void Planner::planSurface(int s) {
   const size_t nL = scene_.lights.size();
   int near_count = 0;
   // The tails the plan cuts off, summed (irradiance): what a light past its
-  // reach still gives at the quad's nearest point (below eps), and eps for
-  // each light cut inside the quad. Many lights just past their reach add
-  // up to a near-constant offset over a wall (the corpus' seed 1000012).
+  // reach still gives at the quad's nearest point (below eps), and the cut
+  // tails of those that reach it (summed over a grid, below). Many lights
+  // just past their reach add up to a near-constant offset over a wall,
+  // which no pass brings back: the estimate has to say so.
   double tails = 0;
   for (size_t l = 0; l < nL; ++l) {
     const double dx = px_[l] - centre.x, dy = py_[l] - centre.y, dz = pz_[l] - centre.z;
