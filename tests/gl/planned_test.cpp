@@ -258,7 +258,12 @@ TEST_F(Planned, TexelFetchesCountLookupsPerFragment) {
   // unlit and a baked merge, four for the reference (its albedo filtered in
   // the shader, in highp), K + 1 for a multi pass of K lights.
   const Scene room = load("tests/scenes/goal_room_static.json");
-  auto r = Renderer::create(display(), room, test::sized(800, 480));  // the floor's merge is baked
+  // Its six mixes' maps pass the default light-map budget as 8-bit maps (the
+  // GLES2-minimum rerun: 64 KiB each), which sends some lights per pixel:
+  // not what this counts.
+  RendererDesc d = test::sized(800, 480);
+  d.maps.budget = 16u << 20;
+  auto r = Renderer::create(display(), room, d);  // the floor's merge is baked
   ASSERT_TRUE(r.ok());
   const auto count = [&](Method m) {
     EXPECT_TRUE((*r)->render(m, 0).ok());
