@@ -39,8 +39,8 @@ struct LightMapDesc {
   std::size_t budget = 0;
   static constexpr std::size_t kDefaultBudget = 256 * 1024;
   // Measured to meet the accuracy goals: f16 at 128 matches l8 at 256.
-  // (Over the corpus, 64 f16 is as accurate at a quarter of the memory, but
-  // it sends tuned scenes' lights per pixel: docs/map_sizes.md.)
+  // (Over 300 corpus scenes 64 f16 has 4 auto scenes over the bound against
+  // 128's 3, at a third of the median memory: docs/map_sizes.md.)
   static constexpr int kDefaultSizeF16 = 128;
   static constexpr int kDefaultSizeL8 = 256;
   static constexpr int kDefaultSteps = 16;
