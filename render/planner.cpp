@@ -64,7 +64,7 @@ constexpr int kMaxTailLights = 256;
 // it: the corpus' seed 1000287 measured p99.9 12, max 183 under auto.
 // A spot's lobe cos^n adds n / 2 to kappa (as if it pointed at its foot).
 double mergedTexelLevels(double peak_levels, const glm::dvec3& k, double h, double texel, double lobe) {
-  const double d0 = k.x + (k.y + k.z * h) * h;
+  const double d0 = d0For(k, h);
   const double kappa = (d0 > 0 ? 0.5 + (0.5 * k.y * h + k.z * h * h) / d0 : 1.5) + lobe;
   const double du = texel / h;
   return peak_levels * std::min(1.0, kappa * du * du / 2);
@@ -455,9 +455,7 @@ bool Planner::mapCanDrawPair(int s, int l, double albedo) {
 }
 
 double Planner::tailPast(int l, double d) const {
-  const glm::dvec3& k = atten_[l];
-  d = std::max(d, 0.0);
-  return std::min(eps_, color_max_[l] / std::max(k.x + (k.y + k.z * d) * d, 1e-12));
+  return std::min(eps_, color_max_[l] / std::max(d0For(atten_[l], std::max(d, 0.0)), 1e-12));
 }
 
 void Planner::planSurface(int s) {
