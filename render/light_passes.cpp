@@ -412,7 +412,7 @@ Status RendererCore::renderAccumulate(int frame) {
 Status RendererCore::drawAccumulatedLights(int frame) {
   // Footprints: each light's pass covers only the disc where it matters.
   const size_t nL = scene_.lights.size();
-  clip_vertices_.clear();
+  clip_rects_.clear();
   clip_first_.assign(scene_.surfaces.size() * nL, -1);
   if (desc_.clip) {
     for (size_t s = 0; s < scene_.surfaces.size(); ++s)
@@ -426,7 +426,6 @@ Status RendererCore::drawAccumulatedLights(int frame) {
         }
         if (lo != glm::dvec2(0) || hi != glm::dvec2(1)) clip_first_[s * nL + l] = appendClipRect(int(s), lo, hi);
       }
-    uploadClipRects();
   }
   // Ambient (depth LESS, writes depth), then every light added on top.
   const glm::mat4 vp(camera_.view_proj);
@@ -477,43 +476,39 @@ void RendererCore::drawMapLights(int s, glm::vec3 scale, bool clip) {
     glUniform4fv(lightmap_.texgen_t, 1, glm::value_ptr(glm::vec4(tg.row_t)));
     const glm::vec3 color = glm::vec3(p.brightness) * scale;
     glUniform3fv(lightmap_.color, 1, glm::value_ptr(color));
-    const int first = clip ? clip_first_[s * nL + l] : -1;
-    if (first >= 0) {
-      cache_.setDepth({true, GL_LEQUAL, false, true});
-      drawClipRect(first);
-    } else {
-      cache_.setDepth({true, GL_EQUAL, false});
-      drawSurface(s);
-    }
+    cache_.setDepth({true, GL_EQUAL, false});
+    drawClipRect(clip ? clip_first_[s * nL + l] : -1, s);
   }
 }
 
 int RendererCore::appendClipRect(int surface, glm::dvec2 lo, glm::dvec2 hi) {
   const Surface& s = scene_.surfaces[surface];
-  // A mesh piece does not fill its rectangle: its passes draw its triangles.
   if (s.mesh) return -1;
-  const int first = static_cast<int>(clip_vertices_.size() / kFloatsPerVertex);
-  appendQuadVertices(clip_vertices_, s, lo, hi);
-  return first;
-}
-
-void RendererCore::uploadClipRects() {
-  if (clip_vertices_.empty()) return;
-  if (!clip_buffer_) clip_buffer_ = genBuffer();
-  cache_.bindArrayBuffer(clip_buffer_.id());
-  const auto bytes = static_cast<GLsizeiptr>(clip_vertices_.size() * sizeof(float));
-  if (clip_vertices_.size() > clip_capacity_) {
-    clip_capacity_ = clip_vertices_.capacity();
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(clip_capacity_ * sizeof(float)), nullptr,
-                 GL_STREAM_DRAW);
+  // The box of the rectangle's projected corners holds its projection where
+  // every corner is in front of the eye (w > 0).
+  const double w = target_.width(), h = target_.height();
+  glm::dvec2 box_lo(w, h), box_hi(0.0);
+  for (const glm::dvec2& ab : {lo, glm::dvec2(hi.x, lo.y), glm::dvec2(lo.x, hi.y), hi}) {
+    const glm::dvec4 c = camera_.view_proj * glm::dvec4(s.quad.origin + ab.x * s.quad.u + ab.y * s.quad.v, 1.0);
+    if (!(c.w > 1e-9 * std::abs(c.z) && c.w > 0)) return -1;
+    const glm::dvec2 px((c.x / c.w * 0.5 + 0.5) * w, (c.y / c.w * 0.5 + 0.5) * h);
+    box_lo = glm::min(box_lo, px), box_hi = glm::max(box_hi, px);
   }
-  glBufferSubData(GL_ARRAY_BUFFER, 0, bytes, clip_vertices_.data());
-  bindGeometry(vertices_.id());
+  // A pixel is drawn where its centre is inside: a pixel's margin for rounding.
+  const int x0 = int(std::clamp(std::floor(box_lo.x) - 1, 0.0, w)), y0 = int(std::clamp(std::floor(box_lo.y) - 1, 0.0, h));
+  const int x1 = int(std::clamp(std::ceil(box_hi.x) + 1, 0.0, w)), y1 = int(std::clamp(std::ceil(box_hi.y) + 1, 0.0, h));
+  clip_rects_.push_back({true, x0, y0, std::max(x1 - x0, 0), std::max(y1 - y0, 0)});
+  return int(clip_rects_.size()) - 1;
 }
 
-void RendererCore::drawClipRect(int first_vertex) {
-  if (cache_.arrayBuffer() != clip_buffer_.id()) bindGeometry(clip_buffer_.id());
-  cache_.drawArrays(GL_TRIANGLES, first_vertex, 6);
+void RendererCore::drawClipRect(int rect, int surface) {
+  if (rect < 0) {
+    drawSurface(surface);
+    return;
+  }
+  cache_.setScissor(clip_rects_[rect]);
+  drawSurface(surface);
+  cache_.setScissor({});
 }
 
 double RendererCore::fittedExtent(int s, int l, const LightOnSurface& p, const LightMapCache::Entry& map) {

@@ -400,7 +400,7 @@ Status RendererCore::renderPlanned(Method method, int frame) {
     merged_bytes_ -= merge_scratch_.bytes;
     merge_scratch_ = {};
   }
-  clip_vertices_.clear();
+  clip_rects_.clear();
   clip_first_.assign(plan.passes.size(), -1);
   for (size_t s = 0; s < nS; ++s) {
     const SurfacePlan& sp = plan.surfaces[s];
@@ -410,7 +410,6 @@ Status RendererCore::renderPlanned(Method method, int frame) {
         clip_first_[i] = appendClipRect(int(s), pass.lo, pass.hi);
     }
   }
-  uploadClipRects();
   // A surface's first multi pass becomes its base pass (ambient + its lights
   // in one pass) when it covers at least half the surface anyway.
   folded_.assign(nS, -1);
@@ -478,13 +477,8 @@ Status RendererCore::renderPlanned(Method method, int frame) {
       const PlannedPass& pass = plan.passes[i];
       if (pass.method == Method::merged || i == folded_[s]) continue;
       if (Status st = setupPass(s, plan, pass, frame, false); !st) return st;
-      if (clip_first_[i] >= 0) {
-        cache_.setDepth({true, GL_LEQUAL, false, true});
-        drawClipRect(clip_first_[i]);
-      } else {
-        cache_.setDepth({true, GL_EQUAL, false});
-        drawSurface(s);
-      }
+      cache_.setDepth({true, GL_EQUAL, false});
+      drawClipRect(clip_first_[i], s);
     }
   }
   return {};

@@ -538,6 +538,7 @@ std::uint64_t RendererCore::countFragments(std::vector<std::uint8_t>* covered) {
   std::iota(order.begin(), order.end(), std::size_t(0));
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return draws[a].fetches < draws[b].fetches; });
   for (size_t start = 0; start < order.size();) {
+    cache_.setScissor({});  // glClear is scissored too
     glClearColor(0.f, 0.f, 0.f, 0.f);
     glClear(GL_COLOR_BUFFER_BIT);
     const int fetches = draws[order[start]].fetches;
@@ -545,8 +546,10 @@ std::uint64_t RendererCore::countFragments(std::vector<std::uint8_t>* covered) {
     while (end < order.size() && end - start < kDrawsPerReadback && draws[order[end]].fetches == fetches) {
       const RecordedDraw& d = draws[order[end++]];
       if (d.buffer != cache_.arrayBuffer()) bindGeometry(d.buffer);
+      cache_.setScissor(d.scissor);
       glDrawArrays(d.mode, d.first, d.count);
     }
+    cache_.setScissor({});
     start = end;
     glReadPixels(0, 0, target_.width(), target_.height(), GL_RGBA, GL_UNSIGNED_BYTE, px.data());
     std::uint64_t group = 0;

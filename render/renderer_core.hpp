@@ -175,11 +175,16 @@ class RendererCore {
   void drawMapLights(int surface, glm::vec3 scale, bool clip);
   Status renderVertex(int frame);
   Status drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::vec3 scale);
-  // Footprint clipping: the rectangle [lo, hi] of surface s's (a, b) as two
-  // triangles appended to this frame's clip buffer; returns its first vertex.
+  // Footprint clipping: the window box around the rectangle [lo, hi] of
+  // surface s's (a, b), appended to this frame's clip boxes; returns its
+  // index, or -1 where the surface is drawn whole (a mesh piece, a corner
+  // behind the eye). The pass draws the surface's own triangles inside the
+  // box, so it lands on the base pass's depth (GL_EQUAL) and covers only its
+  // pixels: a rectangle of other vertices needed a depth offset, which added
+  // its light to a neighbour's pixels along shared edges (seed 1000048 of
+  // the corpus: one pixel lit twice, 39 levels for 20).
   int appendClipRect(int surface, glm::dvec2 lo, glm::dvec2 hi);
-  void uploadClipRects();
-  void drawClipRect(int first_vertex);
+  void drawClipRect(int rect, int surface);
 
   // multi, merged and auto (planned_passes.cpp).
   Status renderPlanned(Method method, int frame);
@@ -252,11 +257,9 @@ class RendererCore {
   Buffer tessellated_;
   std::vector<int> tess_first_, tess_count_;
   std::uint64_t fallback_passes_ = 0;
-  // Footprint-clipped rectangles of this frame (stream buffer, grown only).
-  std::vector<float> clip_vertices_;
-  Buffer clip_buffer_;
-  std::size_t clip_capacity_ = 0;  // floats
-  std::vector<int> clip_first_;    // per planned pass, or per (surface, light)
+  // Footprint-clipped boxes of this frame (see appendClipRect).
+  std::vector<ScissorState> clip_rects_;
+  std::vector<int> clip_first_;  // per planned pass, or per (surface, light): a box, or -1
   std::vector<int> folded_;        // per surface: the pass drawn as its base, or -1
   // The planner per planned method (multi, merged, auto) and merged textures.
   std::array<std::optional<Planner>, 5> planners_;  // multi, merged, auto, radial, volume

@@ -10,7 +10,6 @@ void StateCache::reset() {
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
   glDisable(GL_POLYGON_OFFSET_FILL);
-  glPolygonOffset(DepthState::kOffsetFactor, DepthState::kOffsetUnits);
   glDisable(GL_CULL_FACE);
   glDisable(GL_SCISSOR_TEST);
   glDisable(GL_STENCIL_TEST);
@@ -31,6 +30,7 @@ void StateCache::reset() {
   blend_ = {};
   depth_ = {};
   cull_ = false;
+  scissor_ = {false, -1, -1, -1, -1};  // GL's box is unknown: the first enable sets it
 }
 
 void StateCache::useProgram(GLuint program) {
@@ -120,10 +120,6 @@ void StateCache::setDepth(const DepthState& d) {
     glDepthMask(d.write ? GL_TRUE : GL_FALSE);
     ++counters_.state_changes;
   }
-  if (d.offset != depth_.offset) {
-    d.offset ? glEnable(GL_POLYGON_OFFSET_FILL) : glDisable(GL_POLYGON_OFFSET_FILL);
-    ++counters_.state_changes;
-  }
   depth_ = d;
 }
 
@@ -134,13 +130,26 @@ void StateCache::setCull(bool enabled) {
   ++counters_.state_changes;
 }
 
+void StateCache::setScissor(const ScissorState& s) {
+  if (s.enabled != scissor_.enabled) {
+    s.enabled ? glEnable(GL_SCISSOR_TEST) : glDisable(GL_SCISSOR_TEST);
+    ++counters_.state_changes;
+  }
+  if (s.enabled && (s.x != scissor_.x || s.y != scissor_.y || s.width != scissor_.width || s.height != scissor_.height)) {
+    glScissor(s.x, s.y, s.width, s.height);
+    ++counters_.state_changes;
+    scissor_ = s;
+  }
+  scissor_.enabled = s.enabled;
+}
+
 void StateCache::drawArrays(GLenum mode, GLint first, GLsizei count) {
   glDrawArrays(mode, first, count);
   ++counters_.draw_calls;
   if (framebuffer_ == frame_target_ || framebuffer_ == light_target_) ++counters_.passes;
   if (recording_) {
     const auto it = fetches_.find(program_);
-    recorded_.push_back({array_buffer_, mode, first, count, it == fetches_.end() ? 0 : it->second});
+    recorded_.push_back({array_buffer_, mode, first, count, it == fetches_.end() ? 0 : it->second, scissor_});
   }
 }
 

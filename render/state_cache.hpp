@@ -21,12 +21,20 @@ struct DrawCounters {
 
 // A draw as recorded for replay (fragment counting): the vertex range of a
 // buffer in the renderer's one vertex layout.
+// A scissor box in window pixels; disabled draws the whole viewport.
+struct ScissorState {
+  bool enabled = false;
+  int x = 0, y = 0, width = 0, height = 0;
+  bool operator==(const ScissorState&) const = default;
+};
+
 struct RecordedDraw {
   GLuint buffer = 0;
   GLenum mode = GL_TRIANGLES;
   GLint first = 0;
   GLsizei count = 0;
   int fetches = 0;  // texture lookups per fragment of the program drawn with
+  ScissorState scissor;
 };
 
 struct BlendState {
@@ -40,12 +48,6 @@ struct DepthState {
   bool test = false;
   GLenum func = GL_LESS;
   bool write = true;
-  // Pulls coplanar geometry toward the eye by kOffsetFactor/kOffsetUnits:
-  // footprint-clipped passes have other vertices than the surface's first
-  // pass, so their depth may differ in the last bits and GL_EQUAL would drop
-  // fragments; they test GL_LEQUAL with this offset instead.
-  bool offset = false;
-  static constexpr float kOffsetFactor = -1.f, kOffsetUnits = -4.f;
   bool operator==(const DepthState&) const = default;
 };
 
@@ -76,6 +78,8 @@ class StateCache {
   void setBlend(const BlendState& b);
   void setDepth(const DepthState& d);
   void setCull(bool enabled);
+  void setScissor(const ScissorState& s);
+  const ScissorState& scissor() const { return scissor_; }
 
   void drawArrays(GLenum mode, GLint first, GLsizei count);
 
@@ -111,6 +115,7 @@ class StateCache {
   BlendState blend_;
   DepthState depth_;
   bool cull_ = false;
+  ScissorState scissor_;
   bool recording_ = false;
   std::vector<RecordedDraw> recorded_;
   std::unordered_map<GLuint, int> fetches_;
