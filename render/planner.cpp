@@ -785,7 +785,7 @@ void Planner::planSurface(int s) {
   // the target and they fit the budget so; that costs more, so only then.
   const auto rounding = [](int passes) { return 0.5 * std::sqrt(double(passes)); };
   const double tail_levels = 255.0 * albedo * tails;
-  bool maps_per_pixel = all_per_pixel;
+  bool maps_per_pixel = all_per_pixel, curved_per_pixel = false;
   if (all_per_pixel) {
     sp.estimated_error = wholeLevels(rounding(passesFor(taken, true)) + tail_levels);
   } else {
@@ -818,27 +818,39 @@ void Planner::planSurface(int s) {
     // pixel (2 levels predicted, p99.9 2 measured with maps).
     sp.estimated_error =
         wholeLevels(255.0 * (albedo * (lattice + shapes) + cookies) + rounding(passes) + merge + tail_levels);
-    const int map_lights = taken.spots[0] + taken.points[0];
-    Counts pixel = taken;
-    pixel.pixel += map_lights, pixel.spots[0] = pixel.points[0] = 0;
+    // Per pixel: the map lights first; then the tables' and volumes' too,
+    // where the maps' alone leave the surface past the target (the tables
+    // of 43 lights over a curved piece summed 9 levels, seed 1000902).
     // Only where that meets the target, or gains more than the target:
     // per pixel does not bring back cut tails or merges' texels (3000
     // lights over a floor sent their 8 multi passes to 2 per-pixel ones).
-    const double pixel_error =
-        wholeLevels(255.0 * albedo * shapes + rounding(passesFor(pixel, false) + (merged > 0 ? 1 : 0)) + merge +
-                    tail_levels);
-    if (desc_.method == Method::automatic && map_lights > 0 && sp.estimated_error > desc_.error_target &&
-        passesFor(pixel, false) <= budget &&
-        (pixel_error <= desc_.error_target || sp.estimated_error - pixel_error > desc_.error_target)) {
-      maps_per_pixel = true;
+    const auto tryPerPixel = [&](bool curved_too) {
+      Counts pixel = taken;
+      for (int m = 0; m < (curved_too ? 3 : 1); ++m)
+        pixel.pixel += pixel.spots[m] + pixel.points[m], pixel.spots[m] = pixel.points[m] = 0;
+      if (pixel.pixel == taken.pixel) return false;
+      const double pixel_error = wholeLevels(255.0 * albedo * (curved_too ? 0.0 : shapes) +
+                                             rounding(passesFor(pixel, false) + (merged > 0 ? 1 : 0)) + merge +
+                                             tail_levels);
+      if (passesFor(pixel, false) > budget ||
+          !(pixel_error <= desc_.error_target || sp.estimated_error - pixel_error > desc_.error_target))
+        return false;
       sp.estimated_error = pixel_error;
+      return true;
+    };
+    if (desc_.method == Method::automatic && sp.estimated_error > desc_.error_target) {
+      maps_per_pixel = tryPerPixel(false);
+      if (sp.estimated_error > desc_.error_target && shapes > 0 && tryPerPixel(true))
+        curved_per_pixel = maps_per_pixel = true;
     }
   }
 
   // Pack: per method, spots first, each in Morton order of the footprint
   // centre (neighbours together, so clipped passes stay small).
   const auto passOf = [&](const Candidate& c) {
-    return all_per_pixel || (maps_per_pixel && c.pass == Method::multi) ? Method::reference : c.pass;
+    return all_per_pixel || (maps_per_pixel && c.pass == Method::multi) || (curved_per_pixel && c.pass != Method::multi)
+               ? Method::reference
+               : c.pass;
   };
   for (const Method m : {Method::multi, Method::radial, Method::volume, Method::reference}) {
     std::vector<int>& idx = group_;

@@ -148,4 +148,68 @@ INSTANTIATE_TEST_SUITE_P(Seeds, Corpus, ::testing::Range(0, (kSeeds + kChunk - 1
                                   std::to_string(std::min(first + kChunk - 1, kSeeds));
                          });
 
+// Root causes the sweep (docs/accuracy.md) found, each on the sweep seed
+// that showed it, at the sweep's size: held to the bounds of every method.
+class CorpusRootCauses : public test::GlTest {
+ protected:
+  static corpus::SceneScore score(std::uint64_t seed, render::Scene& scene) {
+    corpus::CorpusDesc cd;
+    cd.root = LUCENT_SOURCE_DIR;
+    auto parsed = assets::parseScene(corpus::generateScene(seed, cd), cd.root + "/corpus-" + std::to_string(seed) + ".json");
+    EXPECT_TRUE(parsed.ok());
+    if (!parsed.ok()) return {};
+    scene = *parsed;
+    return corpus::scoreScene(display(), scene, {Method::automatic, Method::accumulate, Method::multi},
+                              test::sized(320, 192), 0);
+  }
+  static void expectWithinBounds(std::uint64_t seed, const corpus::SceneScore& sc) {
+    ASSERT_TRUE(sc.ok) << seed << ": " << sc.error;
+    for (const corpus::MethodScore& ms : sc.methods) {
+      const auto bound = corpus::boundFor(ms.method);
+      ASSERT_TRUE(ms.ok && bound) << seed << " " << render::methodName(ms.method);
+      if (bound->unless_faded && ms.faded) continue;
+      EXPECT_LE(ms.err.p999, bound->p999) << seed << " " << render::methodName(ms.method);
+      EXPECT_LE(ms.err.max, bound->max) << seed << " " << render::methodName(ms.method);
+    }
+  }
+};
+
+TEST_F(CorpusRootCauses, ClippedPassesLightOnlyTheirSurfacesPixels) {
+  // A light 0.01 above a box's top, at its edge: footprint-clipped passes
+  // drawn as rectangles of their own vertices (GL_LEQUAL with a depth
+  // offset) lit a pixel of the neighbour twice (auto max 19, 17).
+  for (std::uint64_t seed : {1000048u, 1000153u}) {
+    render::Scene scene;
+    expectWithinBounds(seed, score(seed, scene));
+  }
+}
+
+TEST_F(CorpusRootCauses, AutoDrawsCurvedPiecesPerPixelWhereTheirTablesSumPastTheTarget) {
+  // 43 lights over a glTF piece, each light's radial table within the
+  // target, their sum not: auto drew it radial at p99.9 10.
+  const std::uint64_t seed = 1000902;
+  corpus::CorpusDesc cd;
+  cd.root = LUCENT_SOURCE_DIR;
+  if (sharedDataMissing(corpus::generateScene(seed, cd))) GTEST_SKIP() << "../shared/data is missing";
+  render::Scene scene;
+  const corpus::SceneScore sc = score(seed, scene);
+  expectWithinBounds(seed, sc);
+  auto r = render::Renderer::create(display(), scene, test::sized(320, 192));
+  ASSERT_TRUE(r.ok());
+  ASSERT_TRUE((*r)->render(Method::automatic, 0).ok());
+  const render::Plan& plan = *(*r)->lastPlan();
+  // Past the target a curved piece's lights are per pixel (the estimate
+  // may stay past it: the tails cut past the lights' reach remain).
+  int per_pixel = 0;
+  for (std::size_t i = 0; i < scene.surfaces.size(); ++i) {
+    if (!scene.surfaces[i].mesh || scene.surfaces[i].planar) continue;
+    const render::SurfacePlan& sp = plan.surfaces[i];
+    if (sp.estimated_error <= 3) continue;
+    ++per_pixel;
+    for (int p = sp.first_pass; p < sp.first_pass + sp.pass_count; ++p)
+      EXPECT_EQ(plan.passes[p].method, Method::reference) << "surface " << i << " pass " << p;
+  }
+  EXPECT_GE(per_pixel, 1);
+}
+
 }  // namespace
