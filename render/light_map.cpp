@@ -53,7 +53,7 @@ Result<LightMapCache> LightMapCache::create(const Caps& caps, const LightMapDesc
 
 std::size_t LightMapCache::KeyHash::operator()(const Key& k) const {
   const std::hash<double> h;
-  return h(k.wc) ^ (h(k.wl) * 31) ^ (h(k.u) * 1009) ^ (h(k.b) * 7919);
+  return h(k.wc) ^ (h(k.wl) * 31) ^ (h(k.u) * 1009) ^ (h(k.r) * 7919) ^ (h(k.g) * 104729) ^ (h(k.b) * 1299709);
 }
 
 int LightMapCache::classOf(double u) {
@@ -64,8 +64,8 @@ double LightMapCache::extentOf(int k) const {
   return std::min(desc_.max_u, LightMapDesc::kMinExtent * std::pow(LightMapDesc::kExtentRatio, k));
 }
 
-LightMapCache::Use LightMapCache::useOf(const Mix& mix, double needed_u, double brightness) const {
-  const Key key{mix.wc, mix.wl, needed_u, brightness};
+LightMapCache::Use LightMapCache::useOf(const Mix& mix, double needed_u, const glm::dvec3& brightness) const {
+  const Key key{mix.wc, mix.wl, needed_u, brightness.r, brightness.g, brightness.b};
   if (auto it = uses_.find(key); it != uses_.end()) return it->second;
   // Orbiting lights bring new inputs every frame: the memo is bounded, so
   // a kiosk running for days does not grow it.
@@ -81,7 +81,7 @@ LightMapCache::Use LightMapCache::useOf(const Mix& mix, double needed_u, double 
     if (steps % coarse != 0) continue;
     const LatticePoint q = nearestLatticePoint(mix, coarse);
     const LatticeFit fit = fitLattice(mix, latticeMix(q, coarse), needed_u);
-    if (255.0 * brightness * fit.error > kShareLevels) continue;
+    if (255.0 * maxChannel(brightness) * fit.error > kShareLevels) continue;
     p = {q.i * (steps / coarse), q.j * (steps / coarse)};
     lattice = latticeMix(p, steps);
     a = fit.a;
@@ -115,7 +115,7 @@ int LightMapCache::entryFor(const Use& u) const {
   return -1;
 }
 
-void LightMapCache::require(const Mix& mix, double needed_u, double brightness) {
+void LightMapCache::require(const Mix& mix, double needed_u, const glm::dvec3& brightness) {
   pending_.push_back(useOf(mix, needed_u, brightness));
 }
 
@@ -175,7 +175,7 @@ void LightMapCache::choose() {
   pending_.clear();
 }
 
-bool LightMapCache::admit(const Mix& mix, double needed_u, double brightness) {
+bool LightMapCache::admit(const Mix& mix, double needed_u, const glm::dvec3& brightness) {
   choose();
   const Use u = useOf(mix, needed_u, brightness);
   if (served(u)) return true;
@@ -250,7 +250,7 @@ Status LightMapCache::build(StateCache& cache) {
   return {};
 }
 
-const LightMapCache::Entry* LightMapCache::lookup(const Mix& mix, double needed_u, double brightness) const {
+const LightMapCache::Entry* LightMapCache::lookup(const Mix& mix, double needed_u, const glm::dvec3& brightness) const {
   const int e = entryFor(useOf(mix, needed_u, brightness));
   return e >= 0 ? &entries_[e] : nullptr;
 }

@@ -44,7 +44,9 @@ double cutoffU(const Mix& mix, double brightness, double eps) {
   return hi;
 }
 
-double mapFilterLevels(const Mix& mix, double U, int size, double needed_u, double b) {
+namespace {
+
+double filterLevels(const Mix& mix, double U, int size, double needed_u, double b) {
   const double d = 2 * U / size;
   // The cells that straddle the saturated disc filter with its texels too.
   const double from = b > 1 ? std::max(0.0, cutoffU(mix, b, 1.0) - 2 * d) : 0.0;
@@ -62,7 +64,16 @@ double mapFilterLevels(const Mix& mix, double U, int size, double needed_u, doub
   return 255.0 * b * lap * d * d / 16.0;
 }
 
-bool mapCanDraw(const Mix& mix, double needed_u, double b, int size, double max_u, double levels,
+}  // namespace
+
+double mapFilterLevels(const Mix& mix, double U, int size, double needed_u, const glm::dvec3& b) {
+  double worst = 0;
+  for (int c = 0; c < 3; ++c)
+    if (b[c] > 0 && (c == 0 || b[c] != b[c - 1])) worst = std::max(worst, filterLevels(mix, U, size, needed_u, b[c]));
+  return worst;
+}
+
+bool mapCanDraw(const Mix& mix, double needed_u, const glm::dvec3& b, int size, double max_u, double levels,
                 int lattice_steps) {
   if (!(needed_u <= max_u)) return false;
   const Mix lattice = latticeMix(nearestLatticePoint(mix, lattice_steps), lattice_steps);
@@ -73,7 +84,7 @@ bool mapCanDraw(const Mix& mix, double needed_u, double b, int size, double max_
   // The filtering model bounds the peak's worst texel cell, a few pixels
   // that a 99.9th percentile rarely sees (the demo's orbiting light measures
   // p99.9 2 where it says 11): it refuses only past kMapFilterPixelLevels.
-  return 255.0 * b * fit.error <= levels &&
+  return 255.0 * maxChannel(b) * fit.error <= levels &&
          mapFilterLevels(lattice, U, size, fit.a * needed_u, b) <= kMapFilterPixelLevels;
 }
 

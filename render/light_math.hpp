@@ -50,7 +50,11 @@ inline double negligibleFor(std::size_t lights) {
 // on a light of brightness b = c / D0 read at u up to needed_u: about
 // 255 b |laplacian g| d^2 / 16 for spacing d, where the light is not
 // saturated (b g < 1) and in the cells that straddle that edge.
-double mapFilterLevels(const Mix& mix, double U, int size, double needed_u, double brightness);
+// b is per channel (c / D0 times the surface's albedo in each): a channel
+// saturates on its own, and one that does not is not hidden by one that
+// does (corpus seed 1000501: a light 2.5 in red and 9 in green and blue
+// read a map whose one texel spanned the floor, its red peak 10% dark).
+double mapFilterLevels(const Mix& mix, double U, int size, double needed_u, const glm::dvec3& b);
 
 // Whether a light map of `size` texels with extent at most max_u can draw a
 // (surface, light) use: its needed extent fits (else its tail past max_u
@@ -76,7 +80,7 @@ inline constexpr double kMapFilterPixelLevels = 16.0;
 // its cone is NaN: black (the corpus' seed 103, a spot of c / D0 = 4e5:
 // max 255 under multi).
 inline constexpr double kMaxMapColor = 16384.0;
-bool mapCanDraw(const Mix& mix, double needed_u, double brightness, int size, double max_u, double levels,
+bool mapCanDraw(const Mix& mix, double needed_u, const glm::dvec3& brightness, int size, double max_u, double levels,
                 int lattice_steps);
 
 // Canonical mixes: the lattice (i, j, steps-i-j)/steps on the simplex.

@@ -72,8 +72,8 @@ Status RendererCore::initLightMethods(const RendererDesc& desc) {
         // Not for a light the maps cannot draw there: it is lit per pixel.
         const Material& m = scene_.materials[scene_.surfaces[s].material];
         if (p.lit && distanceToQuad(scene_.surfaces[s].quad, pos) <= reach &&
-            mapFits(p, maxChannel(m.base_color)))
-          maps_->require(p.mix, p.needed_u, maxChannel(p.brightness) * maxChannel(m.base_color));
+            mapFits(p, m.base_color))
+          maps_->require(p.mix, p.needed_u, p.brightness * m.base_color);
       }
     }
   }
@@ -172,7 +172,7 @@ void RendererCore::placeLights(int frame) {
       }
     }
     const Material& m = scene_.materials[scene_.surfaces[s].material];
-    const double albedo = std::max({m.base_color.r, m.base_color.g, m.base_color.b});
+    const glm::dvec3& albedo = m.base_color;
     // A light its maps cannot draw (its tail past the largest extent, or
     // too fine a peak for the map's texels): per pixel.
     for (int l : map_lights_) {
@@ -185,8 +185,8 @@ void RendererCore::placeLights(int frame) {
     if (!l8) continue;
     for (int l : map_lights_) {
       LightOnSurface& p = placed_[s * nL + l];
-      const double b = std::max({p.brightness.r, p.brightness.g, p.brightness.b});
-      if (p.lit && !p.per_pixel && b * albedo > kL8MaxBrightness) {
+      const double b = maxChannel(p.brightness);
+      if (p.lit && !p.per_pixel && b * maxChannel(albedo) > kL8MaxBrightness) {
         out.push_back(l);
         p.per_pixel = true;  // no map pass: drawSpotFallback draws it
       }
@@ -521,25 +521,25 @@ double RendererCore::fittedExtent(int s, int l, const LightOnSurface& p, const L
   return map.u / m.a;
 }
 
-bool RendererCore::mapCanDrawPair(std::size_t s, std::size_t l, const LightOnSurface& p, double albedo) {
+bool RendererCore::mapCanDrawPair(std::size_t s, std::size_t l, const LightOnSurface& p, const glm::dvec3& albedo) {
   CanDrawMemo& m = can_draw_[std::uint64_t(s) * scene_.lights.size() + l];
-  const double b = maxChannel(p.brightness) * albedo;
+  const glm::dvec3 b = p.brightness * albedo;
   if (m.wc != p.mix.wc || m.wl != p.mix.wl || m.u != p.needed_u || m.b != b)
     m = {p.mix.wc, p.mix.wl, p.needed_u, b,
          mapFits(p, albedo) && maps_->admit(p.mix, p.needed_u, b)};
   return m.ok;
 }
 
-bool RendererCore::mapFits(const LightOnSurface& p, double albedo) const {
+bool RendererCore::mapFits(const LightOnSurface& p, const glm::dvec3& albedo) const {
   return maxChannel(p.brightness) <= kMaxMapColor &&
-         mapCanDraw(p.mix, p.needed_u, maxChannel(p.brightness) * albedo, maps_->size(), maps_->desc().max_u,
+         mapCanDraw(p.mix, p.needed_u, p.brightness * albedo, maps_->size(), maps_->desc().max_u,
                     kMapPixelLevels, maps_->desc().lattice_steps);
 }
 
 const LightMapCache::Entry* RendererCore::mapFor(std::size_t s, const LightOnSurface& p) {
   if (maps_failed_) return nullptr;
   // Uses are keyed by what the surface shows: c / D0 times its albedo.
-  const double b = maxChannel(p.brightness) * maxChannel(scene_.materials[scene_.surfaces[s].material].base_color);
+  const glm::dvec3 b = p.brightness * scene_.materials[scene_.surfaces[s].material].base_color;
   const LightMapCache::Entry* map = maps_->lookup(p.mix, p.needed_u, b);
   if (map) return map;
   // A mix the orbit samples missed: make its map now (once), if it fits

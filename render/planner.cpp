@@ -436,7 +436,7 @@ Method Planner::curvedMethod(int l, double d_lo, double d_hi, double albedo, dou
   return Method::radial;
 }
 
-bool Planner::mapCanDrawPair(int s, int l, double albedo) {
+bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo) {
   MapCheck& m = map_checks_[std::uint64_t(s) * scene_.lights.size() + std::uint64_t(l)];
   const Light& light = scene_.lights[l];
   // Its extent depends on where the light stands over the plane, not only
@@ -448,9 +448,9 @@ bool Planner::mapCanDrawPair(int s, int l, double albedo) {
   const int size = desc_.map_size > 0 ? desc_.map_size : 128;
   const double max_u = desc_.map_max_u > 0 ? desc_.map_max_u : 256;
   m.ok = maxChannel(p.brightness) <= kMaxMapColor &&
-         mapCanDraw(p.mix, p.needed_u, maxChannel(p.brightness) * albedo, size, max_u, kMapPixelLevels,
+         mapCanDraw(p.mix, p.needed_u, p.brightness * albedo, size, max_u, kMapPixelLevels,
                     desc_.lattice_steps > 0 ? desc_.lattice_steps : 16) &&
-         (!desc_.map_admits || desc_.map_admits(p.mix, p.needed_u, maxChannel(p.brightness) * albedo));
+         (!desc_.map_admits || desc_.map_admits(p.mix, p.needed_u, p.brightness * albedo));
   return m.ok;
 }
 
@@ -579,7 +579,7 @@ void Planner::planSurface(int s) {
     if (!pixel && !curved && desc_.maps) {
       // A light its maps cannot draw (its tail past the largest extent, or
       // too fine a peak for the map's texels) is lit per pixel.
-      pixel = !mapCanDrawPair(s, int(l), surface_albedo);
+      pixel = !mapCanDrawPair(s, int(l), base_color);
     }
     cand.pass = pixel ? Method::reference : Method::multi;
     cand.spot = is_spot_[l] && !pixel;

@@ -163,13 +163,14 @@ class RendererCore {
   std::unordered_map<std::uint64_t, FitMemo> fits_;
   // mapCanDraw per (surface, light), kept while its inputs stay.
   struct CanDrawMemo {
-    double wc = -1, wl = -1, u = -1, b = -1;
+    double wc = -1, wl = -1, u = -1;
+    glm::dvec3 b{-1};
     bool ok = true;
   };
   std::unordered_map<std::uint64_t, CanDrawMemo> can_draw_;
-  bool mapCanDrawPair(std::size_t s, std::size_t l, const LightOnSurface& p, double albedo);
+  bool mapCanDrawPair(std::size_t s, std::size_t l, const LightOnSurface& p, const glm::dvec3& albedo);
   // mapCanDraw at the maps' size, without the budget.
-  bool mapFits(const LightOnSurface& p, double albedo) const;
+  bool mapFits(const LightOnSurface& p, const glm::dvec3& albedo) const;
   void useConstantLight(glm::vec3 value);
   // clip: footprint-clipped (accumulate), else the whole surface (modulate).
   void drawMapLights(int surface, glm::vec3 scale, bool clip);

@@ -184,6 +184,15 @@ TEST_F(CorpusRootCauses, ClippedPassesLightOnlyTheirSurfacesPixels) {
   }
 }
 
+TEST_F(CorpusRootCauses, ASaturatedChannelDoesNotHideAnothersTexels) {
+  // A light 2.5 in red and 9 in green and blue over a floor: its maps'
+  // filtering was judged at the brightest channel, saturated everywhere,
+  // so one texel spanned the floor and red's peak was 10% dark (auto,
+  // accumulate and multi p99.9 22).
+  render::Scene scene;
+  expectWithinBounds(1000501, score(1000501, scene));
+}
+
 TEST_F(CorpusRootCauses, AutoDrawsCurvedPiecesPerPixelWhereTheirTablesSumPastTheTarget) {
   // 43 lights over a glTF piece, each light's radial table within the
   // target, their sum not: auto drew it radial at p99.9 10.

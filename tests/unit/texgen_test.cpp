@@ -85,6 +85,19 @@ double fitError(const Mix& mix, const Mix& lattice, double a, double u_max) {
   return e;
 }
 
+TEST(LightMath, FilteringIsMeasuredPerChannel) {
+  // Corpus seed 1000501: a constant-attenuation light 2.5 in red and 9 in
+  // green and blue over a floor (albedo 0.34, 0.82, 0.98). Green and blue
+  // saturate over the whole floor and hide their texels; red does not.
+  const Mix c = mixFor({1, 0, 0}, 28.5);
+  const glm::dvec3 b = glm::dvec3(2.55, 9.05, 8.96) * glm::dvec3(0.338, 0.816, 0.977);
+  const double U = 16, needed_u = 2.07;  // a 32-texel map of class 16: a texel a sixth of the floor
+  const double red = mapFilterLevels(c, U, 32, needed_u, glm::dvec3(b.r));
+  EXPECT_GT(red, 10);  // far past LightMapCache::kFilterLevels (0.5)
+  EXPECT_EQ(mapFilterLevels(c, U, 32, needed_u, glm::dvec3(b.b)), 0.0);  // what the brightest channel said
+  EXPECT_EQ(mapFilterLevels(c, U, 32, needed_u, b), red);
+}
+
 TEST(LightMath, LatticeFitReadsTheMapAtAScaledU) {
   constexpr int kSteps = 16;
   // On a lattice point the map is the light's own: no scale.
