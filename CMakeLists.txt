@@ -188,7 +188,7 @@ include(CMakePackageConfigHelpers)
 install(TARGETS lucent EXPORT lucentTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS lucent_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/lucent DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES tools/chart.py DESTINATION ${CMAKE_INSTALL_DATADIR}/lucent)
+install(FILES tools/chart.py tools/bench_csv.py tools/corpus_chart.py DESTINATION ${CMAKE_INSTALL_DATADIR}/lucent)
 install(EXPORT lucentTargets NAMESPACE lucent:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lucent)
 configure_package_config_file(cmake/lucentConfig.cmake.in ${CMAKE_BINARY_DIR}/lucentConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lucent)

@@ -36,6 +36,32 @@ std::vector<std::string> csvLine(const std::string& line) {
 // light maps coarser (see planned_test.cpp).
 const int kCrossArch = std::string(LUCENT_EMULATOR).empty() ? 0 : 2;
 
+TEST(CliBench, CorpusSweepWritesItsTablesRowsAndChart) {
+  const std::string dir = tempDir();
+  auto r = runLucent({"bench", "--corpus", "2", "--seed", "1000000", "--devices", "driver", "--size", "80x48",
+                      "--root", sourcePath("."), "-o", dir + "/a.md", "--csv", dir + "/a.csv", "--chart",
+                      dir + "/a.png"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string md = readFile(dir + "/a.md");
+  EXPECT_NE(md.find("## On this driver"), std::string::npos);
+  EXPECT_NE(md.find("| auto | 2 |"), std::string::npos) << md;
+  std::istringstream in(readFile(dir + "/a.csv"));
+  std::string line;
+  int rows = 0;
+  while (std::getline(in, line)) rows += line.rfind("driver,", 0) == 0;
+  EXPECT_EQ(rows, 2 * 9);  // two scenes, every lit method
+  auto png = lucent::assets::readPng(dir + "/a.png");
+  ASSERT_TRUE(png.ok()) << png.error().message;
+  EXPECT_GT(png->width, 400);  // one device: one column of panels
+  EXPECT_NE(readFile(dir + "/a.svg").find("<svg"), std::string::npos);
+  // Without --csv the chart's rows are a file of its own, gone after.
+  auto r2 = runLucent({"bench", "--corpus", "1", "--seed", "1000000", "--devices", "driver", "--size", "80x48",
+                       "--root", sourcePath("."), "-o", dir + "/b.md", "--chart", dir + "/b.png"});
+  ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  EXPECT_TRUE(lucent::assets::readPng(dir + "/b.png").ok());
+  EXPECT_EQ(readFile(dir + "/b.png.csv"), "");
+}
+
 TEST(CliBench, QuickSweepWritesEveryMethodAgainstTheReference) {
   const std::string dir = tempDir();
   const std::string scene = sourcePath("tests/scenes/lm_room_mixed.json");

@@ -96,23 +96,26 @@ std::string csvField(const std::string& s) {
   return q + "\"";
 }
 
-// The chart is drawn by tools/chart.py with Debian's python3-matplotlib:
-// from the source tree the binary was built from, else where `cmake
-// --install` put it (PREFIX/share/lucent beside PREFIX/bin).
-std::string chartScript() {
+}  // namespace
+
+// Charts are drawn by tools/*.py with Debian's python3-matplotlib: from the
+// source tree the binary was built from, else where `cmake --install` put
+// them (PREFIX/share/lucent beside PREFIX/bin).
+static std::string chartScript(const std::string& name) {
   std::string script = LUCENT_CHART_SCRIPT;
+  script = script.substr(0, script.rfind('/') + 1) + name;
   if (access(script.c_str(), R_OK) == 0) return script;
   char exe[4096];
   const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
   if (n <= 0) return script;
   std::string dir(exe, size_t(n));
   dir = dir.substr(0, dir.rfind('/'));
-  const std::string installed = dir + "/../share/lucent/chart.py";
+  const std::string installed = dir + "/../share/lucent/" + name;
   return access(installed.c_str(), R_OK) == 0 ? installed : script;
 }
 
-Status drawChart(const std::string& csv, const std::string& chart) {
-  const std::string python = "/usr/bin/python3", script = chartScript();
+Status drawChart(const std::string& script_name, const std::string& csv, const std::string& chart) {
+  const std::string python = "/usr/bin/python3", script = chartScript(script_name);
   if (access(python.c_str(), X_OK) != 0 || access(script.c_str(), R_OK) != 0)
     return platformError("--chart needs " + python + " (python3-matplotlib) and " + script);
   std::fflush(nullptr);
@@ -130,7 +133,6 @@ Status drawChart(const std::string& csv, const std::string& chart) {
   return {};
 }
 
-}  // namespace
 
 const std::vector<std::string>& benchColumns() {
   static const std::vector<std::string> columns = {
@@ -268,7 +270,7 @@ int runBench(const BenchOptions& opt) {
     return fail(platformError(glErrorString(e) + " during the bench"));
   if (Status st = assets::writeFileAtomic(opt.output, csv.str()); !st) return fail(st.error());
   if (!opt.chart.empty())
-    if (Status st = drawChart(opt.output, opt.chart); !st) return fail(st.error());
+    if (Status st = drawChart("chart.py", opt.output, opt.chart); !st) return fail(st.error());
   std::fprintf(stderr, "bench: %d rows in %.1f s\n", row_count,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
   return 0;

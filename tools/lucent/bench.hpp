@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "platform/result.hpp"
+
 namespace lucent::tools {
 
 struct BenchOptions {
@@ -19,6 +21,10 @@ struct BenchOptions {
 
 // The CSV's columns, in order.
 const std::vector<std::string>& benchColumns();
+
+// Runs tools/SCRIPT_NAME (chart.py, corpus_chart.py) on a CSV: CHART.png
+// and CHART.svg.
+Status drawChart(const std::string& script_name, const std::string& csv, const std::string& chart);
 
 // Exit code as DESIGN section 9: 0, 2 usage, 3 bad scene, 4 platform/GL.
 int runBench(const BenchOptions& opt);

@@ -16,6 +16,7 @@
 #include "tools/corpus/bounds.hpp"
 #include "tools/corpus/corpus_score.hpp"
 #include "tools/corpus/scene_corpus.hpp"
+#include "tools/lucent/bench.hpp"
 #include "tools/lucent/common.hpp"
 
 namespace lucent::tools {
@@ -77,7 +78,7 @@ int runCorpus(const CorpusOptions& opt) {
   if (!size) return fail(size.error());
   if (opt.count < 1) return fail(usageError("--corpus: expected a number of scenes >= 1"));
   if (Status s = assets::checkOutputPath(opt.output); !s) return fail(s.error());
-  for (const std::string* path : {&opt.csv, &opt.surface_csv})
+  for (const std::string* path : {&opt.csv, &opt.surface_csv, &opt.chart})
     if (!path->empty())
       if (Status s = assets::checkOutputPath(*path); !s) return fail(s.error());
   if (opt.map_size != 0 && (opt.map_size < 8 || (opt.map_size & (opt.map_size - 1)) != 0))
@@ -314,6 +315,16 @@ as `fallback_passes` for modulate and accumulate, `reference` passes in plans):
   if (!opt.surface_csv.empty())
     if (Status st = assets::writeFileAtomic(opt.surface_csv, surface_csv.str()); !st) return fail(st.error());
   if (Status st = assets::writeFileAtomic(opt.output, md.str()); !st) return fail(st.error());
+  if (!opt.chart.empty()) {
+    // The chart reads the rows as --csv writes them (a file beside the
+    // chart where --csv names none).
+    const std::string rows = opt.csv.empty() ? opt.chart + ".csv" : opt.csv;
+    if (opt.csv.empty())
+      if (Status st = assets::writeFileAtomic(rows, csv.str()); !st) return fail(st.error());
+    const Status st = drawChart("corpus_chart.py", rows, opt.chart);
+    if (opt.csv.empty()) std::remove(rows.c_str());
+    if (!st) return fail(st.error());
+  }
   std::fprintf(stderr, "lucent: corpus: %d scenes x %zu devices in %.0f s\n", opt.count, devices.size(), seconds);
   return 0;
 }

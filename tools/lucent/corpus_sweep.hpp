@@ -18,6 +18,7 @@ struct CorpusOptions {
   std::string output;  // Markdown
   std::string csv;     // optional: one row per device x scene x method
   std::string surface_csv;  // optional: one row per device x scene x method x surface
+  std::string chart;   // optional: CHART.png (and .svg) by tools/corpus_chart.py
   std::string size = "320x192";
   std::string root = ".";  // where assets/ and ../shared/data are found
   int map_size = 0;        // 0: the renderer's default (for the accuracy-for-memory table)

@@ -426,11 +426,12 @@ int main(int argc, char** argv) {
   }
   if (bench->get_option("--help")->count() > 0) return 0;
   if (co.count > 0) {
-    if (stability || !bo.scenes.empty() || bo.quick || bo.frames > 0 || !bo.lights.empty() || !bo.chart.empty()) {
-      std::fprintf(stderr, "lucent: --corpus takes no scenes, no --chart and no sweep options\n");
+    if (stability || !bo.scenes.empty() || bo.quick || bo.frames > 0 || !bo.lights.empty()) {
+      std::fprintf(stderr, "lucent: --corpus takes no scenes and no sweep options\n");
       return 2;
     }
     co.output = bo.output;
+    co.chart = bo.chart;
     if (bench->get_option("--size")->count() > 0) co.size = bo.size;
     return tools::runCorpus(co);
   }
