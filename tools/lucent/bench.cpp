@@ -187,6 +187,7 @@ int runBench(const BenchOptions& opt) {
       d.height = height;
       d.maps.size = set.map_size;
       d.maps.format = set.format;
+      d.maps.budget = std::size_t(opt.map_budget_kib * 1024);
       d.budget = set.budget;
       d.lights_per_pass = set.lights_per_pass;
       d.lambert_per_vertex = set.lambert_vertex;

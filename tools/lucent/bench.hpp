@@ -17,6 +17,7 @@ struct BenchOptions {
   bool quick = false;       // a short sweep (minutes, not tens of minutes)
   int frames = 0;           // timed frames per row; 0: 5 quick, 41 full
   std::vector<int> lights;  // the lights sweep's counts; empty: 1, 2, 4, ... (1, 8, 64, ... quick)
+  double map_budget_kib = 0;  // light-map memory of every row; 0: the renderer's default
 };
 
 // The CSV's columns, in order.

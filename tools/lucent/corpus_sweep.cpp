@@ -239,8 +239,10 @@ pair is held to the figures it last measured, and the test says when one is with
 ## The estimate
 
 `estimated_error` (plan JSON, per surface) is what `auto` decides by: past its `--error-target` a
-surface's map lights go per pixel, where that meets the target or gains more than the target. It is
-a 99.9th percentile in whole levels, the sum of:
+surface's map lights go per pixel, where that meets the target or gains more than the target; and
+where the surface is still past it, its radial tables' and volumes' lights too (43 lights' tables
+over a glTF piece, each within the target, summed past it: seed 1000902, auto p99.9 10, now 0). It
+is a 99.9th percentile in whole levels, the sum of:
 
 - each map light's lattice fit left-over times its peak;
 - the largest of the spots' cookie left-overs: a cookie is point-sampled at texel centres d apart,
@@ -279,13 +281,35 @@ above a floor needs u out to about 50, so the same light's map on a wall 1 away 
 whole footprint with a few texels (27% too dark at the peak, in blocky cells). Now a map is made per
 (mix, extent class), classes U_k = 0.25 sqrt(2)^k up to 256: a use reads the smallest class that holds
 its extent, or a larger one whose texel spacing d still filters its light within half a level
-(255 b |laplacian g| d^2 / 16, where b g < 1, b being c / D0 times the surface's albedo: the
-saturation that hides the error is the albedo's), and the classes are chosen per mix by interval stabbing,
+(255 b |laplacian g| d^2 / 16, where b g < 1, b being c / D0 times the surface's albedo, per
+channel: a channel saturates on its own, and a light 2.5 in red and 9 in green and blue, judged at
+its brightest channel, read a map whose texels spanned a floor where red was not saturated, 10%
+dark at its peak: seed 1000501, auto p99.9 22, now 1), and the classes are chosen per mix by interval stabbing,
 the fewest maps that serve every use. Each map is made at the map size N, or at N/2 or N/4 where every
 light it serves still filters within half a level at that size; and a dim light reads the map of the
 coarsest lattice (1, 2, 4 or 8 steps, whose points are points of the 16-step one) whose shape fits it
 within half a level, so dim lights share a few maps near the simplex' corners. docs/map_sizes.md
 holds the accuracy-for-memory trade of N.
+
+## Edges
+
+A light pass clipped to its footprint draws the surface's own triangles inside a scissor box around
+the footprint, at GL_EQUAL depth, so it lights exactly the pixels the surface's first pass owns. It
+drew a rectangle of its own vertices before, which needed a depth offset, and along a shared edge
+that offset let its light onto the neighbour's pixels (seed 1000048: one pixel lit twice, auto max
+19, now 1; accumulate went from 40 to 23 scenes over its bound).
+
+Two edge effects remain, each a pixel or two a scene, so they show in `max` but seldom in p99.9:
+
+- where a front face and a back face meet (a box seen from above: its top and a side facing away),
+  their depths at the edge's pixels differ by less than the depth buffer resolves, and programs of
+  different methods round them to different sides: the pixel shows the top under one method and the
+  side under another (seed 1000148: auto max 22, p99.9 2);
+- world offsets: positions are single floats, 0.5 mm apart at 6000 m, so a spot's hard cone edge
+  (tested exactly on the projected coordinate) and the reference's cos >= cos(cutoff) fall on
+  different sides of a pixel centre within that distance (seed 1000305, offset 6200: auto max 42,
+  p99.9 1). Rendering relative to an origin near the camera would fix both this and mediump's
+  positions on the Mali-400-class device; it is not done yet.
 
 ## What the maps cannot draw
 
