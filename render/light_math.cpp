@@ -74,10 +74,12 @@ double mapFilterLevels(const Mix& mix, double U, int size, double needed_u, cons
 }
 
 bool mapCanDraw(const Mix& mix, double needed_u, const glm::dvec3& b, int size, double max_u, double levels,
-                int lattice_steps) {
+                int lattice_steps, double* fit_error) {
+  if (fit_error) *fit_error = 0;
   if (!(needed_u <= max_u)) return false;
   const Mix lattice = latticeMix(nearestLatticePoint(mix, lattice_steps), lattice_steps);
   const LatticeFit fit = fitLattice(mix, lattice, needed_u);
+  if (fit_error) *fit_error = fit.error;
   // The tightest class is within kMapExtentRatio of needed_u; maps end two
   // texels inside their edge.
   const double U = std::max(fit.a * needed_u, 0.25) * kMapExtentRatio * size / (size - 4);

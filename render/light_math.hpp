@@ -80,8 +80,10 @@ inline constexpr double kMapFilterPixelLevels = 16.0;
 // its cone is NaN: black (the corpus' seed 103, a spot of c / D0 = 4e5:
 // max 255 under multi).
 inline constexpr double kMaxMapColor = 16384.0;
+// fit_error, where given, gets the lattice map's left-over over the use's
+// extent (in g, whose peak is 1).
 bool mapCanDraw(const Mix& mix, double needed_u, const glm::dvec3& brightness, int size, double max_u, double levels,
-                int lattice_steps);
+                int lattice_steps, double* fit_error = nullptr);
 
 // Canonical mixes: the lattice (i, j, steps-i-j)/steps on the simplex.
 struct LatticePoint {

@@ -436,12 +436,15 @@ Method Planner::curvedMethod(int l, double d_lo, double d_hi, double albedo, dou
   return Method::radial;
 }
 
-bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo) {
+bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit_error) {
   MapCheck& m = map_checks_[std::uint64_t(s) * scene_.lights.size() + std::uint64_t(l)];
   const Light& light = scene_.lights[l];
   // Its extent depends on where the light stands over the plane, not only
   // its height: keyed by the position.
-  if (m.position == position_[l] && m.color == light.color && m.k == light.attenuation) return m.ok;
+  if (m.position == position_[l] && m.color == light.color && m.k == light.attenuation) {
+    fit_error = m.fit_error;
+    return m.ok;
+  }
   m.position = position_[l], m.color = light.color, m.k = light.attenuation;
   // The renderer's own placement, so both decide on the same extent.
   const LightOnSurface p = placeLight(scene_.surfaces[s], frames_[s], light, position_[l], eps_);
@@ -449,8 +452,9 @@ bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo) {
   const double max_u = desc_.map_max_u > 0 ? desc_.map_max_u : 256;
   m.ok = maxChannel(p.brightness) <= kMaxMapColor &&
          mapCanDraw(p.mix, p.needed_u, p.brightness * albedo, size, max_u, kMapPixelLevels,
-                    desc_.lattice_steps > 0 ? desc_.lattice_steps : 16) &&
+                    desc_.lattice_steps > 0 ? desc_.lattice_steps : 16, &m.fit_error) &&
          (!desc_.map_admits || desc_.map_admits(p.mix, p.needed_u, p.brightness * albedo));
+  fit_error = m.fit_error;
   return m.ok;
 }
 
@@ -579,7 +583,7 @@ void Planner::planSurface(int s) {
     if (!pixel && !curved && desc_.maps) {
       // A light its maps cannot draw (its tail past the largest extent, or
       // too fine a peak for the map's texels) is lit per pixel.
-      pixel = !mapCanDrawPair(s, int(l), base_color);
+      pixel = !mapCanDrawPair(s, int(l), base_color, cand.fit_error);
     }
     cand.pass = pixel ? Method::reference : Method::multi;
     cand.spot = is_spot_[l] && !pixel;
@@ -808,7 +812,10 @@ void Planner::planSurface(int s) {
       const int ci = std::min(int(k.x * inv_d0 * kFitGrid + 0.5), kFitGrid);
       const int cj = std::min(int(k.y * c.h * inv_d0 * kFitGrid + 0.5), kFitGrid - ci);
       const float e = fit_error_[ci * (kFitGrid + 1) + cj];
-      lattice += c.peak * (e >= 0 ? e : computeFitError(ci, cj));
+      // The pair's own left-over over its extent where larger: a mix near
+      // the constant corner with kq = 1.4e-6 needed u to 43, past the
+      // table's 10 (seed 1000533: estimated 1, measured 5).
+      lattice += c.peak * std::max(double(e >= 0 ? e : computeFitError(ci, cj)), c.fit_error);
     }
     const int passes = passesFor(taken, false) + (merged > 0 ? 1 : 0);
     // An 8-bit merge holds E over a headroom of 2: a level of quantization.

@@ -204,6 +204,7 @@ class Planner {
     double shape_error = 0;   // radial or volume: estimated error, irradiance
     double radial_error = 0;  // a volume candidate's error as radial (see planSurface)
     double merge_error = 0;   // levels its merge's texels miss (see mergedTexelLevels)
+    double fit_error = 0;     // its lattice map's left-over over its extent (in g)
     bool cut = false;         // its reach ends inside the quad
     int slots() const { return spot ? 2 : 1; }
   };
@@ -222,9 +223,11 @@ class Planner {
   struct MapCheck {
     glm::dvec3 position{std::numeric_limits<double>::quiet_NaN()}, color{0}, k{0};
     bool ok = true;
+    double fit_error = 0;
   };
   std::unordered_map<std::uint64_t, MapCheck> map_checks_;
-  bool mapCanDrawPair(int s, int l, const glm::dvec3& albedo);
+  // fit_error: the lattice map's left-over over the use's extent.
+  bool mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit_error);
   // What light l gives at distance d, head on, capped at eps (a cut tail).
   double tailPast(int l, double d) const;
   void mergedSizes();

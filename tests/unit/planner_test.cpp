@@ -91,6 +91,35 @@ TEST(Planner, EstimatesAreWholeLevelsAndCountCutTails) {
   EXPECT_GT(plan.surfaces[1].estimated_error, one.update(0).surfaces[1].estimated_error);
 }
 
+TEST(Planner, EstimatesCountTheLatticeLeftOverOverTheUsesOwnExtent) {
+  // Near the constant corner (as corpus seed 1000533): a small kq decides
+  // the tail only far out, and over a 120 m floor 2.9 below the light the
+  // map is read out to u ~ 29, where the lattice's constant map is far from
+  // it; the planner's table of left-overs (taken to u = 10) said 1 level.
+  Scene s = lucent::test::manyLightFloor(0);
+  s.surfaces[0].quad = {{-60, 0, 60}, {120, 0, 0}, {0, 0, -120}};
+  Light l;
+  l.position = {0, 2.9, 0};
+  l.attenuation = {0.1188, 0, 1e-5};
+  l.color = glm::dvec3(0.1);
+  s.lights = {l};
+  PlanDesc d;
+  d.method = Method::multi;
+  Planner p(s, d);
+  const Plan& plan = p.update(0);
+  // The left-over of the nearest lattice map over that extent, in levels.
+  const Mix mix = mixFor(l.attenuation, 2.9);
+  const LightOnSurface placed = placeLight(s.surfaces[0], surfaceFrame(s.surfaces[0].quad), l, l.position,
+                                           negligibleFor(1));
+  const LatticeFit fit = fitLattice(mix, latticeMix(nearestLatticePoint(mix, 16), 16), placed.needed_u);
+  const double levels = 255.0 * maxChannel(placed.brightness) * fit.error;
+  ASSERT_EQ(plan.surfaces[0].pass_count, 1);
+  ASSERT_EQ(plan.passes[plan.surfaces[0].first_pass].method, Method::multi);
+  EXPECT_GT(placed.needed_u, 10);  // past the planner's table of left-overs (u <= 10)
+  EXPECT_GT(levels, 1);
+  EXPECT_GE(plan.surfaces[0].estimated_error, levels);
+}
+
 TEST(Planner, NoLightNoPassAndUnreachedLightsCostNothing) {
   Scene s = twoRooms();
   s.lights.clear();
