@@ -53,7 +53,7 @@ Result<LightMapCache> LightMapCache::create(const Caps& caps, const LightMapDesc
 
 std::size_t LightMapCache::KeyHash::operator()(const Key& k) const {
   const std::hash<double> h;
-  return h(k.wc) ^ (h(k.wl) * 31) ^ (h(k.u) * 1009) ^ (h(k.r) * 7919) ^ (h(k.g) * 104729) ^ (h(k.b) * 1299709);
+  return h(k.wc) ^ (h(k.wl) * 31) ^ (h(k.u) * 1009) ^ (h(k.r) * 7919) ^ (h(k.g) * 104729) ^ (h(k.b) * 1299709) ^ (h(k.dim) * 15485863);
 }
 
 int LightMapCache::classOf(double u) {
@@ -64,8 +64,8 @@ double LightMapCache::extentOf(int k) const {
   return std::min(desc_.max_u, LightMapDesc::kMinExtent * std::pow(LightMapDesc::kExtentRatio, k));
 }
 
-LightMapCache::Use LightMapCache::useOf(const Mix& mix, double needed_u, const glm::dvec3& brightness) const {
-  const Key key{mix.wc, mix.wl, needed_u, brightness.r, brightness.g, brightness.b};
+LightMapCache::Use LightMapCache::useOf(const Mix& mix, double needed_u, const glm::dvec3& brightness, double dim) const {
+  const Key key{mix.wc, mix.wl, needed_u, brightness.r, brightness.g, brightness.b, dim};
   if (auto it = uses_.find(key); it != uses_.end()) return it->second;
   // Orbiting lights bring new inputs every frame: the memo is bounded, so
   // a kiosk running for days does not grow it.
@@ -97,7 +97,7 @@ LightMapCache::Use LightMapCache::useOf(const Mix& mix, double needed_u, const g
   for (int t = 0; t < kTiers; ++t) {
     const int n = desc_.size >> t;
     const auto fine = [&](int k) {
-      return mapFilterLevels(lattice, extentOf(k) * n / (n - 4), n, a * needed_u, brightness) <= kFilterLevels;
+      return mapFilterLevels(lattice, extentOf(k) * n / (n - 4), n, a * needed_u, brightness, dim) <= kFilterLevels;
     };
     int hi = t == 0 || (n >= kMinSize && fine(use.lo)) ? use.lo : use.lo - 1;
     while (hi >= use.lo && hi + 1 < classes_ && extentOf(hi + 1) > extentOf(hi) && fine(hi + 1)) ++hi;
@@ -115,8 +115,8 @@ int LightMapCache::entryFor(const Use& u) const {
   return -1;
 }
 
-void LightMapCache::require(const Mix& mix, double needed_u, const glm::dvec3& brightness) {
-  pending_.push_back(useOf(mix, needed_u, brightness));
+void LightMapCache::require(const Mix& mix, double needed_u, const glm::dvec3& brightness, double dim) {
+  pending_.push_back(useOf(mix, needed_u, brightness, dim));
 }
 
 bool LightMapCache::served(const Use& u) const {
@@ -175,9 +175,9 @@ void LightMapCache::choose() {
   pending_.clear();
 }
 
-bool LightMapCache::admit(const Mix& mix, double needed_u, const glm::dvec3& brightness) {
+bool LightMapCache::admit(const Mix& mix, double needed_u, const glm::dvec3& brightness, double dim) {
   choose();
-  const Use u = useOf(mix, needed_u, brightness);
+  const Use u = useOf(mix, needed_u, brightness, dim);
   if (served(u)) return true;
   const std::size_t slot = slotFor(u);
   if (chosen_bytes_ + slotBytes(slot) > desc_.budget) {
@@ -250,8 +250,9 @@ Status LightMapCache::build(StateCache& cache) {
   return {};
 }
 
-const LightMapCache::Entry* LightMapCache::lookup(const Mix& mix, double needed_u, const glm::dvec3& brightness) const {
-  const int e = entryFor(useOf(mix, needed_u, brightness));
+const LightMapCache::Entry* LightMapCache::lookup(const Mix& mix, double needed_u, const glm::dvec3& brightness,
+                                                  double dim) const {
+  const int e = entryFor(useOf(mix, needed_u, brightness, dim));
   return e >= 0 ? &entries_[e] : nullptr;
 }
 

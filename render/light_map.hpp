@@ -68,21 +68,21 @@ class LightMapCache {
   // Before choose(): records that a light with this mix and brightness
   // (b = c / D0 times the surface's albedo, per channel: what its filtering
   // error and saturation are measured in) needs extent u on a surface.
-  void require(const Mix& mix, double needed_u, const glm::dvec3& brightness);
+  void require(const Mix& mix, double needed_u, const glm::dvec3& brightness, double dim = 1);
   // Chooses the maps the required uses read, as few and small as serve
   // them all, then drops those that serve fewest uses per byte until the
   // chosen ones fit the budget. No GL: what serves() answers from now on.
   void choose();
   // Whether a map is (or will be) made for this use; a new use takes a map
   // of its own if it still fits the budget.
-  bool admit(const Mix& mix, double needed_u, const glm::dvec3& brightness);
+  bool admit(const Mix& mix, double needed_u, const glm::dvec3& brightness, double dim = 1);
   // choose(), then creates the textures of the chosen maps (binds go
   // through the state cache, so its view of unit 0 stays true).
   Status build(StateCache& cache);
 
   // The map for a use (its mix's nearest lattice point, the extent class
   // that holds needed_u), or null if never required.
-  const Entry* lookup(const Mix& mix, double needed_u, const glm::dvec3& brightness) const;
+  const Entry* lookup(const Mix& mix, double needed_u, const glm::dvec3& brightness, double dim = 1) const;
   // The extent classes a use may read: from the smallest that holds its
   // needed u to the largest whose texel spacing keeps the map's filtering
   // error within kFilterLevels (where the light is not saturated).
@@ -95,7 +95,7 @@ class LightMapCache {
     int lo = 0;
     int hi[kTiers] = {0, -1, -1};  // per tier; below lo: that tier cannot serve it
   };
-  Use useOf(const Mix& mix, double needed_u, const glm::dvec3& brightness) const;
+  Use useOf(const Mix& mix, double needed_u, const glm::dvec3& brightness, double dim = 1) const;
   // A larger class than needed must keep its filtering error (see
   // mapFilterLevels) within this.
   static constexpr double kFilterLevels = 0.5;
@@ -134,7 +134,7 @@ class LightMapCache {
   // Uses already resolved, by their exact inputs: the renderer looks its
   // maps up per (surface, light) every frame.
   struct Key {
-    double wc, wl, u, r, g, b;
+    double wc, wl, u, r, g, b, dim;
     bool operator==(const Key&) const = default;
   };
   struct KeyHash {

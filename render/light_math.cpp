@@ -66,15 +66,23 @@ double filterLevels(const Mix& mix, double U, int size, double needed_u, double 
 
 }  // namespace
 
-double mapFilterLevels(const Mix& mix, double U, int size, double needed_u, const glm::dvec3& b) {
+double mapFilterLevels(const Mix& mix, double U, int size, double needed_u, const glm::dvec3& b, double dim) {
   double worst = 0;
-  for (int c = 0; c < 3; ++c)
-    if (b[c] > 0 && (c == 0 || b[c] != b[c - 1])) worst = std::max(worst, filterLevels(mix, U, size, needed_u, b[c]));
+  for (int c = 0; c < 3; ++c) {
+    if (!(b[c] > 0) || (c > 0 && b[c] == b[c - 1])) continue;
+    worst = std::max(worst, filterLevels(mix, U, size, needed_u, b[c]));
+    // Over [dim b, b] the worst is where saturation stops hiding the
+    // texels (b near 1), else at an end.
+    const double lo = dim * b[c];
+    if (lo < b[c])
+      for (double x : {lo, std::clamp(1.0, lo, b[c]), std::clamp(2.0, lo, b[c]), std::clamp(4.0, lo, b[c])})
+        worst = std::max(worst, filterLevels(mix, U, size, needed_u, x));
+  }
   return worst;
 }
 
 bool mapCanDraw(const Mix& mix, double needed_u, const glm::dvec3& b, int size, double max_u, double levels,
-                int lattice_steps, double* fit_error) {
+                int lattice_steps, double* fit_error, double dim) {
   if (fit_error) *fit_error = 0;
   if (!(needed_u <= max_u)) return false;
   const Mix lattice = latticeMix(nearestLatticePoint(mix, lattice_steps), lattice_steps);
@@ -87,7 +95,7 @@ bool mapCanDraw(const Mix& mix, double needed_u, const glm::dvec3& b, int size, 
   // that a 99.9th percentile rarely sees (the demo's orbiting light measures
   // p99.9 2 where it says 11): it refuses only past kMapFilterPixelLevels.
   return 255.0 * maxChannel(b) * fit.error <= levels &&
-         mapFilterLevels(lattice, U, size, fit.a * needed_u, b) <= kMapFilterPixelLevels;
+         mapFilterLevels(lattice, U, size, fit.a * needed_u, b, dim) <= kMapFilterPixelLevels;
 }
 
 LatticeFit fitLattice(const Mix& mix, const Mix& lattice, double u_max) {

@@ -54,7 +54,11 @@ inline double negligibleFor(std::size_t lights) {
 // saturates on its own, and one that does not is not hidden by one that
 // does (corpus seed 1000501: a light 2.5 in red and 9 in green and blue
 // read a map whose one texel spanned the floor, its red peak 10% dark).
-double mapFilterLevels(const Mix& mix, double U, int size, double needed_u, const glm::dvec3& b);
+// dim (in (0, 1]) widens each channel's b to [dim b, b]: a spot's lobe
+// takes a saturated map down to where its texels show (seed 1000510: a
+// spot of c / D0 9750, the map judged saturated over the floor, 32 texels
+// a side; multi p99.9 191 at the cone's edge).
+double mapFilterLevels(const Mix& mix, double U, int size, double needed_u, const glm::dvec3& b, double dim = 1);
 
 // Whether a light map of `size` texels with extent at most max_u can draw a
 // (surface, light) use: its needed extent fits (else its tail past max_u
@@ -83,7 +87,7 @@ inline constexpr double kMaxMapColor = 16384.0;
 // fit_error, where given, gets the lattice map's left-over over the use's
 // extent (in g, whose peak is 1).
 bool mapCanDraw(const Mix& mix, double needed_u, const glm::dvec3& brightness, int size, double max_u, double levels,
-                int lattice_steps, double* fit_error = nullptr);
+                int lattice_steps, double* fit_error = nullptr, double dim = 1);
 
 // Canonical mixes: the lattice (i, j, steps-i-j)/steps on the simplex.
 struct LatticePoint {

@@ -73,7 +73,7 @@ Status RendererCore::initLightMethods(const RendererDesc& desc) {
         const Material& m = scene_.materials[scene_.surfaces[s].material];
         if (p.lit && distanceToQuad(scene_.surfaces[s].quad, pos) <= reach &&
             mapFits(p, m.base_color))
-          maps_->require(p.mix, p.needed_u, p.brightness * m.base_color);
+          maps_->require(p.mix, p.needed_u, p.brightness * m.base_color, p.dim);
       }
     }
   }
@@ -526,26 +526,26 @@ bool RendererCore::mapCanDrawPair(std::size_t s, std::size_t l, const LightOnSur
   const glm::dvec3 b = p.brightness * albedo;
   if (m.wc != p.mix.wc || m.wl != p.mix.wl || m.u != p.needed_u || m.b != b)
     m = {p.mix.wc, p.mix.wl, p.needed_u, b,
-         mapFits(p, albedo) && maps_->admit(p.mix, p.needed_u, b)};
+         mapFits(p, albedo) && maps_->admit(p.mix, p.needed_u, b, p.dim)};
   return m.ok;
 }
 
 bool RendererCore::mapFits(const LightOnSurface& p, const glm::dvec3& albedo) const {
   return maxChannel(p.brightness) <= kMaxMapColor &&
          mapCanDraw(p.mix, p.needed_u, p.brightness * albedo, maps_->size(), maps_->desc().max_u,
-                    kMapPixelLevels, maps_->desc().lattice_steps);
+                    kMapPixelLevels, maps_->desc().lattice_steps, nullptr, p.dim);
 }
 
 const LightMapCache::Entry* RendererCore::mapFor(std::size_t s, const LightOnSurface& p) {
   if (maps_failed_) return nullptr;
   // Uses are keyed by what the surface shows: c / D0 times its albedo.
   const glm::dvec3 b = p.brightness * scene_.materials[scene_.surfaces[s].material].base_color;
-  const LightMapCache::Entry* map = maps_->lookup(p.mix, p.needed_u, b);
+  const LightMapCache::Entry* map = maps_->lookup(p.mix, p.needed_u, b, p.dim);
   if (map) return map;
   // A mix the orbit samples missed: make its map now (once), if it fits
   // the budget.
-  if (!maps_->admit(p.mix, p.needed_u, b) || !buildLightMaps()) return nullptr;
-  return maps_->lookup(p.mix, p.needed_u, b);
+  if (!maps_->admit(p.mix, p.needed_u, b, p.dim) || !buildLightMaps()) return nullptr;
+  return maps_->lookup(p.mix, p.needed_u, b, p.dim);
 }
 
 Status RendererCore::renderVertex(int frame) {

@@ -330,7 +330,9 @@ Status RendererCore::renderPlanned(Method method, int frame) {
     d.l8_maps = maps_->format() == MapFormat::l8;
     d.map_size = maps_->size();
     d.map_max_u = maps_->desc().max_u;
-    d.map_admits = [this](const Mix& mix, double u, const glm::dvec3& b) { return maps_->admit(mix, u, b); };
+    d.map_admits = [this](const Mix& mix, double u, const glm::dvec3& b, double dim) {
+      return maps_->admit(mix, u, b, dim);
+    };
     d.maps = !maps_failed_;
     d.shapes = !shapes_failed_;
     d.volumes = shapes_->volumesAvailable() && (desc_.volumes || method == Method::volume);

@@ -452,8 +452,8 @@ bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit
   const double max_u = desc_.map_max_u > 0 ? desc_.map_max_u : 256;
   m.ok = maxChannel(p.brightness) <= kMaxMapColor &&
          mapCanDraw(p.mix, p.needed_u, p.brightness * albedo, size, max_u, kMapPixelLevels,
-                    desc_.lattice_steps > 0 ? desc_.lattice_steps : 16, &m.fit_error) &&
-         (!desc_.map_admits || desc_.map_admits(p.mix, p.needed_u, p.brightness * albedo));
+                    desc_.lattice_steps > 0 ? desc_.lattice_steps : 16, &m.fit_error, p.dim) &&
+         (!desc_.map_admits || desc_.map_admits(p.mix, p.needed_u, p.brightness * albedo, p.dim));
   fit_error = m.fit_error;
   return m.ok;
 }

@@ -63,7 +63,7 @@ struct PlanDesc {
   // Whether the light maps hold (or may still make, within their memory
   // budget) a map for this use (mix, needed u, brightness); empty: always.
   // A use they refuse is lit per pixel.
-  std::function<bool(const Mix&, double, const glm::dvec3&)> map_admits;
+  std::function<bool(const Mix&, double, const glm::dvec3&, double)> map_admits;
   // The light maps are 8-bit: a light brighter than kL8MaxBrightness on a
   // surface (b = c / att(h), times its albedo) shows their 1/255 steps, so
   // it is lit per pixel (reference passes) instead.

@@ -33,6 +33,8 @@ LightOnSurface placeLight(const Surface& surface, const SurfaceFrame& frame, con
   p.q = L - p.h * frame.n;
   p.mix = mixFor(light.attenuation, p.h);
   p.brightness = light.color / d0For(light.attenuation, p.h);
+  if (light.type == LightType::spot)
+    p.dim = std::pow(std::max(std::cos(glm::radians(light.cutoff_deg)), 0.0), light.exponent);
   const double c = std::max({p.brightness.r, p.brightness.g, p.brightness.b});
   const Quad& q = surface.quad;
   double farthest = 0;

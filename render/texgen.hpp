@@ -42,6 +42,9 @@ struct LightOnSurface {
   Mix mix;                // falloff mix at h
   glm::dvec3 brightness{0};  // c / D0 per channel
   double needed_u = 0;    // extent in u that matters on this surface
+  // The least a spot's lobe leaves of it inside its cone, cos(cutoff)^n (1
+  // for a point): where the map's brightness saturates, the lobe may not.
+  double dim = 1;
   bool per_pixel = false;  // the renderer draws it per pixel instead of from a map
 };
 

@@ -193,6 +193,14 @@ TEST_F(CorpusRootCauses, ASaturatedChannelDoesNotHideAnothersTexels) {
   expectWithinBounds(1000501, score(1000501, scene));
 }
 
+TEST_F(CorpusRootCauses, ASpotsLobeDoesNotHideItsMapsTexels) {
+  // A spot of c / D0 9750 over a floor: its map, judged saturated over the
+  // floor, was made 32 texels a side, and the lobe showed them at the
+  // cone's edge (multi p99.9 191).
+  render::Scene scene;
+  expectWithinBounds(1000510, score(1000510, scene));
+}
+
 TEST_F(CorpusRootCauses, AutoDrawsCurvedPiecesPerPixelWhereTheirTablesSumPastTheTarget) {
   // 43 lights over a glTF piece, each light's radial table within the
   // target, their sum not: auto drew it radial at p99.9 10.

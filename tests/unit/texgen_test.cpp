@@ -98,6 +98,17 @@ TEST(LightMath, FilteringIsMeasuredPerChannel) {
   EXPECT_EQ(mapFilterLevels(c, U, 32, needed_u, b), red);
 }
 
+TEST(LightMath, FilteringCountsASpotsLobeBelowSaturation) {
+  // Corpus seed 1000510: a spot of c / D0 9750 over a floor. Its map is
+  // saturated wherever its texels are read, but its lobe (cos^10.5 down
+  // to the cone's edge at 49.5 degrees) takes it below 1 there.
+  const Mix lin = mixFor({0, 0.23, 0}, 7.68);
+  const glm::dvec3 b(2987, 6762, 7198);  // c / D0 times the floor's albedo
+  const double dim = std::pow(std::cos(glm::radians(49.5)), 10.5);
+  EXPECT_EQ(mapFilterLevels(lin, 16, 32, 5.7, b), 0.0);  // saturated: nothing shows
+  EXPECT_GT(mapFilterLevels(lin, 16, 32, 5.7, b, dim), 5);  // far past LightMapCache::kFilterLevels (0.5)
+}
+
 TEST(LightMath, LatticeFitReadsTheMapAtAScaledU) {
   constexpr int kSteps = 16;
   // On a lattice point the map is the light's own: no scale.
