@@ -73,8 +73,11 @@ double mapFilterLevels(const Mix& mix, double U, int size, double needed_u, cons
 inline constexpr double kMapExtentRatio = 1.4142135623730951;
 // A light whose lattice map misses its falloff by more than this (levels,
 // at its surface's albedo) is drawn per pixel instead, by every light-map
-// method.
-inline constexpr double kMapPixelLevels = 6.0;
+// method: with the level any difference may round, within the bound of 3
+// (docs/accuracy.md). At 6, lights the lattice fits 4 to 6 levels off were
+// most of the sweep's accumulate and multi scenes over it (19 and 26 of
+// 1000; 2 and 6 at 2). auto takes its --error-target less one where larger.
+inline constexpr double kMapPixelLevels = 2.0;
 // And one whose map's filtering model (mapFilterLevels) says more than this.
 inline constexpr double kMapFilterPixelLevels = 16.0;
 // And one whose colour (c / D0, its brightest channel) passes this: the

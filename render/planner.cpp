@@ -451,7 +451,9 @@ bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit
   const int size = desc_.map_size > 0 ? desc_.map_size : 128;
   const double max_u = desc_.map_max_u > 0 ? desc_.map_max_u : 256;
   m.ok = maxChannel(p.brightness) <= kMaxMapColor &&
-         mapCanDraw(p.mix, p.needed_u, p.brightness * albedo, size, max_u, kMapPixelLevels,
+         mapCanDraw(p.mix, p.needed_u, p.brightness * albedo, size, max_u,
+                    desc_.method == Method::automatic ? std::max(kMapPixelLevels, desc_.error_target - 1)
+                                                      : kMapPixelLevels,
                     desc_.lattice_steps > 0 ? desc_.lattice_steps : 16, &m.fit_error, p.dim) &&
          (!desc_.map_admits || desc_.map_admits(p.mix, p.needed_u, p.brightness * albedo, p.dim));
   fit_error = m.fit_error;
@@ -816,6 +818,8 @@ void Planner::planSurface(int s) {
       // the constant corner with kq = 1.4e-6 needed u to 43, past the
       // table's 10 (seed 1000533: estimated 1, measured 5).
       lattice += c.peak * std::max(double(e >= 0 ? e : computeFitError(ci, cj)), c.fit_error);
+      // An 8-bit map rounds g to 1/255: half a step of its peak.
+      if (desc_.l8_maps) lattice += c.peak * (0.5 / 255.0);
     }
     const int passes = passesFor(taken, false) + (merged > 0 ? 1 : 0);
     // An 8-bit merge holds E over a headroom of 2: a level of quantization.

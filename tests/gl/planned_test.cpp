@@ -46,34 +46,40 @@ TEST_F(Planned, GoalScenesStayWithinTheTarget) {
   }
 }
 
-TEST_F(Planned, AutoGoesPerPixelWhereMultiWouldMissTheTarget) {
+TEST_F(Planned, LightsTheLatticeMissesGoPerPixelUnlessAutosTargetAllowsThem) {
   // A nearly constant attenuation with a small quadratic share sits where
-  // the 16-step lattice fits worst: multi's estimate passes the target, so
-  // auto draws the floor per pixel; the measurements agree with both.
+  // the 16-step lattice fits worst, more than kMapPixelLevels off: multi
+  // and auto draw the floor per pixel, and the measurements agree.
   const Scene s = load("tests/scenes/lm_long_tail.json");
   for (int frame : {0, 40}) {
     Planner multi(s, [] { PlanDesc d; d.method = Method::multi; return d; }());
     Planner automatic(s, PlanDesc{});
     const SurfacePlan& m = multi.update(frame).surfaces[0];
     const SurfacePlan& a = automatic.update(frame).surfaces[0];
-    EXPECT_EQ(m.method, Method::multi);
-    EXPECT_GT(m.estimated_error, 3.0);
+    EXPECT_EQ(m.method, Method::reference);
     EXPECT_EQ(a.method, Method::reference);
     EXPECT_LE(a.estimated_error, 3.0);
-    const test::MethodRun rm = run(s, Method::multi, test::sized(800, 480), frame);
-    const test::MethodRun ra = run(s, Method::automatic, test::sized(800, 480), frame);
-    test::printRun("lm_long_tail multi", rm);
-    test::printRun("lm_long_tail auto", ra);
-    std::printf("estimated: multi %.2f, auto %.2f levels\n", m.estimated_error, a.estimated_error);
-    EXPECT_GT(rm.err.p999, 3);
-    EXPECT_LE(ra.err.p999, 3);
-    EXPECT_LE(ra.err.max, 6);
+    for (Method method : {Method::multi, Method::automatic, Method::accumulate}) {
+      const test::MethodRun r = run(s, method, test::sized(800, 480), frame);
+      test::printRun(methodName(method), r);
+      EXPECT_LE(r.err.p999, 3) << methodName(method);
+      EXPECT_LE(r.err.max, 6) << methodName(method);
+    }
   }
-  // A looser target keeps the cheaper multi pass.
-  PlanDesc loose;
+  // A looser target keeps the cheaper multi pass, and the renderer's plan
+  // (8-bit maps on a GLES2-minimum device) says what that misses.
+  RendererDesc loose = test::sized(800, 480);
   loose.error_target = 5;
-  Planner p(s, loose);
-  EXPECT_EQ(p.update(0).surfaces[0].method, Method::multi);
+  auto renderer = Renderer::create(display(), s, loose);
+  ASSERT_TRUE(renderer.ok());
+  ASSERT_TRUE((*renderer)->render(Method::automatic, 0).ok());
+  const SurfacePlan& lp = (*renderer)->lastPlan()->surfaces[0];
+  EXPECT_EQ(lp.method, Method::multi);
+  EXPECT_GT(lp.estimated_error, 3.0);
+  const test::MethodRun r = run(s, Method::automatic, loose, 0);
+  test::printRun("lm_long_tail auto, target 5", r);
+  EXPECT_GT(r.err.p999, 3);
+  EXPECT_LE(r.err.p999, lp.estimated_error);
 }
 
 TEST_F(Planned, AutoChoosesByItsCosts) {

@@ -101,7 +101,7 @@ TEST(Planner, EstimatesCountTheLatticeLeftOverOverTheUsesOwnExtent) {
   Light l;
   l.position = {0, 2.9, 0};
   l.attenuation = {0.1188, 0, 1e-5};
-  l.color = glm::dvec3(0.1);
+  l.color = glm::dvec3(0.07);  // within kMapPixelLevels (2): drawn from its map
   s.lights = {l};
   PlanDesc d;
   d.method = Method::multi;
