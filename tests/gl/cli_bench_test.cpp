@@ -45,6 +45,7 @@ TEST(CliBench, CorpusSweepWritesItsTablesRowsAndChart) {
   const std::string md = readFile(dir + "/a.md");
   EXPECT_NE(md.find("## On this driver"), std::string::npos);
   EXPECT_NE(md.find("| auto | 2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("](a.png)"), std::string::npos) << "the chart is linked beside the tables";
   std::istringstream in(readFile(dir + "/a.csv"));
   std::string line;
   int rows = 0;
