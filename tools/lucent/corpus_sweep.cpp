@@ -330,10 +330,13 @@ as `fallback_passes` for modulate and accumulate, `reference` passes in plans):
 - a tail past the largest extent (u = 256): a constant or linear attenuation on a surface the light
   nearly touches. Cut there, a bright constant light left surfaces unlit that the reference
   saturates (seed 1000023: accumulate 255 / 255);
-- a mix the lattice's nearest map misses by more than 6 levels (times the light's brightness), near
-  the corners of the simplex, where a small weight decides the tail: a light 0.13 above a wall with
-  kc = 0.12, kq = 0.15 is 97% constant at its foot and quadratic 3 m away, where the pure-constant
-  lattice map is 12 times too bright (seed 5069: accumulate and multi 183 / 186);
+- a mix the lattice's nearest map misses by more than 2 levels (times the light's brightness; for
+  `auto`, its `--error-target` less one where that is larger), near the corners of the simplex, where
+  a small weight decides the tail: a light 0.13 above a wall with kc = 0.12, kq = 0.15 is 97% constant
+  at its foot and quadratic 3 m away, where the pure-constant lattice map is 12 times too bright (seed
+  5069: accumulate and multi 183 / 186). The threshold was 6, above the bound of 3: lights the lattice
+  fitted 4 to 6 levels off were most of this sweep's accumulate and multi scenes over it (19 and 26
+  of 1000; at 2, 2 and 6);
 - a peak finer than the map's texels, where the filtering model passes 16 levels;
 - a colour c / D0 past 16384 (GLES2's guaranteed mediump range): the map shaders take it as a mediump
   uniform, and a driver that computes mediump in half floats makes it infinite past 65504, which
