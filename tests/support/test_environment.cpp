@@ -33,4 +33,10 @@ extern "C" const char* __lsan_default_suppressions() {
   return "leak:libLLVM\nleak:libgallium\nleak:swrast_dri\nleak:libEGL_mesa\nleak:libglapi\nleak:libdrm\n";
 }
 extern "C" const char* __ubsan_default_options() { return "print_stacktrace=1:halt_on_error=1"; }
+// LeakSanitizer's exit-time tracer crashed (signal 11 at a small address)
+// walking the main thread's dynamic TLS that ASan's __tls_get_addr
+// interceptor records: every ctest run of Reference.FloorWithPointAndSpotLights,
+// never the same binary run directly. Without the interceptor the whole
+// ASan suite passes with no leak reported.
+extern "C" const char* __asan_default_options() { return "intercept_tls_get_addr=0"; }
 #endif
