@@ -479,6 +479,7 @@ void RendererCore::drawMapLights(int s, glm::vec3 scale, bool clip) {
     cache_.setDepth({true, GL_EQUAL, false});
     drawClipRect(clip ? clip_first_[s * nL + l] : -1, s);
   }
+  cache_.setScissor({});
 }
 
 int RendererCore::appendClipRect(int surface, glm::dvec2 lo, glm::dvec2 hi) {
@@ -502,13 +503,10 @@ int RendererCore::appendClipRect(int surface, glm::dvec2 lo, glm::dvec2 hi) {
 }
 
 void RendererCore::drawClipRect(int rect, int surface) {
-  if (rect < 0) {
-    drawSurface(surface);
-    return;
-  }
-  cache_.setScissor(clip_rects_[rect]);
+  // Left on for the next clipped pass (one glScissor each, not two toggles);
+  // the loops turn it off after their last pass, and beginFrame before its clear.
+  cache_.setScissor(rect < 0 ? ScissorState{} : clip_rects_[rect]);
   drawSurface(surface);
-  cache_.setScissor({});
 }
 
 double RendererCore::fittedExtent(int s, int l, const LightOnSurface& p, const LightMapCache::Entry& map) {

@@ -483,6 +483,7 @@ Status RendererCore::renderPlanned(Method method, int frame) {
       drawClipRect(clip_first_[i], s);
     }
   }
+  cache_.setScissor({});
   return {};
 }
 

@@ -308,6 +308,7 @@ void RendererCore::beginFrame() {
   cache_.bindFramebuffer(target_.framebuffer());
   cache_.viewport(0, 0, target_.width(), target_.height());
   cache_.setDepth({true, GL_LESS, true});  // depth writes must be on to clear
+  cache_.setScissor({});  // and the scissor off (a frame cut short by an error may leave it on)
   glClearColor(0.f, 0.f, 0.f, 1.f);
   glClearDepthf(1.f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
