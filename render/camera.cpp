@@ -11,6 +11,9 @@ CameraMatrices cameraMatrices(const Camera& camera, int width, int height) {
                             static_cast<double>(width) / height, camera.near, camera.far);
   m.view_proj = m.proj * m.view;
   m.inv_view_proj = glm::inverse(m.view_proj);
+  // The same view about the eye: no large terms to cancel in single floats.
+  m.origin = camera.position;
+  m.gpu_view_proj = m.proj * glm::lookAt(glm::dvec3(0), camera.target - camera.position, camera.up);
   return m;
 }
 

@@ -11,6 +11,17 @@ struct CameraMatrices {
   glm::dmat4 proj{1.0};
   glm::dmat4 view_proj{1.0};
   glm::dmat4 inv_view_proj{1.0};
+  // What the GPU is given is relative to `origin` (the eye): positions as
+  // p - origin, and gpu_view_proj = view_proj * translate(origin). Single
+  // floats then keep their precision where the image is, however far the
+  // scene lies from the world's origin (docs/accuracy.md, "World offsets").
+  glm::dvec3 origin{0};
+  glm::dmat4 gpu_view_proj{1.0};
+  glm::vec3 toGpu(const glm::dvec3& p) const { return glm::vec3(p - origin); }
+  // A row r acting on (P, 1), as it acts on (P - origin, 1).
+  glm::vec4 rowToGpu(const glm::dvec4& r) const {
+    return glm::vec4(glm::dvec4(glm::dvec3(r), r.w + glm::dot(glm::dvec3(r), origin)));
+  }
 };
 
 CameraMatrices cameraMatrices(const Camera& camera, int width, int height);

@@ -106,11 +106,11 @@ Status RendererCore::initLightMethods(const RendererDesc& desc) {
   for (const Surface& s : scene_.surfaces) {
     tess_first_.push_back(int(v.size() / kFloatsPerVertex));
     if (s.mesh) {
-      appendSurfaceVertices(v, s);
+      appendSurfaceVertices(v, s, camera_.origin);
     } else {
       for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i)
-          appendQuadVertices(v, s, glm::dvec2(i, j) / double(n), glm::dvec2(i + 1, j + 1) / double(n));
+          appendQuadVertices(v, s, camera_.origin, glm::dvec2(i, j) / double(n), glm::dvec2(i + 1, j + 1) / double(n));
     }
     tess_count_.push_back(int(v.size() / kFloatsPerVertex) - tess_first_.back());
   }
@@ -213,7 +213,7 @@ Status RendererCore::drawSpotFallback(int surface, int frame, glm::vec3 floor, g
   for (int l : pixelLights(surface)) any = any || placed_[surface * nL + l].lit;
   if (!scene_.surfaces[surface].planar) any = curved_lit_[surface];
   if (!any) return {};
-  const glm::mat4 vp(camera_.view_proj);
+  const glm::mat4 vp(camera_.gpu_view_proj);
   const std::vector<int>& lights = pixelLights(surface);
   const int spots = static_cast<int>(lights.size());
   for (int first = 0; first < spots; first += lights_per_pass_) {
@@ -292,7 +292,7 @@ Status RendererCore::renderModulate(int frame) {
   // Each light multiplies: dst = dst * src.
   cache_.setBlend({true, GL_ZERO, GL_SRC_COLOR});
   cache_.setDepth({true, GL_EQUAL, false});
-  const glm::mat4 vp(camera_.view_proj);
+  const glm::mat4 vp(camera_.gpu_view_proj);
   for (int s : draw_order_) {
     const int n = lightsReaching(s);
     // Dynamic range compression: with n factors, a floor f = ambient^(1/n)
@@ -360,7 +360,7 @@ Status RendererCore::renderAccumulate(int frame) {
   if (Status st = ensureLightMaps(); !st) return st;
   ensureLightBuffer();
   placeLights(frame);
-  const glm::mat4 vp(camera_.view_proj);
+  const glm::mat4 vp(camera_.gpu_view_proj);
   if (light_fbo_) {
     // Sum ambient and lights in the half-float light buffer, then multiply by
     // albedo into the frame: no 8-bit rounding per light pass.
@@ -428,7 +428,7 @@ Status RendererCore::drawAccumulatedLights(int frame) {
       }
   }
   // Ambient (depth LESS, writes depth), then every light added on top.
-  const glm::mat4 vp(camera_.view_proj);
+  const glm::mat4 vp(camera_.gpu_view_proj);
   cache_.setBlend({});
   cache_.setDepth({true, GL_LESS, true});
   cache_.useProgram(lightmap_.program.id());
@@ -472,8 +472,8 @@ void RendererCore::drawMapLights(int s, glm::vec3 scale, bool clip) {
     const TexgenMatrix tg = lightTexgen(frames_[s], p, fittedExtent(int(s), int(l), p, *map));
     cache_.useProgram(lightmap_.program.id());
     cache_.bindTexture(0, map->texture.id());
-    glUniform4fv(lightmap_.texgen_s, 1, glm::value_ptr(glm::vec4(tg.row_s)));
-    glUniform4fv(lightmap_.texgen_t, 1, glm::value_ptr(glm::vec4(tg.row_t)));
+    glUniform4fv(lightmap_.texgen_s, 1, glm::value_ptr(camera_.rowToGpu(tg.row_s)));
+    glUniform4fv(lightmap_.texgen_t, 1, glm::value_ptr(camera_.rowToGpu(tg.row_t)));
     const glm::vec3 color = glm::vec3(p.brightness) * scale;
     glUniform3fv(lightmap_.color, 1, glm::value_ptr(color));
     cache_.setDepth({true, GL_EQUAL, false});

@@ -196,7 +196,7 @@ void RendererCore::bindCookies(const SurfaceProgram& p, const Plan& plan, const 
   const int size = shapes_->desc().cookie_size;
   for (int j = 0; j < pass.spots; ++j) {
     const Light& light = scene_.lights[plan.lights[pass.first + j].light];
-    const glm::mat4 m(spotProjector(light, lightPositionAt(light, frame), size));
+    const glm::mat4 m(spotProjector(light, lightPositionAt(light, frame) - camera_.origin, size));
     std::memcpy(&projectors_[16 * j], glm::value_ptr(m), 16 * sizeof(float));
     const LightShapeCache::Shape* cookie = shapes_->cookie(light, cache_);  // made by ensureShapes
     cache_.bindTexture(first_unit + j, cookie ? cookie->texture.id() : white_.id());
@@ -237,7 +237,7 @@ Status RendererCore::setupRadialPass(int s, const Plan& plan, const PlannedPass&
   if (!p) return p.error();
   const SurfaceProgram& prog = **p;
   cache_.useProgram(prog.program.id());
-  const glm::mat4 vp(camera_.view_proj);
+  const glm::mat4 vp(camera_.gpu_view_proj);
   glUniformMatrix4fv(prog.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
   const glm::vec3 ambient = with_ambient ? glm::vec3(scene_.ambient) : glm::vec3(0);
   glUniform3fv(prog.ambient, 1, glm::value_ptr(ambient));
@@ -250,7 +250,7 @@ Status RendererCore::setupRadialPass(int s, const Plan& plan, const PlannedPass&
     const LightShapeCache::Shape* shape =
         volume ? shapes_->volume(light.attenuation, R, cache_) : shapes_->radial(light.attenuation, R, cache_);
     const glm::dvec3 pos = lightPositionAt(light, frame);
-    const glm::vec4 rel(glm::vec3(pos), float(1.0 / (volume ? 2 * R : R)));
+    const glm::vec4 rel(camera_.toGpu(pos), float(1.0 / (volume ? 2 * R : R)));
     std::memcpy(&light_rel_[4 * k], glm::value_ptr(rel), 4 * sizeof(float));
     const glm::vec3 color = shape ? glm::vec3(light.color * (double(pl.weight) * shape->scale)) : glm::vec3(0);
     std::memcpy(&multi_colors_[3 * k], glm::value_ptr(color), 3 * sizeof(float));
@@ -274,7 +274,7 @@ Status RendererCore::setupMultiPass(int s, const Plan& plan, const PlannedPass& 
   const Surface& surface = scene_.surfaces[s];
   cache_.useProgram(prog.program.id());
   bindCookies(prog, plan, pass, frame, 1 + pass.count);
-  const glm::mat4 vp(camera_.view_proj);
+  const glm::mat4 vp(camera_.gpu_view_proj);
   glUniformMatrix4fv(prog.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
   const glm::vec3 ambient = with_ambient ? glm::vec3(scene_.ambient) : glm::vec3(0);
   glUniform3fv(prog.ambient, 1, glm::value_ptr(ambient));
@@ -286,8 +286,8 @@ Status RendererCore::setupMultiPass(int s, const Plan& plan, const PlannedPass& 
     const LightMapCache::Entry* map = placed.lit ? mapFor(std::size_t(s), placed) : nullptr;
     const glm::vec3 color = map ? glm::vec3(placed.brightness * double(pl.weight)) : glm::vec3(0);
     const TexgenMatrix tg = map ? lightTexgen(frames_[s], placed, fittedExtent(s, pl.light, placed, *map)) : TexgenMatrix{};
-    std::memcpy(&multi_texgen_[8 * k], glm::value_ptr(glm::vec4(tg.row_s)), 4 * sizeof(float));
-    std::memcpy(&multi_texgen_[8 * k + 4], glm::value_ptr(glm::vec4(tg.row_t)), 4 * sizeof(float));
+    std::memcpy(&multi_texgen_[8 * k], glm::value_ptr(camera_.rowToGpu(tg.row_s)), 4 * sizeof(float));
+    std::memcpy(&multi_texgen_[8 * k + 4], glm::value_ptr(camera_.rowToGpu(tg.row_t)), 4 * sizeof(float));
     std::memcpy(&multi_colors_[3 * k], glm::value_ptr(color), 3 * sizeof(float));
     cache_.bindTexture(1 + k, map ? map->texture.id() : white_.id());
   }
@@ -301,7 +301,7 @@ Status RendererCore::setupReferencePass(int s, const Plan& plan, const PlannedPa
   auto p = program(Kind::reference, pass.count);
   if (!p) return p.error();
   cache_.useProgram((*p)->program.id());
-  const glm::mat4 vp(camera_.view_proj);
+  const glm::mat4 vp(camera_.gpu_view_proj);
   glUniformMatrix4fv((*p)->view_proj, 1, GL_FALSE, glm::value_ptr(vp));
   const glm::vec3 ambient = with_ambient ? glm::vec3(scene_.ambient) : glm::vec3(0);
   glUniform3fv((*p)->ambient, 1, glm::value_ptr(ambient));
@@ -426,7 +426,7 @@ Status RendererCore::renderPlanned(Method method, int frame) {
 
   // Base passes: albedo x merged irradiance, else albedo x ambient (and
   // maybe lights).
-  const glm::mat4 vp(camera_.view_proj);
+  const glm::mat4 vp(camera_.gpu_view_proj);
   cache_.setBlend({});
   cache_.setDepth({true, GL_LESS, true});
   auto base = program(Kind::multi, 0);

@@ -141,9 +141,9 @@ Status RendererCore::init(const RendererDesc& desc) {
   surface_count_.clear();
   for (const Surface& s : scene_.surfaces) {
     surface_first_.push_back(int(v.size() / kFloatsPerVertex));
-    appendSurfaceVertices(v, s);
+    appendSurfaceVertices(v, s, camera_.origin);
     surface_count_.push_back(int(v.size() / kFloatsPerVertex) - surface_first_.back());
-    appendQuadVertices(quads, s, {0, 0}, {1, 1});
+    appendQuadVertices(quads, s, camera_.origin, {0, 0}, {1, 1});
   }
   auto uploadStatic = [&](Buffer& b, const std::vector<float>& data) {
     b = genBuffer();
@@ -266,22 +266,23 @@ void appendVertex(std::vector<float>& out, const glm::vec3& p, const glm::vec3& 
   out.insert(out.end(), {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y, ab.x, ab.y});
 }
 
-void appendQuadVertices(std::vector<float>& out, const Surface& s, glm::dvec2 lo, glm::dvec2 hi) {
+void appendQuadVertices(std::vector<float>& out, const Surface& s, const glm::dvec3& origin, glm::dvec2 lo,
+                        glm::dvec2 hi) {
   const Quad& q = s.quad;
   const glm::vec3 n(quadNormal(q));
   const glm::dvec2 corners[6] = {{lo.x, lo.y}, {hi.x, lo.y}, {hi.x, hi.y}, {lo.x, lo.y}, {hi.x, hi.y}, {lo.x, hi.y}};
   for (const glm::dvec2& ab : corners)
-    appendVertex(out, glm::vec3(q.origin + ab.x * q.u + ab.y * q.v), n, glm::vec2(ab * s.uv_scale), glm::vec2(ab));
+    appendVertex(out, glm::vec3(q.origin - origin + ab.x * q.u + ab.y * q.v), n, glm::vec2(ab * s.uv_scale), glm::vec2(ab));
 }
 
-void appendSurfaceVertices(std::vector<float>& out, const Surface& s) {
+void appendSurfaceVertices(std::vector<float>& out, const Surface& s, const glm::dvec3& origin) {
   if (!s.mesh) {
-    appendQuadVertices(out, s, {0, 0}, {1, 1});
+    appendQuadVertices(out, s, origin, {0, 0}, {1, 1});
     return;
   }
   const QuadParams qp = quadParams(s.quad);
   for (const MeshVertex& mv : s.mesh->vertices)
-    appendVertex(out, mv.position, mv.normal, mv.uv, glm::vec2(paramsOf(s.quad, qp, glm::dvec3(mv.position))));
+    appendVertex(out, glm::vec3(glm::dvec3(mv.position) - origin), mv.normal, mv.uv, glm::vec2(paramsOf(s.quad, qp, glm::dvec3(mv.position))));
 }
 
 void RendererCore::bindGeometry(GLuint buffer) {
@@ -344,7 +345,7 @@ void RendererCore::drawQuad(int surface) {
 
 void RendererCore::drawSurfaces(const SurfaceProgram& p) {
   cache_.useProgram(p.program.id());
-  const glm::mat4 vp(camera_.view_proj);
+  const glm::mat4 vp(camera_.gpu_view_proj);
   glUniformMatrix4fv(p.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
   if (p.texture >= 0) glUniform1i(p.texture, 0);
   int lastMaterial = -1;
@@ -429,7 +430,8 @@ void RendererCore::setLightUniforms(const SurfaceProgram& p, const int* lights, 
     float* lc = &light_color_[k * 4];
     float* la = &light_atten_[k * 4];
     float* ld = &light_dir_[k * 4];
-    lp[0] = float(pos.x), lp[1] = float(pos.y), lp[2] = float(pos.z), lp[3] = spot ? 1.f : 0.f;
+    const glm::vec3 gpu_pos = camera_.toGpu(pos);
+    lp[0] = gpu_pos.x, lp[1] = gpu_pos.y, lp[2] = gpu_pos.z, lp[3] = spot ? 1.f : 0.f;
     lc[0] = float(l.color.r * w), lc[1] = float(l.color.g * w), lc[2] = float(l.color.b * w);
     lc[3] = float(l.exponent);
     la[0] = float(l.attenuation.x), la[1] = float(l.attenuation.y), la[2] = float(l.attenuation.z);
@@ -526,7 +528,7 @@ std::uint64_t RendererCore::countFragments(std::vector<std::uint8_t>* covered) {
   cache_.setDepth({false, GL_LESS, true});
   cache_.setBlend({true, GL_ONE, GL_ONE});
   cache_.useProgram(count_.program.id());
-  const glm::mat4 vp(camera_.view_proj);
+  const glm::mat4 vp(camera_.gpu_view_proj);
   glUniformMatrix4fv(count_.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
   bindGeometry(vertices_.id());
   std::uint64_t total = 0;

@@ -201,6 +201,18 @@ TEST_F(CorpusRootCauses, ASpotsLobeDoesNotHideItsMapsTexels) {
   expectWithinBounds(1000510, score(1000510, scene));
 }
 
+TEST_F(CorpusRootCauses, WorldOffsetsKeepTheirPrecision) {
+  // Rooms 2200 to 8100 from the world's origin, in single floats 0.25 to
+  // 1 mm apart: a spot's cone edge fell on the other side of pixel centres
+  // (1000305: max 42; 1000685: 16), and millimetre heights lost their
+  // fraction under every method (1000552: p99.9 5, 1000838: 6). The GPU is
+  // now given positions relative to the eye.
+  for (std::uint64_t seed : {1000305, 1000685, 1000552, 1000838}) {
+    render::Scene scene;
+    expectWithinBounds(seed, score(seed, scene));
+  }
+}
+
 TEST_F(CorpusRootCauses, AutoDrawsCurvedPiecesPerPixelWhereTheirTablesSumPastTheTarget) {
   // 43 lights over a glTF piece, each light's radial table within the
   // target, their sum not: auto drew it radial at p99.9 10.

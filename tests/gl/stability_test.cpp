@@ -1,6 +1,6 @@
 // The stability table's cases (tests/stability, DESIGN section 8) with the
-// behaviour docs/stability.md reports for them, asserted: where mediump
-// fails and the light-map methods hold, and the 8-bit map fallback.
+// behaviour docs/stability.md reports for them, asserted: large world
+// coordinates, where the light-map methods hold, and the 8-bit map fallback.
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -16,10 +16,9 @@ using namespace lucent::render;
 
 class Stability : public test::MethodTest {};
 
-TEST_F(Stability, MediumpFailsAtLargeCoordinatesWhereLightMapsHold) {
+TEST_F(Stability, LargeWorldCoordinatesHoldInEveryMethod) {
   for (const char* file : {"tests/stability/coords_1.json", "tests/stability/coords_10000.json"}) {
     const Scene s = load(file);
-    const bool far = std::string(file).find("10000") != std::string::npos;
     // The golden itself: highp reference against the CPU evaluator.
     auto r = Renderer::create(display(), s, test::sized(400, 240));
     ASSERT_TRUE(r.ok());
@@ -28,18 +27,14 @@ TEST_F(Stability, MediumpFailsAtLargeCoordinatesWhereLightMapsHold) {
     EXPECT_GE(d.compared, 1000u);
     EXPECT_LE(d.max, 1) << file;
 
+    // The GPU is given positions relative to the eye (docs/accuracy.md,
+    // "World offsets"), so even mediump, which on llvmpipe is fp16 and steps
+    // by 8 at 10 000, sees the room at 6 units as it sees it at the origin.
     const test::MethodRun m = run(s, Method::reference_mediump, test::sized(400, 240));
     test::printRun(file, m);
-    // llvmpipe runs mediump at fp16 (10 bits): at 10 000 a position steps
-    // by 8. softpipe runs it at fp32 (23 bits), where it holds.
-    const bool fp16 = display().caps().fragment_mediump_bits <= 10;
-    if (far && fp16) {
-      EXPECT_GT(m.err.p999, 100) << "mediump at 10000 must fail here (fp16)";
-    } else {
-      EXPECT_LE(m.err.max, 1) << file;
-    }
-    // radial too: v = (p - L) / R is made in the vertex shader (highp) and
-    // stays within [-1, 1], so its mediump fragment shader holds at 10 000.
+    EXPECT_LE(m.err.max, 1) << file;
+    // The light-map methods hold too: texgen runs in the vertex shader in
+    // highp, and radial's v = (p - L) / R stays within [-1, 1].
     for (Method lm : {Method::accumulate, Method::multi, Method::merged, Method::radial, Method::automatic}) {
       const test::MethodRun x = run(s, lm, test::sized(400, 240));
       EXPECT_LE(x.err.p999, 2) << file << " " << methodName(lm);

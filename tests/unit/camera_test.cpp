@@ -47,6 +47,27 @@ TEST(Camera, TopRowIsUpAndRightIsRight) {
   EXPECT_NEAR(std::tan(hx) / std::tan(hy), (799.0 / 800.0) / (479.0 / 480.0) * 800.0 / 480.0, 1e-9);
 }
 
+TEST(Camera, GpuCoordinatesAreRelativeToTheEye) {
+  Camera c;
+  c.position = {6200.25, 3.5, -8100.75};
+  c.target = {6195, 0, -8090};
+  c.far = 500;
+  const auto m = cameraMatrices(c, 320, 192);
+  EXPECT_EQ(m.origin, c.position);
+  // The same clip position for p as the world matrix gives, to double precision.
+  const glm::dvec3 p(6190.125, 0.005, -8095.5);
+  const glm::dvec4 world = m.view_proj * glm::dvec4(p, 1);
+  const glm::dvec4 gpu = m.gpu_view_proj * glm::dvec4(p - m.origin, 1);
+  EXPECT_NEAR(glm::distance(world, gpu), 0.0, 1e-9 * glm::length(world));
+  EXPECT_EQ(m.toGpu(p), glm::vec3(p - c.position));
+  // A texgen row gives the same value on the relative position, without the
+  // 1e4-sized terms a single float would have rounded.
+  const glm::dvec4 row(0.25, -3, 0.5, -0.25 * 6190 - 0.5 * -8095 + 7);
+  const glm::vec4 r = m.rowToGpu(row);
+  const glm::vec3 q = m.toGpu(p);
+  EXPECT_NEAR(double(r.x * q.x + r.y * q.y + r.z * q.z + r.w), glm::dot(row, glm::dvec4(p, 1)), 1e-4);
+}
+
 TEST(Orbit, FollowsTheDesignFormula) {
   Light l;
   l.orbit.enabled = true;

@@ -309,17 +309,23 @@ drew a rectangle of its own vertices before, which needed a depth offset, and al
 that offset let its light onto the neighbour's pixels (seed 1000048: one pixel lit twice, auto max
 19, now 1; accumulate went from 40 to 23 scenes over its bound).
 
-Two edge effects remain, each a pixel or two a scene, so they show in `max` but seldom in p99.9:
+One edge effect remains, a pixel or two a scene, so it shows in `max` but seldom in p99.9: where a
+front face and a back face meet (a box seen from above: its top and a side facing away), their depths
+at the edge's pixels differ by less than the depth buffer resolves, and programs of different methods
+round them to different sides: the pixel shows the top under one method and the side under another
+(seed 1000148: auto max 22, p99.9 2).
 
-- where a front face and a back face meet (a box seen from above: its top and a side facing away),
-  their depths at the edge's pixels differ by less than the depth buffer resolves, and programs of
-  different methods round them to different sides: the pixel shows the top under one method and the
-  side under another (seed 1000148: auto max 22, p99.9 2);
-- world offsets: positions are single floats, 0.5 mm apart at 6000 m, so a spot's hard cone edge
-  (tested exactly on the projected coordinate) and the reference's cos >= cos(cutoff) fall on
-  different sides of a pixel centre within that distance (seed 1000305, offset 6200: auto max 42,
-  p99.9 1). Rendering relative to an origin near the camera would fix both this and mediump's
-  positions on the Mali-400-class device; it is not done yet.
+## World offsets
+
+Everything the GPU is given is relative to the eye: vertex positions, the view-projection matrix,
+light positions, texgen rows and spot projectors (render/camera.hpp, `CameraMatrices::origin`). The
+scene stays in double precision on the CPU, and the large terms cancel there, so single floats in
+the shaders hold what is near the camera however far the scene is from the world's origin. In world
+coordinates, positions 6000 m out were single floats 0.5 mm apart: a spot's hard cone edge and the
+reference's cos >= cos(cutoff) fell on different sides of pixel centres (seed 1000305: auto max 42,
+now 2; 1000685: 16, now 3), and lights millimetres above a surface lost their height under every
+method (1000552: auto p99.9 5, now 1; 1000838: 6, now 1). `reference_mediump`, which on llvmpipe is
+fp16, went from 255 to 1 / 43 on 1000305.
 
 ## What the maps cannot draw
 
