@@ -37,7 +37,9 @@ struct LightMapDesc {
   // within the budget serves is lit per pixel (docs/accuracy.md, "Map
   // memory"): a scene of many distinct falloffs costs time, not memory.
   std::size_t budget = 0;
-  static constexpr std::size_t kDefaultBudget = 256 * 1024;
+  // Eight full-size f16 quadrants (the 256 KiB of eight whole maps before
+  // maps were stored as quadrants: the same maps, a quarter of the bytes).
+  static constexpr std::size_t kDefaultBudget = 64 * 1024;
   // Measured to meet the accuracy goals: f16 at 128 matches l8 at 256.
   // (Over 300 corpus scenes 64 f16 has 4 auto scenes over the bound against
   // 128's 3, at a third of the median memory: docs/map_sizes.md.)

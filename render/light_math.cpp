@@ -166,12 +166,13 @@ int latticeIndex(LatticePoint p, int steps) {
 namespace lucent::render {
 
 std::vector<float> generateLightMap(const Mix& mix, double U, int n) {
-  std::vector<float> texels(static_cast<size_t>(n) * n, 0.f);
+  const int m = n / 2;  // the quadrant's texels a side
+  std::vector<float> texels(static_cast<size_t>(m) * m, 0.f);
   const double step = 2 * U / n;  // texel spacing in u
   auto g = [&](double us, double ut) { return falloffShape(mix, std::sqrt(us * us + ut * ut)); };
-  for (int y = 1; y < n - 1; ++y) {
+  for (int y = m; y < n - 1; ++y) {
     const double ut = ((y + 0.5) / n - 0.5) * 2 * U;
-    for (int x = 1; x < n - 1; ++x) {
+    for (int x = m; x < n - 1; ++x) {
       const double us = ((x + 0.5) / n - 0.5) * 2 * U;
       // Bilinear filtering undershoots a peak by about step^2/8 * laplacian(g)
       // between texels; storing g - step^2/16 * laplacian(g) splits that error
@@ -181,7 +182,7 @@ std::vector<float> generateLightMap(const Mix& mix, double U, int n) {
       if (std::sqrt(us * us + ut * ut) > U - step) continue;
       const double c = g(us, ut);
       const double lap = g(us + step, ut) + g(us - step, ut) + g(us, ut + step) + g(us, ut - step) - 4 * c;
-      texels[static_cast<size_t>(y) * n + x] = float(std::max(0.0, c - lap / 16.0));
+      texels[static_cast<size_t>(y - m) * m + (x - m)] = float(std::max(0.0, c - lap / 16.0));
     }
   }
   return texels;

@@ -117,10 +117,14 @@ int latticeIndex(LatticePoint p, int steps);  // dense index, 0..(steps+1)(steps
 
 namespace lucent::render {
 
-// An N x N map of g over u in [-U, U]^2 (texel centres), row-major. The
-// outermost ring of texels and every texel past radius U - 2U/N are exactly 0,
-// the "no light" value, so with CLAMP_TO_EDGE everything outside the disc of
-// radius U (the footprint) is unlit.
+// The N x N map of g over u in [-U, U]^2 (texel centres) is symmetric in
+// both axes, so what is stored is its quadrant u in [0, U]^2: N/2 x N/2
+// texels, row-major, texels N/2.. of the full map's rows and columns. The
+// shaders read it at |s|, |t| (docs/map_sizes.md, "Quadrants"): with
+// CLAMP_TO_EDGE that filters exactly as the full map does (its two centre
+// texels are equal), at a quarter of the memory. The outermost texels and
+// every texel past radius U - 2U/N are exactly 0, the "no light" value, so
+// everything outside the disc of radius U (the footprint) is unlit.
 std::vector<float> generateLightMap(const Mix& mix, double U, int size);
 
 }  // namespace lucent::render

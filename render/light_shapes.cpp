@@ -48,13 +48,14 @@ glm::dmat4 spotProjector(const Light& light, const glm::dvec3& L, int cookie_siz
 }
 
 std::vector<float> generateCookie(double exponent, double cutoff_deg, int size) {
-  std::vector<float> out(std::size_t(size) * size, 0.f);
+  const int m = size / 2;
+  std::vector<float> out(std::size_t(m) * m, 0.f);
   const double k = cookieScale(cutoff_deg, size);
-  for (int j = 1; j < size - 1; ++j)
-    for (int i = 1; i < size - 1; ++i) {
+  for (int j = m; j < size - 1; ++j)
+    for (int i = m; i < size - 1; ++i) {
       const double s = ((i + 0.5) / size - 0.5) / k, t = ((j + 0.5) / size - 0.5) / k;
       const double c = 1.0 / std::sqrt(1.0 + s * s + t * t);  // cos of the angle off the axis
-      out[std::size_t(j) * size + i] = float(exponent == 0 ? 1.0 : std::pow(c, exponent));
+      out[std::size_t(j - m) * m + (i - m)] = float(exponent == 0 ? 1.0 : std::pow(c, exponent));
     }
   return out;
 }
@@ -259,7 +260,7 @@ const LightShapeCache::Shape* LightShapeCache::cookie(const Light& light, StateC
   if (auto it = cookies_.find(key); it != cookies_.end()) return &it->second;
   if (failed_) return nullptr;
   const int n = desc_.cookie_size;
-  return upload(cookies_, key, generateCookie(light.exponent, light.cutoff_deg, n), n, n, 0, cache);
+  return upload(cookies_, key, generateCookie(light.exponent, light.cutoff_deg, n), n / 2, n / 2, 0, cache);
 }
 
 const LightShapeCache::Shape* LightShapeCache::radial(const glm::dvec3& k, double R, StateCache& cache) {

@@ -45,8 +45,10 @@ glm::dmat4 spotProjector(const Light& light, const glm::dvec3& position, int coo
 // texture coordinates, two texels inside the border, so that bilinear
 // filtering anywhere inside the cone reads no texel of the zero ring.
 inline double cookieEdge(int size) { return 0.5 - 2.0 / size; }
-// size x size texels, row-major (t rows of s): max(0, cos)^exponent at each
-// texel's direction, 0 on the outermost ring. The function goes on past
+// The cookie's quadrant (size/2 x size/2 texels, row-major, t rows of s;
+// the size x size cookie is symmetric in both axes and the shaders read it
+// at |s - 1/2|, |t - 1/2|, as render/light_math.hpp's maps):
+// max(0, cos)^exponent at each texel's direction, 0 on the outermost ring. The function goes on past
 // the cone's edge (to the ring), so filtering inside the cone never mixes
 // in the dark outside: the shaders cut the cone exactly at cookieEdge on
 // the projected coordinate, per fragment, where a texel grid would blur a

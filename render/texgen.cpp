@@ -45,15 +45,13 @@ LightOnSurface placeLight(const Surface& surface, const SurfaceFrame& frame, con
 }
 
 TexgenMatrix lightTexgen(const SurfaceFrame& f, const LightOnSurface& placed, double U) {
-  const double k = 1.0 / (2.0 * placed.h * U);
+  const double k = 1.0 / (placed.h * U);
   // Generating planes: in-plane coordinates relative to q.
   const glm::dvec4 plane_s(f.e_s, -glm::dot(f.e_s, placed.q));
   const glm::dvec4 plane_t(f.e_t, -glm::dot(f.e_t, placed.q));
   glm::dmat4 tm(1.0);
   tm[0][0] = k;
   tm[1][1] = k;
-  tm[3][0] = 0.5;
-  tm[3][1] = 0.5;
   return foldTexgen(plane_s, plane_t, tm);
 }
 

@@ -54,7 +54,8 @@ LightOnSurface placeLight(const Surface& surface, const SurfaceFrame& frame, con
                           const glm::dvec3& light_pos, double eps = kNegligible);
 
 // The texgen for a light placed on a surface and a map covering u in [-U, U]:
-// a translation to q and a scale of 1/(2 h U), then +0.5 into texture space.
+// a translation to q and a scale of 1/(h U), so (s, t) spans [-1, 1] over
+// the map; the shaders read its stored quadrant at (|s|, |t|).
 TexgenMatrix lightTexgen(const SurfaceFrame& frame, const LightOnSurface& placed, double U);
 
 // Footprint radius in world units of a map covering [-U, U] at height h.

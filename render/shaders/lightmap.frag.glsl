@@ -1,5 +1,6 @@
 #version 100
-// One fetch of the canonical map, one multiply-add: floor + color * g.
+// One fetch of the canonical map, one multiply-add: floor + color * g. The
+// map is stored as its quadrant, read at |s|, |t| (render/light_math.hpp).
 // The framebuffer clamps the result to [0, 1].
 precision mediump float;
 uniform sampler2D u_map;
@@ -12,5 +13,5 @@ varying mediump vec2 v_st;
 #endif
 
 void main() {
-  gl_FragColor = vec4(u_floor + u_color * texture2D(u_map, v_st).r, 1.0);
+  gl_FragColor = vec4(u_floor + u_color * texture2D(u_map, abs(v_st)).r, 1.0);
 }

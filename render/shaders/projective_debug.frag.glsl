@@ -1,7 +1,8 @@
 #version 100
 // A spot's cookie lookup as colour, for the GL test that holds projective
-// texgen and texture2DProj to their definitions: red is texture2DProj of
-// the cookie at (s, t, q) where q > 0, green whether q > 0.
+// texgen and the cookie's lookup to their definitions: red is the cookie at
+// (s/q, t/q) where q > 0 (its stored quadrant, read as spot.inc.glsl reads
+// it), green whether q > 0.
 precision mediump float;
 uniform sampler2D u_cookie0;
 #ifdef GL_FRAGMENT_PRECISION_HIGH
@@ -12,5 +13,10 @@ varying mediump vec3 v_cookie[1];
 
 void main() {
   float front = float(v_cookie[0].z > 0.0);
-  gl_FragColor = vec4(texture2DProj(u_cookie0, v_cookie[0]).r * front, front, 0.0, 1.0);
+#ifdef GL_FRAGMENT_PRECISION_HIGH
+  highp vec2 st = v_cookie[0].xy / v_cookie[0].z - 0.5;
+#else
+  vec2 st = v_cookie[0].xy / v_cookie[0].z - 0.5;
+#endif
+  gl_FragColor = vec4(texture2D(u_cookie0, abs(st) * 2.0).r * front, front, 0.0, 1.0);
 }

@@ -9,8 +9,9 @@ varying highp vec3 v_cookie[SPOT_COUNT];
 varying mediump vec3 v_cookie[SPOT_COUNT];
 #endif
 uniform sampler2D u_cookie0;
-// The spot term from a cookie: texture2DProj at (s/q, t/q), which holds
-// max(0, cos)^exponent; the cone's edge, a step the texels would blur, is
+// The spot term from a cookie at (s/q, t/q), which holds max(0, cos)^exponent
+// (its stored quadrant, read at |s/q - 1/2| and |t/q - 1/2|, scaled to the
+// quadrant's [0, 1]); the cone's edge, a step the texels would blur, is
 // tested here exactly on the projected coordinate (it lies at radius
 // COOKIE_EDGE of the cookie for every spot); q <= 0 is behind the light.
 #ifdef GL_FRAGMENT_PRECISION_HIGH
@@ -20,7 +21,7 @@ float spot(sampler2D cookie, highp vec3 c) {
 float spot(sampler2D cookie, mediump vec3 c) {
   mediump vec2 st = c.xy / c.z - 0.5;
 #endif
-  return texture2DProj(cookie, c).r * float(dot(st, st) <= COOKIE_EDGE * COOKIE_EDGE) * float(c.z > 0.0);
+  return texture2D(cookie, abs(st) * 2.0).r * float(dot(st, st) <= COOKIE_EDGE * COOKIE_EDGE) * float(c.z > 0.0);
 }
 
 #define SPOT0 spot(u_cookie0, v_cookie[0])

@@ -62,20 +62,20 @@ TEST_F(LightMaps, ThirtyTwoInverseSquareLightsFitIn64KiB) {
 }
 
 TEST_F(LightMaps, MemoryBudgetHoldsAndTheUsesPastItGoPerPixel) {
-  // Over their orbits goal_room_orbit's six lights take about 540 KiB of
-  // maps unbounded (no spots: no cookies either). Under a 64 KiB budget the
-  // maps stay within it and the uses it refuses are lit per pixel, so the
-  // image is as close to the reference as unbounded.
+  // Over their orbits goal_room_orbit's six lights take about 135 KiB of
+  // maps unbounded (quadrants; no spots: no cookies either). Under a 16 KiB
+  // budget the maps stay within it and the uses it refuses are lit per
+  // pixel, so the image is as close to the reference as unbounded.
   const Scene scene = load("tests/scenes/goal_room_orbit.json");
   for (const Method m : {Method::accumulate, Method::multi, Method::automatic}) {
     RendererDesc d = test::sized(320, 192);
     d.maps.budget = 16u << 20;
     const test::MethodRun unbounded = run(scene, m, d);
-    d.maps.budget = 64u * 1024u;
+    d.maps.budget = 16u * 1024u;
     const test::MethodRun r = run(scene, m, d);
     test::printRun(methodName(m), r);
-    EXPECT_GT(unbounded.light_map_bytes, 256u * 1024u) << methodName(m);
-    EXPECT_LE(r.light_map_bytes, 64u * 1024u) << methodName(m);
+    EXPECT_GT(unbounded.light_map_bytes, 64u * 1024u) << methodName(m);
+    EXPECT_LE(r.light_map_bytes, 16u * 1024u) << methodName(m);
     EXPECT_GT(r.light_map_bytes, 0u) << methodName(m);
     EXPECT_LE(r.err.p999, std::max(unbounded.err.p999, 2)) << methodName(m);
     EXPECT_LE(r.err.max, std::max(unbounded.err.max, 4)) << methodName(m);

@@ -1,5 +1,5 @@
 // DESIGN section 5's light models on the GPU: projective spots (cookies
-// through texture2DProj), radial falloff tables and falloff volumes, each
+// read at the projected coordinate), radial falloff tables and falloff volumes, each
 // against the reference at 800x480 on the scenes; projective
 // texgen against its definition; spots behind or missing; the fallback to
 // radial without OES_texture_3D.
@@ -16,6 +16,7 @@
 #include "render/shader.hpp"
 #include "support/hand_draw.hpp"
 #include "support/method_compare.hpp"
+#include "support/quadrant.hpp"
 #include "support/scoped_env.hpp"
 
 namespace {
@@ -128,7 +129,7 @@ TEST_F(LightModels, ProjectiveTexgenAndTexture2DProjMatchTheirDefinition) {
   // floor lies behind it (q <= 0). Per pixel: the point's (s, t, q) from
   // the definition (spotProjector, tested against OpenGL's bias x scale x
   // projection x view in the unit tests), the cookie sampled there
-  // bilinearly on the CPU, against what texture2DProj returned.
+  // bilinearly on the CPU, against what the shader's lookup returned.
   Scene scene;
   scene.materials.emplace_back();
   Surface floor;
@@ -144,7 +145,7 @@ TEST_F(LightModels, ProjectiveTexgenAndTexture2DProjMatchTheirDefinition) {
   spot.cutoff_deg = 40;
   spot.exponent = 6;
   const glm::dmat4 M = spotProjector(spot, spot.position, size);
-  const std::vector<float> cookie = generateCookie(spot.exponent, spot.cutoff_deg, size);
+  const std::vector<float> cookie = test::fullFromQuadrant(generateCookie(spot.exponent, spot.cutoff_deg, size), size);
 
   auto target = RenderTarget::create(display(), w, h);
   ASSERT_TRUE(target.ok()) << target.error().message;
@@ -201,7 +202,7 @@ TEST_F(LightModels, ProjectiveTexgenAndTexture2DProjMatchTheirDefinition) {
         worst_term = std::max(worst_term, std::abs(int(img.at(x, y)[0]) - int(std::lround(std::pow(c, spot.exponent) * 255))));
       }
     }
-  std::printf("projective texgen: %d pixels (%d behind the light, %d inside the cone): texture2DProj off by %d, the spot "
+  std::printf("projective texgen: %d pixels (%d behind the light, %d inside the cone): the cookie lookup off by %d, the spot "
               "term by %d levels\n", compared, behind, lit, worst, worst_term);
   EXPECT_GT(compared, 10000);
   EXPECT_GT(behind, 2000);

@@ -7,6 +7,7 @@
 
 #include "render/light_shapes.hpp"
 #include "render/planner.hpp"
+#include "support/quadrant.hpp"
 
 namespace {
 
@@ -58,8 +59,9 @@ TEST(Projector, AgreesWithOpenGlsBiasScaleProjectionView) {
 
 TEST(Cookie, HoldsTheSpotTermWithAZeroRing) {
   const int n = 64;
-  const std::vector<float> c = generateCookie(8, 30, n);
-  ASSERT_EQ(c.size(), std::size_t(n * n));
+  const std::vector<float> quadrant = generateCookie(8, 30, n);
+  ASSERT_EQ(quadrant.size(), std::size_t(n / 2 * n / 2));
+  const std::vector<float> c = lucent::test::fullFromQuadrant(quadrant, n);
   for (int i = 0; i < n; ++i)
     for (int ring : {0, n - 1}) {
       EXPECT_EQ(c[std::size_t(ring * n + i)], 0.f);

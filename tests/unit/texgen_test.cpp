@@ -8,6 +8,7 @@
 #include "render/evaluator.hpp"
 #include "render/light_math.hpp"
 #include "render/texgen.hpp"
+#include "support/quadrant.hpp"
 
 namespace {
 
@@ -134,9 +135,24 @@ TEST(LightMath, LatticeFitReadsTheMapAtAScaledU) {
   }
 }
 
+TEST(LightMath, MapIsItsQuadrant) {
+  const int n = 16;
+  const Mix m = mixFor({0, 0.5, 1}, 1.0);
+  const auto q = generateLightMap(m, 4.0, n);
+  ASSERT_EQ(q.size(), std::size_t(n / 2 * n / 2));
+  // Quadrant texel (i, j) is the full map's (n/2 + i, n/2 + j): g at its centre, prefiltered.
+  const double U = 4.0, step = 2 * U / n;
+  auto g = [&](double a, double b) { return falloffShape(m, std::sqrt(a * a + b * b)); };
+  for (const auto& [i, j] : {std::pair{0, 0}, {1, 0}, {3, 2}, {2, 5}}) {
+    const double us = ((n / 2 + i + 0.5) / n - 0.5) * 2 * U, ut = ((n / 2 + j + 0.5) / n - 0.5) * 2 * U;
+    const double lap = g(us + step, ut) + g(us - step, ut) + g(us, ut + step) + g(us, ut - step) - 4 * g(us, ut);
+    EXPECT_NEAR(q[std::size_t(j * (n / 2) + i)], g(us, ut) - lap / 16, 1e-6) << i << "," << j;
+  }
+}
+
 TEST(LightMath, MapEdgesAreExactlyNoLight) {
   const int n = 16;
-  const auto t = generateLightMap(mixFor({1, 0, 0}, 1.0), 4.0, n);
+  const auto t = lucent::test::fullFromQuadrant(generateLightMap(mixFor({1, 0, 0}, 1.0), 4.0, n), n);
   for (int i = 0; i < n; ++i) {
     EXPECT_EQ(t[i], 0.f);
     EXPECT_EQ(t[(n - 1) * n + i], 0.f);
@@ -160,7 +176,7 @@ TEST(LightMath, PrefilteredMapReconstructsThePeakBetter) {
   const int n = 64;
   const double U = 8;
   const Mix m = mixFor({0, 0, 1}, 1.0);
-  const auto t = generateLightMap(m, U, n);
+  const auto t = lucent::test::fullFromQuadrant(generateLightMap(m, U, n), n);
   // Texels hold g - step^2/16 * laplacian(g), the laplacian by differences.
   const double step = 2 * U / n;
   const int i = n / 2 + 1, j = n / 2 - 2;
@@ -227,14 +243,14 @@ TEST(Texgen, TextureCoordinatesAtSampledPoints) {
     const glm::dvec3 x = s.quad.origin + ab(rng) * s.quad.u + ab(rng) * s.quad.v;
     const double sIn = glm::dot(x - p.q, f.e_s), tIn = glm::dot(x - p.q, f.e_t);
     const glm::dvec2 st = tg.apply(x);
-    EXPECT_NEAR(st.x, 0.5 + sIn / (2 * p.h * U), 1e-12);
-    EXPECT_NEAR(st.y, 0.5 + tIn / (2 * p.h * U), 1e-12);
+    EXPECT_NEAR(st.x, sIn / (p.h * U), 1e-12);
+    EXPECT_NEAR(st.y, tIn / (p.h * U), 1e-12);
     // The map's u at that texture coordinate is r / h.
-    const double u = glm::length((st - 0.5) * 2.0 * U);
+    const double u = glm::length(st * U);
     EXPECT_NEAR(u, std::sqrt(sIn * sIn + tIn * tIn) / p.h, 1e-9);
   }
   // q maps to the map's centre; the footprint's edge, r = h U, to its border.
-  EXPECT_NEAR(glm::distance(tg.apply(p.q), glm::dvec2(0.5)), 0, 1e-12);
+  EXPECT_NEAR(glm::length(tg.apply(p.q)), 0, 1e-12);
   const glm::dvec3 edge = p.q + footprintRadius(p.h, U) * f.e_s;
   EXPECT_NEAR(tg.apply(edge).x, 1.0, 1e-12);
   EXPECT_NEAR(footprintRadius(2.0, 3.0), 6.0, 0);

@@ -275,13 +275,20 @@ by 75 heights a texel (seed 1000287: auto p99.9 12, max 183).
 ## Map memory
 
 Resident 2D maps are held to a budget, `LightMapDesc::budget` (`render --map-budget`, KiB; default
-256 KiB). The maps the scene's uses need are chosen first (fewest and smallest, below); past the
+64 KiB). The maps the scene's uses need are chosen first (fewest and smallest, below); past the
 budget the ones that serve fewest uses per byte are dropped, and the uses left without a map are lit
 per pixel, by every light-map method. A light that starts to need a new map later (an orbit the
 samples missed, an edit) gets one only while it fits. So a scene of many distinct falloffs costs
-time, not memory: tests/scenes/goal_room_orbit.json's maps over its orbits took 544 KiB unbounded;
-under a 64 KiB budget its images match the reference as closely (LightMaps.MemoryBudget*). Cookies,
-radial tables and volumes are not in the budget yet; the sweep's light-map column counts them too.
+time, not memory: tests/scenes/goal_room_orbit.json's maps over its orbits take 135 KiB unbounded;
+under a 16 KiB budget its images match the reference as closely (LightMaps.MemoryBudget*). Cookies,
+radial tables and volumes are not in the budget; the sweep's light-map column counts them too.
+
+Each map and cookie is stored as one quadrant of its image: both are symmetric about their centre in
+s and in t, and the shaders read them at |s| and |t| (texgen spans [-1, 1] over a map). With
+CLAMP_TO_EDGE that filters exactly as the whole image did, whose two centre texels are equal, so the
+images are the same at a quarter of the memory; the budget went from 256 to 64 KiB with it, the
+same eight full-size maps. The cost is one `abs` per fetch in the fragment shader, which makes the
+fetch a dependent texture read on GPUs that prefetch from varyings (docs/map_sizes.md).
 
 ## Map extents
 

@@ -381,7 +381,7 @@ int main(int argc, char** argv) {
   bench->add_option("--devices", co.devices, "--corpus: all, driver, minimum or mali400")->capture_default_str();
   bench->add_option("--scenes", co.scenes_dir, "--corpus: write each scene file into this folder");
   bench->add_option("--map-size", co.map_size, "--corpus: light-map texels a side (a power of two >= 8; default 128 f16, 256 l8)");
-  bench->add_option("--map-budget", co.map_budget_kib, "Light-map memory of every row, KiB (default 256)")
+  bench->add_option("--map-budget", co.map_budget_kib, "Light-map memory of every row, KiB (default 64)")
       ->check(CLI::Range(1.0, 1048576.0));
   bench->add_flag("--many", co.many, "--corpus: the many-lights tier (256 to 20 000 lights)");
   bench->add_option("--chart", bo.chart, "Chart PNG (and SVG beside it) of the results, by tools/chart.py");
