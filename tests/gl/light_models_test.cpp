@@ -28,7 +28,7 @@ class LightModels : public test::MethodTest {
  protected:
   // Half-float textures (maps, cookies, tables, volumes). Without them (the
   // GLES2-minimum rerun) 8-bit maps and tables send bright lights per pixel
-  // and 2D maps are 256 x 256 l8 (64 KiB each): the pass kinds and the
+  // and 2D maps are 256 x 256 l8 (16 KiB each as quadrants): the pass kinds and the
   // memory goal are this driver's, the accuracy bounds hold on both.
   static bool halfFloat() { return display().caps().hasExtension("GL_OES_texture_half_float_linear"); }
   // Every pass of the last plan: none per pixel, and how many hold spots.

@@ -265,7 +265,7 @@ TEST_F(Planned, TexelFetchesCountLookupsPerFragment) {
   // the shader, in highp), K + 1 for a multi pass of K lights.
   const Scene room = load("tests/scenes/goal_room_static.json");
   // Its six mixes' maps pass the default light-map budget as 8-bit maps (the
-  // GLES2-minimum rerun: 64 KiB each), which sends some lights per pixel:
+  // GLES2-minimum rerun: 16 KiB quadrants each), which sends some lights per pixel:
   // not what this counts.
   RendererDesc d = test::sized(800, 480);
   d.maps.budget = 16u << 20;

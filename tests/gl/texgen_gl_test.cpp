@@ -1,18 +1,23 @@
 // The emulated texgen (lightmap.vert.glsl with the CPU-folded 2x4 matrix)
 // against OpenGL's object-linear definition: s = dot(plane_s, P),
 // t = dot(plane_t, P), then (s, t, 0, 1) through the texture matrix.
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <glm/gtc/type_ptr.hpp>
 
 #include "render/camera.hpp"
 #include "render/evaluator.hpp"
+#include "render/light_math.hpp"
 #include "render/render_target.hpp"
 #include "render/shader.hpp"
 #include "render/texgen.hpp"
 #include "support/gl_fixture.hpp"
 #include "support/hand_draw.hpp"
+#include "support/quadrant.hpp"
 
 namespace {
 
@@ -75,6 +80,91 @@ TEST_F(TexgenGl, MatchesObjectLinearDefinition) {
     }
   EXPECT_GT(compared, 2000);
   EXPECT_LE(worst, 1) << "texgen coordinates differ from the object-linear definition";
+}
+
+TEST_F(TexgenGl, AQuadrantMapFiltersAsTheWholeMap) {
+  // A map is stored as its quadrant and read at (|s|, |t|) (render/light_math.hpp).
+  // Through lightmap.vert/frag, a coarse 16-texel map over a floor that
+  // reaches past its footprint on every side: the CPU's bilinear filtering
+  // of the whole 16 x 16 image, with CLAMP_TO_EDGE, at the texgen's
+  // coordinate, is what the GPU shows.
+  Scene scene;
+  scene.materials.emplace_back();
+  Surface s;
+  s.quad = {{-2, 0, 2}, {4, 0, 0}, {0, 0, -4}};
+  scene.surfaces.push_back(s);
+  scene.camera.position = {0.3, 5, 0.2};
+  scene.camera.target = {0, 0, 0};
+  const int w = 160, h = 120, n = 16;
+  const double U = 3.0;
+  const SurfaceFrame f = surfaceFrame(s.quad);
+  Light light;
+  light.attenuation = {0.2, 0.3, 1};
+  const LightOnSurface placed = placeLight(s, f, light, {0.35, 0.5, -0.2});
+  ASSERT_TRUE(placed.lit);
+  const TexgenMatrix tg = lightTexgen(f, placed, U);
+  const std::vector<float> quadrant = generateLightMap(placed.mix, U, n);
+  std::vector<std::uint8_t> l8(quadrant.size());
+  for (std::size_t i = 0; i < quadrant.size(); ++i) l8[i] = std::uint8_t(std::lround(std::clamp(quadrant[i], 0.f, 1.f) * 255));
+  std::vector<float> full = test::fullFromQuadrant(quadrant, n);
+  for (float& v : full) v = float(std::lround(std::clamp(v, 0.f, 1.f) * 255)) / 255.f;
+
+  auto target = RenderTarget::create(display(), w, h);
+  ASSERT_TRUE(target.ok()) << target.error().message;
+  auto prog = buildProgram({"lightmap.vert.glsl", "lightmap.frag.glsl", ""});
+  ASSERT_TRUE(prog.ok()) << prog.error().message;
+  const CameraMatrices cm = cameraMatrices(scene.camera, w, h);
+  StateCache cache;
+  cache.reset();
+  GLuint tex = 0;
+  glGenTextures(1, &tex);
+  cache.bindNewTexture(0, tex);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, n / 2, n / 2, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE, l8.data());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  const Buffer vb = test::bindQuadTriangles(cache, s.quad, glm::vec3(0, 1, 0), *target);
+  cache.useProgram(prog->id());
+  const glm::mat4 vp(cm.view_proj);
+  glUniformMatrix4fv(glGetUniformLocation(prog->id(), "u_view_proj"), 1, GL_FALSE, glm::value_ptr(vp));
+  glUniform4fv(glGetUniformLocation(prog->id(), "u_texgen_s"), 1, glm::value_ptr(glm::vec4(tg.row_s)));
+  glUniform4fv(glGetUniformLocation(prog->id(), "u_texgen_t"), 1, glm::value_ptr(glm::vec4(tg.row_t)));
+  glUniform1i(glGetUniformLocation(prog->id(), "u_map"), 0);
+  glUniform3f(glGetUniformLocation(prog->id(), "u_color"), 1, 1, 1);
+  glUniform3f(glGetUniformLocation(prog->id(), "u_floor"), 0, 0, 0);
+  cache.drawArrays(GL_TRIANGLES, 0, 6);
+  const Image img = target->readback(cache);
+  test::unbindQuadTriangles();
+  cache.reset();
+  glDeleteTextures(1, &tex);
+
+  // The whole map over texture coordinates ((s + 1) / 2, (t + 1) / 2).
+  const auto sample = [&](double s_, double t_) {
+    const double x = std::clamp((s_ + 1) / 2 * n - 0.5, 0.0, n - 1.0), y = std::clamp((t_ + 1) / 2 * n - 0.5, 0.0, n - 1.0);
+    const int i = std::min(int(x), n - 2), j = std::min(int(y), n - 2);
+    const double fx = x - i, fy = y - j;
+    const auto at = [&](int a, int b) { return double(full[std::size_t(b * n + a)]); };
+    return (at(i, j) * (1 - fx) + at(i + 1, j) * fx) * (1 - fy) + (at(i, j + 1) * (1 - fx) + at(i + 1, j + 1) * fx) * fy;
+  };
+  int compared = 0, lit = 0, outside = 0, worst = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      auto hit = intersectScene(scene, cm, pixelRay(cm, x, y, w, h));
+      if (!hit || hit->ab.x < 0.02 || hit->ab.x > 0.98 || hit->ab.y < 0.02 || hit->ab.y > 0.98) continue;
+      const glm::dvec2 st = tg.apply(hit->p);
+      const double want = sample(st.x, st.y);
+      worst = std::max(worst, std::abs(int(img.at(x, y)[0]) - int(std::lround(want * 255))));
+      ++compared;
+      lit += want > 0.05;
+      outside += std::max(std::abs(st.x), std::abs(st.y)) > 1;
+    }
+  EXPECT_GT(compared, 2000);
+  EXPECT_GT(lit, 500);
+  EXPECT_GT(outside, 200) << "the floor should reach past the map on some side";
+  EXPECT_LE(worst, 1) << "the quadrant read at |s|, |t| differs from the whole map";
 }
 
 }  // namespace
