@@ -644,8 +644,12 @@ void Planner::planSurface(int s) {
     const bool soft = (!is_spot_[c.light] ||
                        c.peak * spot_edge_[c.light] * surface_albedo * 255.0 <= kMergedSpotEdgeLevels) &&
                       (c.merge_error <= kMergedTexelLevels ||
-                       // or no worse than its cookie would draw it
-                       (is_spot_[c.light] && c.merge_error <= 255.0 * surface_albedo * c.peak * cookie_error_[c.light]));
+                       // or no worse than its cookie would draw it, where a
+                       // cookie would (not where it would go per pixel: a
+                       // spot of c / D0 110 merged at 1242 levels' miss
+                       // drew 10 / 22 where per pixel drew 0, seed 1000474)
+                       (is_spot_[c.light] && c.pass != Method::reference &&
+                        c.merge_error <= 255.0 * surface_albedo * c.peak * cookie_error_[c.light]));
     // merged: every such light; auto: the static ones.
     return soft && (desc_.method == Method::merged || is_still_[c.light]);
   };

@@ -213,6 +213,15 @@ TEST_F(CorpusRootCauses, WorldOffsetsKeepTheirPrecision) {
   }
 }
 
+TEST_F(CorpusRootCauses, ASpotNoCookieDrawsIsLitPerPixelNotMerged) {
+  // A spot of c / D0 110 over a box's top, too sharp for its cookie (so
+  // multi drew it per pixel) and for the top's merge texels: merged because
+  // its merge was no worse than the cookie would have been, auto p99.9 4,
+  // max 22, where per pixel is exact.
+  render::Scene scene;
+  expectWithinBounds(1000474, score(1000474, scene));
+}
+
 TEST_F(CorpusRootCauses, AutoDrawsCurvedPiecesPerPixelWhereTheirTablesSumPastTheTarget) {
   // 43 lights over a glTF piece, each light's radial table within the
   // target, their sum not: auto drew it radial at p99.9 10.
