@@ -316,11 +316,19 @@ drew a rectangle of its own vertices before, which needed a depth offset, and al
 that offset let its light onto the neighbour's pixels (seed 1000048: one pixel lit twice, auto max
 19, now 1; accumulate went from 40 to 23 scenes over its bound).
 
-One edge effect remains, a pixel or two a scene, so it shows in `max` but seldom in p99.9: where a
-front face and a back face meet (a box seen from above: its top and a side facing away), their depths
-at the edge's pixels differ by less than the depth buffer resolves, and programs of different methods
-round them to different sides: the pixel shows the top under one method and the side under another
-(seed 1000148: auto max 22, p99.9 2).
+Where a face toward the eye meets one facing away (a box seen from above: its top and a side facing
+away), their depths at the edge's pixels differ by less than the depth buffer resolves, and the
+methods' passes gave those pixels to different faces (seed 1000290: auto max 15). A planar surface
+seen from behind is now drawn with glPolygonOffset(1, 1) in every pass of every method, so the face
+toward the eye owns the edge (now max 1).
+
+One edge effect remains, a pixel or two a scene, so it shows in `max` but seldom in p99.9: where two
+surfaces that both face the eye cross (a mesh box sunk into the floor), their depths along the line
+where they cross are equal to the depth buffer's resolution, so both pass the light passes'
+GL_EQUAL test there, and a pixel gets one surface's light and the other's albedo (seed 1000755: a
+box's side lit with the floor's light, max 51, p99.9 1). The reference draws its lights in one pass
+and is not affected. A fix needs an owner per pixel that the light passes test (a stencil of surface
+ids), which GLES2 offers only with a separate stencil buffer.
 
 ## World offsets
 
