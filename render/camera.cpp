@@ -11,9 +11,14 @@ CameraMatrices cameraMatrices(const Camera& camera, int width, int height) {
                             static_cast<double>(width) / height, camera.near, camera.far);
   m.view_proj = m.proj * m.view;
   m.inv_view_proj = glm::inverse(m.view_proj);
-  // The same view about the eye: no large terms to cancel in single floats.
-  m.origin = camera.position;
-  m.gpu_view_proj = m.proj * glm::lookAt(glm::dvec3(0), camera.target - camera.position, camera.up);
+  // The eye rounded to a multiple of kGpuOriginGrid: near the world's
+  // origin nothing moves (a floor at y = 0 stays an exact 0, which the
+  // shaders' perspective-correct interpolation keeps exact, and a light in
+  // its plane stays unlit), and far from it the image's positions are within
+  // half the grid of the eye. The same view about it: no large terms to
+  // cancel in single floats.
+  m.origin = glm::round(camera.position / kGpuOriginGrid) * kGpuOriginGrid;
+  m.gpu_view_proj = m.proj * glm::lookAt(camera.position - m.origin, camera.target - m.origin, camera.up);
   return m;
 }
 

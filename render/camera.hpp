@@ -6,12 +6,16 @@
 
 namespace lucent::render {
 
+// Positions on the GPU are relative to the eye rounded to this (world units,
+// per axis; a power of two, so the rounding is exact).
+inline constexpr double kGpuOriginGrid = 16;
+
 struct CameraMatrices {
   glm::dmat4 view{1.0};
   glm::dmat4 proj{1.0};
   glm::dmat4 view_proj{1.0};
   glm::dmat4 inv_view_proj{1.0};
-  // What the GPU is given is relative to `origin` (the eye): positions as
+  // What the GPU is given is relative to `origin` (near the eye): positions as
   // p - origin, and gpu_view_proj = view_proj * translate(origin). Single
   // floats then keep their precision where the image is, however far the
   // scene lies from the world's origin (docs/accuracy.md, "World offsets").

@@ -435,9 +435,14 @@ Status RendererCore::renderPlanned(Method method, int frame) {
   if (!draw) return draw.error();
   auto baked = program(Kind::merged_baked, 0);
   if (!baked) return baked.error();
+  // One loop in draw_order_, as every method draws its first pass: where
+  // two surfaces' depths tie at a pixel (a shared edge, a crossing), the
+  // first drawn owns it under GL_LESS, so the same one under every method
+  // (CI seed 63: one pixel of another surface under merged, max 231).
   enum class Base { baked, irradiance, ambient };
+  const SurfaceProgram* programs[3] = {&**baked, &**draw, &**base};
   for (const Base kind : {Base::baked, Base::irradiance, Base::ambient}) {
-    const SurfaceProgram& p = kind == Base::baked ? **baked : kind == Base::irradiance ? **draw : **base;
+    const SurfaceProgram& p = *programs[int(kind)];
     cache_.useProgram(p.program.id());
     glUniformMatrix4fv(p.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
     glUniform1i(p.texture, 0);
@@ -446,11 +451,14 @@ Status RendererCore::renderPlanned(Method method, int frame) {
     } else {
       glUniform3fv(p.ambient, 1, glm::value_ptr(glm::vec3(scene_.ambient)));
     }
-    bindGeometry(vertices_.id());
-    for (int s : draw_order_) {
-      const bool merged = plan.surfaces[s].method == Method::merged;
-      const Base is = !merged ? Base::ambient : merged_[s].albedo ? Base::baked : Base::irradiance;
-      if (is != kind || (kind == Base::ambient && folded_[s] >= 0)) continue;
+  }
+  bindGeometry(vertices_.id());
+  for (int s : draw_order_) {
+    const bool merged = plan.surfaces[s].method == Method::merged;
+    const Base kind = !merged ? Base::ambient : merged_[s].albedo ? Base::baked : Base::irradiance;
+    if (kind != Base::ambient || folded_[s] < 0) {
+      const SurfaceProgram& p = *programs[int(kind)];
+      cache_.useProgram(p.program.id());
       if (kind != Base::ambient) {
         const MergedTexture& m = merged_[s];
         cache_.bindTexture(1, m.texture.id());
@@ -462,13 +470,10 @@ Status RendererCore::renderPlanned(Method method, int frame) {
       if (kind != Base::baked) bindMaterial(p, scene_.surfaces[s].material);
       drawSurface(s);
     }
-  }
-  bindGeometry(vertices_.id());
-  for (int s : draw_order_) {
-    if (folded_[s] < 0) continue;
-    const PlannedPass& pass = plan.passes[folded_[s]];
-    if (Status st = setupPass(s, plan, pass, frame, true); !st) return st;
-    drawSurface(s);
+    if (folded_[s] >= 0) {
+      if (Status st = setupPass(s, plan, plan.passes[folded_[s]], frame, true); !st) return st;
+      drawSurface(s);
+    }
   }
 
   // Light passes, added on top.

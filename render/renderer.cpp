@@ -137,9 +137,6 @@ Status RendererCore::init(const RendererDesc& desc) {
   // Geometry: each surface's triangles (a quad's two, a mesh piece's own)
   // in one buffer, and every surface's quad again for merges.
   std::vector<float> v, quads;
-  faces_away_.clear();
-  for (const Surface& s : scene_.surfaces)
-    faces_away_.push_back(s.planar && glm::dot(quadNormal(s.quad), camera_.origin - s.quad.origin) < 0);
   surface_first_.clear();
   surface_count_.clear();
   for (const Surface& s : scene_.surfaces) {
@@ -331,12 +328,6 @@ void RendererCore::bindMaterial(const SurfaceProgram& p, int material) {
 }
 
 void RendererCore::drawSurface(int surface) {
-  // A planar surface facing away from the eye is drawn a depth step behind,
-  // in every pass of every method: where it meets a face toward the eye (a
-  // box's top and a side seen from above), their depths along the edge are
-  // equal to the depth buffer's resolution, and the face toward the eye is
-  // the one to show (docs/accuracy.md, "Edges").
-  cache_.setPolygonOffset(faces_away_[std::size_t(surface)]);
   const GLuint bound = cache_.arrayBuffer();
   if (bound == tessellated_.id() && tessellated_) {
     cache_.drawArrays(GL_TRIANGLES, tess_first_[surface], tess_count_[surface]);

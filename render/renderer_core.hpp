@@ -222,7 +222,6 @@ class RendererCore {
   int lights_per_pass_ = 1;
   Buffer vertices_;  // every surface's triangles: position, normal, uv, (a, b)
   std::vector<int> surface_first_, surface_count_;  // vertices per surface
-  std::vector<bool> faces_away_;  // planar and seen from behind: drawn with a polygon offset
   Buffer quads_;     // every surface's quad, 6 vertices each
   // present(): made on its first call.
   ProgramObject present_program_;

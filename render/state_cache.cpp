@@ -30,8 +30,6 @@ void StateCache::reset() {
   blend_ = {};
   depth_ = {};
   cull_ = false;
-  polygon_offset_ = false;
-  glPolygonOffset(1.f, 1.f);
   scissor_ = {false, -1, -1, -1, -1};  // GL's box is unknown: the first enable sets it
 }
 
@@ -129,13 +127,6 @@ void StateCache::setCull(bool enabled) {
   if (enabled == cull_) return;
   enabled ? glEnable(GL_CULL_FACE) : glDisable(GL_CULL_FACE);
   cull_ = enabled;
-  ++counters_.state_changes;
-}
-
-void StateCache::setPolygonOffset(bool enabled) {
-  if (enabled == polygon_offset_) return;
-  enabled ? glEnable(GL_POLYGON_OFFSET_FILL) : glDisable(GL_POLYGON_OFFSET_FILL);
-  polygon_offset_ = enabled;
   ++counters_.state_changes;
 }
 

@@ -78,8 +78,6 @@ class StateCache {
   void setBlend(const BlendState& b);
   void setDepth(const DepthState& d);
   void setCull(bool enabled);
-  // glPolygonOffset(1, 1) on fill, or off.
-  void setPolygonOffset(bool enabled);
   void setScissor(const ScissorState& s);
   const ScissorState& scissor() const { return scissor_; }
 
@@ -117,7 +115,6 @@ class StateCache {
   BlendState blend_;
   DepthState depth_;
   bool cull_ = false;
-  bool polygon_offset_ = false;
   ScissorState scissor_;
   bool recording_ = false;
   std::vector<RecordedDraw> recorded_;

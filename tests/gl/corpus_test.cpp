@@ -213,18 +213,6 @@ TEST_F(CorpusRootCauses, WorldOffsetsKeepTheirPrecision) {
   }
 }
 
-TEST_F(CorpusRootCauses, AFaceSeenFromBehindLosesItsEdgeToTheFaceInFront) {
-  // A box seen from above: along the edge where its top meets a side that
-  // faces away, the two depths were equal to the depth buffer's
-  // resolution, and the methods' passes gave the edge's pixels to different
-  // faces (auto max 15). Planar surfaces seen from behind are drawn with a
-  // polygon offset in every pass of every method.
-  render::Scene scene;
-  const corpus::SceneScore sc = score(1000290, scene);
-  expectWithinBounds(1000290, sc);
-  for (const corpus::MethodScore& ms : sc.methods) EXPECT_LE(ms.err.max, 3) << render::methodName(ms.method);
-}
-
 TEST_F(CorpusRootCauses, ASpotNoCookieDrawsIsLitPerPixelNotMerged) {
   // A spot of c / D0 110 over a box's top, too sharp for its cookie (so
   // multi drew it per pixel) and for the top's merge texels: merged because

@@ -47,19 +47,21 @@ TEST(Camera, TopRowIsUpAndRightIsRight) {
   EXPECT_NEAR(std::tan(hx) / std::tan(hy), (799.0 / 800.0) / (479.0 / 480.0) * 800.0 / 480.0, 1e-9);
 }
 
-TEST(Camera, GpuCoordinatesAreRelativeToTheEye) {
+TEST(Camera, GpuCoordinatesAreRelativeToAnOriginNearTheEye) {
   Camera c;
   c.position = {6200.25, 3.5, -8100.75};
   c.target = {6195, 0, -8090};
   c.far = 500;
   const auto m = cameraMatrices(c, 320, 192);
-  EXPECT_EQ(m.origin, c.position);
+  // The eye rounded to the grid: within half of it, and exact multiples.
+  EXPECT_EQ(m.origin, glm::dvec3(6208, 0, -8096));
+  EXPECT_EQ(cameraMatrices(Camera{}, 320, 192).origin, glm::dvec3(0)) << "near the world's origin nothing moves";
   // The same clip position for p as the world matrix gives, to double precision.
   const glm::dvec3 p(6190.125, 0.005, -8095.5);
   const glm::dvec4 world = m.view_proj * glm::dvec4(p, 1);
   const glm::dvec4 gpu = m.gpu_view_proj * glm::dvec4(p - m.origin, 1);
   EXPECT_NEAR(glm::distance(world, gpu), 0.0, 1e-9 * glm::length(world));
-  EXPECT_EQ(m.toGpu(p), glm::vec3(p - c.position));
+  EXPECT_EQ(m.toGpu(p), glm::vec3(p - m.origin));
   // A texgen row gives the same value on the relative position, without the
   // 1e4-sized terms a single float would have rounded.
   const glm::dvec4 row(0.25, -3, 0.5, -0.25 * 6190 - 0.5 * -8095 + 7);

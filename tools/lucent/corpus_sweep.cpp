@@ -316,26 +316,35 @@ drew a rectangle of its own vertices before, which needed a depth offset, and al
 that offset let its light onto the neighbour's pixels (seed 1000048: one pixel lit twice, auto max
 19, now 1; accumulate went from 40 to 23 scenes over its bound).
 
-Where a face toward the eye meets one facing away (a box seen from above: its top and a side facing
-away), their depths at the edge's pixels differ by less than the depth buffer resolves, and the
-methods' passes gave those pixels to different faces (seed 1000290: auto max 15). A planar surface
-seen from behind is now drawn with glPolygonOffset(1, 1) in every pass of every method, so the face
-toward the eye owns the edge (now max 1).
+Two edge effects remain, each a pixel or two a scene, so they show in `max` but seldom in p99.9:
 
-One edge effect remains, a pixel or two a scene, so it shows in `max` but seldom in p99.9: where two
-surfaces that both face the eye cross (a mesh box sunk into the floor), their depths along the line
-where they cross are equal to the depth buffer's resolution, so both pass the light passes'
-GL_EQUAL test there, and a pixel gets one surface's light and the other's albedo (seed 1000755: a
-box's side lit with the floor's light, max 51, p99.9 1). The reference draws its lights in one pass
-and is not affected. A fix needs an owner per pixel that the light passes test (a stencil of surface
-ids), which GLES2 offers only with a separate stencil buffer.
+- where a face toward the eye meets one facing away (a box seen from above: its top and a side
+  facing away), their depths at the edge's pixels differ by less than the depth buffer resolves, and
+  the methods' passes give those pixels to different faces (seed 1000290: auto max 15, p99.9 1). A
+  polygon offset on the faces seen from behind, in every pass of every method, fixed that seed (max
+  1), but llvmpipe does not offset the same triangle by the same depth under every program: one
+  pixel of CI seed 63 went to the other face under `merged` (max 9 -> 231). It is not used.
+- where two surfaces that both face the eye cross (a mesh box sunk into the floor), their depths
+  along the line where they cross are equal to the depth buffer's resolution, so both pass the light
+  passes' GL_EQUAL test there, and a pixel gets one surface's light and the other's albedo (seed
+  1000755: a box's side lit with the floor's light, max 51, p99.9 1). The reference draws its lights
+  in one pass and is not affected.
+
+A fix for both needs an owner per pixel that every pass tests (a stencil of surface ids), which GLES2
+offers only with a separate stencil buffer. The planned methods' base pass draws the surfaces in the
+order every other method's first pass does, so that where depths tie the first surface drawn owns the
+pixel under each of them.
 
 ## World offsets
 
-Everything the GPU is given is relative to the eye: vertex positions, the view-projection matrix,
-light positions, texgen rows and spot projectors (render/camera.hpp, `CameraMatrices::origin`). The
-scene stays in double precision on the CPU, and the large terms cancel there, so single floats in
-the shaders hold what is near the camera however far the scene is from the world's origin. In world
+Everything the GPU is given is relative to the eye, rounded to a multiple of 16 per axis: vertex
+positions, the view-projection matrix, light positions, texgen rows and spot projectors
+(render/camera.hpp, `CameraMatrices::origin`). The scene stays in double precision on the CPU, and
+the large terms cancel there, so single floats in the shaders hold what is near the camera however
+far the scene is from the world's origin. The rounding keeps a scene near the world's origin in its
+own coordinates: a floor at y = 0 stays an exact 0 through the shaders' perspective-correct
+interpolation, so a light in its plane stays unlit on softpipe too, and fp16 keeps its precision
+near the origin. In world
 coordinates, positions 6000 m out were single floats 0.5 mm apart: a spot's hard cone edge and the
 reference's cos >= cos(cutoff) fell on different sides of pixel centres (seed 1000305: auto max 42,
 now 2; 1000685: 16, now 3), and lights millimetres above a surface lost their height under every
