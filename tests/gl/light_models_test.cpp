@@ -169,14 +169,8 @@ TEST_F(LightModels, ProjectiveTexgenAndTexture2DProjMatchTheirDefinition) {
   test::unbindQuadTriangles();
   cache.reset();
 
-  // CPU bilinear lookup with CLAMP_TO_EDGE, texel centres at (i + 0.5) / n.
-  const auto sample = [&](double s, double t) {
-    const double x = std::clamp(s * size - 0.5, 0.0, size - 1.0), y = std::clamp(t * size - 0.5, 0.0, size - 1.0);
-    const int i = std::min(int(x), size - 2), j = std::min(int(y), size - 2);
-    const double fx = x - i, fy = y - j;
-    const auto at = [&](int a, int b) { return double(cookie[std::size_t(b * size + a)]); };
-    return (at(i, j) * (1 - fx) + at(i + 1, j) * fx) * (1 - fy) + (at(i, j + 1) * (1 - fx) + at(i + 1, j + 1) * fx) * fy;
-  };
+  const auto sample = [&](double s, double t) { return test::sampleBilinear(cookie, size, s, t); };
+
   int compared = 0, behind = 0, lit = 0, worst = 0, worst_term = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {

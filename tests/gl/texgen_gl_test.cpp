@@ -142,13 +142,8 @@ TEST_F(TexgenGl, AQuadrantMapFiltersAsTheWholeMap) {
   glDeleteTextures(1, &tex);
 
   // The whole map over texture coordinates ((s + 1) / 2, (t + 1) / 2).
-  const auto sample = [&](double s_, double t_) {
-    const double x = std::clamp((s_ + 1) / 2 * n - 0.5, 0.0, n - 1.0), y = std::clamp((t_ + 1) / 2 * n - 0.5, 0.0, n - 1.0);
-    const int i = std::min(int(x), n - 2), j = std::min(int(y), n - 2);
-    const double fx = x - i, fy = y - j;
-    const auto at = [&](int a, int b) { return double(full[std::size_t(b * n + a)]); };
-    return (at(i, j) * (1 - fx) + at(i + 1, j) * fx) * (1 - fy) + (at(i, j + 1) * (1 - fx) + at(i + 1, j + 1) * fx) * fy;
-  };
+  const auto sample = [&](double s_, double t_) { return test::sampleBilinear(full, n, (s_ + 1) / 2, (t_ + 1) / 2); };
+
   int compared = 0, lit = 0, outside = 0, worst = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
