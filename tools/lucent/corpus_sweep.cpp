@@ -316,24 +316,26 @@ drew a rectangle of its own vertices before, which needed a depth offset, and al
 that offset let its light onto the neighbour's pixels (seed 1000048: one pixel lit twice, auto max
 19, now 1; accumulate went from 40 to 23 scenes over its bound).
 
-Two edge effects remain, each a pixel or two a scene, so they show in `max` but seldom in p99.9:
+Two edge effects remain, each a pixel or two a scene, so they show in `max` but seldom in p99.9.
+Both are ties in depth, so any change of coordinates moves them from scene to scene:
 
 - where a face toward the eye meets one facing away (a box seen from above: its top and a side
   facing away), their depths at the edge's pixels differ by less than the depth buffer resolves, and
-  the methods' passes give those pixels to different faces (seed 1000290: auto max 15, p99.9 1). A
-  polygon offset on the faces seen from behind, in every pass of every method, fixed that seed (max
-  1), but llvmpipe does not offset the same triangle by the same depth under every program: one
-  pixel of CI seed 63 went to the other face under `merged` (max 9 -> 231). It is not used.
+  the methods' passes can give those pixels to different faces (seed 1000290 measured auto max 15 in
+  this sweep's predecessor, and 1 here). A polygon offset on the faces seen from behind, in every
+  pass of every method, fixed that seed, but llvmpipe does not offset the same triangle by the same
+  depth under every program: one pixel of CI seed 63 went to the other face under `merged` (max 9 ->
+  231). It is not used.
 - where two surfaces that both face the eye cross (a mesh box sunk into the floor), their depths
   along the line where they cross are equal to the depth buffer's resolution, so both pass the light
   passes' GL_EQUAL test there, and a pixel gets one surface's light and the other's albedo (seed
-  1000755: a box's side lit with the floor's light, max 51, p99.9 1). The reference draws its lights
-  in one pass and is not affected.
+  1000755 measured max 51, a box's side lit with the floor's light, and 1 here). The reference draws
+  its lights in one pass and is not affected.
 
 A fix for both needs an owner per pixel that every pass tests (a stencil of surface ids), which GLES2
 offers only with a separate stencil buffer. The planned methods' base pass draws the surfaces in the
-order every other method's first pass does, so that where depths tie the first surface drawn owns the
-pixel under each of them.
+order every other method's first pass does, so that where depths tie, the same surface is drawn
+first under each of them.
 
 ## World offsets
 
