@@ -14,9 +14,9 @@ CameraMatrices cameraMatrices(const Camera& camera, int width, int height) {
   // The eye rounded to a multiple of kGpuOriginGrid: near the world's
   // origin nothing moves (a floor at y = 0 stays an exact 0, which the
   // shaders' perspective-correct interpolation keeps exact, and a light in
-  // its plane stays unlit), and far from it the image's positions are within
-  // half the grid of the eye. The same view about it: no large terms to
-  // cancel in single floats.
+  // its plane stays unlit), and far from it the origin is within half the
+  // grid of the eye. The same view about it: no large terms to cancel in
+  // single floats.
   m.origin = glm::round(camera.position / kGpuOriginGrid) * kGpuOriginGrid;
   m.gpu_view_proj = m.proj * glm::lookAt(camera.position - m.origin, camera.target - m.origin, camera.up);
   return m;

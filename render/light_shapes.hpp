@@ -48,11 +48,12 @@ inline double cookieEdge(int size) { return 0.5 - 2.0 / size; }
 // The cookie's quadrant (size/2 x size/2 texels, row-major, t rows of s;
 // the size x size cookie is symmetric in both axes and the shaders read it
 // at |s - 1/2|, |t - 1/2|, as render/light_math.hpp's maps):
-// max(0, cos)^exponent at each texel's direction, 0 on the outermost ring. The function goes on past
-// the cone's edge (to the ring), so filtering inside the cone never mixes
-// in the dark outside: the shaders cut the cone exactly at cookieEdge on
-// the projected coordinate, per fragment, where a texel grid would blur a
-// hard-edged spot's step over a texel (measured: 72 levels on walls.json).
+// max(0, cos)^exponent at each texel's direction, 0 on the outermost ring.
+// The function goes on past the cone's edge (to the ring), so filtering
+// inside the cone never mixes in the dark outside: the shaders cut the cone
+// exactly at cookieEdge on the projected coordinate, per fragment, where a
+// texel grid would blur a hard-edged spot's step over a texel (measured: 72
+// levels on walls.json).
 std::vector<float> generateCookie(double exponent, double cutoff_deg, int size);
 // Whether the spot's cone at L meets the sphere (centre, radius), or the
 // quad (exactly: a corner inside, the axis through it, or an edge across

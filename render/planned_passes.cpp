@@ -437,8 +437,8 @@ Status RendererCore::renderPlanned(Method method, int frame) {
   if (!baked) return baked.error();
   // One loop in draw_order_, as every method draws its first pass: where
   // two surfaces' depths tie at a pixel (a shared edge, a crossing), the
-  // first drawn owns it under GL_LESS, so the same one under every method
-  // (CI seed 63: one pixel of another surface under merged, max 231).
+  // first drawn owns it under GL_LESS, so it is drawn first under every
+  // method (docs/accuracy.md, "Edges").
   enum class Base { baked, irradiance, ambient };
   const SurfaceProgram* programs[3] = {&**baked, &**draw, &**base};
   for (const Base kind : {Base::baked, Base::irradiance, Base::ambient}) {
