@@ -31,7 +31,7 @@ bool projectable(const Light& light);
 struct ShapeDesc {
   int cookie_size = 0;  // 0: 64
   int table_size = 0;   // 0: 1024 (at most MAX_TEXTURE_SIZE)
-  int volume_size = 0;  // 0: 32
+  int volume_size = 0;  // 0: kDefaultVolume (16)
   MapFormat format = MapFormat::automatic;
   static constexpr int kDefaultCookie = 64, kDefaultTable = 1024, kDefaultVolume = 16;
 };

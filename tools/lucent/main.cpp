@@ -305,7 +305,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({8, 16, 32, 64, 128, 256}));
   render->add_option("--table-size", ro.table_size, "Radial falloff table texels (default 1024)")
       ->check(CLI::IsMember({16, 32, 64, 128, 256, 512, 1024, 2048, 4096}));
-  render->add_option("--volume-size", ro.volume_size, "Falloff volume texels per side (default 32)")
+  render->add_option("--volume-size", ro.volume_size,
+                     "Falloff volume texels per side (default " + std::to_string(render::ShapeDesc::kDefaultVolume) + ")")
       ->check(CLI::IsMember({4, 8, 16, 32, 64}));
   render->add_flag("--no-volumes", ro.no_volumes,
                    "Planned methods light curved pieces with radial tables even where OES_texture_3D exists");
