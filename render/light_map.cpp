@@ -135,7 +135,7 @@ std::size_t LightMapCache::slotFor(const Use& u) const {
 }
 
 std::size_t LightMapCache::slotBytes(std::size_t slot) const {
-  const std::size_t m = std::size_t(desc_.size >> (slot % kTiers)) / 2;  // a quadrant is stored
+  const std::size_t m = std::size_t(quadrantSide(desc_.size >> (slot % kTiers)));
   return m * m * (desc_.format == MapFormat::f16 ? 2 : 1);
 }
 
@@ -209,6 +209,7 @@ Status LightMapCache::build(StateCache& cache) {
       e.u = extentOf(k) * n / (n - 4);
       e.format = desc_.format;
       const std::vector<float> g = generateLightMap(e.mix, e.u, n);
+      const int side = quadrantSide(n);
       e.texture = genTexture();
       cache.bindNewTexture(0, e.texture.id());
       setTextureSampling(GL_LINEAR, GL_CLAMP_TO_EDGE);
@@ -216,14 +217,14 @@ Status LightMapCache::build(StateCache& cache) {
       if (e.format == MapFormat::f16) {
         std::vector<std::uint16_t> half(g.size());
         for (size_t k = 0; k < g.size(); ++k) half[k] = glm::packHalf1x16(g[k]);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, n / 2, n / 2, 0, GL_LUMINANCE, GL_HALF_FLOAT_OES,
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, side, side, 0, GL_LUMINANCE, GL_HALF_FLOAT_OES,
                      half.data());
         bytes_ += half.size() * 2;
       } else {
         std::vector<std::uint8_t> l8(g.size());
         for (size_t k = 0; k < g.size(); ++k)
           l8[k] = static_cast<std::uint8_t>(std::lround(std::clamp(g[k], 0.f, 1.f) * 255.f));
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, n / 2, n / 2, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE, l8.data());
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, side, side, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE, l8.data());
         bytes_ += l8.size();
       }
       glPixelStorei(GL_UNPACK_ALIGNMENT, 4);

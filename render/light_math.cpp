@@ -166,7 +166,7 @@ int latticeIndex(LatticePoint p, int steps) {
 namespace lucent::render {
 
 std::vector<float> generateLightMap(const Mix& mix, double U, int n) {
-  const int m = n / 2;  // the quadrant's texels a side
+  const int m = quadrantSide(n);
   std::vector<float> texels(static_cast<size_t>(m) * m, 0.f);
   const double step = 2 * U / n;  // texel spacing in u
   auto g = [&](double us, double ut) { return falloffShape(mix, std::sqrt(us * us + ut * ut)); };

@@ -126,5 +126,7 @@ namespace lucent::render {
 // every texel past radius U - 2U/N are exactly 0, the "no light" value, so
 // everything outside the disc of radius U (the footprint) is unlit.
 std::vector<float> generateLightMap(const Mix& mix, double U, int size);
+// Texels a side of the stored quadrant of a size x size map or cookie.
+inline int quadrantSide(int size) { return size / 2; }
 
 }  // namespace lucent::render

@@ -48,7 +48,7 @@ glm::dmat4 spotProjector(const Light& light, const glm::dvec3& L, int cookie_siz
 }
 
 std::vector<float> generateCookie(double exponent, double cutoff_deg, int size) {
-  const int m = size / 2;
+  const int m = quadrantSide(size);
   std::vector<float> out(std::size_t(m) * m, 0.f);
   const double k = cookieScale(cutoff_deg, size);
   for (int j = m; j < size - 1; ++j)
@@ -260,7 +260,8 @@ const LightShapeCache::Shape* LightShapeCache::cookie(const Light& light, StateC
   if (auto it = cookies_.find(key); it != cookies_.end()) return &it->second;
   if (failed_) return nullptr;
   const int n = desc_.cookie_size;
-  return upload(cookies_, key, generateCookie(light.exponent, light.cutoff_deg, n), n / 2, n / 2, 0, cache);
+  return upload(cookies_, key, generateCookie(light.exponent, light.cutoff_deg, n), quadrantSide(n), quadrantSide(n), 0,
+                cache);
 }
 
 const LightShapeCache::Shape* LightShapeCache::radial(const glm::dvec3& k, double R, StateCache& cache) {

@@ -130,13 +130,8 @@ TEST_F(LightModels, ProjectiveTexgenAndTexture2DProjMatchTheirDefinition) {
   // the definition (spotProjector, tested against OpenGL's bias x scale x
   // projection x view in the unit tests), the cookie sampled there
   // bilinearly on the CPU, against what the shader's lookup returned.
-  Scene scene;
-  scene.materials.emplace_back();
-  Surface floor;
-  floor.quad = {{-4, 0, 3}, {8, 0, 0}, {0, 0, -6}};
-  scene.surfaces.push_back(floor);
-  scene.camera.position = {0, 7, 0.01};
-  scene.camera.target = {0, 0, 0};
+  const Scene scene = test::oneQuadScene({{-4, 0, 3}, {8, 0, 0}, {0, 0, -6}}, {0, 7, 0.01}, {0, 0, 0});
+  const Surface& floor = scene.surfaces[0];
   const int w = 200, h = 150, size = 32;
   Light spot;
   spot.type = LightType::spot;

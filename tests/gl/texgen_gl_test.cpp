@@ -27,14 +27,18 @@ using lucent::test::GlTest;
 
 class TexgenGl : public GlTest {};
 
+// lightmap.vert.glsl's uniforms: the world's view-projection and a texgen.
+void setTexgenUniforms(GLuint program, const CameraMatrices& cm, const TexgenMatrix& tg) {
+  const glm::mat4 vp(cm.view_proj);
+  glUniformMatrix4fv(glGetUniformLocation(program, "u_view_proj"), 1, GL_FALSE, glm::value_ptr(vp));
+  glUniform4fv(glGetUniformLocation(program, "u_texgen_s"), 1, glm::value_ptr(glm::vec4(tg.row_s)));
+  glUniform4fv(glGetUniformLocation(program, "u_texgen_t"), 1, glm::value_ptr(glm::vec4(tg.row_t)));
+}
+
 TEST_F(TexgenGl, MatchesObjectLinearDefinition) {
-  Scene scene;
-  scene.materials.emplace_back();
-  Surface s;
-  s.quad = {{-1.5, -0.8, -0.4}, {2.8, 0.6, 0.9}, {-0.5, 2.0, -0.7}};
-  scene.surfaces.push_back(s);
-  scene.camera.position = {0.4, 0.8, 4.5};
-  scene.camera.target = {0, 0.2, 0};
+  const Scene scene = test::oneQuadScene({{-1.5, -0.8, -0.4}, {2.8, 0.6, 0.9}, {-0.5, 2.0, -0.7}}, {0.4, 0.8, 4.5},
+                                         {0, 0.2, 0});
+  const Surface& s = scene.surfaces[0];
   const int w = 160, h = 120;
 
   // Planes and a texture matrix that are not axis-aligned; chosen so (s, t)
@@ -56,10 +60,7 @@ TEST_F(TexgenGl, MatchesObjectLinearDefinition) {
   cache.reset();
   const Buffer vb = test::bindQuadTriangles(cache, s.quad, glm::vec3(0, 0, 1), *target);
   cache.useProgram(prog->id());
-  const glm::mat4 vp(cm.view_proj);
-  glUniformMatrix4fv(glGetUniformLocation(prog->id(), "u_view_proj"), 1, GL_FALSE, glm::value_ptr(vp));
-  glUniform4fv(glGetUniformLocation(prog->id(), "u_texgen_s"), 1, glm::value_ptr(glm::vec4(folded.row_s)));
-  glUniform4fv(glGetUniformLocation(prog->id(), "u_texgen_t"), 1, glm::value_ptr(glm::vec4(folded.row_t)));
+  setTexgenUniforms(prog->id(), cm, folded);
   cache.drawArrays(GL_TRIANGLES, 0, 6);
   const Image img = target->readback(cache);
   test::unbindQuadTriangles();
@@ -88,13 +89,8 @@ TEST_F(TexgenGl, AQuadrantMapFiltersAsTheWholeMap) {
   // reaches past its footprint on every side: the CPU's bilinear filtering
   // of the whole 16 x 16 image, with CLAMP_TO_EDGE, at the texgen's
   // coordinate, is what the GPU shows.
-  Scene scene;
-  scene.materials.emplace_back();
-  Surface s;
-  s.quad = {{-2, 0, 2}, {4, 0, 0}, {0, 0, -4}};
-  scene.surfaces.push_back(s);
-  scene.camera.position = {0.3, 5, 0.2};
-  scene.camera.target = {0, 0, 0};
+  const Scene scene = test::oneQuadScene({{-2, 0, 2}, {4, 0, 0}, {0, 0, -4}}, {0.3, 5, 0.2}, {0, 0, 0});
+  const Surface& s = scene.surfaces[0];
   const int w = 160, h = 120, n = 16;
   const double U = 3.0;
   const SurfaceFrame f = surfaceFrame(s.quad);
@@ -116,22 +112,16 @@ TEST_F(TexgenGl, AQuadrantMapFiltersAsTheWholeMap) {
   const CameraMatrices cm = cameraMatrices(scene.camera, w, h);
   StateCache cache;
   cache.reset();
-  GLuint tex = 0;
-  glGenTextures(1, &tex);
-  cache.bindNewTexture(0, tex);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  const Texture tex = genTexture();
+  cache.bindNewTexture(0, tex.id());
+  setTextureSampling(GL_LINEAR, GL_CLAMP_TO_EDGE);  // as LightMapCache makes its maps
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, n / 2, n / 2, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE, l8.data());
+  const int side = quadrantSide(n);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, side, side, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE, l8.data());
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   const Buffer vb = test::bindQuadTriangles(cache, s.quad, glm::vec3(0, 1, 0), *target);
   cache.useProgram(prog->id());
-  const glm::mat4 vp(cm.view_proj);
-  glUniformMatrix4fv(glGetUniformLocation(prog->id(), "u_view_proj"), 1, GL_FALSE, glm::value_ptr(vp));
-  glUniform4fv(glGetUniformLocation(prog->id(), "u_texgen_s"), 1, glm::value_ptr(glm::vec4(tg.row_s)));
-  glUniform4fv(glGetUniformLocation(prog->id(), "u_texgen_t"), 1, glm::value_ptr(glm::vec4(tg.row_t)));
+  setTexgenUniforms(prog->id(), cm, tg);
   glUniform1i(glGetUniformLocation(prog->id(), "u_map"), 0);
   glUniform3f(glGetUniformLocation(prog->id(), "u_color"), 1, 1, 1);
   glUniform3f(glGetUniformLocation(prog->id(), "u_floor"), 0, 0, 0);
@@ -139,7 +129,6 @@ TEST_F(TexgenGl, AQuadrantMapFiltersAsTheWholeMap) {
   const Image img = target->readback(cache);
   test::unbindQuadTriangles();
   cache.reset();
-  glDeleteTextures(1, &tex);
 
   // The whole map over texture coordinates ((s + 1) / 2, (t + 1) / 2).
   const auto sample = [&](double s_, double t_) { return test::sampleBilinear(full, n, (s_ + 1) / 2, (t_ + 1) / 2); };

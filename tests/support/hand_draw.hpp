@@ -33,6 +33,18 @@ inline render::Buffer bindQuadTriangles(render::StateCache& cache, const render:
   return vb;
 }
 
+// A scene of one quad under the default material, seen from eye towards target.
+inline render::Scene oneQuadScene(const render::Quad& q, const glm::dvec3& eye, const glm::dvec3& target) {
+  render::Scene scene;
+  scene.materials.emplace_back();
+  render::Surface s;
+  s.quad = q;
+  scene.surfaces.push_back(s);
+  scene.camera.position = eye;
+  scene.camera.target = target;
+  return scene;
+}
+
 inline void unbindQuadTriangles() {
   for (GLuint a : {render::kAttribPosition, render::kAttribNormal, render::kAttribUv}) glDisableVertexAttribArray(a);
 }

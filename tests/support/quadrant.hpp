@@ -6,10 +6,12 @@
 #include <cstddef>
 #include <vector>
 
+#include "render/light_math.hpp"
+
 namespace lucent::test {
 
 inline std::vector<float> fullFromQuadrant(const std::vector<float>& quadrant, int n) {
-  const int m = n / 2;
+  const int m = render::quadrantSide(n);
   std::vector<float> full(std::size_t(n) * n, 0.f);
   for (int y = 0; y < n; ++y)
     for (int x = 0; x < n; ++x) {
