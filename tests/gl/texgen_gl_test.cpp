@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -86,9 +87,16 @@ TEST_F(TexgenGl, MatchesObjectLinearDefinition) {
 TEST_F(TexgenGl, AQuadrantMapFiltersAsTheWholeMap) {
   // A map is stored as its quadrant and read at (|s|, |t|) (render/light_math.hpp).
   // Through lightmap.vert/frag, a coarse 16-texel map over a floor that
-  // reaches past its footprint on every side: the CPU's bilinear filtering
-  // of the whole 16 x 16 image, with CLAMP_TO_EDGE, at the texgen's
-  // coordinate, is what the GPU shows.
+  // reaches past its footprint on every side, drawn on this device from the
+  // quadrant at the texgen's (s, t), and from the whole 16 x 16 image at
+  // ((1 + s) / 2, (1 + t) / 2), both GL_LINEAR with CLAMP_TO_EDGE. The two
+  // must agree. Each driver filters with its own weight precision (aarch64's
+  // llvmpipe is 2 levels from a double-precision bilinear filter here), so
+  // the device's own read of the whole map is the reference. The shader
+  // takes abs() of its coordinates, so they must not be negative: the whole
+  // image, symmetric about the light, is drawn four times, at
+  // ((1 +- s) / 2, (1 +- t) / 2), and each pixel compared with the draw
+  // whose signs are those of its (s, t).
   const Scene scene = test::oneQuadScene({{-2, 0, 2}, {4, 0, 0}, {0, 0, -4}}, {0.3, 5, 0.2}, {0, 0, 0});
   const Surface& s = scene.surfaces[0];
   const int w = 160, h = 120, n = 16;
@@ -100,10 +108,12 @@ TEST_F(TexgenGl, AQuadrantMapFiltersAsTheWholeMap) {
   ASSERT_TRUE(placed.lit);
   const TexgenMatrix tg = lightTexgen(f, placed, U);
   const std::vector<float> quadrant = generateLightMap(placed.mix, U, n);
-  std::vector<std::uint8_t> l8(quadrant.size());
-  for (std::size_t i = 0; i < quadrant.size(); ++i) l8[i] = std::uint8_t(std::lround(std::clamp(quadrant[i], 0.f, 1.f) * 255));
-  std::vector<float> full = test::fullFromQuadrant(quadrant, n);
-  for (float& v : full) v = float(std::lround(std::clamp(v, 0.f, 1.f) * 255)) / 255.f;
+  const auto toL8 = [](const std::vector<float>& v) {
+    std::vector<std::uint8_t> l8(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) l8[i] = std::uint8_t(std::lround(std::clamp(v[i], 0.f, 1.f) * 255));
+    return l8;
+  };
+  const std::vector<float> full = test::fullFromQuadrant(quadrant, n);
 
   auto target = RenderTarget::create(display(), w, h);
   ASSERT_TRUE(target.ok()) << target.error().message;
@@ -112,26 +122,34 @@ TEST_F(TexgenGl, AQuadrantMapFiltersAsTheWholeMap) {
   const CameraMatrices cm = cameraMatrices(scene.camera, w, h);
   StateCache cache;
   cache.reset();
-  const Texture tex = genTexture();
-  cache.bindNewTexture(0, tex.id());
-  setTextureSampling(GL_LINEAR, GL_CLAMP_TO_EDGE);  // as LightMapCache makes its maps
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  const int side = quadrantSide(n);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, side, side, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE, l8.data());
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  const Buffer vb = test::bindQuadTriangles(cache, s.quad, glm::vec3(0, 1, 0), *target);
-  cache.useProgram(prog->id());
-  setTexgenUniforms(prog->id(), cm, tg);
-  glUniform1i(glGetUniformLocation(prog->id(), "u_map"), 0);
-  glUniform3f(glGetUniformLocation(prog->id(), "u_color"), 1, 1, 1);
-  glUniform3f(glGetUniformLocation(prog->id(), "u_floor"), 0, 0, 0);
-  cache.drawArrays(GL_TRIANGLES, 0, 6);
-  const Image img = target->readback(cache);
-  test::unbindQuadTriangles();
-  cache.reset();
-
-  // The whole map over texture coordinates ((s + 1) / 2, (t + 1) / 2).
-  const auto sample = [&](double s_, double t_) { return test::sampleBilinear(full, n, (s_ + 1) / 2, (t_ + 1) / 2); };
+  const auto draw = [&](const std::vector<std::uint8_t>& texels, int side, const TexgenMatrix& texgen) {
+    const Texture tex = genTexture();
+    cache.bindNewTexture(0, tex.id());
+    setTextureSampling(GL_LINEAR, GL_CLAMP_TO_EDGE);  // as LightMapCache makes its maps
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_LUMINANCE, side, side, 0, GL_LUMINANCE, GL_UNSIGNED_BYTE, texels.data());
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    const Buffer vb = test::bindQuadTriangles(cache, s.quad, glm::vec3(0, 1, 0), *target);
+    cache.useProgram(prog->id());
+    setTexgenUniforms(prog->id(), cm, texgen);
+    glUniform1i(glGetUniformLocation(prog->id(), "u_map"), 0);
+    glUniform3f(glGetUniformLocation(prog->id(), "u_color"), 1, 1, 1);
+    glUniform3f(glGetUniformLocation(prog->id(), "u_floor"), 0, 0, 0);
+    cache.drawArrays(GL_TRIANGLES, 0, 6);
+    Image img = target->readback(cache);
+    test::unbindQuadTriangles();
+    cache.reset();
+    return img;
+  };
+  const Image from_quadrant = draw(toL8(quadrant), quadrantSide(n), tg);
+  std::vector<Image> from_whole;  // signs of (s, t): (+, +), (-, +), (+, -), (-, -)
+  for (const double sign_t : {1.0, -1.0})
+    for (const double sign_s : {1.0, -1.0}) {
+      TexgenMatrix whole;
+      whole.row_s = tg.row_s * (0.5 * sign_s) + glm::dvec4(0, 0, 0, 0.5);
+      whole.row_t = tg.row_t * (0.5 * sign_t) + glm::dvec4(0, 0, 0, 0.5);
+      from_whole.push_back(draw(toL8(full), n, whole));
+    }
 
   int compared = 0, lit = 0, outside = 0, worst = 0;
   for (int y = 0; y < h; ++y)
@@ -139,15 +157,17 @@ TEST_F(TexgenGl, AQuadrantMapFiltersAsTheWholeMap) {
       auto hit = intersectScene(scene, cm, pixelRay(cm, x, y, w, h));
       if (!hit || hit->ab.x < 0.02 || hit->ab.x > 0.98 || hit->ab.y < 0.02 || hit->ab.y > 0.98) continue;
       const glm::dvec2 st = tg.apply(hit->p);
-      const double want = sample(st.x, st.y);
-      worst = std::max(worst, std::abs(int(img.at(x, y)[0]) - int(std::lround(want * 255))));
+      const Image& whole = from_whole[(st.x < 0 ? 1 : 0) + (st.y < 0 ? 2 : 0)];
+      worst = std::max(worst, std::abs(int(from_quadrant.at(x, y)[0]) - int(whole.at(x, y)[0])));
       ++compared;
-      lit += want > 0.05;
+      lit += test::sampleBilinear(full, n, (st.x + 1) / 2, (st.y + 1) / 2) > 0.05;
       outside += std::max(std::abs(st.x), std::abs(st.y)) > 1;
     }
   EXPECT_GT(compared, 2000);
   EXPECT_GT(lit, 500);
   EXPECT_GT(outside, 200) << "the floor should reach past the map on some side";
+  std::printf("quadrant against the whole map: max %d levels over %d pixels (%d lit, %d past the map)\n", worst,
+              compared, lit, outside);
   EXPECT_LE(worst, 1) << "the quadrant read at |s|, |t| differs from the whole map";
 }
 
