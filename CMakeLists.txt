@@ -141,6 +141,7 @@ add_library(lucent STATIC
   render/render_target.cpp
   render/renderer.cpp
   render/scene.cpp
+  render/scene_frame.cpp
   render/shader.cpp
   render/state_cache.cpp
   assets/draco_file.cpp

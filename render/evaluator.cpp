@@ -21,7 +21,7 @@ glm::dvec3 lightContribution(const Light& light, const glm::dvec3& light_pos,
                        : 0.0;
   }
   const glm::dvec3 k = light.attenuation;
-  return light.color * (spot * ndotl / (k.x + k.y * d + k.z * d * d));
+  return light.color * (spot * ndotl / attenuationAt(k, d));
 }
 
 glm::dvec3 irradiance(const Scene& scene, const std::vector<glm::dvec3>& light_positions,

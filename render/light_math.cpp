@@ -7,7 +7,7 @@
 
 namespace lucent::render {
 
-double d0For(const glm::dvec3& k, double h) { return k.x + k.y * h + k.z * h * h; }
+double d0For(const glm::dvec3& k, double h) { return attenuationAt(k, h); }
 
 Mix mixFor(const glm::dvec3& k, double h) {
   const double d0 = d0For(k, h);
@@ -21,7 +21,7 @@ double falloffShape(const Mix& m, double u) {
 }
 
 double influenceRadius(const Light& light, double eps) {
-  const double c = std::max({light.color.r, light.color.g, light.color.b});
+  const double c = maxChannel(light.color);
   if (c <= 0) return 0;
   const glm::dvec3 k = light.attenuation;
   // Solve kc + kl d + kq d^2 = c / kNegligible for d >= 0.

@@ -12,9 +12,6 @@
 
 namespace lucent::render {
 
-// The brightest channel of a colour or brightness.
-inline double maxChannel(const glm::dvec3& c) { return std::max(c.r, std::max(c.g, c.b)); }
-
 // Half an 8-bit level: below this a contribution cannot change a pixel.
 inline constexpr double kNegligible = 0.5 / 255.0;
 

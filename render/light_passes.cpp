@@ -39,19 +39,11 @@ std::vector<int> sampleFrames(const Light& l) {
 Status RendererCore::initLightMethods(const RendererDesc& desc) {
   const Caps& caps = display_.caps();
   const size_t nS = scene_.surfaces.size(), nL = scene_.lights.size();
-  frames_.clear();
-  bounds_.clear();
-  for (const Surface& s : scene_.surfaces) {
-    frames_.push_back(surfaceFrame(s.quad));
-    bounds_.push_back(boundingSphere(s));  // a curved piece's visits every vertex: once
-  }
   placed_.assign(nS * nL, {});
   can_draw_.clear();  // its answers follow the maps' size, which a rebuild may change
-  // Lights are cut where they fall below eps_, so that all of them together
-  // leave out less than half a level.
-  eps_ = negligibleFor(nL);
-  reach_.clear();
-  for (const Light& l : scene_.lights) reach_.push_back(influenceRadius(l, eps_));
+  // Lights are cut where they fall below now_.cutoff(), so that all of them
+  // together leave out less than half a level.
+  const double eps = now_.cutoff();
   headroom_.assign(nS, 1.f);
   for (size_t l = 0; l < nL; ++l)
     (scene_.lights[l].type == LightType::spot ? spot_lights_ : map_lights_).push_back(int(l));
@@ -63,12 +55,12 @@ Status RendererCore::initLightMethods(const RendererDesc& desc) {
   // Every map a light will use, over its whole orbit, is made now.
   for (int l : map_lights_) {
     const Light& light = scene_.lights[l];
-    const double reach = influenceRadius(light, eps_);
+    const double reach = influenceRadius(light, eps);
     for (int f : sampleFrames(light)) {
       const glm::dvec3 pos = lightPositionAt(light, f);
       for (size_t s = 0; s < nS; ++s) {
         if (!scene_.surfaces[s].planar) continue;  // lit per pixel
-        const LightOnSurface p = placeLight(scene_.surfaces[s], frames_[s], light, pos, eps_);
+        const LightOnSurface p = placeLight(scene_.surfaces[s], now_.surfaceFrame(s), light, pos, eps);
         // Not for a light the maps cannot draw there: it is lit per pixel.
         const Material& m = scene_.materials[scene_.surfaces[s].material];
         if (p.lit && distanceToQuad(scene_.surfaces[s].quad, pos) <= reach &&
@@ -121,24 +113,24 @@ Status RendererCore::initLightMethods(const RendererDesc& desc) {
   return {};
 }
 
-void RendererCore::placeLights(int frame) {
+void RendererCore::placeLights() {
   const size_t nL = scene_.lights.size();
   curved_lit_.assign(scene_.surfaces.size(), false);
   for (size_t s = 0; s < scene_.surfaces.size(); ++s) {
     const Surface& surface = scene_.surfaces[s];
     for (size_t l = 0; l < nL; ++l) {
       const Light& light = scene_.lights[l];
-      const glm::dvec3 pos = lightPositionAt(light, frame);
+      const glm::dvec3& pos = now_.position(l);
       LightOnSurface& p = placed_[s * nL + l];
       if (!surface.planar) {
         // No light map fits a curved piece: its lights go per pixel.
         p = {};
-        const auto& [c, r] = bounds_[s];
-        if (glm::length(pos - c) <= reach_[l] + r) curved_lit_[s] = true;
+        const auto& [c, r] = now_.bounds(s);
+        if (glm::length(pos - c) <= now_.reach(l) + r) curved_lit_[s] = true;
         continue;
       }
-      p = placeLight(surface, frames_[s], light, pos, eps_);
-      if (p.lit && distanceToQuad(surface.quad, pos) > reach_[l]) p.lit = false;
+      p = placeLight(surface, now_.surfaceFrame(s), light, pos, now_.cutoff());
+      if (p.lit && distanceToQuad(surface.quad, pos) > now_.reach(l)) p.lit = false;
     }
   }
   // An 8-bit map holds the falloff to 1/255; a light that brightness b
@@ -207,7 +199,7 @@ int RendererCore::lightsReaching(int surface) const {
   return n + (spot ? (spots + lights_per_pass_ - 1) / lights_per_pass_ : 0);
 }
 
-Status RendererCore::drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::vec3 scale) {
+Status RendererCore::drawSpotFallback(int surface, glm::vec3 floor, glm::vec3 scale) {
   const size_t nL = scene_.lights.size();
   bool any = false;
   for (int l : pixelLights(surface)) any = any || placed_[surface * nL + l].lit;
@@ -224,7 +216,7 @@ Status RendererCore::drawSpotFallback(int surface, int frame, glm::vec3 floor, g
     glUniform3f((*p)->ambient, 0.f, 0.f, 0.f);
     glUniform3fv((*p)->floor, 1, glm::value_ptr(floor));
     glUniform3fv((*p)->scale, 1, glm::value_ptr(scale));
-    setLightUniforms(**p, lights.data() + first, frame);
+    setLightUniforms(**p, lights.data() + first);
     drawSurface(surface);
     ++fallback_passes_;
   }
@@ -281,9 +273,9 @@ bool RendererCore::buildLightMaps() {
   return st.ok();
 }
 
-Status RendererCore::renderModulate(int frame) {
+Status RendererCore::renderModulate() {
   if (Status st = ensureLightMaps(); !st) return st;
-  placeLights(frame);
+  placeLights();
   // Base pass at full albedo.
   cache_.setBlend({});
   cache_.setDepth({true, GL_LESS, true});
@@ -318,28 +310,28 @@ Status RendererCore::renderModulate(int frame) {
     }
     glUniform3fv(lightmap_.floor, 1, glm::value_ptr(floor));
     drawMapLights(s, scale, false);
-    if (Status st = drawSpotFallback(s, frame, floor, scale); !st) return st;
+    if (Status st = drawSpotFallback(s, floor, scale); !st) return st;
   }
   return {};
 }
 
-double RendererCore::estimatePeakIrradiance(int surface, int frame) const {
+double RendererCore::estimatePeakIrradiance(int surface) const {
   // E peaks at or near a light's foot point; sample those (clamped into the
   // quad) and the quad's centre. An estimate: where it is low the clamp at
   // 1/k shows, which the accuracy tests measure.
   const size_t nL = scene_.lights.size();
   const Quad& quad = scene_.surfaces[surface].quad;
-  const glm::dvec3 n = frames_[surface].n;
+  const glm::dvec3 n = now_.surfaceFrame(size_t(surface)).n;
   if (!scene_.surfaces[surface].planar) {
     // A curved piece faces every way: each light's peak at the nearest
     // point of its bounding sphere, as if head on.
-    const auto& [c, r] = bounds_[size_t(surface)];
-    double peak = std::max({scene_.ambient.r, scene_.ambient.g, scene_.ambient.b});
+    const auto& [c, r] = now_.bounds(size_t(surface));
+    double peak = maxChannel(scene_.ambient);
     for (size_t l = 0; l < nL; ++l) {
       const Light& light = scene_.lights[l];
-      const double d = std::max(glm::length(lightPositionAt(light, frame) - c) - r, 0.0);
+      const double d = std::max(glm::length(now_.position(l) - c) - r, 0.0);
       const glm::dvec3 k = light.attenuation;
-      peak += std::max({light.color.r, light.color.g, light.color.b}) / std::max(k.x + k.y * d + k.z * d * d, 1e-6);
+      peak += maxChannel(light.color) / std::max(attenuationAt(k, d), 1e-6);
     }
     return peak;
   }
@@ -347,8 +339,8 @@ double RendererCore::estimatePeakIrradiance(int surface, int frame) const {
     glm::dvec3 e = scene_.ambient;
     for (size_t l = 0; l < nL; ++l)
       if (placed_[surface * nL + l].lit)
-        e += lightContribution(scene_.lights[l], lightPositionAt(scene_.lights[l], frame), x, n);
-    return std::max({e.r, e.g, e.b});
+        e += lightContribution(scene_.lights[l], now_.position(l), x, n);
+    return maxChannel(e);
   };
   double peak = irradianceAt(quad.origin + 0.5 * (quad.u + quad.v));
   for (size_t l = 0; l < nL; ++l)
@@ -356,10 +348,10 @@ double RendererCore::estimatePeakIrradiance(int surface, int frame) const {
   return peak;
 }
 
-Status RendererCore::renderAccumulate(int frame) {
+Status RendererCore::renderAccumulate() {
   if (Status st = ensureLightMaps(); !st) return st;
   ensureLightBuffer();
-  placeLights(frame);
+  placeLights();
   const glm::mat4 vp(camera_.gpu_view_proj);
   if (light_fbo_) {
     // Sum ambient and lights in the half-float light buffer, then multiply by
@@ -368,7 +360,7 @@ Status RendererCore::renderAccumulate(int frame) {
     cache_.bindFramebuffer(light_fbo_.id());
     glClearColor(0.f, 0.f, 0.f, 0.f);
     glClear(GL_COLOR_BUFFER_BIT);  // depth is shared and already cleared
-    if (Status st = drawAccumulatedLights(frame); !st) return st;
+    if (Status st = drawAccumulatedLights(); !st) return st;
     cache_.bindFramebuffer(target_.framebuffer());
     cache_.setBlend({});
     cache_.setDepth({true, GL_EQUAL, false});
@@ -387,13 +379,13 @@ Status RendererCore::renderAccumulate(int frame) {
   for (size_t s = 0; s < scene_.surfaces.size(); ++s) {
     switch (desc_.headroom) {
       case RendererDesc::Headroom::adaptive:
-        headroom_[s] = float(std::clamp(1.0 / (kMargin * estimatePeakIrradiance(int(s), frame)), kMinK, kMaxK));
+        headroom_[s] = float(std::clamp(1.0 / (kMargin * estimatePeakIrradiance(int(s))), kMinK, kMaxK));
         break;
       case RendererDesc::Headroom::overbright_2x: headroom_[s] = 0.5f; break;
       case RendererDesc::Headroom::none: headroom_[s] = 1.0f; break;
     }
   }
-  if (Status st = drawAccumulatedLights(frame); !st) return st;
+  if (Status st = drawAccumulatedLights(); !st) return st;
   // Multiply by albedo / k: (GL_DST_COLOR, GL_ZERO) for k >= 1, else the 2x
   // form (GL_DST_COLOR, GL_SRC_COLOR) with albedo / 2k, so the source stays <= 1.
   cache_.useProgram(albedo_scaled_.program.id());
@@ -409,7 +401,7 @@ Status RendererCore::renderAccumulate(int frame) {
   return {};
 }
 
-Status RendererCore::drawAccumulatedLights(int frame) {
+Status RendererCore::drawAccumulatedLights() {
   // Footprints: each light's pass covers only the disc where it matters.
   const size_t nL = scene_.lights.size();
   clip_rects_.clear();
@@ -446,7 +438,7 @@ Status RendererCore::drawAccumulatedLights(int frame) {
     glUniform3f(lightmap_.floor, 0, 0, 0);
     drawMapLights(s, glm::vec3(k), desc_.clip);
     cache_.setDepth({true, GL_EQUAL, false});
-    if (Status st = drawSpotFallback(s, frame, glm::vec3(0.f), glm::vec3(k)); !st) return st;
+    if (Status st = drawSpotFallback(s, glm::vec3(0.f), glm::vec3(k)); !st) return st;
   }
   return {};
 }
@@ -469,7 +461,7 @@ void RendererCore::drawMapLights(int s, glm::vec3 scale, bool clip) {
     if (!p.lit || p.per_pixel) continue;
     const LightMapCache::Entry* map = mapFor(s, p);
     if (!map) continue;  // the GL could not make its map: this light is skipped
-    const TexgenMatrix tg = lightTexgen(frames_[s], p, fittedExtent(int(s), int(l), p, *map));
+    const TexgenMatrix tg = lightTexgen(now_.surfaceFrame(s), p, fittedExtent(int(s), int(l), p, *map));
     cache_.useProgram(lightmap_.program.id());
     cache_.bindTexture(0, map->texture.id());
     glUniform4fv(lightmap_.texgen_s, 1, glm::value_ptr(camera_.rowToGpu(tg.row_s)));
@@ -546,9 +538,9 @@ const LightMapCache::Entry* RendererCore::mapFor(std::size_t s, const LightOnSur
   return maps_->lookup(p.mix, p.needed_u, b, p.dim);
 }
 
-Status RendererCore::renderVertex(int frame) {
+Status RendererCore::renderVertex() {
   bindGeometry(tessellated_.id());
-  Status st = drawLitPasses(Kind::vertex, vertex_lights_per_pass_, frame);
+  Status st = drawLitPasses(Kind::vertex, vertex_lights_per_pass_);
   bindGeometry(vertices_.id());
   return st;
 }

@@ -11,8 +11,6 @@ namespace lucent::render {
 
 namespace {
 
-double attAt(const glm::dvec3& k, double d) { return k.x + k.y * d + k.z * d * d; }
-
 double cookieScale(double cutoff_deg, int size) {
   // The cone's edge (tan(cutoff) in projected units) at texture radius
   // cookieEdge(size).
@@ -110,14 +108,14 @@ bool coneMeetsQuad(const Light& light, const glm::dvec3& L, const Quad& q) {
 double radialExtent(double reach) { return std::exp2(std::ceil(8 * std::log2(reach)) / 8); }
 
 double radialScale(const glm::dvec3& k, double R, int size) {
-  return k.x > 0 ? k.x : attAt(k, R * std::sqrt(0.5 / size));
+  return k.x > 0 ? k.x : attenuationAt(k, R * std::sqrt(0.5 / size));
 }
 
 std::vector<float> generateRadialTable(const glm::dvec3& k, double R, int size) {
   std::vector<float> out(size, 0.f);
   const double A = radialScale(k, R, size);
   for (int j = 0; j < size - 1; ++j) {
-    const double att = attAt(k, R * std::sqrt((j + 0.5) / size));
+    const double att = attenuationAt(k, R * std::sqrt((j + 0.5) / size));
     out[j] = float(att > 0 ? std::min(1.0, A / att) : 1.0);
   }
   return out;
@@ -132,7 +130,7 @@ std::vector<float> generateFalloffVolume(const glm::dvec3& k, double R, int size
       for (int x = 1; x < size - 1; ++x) {
         const double r = std::sqrt(at(x) * at(x) + at(y) * at(y) + at(z) * at(z));
         if (r >= 1) continue;
-        const double att = attAt(k, R * r);
+        const double att = attenuationAt(k, R * r);
         out[(std::size_t(z) * size + y) * size + x] = float(att > 0 ? std::min(1.0, A / att) : 1.0);
       }
   return out;
@@ -144,7 +142,7 @@ double radialTableError(const glm::dvec3& k, double R, int size, double d_lo, do
   const double A = radialScale(k, R, size);
   const auto texel = [&](int j) {
     if (j >= size - 1) return 0.0;
-    const double att = attAt(k, R * std::sqrt((j + 0.5) / size));
+    const double att = attenuationAt(k, R * std::sqrt((j + 0.5) / size));
     return att > 0 ? std::min(1.0, A / att) : 1.0;
   };
   const auto lerp = [&](double x) {
@@ -160,7 +158,7 @@ double radialTableError(const glm::dvec3& k, double R, int size, double d_lo, do
     const double r = x_lo + (x_hi - x_lo) * i / kSamples;
     // Midway between texel centres, where linear filtering errs most.
     const double x = std::min((std::floor(r * r * size) + 1.0) / size, 1.0);
-    const double att = attAt(k, R * std::sqrt(x));
+    const double att = attenuationAt(k, R * std::sqrt(x));
     if (att > 0 && x < 1) worst = std::max(worst, std::abs(lerp(x) - 1.0 / att));
   }
   return worst;
@@ -173,7 +171,7 @@ double volumeError(const glm::dvec3& k, double R, int size, double d_lo, double 
     const auto at = [&](int i) { return 2.0 * (i + 0.5) / size - 1.0; };
     const double r = std::sqrt(at(x) * at(x) + at(y) * at(y) + at(z) * at(z));
     if (r >= 1) return 0.0;
-    const double att = attAt(k, R * r);
+    const double att = attenuationAt(k, R * r);
     return att > 0 ? std::min(1.0, A / att) : 1.0;
   };
   const auto trilinear = [&](glm::dvec3 v) {
@@ -195,7 +193,7 @@ double volumeError(const glm::dvec3& k, double R, int size, double d_lo, double 
   for (const glm::dvec3& dir : dirs)
     for (int i = 0; i <= kSamples; ++i) {
       const double r = r_lo + (r_hi - r_lo) * i / kSamples;
-      const double att = attAt(k, R * r);
+      const double att = attenuationAt(k, R * r);
       if (att > 0 && r < 1 - 2.0 / size) worst = std::max(worst, std::abs(trilinear(dir * r) - 1.0 / att));
     }
   return worst;

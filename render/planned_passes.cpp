@@ -35,7 +35,7 @@ int plannerSlot(Method m) {
 
 }  // namespace
 
-std::uint64_t RendererCore::mergeSignature(int s, const Plan& plan, const PlannedPass& pass, int frame) const {
+std::uint64_t RendererCore::mergeSignature(int s, const Plan& plan, const PlannedPass& pass) const {
   // Everything a merged texture depends on: a change in any re-merges it.
   std::uint64_t h = 1469598103934665603ull;
   const Surface& surface = scene_.surfaces[s];
@@ -46,7 +46,7 @@ std::uint64_t RendererCore::mergeSignature(int s, const Plan& plan, const Planne
     const Light& l = scene_.lights[pl.light];
     hashValue(h, pl.light);
     hashValue(h, pl.weight);
-    hashValue(h, lightPositionAt(l, frame));
+    hashValue(h, now_.position(size_t(pl.light)));
     hashValue(h, l.color);
     hashValue(h, l.attenuation);
     hashValue(h, l.type);
@@ -57,12 +57,12 @@ std::uint64_t RendererCore::mergeSignature(int s, const Plan& plan, const Planne
   return h;
 }
 
-void RendererCore::setPlannedLightUniforms(const SurfaceProgram& p, const Plan& plan, int first, int frame) {
+void RendererCore::setPlannedLightUniforms(const SurfaceProgram& p, const Plan& plan, int first) {
   for (int k = 0; k < p.light_count; ++k) {
     planned_lights_[k] = plan.lights[first + k].light;
     planned_weights_[k] = plan.lights[first + k].weight;
   }
-  setLightUniforms(p, planned_lights_.data(), frame, planned_weights_.data());
+  setLightUniforms(p, planned_lights_.data(), planned_weights_.data());
 }
 
 Status RendererCore::ensureMergeScratch(int width, int height) {
@@ -92,10 +92,10 @@ Status RendererCore::ensureMergeScratch(int width, int height) {
   return {};
 }
 
-Status RendererCore::mergeSurface(int s, const Plan& plan, const PlannedPass& pass, int frame) {
+Status RendererCore::mergeSurface(int s, const Plan& plan, const PlannedPass& pass) {
   const SurfacePlan& sp = plan.surfaces[s];
   MergedTexture& m = merged_[s];
-  const std::uint64_t sig = mergeSignature(s, plan, pass, frame);
+  const std::uint64_t sig = mergeSignature(s, plan, pass);
   if (m.valid && m.signature == sig && m.width == sp.merged_width && m.height == sp.merged_height)
     return {};
   // albedo x E is a final colour: RGBA8 over the headroom holds it to a
@@ -173,7 +173,7 @@ Status RendererCore::mergeSurface(int s, const Plan& plan, const PlannedPass& pa
       glUniform3f((*p)->floor, 0.f, 0.f, 0.f);
       glUniform3f((*p)->scale, k, k, k);
     }
-    setPlannedLightUniforms(**p, plan, pass.first + first, frame);
+    setPlannedLightUniforms(**p, plan, pass.first + first);
     drawQuad(s);
   }
   if (!half) {
@@ -190,13 +190,14 @@ Status RendererCore::mergeSurface(int s, const Plan& plan, const PlannedPass& pa
   return {};
 }
 
-void RendererCore::bindCookies(const SurfaceProgram& p, const Plan& plan, const PlannedPass& pass, int frame,
+void RendererCore::bindCookies(const SurfaceProgram& p, const Plan& plan, const PlannedPass& pass,
                                int first_unit) {
   if (pass.spots == 0) return;
   const int size = shapes_->desc().cookie_size;
   for (int j = 0; j < pass.spots; ++j) {
-    const Light& light = scene_.lights[plan.lights[pass.first + j].light];
-    const glm::mat4 m(spotProjector(light, lightPositionAt(light, frame) - camera_.origin, size));
+    const int l = plan.lights[pass.first + j].light;
+    const Light& light = scene_.lights[l];
+    const glm::mat4 m(spotProjector(light, now_.position(size_t(l)) - camera_.origin, size));
     std::memcpy(&projectors_[16 * j], glm::value_ptr(m), 16 * sizeof(float));
     const LightShapeCache::Shape* cookie = shapes_->cookie(light, cache_);  // made by ensureShapes
     cache_.bindTexture(first_unit + j, cookie ? cookie->texture.id() : white_.id());
@@ -221,16 +222,16 @@ bool RendererCore::ensureShapes(const Plan& plan) {
   return true;
 }
 
-Status RendererCore::setupPass(int s, const Plan& plan, const PlannedPass& pass, int frame, bool with_ambient) {
+Status RendererCore::setupPass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient) {
   switch (pass.method) {
-    case Method::multi: return setupMultiPass(s, plan, pass, frame, with_ambient);
+    case Method::multi: return setupMultiPass(s, plan, pass, with_ambient);
     case Method::radial:
-    case Method::volume: return setupRadialPass(s, plan, pass, frame, with_ambient);
-    default: return setupReferencePass(s, plan, pass, frame, with_ambient);
+    case Method::volume: return setupRadialPass(s, plan, pass, with_ambient);
+    default: return setupReferencePass(s, plan, pass, with_ambient);
   }
 }
 
-Status RendererCore::setupRadialPass(int s, const Plan& plan, const PlannedPass& pass, int frame, bool with_ambient) {
+Status RendererCore::setupRadialPass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient) {
   const bool volume = pass.method == Method::volume;
   const int variant = pass.count + kSpotVariant * pass.spots + (desc_.lambert_per_vertex ? kLambertVertexVariant : 0);
   auto p = program(volume ? Kind::volume : Kind::radial, variant);
@@ -249,7 +250,7 @@ Status RendererCore::setupRadialPass(int s, const Plan& plan, const PlannedPass&
                             : plan.light_extent[pl.light];
     const LightShapeCache::Shape* shape =
         volume ? shapes_->volume(light.attenuation, R, cache_) : shapes_->radial(light.attenuation, R, cache_);
-    const glm::dvec3 pos = lightPositionAt(light, frame);
+    const glm::dvec3& pos = now_.position(size_t(pl.light));
     const glm::vec4 rel(camera_.toGpu(pos), float(1.0 / (volume ? 2 * R : R)));
     std::memcpy(&light_rel_[4 * k], glm::value_ptr(rel), 4 * sizeof(float));
     const glm::vec3 color = shape ? glm::vec3(light.color * (double(pl.weight) * shape->scale)) : glm::vec3(0);
@@ -262,18 +263,18 @@ Status RendererCore::setupRadialPass(int s, const Plan& plan, const PlannedPass&
   }
   glUniform4fv(prog.light_rel, pass.count, light_rel_.data());
   glUniform3fv(prog.colors, pass.count, multi_colors_.data());
-  bindCookies(prog, plan, pass, frame, 1 + pass.count);
+  bindCookies(prog, plan, pass, 1 + pass.count);
   bindMaterial(prog, scene_.surfaces[s].material);
   return {};
 }
 
-Status RendererCore::setupMultiPass(int s, const Plan& plan, const PlannedPass& pass, int frame, bool with_ambient) {
+Status RendererCore::setupMultiPass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient) {
   auto p = program(Kind::multi, pass.count + kSpotVariant * pass.spots);
   if (!p) return p.error();
   const SurfaceProgram& prog = **p;
   const Surface& surface = scene_.surfaces[s];
   cache_.useProgram(prog.program.id());
-  bindCookies(prog, plan, pass, frame, 1 + pass.count);
+  bindCookies(prog, plan, pass, 1 + pass.count);
   const glm::mat4 vp(camera_.gpu_view_proj);
   glUniformMatrix4fv(prog.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
   const glm::vec3 ambient = with_ambient ? glm::vec3(scene_.ambient) : glm::vec3(0);
@@ -285,7 +286,7 @@ Status RendererCore::setupMultiPass(int s, const Plan& plan, const PlannedPass& 
     const LightOnSurface& placed = planned_placed_[pass.first + k];  // placed by renderPlanned
     const LightMapCache::Entry* map = placed.lit ? mapFor(std::size_t(s), placed) : nullptr;
     const glm::vec3 color = map ? glm::vec3(placed.brightness * double(pl.weight)) : glm::vec3(0);
-    const TexgenMatrix tg = map ? lightTexgen(frames_[s], placed, fittedExtent(s, pl.light, placed, *map)) : TexgenMatrix{};
+    const TexgenMatrix tg = map ? lightTexgen(now_.surfaceFrame(size_t(s)), placed, fittedExtent(s, pl.light, placed, *map)) : TexgenMatrix{};
     std::memcpy(&multi_texgen_[8 * k], glm::value_ptr(camera_.rowToGpu(tg.row_s)), 4 * sizeof(float));
     std::memcpy(&multi_texgen_[8 * k + 4], glm::value_ptr(camera_.rowToGpu(tg.row_t)), 4 * sizeof(float));
     std::memcpy(&multi_colors_[3 * k], glm::value_ptr(color), 3 * sizeof(float));
@@ -296,7 +297,7 @@ Status RendererCore::setupMultiPass(int s, const Plan& plan, const PlannedPass& 
   return {};
 }
 
-Status RendererCore::setupReferencePass(int s, const Plan& plan, const PlannedPass& pass, int frame,
+Status RendererCore::setupReferencePass(int s, const Plan& plan, const PlannedPass& pass,
                                     bool with_ambient) {
   auto p = program(Kind::reference, pass.count);
   if (!p) return p.error();
@@ -307,11 +308,11 @@ Status RendererCore::setupReferencePass(int s, const Plan& plan, const PlannedPa
   glUniform3fv((*p)->ambient, 1, glm::value_ptr(ambient));
   glUniform1i((*p)->texture, 0);
   bindMaterial(**p, scene_.surfaces[s].material);
-  setPlannedLightUniforms(**p, plan, pass.first, frame);
+  setPlannedLightUniforms(**p, plan, pass.first);
   return {};
 }
 
-Status RendererCore::renderPlanned(Method method, int frame) {
+Status RendererCore::renderPlanned(Method method) {
   std::optional<Planner>& planner = planners_[plannerSlot(method)];
   if (!planner) {
     PlanDesc d;
@@ -343,7 +344,7 @@ Status RendererCore::renderPlanned(Method method, int frame) {
     for (size_t s = 0; s < merge_forbidden_.size(); ++s)
       if (merge_forbidden_[s]) planner->forbidMerge(int(s));
   }
-  const Plan& plan = planner->update(frame);
+  const Plan& plan = planner->update(now_);
   last_plan_ = &plan;
   // Light maps only once a multi pass needs them (merged-only frames don't).
   if (std::any_of(plan.passes.begin(), plan.passes.end(), [](const PlannedPass& p) { return p.method == Method::multi; })) {
@@ -358,9 +359,10 @@ Status RendererCore::renderPlanned(Method method, int frame) {
         const PlannedPass& pass = plan.passes[i];
         if (pass.method != Method::multi) continue;
         for (int k = pass.first; k < pass.first + pass.count; ++k) {
-          const Light& light = scene_.lights[plan.lights[k].light];
+          const int l = plan.lights[k].light;
           LightOnSurface& placed = planned_placed_[k];
-          placed = placeLight(scene_.surfaces[s], frames_[s], light, lightPositionAt(light, frame), eps_);
+          placed = placeLight(scene_.surfaces[s], now_.surfaceFrame(s), scene_.lights[l], now_.position(size_t(l)),
+                              now_.cutoff());
           if (placed.lit) (void)mapFor(s, placed);
         }
       }
@@ -368,7 +370,7 @@ Status RendererCore::renderPlanned(Method method, int frame) {
     if (maps_failed_ && planner->desc().maps) {
       // No maps after all (out of GPU memory): plan again without them.
       planner.reset();
-      return renderPlanned(method, frame);
+      return renderPlanned(method);
     }
   }
   if (!shapes_failed_ && !ensureShapes(plan)) {
@@ -376,7 +378,7 @@ Status RendererCore::renderPlanned(Method method, int frame) {
     shapes_failed_ = true;
     warnings_.push_back("GL_OUT_OF_MEMORY creating a spot cookie or falloff table; spots and curved pieces are drawn per pixel");
     for (std::optional<Planner>& p : planners_) p.reset();
-    return renderPlanned(method, frame);
+    return renderPlanned(method);
   }
   const size_t nS = scene_.surfaces.size();
 
@@ -385,7 +387,7 @@ Status RendererCore::renderPlanned(Method method, int frame) {
     const SurfacePlan& sp = plan.surfaces[s];
     if (sp.method != Method::merged) continue;
     merge_alloc_failed_ = false;
-    if (Status st = mergeSurface(int(s), plan, plan.passes[sp.first_pass], frame); !st) {
+    if (Status st = mergeSurface(int(s), plan, plan.passes[sp.first_pass]); !st) {
       if (!merge_alloc_failed_) return st;
       // Out of GPU memory for its texture: this surface is not merged again
       // (multi or per pixel instead), and the frame is planned anew.
@@ -394,7 +396,7 @@ Status RendererCore::renderPlanned(Method method, int frame) {
       merge_forbidden_[s] = 1;  // for every planner, now and made later
       for (std::optional<Planner>& p : planners_)
         if (p) p->forbidMerge(int(s));
-      return renderPlanned(method, frame);
+      return renderPlanned(method);
     }
   }
   if (merges_ == 0 && merge_scratch_.texture) {
@@ -471,7 +473,7 @@ Status RendererCore::renderPlanned(Method method, int frame) {
       drawSurface(s);
     }
     if (folded_[s] >= 0) {
-      if (Status st = setupPass(s, plan, plan.passes[folded_[s]], frame, true); !st) return st;
+      if (Status st = setupPass(s, plan, plan.passes[folded_[s]], true); !st) return st;
       drawSurface(s);
     }
   }
@@ -483,7 +485,7 @@ Status RendererCore::renderPlanned(Method method, int frame) {
     for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
       const PlannedPass& pass = plan.passes[i];
       if (pass.method == Method::merged || i == folded_[s]) continue;
-      if (Status st = setupPass(s, plan, pass, frame, false); !st) return st;
+      if (Status st = setupPass(s, plan, pass, false); !st) return st;
       cache_.setDepth({true, GL_EQUAL, false});
       drawClipRect(clip_first_[i], s);
     }

@@ -108,8 +108,8 @@ double peakOnQuad(const Light& light, const glm::dvec3& L, const Quad& quad, con
   if (!(h > kMinHeight) || !std::isfinite(h)) return 0;
   const double d = glm::length(L - nearestPointOnQuad(quad, L));
   const glm::dvec3 k = light.attenuation;
-  const double att = k.x + k.y * d + k.z * d * d;
-  const double c = std::max({light.color.r, light.color.g, light.color.b});
+  const double att = attenuationAt(k, d);
+  const double c = maxChannel(light.color);
   if (!(att > 0) || c <= 0) return 0;
   return c * (h / std::max(d, h)) / att;
 }
@@ -126,7 +126,7 @@ bool footprintRect(const Quad& quad, const glm::dvec3& center, double radius, gl
   return lo.x < hi.x && lo.y < hi.y;
 }
 
-Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc_(desc) {
+Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc_(desc), own_(scene) {
   if (desc_.budget <= 0) desc_.budget = kDefaultBudget;
   if (desc_.lights_per_pass <= 0) desc_.lights_per_pass = kMaxMultiLights;
   desc_.lights_per_pass = std::min(desc_.lights_per_pass, kMaxMultiLights);
@@ -140,16 +140,13 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
   fit_error_.assign((kFitGrid + 1) * (kFitGrid + 1), -1.f);
   if (desc_.merged_texels_per_height <= 0) desc_.merged_texels_per_height = kTexelsPerHeight;
   camera_ = cameraMatrices(scene.camera, desc_.width, desc_.height);
-  eps_ = negligibleFor(scene.lights.size());
-  for (const Surface& s : scene.surfaces) {
-    frames_.push_back(surfaceFrame(s.quad));
-    inv_gram_.push_back(quadParams(s.quad).inv_gram);
-    bounds_.push_back(boundingSphere(s));
-  }
+  eps_ = own_.cutoff();
+  for (const Surface& s : scene.surfaces) inv_gram_.push_back(quadParams(s.quad).inv_gram);
   // A sphere around every surface's: the Ritter-style grow of the first.
-  if (!bounds_.empty()) {
-    scene_bounds_ = bounds_[0];
-    for (const auto& [c, r] : bounds_) {
+  if (!scene.surfaces.empty()) {
+    scene_bounds_ = own_.bounds(0);
+    for (size_t s = 0; s < scene.surfaces.size(); ++s) {
+      const auto& [c, r] = own_.bounds(s);
       auto& [C, R] = scene_bounds_;
       const double d = glm::length(c - C);
       if (d + r <= R) continue;
@@ -163,7 +160,6 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
     }
   }
   refreshLights();
-  position_.resize(scene.lights.size());
   px_.resize(scene.lights.size());
   py_.resize(scene.lights.size());
   pz_.resize(scene.lights.size());
@@ -191,12 +187,10 @@ void Planner::refreshLights() {
   if (lights.size() == lights_seen_.size() &&
       std::equal(lights.begin(), lights.end(), lights_seen_.begin(), sameLight))
     return;
-  const bool first = lights_seen_.empty() && reach_.empty();
-  reach_.clear(), color_max_.clear(), atten_.clear(), is_spot_.clear(), is_still_.clear(), spot_edge_.clear(),
+  const bool first = lights_seen_.empty() && atten_.empty();
+  atten_.clear(), is_spot_.clear(), is_still_.clear(), spot_edge_.clear(),
       cookie_error_.clear();
   for (const Light& l : lights) {
-    reach_.push_back(influenceRadius(l, eps_));
-    color_max_.push_back(std::max({l.color.r, l.color.g, l.color.b}));
     atten_.push_back(l.attenuation);
     const bool spot = l.type == LightType::spot;
     is_spot_.push_back(spot);
@@ -226,18 +220,19 @@ double Planner::minMergedHeight(int s) const {
   // The lowest height over the surface of any light it would merge, over
   // the light's whole orbit (sampled).
   constexpr int kOrbitSamples = 32;
-  const SurfaceFrame& f = frames_[s];
+  const SurfaceFrame& f = own_.surfaceFrame(size_t(s));
   double h_min = std::numeric_limits<double>::infinity();
   for (size_t l = 0; l < scene_.lights.size(); ++l) {
     const Light& light = scene_.lights[l];
     if (desc_.method != Method::merged && !is_still_[l]) continue;
     const int samples = light.orbit.enabled ? kOrbitSamples : 1;
+    const double reach = influenceRadius(light, eps_);
     for (int k = 0; k < samples; ++k) {
       const glm::dvec3 L =
           light.orbit.enabled ? lightPositionAt(light, int(std::lround(k * light.orbit.period_frames / samples)))
                               : light.position;
       const double h = glm::dot(f.n, L - f.origin);
-      if (h > kMinHeight && std::isfinite(h) && glm::length(L - centreOf(s)) <= reach_[l] + bounds_[s].second)
+      if (h > kMinHeight && std::isfinite(h) && glm::length(L - centreOf(s)) <= reach + own_.bounds(size_t(s)).second)
         h_min = std::min(h_min, h);
     }
   }
@@ -325,6 +320,13 @@ void Planner::mergedSizes() {
 }
 
 const Plan& Planner::update(int frame) {
+  own_.update(frame);
+  return update(own_);
+}
+
+const Plan& Planner::update(const SceneFrame& now) {
+  now_ = &now;
+  const int frame = now.frame();
   refreshLights();
   plan_.frame = frame;
   plan_.passes.clear();
@@ -333,15 +335,15 @@ const Plan& Planner::update(int frame) {
   plan_.totals = {};
   plan_.light_extent.resize(scene_.lights.size());
   for (size_t l = 0; l < scene_.lights.size(); ++l) {
-    position_[l] = lightPositionAt(scene_.lights[l], frame);
-    px_[l] = position_[l].x, py_[l] = position_[l].y, pz_[l] = position_[l].z;
+    const glm::dvec3& position = now.position(l);
+    px_[l] = position.x, py_[l] = position.y, pz_[l] = position.z;
     // A table spans r in [0, 1] of R: R no longer than the light's farthest
     // surface keeps its texels where the light lands (the falloff is
     // steepest near the light, and a reach of 25 over a scene of 3 would
     // leave it a few texels). Rounded (radialExtent) so moving lights reuse
     // a few tables.
-    const double to_far = glm::length(position_[l] - scene_bounds_.first) + scene_bounds_.second;
-    plan_.light_extent[l] = radialExtent(std::min(reach_[l], to_far));
+    const double to_far = glm::length(position - scene_bounds_.first) + scene_bounds_.second;
+    plan_.light_extent[l] = radialExtent(std::min(now.reach(l), to_far));
   }
   for (size_t s = 0; s < scene_.surfaces.size(); ++s) planSurface(int(s));
   int scratch_w = 0, scratch_h = 0;
@@ -407,7 +409,7 @@ Method Planner::curvedMethod(int l, double d_lo, double d_hi, double albedo, dou
     return Method::reference;
   const int table = desc_.table_size > 0 ? desc_.table_size : ShapeDesc::kDefaultTable;
   const int volume = desc_.volume_size > 0 ? desc_.volume_size : ShapeDesc::kDefaultVolume;
-  const double c = color_max_[l];
+  const double c = now_->brightest(size_t(l));
   // Without half-float textures, tables and volumes are 8-bit: they step by
   // colour / A / 255 (A: see radialScale), half a level of rounding at
   // albedo x colour / A <= 2; brighter (most lights with a small kc), the
@@ -441,13 +443,13 @@ bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit
   const Light& light = scene_.lights[l];
   // Its extent depends on where the light stands over the plane, not only
   // its height: keyed by the position.
-  if (m.position == position_[l] && m.color == light.color && m.k == light.attenuation) {
+  if (m.position == now_->position(size_t(l)) && m.color == light.color && m.k == light.attenuation) {
     fit_error = m.fit_error;
     return m.ok;
   }
-  m.position = position_[l], m.color = light.color, m.k = light.attenuation;
+  m.position = now_->position(size_t(l)), m.color = light.color, m.k = light.attenuation;
   // The renderer's own placement, so both decide on the same extent.
-  const LightOnSurface p = placeLight(scene_.surfaces[s], frames_[s], light, position_[l], eps_);
+  const LightOnSurface p = placeLight(scene_.surfaces[s], own_.surfaceFrame(size_t(s)), light, now_->position(size_t(l)), eps_);
   const int size = desc_.map_size > 0 ? desc_.map_size : 128;
   const double max_u = desc_.map_max_u > 0 ? desc_.map_max_u : 256;
   m.ok = maxChannel(p.brightness) <= kMaxMapColor &&
@@ -461,15 +463,15 @@ bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit
 }
 
 double Planner::tailPast(int l, double d) const {
-  return std::min(eps_, color_max_[l] / std::max(d0For(atten_[l], std::max(d, 0.0)), 1e-12));
+  return std::min(eps_, now_->brightest(size_t(l)) / std::max(d0For(atten_[l], std::max(d, 0.0)), 1e-12));
 }
 
 void Planner::planSurface(int s) {
   const Surface& surface = scene_.surfaces[s];
   const glm::dvec3& base_color = scene_.materials[surface.material].base_color;
-  const double surface_albedo = std::max({base_color.r, base_color.g, base_color.b});
+  const double surface_albedo = maxChannel(base_color);
   const Quad& quad = surface.quad;
-  const SurfaceFrame& f = frames_[s];
+  const SurfaceFrame& f = own_.surfaceFrame(size_t(s));
   const QuadParams qp{inv_gram_[s]};
   const glm::dvec2 radius_scale(std::sqrt(std::max(qp.inv_gram[0][0], 0.0)),
                                 std::sqrt(std::max(qp.inv_gram[1][1], 0.0)));
@@ -487,8 +489,8 @@ void Planner::planSurface(int s) {
   double left_out = 0;  // irradiance the plan leaves out, at most
   int below_cutoff = 0;
   candidates_.clear();
-  const glm::dvec3 centre = bounds_[s].first;
-  const double bound_radius = bounds_[s].second;
+  const glm::dvec3 centre = own_.bounds(size_t(s)).first;
+  const double bound_radius = own_.bounds(size_t(s)).second;
   // Past its reach from the quad's bounding sphere a light is below the
   // cut-off everywhere on the quad (at most eps; counted, facing or not).
   // This test rejects most pairs, so it runs first over packed arrays.
@@ -502,7 +504,7 @@ void Planner::planSurface(int s) {
   double tails = 0;
   for (size_t l = 0; l < nL; ++l) {
     const double dx = px_[l] - centre.x, dy = py_[l] - centre.y, dz = pz_[l] - centre.z;
-    const double limit = reach_[l] + bound_radius;
+    const double limit = now_->reach(size_t(l)) + bound_radius;
     const double d2 = dx * dx + dy * dy + dz * dz;
     near_[l] = d2 <= limit * limit;
     near_count += near_[l];
@@ -514,21 +516,21 @@ void Planner::planSurface(int s) {
     if (!near_[l]) continue;
     // A spot whose cone misses the surface's bounds lights none of it: no
     // pass, and nothing left out.
-    if (is_spot_[l] && (!coneMeetsSphere(scene_.lights[l], position_[l], centre, bound_radius) ||
-                        (!curved && !coneMeetsQuad(scene_.lights[l], position_[l], quad))))
+    if (is_spot_[l] && (!coneMeetsSphere(scene_.lights[l], now_->position(size_t(l)), centre, bound_radius) ||
+                        (!curved && !coneMeetsQuad(scene_.lights[l], now_->position(size_t(l)), quad))))
       continue;
     if (!surface.planar) {
       // A curved piece: every light near its bounding sphere, its peak as if
       // head on at the sphere's nearest point (a light inside it: at a
       // thousandth of its distance to the centre, so that peaks still rank).
-      const double dc = glm::length(position_[l] - centre);
+      const double dc = glm::length(now_->position(size_t(l)) - centre);
       const double d = std::max(dc - bound_radius, 1e-3 * dc);
       const glm::dvec3& k = atten_[l];
-      const double att = k.x + k.y * d + k.z * d * d;
-      if (color_max_[l] <= 0) continue;
+      const double att = attenuationAt(k, d);
+      if (now_->brightest(size_t(l)) <= 0) continue;
       Candidate& cand = candidates_.emplace_back();
       cand.light = int(l);
-      cand.peak = color_max_[l] / std::max(att, 1e-12);
+      cand.peak = now_->brightest(size_t(l)) / std::max(att, 1e-12);
       cand.curved = true;
       tails += eps_;  // cut somewhere on the piece, at most eps
       cand.pass = curvedMethod(int(l), std::max(dc - bound_radius, 0.0), dc + bound_radius, surface_albedo,
@@ -536,9 +538,9 @@ void Planner::planSurface(int s) {
       cand.spot = is_spot_[l] && cand.pass != Method::reference;
       continue;
     }
-    const glm::dvec3& L = position_[l];
+    const glm::dvec3& L = now_->position(size_t(l));
     const double h = glm::dot(f.n, L - f.origin);
-    const double reach = reach_[l];
+    const double reach = now_->reach(size_t(l));
     if (!(h > kMinHeight) || !std::isfinite(h)) continue;  // faces away: lights nothing
     const glm::dvec2 ab = paramsOf(quad, qp, L);
     const glm::dvec2 near = glm::clamp(ab, 0.0, 1.0);
@@ -549,8 +551,8 @@ void Planner::planSurface(int s) {
       continue;
     }
     const glm::dvec3& k = atten_[l];
-    const double att = k.x + k.y * d + k.z * d * d;
-    const double c = color_max_[l];
+    const double att = attenuationAt(k, d);
+    const double c = now_->brightest(size_t(l));
     if (!(att > 0) || c <= 0) continue;
     const double peak = c * (h / std::max(d, h)) / att;
     Candidate& cand = candidates_.emplace_back();
@@ -617,8 +619,8 @@ void Planner::planSurface(int s) {
           double sum = 0;
           for (const Candidate& c : candidates_) {
             if (!c.cut) continue;
-            const double d = glm::length(position_[c.light] - p);
-            if (d > reach_[c.light]) sum += std::min(eps_, tailPast(c.light, d) * c.h / d);
+            const double d = glm::length(now_->position(size_t(c.light)) - p);
+            if (d > now_->reach(size_t(c.light))) sum += std::min(eps_, tailPast(c.light, d) * c.h / d);
           }
           worst = std::max(worst, sum);
         }
@@ -659,7 +661,7 @@ void Planner::planSurface(int s) {
       area_sum += 1;
       continue;
     }
-    const double reach = reach_[cand.light];
+    const double reach = now_->reach(size_t(cand.light));
     const double r = std::isfinite(reach) ? std::sqrt(std::max(reach * reach - cand.h * cand.h, 0.0)) : 1e30;
     cand.lo = glm::clamp(cand.ab - r * radius_scale, 0.0, 1.0);
     cand.hi = glm::clamp(cand.ab + r * radius_scale, 0.0, 1.0);
@@ -742,11 +744,11 @@ void Planner::planSurface(int s) {
     if (merged > 0) plan_.passes.push_back(pass);
     for (const Candidate& c : candidates_)
       if (c.light < 0) merge_texels += c.merge_error;
-    double peak = std::max({scene_.ambient.r, scene_.ambient.g, scene_.ambient.b});
+    double peak = maxChannel(scene_.ambient);
     for (const Candidate& c : candidates_)
       if (c.light < 0) peak += c.peak;
     const glm::dvec3 base = scene_.materials[surface.material].base_color;
-    sp.merged_peak = peak * (sp.merged_albedo ? std::max({base.r, base.g, base.b}) : 1.0);
+    sp.merged_peak = peak * (sp.merged_albedo ? maxChannel(base) : 1.0);
   }
   sp.method = merged > 0 ? Method::merged : Method::multi;
   const int budget = desc_.budget - (merged > 0 ? 1 : 0);

@@ -18,6 +18,7 @@
 #include "render/camera.hpp"
 #include "render/method.hpp"
 #include "render/scene.hpp"
+#include "render/scene_frame.hpp"
 #include "render/texgen.hpp"
 
 namespace lucent::render {
@@ -175,6 +176,10 @@ class Planner {
   // The plan for `frame`. Buffers are kept across frames, so a steady scene
   // plans without allocating.
   const Plan& update(int frame);
+  // The plan for now.frame(), from the per-frame scene data of the same
+  // scene, updated by the caller (the renderer plans from its own, so that
+  // the planner and every method see one copy of it).
+  const Plan& update(const SceneFrame& now);
   const Plan& plan() const { return plan_; }
   // 8-bit merges render into one shared target and are copied out.
   bool mergedInScratch(const SurfacePlan& sp) const { return sp.merged_albedo || desc_.merged_texel_bytes == 4; }
@@ -232,18 +237,19 @@ class Planner {
   double tailPast(int l, double d) const;
   void mergedSizes();
   double minMergedHeight(int surface) const;
-  glm::dvec3 centreOf(int surface) const { return bounds_[surface].first; }
+  glm::dvec3 centreOf(int surface) const { return own_.bounds(size_t(surface)).first; }
 
   const Scene& scene_;
   PlanDesc desc_;
   CameraMatrices camera_;
-  std::vector<SurfaceFrame> frames_;
+  // Surface frames and bounds, and the lights of update(int)'s frame.
+  SceneFrame own_;
+  // The scene data update() plans from (own_, or the caller's); lights'
+  // positions, reach and brightest channels are read from it alone.
+  const SceneFrame* now_ = &own_;
   std::vector<glm::dmat2> inv_gram_;  // per quad: (a, b) from dots with u, v
-  std::vector<std::pair<glm::dvec3, double>> bounds_;  // bounding sphere per quad
   std::pair<glm::dvec3, double> scene_bounds_;          // a sphere holding all of them
-  std::vector<double> reach_;       // influence radius per light
   // Per light, packed apart from Light (the gather reads them per pair).
-  std::vector<double> color_max_;   // brightest channel
   std::vector<glm::dvec3> atten_;
   std::vector<std::uint8_t> is_spot_;
   std::vector<std::uint8_t> is_still_;  // static lights (auto merges them; spots with soft edges)
@@ -254,7 +260,6 @@ class Planner {
   // them, and the merged sizes that follow from them, when it has.
   std::vector<Light> lights_seen_;
   void refreshLights();
-  std::vector<glm::dvec3> position_;  // per light, this frame
   std::vector<double> px_, py_, pz_;  // the same, packed for the first test
   std::vector<std::uint8_t> near_;    // per light: within reach of this quad's bounds
   std::vector<Candidate> candidates_;

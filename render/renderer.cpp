@@ -27,7 +27,7 @@ constexpr int kMaxLightsPerPass = 32;
 }  // namespace
 
 RendererCore::RendererCore(Display& display, const Scene& scene, RenderTarget target)
-    : display_(display), context_(currentContextToken()), scene_(scene), target_(std::move(target)) {}
+    : display_(display), context_(currentContextToken()), scene_(scene), now_(scene), target_(std::move(target)) {}
 
 namespace {
 // The renderer whose state cache matches the GL state of this thread's
@@ -419,11 +419,11 @@ Result<const RendererCore::SurfaceProgram*> RendererCore::program(Kind kind, int
   return &programs_.emplace(key, std::move(p.value())).first->second;
 }
 
-void RendererCore::setLightUniforms(const SurfaceProgram& p, const int* lights, int frame,
+void RendererCore::setLightUniforms(const SurfaceProgram& p, const int* lights,
                                 const float* weights) {
   for (int k = 0; k < p.light_count; ++k) {
     const Light& l = scene_.lights[lights[k]];
-    const glm::dvec3 pos = lightPositionAt(l, frame);
+    const glm::dvec3& pos = now_.position(size_t(lights[k]));
     const bool spot = l.type == LightType::spot;
     const double w = weights ? weights[k] : 1.0;
     float* lp = &light_position_[k * 4];
@@ -446,7 +446,7 @@ void RendererCore::setLightUniforms(const SurfaceProgram& p, const int* lights, 
   glUniform4fv(p.light_dir, p.light_count, light_dir_.data());
 }
 
-Status RendererCore::drawLitPasses(Kind kind, int per_pass, int frame) {
+Status RendererCore::drawLitPasses(Kind kind, int per_pass) {
   // Pass 0 writes ambient plus its lights; later passes add theirs on the
   // same fragments (one 8-bit rounding per extra pass).
   const int n = static_cast<int>(scene_.lights.size());
@@ -463,7 +463,7 @@ Status RendererCore::drawLitPasses(Kind kind, int per_pass, int frame) {
     cache_.useProgram((*p)->program.id());
     const glm::dvec3 amb = first == 0 ? scene_.ambient : glm::dvec3(0);
     glUniform3f((*p)->ambient, float(amb.r), float(amb.g), float(amb.b));
-    setLightUniforms(**p, all_lights_.data() + first, frame);
+    setLightUniforms(**p, all_lights_.data() + first);
     drawSurfaces(**p);
   }
   return {};
@@ -471,6 +471,7 @@ Status RendererCore::drawLitPasses(Kind kind, int per_pass, int frame) {
 
 Status RendererCore::render(Method method, int frame) {
   beginFrame();
+  now_.update(frame);
   Status st;
   switch (method) {
     case Method::unlit:
@@ -478,26 +479,26 @@ Status RendererCore::render(Method method, int frame) {
       drawSurfaces(unlit_);
       break;
     case Method::reference:
-      st = drawLitPasses(Kind::reference, lights_per_pass_, frame);
+      st = drawLitPasses(Kind::reference, lights_per_pass_);
       break;
     case Method::reference_mediump:
-      st = drawLitPasses(Kind::reference_mediump, lights_per_pass_, frame);
+      st = drawLitPasses(Kind::reference_mediump, lights_per_pass_);
       break;
     case Method::multi:
     case Method::merged:
     case Method::automatic:
     case Method::radial:
     case Method::volume:
-      st = renderPlanned(method, frame);
+      st = renderPlanned(method);
       break;
     case Method::modulate:
-      st = renderModulate(frame);
+      st = renderModulate();
       break;
     case Method::accumulate:
-      st = renderAccumulate(frame);
+      st = renderAccumulate();
       break;
     case Method::vertex:
-      st = renderVertex(frame);
+      st = renderVertex();
       break;
   }
   if (!st) return st;

@@ -23,6 +23,7 @@
 #include "render/planner.hpp"
 #include "render/render_target.hpp"
 #include "render/scene.hpp"
+#include "render/scene_frame.hpp"
 #include "render/state_cache.hpp"
 #include "render/texgen.hpp"
 
@@ -126,10 +127,10 @@ class RendererCore {
   Result<const SurfaceProgram*> program(Kind kind, int variant);  // variant: light count, or see kSpotVariant
   // Uploads p.light_count lights, lights[0..), at `frame`, colours times
   // weights[k] when given.
-  void setLightUniforms(const SurfaceProgram& p, const int* lights, int frame,
+  void setLightUniforms(const SurfaceProgram& p, const int* lights,
                         const float* weights = nullptr);
   // Every surface with all lights, `per_pass` a pass, ambient on the first.
-  Status drawLitPasses(Kind kind, int per_pass, int frame);
+  Status drawLitPasses(Kind kind, int per_pass);
 
   // Light-map methods (light_passes.cpp).
   Status initLightMethods(const RendererDesc& desc);
@@ -142,16 +143,16 @@ class RendererCore {
   std::vector<char> merge_forbidden_;  // per surface: its merged texture could not be made
   std::vector<LightOnSurface> planned_placed_;  // per Plan::lights entry of a multi pass, this frame
   void ensureLightBuffer();
-  void placeLights(int frame);
+  void placeLights();
   int lightsReaching(int surface) const;  // map lights + 1 for any spot pass
   // Lights a surface takes per pixel this frame: spots, point lights too
   // bright for an 8-bit map, or all on a curved piece.
   const std::vector<int>& pixelLights(int surface) const;
   std::vector<char> curved_lit_;  // per surface: a light reaches a curved piece
   std::vector<std::vector<int>> pixel_lights_;  // per surface, this frame (see placeLights)
-  Status renderModulate(int frame);
-  Status renderAccumulate(int frame);
-  Status drawAccumulatedLights(int frame);
+  Status renderModulate();
+  Status renderAccumulate();
+  Status drawAccumulatedLights();
   const LightMapCache::Entry* mapFor(std::size_t surface, const LightOnSurface& placed);
   // U / a for a light on a surface (see latticeFit), remembered per pair
   // while its mix and extent stay the same (static lights, level orbits).
@@ -174,8 +175,8 @@ class RendererCore {
   void useConstantLight(glm::vec3 value);
   // clip: footprint-clipped (accumulate), else the whole surface (modulate).
   void drawMapLights(int surface, glm::vec3 scale, bool clip);
-  Status renderVertex(int frame);
-  Status drawSpotFallback(int surface, int frame, glm::vec3 floor, glm::vec3 scale);
+  Status renderVertex();
+  Status drawSpotFallback(int surface, glm::vec3 floor, glm::vec3 scale);
   // Footprint clipping: the window box around the rectangle [lo, hi] of
   // surface s's (a, b), appended to this frame's clip boxes; returns its
   // index, or -1 where the surface is drawn whole (a mesh piece, a corner
@@ -188,19 +189,19 @@ class RendererCore {
   void drawClipRect(int rect, int surface);
 
   // multi, merged and auto (planned_passes.cpp).
-  Status renderPlanned(Method method, int frame);
+  Status renderPlanned(Method method);
   // setLightUniforms for p.light_count planned lights from plan.lights[first].
-  void setPlannedLightUniforms(const SurfaceProgram& p, const Plan& plan, int first, int frame);
-  Status mergeSurface(int surface, const Plan& plan, const PlannedPass& pass, int frame);
+  void setPlannedLightUniforms(const SurfaceProgram& p, const Plan& plan, int first);
+  Status mergeSurface(int surface, const Plan& plan, const PlannedPass& pass);
   // Sets up a multi pass (program, maps, texgen, colours) for surface s,
   // its lights as renderPlanned placed them (planned_placed_).
-  Status setupReferencePass(int s, const Plan& plan, const PlannedPass& pass, int frame, bool with_ambient);
-  Status setupMultiPass(int surface, const Plan& plan, const PlannedPass& pass, int frame, bool with_ambient);
+  Status setupReferencePass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient);
+  Status setupMultiPass(int surface, const Plan& plan, const PlannedPass& pass, bool with_ambient);
   // radial and volume passes: any geometry, from light-relative coordinates.
-  Status setupRadialPass(int surface, const Plan& plan, const PlannedPass& pass, int frame, bool with_ambient);
+  Status setupRadialPass(int surface, const Plan& plan, const PlannedPass& pass, bool with_ambient);
   // The pass's spots' cookies on units first_unit.., their projectors.
-  void bindCookies(const SurfaceProgram& p, const Plan& plan, const PlannedPass& pass, int frame, int first_unit);
-  Status setupPass(int surface, const Plan& plan, const PlannedPass& pass, int frame, bool with_ambient);
+  void bindCookies(const SurfaceProgram& p, const Plan& plan, const PlannedPass& pass, int first_unit);
+  Status setupPass(int surface, const Plan& plan, const PlannedPass& pass, bool with_ambient);
   // Makes every cookie, table and volume the plan reads; false when one
   // could not be (the plan is then made again without them).
   bool ensureShapes(const Plan& plan);
@@ -208,12 +209,15 @@ class RendererCore {
   bool shapes_failed_ = false;
   std::array<float, 16 * kMaxSpotsPerPass> projectors_{};
   std::array<float, 4 * kMaxRadialSlots> light_rel_{};
-  std::uint64_t mergeSignature(int surface, const Plan& plan, const PlannedPass& pass, int frame) const;
-  double estimatePeakIrradiance(int surface, int frame) const;
+  std::uint64_t mergeSignature(int surface, const Plan& plan, const PlannedPass& pass) const;
+  double estimatePeakIrradiance(int surface) const;
 
   Display& display_;
   std::uint64_t context_ = 0;
   const Scene& scene_;
+  // The scene at the frame being drawn: lights' positions, reach, surface
+  // frames; updated first thing in render() (docs/architecture.md).
+  SceneFrame now_;
   std::vector<std::string> warnings_;
   RenderTarget target_;
   StateCache cache_;
@@ -240,11 +244,7 @@ class RendererCore {
   RendererDesc desc_;
   std::optional<LightMapCache> maps_;
   bool maps_built_ = false;
-  std::vector<SurfaceFrame> frames_;
-  std::vector<std::pair<glm::dvec3, double>> bounds_;  // per surface: boundingSphere
   std::vector<LightOnSurface> placed_;     // surfaces x lights, this frame
-  double eps_ = kNegligible;               // per-light cut-off level
-  std::vector<double> reach_;              // influence radius per light
   std::vector<float> headroom_;            // accumulate's k per surface, this frame
   std::vector<int> spot_lights_;
   std::vector<int> map_lights_;            // point lights

@@ -2,6 +2,7 @@
 // The renderer's input: a CPU-side scene description in double precision.
 // assets/ fills it from files; render/ never reads files. Every GPU resource
 // can be rebuilt from it.
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <utility>
@@ -122,6 +123,15 @@ struct Scene {
 };
 
 glm::dvec3 quadNormal(const Quad& q);
+
+// The brightest channel of a colour, brightness or irradiance.
+inline double maxChannel(const glm::dvec3& c) { return std::max(c.r, std::max(c.g, c.b)); }
+
+// A light's attenuation polynomial kc + kl d + kq d^2 at distance d, with
+// attenuation = (kc, kl, kq) (docs/architecture.md, "The lighting contract").
+inline double attenuationAt(const glm::dvec3& attenuation, double d) {
+  return attenuation.x + attenuation.y * d + attenuation.z * d * d;
+}
 
 // Centre and radius of a sphere holding the surface (its quad's, or its
 // mesh's vertices for a curved piece).

@@ -35,7 +35,7 @@ LightOnSurface placeLight(const Surface& surface, const SurfaceFrame& frame, con
   p.brightness = light.color / d0For(light.attenuation, p.h);
   if (light.type == LightType::spot)
     p.dim = std::pow(std::max(std::cos(glm::radians(light.cutoff_deg)), 0.0), light.exponent);
-  const double c = std::max({p.brightness.r, p.brightness.g, p.brightness.b});
+  const double c = maxChannel(p.brightness);
   const Quad& q = surface.quad;
   double farthest = 0;
   for (const glm::dvec3& corner : {q.origin, q.origin + q.u, q.origin + q.v, q.origin + q.u + q.v})

@@ -109,6 +109,55 @@ TEST(Api, LightsSwitchMoveAndRecolourAsTheReferenceOfTheEditedScene) {
   expectNearReference(toImage(view.readRgba(), 800, 480), referenceOf(dark), "every light off");
 }
 
+// A light dimmed in its file and brightened through the View reaches as far
+// as the brighter light does: every method cuts a light where it falls below
+// the negligible level, and that distance follows its colour. The light is 4
+// above the floor, past the dim light's reach (3.2), well within the bright
+// one's (32). Before the per-frame scene data (docs/architecture.md),
+// modulate and accumulate computed the reach once, at creation: the floor
+// stayed unlit, 26 and 25 levels from the bright file's image.
+TEST(Api, ABrightenedLightReachesAsFarAsItsNewColour) {
+  const std::string dir = test::tempDir();
+  const auto write = [&](const std::string& name, double c) {
+    const std::string rgb = std::to_string(c) + ", " + std::to_string(c) + ", " + std::to_string(c);
+    test::writeFile(dir + "/" + name,
+                    R"({"version": 1, "camera": {"position": [0, 6, 7], "target": [0, 0, 0], "fov_y_deg": 60},
+      "ambient": [0.02, 0.02, 0.02],
+      "lights": [{"type": "point", "position": [0.3, 4, -0.2], "color": [)" + rgb +
+                        R"(], "attenuation": [0, 0, 1]}],
+      "materials": {"grey": {"base_color": [0.8, 0.8, 0.8]}},
+      "surfaces": [{"quad": {"origin": [-8, 0, 8], "u": [16, 0, 0], "v": [0, 0, -16]}, "material": "grey"}]})");
+    return dir + "/" + name;
+  };
+  const std::string dim = write("dim.json", 0.02), bright = write("bright.json", 2.0);
+  const auto renderView = [](const std::string& path, const char* method, bool brighten) {
+    ViewDesc desc;
+    desc.method = method;
+    auto v = View::create(path, desc);
+    EXPECT_TRUE(v.ok()) << v.error().message;
+    if (!v.ok()) return render::Image{};
+    test::pinLoadedLibraries();
+    EXPECT_TRUE((*v)->render(0).ok());
+    if (brighten) {
+      EXPECT_TRUE((*v)->setLightColor(0, {2.0, 2.0, 2.0}).ok());
+      EXPECT_TRUE((*v)->render(1).ok());
+    }
+    return toImage((*v)->readRgba(), 800, 480);
+  };
+  auto bright_scene = assets::loadScene(bright);
+  ASSERT_TRUE(bright_scene.ok());
+  const render::Image reference = referenceOf(*bright_scene);
+  for (const char* method : {"modulate", "accumulate", "multi", "auto"}) {
+    const render::Image edited = renderView(dim, method, true), loaded = renderView(bright, method, false);
+    const render::ImageError to_loaded = render::compareImages(edited, loaded, {});
+    const render::ImageError to_reference = render::compareImages(edited, reference, {});
+    std::printf("%s, brightened 100x through the View: max %d levels from the bright file's %s, "
+                "p99.9 %d, max %d from reference\n",
+                method, to_loaded.max, method, to_reference.p999, to_reference.max);
+    EXPECT_LE(to_loaded.max, 1) << method << ": the edit is not the scene it makes";
+  }
+}
+
 TEST(Api, ErrorsAreValues) {
   auto missing = View::create("/nonexistent/scene.json");
   ASSERT_FALSE(missing.ok());
