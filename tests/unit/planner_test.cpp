@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include "render/light_math.hpp"
 #include "render/planner.hpp"
+#include "render/scene_frame.hpp"
 #include "support/scenes.hpp"
 
 namespace {
@@ -36,6 +38,31 @@ std::vector<int> lightsOf(const Plan& p, int surface) {
     for (int k = 0; k < p.passes[i].count; ++k) out.push_back(p.lights[p.passes[i].first + k].light);
   std::sort(out.begin(), out.end());
   return out;
+}
+
+// The per-frame scene data follows the scene as it is at each update: an
+// orbit moves a light with the frame, and a colour edited between frames
+// changes its reach and brightest channel (render/scene_frame.hpp).
+TEST(SceneFrame, FollowsOrbitsAndEditsAtEachUpdate) {
+  Scene s = twoRooms();
+  s.lights[1].orbit = {true, {0, 2, 0}, 3, {0, 1, 0}, 8};
+  SceneFrame now(s);
+  now.update(0);
+  EXPECT_EQ(now.frame(), 0);
+  EXPECT_EQ(now.position(0), s.lights[0].position);
+  EXPECT_EQ(now.position(1), lightPositionAt(s.lights[1], 0));
+  EXPECT_DOUBLE_EQ(now.cutoff(), negligibleFor(2));
+  const double reach = now.reach(0);
+  EXPECT_DOUBLE_EQ(reach, influenceRadius(s.lights[0], now.cutoff()));
+  EXPECT_EQ(now.brightest(0), 1.0);
+  s.lights[0].color = {0.5, 4, 2};
+  now.update(2);
+  EXPECT_EQ(now.position(1), lightPositionAt(s.lights[1], 2));
+  EXPECT_NE(now.position(1), lightPositionAt(s.lights[1], 0));
+  EXPECT_EQ(now.brightest(0), 4.0);
+  EXPECT_DOUBLE_EQ(now.reach(0), 2 * reach) << "inverse-square: 4x the colour, 2x the reach";
+  EXPECT_EQ(now.surfaceFrame(1).n, glm::dvec3(0, 0, 1));
+  EXPECT_DOUBLE_EQ(now.bounds(0).second, std::sqrt(50.0));
 }
 
 TEST(Planner, ALightBehindAWallGetsNoPassOnIt) {
