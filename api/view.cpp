@@ -87,8 +87,8 @@ Result<std::unique_ptr<View>> View::create(const std::string& scene_path, const 
   }
   Display& d = *impl->display;
   render::RendererDesc rd;
-  rd.width = desc.width > 0 ? desc.width : d.hasWindow() ? d.windowWidth() : 800;
-  rd.height = desc.height > 0 ? desc.height : d.hasWindow() ? d.windowHeight() : 480;
+  rd.width = desc.width > 0 ? desc.width : d.hasWindow() ? d.windowWidth() : kDefaultWidth;
+  rd.height = desc.height > 0 ? desc.height : d.hasWindow() ? d.windowHeight() : kDefaultHeight;
   auto r = render::Renderer::create(d, impl->scene, rd);
   if (!r) return r.error();
   impl->renderer = std::move(r.value());

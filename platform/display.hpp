@@ -9,6 +9,7 @@
 #include <string>
 
 #include "platform/caps.hpp"
+#include "platform/frame_size.hpp"
 #include "platform/gl_ext.hpp"
 #include "platform/result.hpp"
 
@@ -32,7 +33,7 @@ bool backendBuilt(Backend b);
 struct DisplayDesc {
   Backend backend = Backend::surfaceless;
   // surfaceless: size of the pbuffer fallback; 0 means "only if needed, 1x1".
-  // x11, wayland: the window's size (0: 800 x 480), unless fullscreen.
+  // x11, wayland: the window's size (0: kDefaultWidth x kDefaultHeight), unless fullscreen.
   // kms: ignored (the mode sets it).
   int width = 0;
   int height = 0;

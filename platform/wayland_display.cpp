@@ -66,8 +66,8 @@ class WaylandDisplay final : public EglWindowDisplay {
       if (wl_display_dispatch(wd_) < 0) return lost("waiting for the window's first configure");
     if (close_requested_) return platformError("Wayland: the compositor closed the window before it was shown");
 
-    width_ = pending_w_ > 0 ? pending_w_ : (desc.width > 0 ? desc.width : 800);
-    height_ = pending_h_ > 0 ? pending_h_ : (desc.height > 0 ? desc.height : 480);
+    width_ = pending_w_ > 0 ? pending_w_ : (desc.width > 0 ? desc.width : kDefaultWidth);
+    height_ = pending_h_ > 0 ? pending_h_ : (desc.height > 0 ? desc.height : kDefaultHeight);
     egl_window_ = wl_egl_window_create(surface_wl_, width_, height_);
     if (!egl_window_) return platformError("Wayland: wl_egl_window_create failed");
 

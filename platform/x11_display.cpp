@@ -44,8 +44,8 @@ class X11Display final : public EglWindowDisplay {
     if (!vi || n < 1) return platformError("X11: no visual for the EGL config (visual 0x" + hex(visualId) + ")");
     const int screen = DefaultScreen(x_);
     const Window root = RootWindow(x_, screen);
-    width_ = desc.width > 0 ? desc.width : 800;
-    height_ = desc.height > 0 ? desc.height : 480;
+    width_ = desc.width > 0 ? desc.width : kDefaultWidth;
+    height_ = desc.height > 0 ? desc.height : kDefaultHeight;
     if (desc.fullscreen) {
       width_ = DisplayWidth(x_, screen);
       height_ = DisplayHeight(x_, screen);

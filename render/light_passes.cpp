@@ -19,7 +19,6 @@ namespace {
 
 constexpr int kVertexFixedUniforms = 8;  // view-projection, ambient, slack
 constexpr int kUniformsPerLight = 4;
-constexpr int kMaxLightsPerPass = 32;
 constexpr int kMaxOrbitSamples = 256;
 
 double distanceToQuad(const Quad& q, const glm::dvec3& p) { return glm::length(p - nearestPointOnQuad(q, p)); }
@@ -205,14 +204,13 @@ Status RendererCore::drawSpotFallback(int surface, glm::vec3 floor, glm::vec3 sc
   for (int l : pixelLights(surface)) any = any || placed_[surface * nL + l].lit;
   if (!scene_.surfaces[surface].planar) any = curved_lit_[surface];
   if (!any) return {};
-  const glm::mat4 vp(camera_.gpu_view_proj);
   const std::vector<int>& lights = pixelLights(surface);
   const int spots = static_cast<int>(lights.size());
   for (int first = 0; first < spots; first += lights_per_pass_) {
     auto p = program(Kind::spot_pass, std::min(lights_per_pass_, spots - first));
     if (!p) return p.error();
     cache_.useProgram((*p)->program.id());
-    glUniformMatrix4fv((*p)->view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+    setViewProj((*p)->view_proj);
     glUniform3f((*p)->ambient, 0.f, 0.f, 0.f);
     glUniform3fv((*p)->floor, 1, glm::value_ptr(floor));
     glUniform3fv((*p)->scale, 1, glm::value_ptr(scale));
@@ -284,7 +282,6 @@ Status RendererCore::renderModulate() {
   // Each light multiplies: dst = dst * src.
   cache_.setBlend({true, GL_ZERO, GL_SRC_COLOR});
   cache_.setDepth({true, GL_EQUAL, false});
-  const glm::mat4 vp(camera_.gpu_view_proj);
   for (int s : draw_order_) {
     const int n = lightsReaching(s);
     // Dynamic range compression: with n factors, a floor f = ambient^(1/n)
@@ -300,7 +297,7 @@ Status RendererCore::renderModulate() {
       if (n > 1) scale[c] = float(1.0 / std::pow(std::max(f, 1e-3), n - 1));
     }
     cache_.useProgram(lightmap_.program.id());
-    glUniformMatrix4fv(lightmap_.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+    setViewProj(lightmap_.view_proj);
     glUniform1i(lightmap_.map, 0);
     if (n == 0) {
       if (floor == glm::vec3(1.f)) continue;  // multiplying by 1
@@ -352,7 +349,6 @@ Status RendererCore::renderAccumulate() {
   if (Status st = ensureLightMaps(); !st) return st;
   ensureLightBuffer();
   placeLights();
-  const glm::mat4 vp(camera_.gpu_view_proj);
   if (light_fbo_) {
     // Sum ambient and lights in the half-float light buffer, then multiply by
     // albedo into the frame: no 8-bit rounding per light pass.
@@ -365,7 +361,7 @@ Status RendererCore::renderAccumulate() {
     cache_.setBlend({});
     cache_.setDepth({true, GL_EQUAL, false});
     cache_.useProgram(resolve_.program.id());
-    glUniformMatrix4fv(resolve_.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+    setViewProj(resolve_.view_proj);
     glUniform1i(resolve_.texture, 0);
     glUniform1i(resolve_light_, 1);
     glUniform2f(resolve_inv_size_, 1.f / target_.width(), 1.f / target_.height());
@@ -389,7 +385,7 @@ Status RendererCore::renderAccumulate() {
   // Multiply by albedo / k: (GL_DST_COLOR, GL_ZERO) for k >= 1, else the 2x
   // form (GL_DST_COLOR, GL_SRC_COLOR) with albedo / 2k, so the source stays <= 1.
   cache_.useProgram(albedo_scaled_.program.id());
-  glUniformMatrix4fv(albedo_scaled_.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+  setViewProj(albedo_scaled_.view_proj);
   glUniform1i(albedo_scaled_.texture, 0);
   for (int s : draw_order_) {
     const float k = headroom_[s];
@@ -420,11 +416,10 @@ Status RendererCore::drawAccumulatedLights() {
       }
   }
   // Ambient (depth LESS, writes depth), then every light added on top.
-  const glm::mat4 vp(camera_.gpu_view_proj);
   cache_.setBlend({});
   cache_.setDepth({true, GL_LESS, true});
   cache_.useProgram(lightmap_.program.id());
-  glUniformMatrix4fv(lightmap_.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+  setViewProj(lightmap_.view_proj);
   glUniform1i(lightmap_.map, 0);
   for (int s : draw_order_) {
     useConstantLight(glm::vec3(scene_.ambient) * headroom_[s]);

@@ -238,8 +238,7 @@ Status RendererCore::setupRadialPass(int s, const Plan& plan, const PlannedPass&
   if (!p) return p.error();
   const SurfaceProgram& prog = **p;
   cache_.useProgram(prog.program.id());
-  const glm::mat4 vp(camera_.gpu_view_proj);
-  glUniformMatrix4fv(prog.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+  setViewProj(prog.view_proj);
   const glm::vec3 ambient = with_ambient ? glm::vec3(scene_.ambient) : glm::vec3(0);
   glUniform3fv(prog.ambient, 1, glm::value_ptr(ambient));
   glUniform1i(prog.texture, 0);
@@ -275,8 +274,7 @@ Status RendererCore::setupMultiPass(int s, const Plan& plan, const PlannedPass& 
   const Surface& surface = scene_.surfaces[s];
   cache_.useProgram(prog.program.id());
   bindCookies(prog, plan, pass, 1 + pass.count);
-  const glm::mat4 vp(camera_.gpu_view_proj);
-  glUniformMatrix4fv(prog.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+  setViewProj(prog.view_proj);
   const glm::vec3 ambient = with_ambient ? glm::vec3(scene_.ambient) : glm::vec3(0);
   glUniform3fv(prog.ambient, 1, glm::value_ptr(ambient));
   glUniform1i(prog.texture, 0);
@@ -302,8 +300,7 @@ Status RendererCore::setupReferencePass(int s, const Plan& plan, const PlannedPa
   auto p = program(Kind::reference, pass.count);
   if (!p) return p.error();
   cache_.useProgram((*p)->program.id());
-  const glm::mat4 vp(camera_.gpu_view_proj);
-  glUniformMatrix4fv((*p)->view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+  setViewProj((*p)->view_proj);
   const glm::vec3 ambient = with_ambient ? glm::vec3(scene_.ambient) : glm::vec3(0);
   glUniform3fv((*p)->ambient, 1, glm::value_ptr(ambient));
   glUniform1i((*p)->texture, 0);
@@ -428,7 +425,6 @@ Status RendererCore::renderPlanned(Method method) {
 
   // Base passes: albedo x merged irradiance, else albedo x ambient (and
   // maybe lights).
-  const glm::mat4 vp(camera_.gpu_view_proj);
   cache_.setBlend({});
   cache_.setDepth({true, GL_LESS, true});
   auto base = program(Kind::multi, 0);
@@ -446,7 +442,7 @@ Status RendererCore::renderPlanned(Method method) {
   for (const Base kind : {Base::baked, Base::irradiance, Base::ambient}) {
     const SurfaceProgram& p = *programs[int(kind)];
     cache_.useProgram(p.program.id());
-    glUniformMatrix4fv(p.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+    setViewProj(p.view_proj);
     glUniform1i(p.texture, 0);
     if (kind != Base::ambient) {
       glUniform1i(p.light_texture, 1);

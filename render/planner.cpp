@@ -131,8 +131,8 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
   if (desc_.lights_per_pass <= 0) desc_.lights_per_pass = kMaxMultiLights;
   desc_.lights_per_pass = std::min(desc_.lights_per_pass, kMaxMultiLights);
   if (desc_.reference_lights_per_pass <= 0) desc_.reference_lights_per_pass = kMinReferenceLightsPerPass;
-  if (desc_.width <= 0) desc_.width = 800;
-  if (desc_.height <= 0) desc_.height = 480;
+  if (desc_.width <= 0) desc_.width = kDefaultWidth;
+  if (desc_.height <= 0) desc_.height = kDefaultHeight;
   if (desc_.merge_budget_bytes == 0) desc_.merge_budget_bytes = kDefaultMergeBudgetBytes;
   if (desc_.merged_texel_bytes <= 0) desc_.merged_texel_bytes = 4;
   if (desc_.error_target <= 0) desc_.error_target = kDefaultErrorTarget;

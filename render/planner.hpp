@@ -15,6 +15,7 @@
 
 #include <glm/glm.hpp>
 
+#include "platform/frame_size.hpp"
 #include "render/camera.hpp"
 #include "render/method.hpp"
 #include "render/scene.hpp"
@@ -54,7 +55,7 @@ struct PlanDesc {
   int budget = 0;                     // light passes per surface; 0: kDefaultBudget
   int lights_per_pass = 0;            // K for multi; 0: kMaxMultiLights
   int reference_lights_per_pass = 0;  // 0: kMinReferenceLightsPerPass
-  int width = 0, height = 0;          // frame size for on-screen sizes; 0: 800x480
+  int width = 0, height = 0;          // frame size for on-screen sizes; 0: kDefaultWidth x kDefaultHeight
   std::size_t merge_budget_bytes = 0;  // 0: kDefaultMergeBudgetBytes
   int merged_texel_bytes = 0;          // E merges: 4 (RGBA8) or 8 (RGBA16F); 0: 4
   double merged_texels_per_height = 0;  // irradiance/base-colour merges; 0: 16

@@ -21,8 +21,6 @@ constexpr int kStride = kFloatsPerVertex * sizeof(float);
 // Uniform vectors the reference fragment shader needs besides its lights.
 constexpr int kReferenceFixedUniforms = 4;
 constexpr int kReferenceUniformsPerLight = 4;
-// GLSL loops unroll; past this a pass compiles slowly for little gain.
-constexpr int kMaxLightsPerPass = 32;
 
 }  // namespace
 
@@ -48,8 +46,8 @@ void RendererCore::syncState() {
 
 Result<std::unique_ptr<RendererCore>> RendererCore::create(Display& display, const Scene& scene,
                                                    const RendererDesc& desc) {
-  const int w = desc.width > 0 ? desc.width : 800;
-  const int h = desc.height > 0 ? desc.height : 480;
+  const int w = desc.width > 0 ? desc.width : kDefaultWidth;
+  const int h = desc.height > 0 ? desc.height : kDefaultHeight;
   // Built on this display's context, whichever was current.
   if (Status s = display.makeCurrent(); !s) return s.error();
   auto target = RenderTarget::create(display, w, h);
@@ -345,8 +343,7 @@ void RendererCore::drawQuad(int surface) {
 
 void RendererCore::drawSurfaces(const SurfaceProgram& p) {
   cache_.useProgram(p.program.id());
-  const glm::mat4 vp(camera_.gpu_view_proj);
-  glUniformMatrix4fv(p.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+  setViewProj(p.view_proj);
   if (p.texture >= 0) glUniform1i(p.texture, 0);
   int lastMaterial = -1;
   for (int i : draw_order_) {
@@ -417,6 +414,11 @@ Result<const RendererCore::SurfaceProgram*> RendererCore::program(Kind kind, int
     }
   }
   return &programs_.emplace(key, std::move(p.value())).first->second;
+}
+
+void RendererCore::setViewProj(GLint location) const {
+  const glm::mat4 vp(camera_.gpu_view_proj);
+  glUniformMatrix4fv(location, 1, GL_FALSE, glm::value_ptr(vp));
 }
 
 void RendererCore::setLightUniforms(const SurfaceProgram& p, const int* lights,
@@ -529,8 +531,7 @@ std::uint64_t RendererCore::countFragments(std::vector<std::uint8_t>* covered) {
   cache_.setDepth({false, GL_LESS, true});
   cache_.setBlend({true, GL_ONE, GL_ONE});
   cache_.useProgram(count_.program.id());
-  const glm::mat4 vp(camera_.gpu_view_proj);
-  glUniformMatrix4fv(count_.view_proj, 1, GL_FALSE, glm::value_ptr(vp));
+  setViewProj(count_.view_proj);
   bindGeometry(vertices_.id());
   std::uint64_t total = 0;
   texel_fetches_ = 0;

@@ -109,6 +109,10 @@ class RendererCore {
   // A program variant: light_count + kSpotVariant * spots (multi, radial,
   // volume) + kLambertVertexVariant (radial and volume, per-vertex Lambert).
   static constexpr int kSpotVariant = 16, kLambertVertexVariant = 256;
+  // Lights one reference or vertex pass takes at most (and the size of the
+  // light uniforms' arrays): GLSL loops unroll, and past this a pass
+  // compiles slowly for little gain.
+  static constexpr int kMaxLightsPerPass = 32;
 
   RendererCore(Display& display, const Scene& scene, RenderTarget target);
   Status init(const RendererDesc& desc);
@@ -124,6 +128,9 @@ class RendererCore {
   // The surface's whole quad (a mesh piece's bounding rectangle): merges.
   void drawQuad(int surface);
   void bindMaterial(const SurfaceProgram& p, int material);
+  // The view-projection, relative to the GPU origin (render/camera.hpp), into
+  // a program's u_view_proj: every program that draws the scene's geometry.
+  void setViewProj(GLint location) const;
   Result<const SurfaceProgram*> program(Kind kind, int variant);  // variant: light count, or see kSpotVariant
   // Uploads p.light_count lights, lights[0..), at `frame`, colours times
   // weights[k] when given.
@@ -291,8 +298,8 @@ class RendererCore {
   std::size_t merged_bytes_ = 0;
   bool merged_half_ = false;
   int merges_ = 0;
-  std::array<int, 32> planned_lights_{};  // a pass's lights and fade weights
-  std::array<float, 32> planned_weights_{};
+  std::array<int, kMaxLightsPerPass> planned_lights_{};  // a pass's lights and fade weights
+  std::array<float, kMaxLightsPerPass> planned_weights_{};
   std::array<float, 8 * kMaxMultiLights> multi_texgen_{};
   std::array<float, 3 * kMaxMultiLights> multi_colors_{};
   // Per-frame light uniforms, sized once.

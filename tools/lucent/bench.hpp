@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "platform/frame_size.hpp"
 #include "platform/result.hpp"
 
 namespace lucent::tools {
@@ -13,7 +14,7 @@ struct BenchOptions {
   std::vector<std::string> scenes;
   std::string output;       // RESULTS.csv
   std::string chart;        // CHART.png (and .svg beside it), drawn by tools/chart.py
-  std::string size = "800x480";
+  std::string size = defaultSizeText();
   bool quick = false;       // a short sweep (minutes, not tens of minutes)
   int frames = 0;           // timed frames per row; 0: 5 quick, 41 full
   std::vector<int> lights;  // the lights sweep's counts; empty: 1, 2, 4, ... (1, 8, 64, ... quick)

@@ -37,7 +37,7 @@ struct RenderOptions {
   std::string scene;
   std::string output;
   std::string method = "auto";
-  std::string size = "800x480";
+  std::string size = defaultSizeText();
   int map_size = 0;  // by format: 128 for f16, 256 for l8
   double map_budget_kib = double(render::LightMapDesc::kDefaultBudget) / 1024;
   std::string map_format = "auto";
@@ -56,7 +56,7 @@ struct RenderOptions {
 struct PlanOptions {
   std::string scene;
   std::string method = "auto";
-  std::string size = "800x480";
+  std::string size = defaultSizeText();
   int budget = render::kDefaultBudget;
   double merge_budget_mib = double(render::kDefaultMergeBudgetBytes) / (1 << 20);
   double error_target = 3;

@@ -7,12 +7,14 @@
 // hidden), so a user can read off which method to trust on theirs.
 #include <string>
 
+#include "platform/frame_size.hpp"
+
 namespace lucent::tools {
 
 struct StabilityOptions {
   std::string cases;   // {"cases": [{"name", "scene", "why"}]}, scenes relative to it
   std::string output;  // Markdown
-  std::string size = "800x480";
+  std::string size = defaultSizeText();
 };
 
 // Exit code as DESIGN section 9.
