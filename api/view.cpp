@@ -41,6 +41,12 @@ struct View::Impl {
   }
 };
 
+std::vector<std::string> methodNames() {
+  std::vector<std::string> out;
+  for (const render::MethodInfo& m : render::methods()) out.push_back(m.name);
+  return out;
+}
+
 View::View(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 View::~View() {
   if (!impl_) return;
@@ -52,7 +58,7 @@ Result<std::unique_ptr<View>> View::create(const std::string& scene_path, const 
   auto impl = std::make_unique<Impl>();
   if (!desc.method.empty()) {
     auto m = render::parseMethod(desc.method);
-    if (!m) return usageError("unknown method '" + desc.method + "'");
+    if (!m) return usageError("unknown method '" + desc.method + "' (one of: " + render::methodNames() + ")");
     impl->method = *m;
     impl->method_name = desc.method;
   }

@@ -23,16 +23,6 @@ void hashValue(std::uint64_t& h, const T& v) {
   hashBytes(h, &v, sizeof v);
 }
 
-int plannerSlot(Method m) {
-  switch (m) {
-    case Method::multi: return 0;
-    case Method::merged: return 1;
-    case Method::radial: return 3;
-    case Method::volume: return 4;
-    default: return 2;  // auto
-  }
-}
-
 }  // namespace
 
 std::uint64_t RendererCore::mergeSignature(int s, const Plan& plan, const PlannedPass& pass) const {
@@ -310,7 +300,7 @@ Status RendererCore::setupReferencePass(int s, const Plan& plan, const PlannedPa
 }
 
 Status RendererCore::renderPlanned(Method method) {
-  std::optional<Planner>& planner = planners_[plannerSlot(method)];
+  std::optional<Planner>& planner = planners_[method];
   if (!planner) {
     PlanDesc d;
     d.method = method;
@@ -374,7 +364,7 @@ Status RendererCore::renderPlanned(Method method) {
     // Out of GPU memory for a cookie, table or volume: those lights per pixel.
     shapes_failed_ = true;
     warnings_.push_back("GL_OUT_OF_MEMORY creating a spot cookie or falloff table; spots and curved pieces are drawn per pixel");
-    for (std::optional<Planner>& p : planners_) p.reset();
+    for (auto& [m, p] : planners_) p.reset();
     return renderPlanned(method);
   }
   const size_t nS = scene_.surfaces.size();
@@ -391,7 +381,7 @@ Status RendererCore::renderPlanned(Method method) {
       warnings_.push_back("surface " + std::to_string(s) + ": " + st.error().message + "; drawn unmerged");
       merge_forbidden_.resize(nS, 0);
       merge_forbidden_[s] = 1;  // for every planner, now and made later
-      for (std::optional<Planner>& p : planners_)
+      for (auto& [m, p] : planners_)
         if (p) p->forbidMerge(int(s));
       return renderPlanned(method);
     }

@@ -270,7 +270,7 @@ class RendererCore {
   std::vector<int> clip_first_;  // per planned pass, or per (surface, light): a box, or -1
   std::vector<int> folded_;        // per surface: the pass drawn as its base, or -1
   // The planner per planned method (multi, merged, auto) and merged textures.
-  std::array<std::optional<Planner>, 5> planners_;  // multi, merged, auto, radial, volume
+  std::map<Method, std::optional<Planner>> planners_;  // per planned method, made on its first frame
   const Plan* last_plan_ = nullptr;
   struct MergedTexture {
     Texture texture;

@@ -42,8 +42,7 @@ struct ViewDesc {
   std::string device;       // kms: "/dev/dri/card0"; empty: the first with a screen
   std::string connector;    // kms: "HDMI-A-1" or an index; empty: the first connected
   std::string mode;         // kms: "1280x800" or "1280x800@60"; empty: preferred
-  // reference, vertex, modulate, accumulate, merged, multi, auto, unlit,
-  // reference_mediump; empty: auto.
+  // One of methodNames(); empty: auto.
   std::string method;
   int swap_interval = 1;  // windows: 1 paces swap() to vsync
 };
@@ -68,6 +67,10 @@ struct FrameStats {
   std::uint64_t frames_shown = 0;  // windows: frames the display said it showed
   std::vector<std::string> warnings;  // what loading or rendering changed to fit the device
 };
+
+// The lighting methods ViewDesc::method takes, by name (docs/architecture.md
+// says what each does).
+std::vector<std::string> methodNames();
 
 class View {
  public:

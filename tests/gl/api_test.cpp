@@ -168,6 +168,7 @@ TEST(Api, ErrorsAreValues) {
   auto m = View::create(test::sourcePath(kScene), bad);
   ASSERT_FALSE(m.ok());
   EXPECT_EQ(m.error().exitCode(), 2);
+  EXPECT_NE(m.error().message.find("(one of: unlit, reference, "), std::string::npos) << m.error().message;
   auto v = View::create(test::sourcePath(kScene));
   ASSERT_TRUE(v.ok());
   test::pinLoadedLibraries();

@@ -17,9 +17,13 @@ const std::vector<Method>& scoredMethods() {
   // auto first after the two that make no maps: its light-map bytes are
   // then its own (the renderer keeps every method's maps, so each later
   // method's count includes those before it).
-  static const std::vector<Method> kMethods = {Method::reference_mediump, Method::vertex,  Method::automatic,
-                                               Method::modulate,          Method::accumulate, Method::multi,
-                                               Method::merged,            Method::radial,  Method::volume};
+  static const std::vector<Method> kMethods = [] {
+    std::vector<Method> out = render::litMethods();
+    std::stable_partition(out.begin(), out.end(), [](Method m) { return !render::usesLightMaps(m); });
+    const auto first_maps = std::find_if(out.begin(), out.end(), render::usesLightMaps);
+    std::rotate(first_maps, std::find(first_maps, out.end(), Method::automatic), out.end());
+    return out;
+  }();
   return kMethods;
 }
 
@@ -78,8 +82,6 @@ void scoreSurfaces(MethodScore& out, const render::Image& ref, const std::vector
   }
 }
 
-bool planned(Method m) { return m == Method::multi || m == Method::merged || m == Method::automatic; }
-
 }  // namespace
 
 SceneScore scoreScene(Display& display, const render::Scene& scene, const std::vector<Method>& methods,
@@ -114,7 +116,7 @@ SceneScore scoreScene(Display& display, const render::Scene& scene, const std::v
     ms.light_map_bytes = r.lightMapBytes();
     ms.fallback_passes = r.fallbackPasses();
     scoreSurfaces(ms, out.reference, covered, ids);
-    if (planned(m) && r.lastPlan()) {
+    if (render::methodInfo(m).estimated && r.lastPlan()) {
       const render::Plan& plan = *r.lastPlan();
       ms.faded = plan.totals.faded > 0;
       for (SurfaceScore& ss : ms.surfaces) {

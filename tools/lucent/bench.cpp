@@ -41,9 +41,8 @@ struct Setting {
 
 std::vector<Setting> sweepFor(int scene_lights, bool quick, const std::vector<int>& light_counts) {
   std::vector<Setting> rows;
-  for (Method m : {Method::unlit, Method::vertex, Method::modulate, Method::accumulate, Method::multi,
-                   Method::merged, Method::radial, Method::volume, Method::automatic, Method::reference})
-    rows.push_back({m});
+  for (const render::MethodInfo& m : render::methods())
+    if (m.benched) rows.push_back({m.method});
   // Lambert's term per vertex instead of per fragment (radial, volume).
   for (Method m : {Method::radial, Method::volume}) {
     Setting s{m, "lambert"};
@@ -235,8 +234,7 @@ int runBench(const BenchOptions& opt) {
       const int map_size = maps && rr.lightMaps() ? rr.lightMaps()->size() : 0;
       const std::string map_format = maps && rr.lightMaps() ? render::mapFormatName(rr.lightMaps()->format()) : "";
       const render::Plan* plan = rr.lastPlan();
-      const bool planned = set.method == Method::multi || set.method == Method::merged || set.method == Method::automatic ||
-                           set.method == Method::radial || set.method == Method::volume;
+      const bool planned = render::isPlanned(set.method);
       // The size the row's cookies, tables or volumes were made at.
       const render::LightShapeCache* shapes = maps ? rr.lightShapes() : nullptr;
       const int shape_size = !shapes                        ? 0

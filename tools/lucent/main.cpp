@@ -26,8 +26,7 @@ namespace {
 
 using namespace lucent;
 
-constexpr const char* kMethods =
-    "reference, vertex, modulate, accumulate, merged, multi, radial, volume, auto, unlit, reference_mediump";
+const std::string kMethods = render::methodNames();
 
 using tools::fail;
 using tools::parseSize;
@@ -68,7 +67,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   auto method = render::parseMethod(opt.method);
   if (!method) {
     std::fprintf(stderr, "lucent: --method: unknown method '%s' (one of: %s)\n%s", opt.method.c_str(),
-                 kMethods, sub.help().c_str());
+                 kMethods.c_str(), sub.help().c_str());
     return 2;
   }
   auto size = parseSize(opt.size);
@@ -191,10 +190,15 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
 
 int runPlan(const PlanOptions& opt) {
   auto method = render::parseMethod(opt.method);
-  if (!method || (*method != render::Method::multi && *method != render::Method::merged &&
-                  *method != render::Method::automatic && *method != render::Method::radial &&
-                  *method != render::Method::volume))
-    return fail(usageError("--method: plans exist for multi, merged, radial, volume and auto, not '" + opt.method + "'"));
+  if (!method || !render::isPlanned(*method)) {
+    std::vector<std::string> planned;
+    for (const render::MethodInfo& m : render::methods())
+      if (m.planned) planned.push_back(m.name);
+    std::string names;
+    for (size_t i = 0; i < planned.size(); ++i)
+      names += (i == 0 ? "" : i + 1 == planned.size() ? " and " : ", ") + planned[i];
+    return fail(usageError("--method: plans exist for " + names + ", not '" + opt.method + "'"));
+  }
   auto size = parseSize(opt.size);
   if (!size) return fail(size.error());
   auto scene = assets::loadScene(opt.scene);

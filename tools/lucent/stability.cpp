@@ -26,11 +26,7 @@ struct Case {
 };
 
 // The columns: every lit method, the mediump reference first.
-constexpr render::Method kMethods[] = {render::Method::reference_mediump, render::Method::vertex,
-                                       render::Method::modulate,          render::Method::accumulate,
-                                       render::Method::merged,            render::Method::multi,
-                                       render::Method::radial,            render::Method::volume,
-                                       render::Method::automatic};
+const std::vector<render::Method> kMethods = render::litMethods();
 
 // The two devices of the table. The second hides what a Mali-400 class
 // device lacks; the variables are read when a display is created.
