@@ -138,6 +138,7 @@ add_library(lucent STATIC
   render/method.cpp
   render/planned_passes.cpp
   render/planner.cpp
+  render/program_table.cpp
   render/render_target.cpp
   render/renderer.cpp
   render/scene.cpp

@@ -73,18 +73,16 @@ Status RendererCore::initLightMethods(const RendererDesc& desc) {
   // The textures themselves are made on the first light-map frame, so
   // reference, unlit and vertex renders do not pay for them.
 
-  auto lm = makeProgram("lightmap.vert.glsl", "lightmap.frag.glsl", 0);
+  auto lm = makeProgram({ProgramKind::lightmap});
   if (!lm) return lm.error();
   lightmap_ = std::move(lm.value());
-  auto as = makeProgram("surface.vert.glsl", "unlit.frag.glsl", 0, "#define ALBEDO_SCALE 1\n");
+  auto as = makeProgram({ProgramKind::albedo_scaled});
   if (!as) return as.error();
   albedo_scaled_ = std::move(as.value());
 
-  auto rs = makeProgram("surface.vert.glsl", "resolve.frag.glsl", 0);
+  auto rs = makeProgram({ProgramKind::resolve});
   if (!rs) return rs.error();
   resolve_ = std::move(rs.value());
-  resolve_light_ = glGetUniformLocation(resolve_.program.id(), "u_light");
-  resolve_inv_size_ = glGetUniformLocation(resolve_.program.id(), "u_inv_size");
   vertex_lights_per_pass_ = std::clamp(
       (caps.limits.max_vertex_uniform_vectors - kVertexFixedUniforms) / kUniformsPerLight, 1,
       kMaxLightsPerPass);
@@ -207,7 +205,7 @@ Status RendererCore::drawSpotFallback(int surface, glm::vec3 floor, glm::vec3 sc
   const std::vector<int>& lights = pixelLights(surface);
   const int spots = static_cast<int>(lights.size());
   for (int first = 0; first < spots; first += lights_per_pass_) {
-    auto p = program(Kind::spot_pass, std::min(lights_per_pass_, spots - first));
+    auto p = program({ProgramKind::spot_pass, std::min(lights_per_pass_, spots - first)});
     if (!p) return p.error();
     cache_.useProgram((*p)->program.id());
     setViewProj((*p)->view_proj);
@@ -363,8 +361,8 @@ Status RendererCore::renderAccumulate() {
     cache_.useProgram(resolve_.program.id());
     setViewProj(resolve_.view_proj);
     glUniform1i(resolve_.texture, 0);
-    glUniform1i(resolve_light_, 1);
-    glUniform2f(resolve_inv_size_, 1.f / target_.width(), 1.f / target_.height());
+    glUniform1i(resolve_.light_texture, 1);
+    glUniform2f(resolve_.inv_size, 1.f / target_.width(), 1.f / target_.height());
     cache_.bindTexture(1, light_texture_.id());
     drawSurfaces(resolve_);
     return {};
@@ -535,7 +533,7 @@ const LightMapCache::Entry* RendererCore::mapFor(std::size_t s, const LightOnSur
 
 Status RendererCore::renderVertex() {
   bindGeometry(tessellated_.id());
-  Status st = drawLitPasses(Kind::vertex, vertex_lights_per_pass_);
+  Status st = drawLitPasses(ProgramKind::vertex, vertex_lights_per_pass_);
   bindGeometry(vertices_.id());
   return st;
 }

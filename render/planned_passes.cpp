@@ -143,7 +143,7 @@ Status RendererCore::mergeSurface(int s, const Plan& plan, const PlannedPass& pa
   bindGeometry(quads_.id());
   for (int first = 0; first < pass.count; first += lights_per_pass_) {
     const int n = std::min(lights_per_pass_, pass.count - first);
-    auto p = program(m.albedo ? Kind::merge_albedo : Kind::merge_irradiance, n);
+    auto p = program({m.albedo ? ProgramKind::merge_albedo : ProgramKind::merge_irradiance, n});
     if (!p) return p.error();
     cache_.setBlend(first == 0 ? BlendState{} : BlendState{true, GL_ONE, GL_ONE});
     cache_.useProgram((*p)->program.id());
@@ -223,8 +223,7 @@ Status RendererCore::setupPass(int s, const Plan& plan, const PlannedPass& pass,
 
 Status RendererCore::setupRadialPass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient) {
   const bool volume = pass.method == Method::volume;
-  const int variant = pass.count + kSpotVariant * pass.spots + (desc_.lambert_per_vertex ? kLambertVertexVariant : 0);
-  auto p = program(volume ? Kind::volume : Kind::radial, variant);
+  auto p = program({volume ? ProgramKind::volume : ProgramKind::radial, pass.count, pass.spots, desc_.lambert_per_vertex});
   if (!p) return p.error();
   const SurfaceProgram& prog = **p;
   cache_.useProgram(prog.program.id());
@@ -258,7 +257,7 @@ Status RendererCore::setupRadialPass(int s, const Plan& plan, const PlannedPass&
 }
 
 Status RendererCore::setupMultiPass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient) {
-  auto p = program(Kind::multi, pass.count + kSpotVariant * pass.spots);
+  auto p = program({ProgramKind::multi, pass.count, pass.spots});
   if (!p) return p.error();
   const SurfaceProgram& prog = **p;
   const Surface& surface = scene_.surfaces[s];
@@ -287,7 +286,7 @@ Status RendererCore::setupMultiPass(int s, const Plan& plan, const PlannedPass& 
 
 Status RendererCore::setupReferencePass(int s, const Plan& plan, const PlannedPass& pass,
                                     bool with_ambient) {
-  auto p = program(Kind::reference, pass.count);
+  auto p = program({ProgramKind::reference, pass.count});
   if (!p) return p.error();
   cache_.useProgram((*p)->program.id());
   setViewProj((*p)->view_proj);
@@ -417,11 +416,11 @@ Status RendererCore::renderPlanned(Method method) {
   // maybe lights).
   cache_.setBlend({});
   cache_.setDepth({true, GL_LESS, true});
-  auto base = program(Kind::multi, 0);
+  auto base = program({ProgramKind::multi});
   if (!base) return base.error();
-  auto draw = program(Kind::merged_draw, 0);
+  auto draw = program({ProgramKind::merged_draw});
   if (!draw) return draw.error();
-  auto baked = program(Kind::merged_baked, 0);
+  auto baked = program({ProgramKind::merged_baked});
   if (!baked) return baked.error();
   // One loop in draw_order_, as every method draws its first pass: where
   // two surfaces' depths tie at a pixel (a shared edge, a crossing), the

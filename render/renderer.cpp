@@ -57,66 +57,48 @@ Result<std::unique_ptr<RendererCore>> RendererCore::create(Display& display, con
   return Result<std::unique_ptr<RendererCore>>(std::move(r));
 }
 
-int RendererCore::fetchesPerFragment(const std::string& fragment, int light_count,
-                                 const std::string& defines) const {
-  // texture2D calls each shader variant makes per fragment (see the shaders).
-  if (fragment == "count.frag.glsl") return 0;
-  if (fragment == "reference.frag.glsl")  // its albedo filtered in the shader in highp
-    return highp_ && defines.find("MEDIUMP") == std::string::npos ? 4 : 1;
-  // Spots add one texture2DProj each (SPOT_COUNT).
-  int spots = 0;
-  if (const auto at = defines.find("#define SPOT_COUNT "); at != std::string::npos)
-    spots = std::atoi(defines.c_str() + at + 19);
-  if (fragment == "multi.frag.glsl" || fragment == "radial.frag.glsl") return light_count + spots + 1;
-  if (fragment == "merged.frag.glsl") return defines.find("BAKED") != std::string::npos ? 1 : 2;
-  if (fragment == "resolve.frag.glsl") return 2;
-  return 1;  // unlit, vertex, lightmap
-}
-
-Result<RendererCore::SurfaceProgram> RendererCore::makeProgram(const char* vertex, const char* fragment,
-                                                       int light_count,
-                                                       const std::string& extra_defines) {
-  std::string defines;
-  // MEDIUMP (reference_mediump) asks for the fragment shader without highp.
-  if (highp_ && extra_defines.find("#define MEDIUMP") == std::string::npos) defines += "#define HIGHP 1\n";
-  defines += "#define LIGHT_COUNT " + std::to_string(light_count) + "\n" + extra_defines;
+Result<RendererCore::SurfaceProgram> RendererCore::makeProgram(const ProgramKey& key) {
+  // SurfaceProgram's locations by name; each is looked up where the
+  // program's row names its group.
+  using P = SurfaceProgram;
+  static const std::pair<const char*, GLint P::*> kLocations[] = {
+      {"u_view_proj", &P::view_proj},     {"u_ambient", &P::ambient},       {"u_base_color", &P::base_color},
+      {"u_texture", &P::texture},         {"u_texture_size", &P::texture_size}, {"u_light_position", &P::light_position},
+      {"u_light_color", &P::light_color}, {"u_light_atten", &P::light_atten}, {"u_light_dir", &P::light_dir},
+      {"u_floor", &P::floor},             {"u_scale", &P::scale},           {"u_texgen_s", &P::texgen_s},
+      {"u_texgen_t", &P::texgen_t},       {"u_map", &P::map},               {"u_color", &P::color},
+      {"u_albedo_scale", &P::albedo_scale}, {"u_texgen", &P::texgen},       {"u_colors", &P::colors},
+      {"u_uv_scale", &P::uv_scale},       {"u_light", &P::light_texture},   {"u_headroom", &P::headroom},
+      {"u_ab_map", &P::ab_map},           {"u_out_scale", &P::out_scale},   {"u_projector", &P::projector},
+      {"u_light_rel", &P::light_rel},     {"u_border", &P::border},         {"u_edge_u", &P::edge_u},
+      {"u_edge_v", &P::edge_v},           {"u_inv_size", &P::inv_size},
+  };
+  const ProgramRow& row = programRow(key.kind);
+  const double cookie_edge = key.spots > 0 && shapes_ ? cookieEdge(shapes_->desc().cookie_size) : 0;
   const Limits& limits = display_.caps().limits;
-  auto prog = buildProgram({vertex, fragment, defines, limits.max_vertex_uniform_vectors,
-                            limits.max_fragment_uniform_vectors});
+  auto prog = buildProgram({row.vertex, row.fragment, programDefines(key, highp_, cookie_edge),
+                            limits.max_vertex_uniform_vectors, limits.max_fragment_uniform_vectors});
   if (!prog) return prog.error();
   SurfaceProgram p;
   p.program = std::move(prog.value());
   const GLuint id = p.program.id();
-  cache_.setProgramFetches(id, fetchesPerFragment(fragment, light_count, extra_defines));
-  p.view_proj = glGetUniformLocation(id, "u_view_proj");
-  p.ambient = glGetUniformLocation(id, "u_ambient");
-  p.base_color = glGetUniformLocation(id, "u_base_color");
-  p.texture = glGetUniformLocation(id, "u_texture");
-  p.texture_size = glGetUniformLocation(id, "u_texture_size");
-  p.light_position = glGetUniformLocation(id, "u_light_position");
-  p.light_color = glGetUniformLocation(id, "u_light_color");
-  p.light_atten = glGetUniformLocation(id, "u_light_atten");
-  p.light_dir = glGetUniformLocation(id, "u_light_dir");
-  p.floor = glGetUniformLocation(id, "u_floor");
-  p.scale = glGetUniformLocation(id, "u_scale");
-  p.texgen_s = glGetUniformLocation(id, "u_texgen_s");
-  p.texgen_t = glGetUniformLocation(id, "u_texgen_t");
-  p.map = glGetUniformLocation(id, "u_map");
-  p.color = glGetUniformLocation(id, "u_color");
-  p.albedo_scale = glGetUniformLocation(id, "u_albedo_scale");
-  p.texgen = glGetUniformLocation(id, "u_texgen");
-  p.colors = glGetUniformLocation(id, "u_colors");
-  p.uv_scale = glGetUniformLocation(id, "u_uv_scale");
-  p.light_texture = glGetUniformLocation(id, "u_light");
-  p.headroom = glGetUniformLocation(id, "u_headroom");
-  p.ab_map = glGetUniformLocation(id, "u_ab_map");
-  p.out_scale = glGetUniformLocation(id, "u_out_scale");
-  p.projector = glGetUniformLocation(id, "u_projector");
-  p.light_rel = glGetUniformLocation(id, "u_light_rel");
-  p.border = glGetUniformLocation(id, "u_border");
-  p.edge_u = glGetUniformLocation(id, "u_edge_u");
-  p.edge_v = glGetUniformLocation(id, "u_edge_v");
-  p.light_count = light_count;
+  cache_.setProgramFetches(id, fetchesPerFragment(key, highp_));
+  for (const auto& [name, location] : kLocations)
+    if (uniformGroup(name) & row.uniforms) p.*location = glGetUniformLocation(id, name);
+  p.light_count = key.lights;
+  if (row.light_samplers) {
+    // Map (or table, volume) k on texture unit 1 + k, the cookies after
+    // them, for good (unit 0 is the albedo).
+    cache_.useProgram(id);
+    for (int k = 0; k < key.lights; ++k) {
+      const std::string name = "u_map" + std::to_string(k);
+      glUniform1i(glGetUniformLocation(id, name.c_str()), 1 + k);
+    }
+    for (int k = 0; k < key.spots; ++k) {
+      const std::string name = "u_cookie" + std::to_string(k);
+      glUniform1i(glGetUniformLocation(id, name.c_str()), 1 + key.lights + k);
+    }
+  }
   return p;
 }
 
@@ -238,10 +220,10 @@ Status RendererCore::init(const RendererDesc& desc) {
   white_ = std::move(white_texture.value());
 
   // Programs. The reference uses what the device offers, in passes if needed.
-  auto unlit = makeProgram("surface.vert.glsl", "unlit.frag.glsl", 0);
+  auto unlit = makeProgram({ProgramKind::unlit});
   if (!unlit) return unlit.error();
   unlit_ = std::move(unlit.value());
-  auto count = makeProgram("surface.vert.glsl", "count.frag.glsl", 0);
+  auto count = makeProgram({ProgramKind::count});
   if (!count) return count.error();
   count_ = std::move(count.value());
 
@@ -356,63 +338,10 @@ void RendererCore::drawSurfaces(const SurfaceProgram& p) {
   }
 }
 
-Result<const RendererCore::SurfaceProgram*> RendererCore::program(Kind kind, int variant) {
-  const auto key = std::make_pair(kind, variant);
+Result<const RendererCore::SurfaceProgram*> RendererCore::program(const ProgramKey& key) {
   if (auto it = programs_.find(key); it != programs_.end()) return &it->second;
-  const bool variants = kind == Kind::multi || kind == Kind::radial || kind == Kind::volume;
-  const int light_count = variants ? variant % kSpotVariant : variant;
-  const int spots = variants ? (variant % kLambertVertexVariant) / kSpotVariant : 0;
-  std::string spot_define = "#define SPOT_COUNT " + std::to_string(spots) + "\n";
-  if (spots > 0 && shapes_) {
-    char edge[64];
-    std::snprintf(edge, sizeof edge, "#define COOKIE_EDGE %.9f\n", cookieEdge(shapes_->desc().cookie_size));
-    spot_define += edge;
-  }
-  if (variant >= kLambertVertexVariant) spot_define += "#define LAMBERT_VERTEX 1\n";
-  Result<SurfaceProgram> p = [&] {
-    switch (kind) {
-      case Kind::spot_pass:
-        return makeProgram("surface.vert.glsl", "reference.frag.glsl", light_count, "#define LIGHT_PASS 1\n");
-      case Kind::vertex:
-        return makeProgram("vertex.vert.glsl", "vertex.frag.glsl", light_count);
-      case Kind::multi:
-        return makeProgram("multi.vert.glsl", "multi.frag.glsl", light_count, spot_define);
-      case Kind::radial:
-        return makeProgram("radial.vert.glsl", "radial.frag.glsl", light_count, spot_define);
-      case Kind::volume:
-        return makeProgram("radial.vert.glsl", "radial.frag.glsl", light_count, spot_define + "#define VOLUME 1\n");
-      case Kind::merge_irradiance:
-        return makeProgram("surface.vert.glsl", "reference.frag.glsl", light_count,
-                           "#define TEXTURE_SPACE 1\n#define LIGHT_PASS 1\n");
-      case Kind::merge_albedo:
-        return makeProgram("surface.vert.glsl", "reference.frag.glsl", light_count,
-                           "#define TEXTURE_SPACE 1\n#define MERGE_ALBEDO 1\n");
-      case Kind::merged_draw:
-        return makeProgram("surface.vert.glsl", "merged.frag.glsl", 0, "#define MERGED_DRAW 1\n");
-      case Kind::merged_baked:
-        return makeProgram("surface.vert.glsl", "merged.frag.glsl", 0,
-                           "#define MERGED_DRAW 1\n#define BAKED 1\n");
-      case Kind::reference_mediump:
-        return makeProgram("surface.vert.glsl", "reference.frag.glsl", light_count, "#define MEDIUMP 1\n");
-      case Kind::reference:
-        break;
-    }
-    return makeProgram("surface.vert.glsl", "reference.frag.glsl", light_count);
-  }();
+  Result<SurfaceProgram> p = makeProgram(key);
   if (!p) return p.error();
-  if (variants) {
-    // Map (or table, volume) k on texture unit 1 + k, the cookies after
-    // them, for good (unit 0 is the albedo).
-    cache_.useProgram(p->program.id());
-    for (int k = 0; k < light_count; ++k) {
-      const std::string name = "u_map" + std::to_string(k);
-      glUniform1i(glGetUniformLocation(p->program.id(), name.c_str()), 1 + k);
-    }
-    for (int k = 0; k < spots; ++k) {
-      const std::string name = "u_cookie" + std::to_string(k);
-      glUniform1i(glGetUniformLocation(p->program.id(), name.c_str()), 1 + light_count + k);
-    }
-  }
   return &programs_.emplace(key, std::move(p.value())).first->second;
 }
 
@@ -448,12 +377,12 @@ void RendererCore::setLightUniforms(const SurfaceProgram& p, const int* lights,
   glUniform4fv(p.light_dir, p.light_count, light_dir_.data());
 }
 
-Status RendererCore::drawLitPasses(Kind kind, int per_pass) {
+Status RendererCore::drawLitPasses(ProgramKind kind, int per_pass) {
   // Pass 0 writes ambient plus its lights; later passes add theirs on the
   // same fragments (one 8-bit rounding per extra pass).
   const int n = static_cast<int>(scene_.lights.size());
   for (int first = 0; first == 0 || first < n; first += per_pass) {
-    auto p = program(kind, std::min(per_pass, n - first));
+    auto p = program({kind, std::min(per_pass, n - first)});
     if (!p) return p.error();
     if (first == 0) {
       cache_.setBlend({});
@@ -481,10 +410,10 @@ Status RendererCore::render(Method method, int frame) {
       drawSurfaces(unlit_);
       break;
     case Method::reference:
-      st = drawLitPasses(Kind::reference, lights_per_pass_);
+      st = drawLitPasses(ProgramKind::reference, lights_per_pass_);
       break;
     case Method::reference_mediump:
-      st = drawLitPasses(Kind::reference_mediump, lights_per_pass_);
+      st = drawLitPasses(ProgramKind::reference_mediump, lights_per_pass_);
       break;
     case Method::multi:
     case Method::merged:

@@ -21,6 +21,7 @@
 #include "render/light_shapes.hpp"
 #include "render/method.hpp"
 #include "render/planner.hpp"
+#include "render/program_table.hpp"
 #include "render/render_target.hpp"
 #include "render/scene.hpp"
 #include "render/scene_frame.hpp"
@@ -99,16 +100,9 @@ class RendererCore {
     GLint light_texture = -1, headroom = -1, ab_map = -1;        // merged draw
     GLint border = -1, edge_u = -1, edge_v = -1, out_scale = -1;  // merge
     GLint projector = -1, light_rel = -1;  // spots' cookies; radial and volume
+    GLint inv_size = -1;                   // resolve
     int light_count = 0;
   };
-  // Programs by variant, compiled on first use and kept (a scene with
-  // thousands of lights must not compile a reference pass per 32 of them to
-  // render auto).
-  enum class Kind { reference, reference_mediump, spot_pass, vertex, multi, merge_irradiance, merge_albedo, merged_draw,
-                    merged_baked, radial, volume };
-  // A program variant: light_count + kSpotVariant * spots (multi, radial,
-  // volume) + kLambertVertexVariant (radial and volume, per-vertex Lambert).
-  static constexpr int kSpotVariant = 16, kLambertVertexVariant = 256;
   // Lights one reference or vertex pass takes at most (and the size of the
   // light uniforms' arrays): GLSL loops unroll, and past this a pass
   // compiles slowly for little gain.
@@ -116,8 +110,8 @@ class RendererCore {
 
   RendererCore(Display& display, const Scene& scene, RenderTarget target);
   Status init(const RendererDesc& desc);
-  Result<SurfaceProgram> makeProgram(const char* vertex, const char* fragment, int light_count,
-                                     const std::string& extra_defines = "");
+  // The variant `key` (render/program_table.hpp), linked, its uniforms looked up.
+  Result<SurfaceProgram> makeProgram(const ProgramKey& key);
   // Re-syncs the state cache with GL when another renderer used the context.
   void syncState();
   void beginFrame();
@@ -131,13 +125,16 @@ class RendererCore {
   // The view-projection, relative to the GPU origin (render/camera.hpp), into
   // a program's u_view_proj: every program that draws the scene's geometry.
   void setViewProj(GLint location) const;
-  Result<const SurfaceProgram*> program(Kind kind, int variant);  // variant: light count, or see kSpotVariant
+  // Programs by variant, compiled on first use and kept (a scene with
+  // thousands of lights must not compile a reference pass per 32 of them to
+  // render auto).
+  Result<const SurfaceProgram*> program(const ProgramKey& key);
   // Uploads p.light_count lights, lights[0..), at `frame`, colours times
   // weights[k] when given.
   void setLightUniforms(const SurfaceProgram& p, const int* lights,
                         const float* weights = nullptr);
   // Every surface with all lights, `per_pass` a pass, ambient on the first.
-  Status drawLitPasses(Kind kind, int per_pass);
+  Status drawLitPasses(ProgramKind kind, int per_pass);
 
   // Light-map methods (light_passes.cpp).
   Status initLightMethods(const RendererDesc& desc);
@@ -244,7 +241,7 @@ class RendererCore {
   std::size_t texture_bytes_ = 0;
   SurfaceProgram unlit_;
   SurfaceProgram count_;
-  std::map<std::pair<Kind, int>, SurfaceProgram> programs_;
+  std::map<ProgramKey, SurfaceProgram> programs_;
   std::vector<int> all_lights_;            // 0..n-1
   int vertex_lights_per_pass_ = 1;
   // Light-map methods.
@@ -258,7 +255,6 @@ class RendererCore {
   SurfaceProgram lightmap_;
   SurfaceProgram albedo_scaled_;
   SurfaceProgram resolve_;
-  GLint resolve_light_ = -1, resolve_inv_size_ = -1;
   Texture light_texture_;
   Framebuffer light_fbo_;
   bool light_buffer_tried_ = false;
@@ -285,7 +281,6 @@ class RendererCore {
     float headroom() const { return half ? 1.f : headroom_8; }
   };
   std::uint64_t texel_fetches_ = 0;
-  int fetchesPerFragment(const std::string& fragment, int light_count, const std::string& defines) const;
   std::vector<MergedTexture> merged_;
   // 8-bit merges render here and are copied into their surface's texture.
   struct MergeScratch {

@@ -53,6 +53,7 @@ lucent_test(gl_tests gl
   gl/cli_bench_test.cpp
   gl/light_map_test.cpp
   gl/texgen_gl_test.cpp
+  gl/program_table_test.cpp
   gl/light_models_test.cpp
   gl/planned_test.cpp
   gl/mesh_test.cpp
