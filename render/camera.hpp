@@ -1,5 +1,6 @@
 #pragma once
-// Camera and pixel conventions of DESIGN section 9, pure math over GLM.
+// Camera and pixel conventions (README, "Conventions"; the GPU origin:
+// docs/architecture.md, "Light-map math"), pure math over GLM.
 #include <glm/glm.hpp>
 
 #include "render/scene.hpp"

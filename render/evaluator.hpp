@@ -1,5 +1,5 @@
 #pragma once
-// The CPU evaluator: DESIGN section 2's equation in double precision at
+// The CPU evaluator: the lighting contract (docs/architecture.md) in double precision at
 // chosen points, with no GL. The GPU `reference` is held to it.
 #include <optional>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// STATS.json of DESIGN section 9.
+// The frame statistics JSON of `lucent render --stats` (README, "Using it").
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -65,7 +65,7 @@ struct FrameStats {
 std::string toJson(const FrameStats& s);
 
 struct Plan;
-// `lucent plan`'s JSON (DESIGN section 9): surfaces in scene order.
+// `lucent plan`'s JSON (docs/architecture.md, "The pass planner"): surfaces in scene order.
 // With the scene, each surface also says its kind ("quad", "planar",
 // "curved") and source, and the totals count them.
 std::string planToJson(const Plan& plan, const Scene* scene = nullptr);

@@ -1,6 +1,7 @@
 #pragma once
-// Error between two images in 8-bit levels over covered pixels (DESIGN
-// section 7): max, 99.9th percentile, RMSE and PSNR. Pure CPU.
+// Error between two images in 8-bit levels over covered pixels
+// (docs/architecture.md, "Measuring"): max, 99.9th percentile, RMSE and
+// PSNR. Pure CPU.
 #include <cstdint>
 #include <vector>
 

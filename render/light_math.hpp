@@ -1,5 +1,5 @@
 #pragma once
-// Light-map math of DESIGN section 3, pure C++ over GLM (no GL): falloff
+// Light-map math (docs/architecture.md), pure C++ over GLM (no GL): falloff
 // mixes on the simplex, the shape g(u), influence radii and map extents.
 #include <algorithm>
 #include <cmath>

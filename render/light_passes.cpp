@@ -1,4 +1,4 @@
-// The light-map methods (DESIGN section 4) and `vertex`: modulate,
+// The light-map methods (docs/architecture.md, "Methods") and `vertex`: modulate,
 // accumulate, and per-vertex lighting on tessellated quads.
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,6 @@
 #pragma once
-// The light models of DESIGN section 5 besides the 2D maps: spot cookies
+// The light models besides the 2D maps (docs/architecture.md, "Other light
+// models"): spot cookies
 // projected with texture2DProj, radial falloff tables (an N x 1 texture
 // indexed by r^2 = |(p - L) / R|^2) and falloff volumes (OES_texture_3D,
 // indexed by (p - L) / (2R) + 0.5). The math is pure C++ (tested without
@@ -25,7 +26,8 @@ namespace lucent::render {
 inline constexpr double kMaxCookieCutoffDeg = 80;
 bool projectable(const Light& light);
 
-// Sizes chosen by measurement (see the issue 9 note): a 64 x 64 cookie, a
+// Sizes chosen by measurement (bench's cookie_size, table_size and
+// volume_size rows, docs/bench_light_models.csv): a 64 x 64 cookie, a
 // 1024-texel radial table, a 16^3 volume; half-float where
 // OES_texture_half_float_linear exists, else 8-bit.
 struct ShapeDesc {

@@ -1,4 +1,4 @@
-// The planned methods (DESIGN sections 4 and 6): multi, merged and auto draw
+// The planned methods (docs/architecture.md, "Methods" and "The pass planner"): multi, merged and auto draw
 // what the planner says, per surface: a base pass (the merged texture, or
 // albedo x ambient), then light passes of up to K lights each, clipped to
 // their footprints, added on top.

@@ -69,7 +69,7 @@ double mergedTexelLevels(double peak_levels, const glm::dvec3& k, double h, doub
   const double du = texel / h;
   return peak_levels * std::min(1.0, kappa * du * du / 2);
 }
-// auto's default target: the 99.9th percentile, in levels.
+// auto's default target: a 99.9th percentile, in levels (docs/accuracy.md, "Bounds").
 constexpr double kDefaultErrorTarget = 3;
 // Light-map fit left-overs are looked up on a grid of mixes this fine.
 constexpr int kFitGrid = 64;

@@ -1,5 +1,5 @@
 #pragma once
-// The pass planner of DESIGN section 6: pure CPU, no GL. Per frame and per
+// The pass planner (docs/architecture.md): pure CPU, no GL. Per frame and per
 // surface it gathers the lights that reach the surface, estimates each
 // one's largest contribution there, ranks them, packs them into passes of up
 // to K lights and stops at the surface's pass budget. Lights past the budget
@@ -45,7 +45,8 @@ int packedPasses(int spots, int points, int slots);
 // when its footprint covers at least this share of the surface.
 inline constexpr double kFoldArea = 0.5;
 
-// Light passes per surface (see the issue note for the measurement).
+// Light passes per surface: 8 held the goal scenes' auto within its target
+// at the lowest frame time measured (docs/accuracy.md has the sweep).
 inline constexpr int kDefaultBudget = 8;
 // Merged textures in all (RGBA8 or RGBA16F), measured on the static room.
 inline constexpr std::size_t kDefaultMergeBudgetBytes = 8u << 20;

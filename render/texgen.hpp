@@ -1,5 +1,5 @@
 #pragma once
-// Emulated object-linear texgen (DESIGN section 3), pure math, no GL. For a
+// Emulated object-linear texgen (docs/architecture.md, "Light-map math"), pure math, no GL. For a
 // planar surface and a light, the CPU folds the generating planes and the
 // texture matrix into one 2x4 matrix; the vertex shader takes two dot
 // products with the object-space position.

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Charts a `lucent bench` CSV: speed against accuracy (DESIGN section 7).
+"""Charts a `lucent bench` CSV: speed against accuracy (docs/architecture.md, "Measuring").
 
     tools/chart.py RESULTS.csv CHART.png      (also writes CHART.svg)
 

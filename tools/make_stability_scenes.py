@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes the stability table's scenes (tests/stability/*.json and
-degenerate.gltf): one failure case of DESIGN section 8 each, on a 10 x 10
+degenerate.gltf): one failure case of docs/architecture.md, "Where methods fail", each, on a 10 x 10
 floor of albedo 0.85 seen from (0, 6, 6) unless the case is about the view.
 tests/stability/cases.json (hand-written) names them and says why each
 method behaves as it does; `lucent bench --stability` renders them.

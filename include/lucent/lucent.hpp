@@ -74,7 +74,7 @@ std::vector<std::string> methodNames();
 
 class View {
  public:
-  // Loads `scene_path` (lucent's JSON scene, DESIGN section 9) and builds
+  // Loads `scene_path` (lucent's JSON scene: README, "Using it") and builds
   // everything on the GPU. Errors: usage (2), input (3: the file), platform (4).
   static Result<std::unique_ptr<View>> create(const std::string& scene_path, const ViewDesc& desc = {});
   ~View();

@@ -1,7 +1,8 @@
 #pragma once
 // Errors as values across the public API (the app-facing lucent/lucent.hpp
 // and the library inside). The error kind maps 1:1 onto the
-// exit codes of DESIGN section 9, so the command line never has to guess.
+// exit codes (docs/architecture.md, "Errors and exit codes"), so the command
+// line never has to guess.
 #include <string>
 #include <utility>
 #include <variant>

@@ -1,4 +1,4 @@
-// DESIGN section 2's sum over lights, shared by reference (per fragment) and
+// The lighting contract's sum over lights (docs/architecture.md), shared by reference (per fragment) and
 // vertex (per vertex). Included after the precision statement; LIGHT_COUNT
 // is the number of lights in this pass.
 #if LIGHT_COUNT > 0

@@ -1,5 +1,5 @@
 #version 100
-// `radial` and `volume` (DESIGN section 5): any geometry. Per light the
+// `radial` and `volume` (docs/architecture.md, "Other light models"): any geometry. Per light the
 // light-relative v = (p - L) / R, which stays within [-1, 1] where the light
 // reaches, so the fragment shader needs no highp (VOLUME: the volume's
 // coordinate v / 2 + 0.5). LAMBERT_VERTEX: Lambert's term per vertex, in w.

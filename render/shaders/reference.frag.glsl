@@ -1,5 +1,5 @@
 #version 100
-// DESIGN section 2 per fragment. HIGHP is defined where the device has
+// The lighting contract (docs/architecture.md) per fragment. HIGHP is defined where the device has
 // fragment highp; without it this runs in mediump and says so in the stats.
 // LIGHT_COUNT is the number of lights in this pass (a variant per count).
 #ifdef HIGHP

@@ -1,5 +1,5 @@
 #version 100
-// The `vertex` method: DESIGN section 2 per vertex, as OpenGL 1.x
+// The `vertex` method: the lighting contract (docs/architecture.md) per vertex, as OpenGL 1.x
 // fixed-function lighting did, on tessellated quads. LIGHT_COUNT per pass.
 invariant gl_Position;
 uniform highp mat4 u_view_proj;

@@ -1,4 +1,4 @@
-// The CPU parts (DESIGN sections 3, 6 and 9): scene parsing, light-map
+// The CPU parts (docs/architecture.md: light-map math, the planner, scene files): scene parsing, light-map
 // generation, texgen setup per (surface, light), and the planner per frame
 // at 10 to 10000 surfaces x 1 to 1000 lights, so that its growth shows
 // (planner issue goal: 1000 surfaces x 64 lights <= 1 ms).

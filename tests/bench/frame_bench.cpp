@@ -1,4 +1,4 @@
-// Frame times of the goal scenes, method against method in one run
+// Frame times of tests/scenes' goal scenes, method against method in one run
 // (llvmpipe, 800x480). Compare the ratios it prints; absolute times drift.
 #include <algorithm>
 #include <chrono>

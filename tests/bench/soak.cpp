@@ -1,4 +1,4 @@
-// The soak run (issue 7): N frames (100 000 by default) of a scene with
+// The soak run: N frames (100 000 by default) of a scene with
 // orbiting lights under `auto`, checking as it goes that resident memory and
 // lucent's GL object count stay flat and no GL error is raised, and at the
 // end that the last frame matches `reference` within the goal bounds

@@ -51,7 +51,8 @@ render::Scene loadScene() {
 }
 
 // planned_test's bounds for auto on this scene, with its cross-architecture
-// level (aarch64 under qemu measures p99.9 4 here, x86 2; DESIGN section 7).
+// level (aarch64 under qemu measures p99.9 4 here, x86 2; docs/architecture.md,
+// "Measuring").
 const int kCrossArchLevels = std::string(LUCENT_EMULATOR).empty() ? 0 : 1;
 void expectNearReference(const render::Image& got, const render::Image& want, const char* what) {
   const render::ImageError e = render::compareImages(got, want, {});

@@ -1,6 +1,7 @@
-// Input validation through the command line (issue 7, item 9): sizes, output
+// Input validation through the command line: sizes, output
 // paths, thousands of lights, coordinates past GLES2's highp range. Each ends
-// in its DESIGN section 9 exit code with one line naming the problem, and
+// in its exit code (docs/architecture.md, "Errors and exit codes") with one
+// line naming the problem, and
 // leaves no output (or temporary file) behind.
 #include <algorithm>
 #include <filesystem>

@@ -1,5 +1,5 @@
-// Light-map methods against the reference at 800x480 (issue: canonical 2D
-// light maps). Bounds are the issue's accuracy goals; goldens are always the
+// Light-map methods against the reference at 800x480. Bounds are the
+// methods' stated ones (docs/accuracy.md, "Bounds"); goldens are always the
 // reference method's own output.
 #include <algorithm>
 #include <cmath>

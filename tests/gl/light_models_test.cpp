@@ -1,6 +1,7 @@
-// DESIGN section 5's light models on the GPU: projective spots (cookies
+// The light models of docs/architecture.md, "Other light models", on the GPU:
+// projective spots (cookies
 // read at the projected coordinate), radial falloff tables and falloff volumes, each
-// against the reference at 800x480 on the issue's scenes; projective
+// against the reference at 800x480 on tests/scenes' spot and mesh scenes; projective
 // texgen against its definition; spots behind or missing; the fallback to
 // radial without OES_texture_3D.
 #include <algorithm>
@@ -45,7 +46,7 @@ TEST_F(LightModels, ProjectiveSpotsOnAFloorAndAWall) {
     const test::MethodRun r = run(s, m);
     test::printRun(methodName(m), r);
     EXPECT_LE(r.err.p999, 3) << methodName(m);
-    EXPECT_LE(r.err.max, 8) << methodName(m);  // the issue's bound, at the cone's edge
+    EXPECT_LE(r.err.max, 8) << methodName(m);  // the spots' bound, at the cone's edge
     if (halfFloat()) {
       EXPECT_LT(r.light_map_bytes, kMemoryGoal) << methodName(m);
     }
@@ -80,7 +81,7 @@ TEST_F(LightModels, CurvedMeshesUnderThreePointLights) {
           EXPECT_LE(r.err.p999, 3) << what;
           EXPECT_LE(r.err.max, 6) << what;
         } else {
-          // Measured and reported (the issue note): interpolating n.l
+          // Measured (the test prints it): interpolating n.l
           // across a triangle misses its curvature. Bounded loosely so a
           // broken variant still fails.
           EXPECT_LE(r.err.p999, 24) << what;

@@ -1,4 +1,4 @@
-// The GPU reference against the CPU evaluator (DESIGN section 2): at most one
+// The GPU reference against the CPU evaluator (docs/architecture.md, "The lighting contract"): at most one
 // 8-bit level apart at every interior pixel compared.
 #include <cstdio>
 #include <random>

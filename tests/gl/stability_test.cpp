@@ -1,4 +1,4 @@
-// The stability table's cases (tests/stability, DESIGN section 8) with the
+// The stability table's cases (tests/stability, docs/stability.md) with the
 // behaviour docs/stability.md reports for them, asserted: large world
 // coordinates, where the light-map methods hold, and the 8-bit map fallback.
 #include <fstream>

@@ -56,8 +56,9 @@ inline int referenceRoundingP999(const MethodRun& r) { return referenceRoundingP
 
 // llvmpipe's 128-bit path (aarch64 under qemu) filters light maps with
 // coarser weights: measured one level more at the 99.9th percentile on
-// goal_room_orbit and walls (4 against 3 on x86), in line with DESIGN
-// section 7's cross-architecture table for sums of map fetches.
+// goal_room_orbit and walls (4 against 3 on x86), in line with the
+// cross-architecture figures for sums of map fetches (docs/architecture.md,
+// "Measuring").
 inline const int kCrossArchLevels = std::string(LUCENT_EMULATOR).empty() ? 0 : 1;
 // 8-bit merges hold their values over a headroom of 2, so that coarser
 // filtering counts twice: measured p99.9 4 on aarch64 against 2 on x86 on

@@ -1,5 +1,5 @@
 // The environment every test process runs in, set before any EGL call:
-// Mesa's llvmpipe, GLES capped at 2.0 (DESIGN section 7). Values already in
+// Mesa's llvmpipe, GLES capped at 2.0 (docs/architecture.md, "Measuring"). Values already in
 // the environment win, so a developer can point a run elsewhere. Children
 // spawned by runLucent inherit it.
 #include <cstdlib>

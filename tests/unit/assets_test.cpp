@@ -1,7 +1,7 @@
 // The asset loaders on real files: Draco meshes against their OBJ ground
 // truth, old Draco versions, point clouds refused, glTF (plain and Draco)
 // with node transforms, textures and GLES2's NPOT rules, planar detection,
-// and every bad input of issue 6 refused as one line (ErrorKind::input).
+// and every bad input refused as one line (ErrorKind::input).
 #include <cmath>
 #include <fstream>
 #include <random>

@@ -1,4 +1,4 @@
-// Camera, pixel and orbit conventions of DESIGN section 9.
+// Camera, pixel and orbit conventions (README, "Conventions").
 #include <cmath>
 #include <numbers>
 

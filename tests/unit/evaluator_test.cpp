@@ -1,4 +1,4 @@
-// The CPU evaluator on hand-worked cases (DESIGN section 2).
+// The CPU evaluator on hand-worked cases (docs/architecture.md, "The lighting contract").
 #include <cmath>
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Texgen emulation and light-map math against DESIGN section 3's formulas.
+// Texgen emulation and light-map math against docs/architecture.md's formulas ("Light-map math").
 #include <algorithm>
 #include <cmath>
 #include <random>

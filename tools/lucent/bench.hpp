@@ -1,7 +1,7 @@
 #pragma once
 // `lucent bench`: every method swept against the settings that trade speed
 // for accuracy, each row timed interleaved with its unlit and reference
-// twins and measured against the reference (DESIGN sections 7 and 9).
+// twins and measured against the reference (docs/architecture.md, "Measuring").
 #include <string>
 #include <vector>
 
@@ -28,7 +28,7 @@ const std::vector<std::string>& benchColumns();
 // and CHART.svg.
 Status drawChart(const std::string& script_name, const std::string& csv, const std::string& chart);
 
-// Exit code as DESIGN section 9: 0, 2 usage, 3 bad scene, 4 platform/GL.
+// Exit code as docs/architecture.md, "Errors and exit codes": 0, 2 usage, 3 bad scene, 4 platform/GL.
 int runBench(const BenchOptions& opt);
 
 }  // namespace lucent::tools

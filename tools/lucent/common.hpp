@@ -1,6 +1,6 @@
 #pragma once
 // What the command's subcommands share: the one-line error and its exit
-// code (DESIGN section 9), and --size.
+// code (docs/architecture.md, "Errors and exit codes"), and --size.
 #include <cstdio>
 #include <string>
 #include <utility>

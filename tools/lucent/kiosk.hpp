@@ -1,6 +1,6 @@
 #pragma once
-// `lucent kiosk`: a scene animated on a display until stopped (DESIGN
-// section 9 lists the command; README "Kiosk" the options and the stats).
+// `lucent kiosk`: a scene animated on a display until stopped (README,
+// "Displays and `lucent kiosk`", has the options and the stats).
 #include <string>
 
 namespace lucent::tools {

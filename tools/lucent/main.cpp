@@ -1,4 +1,4 @@
-// The lucent command: render, plan, bench, kiosk and info (DESIGN section 9). Exit codes: 0 done,
+// The lucent command: render, plan, bench, kiosk and info (README, "Using it"). Exit codes: 0 done,
 // 2 bad usage, 3 bad input, 4 platform or GL failure.
 #include <chrono>
 #include <cstdio>

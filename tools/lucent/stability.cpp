@@ -91,7 +91,7 @@ int runStability(const StabilityOptions& opt) {
      << "error against `reference` on the same device and size, in 8-bit levels: 99.9th percentile / max "
      << "over the pixels the scene covers. `= reference` marks a frame with nothing drawn that equals the "
      << "reference's. `reference_mediump` is the per-pixel method in fragment mediump, as an application "
-     << "without fragment highp would write it. Read DESIGN section 8 for the cases, and the last column "
+     << "without fragment highp would write it. Read docs/architecture.md, \"Where methods fail\", for the cases, and the last column "
      << "for why each method behaves so.\n";
 
   for (const Device& dev : kDevices) {

@@ -1,6 +1,6 @@
 #pragma once
 // `lucent bench --stability CASES.json -o TABLE.md`: the stability table of
-// DESIGN section 8. Every case scene is rendered by every method and
+// docs/architecture.md, "Where methods fail". Every case scene is rendered by every method and
 // measured against `reference` (99.9th percentile and max, 8-bit levels),
 // twice: on this driver as it is, and as a GLES2-minimum device
 // (LUCENT_GLES2_MINIMUMS, half-float and the other optional extensions
@@ -17,7 +17,7 @@ struct StabilityOptions {
   std::string size = defaultSizeText();
 };
 
-// Exit code as DESIGN section 9.
+// Exit code as docs/architecture.md, "Errors and exit codes".
 int runStability(const StabilityOptions& opt);
 
 }  // namespace lucent::tools
