@@ -132,6 +132,7 @@ add_library(lucent STATIC
   render/image_metrics.cpp
   render/light_map.cpp
   render/light_shapes.cpp
+  render/light_shapes_math.cpp
   render/light_math.cpp
   render/light_passes.cpp
   render/texgen.cpp

@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "render/light_math.hpp"
-#include "render/light_shapes.hpp"
+#include "render/light_shapes_math.hpp"
 
 namespace lucent::render {
 
@@ -206,7 +206,7 @@ void Planner::refreshLights() {
     // peak, measures p99.9 2.)
     double cookie = 0;
     if (spot && projectable(l)) {
-      const int n = desc_.cookie_size > 0 ? desc_.cookie_size : ShapeDesc::kDefaultCookie;
+      const int n = desc_.cookie_size > 0 ? desc_.cookie_size : kDefaultCookieSize;
       const double d = std::tan(glm::radians(l.cutoff_deg)) / (cookieEdge(n) * n);
       cookie = std::min(1.0, l.exponent * d * d / 4);
     }
@@ -407,8 +407,8 @@ Method Planner::curvedMethod(int l, double d_lo, double d_hi, double albedo, dou
   const double R = plan_.light_extent[l];
   if (!desc_.shapes || !std::isfinite(R) || !(R > 0) || (is_spot_[l] && (!projectable(light) || desc_.lights_per_pass < 2)))
     return Method::reference;
-  const int table = desc_.table_size > 0 ? desc_.table_size : ShapeDesc::kDefaultTable;
-  const int volume = desc_.volume_size > 0 ? desc_.volume_size : ShapeDesc::kDefaultVolume;
+  const int table = desc_.table_size > 0 ? desc_.table_size : kDefaultTableSize;
+  const int volume = desc_.volume_size > 0 ? desc_.volume_size : kDefaultVolumeSize;
   const double c = now_->brightest(size_t(l));
   // Without half-float textures, tables and volumes are 8-bit: they step by
   // colour / A / 255 (A: see radialScale), half a level of rounding at

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "platform/gl.hpp"
-#include "render/light_shapes.hpp"
+#include "render/light_shapes_math.hpp"
 #include "render/program_table.hpp"
 #include "render/shader.hpp"
 #include "support/gl_fixture.hpp"

@@ -5,7 +5,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
-#include "render/light_shapes.hpp"
+#include "render/light_shapes_math.hpp"
 #include "render/planner.hpp"
 #include "support/quadrant.hpp"
 
