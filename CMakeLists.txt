@@ -110,66 +110,72 @@ endif()
 message(STATUS "lucent display backends: ${LUCENT_BACKENDS}")
 
 include(cmake/EmbedShaders.cmake)
-file(GLOB LUCENT_SHADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/render/shaders/*.glsl)
+file(GLOB LUCENT_SHADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/gl/shaders/*.glsl)
 lucent_embed_shaders(${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp ${LUCENT_SHADERS})
 
-# One library: platform (EGL, GL loader, caps), render (GLES2), assets (files).
-add_library(lucent STATIC
-  platform/caps.cpp
-  platform/display.cpp
-  platform/egl_display.cpp
-  platform/egl_surfaceless.cpp
+# The layers (docs/architecture.md, "Layers"), each a library of its own
+# with only the dependencies it may have; tools/check_layers.py (a unit
+# test) holds every include to the layers' direction. They are object
+# libraries: `lucent`, the one installed archive, is made of all of them.
+add_library(lucent_layer INTERFACE)  # what every layer shares: the root include path, GLM
+target_include_directories(lucent_layer INTERFACE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(lucent_layer INTERFACE glm::glm)
+target_compile_definitions(lucent_layer INTERFACE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
+
+# platform: EGL displays, the GL loader and extensions, the capability probe.
+add_library(lucent_platform OBJECT
+  platform/caps.cpp platform/display.cpp platform/egl_display.cpp platform/egl_surfaceless.cpp
   ${LUCENT_BACKEND_SOURCES}
-  platform/gl_context.cpp
-  platform/gl_alloc.cpp
-  platform/gl_debug.cpp
-  platform/gl_ext.cpp
-  api/view.cpp
-  render/camera.cpp
-  render/evaluator.cpp
-  render/frame_stats.cpp
-  render/image.cpp
-  render/image_metrics.cpp
-  render/light_map.cpp
-  render/light_shapes.cpp
-  render/light_shapes_math.cpp
-  render/light_math.cpp
-  render/light_passes.cpp
-  render/texgen.cpp
-  render/method.cpp
-  render/planned_passes.cpp
-  render/planner.cpp
-  render/program_table.cpp
-  render/render_target.cpp
-  render/renderer.cpp
-  render/scene.cpp
-  render/scene_frame.cpp
-  render/shader.cpp
-  render/state_cache.cpp
-  assets/draco_file.cpp
-  assets/file_bytes.cpp
-  assets/gltf_file.cpp
-  assets/image_file.cpp
-  assets/mesh.cpp
-  assets/png.cpp
-  assets/scene_file.cpp
-  assets/tinygltf_impl.cpp
-  ${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp
-)
+  platform/gl_context.cpp platform/gl_alloc.cpp platform/gl_debug.cpp platform/gl_ext.cpp)
+target_link_libraries(lucent_platform PRIVATE lucent_layer PkgConfig::EGL PkgConfig::GLESV2 ${LUCENT_BACKEND_LIBS})
+target_compile_definitions(lucent_platform PRIVATE ${LUCENT_BACKEND_DEFS})
+target_include_directories(lucent_platform PRIVATE ${CMAKE_BINARY_DIR}/generated)  # wayland protocols
+# model: scene, camera, image (pure CPU).
+add_library(lucent_model OBJECT model/camera.cpp model/image.cpp model/scene.cpp)
+target_link_libraries(lucent_model PRIVATE lucent_layer)
+# lighting: light-map math, texgen, shapes' math, evaluator, metrics, the
+# method table, per-frame scene data, the planner (pure CPU, no GL).
+add_library(lucent_lighting OBJECT
+  lighting/evaluator.cpp lighting/image_metrics.cpp lighting/light_math.cpp lighting/light_shapes_math.cpp
+  lighting/method.cpp lighting/planner.cpp lighting/scene_frame.cpp lighting/texgen.cpp)
+target_link_libraries(lucent_lighting PRIVATE lucent_layer lucent_model)
+# gl: state cache, GL names, shaders and the program table, targets, the map
+# and shape caches.
+add_library(lucent_gl OBJECT
+  gl/light_map.cpp gl/light_shapes.cpp gl/program_table.cpp gl/render_target.cpp gl/shader.cpp
+  gl/state_cache.cpp ${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp)
+target_link_libraries(lucent_gl PRIVATE lucent_layer lucent_lighting lucent_model lucent_platform
+                      PkgConfig::GLESV2)
+# render: the Renderer, its frame loop and the methods' draws.
+add_library(lucent_render OBJECT render/light_passes.cpp render/planned_passes.cpp render/renderer.cpp)
+target_link_libraries(lucent_render PRIVATE lucent_layer lucent_gl lucent_lighting lucent_model lucent_platform
+                      PkgConfig::GLESV2)
+# assets: scene files, glTF + Draco, .drc, PNG/JPEG (no GL).
+add_library(lucent_assets OBJECT
+  assets/draco_file.cpp assets/file_bytes.cpp assets/gltf_file.cpp assets/image_file.cpp assets/mesh.cpp
+  assets/png.cpp assets/scene_file.cpp assets/tinygltf_impl.cpp)
+target_link_libraries(lucent_assets PRIVATE lucent_layer lucent_model PNG::PNG draco::draco
+                      nlohmann_json::nlohmann_json PkgConfig::STB)
+target_include_directories(lucent_assets PRIVATE ${TINYGLTF_INCLUDE_DIR})
+# Third-party code: its warnings are not ours to fix.
+set_source_files_properties(assets/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")
+# api: View, over all of them.
+add_library(lucent_api OBJECT api/view.cpp)
+target_link_libraries(lucent_api PRIVATE lucent_layer lucent_assets lucent_render lucent_gl lucent_lighting
+                      lucent_model lucent_platform PkgConfig::EGL PkgConfig::GLESV2)
+target_compile_definitions(lucent_api PRIVATE LUCENT_VERSION="${PROJECT_VERSION}")
+
+add_library(lucent STATIC
+  $<TARGET_OBJECTS:lucent_platform> $<TARGET_OBJECTS:lucent_model> $<TARGET_OBJECTS:lucent_lighting>
+  $<TARGET_OBJECTS:lucent_gl> $<TARGET_OBJECTS:lucent_render> $<TARGET_OBJECTS:lucent_assets>
+  $<TARGET_OBJECTS:lucent_api>)
 # Inside the build every folder is reachable from the root; installed, only
 # include/ (lucent/lucent.hpp and lucent/result.hpp) is.
 target_include_directories(lucent PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
                            $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 # Header-only dependencies stay out of the installed link interface.
 target_link_libraries(lucent PUBLIC PkgConfig::EGL PkgConfig::GLESV2 glm::glm
-                      PRIVATE PNG::PNG draco::draco $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
-                              $<BUILD_INTERFACE:PkgConfig::STB>)
-target_compile_definitions(lucent PRIVATE LUCENT_VERSION="${PROJECT_VERSION}")
-target_include_directories(lucent PRIVATE ${TINYGLTF_INCLUDE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(lucent PRIVATE ${LUCENT_BACKEND_LIBS})
-target_compile_definitions(lucent PRIVATE ${LUCENT_BACKEND_DEFS})
-# Third-party code: its warnings are not ours to fix.
-set_source_files_properties(assets/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")
+                      PRIVATE PNG::PNG draco::draco ${LUCENT_BACKEND_LIBS})
 # GLM's experimental extensions (gtx) and radians everywhere.
 target_compile_definitions(lucent PUBLIC GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
 
@@ -179,7 +185,7 @@ add_library(lucent_corpus STATIC tools/corpus/scene_corpus.cpp tools/corpus/corp
 target_link_libraries(lucent_corpus PUBLIC lucent PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(lucent_cli tools/lucent/main.cpp tools/lucent/bench.cpp tools/lucent/kiosk.cpp
-               tools/lucent/stability.cpp tools/lucent/corpus_sweep.cpp)
+               tools/lucent/stability.cpp tools/lucent/corpus_sweep.cpp tools/lucent/frame_stats.cpp)
 set_target_properties(lucent_cli PROPERTIES OUTPUT_NAME lucent)
 target_compile_definitions(lucent_cli PRIVATE LUCENT_CHART_SCRIPT="${CMAKE_SOURCE_DIR}/tools/chart.py")
 target_link_libraries(lucent_cli PRIVATE lucent lucent_corpus CLI11::CLI11 nlohmann_json::nlohmann_json)

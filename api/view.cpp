@@ -7,7 +7,7 @@
 #include "assets/png.hpp"
 #include "assets/scene_file.hpp"
 #include "platform/display.hpp"
-#include "render/method.hpp"
+#include "lighting/method.hpp"
 #include "render/renderer.hpp"
 
 namespace lucent {

@@ -8,7 +8,7 @@
 #include "assets/draco_file.hpp"
 #include "assets/mesh.hpp"
 #include "platform/result.hpp"
-#include "render/scene.hpp"
+#include "model/scene.hpp"
 
 namespace lucent::assets {
 

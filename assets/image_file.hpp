@@ -5,8 +5,8 @@
 #include <string>
 
 #include "platform/result.hpp"
-#include "render/image.hpp"
-#include "render/scene.hpp"
+#include "model/image.hpp"
+#include "model/scene.hpp"
 
 namespace lucent::assets {
 

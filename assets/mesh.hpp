@@ -8,7 +8,7 @@
 #include <glm/glm.hpp>
 
 #include "platform/result.hpp"
-#include "render/scene.hpp"
+#include "model/scene.hpp"
 
 namespace lucent::assets {
 

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "platform/result.hpp"
-#include "render/image.hpp"
+#include "model/image.hpp"
 
 namespace lucent::assets {
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "platform/result.hpp"
-#include "render/scene.hpp"
+#include "model/scene.hpp"
 
 namespace lucent::assets {
 

@@ -1,4 +1,4 @@
-# Embeds render/shaders/*.glsl into one generated C++ file at build time, so the
+# Embeds gl/shaders/*.glsl into one generated C++ file at build time, so the
 # binary needs no shader files at run time and edits to a .glsl rebuild it.
 set(LUCENT_EMBED_SCRIPT ${CMAKE_CURRENT_LIST_DIR}/embed_shaders_script.cmake)
 

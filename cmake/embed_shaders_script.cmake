@@ -1,6 +1,6 @@
 # cmake -P script: writes OUTPUT with one byte array per input .glsl file and
 # a table lucent::render::embeddedShaders() maps file names to sources.
-set(body "// Generated from render/shaders/*.glsl; do not edit.\n#include \"render/shader_sources.hpp\"\n\nnamespace {\n")
+set(body "// Generated from gl/shaders/*.glsl; do not edit.\n#include \"gl/shader_sources.hpp\"\n\nnamespace {\n")
 set(table "")
 set(index 0)
 foreach(input IN LISTS INPUTS)

@@ -9,9 +9,9 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "platform/gl_alloc.hpp"
-#include "render/evaluator.hpp"
-#include "render/shader.hpp"
-#include "render/surface_geometry.hpp"
+#include "lighting/evaluator.hpp"
+#include "gl/shader.hpp"
+#include "model/surface_geometry.hpp"
 
 namespace lucent::render {
 

@@ -14,16 +14,16 @@
 
 #include "platform/display.hpp"
 #include "platform/result.hpp"
-#include "render/camera.hpp"
-#include "render/gl_object.hpp"
-#include "render/light_map.hpp"
-#include "render/light_shapes.hpp"
-#include "render/method.hpp"
-#include "render/planner.hpp"
-#include "render/render_target.hpp"
-#include "render/scene.hpp"
-#include "render/state_cache.hpp"
-#include "render/texgen.hpp"
+#include "model/camera.hpp"
+#include "gl/gl_object.hpp"
+#include "gl/light_map.hpp"
+#include "gl/light_shapes.hpp"
+#include "lighting/method.hpp"
+#include "lighting/planner.hpp"
+#include "gl/render_target.hpp"
+#include "model/scene.hpp"
+#include "gl/state_cache.hpp"
+#include "lighting/texgen.hpp"
 
 namespace lucent::render {
 
@@ -56,7 +56,7 @@ struct RendererDesc {
   // Textures larger than this per side are downscaled with a warning; 0:
   // the device's MAX_TEXTURE_SIZE (a smaller value stands in for a smaller device).
   int max_texture_size = 0;
-  // Cookies, radial tables and volumes (render/light_shapes.hpp).
+  // Cookies, radial tables and volumes (gl/light_shapes.hpp).
   ShapeDesc shapes;
   // Falloff volumes for curved pieces where OES_texture_3D exists (the
   // planned methods; `volume` itself uses them regardless).

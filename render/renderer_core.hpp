@@ -15,18 +15,18 @@
 
 #include "platform/display.hpp"
 #include "platform/result.hpp"
-#include "render/camera.hpp"
-#include "render/gl_object.hpp"
-#include "render/light_map.hpp"
-#include "render/light_shapes.hpp"
-#include "render/method.hpp"
-#include "render/planner.hpp"
-#include "render/program_table.hpp"
-#include "render/render_target.hpp"
-#include "render/scene.hpp"
-#include "render/scene_frame.hpp"
-#include "render/state_cache.hpp"
-#include "render/texgen.hpp"
+#include "model/camera.hpp"
+#include "gl/gl_object.hpp"
+#include "gl/light_map.hpp"
+#include "gl/light_shapes.hpp"
+#include "lighting/method.hpp"
+#include "lighting/planner.hpp"
+#include "gl/program_table.hpp"
+#include "gl/render_target.hpp"
+#include "model/scene.hpp"
+#include "lighting/scene_frame.hpp"
+#include "gl/state_cache.hpp"
+#include "lighting/texgen.hpp"
 
 namespace lucent::render {
 
@@ -110,7 +110,7 @@ class RendererCore {
 
   RendererCore(Display& display, const Scene& scene, RenderTarget target);
   Status init(const RendererDesc& desc);
-  // The variant `key` (render/program_table.hpp), linked, its uniforms looked up.
+  // The variant `key` (gl/program_table.hpp), linked, its uniforms looked up.
   Result<SurfaceProgram> makeProgram(const ProgramKey& key);
   // Re-syncs the state cache with GL when another renderer used the context.
   void syncState();
@@ -122,7 +122,7 @@ class RendererCore {
   // The surface's whole quad (a mesh piece's bounding rectangle): merges.
   void drawQuad(int surface);
   void bindMaterial(const SurfaceProgram& p, int material);
-  // The view-projection, relative to the GPU origin (render/camera.hpp), into
+  // The view-projection, relative to the GPU origin (model/camera.hpp), into
   // a program's u_view_proj: every program that draws the scene's geometry.
   void setViewProj(GLint location) const;
   // Programs by variant, compiled on first use and kept (a scene with

@@ -104,6 +104,15 @@ if(NOT CMAKE_CROSSCOMPILING)
     PROPERTIES LABELS display ENVIRONMENT MESA_GLES_VERSION_OVERRIDE=2.0 TIMEOUT 400)
 endif()
 
+# The layers' direction (docs/architecture.md, "Layers"): every include of
+# the library, and no GL or EGL header reached from model/, lighting/ or
+# assets/ through any chain of includes.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME Layers.IncludesFollowTheLayers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_layers.py
+           ${CMAKE_SOURCE_DIR})
+  set_tests_properties(Layers.IncludesFollowTheLayers PROPERTIES LABELS unit)
+endif()
+
 # The chart script on a committed sample CSV (from `lucent bench --quick` on
 # the demo at 400x240); it exits non-zero on any failure.
 if(NOT CMAKE_CROSSCOMPILING AND EXISTS /usr/bin/python3)

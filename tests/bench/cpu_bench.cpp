@@ -7,10 +7,10 @@
 #include <benchmark/benchmark.h>
 
 #include "assets/scene_file.hpp"
-#include "render/light_math.hpp"
-#include "render/texgen.hpp"
+#include "lighting/light_math.hpp"
+#include "lighting/texgen.hpp"
 
-#include "render/planner.hpp"
+#include "lighting/planner.hpp"
 
 namespace {
 

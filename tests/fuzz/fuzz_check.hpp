@@ -10,7 +10,7 @@
 #include <string>
 
 #include "assets/mesh.hpp"
-#include "render/scene.hpp"
+#include "model/scene.hpp"
 
 namespace lucent::fuzz {
 

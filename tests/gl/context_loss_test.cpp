@@ -6,8 +6,8 @@
 
 #include "assets/scene_file.hpp"
 #include "platform/display.hpp"
-#include "render/gl_object.hpp"
-#include "render/image_metrics.hpp"
+#include "gl/gl_object.hpp"
+#include "lighting/image_metrics.hpp"
 #include "render/renderer.hpp"
 #include "support/gl_fixture.hpp"
 #include "support/run_command.hpp"

@@ -19,7 +19,7 @@
 #include "assets/scene_file.hpp"
 #include "platform/display.hpp"
 #include "platform/gl.hpp"
-#include "render/image_metrics.hpp"
+#include "lighting/image_metrics.hpp"
 #include "render/renderer.hpp"
 #include "support/background_process.hpp"
 #include "support/gl_fixture.hpp"

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "assets/scene_file.hpp"
-#include "render/evaluator.hpp"
+#include "lighting/evaluator.hpp"
 #include "support/gl_fixture.hpp"
 #include "support/scoped_env.hpp"
 #include "support/method_compare.hpp"

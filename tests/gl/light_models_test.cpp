@@ -10,11 +10,11 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <gtest/gtest.h>
 
-#include "render/camera.hpp"
-#include "render/evaluator.hpp"
-#include "render/light_shapes.hpp"
-#include "render/render_target.hpp"
-#include "render/shader.hpp"
+#include "model/camera.hpp"
+#include "lighting/evaluator.hpp"
+#include "gl/light_shapes.hpp"
+#include "gl/render_target.hpp"
+#include "gl/shader.hpp"
 #include "support/hand_draw.hpp"
 #include "support/method_compare.hpp"
 #include "support/quadrant.hpp"

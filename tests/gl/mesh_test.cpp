@@ -12,7 +12,7 @@
 #include "assets/gltf_file.hpp"
 #include "assets/png.hpp"
 #include "assets/scene_file.hpp"
-#include "render/image_metrics.hpp"
+#include "lighting/image_metrics.hpp"
 #include "render/renderer.hpp"
 #include "support/gl_fixture.hpp"
 #include "support/method_compare.hpp"

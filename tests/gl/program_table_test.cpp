@@ -1,4 +1,4 @@
-// The program table (render/program_table.cpp) against the shaders it
+// The program table (gl/program_table.cpp) against the shaders it
 // names: every variant links on this device, and every uniform the linked
 // program has is in a group its row names (so the renderer looks it up), or
 // is one of the per-light samplers the row sets at link.
@@ -8,9 +8,9 @@
 #include <gtest/gtest.h>
 
 #include "platform/gl.hpp"
-#include "render/light_shapes_math.hpp"
-#include "render/program_table.hpp"
-#include "render/shader.hpp"
+#include "lighting/light_shapes_math.hpp"
+#include "gl/program_table.hpp"
+#include "gl/shader.hpp"
 #include "support/gl_fixture.hpp"
 
 namespace {

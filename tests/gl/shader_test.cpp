@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "render/shader.hpp"
-#include "render/shader_sources.hpp"
+#include "gl/shader.hpp"
+#include "gl/shader_sources.hpp"
 #include "support/gl_fixture.hpp"
 
 namespace {

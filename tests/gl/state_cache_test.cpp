@@ -1,8 +1,8 @@
 // The state cache skips redundant GL calls and counts what a frame costs.
 #include <gtest/gtest.h>
 
-#include "render/gl_object.hpp"
-#include "render/state_cache.hpp"
+#include "gl/gl_object.hpp"
+#include "gl/state_cache.hpp"
 #include "support/gl_fixture.hpp"
 
 namespace {

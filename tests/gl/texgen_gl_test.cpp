@@ -10,12 +10,12 @@
 #include <gtest/gtest.h>
 #include <glm/gtc/type_ptr.hpp>
 
-#include "render/camera.hpp"
-#include "render/evaluator.hpp"
-#include "render/light_math.hpp"
-#include "render/render_target.hpp"
-#include "render/shader.hpp"
-#include "render/texgen.hpp"
+#include "model/camera.hpp"
+#include "lighting/evaluator.hpp"
+#include "lighting/light_math.hpp"
+#include "gl/render_target.hpp"
+#include "gl/shader.hpp"
+#include "lighting/texgen.hpp"
 #include "support/gl_fixture.hpp"
 #include "support/hand_draw.hpp"
 #include "support/quadrant.hpp"
@@ -85,7 +85,7 @@ TEST_F(TexgenGl, MatchesObjectLinearDefinition) {
 }
 
 TEST_F(TexgenGl, AQuadrantMapFiltersAsTheWholeMap) {
-  // A map is stored as its quadrant and read at (|s|, |t|) (render/light_math.hpp).
+  // A map is stored as its quadrant and read at (|s|, |t|) (lighting/light_math.hpp).
   // Through lightmap.vert/frag, a coarse 16-texel map over a floor that
   // reaches past its footprint on every side, drawn on this device from the
   // quadrant at the texgen's (s, t), and from the whole 16 x 16 image at

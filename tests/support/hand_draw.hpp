@@ -4,11 +4,11 @@
 // attributes pointed at them, and the target cleared to blue.
 #include <vector>
 
-#include "render/gl_object.hpp"
-#include "render/render_target.hpp"
-#include "render/scene.hpp"
-#include "render/shader.hpp"
-#include "render/state_cache.hpp"
+#include "gl/gl_object.hpp"
+#include "gl/render_target.hpp"
+#include "model/scene.hpp"
+#include "gl/shader.hpp"
+#include "gl/state_cache.hpp"
 
 namespace lucent::test {
 

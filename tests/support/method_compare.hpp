@@ -10,7 +10,7 @@
 
 #include "assets/scene_file.hpp"
 #include "platform/display.hpp"
-#include "render/image_metrics.hpp"
+#include "lighting/image_metrics.hpp"
 #include "render/renderer.hpp"
 #include "support/gl_fixture.hpp"
 #include "support/run_command.hpp"

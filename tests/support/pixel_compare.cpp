@@ -5,8 +5,8 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "render/camera.hpp"
-#include "render/evaluator.hpp"
+#include "model/camera.hpp"
+#include "lighting/evaluator.hpp"
 
 namespace lucent::test {
 

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "render/image.hpp"
-#include "render/scene.hpp"
+#include "model/image.hpp"
+#include "model/scene.hpp"
 
 namespace lucent::test {
 

@@ -1,12 +1,12 @@
 #pragma once
 // Light maps and cookies are stored as the quadrant [N/2, N) x [N/2, N) of
-// their N x N images (render/light_math.hpp): the whole image again, for
+// their N x N images (lighting/light_math.hpp): the whole image again, for
 // tests that sample it on the CPU as the definitions do, and that sampling.
 #include <algorithm>
 #include <cstddef>
 #include <vector>
 
-#include "render/light_math.hpp"
+#include "lighting/light_math.hpp"
 
 namespace lucent::test {
 

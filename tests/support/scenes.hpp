@@ -1,7 +1,7 @@
 #pragma once
 // Scenes built in code for GL tests.
 #include "render/renderer.hpp"
-#include "render/scene.hpp"
+#include "model/scene.hpp"
 
 namespace lucent::test {
 

@@ -5,7 +5,7 @@
 // macros (Status, None, Bool) would clash with lucent's names.
 #include <string>
 
-#include "render/image.hpp"
+#include "model/image.hpp"
 
 namespace lucent::test {
 

@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "render/camera.hpp"
-#include "render/scene.hpp"
+#include "model/camera.hpp"
+#include "model/scene.hpp"
 
 namespace {
 

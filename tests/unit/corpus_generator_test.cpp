@@ -11,7 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "assets/scene_file.hpp"
-#include "render/light_math.hpp"
+#include "lighting/light_math.hpp"
 #include "support/run_command.hpp"
 #include "tools/corpus/scene_corpus.hpp"
 

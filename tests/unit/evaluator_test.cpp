@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "render/evaluator.hpp"
+#include "lighting/evaluator.hpp"
 
 namespace {
 

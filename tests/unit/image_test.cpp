@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "assets/png.hpp"
-#include "render/image.hpp"
+#include "model/image.hpp"
 #include "support/run_command.hpp"
 
 namespace {

@@ -5,8 +5,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
-#include "render/light_shapes_math.hpp"
-#include "render/planner.hpp"
+#include "lighting/light_shapes_math.hpp"
+#include "lighting/planner.hpp"
 #include "support/quadrant.hpp"
 
 namespace {

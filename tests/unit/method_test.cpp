@@ -1,4 +1,4 @@
-// The method table (render/method.cpp): every method has one row, names
+// The method table (lighting/method.cpp): every method has one row, names
 // parse back to their method, and the lists read from it say what the
 // command line, bench and the API were written to say.
 #include <set>
@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "lucent/lucent.hpp"
-#include "render/method.hpp"
+#include "lighting/method.hpp"
 
 namespace {
 

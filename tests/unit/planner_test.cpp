@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "render/light_math.hpp"
-#include "render/planner.hpp"
-#include "render/scene_frame.hpp"
+#include "lighting/light_math.hpp"
+#include "lighting/planner.hpp"
+#include "lighting/scene_frame.hpp"
 #include "support/scenes.hpp"
 
 namespace {
@@ -42,7 +42,7 @@ std::vector<int> lightsOf(const Plan& p, int surface) {
 
 // The per-frame scene data follows the scene as it is at each update: an
 // orbit moves a light with the frame, and a colour edited between frames
-// changes its reach and brightest channel (render/scene_frame.hpp).
+// changes its reach and brightest channel (lighting/scene_frame.hpp).
 TEST(SceneFrame, FollowsOrbitsAndEditsAtEachUpdate) {
   Scene s = twoRooms();
   s.lights[1].orbit = {true, {0, 2, 0}, 3, {0, 1, 0}, 8};

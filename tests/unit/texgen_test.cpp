@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "render/evaluator.hpp"
-#include "render/light_math.hpp"
-#include "render/texgen.hpp"
+#include "lighting/evaluator.hpp"
+#include "lighting/light_math.hpp"
+#include "lighting/texgen.hpp"
 #include "support/quadrant.hpp"
 
 namespace {

@@ -5,7 +5,7 @@
 // sweep counts the scenes over them.
 #include <optional>
 
-#include "render/method.hpp"
+#include "lighting/method.hpp"
 
 namespace lucent::corpus {
 

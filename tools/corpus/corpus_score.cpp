@@ -5,9 +5,9 @@
 #include <cstdlib>
 #include <map>
 
-#include "render/camera.hpp"
-#include "render/evaluator.hpp"
-#include "render/planner.hpp"
+#include "model/camera.hpp"
+#include "lighting/evaluator.hpp"
+#include "lighting/planner.hpp"
 
 namespace lucent::corpus {
 

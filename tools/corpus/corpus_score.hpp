@@ -9,11 +9,11 @@
 #include <vector>
 
 #include "platform/display.hpp"
-#include "render/image.hpp"
-#include "render/image_metrics.hpp"
-#include "render/method.hpp"
+#include "model/image.hpp"
+#include "lighting/image_metrics.hpp"
+#include "lighting/method.hpp"
 #include "render/renderer.hpp"
-#include "render/scene.hpp"
+#include "model/scene.hpp"
 
 namespace lucent::corpus {
 

@@ -15,8 +15,8 @@
 #include "platform/display.hpp"
 #include "platform/gl.hpp"
 #include "platform/gl_alloc.hpp"
-#include "render/image_metrics.hpp"
-#include "render/method.hpp"
+#include "lighting/image_metrics.hpp"
+#include "lighting/method.hpp"
 #include "render/renderer.hpp"
 #include "tools/lucent/common.hpp"
 

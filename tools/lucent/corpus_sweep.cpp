@@ -341,7 +341,7 @@ first under each of them.
 
 Everything the GPU is given is relative to the eye, rounded to a multiple of 16 per axis: vertex
 positions, the view-projection matrix, light positions, texgen rows and spot projectors
-(render/camera.hpp, `CameraMatrices::origin`). The scene stays in double precision on the CPU, and
+(model/camera.hpp, `CameraMatrices::origin`). The scene stays in double precision on the CPU, and
 the large terms cancel there, so single floats in the shaders hold what is near the camera however
 far the scene is from the world's origin. The rounding keeps a scene near the world's origin in its
 own coordinates: a floor at y = 0 stays an exact 0 through the shaders' perspective-correct

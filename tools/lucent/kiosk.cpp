@@ -16,7 +16,7 @@
 #include "platform/display.hpp"
 #include "platform/gl.hpp"
 #include "platform/gl_alloc.hpp"
-#include "render/method.hpp"
+#include "lighting/method.hpp"
 #include "render/renderer.hpp"
 #include "tools/lucent/common.hpp"
 

@@ -13,7 +13,7 @@
 #include "assets/png.hpp"
 #include "assets/scene_file.hpp"
 #include "platform/display.hpp"
-#include "render/image_metrics.hpp"
+#include "lighting/image_metrics.hpp"
 #include "render/renderer.hpp"
 #include "tools/lucent/common.hpp"
 

@@ -1,0 +1,24 @@
+#pragma once
+// Error between two images in 8-bit levels over covered pixels
+// (docs/architecture.md, "Measuring"): max, 99.9th percentile, RMSE and
+// PSNR. Pure CPU.
+#include <cstdint>
+#include <vector>
+
+#include "model/image.hpp"
+
+namespace lucent::render {
+
+struct ImageError {
+  std::uint64_t pixels = 0;  // covered pixels compared
+  int max = 0;               // worst channel difference
+  int p999 = 0;              // 99.9th percentile of per-pixel worst channel
+  double rmse = 0;           // over channels of covered pixels
+  double psnr = 0;           // dB; +inf when identical
+  int worst_x = -1, worst_y = -1;
+};
+
+// `covered` has one byte per pixel (nonzero = covered), or is empty for all.
+ImageError compareImages(const Image& got, const Image& want, const std::vector<std::uint8_t>& covered);
+
+}  // namespace lucent::render

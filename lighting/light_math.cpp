@@ -1,0 +1,191 @@
+#include "lighting/light_math.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace lucent::render {
+
+double d0For(const glm::dvec3& k, double h) { return attenuationAt(k, h); }
+
+Mix mixFor(const glm::dvec3& k, double h) {
+  const double d0 = d0For(k, h);
+  return {k.x / d0, k.y * h / d0, k.z * h * h / d0};
+}
+
+double falloffShape(const Mix& m, double u) {
+  const double s2 = 1.0 + u * u;
+  const double s = std::sqrt(s2);
+  return 1.0 / (s * (m.wc + m.wl * s + m.wq * s2));
+}
+
+double influenceRadius(const Light& light, double eps) {
+  const double c = maxChannel(light.color);
+  if (c <= 0) return 0;
+  const glm::dvec3 k = light.attenuation;
+  // Solve kc + kl d + kq d^2 = c / kNegligible for d >= 0.
+  const double rhs = c / eps - k.x;
+  if (rhs <= 0) return 0;
+  if (k.z > 0) return (-k.y + std::sqrt(k.y * k.y + 4 * k.z * rhs)) / (2 * k.z);
+  if (k.y > 0) return rhs / k.y;
+  return std::numeric_limits<double>::infinity();
+}
+
+double cutoffU(const Mix& mix, double brightness, double eps) {
+  if (brightness * falloffShape(mix, 0) <= eps) return 0;
+  // g decreases monotonically in u; bracket then bisect.
+  double lo = 0, hi = 1;
+  while (brightness * falloffShape(mix, hi) > eps && hi < 1e12) hi *= 2;
+  for (int i = 0; i < 80; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (brightness * falloffShape(mix, mid) > eps ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+namespace {
+
+double filterLevels(const Mix& mix, double U, int size, double needed_u, double b) {
+  const double d = 2 * U / size;
+  // The cells that straddle the saturated disc filter with its texels too.
+  const double from = b > 1 ? std::max(0.0, cutoffU(mix, b, 1.0) - 2 * d) : 0.0;
+  if (from >= needed_u) return 0;
+  double lap = 0;
+  constexpr int kSamples = 24;
+  for (int i = 0; i <= kSamples; ++i) {
+    const double u = from + (needed_u - from) * double(i * i) / (kSamples * kSamples);
+    const double e = std::max(1e-3, 0.05 * std::max(u, d));
+    const double g0 = falloffShape(mix, u), gp = falloffShape(mix, u + e), gm = falloffShape(mix, std::abs(u - e));
+    const double g2 = (gp - 2 * g0 + gm) / (e * e);
+    const double g1 = u > e ? (gp - gm) / (2 * e * u) : g2;  // g'/u; -> g'' at the peak
+    lap = std::max(lap, std::abs(g2 + g1));
+  }
+  return 255.0 * b * lap * d * d / 16.0;
+}
+
+}  // namespace
+
+double mapFilterLevels(const Mix& mix, double U, int size, double needed_u, const glm::dvec3& b, double dim) {
+  double worst = 0;
+  for (int c = 0; c < 3; ++c) {
+    if (!(b[c] > 0) || (c > 0 && b[c] == b[c - 1])) continue;
+    worst = std::max(worst, filterLevels(mix, U, size, needed_u, b[c]));
+    // Over [dim b, b] the worst is where saturation stops hiding the
+    // texels (b near 1), else at an end.
+    const double lo = dim * b[c];
+    if (lo < b[c])
+      for (double x : {lo, std::clamp(1.0, lo, b[c]), std::clamp(2.0, lo, b[c]), std::clamp(4.0, lo, b[c])})
+        worst = std::max(worst, filterLevels(mix, U, size, needed_u, x));
+  }
+  return worst;
+}
+
+bool mapCanDraw(const Mix& mix, double needed_u, const glm::dvec3& b, int size, double max_u, double levels,
+                int lattice_steps, double* fit_error, double dim) {
+  if (fit_error) *fit_error = 0;
+  if (!(needed_u <= max_u)) return false;
+  const Mix lattice = latticeMix(nearestLatticePoint(mix, lattice_steps), lattice_steps);
+  const LatticeFit fit = fitLattice(mix, lattice, needed_u);
+  if (fit_error) *fit_error = fit.error;
+  // The tightest class is within kMapExtentRatio of needed_u; maps end two
+  // texels inside their edge.
+  const double U = std::max(fit.a * needed_u, 0.25) * kMapExtentRatio * size / (size - 4);
+  // The filtering model bounds the peak's worst texel cell, a few pixels
+  // that a 99.9th percentile rarely sees (the demo's orbiting light measures
+  // p99.9 2 where it says 11): it refuses only past kMapFilterPixelLevels.
+  return 255.0 * maxChannel(b) * fit.error <= levels &&
+         mapFilterLevels(lattice, U, size, fit.a * needed_u, b, dim) <= kMapFilterPixelLevels;
+}
+
+LatticeFit fitLattice(const Mix& mix, const Mix& lattice, double u_max) {
+  if (mix.wc == lattice.wc && mix.wl == lattice.wl && mix.wq == lattice.wq) return {};
+  // Samples denser near the peak, where g is large and bends most.
+  constexpr int kSamples = 16;
+  std::array<double, kSamples> u{}, want{};
+  for (int k = 0; k < kSamples; ++k) {
+    const double x = double(k + 1) / kSamples;
+    u[k] = std::max(u_max, 1.0) * x * x;
+    want[k] = falloffShape(mix, u[k]);
+  }
+  const auto worst = [&](double a) {
+    double e = 0;
+    for (int k = 0; k < kSamples; ++k) e = std::max(e, std::abs(falloffShape(lattice, a * u[k]) - want[k]));
+    return e;
+  };
+  // Golden section: the worst error is unimodal in a near 1 (lattice
+  // points are 1/steps apart, so a stays within a few per cent of 1).
+  constexpr double kPhi = 0.6180339887498949;
+  double lo = 0.8, hi = 1.25;
+  double a1 = hi - kPhi * (hi - lo), a2 = lo + kPhi * (hi - lo);
+  double e1 = worst(a1), e2 = worst(a2);
+  for (int i = 0; i < 14; ++i) {
+    if (e1 < e2) {
+      hi = a2, a2 = a1, e2 = e1;
+      a1 = hi - kPhi * (hi - lo), e1 = worst(a1);
+    } else {
+      lo = a1, a1 = a2, e1 = e2;
+      a2 = lo + kPhi * (hi - lo), e2 = worst(a2);
+    }
+  }
+  const double a = 0.5 * (lo + hi), e = worst(a), plain = worst(1.0);
+  return e < plain ? LatticeFit{a, e} : LatticeFit{1.0, plain};
+}
+
+double latticeFit(const Mix& mix, const Mix& lattice, double u_max) { return fitLattice(mix, lattice, u_max).a; }
+
+LatticePoint nearestLatticePoint(const Mix& m, int steps) {
+  LatticePoint best;
+  double bestD = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= steps; ++i)
+    for (int j = 0; i + j <= steps; ++j) {
+      const Mix p = latticeMix({i, j}, steps);
+      const double d = (p.wc - m.wc) * (p.wc - m.wc) + (p.wl - m.wl) * (p.wl - m.wl) +
+                       (p.wq - m.wq) * (p.wq - m.wq);
+      if (d < bestD) {
+        bestD = d;
+        best = {i, j};
+      }
+    }
+  return best;
+}
+
+Mix latticeMix(LatticePoint p, int steps) {
+  return {double(p.i) / steps, double(p.j) / steps, double(steps - p.i - p.j) / steps};
+}
+
+int latticeIndex(LatticePoint p, int steps) {
+  // Rows of decreasing length: row i holds steps - i + 1 points.
+  int index = 0;
+  for (int r = 0; r < p.i; ++r) index += steps - r + 1;
+  return index + p.j;
+}
+
+}  // namespace lucent::render
+
+namespace lucent::render {
+
+std::vector<float> generateLightMap(const Mix& mix, double U, int n) {
+  const int m = quadrantSide(n);
+  std::vector<float> texels(static_cast<size_t>(m) * m, 0.f);
+  const double step = 2 * U / n;  // texel spacing in u
+  auto g = [&](double us, double ut) { return falloffShape(mix, std::sqrt(us * us + ut * ut)); };
+  for (int y = m; y < n - 1; ++y) {
+    const double ut = ((y + 0.5) / n - 0.5) * 2 * U;
+    for (int x = m; x < n - 1; ++x) {
+      const double us = ((x + 0.5) / n - 0.5) * 2 * U;
+      // Bilinear filtering undershoots a peak by about step^2/8 * laplacian(g)
+      // between texels; storing g - step^2/16 * laplacian(g) splits that error
+      // evenly between texels and cell centres, halving the worst case.
+      // Outside the disc of radius U the map is unlit too, so the footprint
+      // is a disc, not the map's square (within a texel of the edge, 0).
+      if (std::sqrt(us * us + ut * ut) > U - step) continue;
+      const double c = g(us, ut);
+      const double lap = g(us + step, ut) + g(us - step, ut) + g(us, ut + step) + g(us, ut - step) - 4 * c;
+      texels[static_cast<size_t>(y - m) * m + (x - m)] = float(std::max(0.0, c - lap / 16.0));
+    }
+  }
+  return texels;
+}
+
+}  // namespace lucent::render

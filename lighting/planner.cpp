@@ -1,0 +1,921 @@
+#include "lighting/planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "lighting/light_math.hpp"
+#include "lighting/light_shapes_math.hpp"
+
+namespace lucent::render {
+
+namespace {
+
+// Images are compared in whole levels: two values that differ by any
+// delta > 0 may round floor(delta) + 1 levels apart (a difference of 0.1
+// flips a level on one pixel in ten). Most of the corpus' estimates under
+// the measured p99.9 were 0.5 against 1. Even a surface no light reaches
+// is drawn by another program than the reference's and measured a level
+// off on 24 of 1471 corpus surfaces: so never less than 1.
+double wholeLevels(double delta) { return std::floor(std::max(delta, 0.0)) + 1; }
+
+// A merge evaluates every merged light per texel once; past this many a
+// surface's lights are ranked with its moving ones instead.
+constexpr int kMaxMergedLights = 256;
+constexpr int kMinMergedSize = 8, kMaxMergedSize = 1024;
+// Past this many albedo texels per on-screen pixel a merge holds E rather
+// than albedo x E at the albedo's texels (memory follows the screen).
+constexpr double kAlignedTexelsPerPixel = 2;
+// Texels per light height of E and base-colour merges. Bilinear filtering
+// misses about 3 E0 / (8 n^2) at a light's peak E0: 0.4 levels at n = 16.
+// Measured on goal_room_static (8-bit merges over headroom 2): 16 and 32
+// both max 3, p99.9 2; merged / unlit 1.15-1.19 at 16 against 1.22-1.26 at
+// 32 (walls 130x66 against 258x130).
+constexpr double kTexelsPerHeight = 16;
+// A light ranked past the budget has weight 0; lights above it reach full
+// weight once their peak is (1 + kFadeBand) times the first excluded one's.
+constexpr double kFadeBand = 1.0;
+// auto's costs, in units of an unlit pass over the surface. Measured on
+// llvmpipe (demo, 800x480: unlit 1.44 ms; reference with 1, 2, 3 lights
+// 4.01, 4.91, 5.74 ms; multi 1 and 2 lights 2.41, 3.19 ms; merged / unlit
+// 1.15 on goal_room_static). A first pass drawn as the base costs what it
+// costs; the ambient pass it replaces is saved.
+constexpr double kCostMergedDraw = 1.15;
+constexpr double kCostMultiPass = 1.15, kCostMultiLight = 0.55;
+constexpr double kCostReferencePass = 2.2, kCostReferenceLight = 0.6;
+// A static spot merges (auto) where its step at the cone's edge, on this
+// surface, is at most this many levels: bilinear filtering of the merge
+// spreads the step over a texel, so a pixel there may be off by it.
+constexpr double kMergedSpotEdgeLevels = 3;
+// A light merges only where its merge's texels miss it by at most this
+// (levels at its peak, the worst cell: gltf_room_spots' wall spot, 3.9 by
+// this model, measures max 3 merged).
+constexpr double kMergedTexelLevels = 4;
+// Past this many lights cut inside a quad, their tails count eps each
+// instead of being summed over samples of it.
+constexpr int kMaxTailLights = 256;
+
+// What bilinear filtering of a merge with texels `texel` apart misses of a
+// light at height h: E is point-sampled at texel centres, so a cell's
+// centre misses laplacian(E) texel^2 / 8, and at the peak E = b g(u) with
+// g ~ 1 - kappa u^2 (kappa = (1 + w_l) / 2 + w_q for the light's mix), so
+// laplacian(E) = 4 kappa b / h^2. Capped at the peak itself. A texel of
+// one screen pixel over a 50 m floor is 75 heights of a light 0.005 above
+// it: the corpus' seed 1000287 measured p99.9 12, max 183 under auto.
+// A spot's lobe cos^n adds n / 2 to kappa (as if it pointed at its foot).
+double mergedTexelLevels(double peak_levels, const glm::dvec3& k, double h, double texel, double lobe) {
+  const double d0 = d0For(k, h);
+  const double kappa = (d0 > 0 ? 0.5 + (0.5 * k.y * h + k.z * h * h) / d0 : 1.5) + lobe;
+  const double du = texel / h;
+  return peak_levels * std::min(1.0, kappa * du * du / 2);
+}
+// auto's default target: a 99.9th percentile, in levels (docs/accuracy.md, "Bounds").
+constexpr double kDefaultErrorTarget = 3;
+// Light-map fit left-overs are looked up on a grid of mixes this fine.
+constexpr int kFitGrid = 64;
+constexpr double kFitExtent = 10;  // u over which the left-over is taken
+
+std::uint32_t spread16(std::uint32_t x) {
+  x &= 0xffff;
+  x = (x | (x << 8)) & 0x00ff00ff;
+  x = (x | (x << 4)) & 0x0f0f0f0f;
+  x = (x | (x << 2)) & 0x33333333;
+  x = (x | (x << 1)) & 0x55555555;
+  return x;
+}
+// Morton order of a point of the unit square: neighbours share passes, so
+// each pass's footprint rectangle stays small.
+std::uint32_t mortonKey(glm::dvec2 ab) {
+  const auto q = [](double v) { return std::uint32_t(std::clamp(v, 0.0, 1.0) * 65535.0); };
+  return spread16(q(ab.x)) | (spread16(q(ab.y)) << 1);
+}
+
+int pow2Ceil(double v) {
+  int p = kMinMergedSize;
+  while (p < kMaxMergedSize && p < v) p *= 2;
+  return p;
+}
+
+double smoothstep01(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3 - 2 * x);
+}
+
+}  // namespace
+
+double peakOnQuad(const Light& light, const glm::dvec3& L, const Quad& quad, const SurfaceFrame& f) {
+  const double h = glm::dot(f.n, L - f.origin);
+  if (!(h > kMinHeight) || !std::isfinite(h)) return 0;
+  const double d = glm::length(L - nearestPointOnQuad(quad, L));
+  const glm::dvec3 k = light.attenuation;
+  const double att = attenuationAt(k, d);
+  const double c = maxChannel(light.color);
+  if (!(att > 0) || c <= 0) return 0;
+  return c * (h / std::max(d, h)) / att;
+}
+
+bool footprintRect(const Quad& quad, const glm::dvec3& center, double radius, glm::dvec2& lo,
+                   glm::dvec2& hi) {
+  const QuadParams qp = quadParams(quad);
+  const glm::dvec2 ab = paramsOf(quad, qp, center);
+  // |grad a| = sqrt(inverse Gram)_00: a disc of radius r spans a +- r |grad a|.
+  const glm::dvec2 r = radius * glm::dvec2(std::sqrt(std::max(qp.inv_gram[0][0], 0.0)),
+                                           std::sqrt(std::max(qp.inv_gram[1][1], 0.0)));
+  lo = glm::clamp(ab - r, 0.0, 1.0);
+  hi = glm::clamp(ab + r, 0.0, 1.0);
+  return lo.x < hi.x && lo.y < hi.y;
+}
+
+Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc_(desc), own_(scene) {
+  if (desc_.budget <= 0) desc_.budget = kDefaultBudget;
+  if (desc_.lights_per_pass <= 0) desc_.lights_per_pass = kMaxMultiLights;
+  desc_.lights_per_pass = std::min(desc_.lights_per_pass, kMaxMultiLights);
+  if (desc_.reference_lights_per_pass <= 0) desc_.reference_lights_per_pass = kMinReferenceLightsPerPass;
+  if (desc_.width <= 0) desc_.width = kDefaultWidth;
+  if (desc_.height <= 0) desc_.height = kDefaultHeight;
+  if (desc_.merge_budget_bytes == 0) desc_.merge_budget_bytes = kDefaultMergeBudgetBytes;
+  if (desc_.merged_texel_bytes <= 0) desc_.merged_texel_bytes = 4;
+  if (desc_.error_target <= 0) desc_.error_target = kDefaultErrorTarget;
+  if (desc_.lattice_steps <= 0) desc_.lattice_steps = 16;
+  fit_error_.assign((kFitGrid + 1) * (kFitGrid + 1), -1.f);
+  if (desc_.merged_texels_per_height <= 0) desc_.merged_texels_per_height = kTexelsPerHeight;
+  camera_ = cameraMatrices(scene.camera, desc_.width, desc_.height);
+  eps_ = own_.cutoff();
+  for (const Surface& s : scene.surfaces) inv_gram_.push_back(quadParams(s.quad).inv_gram);
+  // A sphere around every surface's: the Ritter-style grow of the first.
+  if (!scene.surfaces.empty()) {
+    scene_bounds_ = own_.bounds(0);
+    for (size_t s = 0; s < scene.surfaces.size(); ++s) {
+      const auto& [c, r] = own_.bounds(s);
+      auto& [C, R] = scene_bounds_;
+      const double d = glm::length(c - C);
+      if (d + r <= R) continue;
+      if (d + R <= r) {
+        scene_bounds_ = {c, r};
+        continue;
+      }
+      const double grown = 0.5 * (d + r + R);
+      C += (c - C) * ((grown - R) / d);
+      R = grown;
+    }
+  }
+  refreshLights();
+  px_.resize(scene.lights.size());
+  py_.resize(scene.lights.size());
+  pz_.resize(scene.lights.size());
+  near_.resize(scene.lights.size());
+  candidates_.reserve(scene.lights.size());
+  group_.reserve(scene.lights.size());
+  plan_.surfaces.resize(scene.surfaces.size());
+  plan_.budget = desc_.budget;
+  plan_.lights_per_pass = desc_.lights_per_pass;
+  mergedSizes();
+}
+
+namespace {
+bool sameLight(const Light& a, const Light& b) {
+  return a.type == b.type && a.position == b.position && a.direction == b.direction && a.cutoff_deg == b.cutoff_deg &&
+         a.exponent == b.exponent && a.color == b.color && a.attenuation == b.attenuation &&
+         a.is_static == b.is_static && a.orbit.enabled == b.orbit.enabled && a.orbit.center == b.orbit.center &&
+         a.orbit.radius == b.orbit.radius && a.orbit.axis == b.orbit.axis &&
+         a.orbit.period_frames == b.orbit.period_frames;
+}
+}  // namespace
+
+void Planner::refreshLights() {
+  const std::vector<Light>& lights = scene_.lights;
+  if (lights.size() == lights_seen_.size() &&
+      std::equal(lights.begin(), lights.end(), lights_seen_.begin(), sameLight))
+    return;
+  const bool first = lights_seen_.empty() && atten_.empty();
+  atten_.clear(), is_spot_.clear(), is_still_.clear(), spot_edge_.clear(),
+      cookie_error_.clear();
+  for (const Light& l : lights) {
+    atten_.push_back(l.attenuation);
+    const bool spot = l.type == LightType::spot;
+    is_spot_.push_back(spot);
+    is_still_.push_back(l.is_static && !l.orbit.enabled);
+    spot_edge_.push_back(spot ? std::pow(std::max(std::cos(glm::radians(l.cutoff_deg)), 0.0), l.exponent) : 0.0);
+    // What a cookie's texels miss of its lobe, relative to its peak: it is
+    // point-sampled at texel centres d apart (in tan units), and near the
+    // axis cos^n ~ 1 - n r^2 / 2 has a laplacian of 2n, so a cell's centre
+    // misses n d^2 / 4. An exponent of 128 in a 64-degree cookie of 64
+    // texels measured p99.9 16, max 32 (the corpus' seed 63). (The step at
+    // its edge, spread over a texel, is a curve of a few pixels that a
+    // 99.9th percentile rarely sees: the demo's spot, a step of 30% of its
+    // peak, measures p99.9 2.)
+    double cookie = 0;
+    if (spot && projectable(l)) {
+      const int n = desc_.cookie_size > 0 ? desc_.cookie_size : kDefaultCookieSize;
+      const double d = std::tan(glm::radians(l.cutoff_deg)) / (cookieEdge(n) * n);
+      cookie = std::min(1.0, l.exponent * d * d / 4);
+    }
+    cookie_error_.push_back(cookie);
+  }
+  lights_seen_ = lights;
+  if (!first) mergedSizes();  // the constructor sizes them once its state is whole
+}
+
+double Planner::minMergedHeight(int s) const {
+  // The lowest height over the surface of any light it would merge, over
+  // the light's whole orbit (sampled).
+  constexpr int kOrbitSamples = 32;
+  const SurfaceFrame& f = own_.surfaceFrame(size_t(s));
+  double h_min = std::numeric_limits<double>::infinity();
+  for (size_t l = 0; l < scene_.lights.size(); ++l) {
+    const Light& light = scene_.lights[l];
+    if (desc_.method != Method::merged && !is_still_[l]) continue;
+    const int samples = light.orbit.enabled ? kOrbitSamples : 1;
+    const double reach = influenceRadius(light, eps_);
+    for (int k = 0; k < samples; ++k) {
+      const glm::dvec3 L =
+          light.orbit.enabled ? lightPositionAt(light, int(std::lround(k * light.orbit.period_frames / samples)))
+                              : light.position;
+      const double h = glm::dot(f.n, L - f.origin);
+      if (h > kMinHeight && std::isfinite(h) && glm::length(L - centreOf(s)) <= reach + own_.bounds(size_t(s)).second)
+        h_min = std::min(h_min, h);
+    }
+  }
+  return h_min;
+}
+
+void Planner::mergedSizes() {
+  // Merged textures follow the surface's on-screen size; the budget keeps
+  // the smallest visible ones, so the largest fall back to multi.
+  const size_t nS = scene_.surfaces.size();
+  merge_ok_.assign(nS, false);
+  by_size_.clear();
+  const glm::dvec2 px(desc_.width * 0.5, desc_.height * 0.5);
+  for (size_t s = 0; s < nS; ++s) {
+    const Quad& q = scene_.surfaces[s].quad;
+    if (!scene_.surfaces[s].planar) continue;  // lit per pixel, never merged
+    const glm::dvec3 corners[4] = {q.origin, q.origin + q.u, q.origin + q.u + q.v, q.origin + q.v};
+    glm::dvec2 p[4] = {};
+    bool behind = false;
+    int left = 0, right = 0, below = 0, above = 0;
+    for (int i = 0; i < 4; ++i) {
+      const glm::dvec4 c = camera_.view_proj * glm::dvec4(corners[i], 1);
+      if (c.w <= 1e-9) {
+        behind = true;
+        continue;
+      }
+      p[i] = glm::dvec2(c) / c.w;
+      left += p[i].x < -1, right += p[i].x > 1, below += p[i].y < -1, above += p[i].y > 1;
+      p[i] = (p[i] + 1.0) * px;
+    }
+    SurfacePlan& sp = plan_.surfaces[s];
+    if (behind) {
+      // Crossing the camera plane: as large as it can be.
+      sp.merged_width = sp.merged_height = kMaxMergedSize + 2;
+    } else if (left == 4 || right == 4 || below == 4 || above == 4) {
+      sp.merged_width = sp.merged_height = 0;  // off screen: never merged
+      continue;
+    } else {
+      // What a merged texture holds and how many texels (see SurfacePlan).
+      const double eu = std::max(glm::length(p[1] - p[0]), glm::length(p[2] - p[3]));
+      const double ev = std::max(glm::length(p[3] - p[0]), glm::length(p[2] - p[1]));
+      const Surface& surface = scene_.surfaces[s];
+      const Material& mat = scene_.materials[surface.material];
+      const glm::dvec2 scale = surface.uv_scale;
+      const auto whole = [](double v) { return v >= 1 && std::abs(v - std::round(v)) < 1e-9; };
+      sp.merged_albedo = false;
+      // Aligned texels only while they are not much finer than the screen;
+      // a distant textured surface merges E at its on-screen size instead.
+      const double tw = mat.texture ? mat.texture->width * scale.x : 0;
+      const double th = mat.texture ? mat.texture->height * scale.y : 0;
+      // A mesh piece's uv need not follow (a, b): its merges hold E.
+      if (mat.texture && !surface.mesh && whole(scale.x) && whole(scale.y) && tw <= kMaxMergedSize && th <= kMaxMergedSize &&
+          tw <= kAlignedTexelsPerPixel * eu && th <= kAlignedTexelsPerPixel * ev) {
+        // One texel per albedo texel, centres aligned: bilinear of the merge
+        // is bilinear of the albedo times (smooth) E.
+        sp.merged_albedo = true;
+        sp.merged_width = int(mat.texture->width * std::round(scale.x)) + 2;
+        sp.merged_height = int(mat.texture->height * std::round(scale.y)) + 2;
+      } else {
+        // E is smooth on the scale of the lights' heights h: a texel of
+        // h / kTexelsPerHeight, never finer than the screen.
+        const double texel = minMergedHeight(int(s)) / desc_.merged_texels_per_height;
+        sp.merged_albedo = !mat.texture;  // base colour x E: still one fetch
+        sp.merged_width = pow2Ceil(std::min(eu, glm::length(q.u) / texel)) + 2;
+        sp.merged_height = pow2Ceil(std::min(ev, glm::length(q.v) / texel)) + 2;
+      }
+    }
+    by_size_.push_back(int(s));
+  }
+  auto bytes = [&](int s) { return mergedBytes(plan_.surfaces[s]); };
+  std::stable_sort(by_size_.begin(), by_size_.end(), [&](int a, int b) { return bytes(a) < bytes(b); });
+  // The budget holds the textures and the 8-bit merges' shared render
+  // target (as wide and as high as the largest of them).
+  std::size_t total = 0;
+  int scratch_w = 0, scratch_h = 0;
+  for (int s : by_size_) {
+    const SurfacePlan& sp = plan_.surfaces[s];
+    const int w = mergedInScratch(sp) ? std::max(scratch_w, sp.merged_width) : scratch_w;
+    const int h = mergedInScratch(sp) ? std::max(scratch_h, sp.merged_height) : scratch_h;
+    if (total + bytes(s) + std::size_t(w) * h * 4 > desc_.merge_budget_bytes) break;
+    total += bytes(s);
+    scratch_w = w, scratch_h = h;
+    merge_ok_[s] = true;
+  }
+}
+
+const Plan& Planner::update(int frame) {
+  own_.update(frame);
+  return update(own_);
+}
+
+const Plan& Planner::update(const SceneFrame& now) {
+  now_ = &now;
+  const int frame = now.frame();
+  refreshLights();
+  plan_.frame = frame;
+  plan_.passes.clear();
+  plan_.lights.clear();
+  plan_.faded.clear();
+  plan_.totals = {};
+  plan_.light_extent.resize(scene_.lights.size());
+  for (size_t l = 0; l < scene_.lights.size(); ++l) {
+    const glm::dvec3& position = now.position(l);
+    px_[l] = position.x, py_[l] = position.y, pz_[l] = position.z;
+    // A table spans r in [0, 1] of R: R no longer than the light's farthest
+    // surface keeps its texels where the light lands (the falloff is
+    // steepest near the light, and a reach of 25 over a scene of 3 would
+    // leave it a few texels). Rounded (radialExtent) so moving lights reuse
+    // a few tables.
+    const double to_far = glm::length(position - scene_bounds_.first) + scene_bounds_.second;
+    plan_.light_extent[l] = radialExtent(std::min(now.reach(l), to_far));
+  }
+  for (size_t s = 0; s < scene_.surfaces.size(); ++s) planSurface(int(s));
+  int scratch_w = 0, scratch_h = 0;
+  for (const SurfacePlan& sp : plan_.surfaces) {
+    plan_.totals.passes += sp.pass_count;
+    plan_.totals.faded += sp.faded_count;
+    plan_.totals.max_error_bound = std::max(plan_.totals.max_error_bound, sp.error_bound);
+    if (sp.method == Method::merged) {
+      ++plan_.totals.merged_surfaces;
+      plan_.totals.merged_bytes += mergedBytes(sp);
+      if (mergedInScratch(sp)) {
+        scratch_w = std::max(scratch_w, sp.merged_width);
+        scratch_h = std::max(scratch_h, sp.merged_height);
+      }
+    }
+  }
+  plan_.totals.merged_bytes += std::size_t(scratch_w) * scratch_h * 4;
+  plan_.totals.lights_planned = int(plan_.lights.size());
+  return plan_;
+}
+
+double Planner::computeFitError(int i, int j) {
+  const Mix m{double(i) / kFitGrid, double(j) / kFitGrid, 1.0 - double(i + j) / kFitGrid};
+  const Mix lattice = latticeMix(nearestLatticePoint(m, desc_.lattice_steps), desc_.lattice_steps);
+  const float e = float(fitLattice(m, lattice, kFitExtent).error);
+  fit_error_[i * (kFitGrid + 1) + j] = e;
+  return e;
+}
+
+double Planner::passesCost(int lights, int per_pass, double pass, double per_light, double area, bool first) {
+  // Full passes of per_pass lights, then the rest in one, each over its
+  // lights' footprints (about k x area of the surface). The first pass of a
+  // surface without a merge is its base when it covers kFoldArea (drawn over
+  // all of it); else an ambient pass (1) comes first. Closed form: this runs
+  // per surface and frame.
+  if (lights <= 0) return 0;
+  const int full = lights / per_pass, rest = lights % per_pass;
+  const auto one = [&](int k) { return std::min(1.0, k * area) * (pass + per_light * k); };
+  double cost = full * one(per_pass) + (rest > 0 ? one(rest) : 0.0);
+  if (first) {
+    const int k = full > 0 ? per_pass : rest;
+    const double f = std::min(1.0, k * area);
+    cost += f >= kFoldArea ? (1 - f) * (pass + per_light * k) : 1.0;
+  }
+  return cost;
+}
+
+int packedPasses(int spots, int points, int slots) {
+  if (spots + points <= 0) return 0;
+  const int per = std::min(slots / 2, kMaxSpotsPerPass);
+  const int by_spots = per > 0 ? (spots + per - 1) / per : (spots > 0 ? 1 << 20 : 0);
+  return std::max(by_spots, (2 * spots + points + slots - 1) / slots);
+}
+
+Method Planner::curvedMethod(int l, double d_lo, double d_hi, double albedo, double peak, double& error,
+                             double& radial_error) const {
+  // Tables and volumes need a finite reach (they span it) and, for spots, a
+  // cone a cookie can hold.
+  error = 0;
+  const Light& light = scene_.lights[l];
+  const double R = plan_.light_extent[l];
+  if (!desc_.shapes || !std::isfinite(R) || !(R > 0) || (is_spot_[l] && (!projectable(light) || desc_.lights_per_pass < 2)))
+    return Method::reference;
+  const int table = desc_.table_size > 0 ? desc_.table_size : kDefaultTableSize;
+  const int volume = desc_.volume_size > 0 ? desc_.volume_size : kDefaultVolumeSize;
+  const double c = now_->brightest(size_t(l));
+  // Without half-float textures, tables and volumes are 8-bit: they step by
+  // colour / A / 255 (A: see radialScale), half a level of rounding at
+  // albedo x colour / A <= 2; brighter (most lights with a small kc), the
+  // steps would show (27 levels for kc = 0 in the stability table), so such
+  // lights go per pixel. (Luminance + alpha pairs do not give 16 bits:
+  // llvmpipe returns each filtered channel at 8 bits, 9 levels off.)
+  const double top = c / radialScale(atten_[l], R, table) * albedo;
+  if (desc_.l8_maps && (peak * albedo > kL8MaxBrightness || top > kL8MaxBrightness)) return Method::reference;
+  // Their colour uniform (colour / A) is mediump, as the maps' is (see
+  // kMaxMapColor): a light of kc = 0.0017, c = 122 was black on a bunny
+  // (the corpus' seed 1000717: auto p99.9 211).
+  if (c / radialScale(atten_[l], R, table) > kMaxMapColor ||
+      c / radialScale(atten_[l], volumeExtent(R, volume), volume) > kMaxMapColor)
+    return Method::reference;
+  const double target = desc_.error_target / (255.0 * std::max(albedo, 1e-3));  // irradiance
+  radial_error = c * radialTableError(atten_[l], R, table, d_lo, std::min(d_hi, R));
+  if (desc_.volumes && desc_.method != Method::radial) {
+    const double e = c * volumeError(atten_[l], volumeExtent(R, volume), volume, d_lo, std::min(d_hi, R));
+    if (desc_.method == Method::volume || e <= 0.5 * target) {
+      error = e;
+      return Method::volume;
+    }
+  }
+  error = radial_error;
+  if (desc_.method == Method::automatic && error > target) return Method::reference;
+  return Method::radial;
+}
+
+bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit_error) {
+  MapCheck& m = map_checks_[std::uint64_t(s) * scene_.lights.size() + std::uint64_t(l)];
+  const Light& light = scene_.lights[l];
+  // Its extent depends on where the light stands over the plane, not only
+  // its height: keyed by the position.
+  if (m.position == now_->position(size_t(l)) && m.color == light.color && m.k == light.attenuation) {
+    fit_error = m.fit_error;
+    return m.ok;
+  }
+  m.position = now_->position(size_t(l)), m.color = light.color, m.k = light.attenuation;
+  // The renderer's own placement, so both decide on the same extent.
+  const LightOnSurface p = placeLight(scene_.surfaces[s], own_.surfaceFrame(size_t(s)), light, now_->position(size_t(l)), eps_);
+  const int size = desc_.map_size > 0 ? desc_.map_size : 128;
+  const double max_u = desc_.map_max_u > 0 ? desc_.map_max_u : 256;
+  m.ok = maxChannel(p.brightness) <= kMaxMapColor &&
+         mapCanDraw(p.mix, p.needed_u, p.brightness * albedo, size, max_u,
+                    desc_.method == Method::automatic ? std::max(kMapPixelLevels, desc_.error_target - 1)
+                                                      : kMapPixelLevels,
+                    desc_.lattice_steps > 0 ? desc_.lattice_steps : 16, &m.fit_error, p.dim) &&
+         (!desc_.map_admits || desc_.map_admits(p.mix, p.needed_u, p.brightness * albedo, p.dim));
+  fit_error = m.fit_error;
+  return m.ok;
+}
+
+double Planner::tailPast(int l, double d) const {
+  return std::min(eps_, now_->brightest(size_t(l)) / std::max(d0For(atten_[l], std::max(d, 0.0)), 1e-12));
+}
+
+void Planner::planSurface(int s) {
+  const Surface& surface = scene_.surfaces[s];
+  const glm::dvec3& base_color = scene_.materials[surface.material].base_color;
+  const double surface_albedo = maxChannel(base_color);
+  const Quad& quad = surface.quad;
+  const SurfaceFrame& f = own_.surfaceFrame(size_t(s));
+  const QuadParams qp{inv_gram_[s]};
+  const glm::dvec2 radius_scale(std::sqrt(std::max(qp.inv_gram[0][0], 0.0)),
+                                std::sqrt(std::max(qp.inv_gram[1][1], 0.0)));
+  SurfacePlan& sp = plan_.surfaces[s];
+  sp.first_pass = int(plan_.passes.size());
+  sp.first_faded = int(plan_.faded.size());
+  sp.pass_count = sp.faded_count = sp.reaching = 0;
+  // radial and volume light planar surfaces as they do curved ones.
+  const bool curved = !surface.planar || desc_.method == Method::radial || desc_.method == Method::volume;
+
+  // The merge's texel spacing (for merged lights' filtering error).
+  const double merge_texel = std::max(glm::length(quad.u) / std::max(sp.merged_width - 2, 1),
+                                      glm::length(quad.v) / std::max(sp.merged_height - 2, 1));
+  // Gather: lights in front of the plane whose influence sphere meets the quad.
+  double left_out = 0;  // irradiance the plan leaves out, at most
+  int below_cutoff = 0;
+  candidates_.clear();
+  const glm::dvec3 centre = own_.bounds(size_t(s)).first;
+  const double bound_radius = own_.bounds(size_t(s)).second;
+  // Past its reach from the quad's bounding sphere a light is below the
+  // cut-off everywhere on the quad (at most eps; counted, facing or not).
+  // This test rejects most pairs, so it runs first over packed arrays.
+  const size_t nL = scene_.lights.size();
+  int near_count = 0;
+  // The tails the plan cuts off, summed (irradiance): what a light past its
+  // reach still gives at the quad's nearest point (below eps), and the cut
+  // tails of those that reach it (summed over a grid, below). Many lights
+  // just past their reach add up to a near-constant offset over a wall,
+  // which no pass brings back: the estimate has to say so.
+  double tails = 0;
+  for (size_t l = 0; l < nL; ++l) {
+    const double dx = px_[l] - centre.x, dy = py_[l] - centre.y, dz = pz_[l] - centre.z;
+    const double limit = now_->reach(size_t(l)) + bound_radius;
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    near_[l] = d2 <= limit * limit;
+    near_count += near_[l];
+    if (!near_[l]) tails += tailPast(int(l), std::sqrt(d2) - bound_radius);
+  }
+  below_cutoff += int(nL) - near_count;
+  const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
+  for (size_t l = 0; l < nL; ++l) {
+    if (!near_[l]) continue;
+    // A spot whose cone misses the surface's bounds lights none of it: no
+    // pass, and nothing left out.
+    if (is_spot_[l] && (!coneMeetsSphere(scene_.lights[l], now_->position(size_t(l)), centre, bound_radius) ||
+                        (!curved && !coneMeetsQuad(scene_.lights[l], now_->position(size_t(l)), quad))))
+      continue;
+    if (!surface.planar) {
+      // A curved piece: every light near its bounding sphere, its peak as if
+      // head on at the sphere's nearest point (a light inside it: at a
+      // thousandth of its distance to the centre, so that peaks still rank).
+      const double dc = glm::length(now_->position(size_t(l)) - centre);
+      const double d = std::max(dc - bound_radius, 1e-3 * dc);
+      const glm::dvec3& k = atten_[l];
+      const double att = attenuationAt(k, d);
+      if (now_->brightest(size_t(l)) <= 0) continue;
+      Candidate& cand = candidates_.emplace_back();
+      cand.light = int(l);
+      cand.peak = now_->brightest(size_t(l)) / std::max(att, 1e-12);
+      cand.curved = true;
+      tails += eps_;  // cut somewhere on the piece, at most eps
+      cand.pass = curvedMethod(int(l), std::max(dc - bound_radius, 0.0), dc + bound_radius, surface_albedo,
+                               cand.peak, cand.shape_error, cand.radial_error);
+      cand.spot = is_spot_[l] && cand.pass != Method::reference;
+      continue;
+    }
+    const glm::dvec3& L = now_->position(size_t(l));
+    const double h = glm::dot(f.n, L - f.origin);
+    const double reach = now_->reach(size_t(l));
+    if (!(h > kMinHeight) || !std::isfinite(h)) continue;  // faces away: lights nothing
+    const glm::dvec2 ab = paramsOf(quad, qp, L);
+    const glm::dvec2 near = glm::clamp(ab, 0.0, 1.0);
+    const double d = glm::length(L - (quad.origin + near.x * quad.u + near.y * quad.v));
+    if (!(d <= reach)) {
+      ++below_cutoff;
+      tails += tailPast(int(l), d);
+      continue;
+    }
+    const glm::dvec3& k = atten_[l];
+    const double att = attenuationAt(k, d);
+    const double c = now_->brightest(size_t(l));
+    if (!(att > 0) || c <= 0) continue;
+    const double peak = c * (h / std::max(d, h)) / att;
+    Candidate& cand = candidates_.emplace_back();
+    cand.light = int(l);
+    cand.peak = peak;
+    cand.ab = ab;
+    cand.h = h;
+    // A spot's lobe bends its light most where its axis meets the plane:
+    // counted where that is on the quad.
+    double lobe = 0;
+    if (is_spot_[l]) {
+      const glm::dvec3 D = glm::normalize(scene_.lights[l].direction);
+      const double down = -glm::dot(D, f.n);
+      if (down > 0) {
+        const glm::dvec2 hit = paramsOf(quad, qp, L + (h / down) * D);
+        if (hit.x >= 0 && hit.x <= 1 && hit.y >= 0 && hit.y <= 1) lobe = 0.5 * scene_.lights[l].exponent;
+      }
+    }
+    cand.merge_error = mergedTexelLevels(255.0 * surface_albedo * peak, atten_[l], h, merge_texel, lobe);
+    // Cut inside the quad unless its reach holds every corner (its tail is
+    // summed over samples of the quad below).
+    cand.cut = false;
+    for (const glm::dvec3& corner : {quad.origin, quad.origin + quad.u, quad.origin + quad.v, quad.origin + quad.u + quad.v})
+      cand.cut = cand.cut || glm::length(L - corner) > reach;
+    // A spot is a map light times its cookie (two slots of a pass).
+    bool pixel = !desc_.maps ||
+                 (is_spot_[l] && (!desc_.shapes || !projectable(scene_.lights[l]) || K < 2));
+    if (desc_.l8_maps && !pixel) {
+      const double brightness = c / std::max(k.x + (k.y + k.z * h) * h, 1e-12);
+      pixel = brightness * surface_albedo > kL8MaxBrightness;
+    }
+    if (!pixel && !curved && desc_.maps) {
+      // A light its maps cannot draw (its tail past the largest extent, or
+      // too fine a peak for the map's texels) is lit per pixel.
+      pixel = !mapCanDrawPair(s, int(l), base_color, cand.fit_error);
+    }
+    cand.pass = pixel ? Method::reference : Method::multi;
+    cand.spot = is_spot_[l] && !pixel;
+    if (curved) {
+      // radial and volume on a planar surface: gathered and ranked as on any
+      // plane (facing, reach, peak), drawn from light-relative coordinates.
+      double far = 0;
+      for (const glm::dvec3& corner : {quad.origin, quad.origin + quad.u, quad.origin + quad.v, quad.origin + quad.u + quad.v})
+        far = std::max(far, glm::length(L - corner));
+      cand.curved = true;
+      cand.pass = curvedMethod(int(l), d, far, surface_albedo, peak, cand.shape_error, cand.radial_error);
+      cand.spot = is_spot_[l] && cand.pass != Method::reference;
+    }
+  }
+  // The tails the candidates leave past their reach, where they add most:
+  // their sum at a 7 x 7 grid of the quad (each at most eps, and far less
+  // away from its cut, so n eps would send a floor of 32 lights per pixel).
+  if (!curved) {
+    int cut = 0;
+    for (const Candidate& c : candidates_) cut += c.cut;
+    if (cut > kMaxTailLights) {
+      tails += eps_ * cut;
+    } else if (cut > 0) {
+      constexpr int kGrid = 7;
+      double worst = 0;
+      for (int i = 0; i < kGrid; ++i)
+        for (int j = 0; j < kGrid; ++j) {
+          const glm::dvec3 p = quad.origin + (double(i) / (kGrid - 1)) * quad.u + (double(j) / (kGrid - 1)) * quad.v;
+          double sum = 0;
+          for (const Candidate& c : candidates_) {
+            if (!c.cut) continue;
+            const double d = glm::length(now_->position(size_t(c.light)) - p);
+            if (d > now_->reach(size_t(c.light))) sum += std::min(eps_, tailPast(c.light, d) * c.h / d);
+          }
+          worst = std::max(worst, sum);
+        }
+      tails += worst;
+    }
+  }
+  // One kind of pass a curved piece: volumes only where all of its lights
+  // may take them (a second kind would cost a pass).
+  if (curved && desc_.method != Method::volume &&
+      std::any_of(candidates_.begin(), candidates_.end(), [](const Candidate& c) { return c.pass == Method::radial; }))
+    for (Candidate& c : candidates_)
+      if (c.pass == Method::volume) c.pass = Method::radial, c.shape_error = c.radial_error;
+  // Each light past its reach, and each tail past the cut-off: eps at most.
+  left_out += eps_ * double(below_cutoff + int(candidates_.size()));
+  double area_sum = 0;  // footprints' shares of the surface
+  int still_count = 0;  // lights a merge may take
+  // Footprints (only now, for the lights that reach): the disc where the
+  // influence sphere cuts the plane, as a rectangle of (a, b).
+  const auto mergeable = [&](const Candidate& c) {
+    // A merge's texels would blur a spot's step at its cone's edge: spots
+    // merge only where that step is small (a hard-edged spot took the
+    // corpus' seed 5001 to p99.9 211 under merged), else they get passes.
+    const bool soft = (!is_spot_[c.light] ||
+                       c.peak * spot_edge_[c.light] * surface_albedo * 255.0 <= kMergedSpotEdgeLevels) &&
+                      (c.merge_error <= kMergedTexelLevels ||
+                       // or no worse than its cookie would draw it, where a
+                       // cookie would (not where it would go per pixel: a
+                       // spot of c / D0 110 merged at 1242 levels' miss
+                       // drew 10 / 22 where per pixel drew 0, seed 1000474)
+                       (is_spot_[c.light] && c.pass != Method::reference &&
+                        c.merge_error <= 255.0 * surface_albedo * c.peak * cookie_error_[c.light]));
+    // merged: every such light; auto: the static ones.
+    return soft && (desc_.method == Method::merged || is_still_[c.light]);
+  };
+  for (Candidate& cand : candidates_) {
+    if (cand.curved) {
+      cand.lo = glm::dvec2(0), cand.hi = glm::dvec2(1);
+      area_sum += 1;
+      continue;
+    }
+    const double reach = now_->reach(size_t(cand.light));
+    const double r = std::isfinite(reach) ? std::sqrt(std::max(reach * reach - cand.h * cand.h, 0.0)) : 1e30;
+    cand.lo = glm::clamp(cand.ab - r * radius_scale, 0.0, 1.0);
+    cand.hi = glm::clamp(cand.ab + r * radius_scale, 0.0, 1.0);
+    cand.key = mortonKey(0.5 * (cand.lo + cand.hi));
+    // For auto's costs (below), while the candidate is at hand.
+    area_sum += std::min(1.0, (cand.hi.x - cand.lo.x) * (cand.hi.y - cand.lo.y));
+    still_count += mergeable(cand);
+  }
+  sp.reaching = int(candidates_.size());
+  // Passes a set of lights needs: per method, spots first (see packedPasses).
+  struct Counts {
+    int spots[3] = {0, 0, 0}, points[3] = {0, 0, 0};  // multi, radial, volume
+    int pixel = 0;
+    void add(const Candidate& c, int sign) {
+      if (c.pass == Method::reference) {
+        pixel += sign;
+        return;
+      }
+      const int m = c.pass == Method::multi ? 0 : c.pass == Method::radial ? 1 : 2;
+      (c.spot ? spots : points)[m] += sign;
+    }
+  };
+  const int radial_slots = std::min(K, kMaxRadialSlots);
+  const auto passesFor = [&](const Counts& n, bool per_pixel) {
+    if (per_pixel) {
+      const int all = n.pixel + n.spots[0] + n.points[0] + n.spots[1] + n.points[1] + n.spots[2] + n.points[2];
+      return (all + R - 1) / R;
+    }
+    return packedPasses(n.spots[0], n.points[0], K) + packedPasses(n.spots[1], n.points[1], radial_slots) +
+           packedPasses(n.spots[2], n.points[2], radial_slots) + (n.pixel + R - 1) / R;
+  };
+  Counts total;
+  for (const Candidate& c : candidates_) total.add(c, 1);
+  // Rank: brightest first; ties by index, so the order is stable. When all
+  // of them fit the budget the rank changes nothing, so it is skipped.
+  {
+    const bool all_fit = passesFor(total, false) <= desc_.budget - 1;
+    if (!all_fit || merge_ok_[s])
+      std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) {
+        return a.peak != b.peak ? a.peak > b.peak : a.light < b.light;
+      });
+  }
+
+  // auto: the surface's lights all per pixel, when that is cheaper than
+  // merging the static ones and packing the rest (see kCost*).
+  bool all_per_pixel = false;
+  if (desc_.method == Method::automatic && !candidates_.empty() && !curved) {
+    const int n = int(candidates_.size()), still = still_count;
+    const double area = area_sum / n;  // mean footprint share: passes are clipped to them
+    const bool merges = merge_ok_[s] && still > 0;
+    // What is left to draw after the merge: map slots and per-pixel lights.
+    int map_slots = 0, pixel = 0;
+    for (const Candidate& c : candidates_) {
+      if (merges && mergeable(c)) continue;
+      (c.pass == Method::reference ? pixel : map_slots) += c.pass == Method::reference ? 1 : c.slots();
+    }
+    const double planned = (merges ? kCostMergedDraw : 0.0) +
+                           passesCost(map_slots, K, kCostMultiPass, kCostMultiLight, area, !merges) +
+                           passesCost(pixel, R, kCostReferencePass, kCostReferenceLight, area,
+                                      !merges && map_slots == 0);
+    const double per_pixel = passesCost(n, R, kCostReferencePass, kCostReferenceLight, area, true);
+    all_per_pixel = (n + R - 1) / R <= desc_.budget && per_pixel < planned;
+  }
+
+  // Merge: static lights in auto, every point light in merged, within the budgets.
+  const bool can_merge = merge_ok_[s] && desc_.method != Method::multi && !all_per_pixel && !curved;
+  int merged = 0;
+  double merge_texels = 0;  // levels the merge's texels miss, summed over its lights
+  if (can_merge) {
+    PlannedPass pass;
+    pass.method = Method::merged;
+    pass.first = int(plan_.lights.size());
+    for (Candidate& c : candidates_) {
+      if (!mergeable(c) || merged == kMaxMergedLights) continue;
+      plan_.lights.push_back({c.light, 1.f});
+      c.light = -1 - c.light;  // taken
+      ++merged;
+    }
+    pass.count = merged;
+    if (merged > 0) plan_.passes.push_back(pass);
+    for (const Candidate& c : candidates_)
+      if (c.light < 0) merge_texels += c.merge_error;
+    double peak = maxChannel(scene_.ambient);
+    for (const Candidate& c : candidates_)
+      if (c.light < 0) peak += c.peak;
+    const glm::dvec3 base = scene_.materials[surface.material].base_color;
+    sp.merged_peak = peak * (sp.merged_albedo ? maxChannel(base) : 1.0);
+  }
+  sp.method = merged > 0 ? Method::merged : Method::multi;
+  const int budget = desc_.budget - (merged > 0 ? 1 : 0);
+
+  // The rest in rank order while the passes they need fit the budget.
+  Counts taken;
+  double threshold = 0;  // peak of the first light left out
+  group_.clear();
+  for (Candidate& c : candidates_) {
+    if (c.light < 0) continue;
+    Counts next = taken;
+    next.add(c, 1);
+    if (passesFor(next, all_per_pixel) > budget) {
+      threshold = c.peak;
+      break;
+    }
+    taken = next;
+    group_.push_back(int(&c - candidates_.data()));
+    c.in = true;
+  }
+  // Fade: weight 0 at the threshold, 1 from (1 + band) x threshold; it is a
+  // continuous function of continuously moving peaks, so nothing pops.
+  std::vector<PlannedLight>& out = plan_.lights;
+  auto weightOf = [&](double peak) {
+    return threshold > 0 ? float(smoothstep01((peak / threshold - 1) / kFadeBand)) : 1.f;
+  };
+  for (const Candidate& c : candidates_) {
+    if (c.light < 0) continue;
+    const double w = c.in ? weightOf(c.peak) : 0.0;
+    if (w < 1) {
+      plan_.faded.push_back(c.light);
+      left_out += (1 - w) * c.peak;
+    }
+  }
+  sp.faded_count = int(plan_.faded.size()) - sp.first_faded;
+  const double albedo = surface_albedo;
+
+  // What the passes miss besides (docs/accuracy.md, "The estimate"): each
+  // light map's fit left-over times the light's peak (a table's or volume's
+  // filtering error for radial and volume); half a level of 8-bit rounding
+  // per additive pass, growing like the root of the passes (lm_room_32
+  // measured p99.9 6, 3, 2 for 32, 11, 5 passes a surface); the merge's
+  // texels and 8-bit quantization; the tails cut past the lights' reach;
+  // and, as whole levels, the one level any difference may flip. auto draws
+  // the map lights per pixel (reference passes) when that estimate passes
+  // the target and they fit the budget so; that costs more, so only then.
+  const auto rounding = [](int passes) { return 0.5 * std::sqrt(double(passes)); };
+  const double tail_levels = 255.0 * albedo * tails;
+  bool maps_per_pixel = all_per_pixel, curved_per_pixel = false;
+  if (all_per_pixel) {
+    sp.estimated_error = wholeLevels(rounding(passesFor(taken, true)) + tail_levels);
+  } else {
+    // Cookies' left-overs sit at their lobes' peaks, which seldom meet:
+    // the largest of them, not their sum.
+    double lattice = 0, shapes = 0, cookies = 0;
+    for (int i : group_) {
+      const Candidate& c = candidates_[i];
+      if (c.pass == Method::radial || c.pass == Method::volume) shapes += c.shape_error;
+      if (c.pass != Method::multi) continue;
+      if (c.spot) {
+        // Largest where the spot is unsaturated: at its peak, or past a
+        // saturated one where the lobe still bends (1 + ln of its excess).
+        const double a = albedo * c.peak;
+        cookies = std::max(cookies, (a <= 1 ? a : 1 + std::log(a)) * cookie_error_[c.light]);
+      }
+      // The mix's grid cell, inline (this runs for every planned pair).
+      const glm::dvec3& k = atten_[c.light];
+      const double inv_d0 = 1.0 / (k.x + (k.y + k.z * c.h) * c.h);
+      const int ci = std::min(int(k.x * inv_d0 * kFitGrid + 0.5), kFitGrid);
+      const int cj = std::min(int(k.y * c.h * inv_d0 * kFitGrid + 0.5), kFitGrid - ci);
+      const float e = fit_error_[ci * (kFitGrid + 1) + cj];
+      // The pair's own left-over over its extent where larger: a mix near
+      // the constant corner with kq = 1.4e-6 needed u to 43, past the
+      // table's 10 (seed 1000533: estimated 1, measured 5).
+      lattice += c.peak * std::max(double(e >= 0 ? e : computeFitError(ci, cj)), c.fit_error);
+      // An 8-bit map rounds g to 1/255: half a step of its peak.
+      if (desc_.l8_maps) lattice += c.peak * (0.5 / 255.0);
+    }
+    const int passes = passesFor(taken, false) + (merged > 0 ? 1 : 0);
+    // An 8-bit merge holds E over a headroom of 2: a level of quantization.
+    const double merge = (merged > 0 && mergedInScratch(sp) ? 1.0 : 0.0) + merge_texels;
+    // Not the maps' filtering model (mapFilterLevels): it bounds the worst
+    // texel cell of a peak, and added here it sent the demo's floor per
+    // pixel (2 levels predicted, p99.9 2 measured with maps).
+    sp.estimated_error =
+        wholeLevels(255.0 * (albedo * (lattice + shapes) + cookies) + rounding(passes) + merge + tail_levels);
+    // Per pixel: the map lights first; then the tables' and volumes' too,
+    // where the maps' alone leave the surface past the target (the tables
+    // of 43 lights over a curved piece summed 9 levels, seed 1000902).
+    // Only where that meets the target, or gains more than the target:
+    // per pixel does not bring back cut tails or merges' texels (3000
+    // lights over a floor sent their 8 multi passes to 2 per-pixel ones).
+    const auto tryPerPixel = [&](bool curved_too) {
+      Counts pixel = taken;
+      for (int m = 0; m < (curved_too ? 3 : 1); ++m)
+        pixel.pixel += pixel.spots[m] + pixel.points[m], pixel.spots[m] = pixel.points[m] = 0;
+      if (pixel.pixel == taken.pixel) return false;
+      const double pixel_error = wholeLevels(255.0 * albedo * (curved_too ? 0.0 : shapes) +
+                                             rounding(passesFor(pixel, false) + (merged > 0 ? 1 : 0)) + merge +
+                                             tail_levels);
+      if (passesFor(pixel, false) > budget ||
+          !(pixel_error <= desc_.error_target || sp.estimated_error - pixel_error > desc_.error_target))
+        return false;
+      sp.estimated_error = pixel_error;
+      return true;
+    };
+    if (desc_.method == Method::automatic && sp.estimated_error > desc_.error_target) {
+      maps_per_pixel = tryPerPixel(false);
+      if (sp.estimated_error > desc_.error_target && shapes > 0 && tryPerPixel(true))
+        curved_per_pixel = maps_per_pixel = true;
+    }
+  }
+
+  // Pack: per method, spots first, each in Morton order of the footprint
+  // centre (neighbours together, so clipped passes stay small).
+  const auto passOf = [&](const Candidate& c) {
+    return all_per_pixel || (maps_per_pixel && c.pass == Method::multi) || (curved_per_pixel && c.pass != Method::multi)
+               ? Method::reference
+               : c.pass;
+  };
+  for (const Method m : {Method::multi, Method::radial, Method::volume, Method::reference}) {
+    std::vector<int>& idx = group_;
+    auto mid = std::partition(idx.begin(), idx.end(), [&](int i) { return passOf(candidates_[i]) == m; });
+    if (mid == idx.begin()) continue;
+    const bool pixel = m == Method::reference;
+    const auto spotOf = [&](int i) { return !pixel && candidates_[i].spot; };
+    std::sort(idx.begin(), mid, [&](int a, int b) {
+      const Candidate& ca = candidates_[a];
+      const Candidate& cb = candidates_[b];
+      if (spotOf(a) != spotOf(b)) return spotOf(a);
+      return ca.key != cb.key ? ca.key < cb.key : ca.light < cb.light;
+    });
+    const int n = int(mid - idx.begin());
+    const int slots = pixel ? R : m == Method::multi ? K : radial_slots;
+    const int per_spots = std::min(slots / 2, kMaxSpotsPerPass);
+    PlannedPass pass;
+    int used = 0;
+    const auto flush = [&] {
+      if (pass.count == 0) return;
+      if (!desc_.clip || curved) pass.lo = glm::dvec2(0), pass.hi = glm::dvec2(1);
+      plan_.passes.push_back(pass);
+      pass.count = 0;
+    };
+    for (int i = 0; i < n; ++i) {
+      const Candidate& c = candidates_[idx[i]];
+      const int need = pixel ? 1 : c.slots();
+      if (pass.count > 0 && (used + need > slots || (spotOf(idx[i]) && pass.spots == per_spots))) flush();
+      if (pass.count == 0) {
+        pass = {};
+        pass.method = m;
+        pass.first = int(out.size());
+        pass.lo = glm::dvec2(1), pass.hi = glm::dvec2(0);
+        used = 0;
+      }
+      out.push_back({c.light, weightOf(c.peak)});
+      pass.lo = glm::min(pass.lo, c.lo);
+      pass.hi = glm::max(pass.hi, c.hi);
+      ++pass.count;
+      pass.spots += spotOf(idx[i]);
+      used += need;
+    }
+    flush();
+    idx.erase(idx.begin(), mid);
+  }
+  sp.pass_count = int(plan_.passes.size()) - sp.first_pass;
+  if (sp.method != Method::merged && sp.pass_count > 0) sp.method = plan_.passes[sp.first_pass].method;
+  sp.error_bound = 255.0 * albedo * left_out;
+}
+
+}  // namespace lucent::render

@@ -1,0 +1,275 @@
+#pragma once
+// The pass planner (docs/architecture.md): pure CPU, no GL. Per frame and per
+// surface it gathers the lights that reach the surface, estimates each
+// one's largest contribution there, ranks them, packs them into passes of up
+// to K lights and stops at the surface's pass budget. Lights past the budget
+// fade out continuously; what they (and every cut-off tail) leave out is the
+// surface's error bound.
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "platform/frame_size.hpp"
+#include "model/camera.hpp"
+#include "lighting/method.hpp"
+#include "model/scene.hpp"
+#include "lighting/scene_frame.hpp"
+#include "lighting/texgen.hpp"
+
+namespace lucent::render {
+
+// Lights per multi pass within GLES 2.0's guaranteed minimums, not what a
+// driver offers: 8 texture units (the albedo and one map per light: 7);
+// 8 varying vectors (7 texgen pairs in 4 vec4 plus the uv: 5); 16 fragment
+// uniform vectors (7 colours, base colour, ambient: 9).
+inline constexpr int kMaxMultiLights = 7;
+// Lights per per-pixel (reference) pass within 16 fragment uniform vectors:
+// 4 vectors a light after 4 fixed ones.
+inline constexpr int kMinReferenceLightsPerPass = 3;
+// Light slots per radial or volume pass within the same minimums: 8 varying
+// vectors hold the uv, the normal and one vec3 a light plus one a spot's
+// cookie; 8 texture units the albedo, one falloff a light and one cookie a
+// spot. A spot takes two slots (in multi passes too), and at most 3 spots
+// go in a pass (the shaders' cookies).
+inline constexpr int kMaxRadialSlots = 6;
+inline constexpr int kMaxSpotsPerPass = 3;
+// Passes for `spots` (two slots each) and `points` (one) in passes of `slots`.
+int packedPasses(int spots, int points, int slots);
+// A surface's first light pass is drawn as its base pass (with ambient)
+// when its footprint covers at least this share of the surface.
+inline constexpr double kFoldArea = 0.5;
+
+// Light passes per surface: 8 held the goal scenes' auto within its target
+// at the lowest frame time measured (docs/accuracy.md has the sweep).
+inline constexpr int kDefaultBudget = 8;
+// Merged textures in all (RGBA8 or RGBA16F), measured on the static room.
+inline constexpr std::size_t kDefaultMergeBudgetBytes = 8u << 20;
+
+struct PlanDesc {
+  Method method = Method::automatic;  // multi, merged, automatic, radial or volume
+  int budget = 0;                     // light passes per surface; 0: kDefaultBudget
+  int lights_per_pass = 0;            // K for multi; 0: kMaxMultiLights
+  int reference_lights_per_pass = 0;  // 0: kMinReferenceLightsPerPass
+  int width = 0, height = 0;          // frame size for on-screen sizes; 0: kDefaultWidth x kDefaultHeight
+  std::size_t merge_budget_bytes = 0;  // 0: kDefaultMergeBudgetBytes
+  int merged_texel_bytes = 0;          // E merges: 4 (RGBA8) or 8 (RGBA16F); 0: 4
+  double merged_texels_per_height = 0;  // irradiance/base-colour merges; 0: 16
+  bool clip = true;                   // footprint-clipped multi passes
+  double error_target = 0;            // auto: p99.9 levels a surface may miss; 0: 3
+  int lattice_steps = 0;              // the light maps' lattice; 0: 16
+  // Whether the light maps hold (or may still make, within their memory
+  // budget) a map for this use (mix, needed u, brightness); empty: always.
+  // A use they refuse is lit per pixel.
+  std::function<bool(const Mix&, double, const glm::dvec3&, double)> map_admits;
+  // The light maps are 8-bit: a light brighter than kL8MaxBrightness on a
+  // surface (b = c / att(h), times its albedo) shows their 1/255 steps, so
+  // it is lit per pixel (reference passes) instead.
+  bool l8_maps = false;
+  // No light maps at all (they could not be made): every light per pixel.
+  bool maps = true;
+  // Cookies and radial tables (render/light_shapes); false (they could not
+  // be made): spots and curved pieces are lit per pixel.
+  bool shapes = true;
+  // Falloff volumes (OES_texture_3D): a curved piece takes them where the
+  // estimated error of every light on it is within half the target (auto,
+  // multi, merged; `volume` always), else radial tables.
+  bool volumes = false;
+  int table_size = 0, volume_size = 0;  // 0: ShapeDesc's defaults
+  int cookie_size = 0;                  // 0: ShapeDesc's default
+  // The 2D light maps' texels a side and largest extent (0: 128 and 256): a
+  // light its maps cannot draw (mapCanDraw) is lit per pixel.
+  int map_size = 0;
+  double map_max_u = 0;
+};
+
+// b * albedo past which an 8-bit map's steps (b / 255 in irradiance, half a
+// level of rounding each) show as bands: 2 keeps them within one level.
+inline constexpr double kL8MaxBrightness = 2.0;
+
+// A light in a pass: its scene index and fade weight (1 = full strength).
+struct PlannedLight {
+  int light = 0;
+  float weight = 1.f;
+};
+
+// One pass on one surface. Lights [first, first + count) of Plan::lights.
+// The pass covers the rectangle [lo, hi] of the quad's (a, b) parameters:
+// the union of its lights' footprints clipped to the quad, or all of it.
+struct PlannedPass {
+  // merged (the base texture), multi (2D maps, times cookies for its spots),
+  // radial, volume or reference. Spots come first among a pass's lights.
+  Method method = Method::multi;
+  int first = 0, count = 0;
+  int spots = 0;  // multi, radial, volume: the first `spots` lights are projective spots
+  glm::dvec2 lo{0, 0}, hi{1, 1};
+  bool clipped() const { return lo != glm::dvec2(0, 0) || hi != glm::dvec2(1, 1); }
+};
+
+struct SurfacePlan {
+  Method method = Method::multi;  // what auto chose: merged, or its first pass's method
+  int first_pass = 0, pass_count = 0;    // in Plan::passes
+  int first_faded = 0, faded_count = 0;  // in Plan::faded
+  int reaching = 0;            // lights whose influence reaches the surface
+  double error_bound = 0;      // 8-bit levels the plan may leave out, at most
+  // auto's estimate, in whole levels, of the surface's p99.9 against the
+  // reference: light-map fit left-overs, 8-bit rounding per pass and the
+  // tails cut past each light's reach, plus the level that any difference
+  // can flip (see Planner::planSurface).
+  double estimated_error = 0;
+  // A merged texture holds albedo x E (one fetch to draw) when the albedo is
+  // a base colour, or a texture with whole uv scales whose texels it can
+  // align with; else irradiance E that the draw multiplies by the albedo
+  // texture. albedo x E is a final colour, held in RGBA8 over a headroom of
+  // 2; E is RGBA16F where it can be rendered to and filtered, else RGBA8
+  // over the same headroom.
+  bool merged_albedo = false;
+  // What a merge holds at most: (ambient + the merged lights' peaks), times
+  // the albedo's largest channel when it holds albedo x E. An 8-bit merge
+  // takes it as its headroom (within 1..2), so dim surfaces keep every bit.
+  double merged_peak = 0;
+  // Texels, including a ring of one past the quad on every side (NPOT,
+  // CLAMP_TO_EDGE, no mipmaps: what GLES 2.0 allows any size).
+  int merged_width = 0, merged_height = 0;
+};
+
+struct PlanTotals {
+  int passes = 0;          // light passes
+  int lights_planned = 0;  // (surface, light) pairs drawn
+  int faded = 0;           // (surface, light) pairs faded out, partly or wholly
+  int merged_surfaces = 0;
+  std::size_t merged_bytes = 0;  // merged textures and the 8-bit merges' shared target
+  double max_error_bound = 0;
+};
+
+struct Plan {
+  int frame = 0;
+  int budget = 0, lights_per_pass = 0;
+  std::vector<SurfacePlan> surfaces;  // scene order
+  std::vector<PlannedPass> passes;
+  std::vector<PlannedLight> lights;
+  std::vector<int> faded;
+  // Per scene light: the R its radial table or volume spans this frame (its
+  // reach, or less where the scene ends sooner; see Planner::update).
+  std::vector<double> light_extent;
+  PlanTotals totals;
+};
+
+// A light's largest contribution on a quad: max(color) * (h / d) / att(d) at
+// the quad's point nearest the light's foot (exact for rectangles), and the
+// foot's distance h; 0 when the light is behind the plane.
+double peakOnQuad(const Light& light, const glm::dvec3& position, const Quad& quad,
+                  const SurfaceFrame& frame);
+
+// The rectangle of a quad's (a, b) parameters, within [0, 1]^2, that holds
+// the disc of `radius` around `center` (a point of the quad's plane); false
+// when the disc misses the quad.
+bool footprintRect(const Quad& quad, const glm::dvec3& center, double radius, glm::dvec2& lo,
+                   glm::dvec2& hi);
+
+class Planner {
+ public:
+  Planner(const Scene& scene, const PlanDesc& desc);
+  // The plan for `frame`. Buffers are kept across frames, so a steady scene
+  // plans without allocating.
+  const Plan& update(int frame);
+  // The plan for now.frame(), from the per-frame scene data of the same
+  // scene, updated by the caller (the renderer plans from its own, so that
+  // the planner and every method see one copy of it).
+  const Plan& update(const SceneFrame& now);
+  const Plan& plan() const { return plan_; }
+  // 8-bit merges render into one shared target and are copied out.
+  bool mergedInScratch(const SurfacePlan& sp) const { return sp.merged_albedo || desc_.merged_texel_bytes == 4; }
+  std::size_t mergedBytes(const SurfacePlan& sp) const {
+    // albedo x E is always RGBA8 (see SurfacePlan::merged_albedo).
+    return std::size_t(sp.merged_width) * sp.merged_height * (sp.merged_albedo ? 4 : desc_.merged_texel_bytes);
+  }
+  const PlanDesc& desc() const { return desc_; }
+  // Never merges surface s again (its texture could not be made).
+  void forbidMerge(int s) { merge_ok_[s] = false; }
+  double cutoff() const { return eps_; }  // per-light cut-off level (irradiance)
+
+ private:
+  struct Candidate {
+    int light = 0;
+    double peak = 0;
+    glm::dvec2 ab{0};         // the light's foot in (a, b)
+    double h = 0;             // its height over the plane
+    glm::dvec2 lo{0}, hi{1};  // footprint in (a, b)
+    bool in = false;          // within the budget
+    std::uint32_t key = 0;    // Morton order of the footprint centre
+    bool curved = false;      // on a curved piece (or radial, volume): unclipped
+    bool spot = false;        // drawn with a cookie
+    // multi (2D map), radial, volume, or reference: per pixel (a spot that
+    // cannot be projected, too bright for 8-bit maps, no maps or shapes)
+    Method pass = Method::multi;
+    double shape_error = 0;   // radial or volume: estimated error, irradiance
+    double radial_error = 0;  // a volume candidate's error as radial (see planSurface)
+    double merge_error = 0;   // levels its merge's texels miss (see mergedTexelLevels)
+    double fit_error = 0;     // its lattice map's left-over over its extent (in g)
+    bool cut = false;         // its reach ends inside the quad
+    int slots() const { return spot ? 2 : 1; }
+  };
+  // radial, volume or reference for light l on a curved piece whose points
+  // lie between d_lo and d_hi from it; its estimated error in `error`.
+  Method curvedMethod(int l, double d_lo, double d_hi, double albedo, double peak, double& error,
+                      double& radial_error) const;
+  void planSurface(int s);
+  static double passesCost(int lights, int per_pass, double pass, double per_light, double area, bool first);
+  // The lattice fit's left-over at the grid mix (i, j) / kFitGrid; each is
+  // computed once, on first use (fit_error_ holds -1 until then).
+  double computeFitError(int i, int j);
+  std::vector<float> fit_error_;
+  // mapCanDraw per (surface, light), kept while the light's position,
+  // colour and attenuation stay (static lights: computed once).
+  struct MapCheck {
+    glm::dvec3 position{std::numeric_limits<double>::quiet_NaN()}, color{0}, k{0};
+    bool ok = true;
+    double fit_error = 0;
+  };
+  std::unordered_map<std::uint64_t, MapCheck> map_checks_;
+  // fit_error: the lattice map's left-over over the use's extent.
+  bool mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit_error);
+  // What light l gives at distance d, head on, capped at eps (a cut tail).
+  double tailPast(int l, double d) const;
+  void mergedSizes();
+  double minMergedHeight(int surface) const;
+  glm::dvec3 centreOf(int surface) const { return own_.bounds(size_t(surface)).first; }
+
+  const Scene& scene_;
+  PlanDesc desc_;
+  CameraMatrices camera_;
+  // Surface frames and bounds, and the lights of update(int)'s frame.
+  SceneFrame own_;
+  // The scene data update() plans from (own_, or the caller's); lights'
+  // positions, reach and brightest channels are read from it alone.
+  const SceneFrame* now_ = &own_;
+  std::vector<glm::dmat2> inv_gram_;  // per quad: (a, b) from dots with u, v
+  std::pair<glm::dvec3, double> scene_bounds_;          // a sphere holding all of them
+  // Per light, packed apart from Light (the gather reads them per pair).
+  std::vector<glm::dvec3> atten_;
+  std::vector<std::uint8_t> is_spot_;
+  std::vector<std::uint8_t> is_still_;  // static lights (auto merges them; spots with soft edges)
+  std::vector<double> cookie_error_;    // a spot's cookie's left-overs, relative to its peak; 0 for points
+  std::vector<double> spot_edge_;       // cos(cutoff)^exponent: a spot's step at its edge; 0 for points
+  // The lights these were computed from: the app may edit the scene's
+  // lights between frames (colour, position, on/off), and update() redoes
+  // them, and the merged sizes that follow from them, when it has.
+  std::vector<Light> lights_seen_;
+  void refreshLights();
+  std::vector<double> px_, py_, pz_;  // the same, packed for the first test
+  std::vector<std::uint8_t> near_;    // per light: within reach of this quad's bounds
+  std::vector<Candidate> candidates_;
+  std::vector<int> group_;
+  std::vector<bool> merge_ok_;      // per surface, within the merge budget
+  std::vector<int> by_size_;
+  double eps_ = 0;
+  Plan plan_;
+};
+
+}  // namespace lucent::render

@@ -1,0 +1,45 @@
+#pragma once
+// Camera and pixel conventions (README, "Conventions"; the GPU origin:
+// docs/architecture.md, "Light-map math"), pure math over GLM.
+#include <glm/glm.hpp>
+
+#include "model/scene.hpp"
+
+namespace lucent::render {
+
+// Positions on the GPU are relative to the eye rounded to this (world units,
+// per axis; a power of two, so the rounding is exact).
+inline constexpr double kGpuOriginGrid = 16;
+
+struct CameraMatrices {
+  glm::dmat4 view{1.0};
+  glm::dmat4 proj{1.0};
+  glm::dmat4 view_proj{1.0};
+  glm::dmat4 inv_view_proj{1.0};
+  // What the GPU is given is relative to `origin` (near the eye): positions as
+  // p - origin, and gpu_view_proj = view_proj * translate(origin). Single
+  // floats then keep their precision where the image is, however far the
+  // scene lies from the world's origin (docs/accuracy.md, "World offsets").
+  glm::dvec3 origin{0};
+  glm::dmat4 gpu_view_proj{1.0};
+  glm::vec3 toGpu(const glm::dvec3& p) const { return glm::vec3(p - origin); }
+  // A row r acting on (P, 1), as it acts on (P - origin, 1).
+  glm::vec4 rowToGpu(const glm::dvec4& r) const {
+    return glm::vec4(glm::dvec4(glm::dvec3(r), r.w + glm::dot(glm::dvec3(r), origin)));
+  }
+};
+
+CameraMatrices cameraMatrices(const Camera& camera, int width, int height);
+
+struct Ray {
+  glm::dvec3 origin{0};
+  glm::dvec3 dir{0, 0, -1};  // unit
+};
+
+// NDC of the centre of pixel (x, y), y counted from the top.
+glm::dvec2 pixelCenterNdc(int x, int y, int width, int height);
+
+// The view ray through the centre of pixel (x, y), starting on the near plane.
+Ray pixelRay(const CameraMatrices& m, int x, int y, int width, int height);
+
+}  // namespace lucent::render
