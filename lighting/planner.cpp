@@ -466,28 +466,60 @@ double Planner::tailPast(int l, double d) const {
   return std::min(eps_, now_->brightest(size_t(l)) / std::max(d0For(atten_[l], std::max(d, 0.0)), 1e-12));
 }
 
+float Planner::SurfaceWork::weightOf(double peak) const {
+  // A continuous function of continuously moving peaks, so nothing pops.
+  return threshold > 0 ? float(smoothstep01((peak / threshold - 1) / kFadeBand)) : 1.f;
+}
+
 void Planner::planSurface(int s) {
+  SurfaceWork w = beginSurface(s);
+  gather(w);
+  footprints(w);
+  rank(w);
+  choose(w);
+  fade(w);
+  estimate(w);
+  pack(w);
+}
+
+Planner::SurfaceWork Planner::beginSurface(int s) {
+  SurfaceWork w;
+  w.s = s;
   const Surface& surface = scene_.surfaces[s];
-  const glm::dvec3& base_color = scene_.materials[surface.material].base_color;
-  const double surface_albedo = maxChannel(base_color);
+  w.base_color = scene_.materials[surface.material].base_color;
+  w.albedo = maxChannel(w.base_color);
   const Quad& quad = surface.quad;
-  const SurfaceFrame& f = own_.surfaceFrame(size_t(s));
   const QuadParams qp{inv_gram_[s]};
-  const glm::dvec2 radius_scale(std::sqrt(std::max(qp.inv_gram[0][0], 0.0)),
-                                std::sqrt(std::max(qp.inv_gram[1][1], 0.0)));
+  w.radius_scale = glm::dvec2(std::sqrt(std::max(qp.inv_gram[0][0], 0.0)), std::sqrt(std::max(qp.inv_gram[1][1], 0.0)));
   SurfacePlan& sp = plan_.surfaces[s];
   sp.first_pass = int(plan_.passes.size());
   sp.first_faded = int(plan_.faded.size());
   sp.pass_count = sp.faded_count = sp.reaching = 0;
   // radial and volume light planar surfaces as they do curved ones.
-  const bool curved = !surface.planar || desc_.method == Method::radial || desc_.method == Method::volume;
-
+  w.curved = !surface.planar || desc_.method == Method::radial || desc_.method == Method::volume;
   // The merge's texel spacing (for merged lights' filtering error).
-  const double merge_texel = std::max(glm::length(quad.u) / std::max(sp.merged_width - 2, 1),
-                                      glm::length(quad.v) / std::max(sp.merged_height - 2, 1));
+  w.merge_texel = std::max(glm::length(quad.u) / std::max(sp.merged_width - 2, 1),
+                           glm::length(quad.v) / std::max(sp.merged_height - 2, 1));
+  return w;
+}
+
+// Gather: the lights whose reach meets the surface and that face it, each
+// a candidate with its peak, footprint centre and the pass its maps, shapes
+// or the device allow; the tails the reach cuts off, summed.
+void Planner::gather(SurfaceWork& w) {
+  const int s = w.s;
+  const Surface& surface = scene_.surfaces[s];
+  const glm::dvec3& base_color = w.base_color;
+  const double surface_albedo = w.albedo;
+  const Quad& quad = surface.quad;
+  const SurfaceFrame& f = own_.surfaceFrame(size_t(s));
+  const QuadParams qp{inv_gram_[s]};
+  const bool curved = w.curved;
+  const double merge_texel = w.merge_texel;
+  double& left_out = w.left_out;  // irradiance the plan leaves out, at most
+  int& below_cutoff = w.below_cutoff;
+  double& tails = w.tails;
   // Gather: lights in front of the plane whose influence sphere meets the quad.
-  double left_out = 0;  // irradiance the plan leaves out, at most
-  int below_cutoff = 0;
   candidates_.clear();
   const glm::dvec3 centre = own_.bounds(size_t(s)).first;
   const double bound_radius = own_.bounds(size_t(s)).second;
@@ -501,7 +533,6 @@ void Planner::planSurface(int s) {
   // tails of those that reach it (summed over a grid, below). Many lights
   // just past their reach add up to a near-constant offset over a wall,
   // which no pass brings back: the estimate has to say so.
-  double tails = 0;
   for (size_t l = 0; l < nL; ++l) {
     const double dx = px_[l] - centre.x, dy = py_[l] - centre.y, dz = pz_[l] - centre.z;
     const double limit = now_->reach(size_t(l)) + bound_radius;
@@ -511,7 +542,7 @@ void Planner::planSurface(int s) {
     if (!near_[l]) tails += tailPast(int(l), std::sqrt(d2) - bound_radius);
   }
   below_cutoff += int(nL) - near_count;
-  const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
+  const int K = desc_.lights_per_pass;
   for (size_t l = 0; l < nL; ++l) {
     if (!near_[l]) continue;
     // A spot whose cone misses the surface's bounds lights none of it: no
@@ -635,26 +666,17 @@ void Planner::planSurface(int s) {
       if (c.pass == Method::volume) c.pass = Method::radial, c.shape_error = c.radial_error;
   // Each light past its reach, and each tail past the cut-off: eps at most.
   left_out += eps_ * double(below_cutoff + int(candidates_.size()));
-  double area_sum = 0;  // footprints' shares of the surface
-  int still_count = 0;  // lights a merge may take
+}
+
+// Footprints: each candidate's rectangle of (a, b), its Morton key, and
+// what auto's costs need (the footprints' shares, the lights a merge takes).
+void Planner::footprints(SurfaceWork& w) {
+  const double surface_albedo = w.albedo;
+  const glm::dvec2 radius_scale = w.radius_scale;
+  double& area_sum = w.area_sum;  // footprints' shares of the surface
+  int& still_count = w.still_count;  // lights a merge may take
   // Footprints (only now, for the lights that reach): the disc where the
   // influence sphere cuts the plane, as a rectangle of (a, b).
-  const auto mergeable = [&](const Candidate& c) {
-    // A merge's texels would blur a spot's step at its cone's edge: spots
-    // merge only where that step is small (a hard-edged spot took the
-    // corpus' seed 5001 to p99.9 211 under merged), else they get passes.
-    const bool soft = (!is_spot_[c.light] ||
-                       c.peak * spot_edge_[c.light] * surface_albedo * 255.0 <= kMergedSpotEdgeLevels) &&
-                      (c.merge_error <= kMergedTexelLevels ||
-                       // or no worse than its cookie would draw it, where a
-                       // cookie would (not where it would go per pixel: a
-                       // spot of c / D0 110 merged at 1242 levels' miss
-                       // drew 10 / 22 where per pixel drew 0, seed 1000474)
-                       (is_spot_[c.light] && c.pass != Method::reference &&
-                        c.merge_error <= 255.0 * surface_albedo * c.peak * cookie_error_[c.light]));
-    // merged: every such light; auto: the static ones.
-    return soft && (desc_.method == Method::merged || is_still_[c.light]);
-  };
   for (Candidate& cand : candidates_) {
     if (cand.curved) {
       cand.lo = glm::dvec2(0), cand.hi = glm::dvec2(1);
@@ -668,32 +690,51 @@ void Planner::planSurface(int s) {
     cand.key = mortonKey(0.5 * (cand.lo + cand.hi));
     // For auto's costs (below), while the candidate is at hand.
     area_sum += std::min(1.0, (cand.hi.x - cand.lo.x) * (cand.hi.y - cand.lo.y));
-    still_count += mergeable(cand);
+    still_count += mergeable(cand, surface_albedo);
   }
-  sp.reaching = int(candidates_.size());
-  // Passes a set of lights needs: per method, spots first (see packedPasses).
-  struct Counts {
-    int spots[3] = {0, 0, 0}, points[3] = {0, 0, 0};  // multi, radial, volume
-    int pixel = 0;
-    void add(const Candidate& c, int sign) {
-      if (c.pass == Method::reference) {
-        pixel += sign;
-        return;
-      }
-      const int m = c.pass == Method::multi ? 0 : c.pass == Method::radial ? 1 : 2;
-      (c.spot ? spots : points)[m] += sign;
-    }
-  };
+  plan_.surfaces[w.s].reaching = int(candidates_.size());
+}
+
+bool Planner::mergeable(const Candidate& c, double surface_albedo) const {
+  // A merge's texels would blur a spot's step at its cone's edge: spots
+  // merge only where that step is small (a hard-edged spot took the
+  // corpus' seed 5001 to p99.9 211 under merged), else they get passes.
+  const bool soft = (!is_spot_[c.light] ||
+                     c.peak * spot_edge_[c.light] * surface_albedo * 255.0 <= kMergedSpotEdgeLevels) &&
+                    (c.merge_error <= kMergedTexelLevels ||
+                     // or no worse than its cookie would draw it, where a
+                     // cookie would (not where it would go per pixel: a
+                     // spot of c / D0 110 merged at 1242 levels' miss
+                     // drew 10 / 22 where per pixel drew 0, seed 1000474)
+                     (is_spot_[c.light] && c.pass != Method::reference &&
+                      c.merge_error <= 255.0 * surface_albedo * c.peak * cookie_error_[c.light]));
+  // merged: every such light; auto: the static ones.
+  return soft && (desc_.method == Method::merged || is_still_[c.light]);
+}
+
+void Planner::Counts::add(const Candidate& c, int sign) {
+  if (c.pass == Method::reference) {
+    pixel += sign;
+    return;
+  }
+  const int m = c.pass == Method::multi ? 0 : c.pass == Method::radial ? 1 : 2;
+  (c.spot ? spots : points)[m] += sign;
+}
+
+int Planner::passesFor(const Counts& n, bool per_pixel) const {
+  const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
+  if (per_pixel) {
+    const int all = n.pixel + n.spots[0] + n.points[0] + n.spots[1] + n.points[1] + n.spots[2] + n.points[2];
+    return (all + R - 1) / R;
+  }
   const int radial_slots = std::min(K, kMaxRadialSlots);
-  const auto passesFor = [&](const Counts& n, bool per_pixel) {
-    if (per_pixel) {
-      const int all = n.pixel + n.spots[0] + n.points[0] + n.spots[1] + n.points[1] + n.spots[2] + n.points[2];
-      return (all + R - 1) / R;
-    }
-    return packedPasses(n.spots[0], n.points[0], K) + packedPasses(n.spots[1], n.points[1], radial_slots) +
-           packedPasses(n.spots[2], n.points[2], radial_slots) + (n.pixel + R - 1) / R;
-  };
-  Counts total;
+  return packedPasses(n.spots[0], n.points[0], K) + packedPasses(n.spots[1], n.points[1], radial_slots) +
+         packedPasses(n.spots[2], n.points[2], radial_slots) + (n.pixel + R - 1) / R;
+}
+
+void Planner::rank(SurfaceWork& w) {
+  const int s = w.s;
+  Counts& total = w.total;
   for (const Candidate& c : candidates_) total.add(c, 1);
   // Rank: brightest first; ties by index, so the order is stable. When all
   // of them fit the budget the rank changes nothing, so it is skipped.
@@ -705,9 +746,24 @@ void Planner::planSurface(int s) {
       });
   }
 
+}
+
+// Choose: auto's policy (whether the surface's lights all go per pixel) and
+// the merge (which lights its merged texture takes).
+void Planner::choose(SurfaceWork& w) {
+  const int s = w.s;
+  const Surface& surface = scene_.surfaces[s];
+  SurfacePlan& sp = plan_.surfaces[s];
+  const bool curved = w.curved;
+  const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
+  const int still_count = w.still_count;
+  const double area_sum = w.area_sum;
+  const auto mergeable = [&](const Candidate& c) { return this->mergeable(c, w.albedo); };
+  bool& all_per_pixel = w.all_per_pixel;
+  int& merged = w.merged;
+  double& merge_texels = w.merge_texels;  // levels the merge's texels miss, summed over its lights
   // auto: the surface's lights all per pixel, when that is cheaper than
   // merging the static ones and packing the rest (see kCost*).
-  bool all_per_pixel = false;
   if (desc_.method == Method::automatic && !candidates_.empty() && !curved) {
     const int n = int(candidates_.size()), still = still_count;
     const double area = area_sum / n;  // mean footprint share: passes are clipped to them
@@ -728,8 +784,6 @@ void Planner::planSurface(int s) {
 
   // Merge: static lights in auto, every point light in merged, within the budgets.
   const bool can_merge = merge_ok_[s] && desc_.method != Method::multi && !all_per_pixel && !curved;
-  int merged = 0;
-  double merge_texels = 0;  // levels the merge's texels miss, summed over its lights
   if (can_merge) {
     PlannedPass pass;
     pass.method = Method::merged;
@@ -751,17 +805,24 @@ void Planner::planSurface(int s) {
     sp.merged_peak = peak * (sp.merged_albedo ? maxChannel(base) : 1.0);
   }
   sp.method = merged > 0 ? Method::merged : Method::multi;
-  const int budget = desc_.budget - (merged > 0 ? 1 : 0);
+  w.budget = desc_.budget - (merged > 0 ? 1 : 0);
 
+}
+
+// Fade: the lights left after the merge, in rank order, while the passes
+// they need fit the budget; those past it fade out.
+void Planner::fade(SurfaceWork& w) {
+  SurfacePlan& sp = plan_.surfaces[w.s];
+  Counts& taken = w.taken;
+  double& threshold = w.threshold;  // peak of the first light left out
+  double& left_out = w.left_out;
   // The rest in rank order while the passes they need fit the budget.
-  Counts taken;
-  double threshold = 0;  // peak of the first light left out
   group_.clear();
   for (Candidate& c : candidates_) {
     if (c.light < 0) continue;
     Counts next = taken;
     next.add(c, 1);
-    if (passesFor(next, all_per_pixel) > budget) {
+    if (passesFor(next, w.all_per_pixel) > w.budget) {
       threshold = c.peak;
       break;
     }
@@ -771,21 +832,28 @@ void Planner::planSurface(int s) {
   }
   // Fade: weight 0 at the threshold, 1 from (1 + band) x threshold; it is a
   // continuous function of continuously moving peaks, so nothing pops.
-  std::vector<PlannedLight>& out = plan_.lights;
-  auto weightOf = [&](double peak) {
-    return threshold > 0 ? float(smoothstep01((peak / threshold - 1) / kFadeBand)) : 1.f;
-  };
   for (const Candidate& c : candidates_) {
     if (c.light < 0) continue;
-    const double w = c.in ? weightOf(c.peak) : 0.0;
-    if (w < 1) {
+    const double weight = c.in ? w.weightOf(c.peak) : 0.0;
+    if (weight < 1) {
       plan_.faded.push_back(c.light);
-      left_out += (1 - w) * c.peak;
+      left_out += (1 - weight) * c.peak;
     }
   }
   sp.faded_count = int(plan_.faded.size()) - sp.first_faded;
-  const double albedo = surface_albedo;
 
+}
+
+// Estimate: the levels the plan's passes miss (docs/accuracy.md, "The
+// estimate"); auto sends lights per pixel where that meets its target.
+void Planner::estimate(SurfaceWork& w) {
+  SurfacePlan& sp = plan_.surfaces[w.s];
+  const double albedo = w.albedo;
+  const double tails = w.tails;
+  const bool all_per_pixel = w.all_per_pixel;
+  const Counts& taken = w.taken;
+  const int merged = w.merged, budget = w.budget;
+  const double merge_texels = w.merge_texels;
   // What the passes miss besides (docs/accuracy.md, "The estimate"): each
   // light map's fit left-over times the light's peak (a table's or volume's
   // filtering error for radial and volume); half a level of 8-bit rounding
@@ -797,7 +865,9 @@ void Planner::planSurface(int s) {
   // the target and they fit the budget so; that costs more, so only then.
   const auto rounding = [](int passes) { return 0.5 * std::sqrt(double(passes)); };
   const double tail_levels = 255.0 * albedo * tails;
-  bool maps_per_pixel = all_per_pixel, curved_per_pixel = false;
+  bool& maps_per_pixel = w.maps_per_pixel;
+  bool& curved_per_pixel = w.curved_per_pixel;
+  maps_per_pixel = all_per_pixel;
   if (all_per_pixel) {
     sp.estimated_error = wholeLevels(rounding(passesFor(taken, true)) + tail_levels);
   } else {
@@ -862,6 +932,17 @@ void Planner::planSurface(int s) {
     }
   }
 
+}
+
+void Planner::pack(SurfaceWork& w) {
+  SurfacePlan& sp = plan_.surfaces[w.s];
+  const bool curved = w.curved;
+  const bool all_per_pixel = w.all_per_pixel, maps_per_pixel = w.maps_per_pixel,
+             curved_per_pixel = w.curved_per_pixel;
+  const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
+  const int radial_slots = std::min(K, kMaxRadialSlots);
+  const double albedo = w.albedo;
+  std::vector<PlannedLight>& out = plan_.lights;
   // Pack: per method, spots first, each in Morton order of the footprint
   // centre (neighbours together, so clipped passes stay small).
   const auto passOf = [&](const Candidate& c) {
@@ -903,7 +984,7 @@ void Planner::planSurface(int s) {
         pass.lo = glm::dvec2(1), pass.hi = glm::dvec2(0);
         used = 0;
       }
-      out.push_back({c.light, weightOf(c.peak)});
+      out.push_back({c.light, w.weightOf(c.peak)});
       pass.lo = glm::min(pass.lo, c.lo);
       pass.hi = glm::max(pass.hi, c.hi);
       ++pass.count;
@@ -915,7 +996,7 @@ void Planner::planSurface(int s) {
   }
   sp.pass_count = int(plan_.passes.size()) - sp.first_pass;
   if (sp.method != Method::merged && sp.pass_count > 0) sp.method = plan_.passes[sp.first_pass].method;
-  sp.error_bound = 255.0 * albedo * left_out;
+  sp.error_bound = 255.0 * albedo * w.left_out;
 }
 
 }  // namespace lucent::render

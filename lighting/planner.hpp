@@ -219,7 +219,49 @@ class Planner {
   // lie between d_lo and d_hi from it; its estimated error in `error`.
   Method curvedMethod(int l, double d_lo, double d_hi, double albedo, double peak, double& error,
                       double& radial_error) const;
+  // Passes a set of lights needs: per pass kind, spots first (see packedPasses).
+  struct Counts {
+    int spots[3] = {0, 0, 0}, points[3] = {0, 0, 0};  // multi, radial, volume
+    int pixel = 0;
+    void add(const Candidate& c, int sign);
+  };
+  int passesFor(const Counts& n, bool per_pixel) const;
+  // What planning one surface carries from phase to phase.
+  struct SurfaceWork {
+    int s = 0;
+    glm::dvec3 base_color{1};
+    double albedo = 1;                 // base_color's largest channel
+    glm::dvec2 radius_scale{1};        // |grad a|, |grad b|: a disc's extent in (a, b)
+    bool curved = false;               // lit from light-relative coordinates (unclipped)
+    double merge_texel = 0;            // the merge's texel spacing
+    double left_out = 0;               // irradiance the plan leaves out, at most
+    int below_cutoff = 0;              // lights counted at eps at most
+    double tails = 0;                  // cut tails, irradiance
+    double area_sum = 0;               // footprints' shares of the surface
+    int still_count = 0;               // lights a merge may take
+    Counts total, taken;               // every candidate; those within the budget
+    double threshold = 0;              // peak of the first light left out
+    bool all_per_pixel = false, maps_per_pixel = false, curved_per_pixel = false;
+    int merged = 0;                    // lights in the merge
+    double merge_texels = 0;           // levels the merge's texels miss, summed
+    int budget = 0;                    // passes left after the merge
+    // Fade: weight 0 at the threshold, 1 from (1 + band) x threshold.
+    float weightOf(double peak) const;
+  };
+  // The phases of planning a surface (docs/architecture.md, "The pass
+  // planner"), in order.
   void planSurface(int s);
+  SurfaceWork beginSurface(int s);
+  void gather(SurfaceWork& w);
+  void footprints(SurfaceWork& w);
+  void rank(SurfaceWork& w);
+  void choose(SurfaceWork& w);
+  void fade(SurfaceWork& w);
+  void estimate(SurfaceWork& w);
+  void pack(SurfaceWork& w);
+  // Whether a merge may take the candidate (merged: every soft light; auto:
+  // the static ones).
+  bool mergeable(const Candidate& c, double surface_albedo) const;
   static double passesCost(int lights, int per_pass, double pass, double per_light, double area, bool first);
   // The lattice fit's left-over at the grid mix (i, j) / kFitGrid; each is
   // computed once, on first use (fit_error_ holds -1 until then).
