@@ -509,13 +509,8 @@ Planner::SurfaceWork Planner::beginSurface(int s) {
 void Planner::gather(SurfaceWork& w) {
   const int s = w.s;
   const Surface& surface = scene_.surfaces[s];
-  const glm::dvec3& base_color = w.base_color;
-  const double surface_albedo = w.albedo;
   const Quad& quad = surface.quad;
-  const SurfaceFrame& f = own_.surfaceFrame(size_t(s));
-  const QuadParams qp{inv_gram_[s]};
   const bool curved = w.curved;
-  const double merge_texel = w.merge_texel;
   double& left_out = w.left_out;  // irradiance the plan leaves out, at most
   int& below_cutoff = w.below_cutoff;
   double& tails = w.tails;
@@ -542,7 +537,6 @@ void Planner::gather(SurfaceWork& w) {
     if (!near_[l]) tails += tailPast(int(l), std::sqrt(d2) - bound_radius);
   }
   below_cutoff += int(nL) - near_count;
-  const int K = desc_.lights_per_pass;
   for (size_t l = 0; l < nL; ++l) {
     if (!near_[l]) continue;
     // A spot whose cone misses the surface's bounds lights none of it: no
@@ -550,89 +544,131 @@ void Planner::gather(SurfaceWork& w) {
     if (is_spot_[l] && (!coneMeetsSphere(scene_.lights[l], now_->position(size_t(l)), centre, bound_radius) ||
                         (!curved && !coneMeetsQuad(scene_.lights[l], now_->position(size_t(l)), quad))))
       continue;
-    if (!surface.planar) {
-      // A curved piece: every light near its bounding sphere, its peak as if
-      // head on at the sphere's nearest point (a light inside it: at a
-      // thousandth of its distance to the centre, so that peaks still rank).
-      const double dc = glm::length(now_->position(size_t(l)) - centre);
-      const double d = std::max(dc - bound_radius, 1e-3 * dc);
-      const glm::dvec3& k = atten_[l];
-      const double att = attenuationAt(k, d);
-      if (now_->brightest(size_t(l)) <= 0) continue;
-      Candidate& cand = candidates_.emplace_back();
-      cand.light = int(l);
-      cand.peak = now_->brightest(size_t(l)) / std::max(att, 1e-12);
-      cand.curved = true;
-      tails += eps_;  // cut somewhere on the piece, at most eps
-      cand.pass = curvedMethod(int(l), std::max(dc - bound_radius, 0.0), dc + bound_radius, surface_albedo,
-                               cand.peak, cand.shape_error, cand.radial_error);
-      cand.spot = is_spot_[l] && cand.pass != Method::reference;
-      continue;
-    }
-    const glm::dvec3& L = now_->position(size_t(l));
-    const double h = glm::dot(f.n, L - f.origin);
-    const double reach = now_->reach(size_t(l));
-    if (!(h > kMinHeight) || !std::isfinite(h)) continue;  // faces away: lights nothing
-    const glm::dvec2 ab = paramsOf(quad, qp, L);
-    const glm::dvec2 near = glm::clamp(ab, 0.0, 1.0);
-    const double d = glm::length(L - (quad.origin + near.x * quad.u + near.y * quad.v));
-    if (!(d <= reach)) {
-      ++below_cutoff;
-      tails += tailPast(int(l), d);
-      continue;
-    }
-    const glm::dvec3& k = atten_[l];
-    const double att = attenuationAt(k, d);
-    const double c = now_->brightest(size_t(l));
-    if (!(att > 0) || c <= 0) continue;
-    const double peak = c * (h / std::max(d, h)) / att;
-    Candidate& cand = candidates_.emplace_back();
-    cand.light = int(l);
-    cand.peak = peak;
-    cand.ab = ab;
-    cand.h = h;
-    // A spot's lobe bends its light most where its axis meets the plane:
-    // counted where that is on the quad.
-    double lobe = 0;
-    if (is_spot_[l]) {
-      const glm::dvec3 D = glm::normalize(scene_.lights[l].direction);
-      const double down = -glm::dot(D, f.n);
-      if (down > 0) {
-        const glm::dvec2 hit = paramsOf(quad, qp, L + (h / down) * D);
-        if (hit.x >= 0 && hit.x <= 1 && hit.y >= 0 && hit.y <= 1) lobe = 0.5 * scene_.lights[l].exponent;
-      }
-    }
-    cand.merge_error = mergedTexelLevels(255.0 * surface_albedo * peak, atten_[l], h, merge_texel, lobe);
-    // Cut inside the quad unless its reach holds every corner (its tail is
-    // summed over samples of the quad below).
-    cand.cut = false;
-    for (const glm::dvec3& corner : {quad.origin, quad.origin + quad.u, quad.origin + quad.v, quad.origin + quad.u + quad.v})
-      cand.cut = cand.cut || glm::length(L - corner) > reach;
-    // A spot is a map light times its cookie (two slots of a pass).
-    bool pixel = !desc_.maps ||
-                 (is_spot_[l] && (!desc_.shapes || !projectable(scene_.lights[l]) || K < 2));
-    if (desc_.l8_maps && !pixel) {
-      const double brightness = c / std::max(k.x + (k.y + k.z * h) * h, 1e-12);
-      pixel = brightness * surface_albedo > kL8MaxBrightness;
-    }
-    if (!pixel && !curved && desc_.maps) {
-      // A light its maps cannot draw (its tail past the largest extent, or
-      // too fine a peak for the map's texels) is lit per pixel.
-      pixel = !mapCanDrawPair(s, int(l), base_color, cand.fit_error);
-    }
-    cand.pass = pixel ? Method::reference : Method::multi;
-    cand.spot = is_spot_[l] && !pixel;
-    if (curved) {
-      // radial and volume on a planar surface: gathered and ranked as on any
-      // plane (facing, reach, peak), drawn from light-relative coordinates.
-      double far = 0;
-      for (const glm::dvec3& corner : {quad.origin, quad.origin + quad.u, quad.origin + quad.v, quad.origin + quad.u + quad.v})
-        far = std::max(far, glm::length(L - corner));
-      cand.curved = true;
-      cand.pass = curvedMethod(int(l), d, far, surface_albedo, peak, cand.shape_error, cand.radial_error);
-      cand.spot = is_spot_[l] && cand.pass != Method::reference;
+    if (!surface.planar)
+      gatherCurved(l, w);
+    else
+      gatherPlanar(l, w);
+  }
+  cutTails(w);
+  // One kind of pass a curved piece: volumes only where all of its lights
+  // may take them (a second kind would cost a pass).
+  if (curved && desc_.method != Method::volume &&
+      std::any_of(candidates_.begin(), candidates_.end(), [](const Candidate& c) { return c.pass == Method::radial; }))
+    for (Candidate& c : candidates_)
+      if (c.pass == Method::volume) c.pass = Method::radial, c.shape_error = c.radial_error;
+  // Each light past its reach, and each tail past the cut-off: eps at most.
+  left_out += eps_ * double(below_cutoff + int(candidates_.size()));
+}
+
+// A curved piece: every light near its bounding sphere, its peak as if head
+// on at the sphere's nearest point.
+void Planner::gatherCurved(std::size_t l, SurfaceWork& w) {
+  const glm::dvec3 centre = own_.bounds(size_t(w.s)).first;
+  const double bound_radius = own_.bounds(size_t(w.s)).second;
+  const double surface_albedo = w.albedo;
+  double& tails = w.tails;
+  // A curved piece: every light near its bounding sphere, its peak as if
+  // head on at the sphere's nearest point (a light inside it: at a
+  // thousandth of its distance to the centre, so that peaks still rank).
+  const double dc = glm::length(now_->position(size_t(l)) - centre);
+  const double d = std::max(dc - bound_radius, 1e-3 * dc);
+  const glm::dvec3& k = atten_[l];
+  const double att = attenuationAt(k, d);
+  if (now_->brightest(size_t(l)) <= 0) return;
+  Candidate& cand = candidates_.emplace_back();
+  cand.light = int(l);
+  cand.peak = now_->brightest(size_t(l)) / std::max(att, 1e-12);
+  cand.curved = true;
+  tails += eps_;  // cut somewhere on the piece, at most eps
+  cand.pass = curvedMethod(int(l), std::max(dc - bound_radius, 0.0), dc + bound_radius, surface_albedo,
+                           cand.peak, cand.shape_error, cand.radial_error);
+  cand.spot = is_spot_[l] && cand.pass != Method::reference;
+}
+
+// A planar surface: a light that faces it and reaches it.
+void Planner::gatherPlanar(std::size_t l, SurfaceWork& w) {
+  const int s = w.s;
+  const Surface& surface = scene_.surfaces[s];
+  const glm::dvec3& base_color = w.base_color;
+  const double surface_albedo = w.albedo;
+  const Quad& quad = surface.quad;
+  const SurfaceFrame& f = own_.surfaceFrame(size_t(s));
+  const QuadParams qp{inv_gram_[s]};
+  const bool curved = w.curved;
+  const double merge_texel = w.merge_texel;
+  int& below_cutoff = w.below_cutoff;
+  double& tails = w.tails;
+  const int K = desc_.lights_per_pass;
+  const glm::dvec3& L = now_->position(size_t(l));
+  const double h = glm::dot(f.n, L - f.origin);
+  const double reach = now_->reach(size_t(l));
+  if (!(h > kMinHeight) || !std::isfinite(h)) return;  // faces away: lights nothing
+  const glm::dvec2 ab = paramsOf(quad, qp, L);
+  const glm::dvec2 near = glm::clamp(ab, 0.0, 1.0);
+  const double d = glm::length(L - (quad.origin + near.x * quad.u + near.y * quad.v));
+  if (!(d <= reach)) {
+    ++below_cutoff;
+    tails += tailPast(int(l), d);
+    return;
+  }
+  const glm::dvec3& k = atten_[l];
+  const double att = attenuationAt(k, d);
+  const double c = now_->brightest(size_t(l));
+  if (!(att > 0) || c <= 0) return;
+  const double peak = c * (h / std::max(d, h)) / att;
+  Candidate& cand = candidates_.emplace_back();
+  cand.light = int(l);
+  cand.peak = peak;
+  cand.ab = ab;
+  cand.h = h;
+  // A spot's lobe bends its light most where its axis meets the plane:
+  // counted where that is on the quad.
+  double lobe = 0;
+  if (is_spot_[l]) {
+    const glm::dvec3 D = glm::normalize(scene_.lights[l].direction);
+    const double down = -glm::dot(D, f.n);
+    if (down > 0) {
+      const glm::dvec2 hit = paramsOf(quad, qp, L + (h / down) * D);
+      if (hit.x >= 0 && hit.x <= 1 && hit.y >= 0 && hit.y <= 1) lobe = 0.5 * scene_.lights[l].exponent;
     }
   }
+  cand.merge_error = mergedTexelLevels(255.0 * surface_albedo * peak, atten_[l], h, merge_texel, lobe);
+  // Cut inside the quad unless its reach holds every corner (its tail is
+  // summed over samples of the quad below).
+  cand.cut = false;
+  for (const glm::dvec3& corner : {quad.origin, quad.origin + quad.u, quad.origin + quad.v, quad.origin + quad.u + quad.v})
+    cand.cut = cand.cut || glm::length(L - corner) > reach;
+  // A spot is a map light times its cookie (two slots of a pass).
+  bool pixel = !desc_.maps ||
+               (is_spot_[l] && (!desc_.shapes || !projectable(scene_.lights[l]) || K < 2));
+  if (desc_.l8_maps && !pixel) {
+    const double brightness = c / std::max(k.x + (k.y + k.z * h) * h, 1e-12);
+    pixel = brightness * surface_albedo > kL8MaxBrightness;
+  }
+  if (!pixel && !curved && desc_.maps) {
+    // A light its maps cannot draw (its tail past the largest extent, or
+    // too fine a peak for the map's texels) is lit per pixel.
+    pixel = !mapCanDrawPair(s, int(l), base_color, cand.fit_error);
+  }
+  cand.pass = pixel ? Method::reference : Method::multi;
+  cand.spot = is_spot_[l] && !pixel;
+  if (curved) {
+    // radial and volume on a planar surface: gathered and ranked as on any
+    // plane (facing, reach, peak), drawn from light-relative coordinates.
+    double far = 0;
+    for (const glm::dvec3& corner : {quad.origin, quad.origin + quad.u, quad.origin + quad.v, quad.origin + quad.u + quad.v})
+      far = std::max(far, glm::length(L - corner));
+    cand.curved = true;
+    cand.pass = curvedMethod(int(l), d, far, surface_albedo, peak, cand.shape_error, cand.radial_error);
+    cand.spot = is_spot_[l] && cand.pass != Method::reference;
+  }
+}
+
+// The tails the candidates leave past their reach, where they add most.
+void Planner::cutTails(SurfaceWork& w) {
+  const Quad& quad = scene_.surfaces[w.s].quad;
+  const bool curved = w.curved;
+  double& tails = w.tails;
   // The tails the candidates leave past their reach, where they add most:
   // their sum at a 7 x 7 grid of the quad (each at most eps, and far less
   // away from its cut, so n eps would send a floor of 32 lights per pixel).
@@ -658,14 +694,6 @@ void Planner::gather(SurfaceWork& w) {
       tails += worst;
     }
   }
-  // One kind of pass a curved piece: volumes only where all of its lights
-  // may take them (a second kind would cost a pass).
-  if (curved && desc_.method != Method::volume &&
-      std::any_of(candidates_.begin(), candidates_.end(), [](const Candidate& c) { return c.pass == Method::radial; }))
-    for (Candidate& c : candidates_)
-      if (c.pass == Method::volume) c.pass = Method::radial, c.shape_error = c.radial_error;
-  // Each light past its reach, and each tail past the cut-off: eps at most.
-  left_out += eps_ * double(below_cutoff + int(candidates_.size()));
 }
 
 // Footprints: each candidate's rectangle of (a, b), its Morton key, and

@@ -253,6 +253,9 @@ class Planner {
   void planSurface(int s);
   SurfaceWork beginSurface(int s);
   void gather(SurfaceWork& w);
+  void gatherCurved(std::size_t light, SurfaceWork& w);
+  void gatherPlanar(std::size_t light, SurfaceWork& w);
+  void cutTails(SurfaceWork& w);
   void footprints(SurfaceWork& w);
   void rank(SurfaceWork& w);
   void choose(SurfaceWork& w);
