@@ -298,7 +298,7 @@ Status RendererCore::setupReferencePass(int s, const Plan& plan, const PlannedPa
   return {};
 }
 
-Status RendererCore::renderPlanned(Method method) {
+Planner& RendererCore::plannerFor(Method method) {
   std::optional<Planner>& planner = planners_[method];
   if (!planner) {
     PlanDesc d;
@@ -330,11 +330,13 @@ Status RendererCore::renderPlanned(Method method) {
     for (size_t s = 0; s < merge_forbidden_.size(); ++s)
       if (merge_forbidden_[s]) planner->forbidMerge(int(s));
   }
-  const Plan& plan = planner->update(now_);
-  last_plan_ = &plan;
+  return *planner;
+}
+
+Result<bool> RendererCore::preparePlanned(Method method, const Plan& plan) {
   // Light maps only once a multi pass needs them (merged-only frames don't).
   if (std::any_of(plan.passes.begin(), plan.passes.end(), [](const PlannedPass& p) { return p.method == Method::multi; })) {
-    if (Status st = ensureLightMaps(); !st) return st;
+    if (Status st = ensureLightMaps(); !st) return st.error();
     // Each multi light placed once, and every map the passes read made
     // before any is bound: a build that runs out of memory remakes them all
     // (smaller), or fails.
@@ -353,10 +355,10 @@ Status RendererCore::renderPlanned(Method method) {
         }
       }
     }
-    if (maps_failed_ && planner->desc().maps) {
+    if (maps_failed_ && planners_[method]->desc().maps) {
       // No maps after all (out of GPU memory): plan again without them.
-      planner.reset();
-      return renderPlanned(method);
+      planners_[method].reset();
+      return false;
     }
   }
   if (!shapes_failed_ && !ensureShapes(plan)) {
@@ -364,17 +366,16 @@ Status RendererCore::renderPlanned(Method method) {
     shapes_failed_ = true;
     warnings_.push_back("GL_OUT_OF_MEMORY creating a spot cookie or falloff table; spots and curved pieces are drawn per pixel");
     for (auto& [m, p] : planners_) p.reset();
-    return renderPlanned(method);
+    return false;
   }
   const size_t nS = scene_.surfaces.size();
-
-  // Merges first (they switch framebuffers), then this frame's clip rects.
+  // Merges first (they switch framebuffers).
   for (size_t s = 0; s < nS; ++s) {
     const SurfacePlan& sp = plan.surfaces[s];
     if (sp.method != Method::merged) continue;
     merge_alloc_failed_ = false;
     if (Status st = mergeSurface(int(s), plan, plan.passes[sp.first_pass]); !st) {
-      if (!merge_alloc_failed_) return st;
+      if (!merge_alloc_failed_) return st.error();
       // Out of GPU memory for its texture: this surface is not merged again
       // (multi or per pixel instead), and the frame is planned anew.
       warnings_.push_back("surface " + std::to_string(s) + ": " + st.error().message + "; drawn unmerged");
@@ -382,9 +383,26 @@ Status RendererCore::renderPlanned(Method method) {
       merge_forbidden_[s] = 1;  // for every planner, now and made later
       for (auto& [m, p] : planners_)
         if (p) p->forbidMerge(int(s));
-      return renderPlanned(method);
+      return false;
     }
   }
+  return true;
+}
+
+Status RendererCore::renderPlanned(Method method) {
+  // A GL allocation that fails (the maps, a shape, a merged texture) takes
+  // away what failed, and the frame is planned again. Each can fail once
+  // (the maps and shapes as a whole, a merge per surface), so this ends.
+  const Plan* planned = nullptr;
+  for (;;) {
+    planned = &plannerFor(method).update(now_);
+    last_plan_ = planned;
+    Result<bool> ready = preparePlanned(method, *planned);
+    if (!ready) return ready.error();
+    if (*ready) break;
+  }
+  const Plan& plan = *planned;
+  const size_t nS = scene_.surfaces.size();
   if (merges_ == 0 && merge_scratch_.texture) {
     // Static merges are done: give the shared target back until one re-merges.
     merged_bytes_ -= merge_scratch_.bytes;
@@ -412,6 +430,11 @@ Status RendererCore::renderPlanned(Method method) {
       folded_[s] = sp.first_pass;
   }
 
+  if (Status st = drawPlannedBase(plan); !st) return st;
+  return drawPlannedLights(plan);
+}
+
+Status RendererCore::drawPlannedBase(const Plan& plan) {
   // Base passes: albedo x merged irradiance, else albedo x ambient (and
   // maybe lights).
   cache_.setBlend({});
@@ -462,7 +485,10 @@ Status RendererCore::renderPlanned(Method method) {
       drawSurface(s);
     }
   }
+  return {};
+}
 
+Status RendererCore::drawPlannedLights(const Plan& plan) {
   // Light passes, added on top.
   cache_.setBlend({true, GL_ONE, GL_ONE});
   for (int s : draw_order_) {

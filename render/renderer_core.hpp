@@ -194,6 +194,16 @@ class RendererCore {
 
   // multi, merged and auto (planned_passes.cpp).
   Status renderPlanned(Method method);
+  // The method's planner, made on first use from the device and descriptor.
+  Planner& plannerFor(Method method);
+  // Makes what the plan reads (maps, cookies, tables, volumes) and draws
+  // its merges; false when an allocation failed and the frame must be
+  // planned again without what failed.
+  Result<bool> preparePlanned(Method method, const Plan& plan);
+  // Every surface's base pass (its merge, or ambient and maybe a folded
+  // pass of lights), then the light passes added on top.
+  Status drawPlannedBase(const Plan& plan);
+  Status drawPlannedLights(const Plan& plan);
   // setLightUniforms for p.light_count planned lights from plan.lights[first].
   void setPlannedLightUniforms(const SurfaceProgram& p, const Plan& plan, int first);
   Status mergeSurface(int surface, const Plan& plan, const PlannedPass& pass);
