@@ -14,9 +14,11 @@ const char* findShaderSource(std::string_view name) {
   return nullptr;
 }
 
-std::string withIncludes(const std::string& source) {
+std::string withIncludes(const std::string& source, int depth) {
   // GLSL ES 1.00 has no #include: a line `#include "name"` is replaced by the
-  // embedded file of that name (one level; the snippets include nothing).
+  // embedded file of that name, itself with its includes (spot.inc includes
+  // precision.inc), to a depth of 4 past which the line is left for the
+  // compiler to refuse.
   std::string out;
   size_t pos = 0;
   while (pos < source.size()) {
@@ -25,9 +27,9 @@ std::string withIncludes(const std::string& source) {
     const std::string line = source.substr(pos, eol - pos);
     const size_t q1 = line.find('"'), q2 = line.rfind('"');
     const char* inc = nullptr;
-    if (line.rfind("#include ", 0) == 0 && q1 != std::string::npos && q2 > q1)
+    if (depth < 4 && line.rfind("#include ", 0) == 0 && q1 != std::string::npos && q2 > q1)
       inc = findShaderSource(line.substr(q1 + 1, q2 - q1 - 1));
-    out += inc ? std::string(inc) : line;
+    out += inc ? withIncludes(inc, depth + 1) : line;
     out += '\n';
     pos = eol + 1;
   }

@@ -28,8 +28,8 @@ struct ProgramDesc {
 // appear in that stage's source (see ProgramDesc).
 int uniformRows(GLuint program, const std::string& stage_source);
 
-// Replaces `#include "name"` lines with the embedded file `name`.
-std::string withIncludes(const std::string& source);
+// Replaces `#include "name"` lines with the embedded file `name` (and its own).
+std::string withIncludes(const std::string& source, int depth = 0);
 
 // Inserts `defines` after the #version line of `source`.
 std::string withDefines(const std::string& source, const std::string& defines);

@@ -6,11 +6,8 @@ precision mediump float;
 uniform sampler2D u_map;
 uniform vec3 u_color;  // c / D0 (scaled by the method)
 uniform vec3 u_floor;  // modulate's floor, or accumulate's ambient
-#ifdef GL_FRAGMENT_PRECISION_HIGH
-varying highp vec2 v_st;
-#else
-varying mediump vec2 v_st;
-#endif
+#include "precision.inc.glsl"
+varying BEST_PRECISION vec2 v_st;
 
 void main() {
   gl_FragColor = vec4(u_floor + u_color * texture2D(u_map, abs(v_st)).r, 1.0);

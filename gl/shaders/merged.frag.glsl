@@ -8,13 +8,9 @@ uniform vec3 u_base_color;
 uniform sampler2D u_texture;
 uniform sampler2D u_light;    // merged E / headroom, over the quad's (a, b)
 uniform float u_headroom;
-#ifdef GL_FRAGMENT_PRECISION_HIGH
-varying highp vec2 v_uv;
-varying highp vec2 v_ab;
-#else
-varying mediump vec2 v_uv;
-varying mediump vec2 v_ab;
-#endif
+#include "precision.inc.glsl"
+varying BEST_PRECISION vec2 v_uv;
+varying BEST_PRECISION vec2 v_ab;
 
 void main() {
 #ifdef BAKED

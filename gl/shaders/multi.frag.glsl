@@ -11,19 +11,12 @@ precision mediump float;
 uniform vec3 u_ambient;  // the base pass only; 0 on light passes
 uniform vec3 u_base_color;
 uniform sampler2D u_texture;
-#ifdef GL_FRAGMENT_PRECISION_HIGH
-varying highp vec2 v_uv;
-#else
-varying mediump vec2 v_uv;
-#endif
+#include "precision.inc.glsl"
+varying BEST_PRECISION vec2 v_uv;
 #if LIGHT_COUNT > 0
 #define PAIRS ((LIGHT_COUNT + 1) / 2)
 uniform vec3 u_colors[LIGHT_COUNT];  // c / D0 per light, times its fade
-#ifdef GL_FRAGMENT_PRECISION_HIGH
-varying highp vec4 v_st[PAIRS];
-#else
-varying mediump vec4 v_st[PAIRS];
-#endif
+varying BEST_PRECISION vec4 v_st[PAIRS];
 #endif
 #include "spot.inc.glsl"
 #if LIGHT_COUNT > 0

@@ -5,11 +5,8 @@
 // it), green whether q > 0.
 precision mediump float;
 uniform sampler2D u_cookie0;
-#ifdef GL_FRAGMENT_PRECISION_HIGH
-varying highp vec3 v_cookie[1];
-#else
-varying mediump vec3 v_cookie[1];
-#endif
+#include "precision.inc.glsl"
+varying BEST_PRECISION vec3 v_cookie[1];
 
 void main() {
   float front = float(v_cookie[0].z > 0.0);

@@ -21,11 +21,8 @@ precision mediump sampler3D;  // sampler3D has no default precision
 uniform vec3 u_ambient;
 uniform vec3 u_base_color;
 uniform sampler2D u_texture;
-#ifdef GL_FRAGMENT_PRECISION_HIGH
-varying highp vec2 v_uv;
-#else
-varying mediump vec2 v_uv;
-#endif
+#include "precision.inc.glsl"
+varying BEST_PRECISION vec2 v_uv;
 uniform vec3 u_colors[LIGHT_COUNT];  // colour / A per light, times its fade
 #ifdef LAMBERT_VERTEX
 varying mediump vec4 v_rel[LIGHT_COUNT];

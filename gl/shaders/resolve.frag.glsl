@@ -8,11 +8,8 @@ uniform sampler2D u_light;   // RGBA16F, one texel per pixel
 uniform vec2 u_inv_size;
 varying vec3 v_world;
 varying vec3 v_normal;
-#ifdef GL_FRAGMENT_PRECISION_HIGH
-varying highp vec2 v_uv;
-#else
-varying mediump vec2 v_uv;
-#endif
+#include "precision.inc.glsl"
+varying BEST_PRECISION vec2 v_uv;
 
 void main() {
   vec3 albedo = u_base_color * texture2D(u_texture, v_uv).rgb;

@@ -3,24 +3,16 @@
 // others). Included after the precision statement.
 // (GLSL ES 1.00 has no token pasting: one line per cookie.)
 #if SPOT_COUNT > 0
-#ifdef GL_FRAGMENT_PRECISION_HIGH
-varying highp vec3 v_cookie[SPOT_COUNT];
-#else
-varying mediump vec3 v_cookie[SPOT_COUNT];
-#endif
+#include "precision.inc.glsl"
+varying BEST_PRECISION vec3 v_cookie[SPOT_COUNT];
 uniform sampler2D u_cookie0;
 // The spot term from a cookie at (s/q, t/q), which holds max(0, cos)^exponent
 // (its stored quadrant, read at |s/q - 1/2| and |t/q - 1/2|, scaled to the
 // quadrant's [0, 1]); the cone's edge, a step the texels would blur, is
 // tested here exactly on the projected coordinate (it lies at radius
 // COOKIE_EDGE of the cookie for every spot); q <= 0 is behind the light.
-#ifdef GL_FRAGMENT_PRECISION_HIGH
-float spot(sampler2D cookie, highp vec3 c) {
-  highp vec2 st = c.xy / c.z - 0.5;
-#else
-float spot(sampler2D cookie, mediump vec3 c) {
-  mediump vec2 st = c.xy / c.z - 0.5;
-#endif
+float spot(sampler2D cookie, BEST_PRECISION vec3 c) {
+  BEST_PRECISION vec2 st = c.xy / c.z - 0.5;
   return texture2D(cookie, abs(st) * 2.0).r * float(dot(st, st) <= COOKIE_EDGE * COOKIE_EDGE) * float(c.z > 0.0);
 }
 

@@ -3,11 +3,8 @@ precision mediump float;
 uniform vec3 u_base_color;
 uniform sampler2D u_texture;
 varying mediump vec3 v_light;
-#ifdef GL_FRAGMENT_PRECISION_HIGH
-varying highp vec2 v_uv;
-#else
-varying mediump vec2 v_uv;
-#endif
+#include "precision.inc.glsl"
+varying BEST_PRECISION vec2 v_uv;
 
 void main() {
   vec3 albedo = u_base_color * texture2D(u_texture, v_uv).rgb;
