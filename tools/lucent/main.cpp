@@ -257,14 +257,8 @@ int runInfo() {
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"lucent: a GLES2 renderer that lights scenes with canonical light maps"};
-  app.set_version_flag("--version", "lucent 0.1.0");
-  app.require_subcommand(1);
-
-  RenderOptions ro;
+// `lucent render`'s options.
+CLI::App* addRender(CLI::App& app, RenderOptions& ro) {
   CLI::App* render = app.add_subcommand("render", "Render a scene to a PNG");
   render->add_option("SCENE", ro.scene, "Scene file (JSON, version 1)")->required();
   render->add_option("-o,--output", ro.output, "Output PNG (the last frame rendered)")->required();
@@ -315,8 +309,11 @@ int main(int argc, char** argv) {
   render->add_flag("--no-volumes", ro.no_volumes,
                    "Planned methods light curved pieces with radial tables even where OES_texture_3D exists");
 
-  app.add_subcommand("info", "Print the EGL/GL vendor, version, limits and extensions");
-  PlanOptions po;
+  return render;
+}
+
+// `lucent plan`'s options.
+CLI::App* addPlan(CLI::App& app, PlanOptions& po) {
   CLI::App* plan = app.add_subcommand("plan", "Print the per-surface pass plan as JSON");
   plan->add_option("SCENE", po.scene, "Scene file (JSON, version 1)")->required();
   plan->add_option("--method", po.method, "multi, merged, radial, volume or auto")->capture_default_str();
@@ -336,7 +333,11 @@ int main(int argc, char** argv) {
   plan->add_option("--frame", po.frame, "Frame to plan (orbiting lights move)")
       ->check(CLI::Range(0, 100000000))
       ->capture_default_str();
-  tools::KioskOptions ko;
+  return plan;
+}
+
+// `lucent kiosk`'s options.
+CLI::App* addKiosk(CLI::App& app, tools::KioskOptions& ko) {
   CLI::App* kiosk = app.add_subcommand("kiosk", "Animate a scene on a display until stopped (SIGINT, SIGTERM)");
   kiosk->add_option("SCENE", ko.scene, "Scene file (JSON, version 1)")->required();
   kiosk->add_option("--platform", ko.platform, "surfaceless, x11, wayland or kms")
@@ -361,18 +362,20 @@ int main(int argc, char** argv) {
   kiosk->add_option("--stats", ko.stats, "Write the run's summary as JSON");
   kiosk->add_option("--screenshot", ko.screenshot,
                     "With --frames: the last frame as shown (read from the window before its swap), PNG");
-  tools::BenchOptions bo;
+  return kiosk;
+}
+
+// `lucent bench`'s options.
+CLI::App* addBench(CLI::App& app, tools::BenchOptions& bo, tools::CorpusOptions& co, bool& stability) {
   CLI::App* bench = app.add_subcommand("bench", "Sweep every method and setting: speed against accuracy, as CSV");
   bench->add_option("SCENE", bo.scenes, "Scene files (JSON, version 1); with --stability, the cases file")
       ->expected(0, -1);
   bench->add_option("-o,--output", bo.output,
                     "Results CSV, one row per scene x method x setting (with --stability: the table, Markdown)")
       ->required();
-  bool stability = false;
   bench->add_flag("--stability", stability,
                   "The stability table instead: every case of CASES.json (tests/stability/cases.json) by every "
                   "method against reference, on this driver and as a GLES2-minimum device");
-  tools::CorpusOptions co;
   bench->add_option("--corpus", co.count,
                     "The accuracy sweep instead: N scenes of the random corpus (docs/corpus.md), every lit method "
                     "against reference on three devices, written to -o as Markdown (docs/accuracy.md)")
@@ -398,6 +401,28 @@ int main(int argc, char** argv) {
   bench->add_flag("--quick", bo.quick, "A short sweep: fewer settings, 5 timed frames a row");
   bench->add_option("--frames", bo.frames, "Timed frames per row (default 5 with --quick, else 41)")
       ->check(CLI::Range(1, 100000));
+
+  return bench;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"lucent: a GLES2 renderer that lights scenes with canonical light maps"};
+  app.set_version_flag("--version", "lucent 0.1.0");
+  app.require_subcommand(1);
+
+  RenderOptions ro;
+  CLI::App* render = addRender(app, ro);
+  app.add_subcommand("info", "Print the EGL/GL vendor, version, limits and extensions");
+  PlanOptions po;
+  CLI::App* plan = addPlan(app, po);
+  tools::KioskOptions ko;
+  CLI::App* kiosk = addKiosk(app, ko);
+  tools::BenchOptions bo;
+  bool stability = false;
+  tools::CorpusOptions co;
+  CLI::App* bench = addBench(app, bo, co, stability);
 
   try {
     app.parse(argc, argv);
