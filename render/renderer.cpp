@@ -114,6 +114,18 @@ Status RendererCore::init(const RendererDesc& desc) {
                         std::to_string(target_.height()) + " FBO could not be made (out of memory or incomplete); "
                         "rendering into a pbuffer");
 
+  initGeometry();
+  if (Status st = initTextures(desc); !st) return st;
+  if (Status st = initPrograms(); !st) return st;
+  if (Status s = initLightMethods(desc); !s) return s;
+
+  if (GLenum e = glGetError(); e != GL_NO_ERROR)
+    return platformError(glErrorString(e) + " while uploading the scene");
+  return {};
+}
+
+void RendererCore::initGeometry() {
+  const Caps& caps = display_.caps();
   // Geometry: each surface's triangles (a quad's two, a mesh piece's own)
   // in one buffer, and every surface's quad again for merges.
   std::vector<float> v, quads;
@@ -135,7 +147,7 @@ Status RendererCore::init(const RendererDesc& desc) {
   uploadStatic(quads_, quads);
   merged_.resize(scene_.surfaces.size());
   // Merged textures in half-float where they can be rendered to and filtered.
-  merged_half_ = desc.merged_f16 && caps.half_float_target &&
+  merged_half_ = desc_.merged_f16 && caps.half_float_target &&
                  caps.hasExtension("GL_OES_texture_half_float_linear");
 
   draw_order_.resize(scene_.surfaces.size());
@@ -143,43 +155,49 @@ Status RendererCore::init(const RendererDesc& desc) {
   std::stable_sort(draw_order_.begin(), draw_order_.end(), [&](int a, int b) {
     return scene_.surfaces[a].material < scene_.surfaces[b].material;
   });
+}
 
+namespace {
+GLint glWrap(Wrap w) { return w == Wrap::clamp ? GL_CLAMP_TO_EDGE : w == Wrap::mirror ? GL_MIRRORED_REPEAT : GL_REPEAT; }
+}  // namespace
+
+// Out of GPU memory for a texture: the same at half the size (a power of
+// two stays one), down to 1x1, with a warning. `uploaded`: the size made.
+Result<Texture> RendererCore::uploadTexture(const Image& first, Wrap ws, Wrap wt, const std::string& what,
+                                            glm::vec2& uploaded) {
+  Image smaller;
+  const Image* img = &first;
+  for (;;) {
+    Texture t = genTexture();
+    cache_.bindNewTexture(0, t.id());
+    setTextureSampling(GL_LINEAR, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, glWrap(ws));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, glWrap(wt));
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, img->width, img->height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 img->rgba.data());
+    const GLenum e = allocationError(GlAlloc::texture);
+    if (e == GL_NO_ERROR) {
+      texture_bytes_ += img->rgba.size();
+      uploaded = glm::vec2(img->width, img->height);
+      return t;
+    }
+    if (e != GL_OUT_OF_MEMORY || (img->width == 1 && img->height == 1))
+      return platformError(what + ": " + glErrorString(e) + " uploading a " + std::to_string(img->width) + "x" +
+                           std::to_string(img->height) + " texture");
+    Image half = resizeBilinear(*img, std::max(img->width / 2, 1), std::max(img->height / 2, 1));
+    warnings_.push_back(what + ": GL_OUT_OF_MEMORY for its " + std::to_string(img->width) + "x" +
+                        std::to_string(img->height) + " texture; uploaded at " + std::to_string(half.width) +
+                        "x" + std::to_string(half.height));
+    smaller = std::move(half);
+    img = &smaller;
+  }
+}
+
+Status RendererCore::initTextures(const RendererDesc& desc) {
+  const Caps& caps = display_.caps();
   // Textures: a 1x1 white for untextured materials keeps one shader variant.
   glm::vec2 last_upload(1, 1);
-  auto glWrap = [](Wrap w) {
-    return w == Wrap::clamp ? GL_CLAMP_TO_EDGE : w == Wrap::mirror ? GL_MIRRORED_REPEAT : GL_REPEAT;
-  };
-  // Out of GPU memory for a texture: the same at half the size (a power of
-  // two stays one), down to 1x1, with a warning.
-  auto upload = [&](const Image& first, Wrap ws, Wrap wt, const std::string& what) -> Result<Texture> {
-    Image smaller;
-    const Image* img = &first;
-    for (;;) {
-      Texture t = genTexture();
-      cache_.bindNewTexture(0, t.id());
-      setTextureSampling(GL_LINEAR, GL_REPEAT);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, glWrap(ws));
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, glWrap(wt));
-      glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, img->width, img->height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-                   img->rgba.data());
-      const GLenum e = allocationError(GlAlloc::texture);
-      if (e == GL_NO_ERROR) {
-        texture_bytes_ += img->rgba.size();
-        last_upload = glm::vec2(img->width, img->height);
-        return t;
-      }
-      if (e != GL_OUT_OF_MEMORY || (img->width == 1 && img->height == 1))
-        return platformError(what + ": " + glErrorString(e) + " uploading a " + std::to_string(img->width) + "x" +
-                             std::to_string(img->height) + " texture");
-      Image half = resizeBilinear(*img, std::max(img->width / 2, 1), std::max(img->height / 2, 1));
-      warnings_.push_back(what + ": GL_OUT_OF_MEMORY for its " + std::to_string(img->width) + "x" +
-                          std::to_string(img->height) + " texture; uploaded at " + std::to_string(half.width) +
-                          "x" + std::to_string(half.height));
-      smaller = std::move(half);
-      img = &smaller;
-    }
-  };
   material_textures_.resize(scene_.materials.size());
   material_texture_sizes_.assign(scene_.materials.size(), glm::vec2(1, 1));
   const auto pow2 = [](int n) { return n > 0 && (n & (n - 1)) == 0; };
@@ -207,7 +225,8 @@ Status RendererCore::init(const RendererDesc& desc) {
       resized = toPowerOfTwo(*img, maxSize);
       img = &resized;
     }
-    auto t = upload(*img, m.wrap_s, m.wrap_t, m.texture_path.empty() ? "material " + m.name : m.texture_path);
+    auto t = uploadTexture(*img, m.wrap_s, m.wrap_t, m.texture_path.empty() ? "material " + m.name : m.texture_path,
+                           last_upload);
     if (!t) return t.error();
     material_textures_[i] = std::move(t.value());
     material_texture_sizes_[i] = last_upload;
@@ -215,10 +234,14 @@ Status RendererCore::init(const RendererDesc& desc) {
   // After the materials, so LUCENT_INJECT_OOM=texture:1 hits the first of them.
   Image white(1, 1);
   std::fill(white.rgba.begin(), white.rgba.end(), 255);
-  auto white_texture = upload(white, Wrap::repeat, Wrap::repeat, "the 1x1 white texture");
+  auto white_texture = uploadTexture(white, Wrap::repeat, Wrap::repeat, "the 1x1 white texture", last_upload);
   if (!white_texture) return white_texture.error();
   white_ = std::move(white_texture.value());
+  return {};
+}
 
+Status RendererCore::initPrograms() {
+  const Caps& caps = display_.caps();
   // Programs. The reference uses what the device offers, in passes if needed.
   auto unlit = makeProgram({ProgramKind::unlit});
   if (!unlit) return unlit.error();
@@ -234,10 +257,6 @@ Status RendererCore::init(const RendererDesc& desc) {
   std::iota(all_lights_.begin(), all_lights_.end(), 0);
   light_position_.assign(static_cast<size_t>(kMaxLightsPerPass) * 4, 0.f);
   light_color_ = light_atten_ = light_dir_ = light_position_;
-  if (Status s = initLightMethods(desc); !s) return s;
-
-  if (GLenum e = glGetError(); e != GL_NO_ERROR)
-    return platformError(glErrorString(e) + " while uploading the scene");
   return {};
 }
 

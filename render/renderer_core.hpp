@@ -110,6 +110,13 @@ class RendererCore {
 
   RendererCore(Display& display, const Scene& scene, RenderTarget target);
   Status init(const RendererDesc& desc);
+  // init's parts: the vertex buffers and draw order, the materials'
+  // textures, the programs every method shares.
+  void initGeometry();
+  Status initTextures(const RendererDesc& desc);
+  Status initPrograms();
+  Result<Texture> uploadTexture(const Image& image, Wrap wrap_s, Wrap wrap_t, const std::string& what,
+                                glm::vec2& uploaded);
   // The variant `key` (gl/program_table.hpp), linked, its uniforms looked up.
   Result<SurfaceProgram> makeProgram(const ProgramKey& key);
   // Re-syncs the state cache with GL when another renderer used the context.
