@@ -1,10 +1,6 @@
 #version 100
 // Fragment counting: each rasterized fragment adds exactly one 8-bit level.
-#ifdef HIGHP
-precision highp float;
-#else
-precision mediump float;
-#endif
+#include "float_precision.inc.glsl"
 varying vec3 v_world;
 varying vec3 v_normal;
 varying vec2 v_uv;

@@ -2,11 +2,7 @@
 // The lighting contract (docs/architecture.md) per fragment. HIGHP is defined where the device has
 // fragment highp; without it this runs in mediump and says so in the stats.
 // LIGHT_COUNT is the number of lights in this pass (a variant per count).
-#ifdef HIGHP
-precision highp float;
-#else
-precision mediump float;
-#endif
+#include "float_precision.inc.glsl"
 
 uniform vec3 u_ambient;      // ambient on the first pass, 0 on later ones
 uniform vec3 u_base_color;

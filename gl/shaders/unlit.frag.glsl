@@ -1,10 +1,6 @@
 #version 100
 // Albedo only: the floor no lit method can beat.
-#ifdef HIGHP
-precision highp float;
-#else
-precision mediump float;
-#endif
+#include "float_precision.inc.glsl"
 uniform vec3 u_base_color;
 #ifdef ALBEDO_SCALE
 uniform float u_albedo_scale;  // accumulate's final multiply undoes its headroom
