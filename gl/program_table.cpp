@@ -47,28 +47,46 @@ constexpr const char* kKindNames[kProgramKinds] = {
     "unlit", "count", "lightmap", "albedo_scaled", "resolve", "reference", "reference_mediump", "spot_pass", "vertex",
     "multi", "radial", "volume", "merge_irradiance", "merge_albedo", "merged_draw", "merged_baked"};
 
-struct NamedGroup {
-  const char* name;
-  unsigned group;
-};
-constexpr NamedGroup kUniforms[] = {
-    {"u_view_proj", kViewUniforms},       {"u_ambient", kMaterialUniforms},   {"u_base_color", kMaterialUniforms},
-    {"u_texture", kMaterialUniforms},     {"u_texture_size", kMaterialUniforms}, {"u_uv_scale", kMaterialUniforms},
-    {"u_albedo_scale", kMaterialUniforms}, {"u_light_position", kLightUniforms}, {"u_light_color", kLightUniforms},
-    {"u_light_atten", kLightUniforms},    {"u_light_dir", kLightUniforms},    {"u_floor", kPassUniforms},
-    {"u_scale", kPassUniforms},           {"u_out_scale", kPassUniforms},     {"u_texgen_s", kMapUniforms},
-    {"u_texgen_t", kMapUniforms},         {"u_map", kMapUniforms},            {"u_color", kMapUniforms},
-    {"u_texgen", kMultiUniforms},         {"u_colors", kMultiUniforms},       {"u_light", kMergedUniforms},
-    {"u_headroom", kMergedUniforms},      {"u_ab_map", kMergedUniforms},      {"u_inv_size", kMergedUniforms},
-    {"u_border", kMergeUniforms},         {"u_edge_u", kMergeUniforms},       {"u_edge_v", kMergeUniforms},
-    {"u_projector", kShapeUniforms},      {"u_light_rel", kShapeUniforms},
+using U = ProgramUniforms;
+constexpr UniformSlot kUniforms[] = {
+    {"u_view_proj", kViewUniforms, &U::view_proj},
+    {"u_ambient", kMaterialUniforms, &U::ambient},
+    {"u_base_color", kMaterialUniforms, &U::base_color},
+    {"u_texture", kMaterialUniforms, &U::texture},
+    {"u_texture_size", kMaterialUniforms, &U::texture_size},
+    {"u_uv_scale", kMaterialUniforms, &U::uv_scale},
+    {"u_albedo_scale", kMaterialUniforms, &U::albedo_scale},
+    {"u_light_position", kLightUniforms, &U::light_position},
+    {"u_light_color", kLightUniforms, &U::light_color},
+    {"u_light_atten", kLightUniforms, &U::light_atten},
+    {"u_light_dir", kLightUniforms, &U::light_dir},
+    {"u_floor", kPassUniforms, &U::floor},
+    {"u_scale", kPassUniforms, &U::scale},
+    {"u_out_scale", kPassUniforms, &U::out_scale},
+    {"u_texgen_s", kMapUniforms, &U::texgen_s},
+    {"u_texgen_t", kMapUniforms, &U::texgen_t},
+    {"u_map", kMapUniforms, &U::map},
+    {"u_color", kMapUniforms, &U::color},
+    {"u_texgen", kMultiUniforms, &U::texgen},
+    {"u_colors", kMultiUniforms, &U::colors},
+    {"u_light", kMergedUniforms, &U::light_texture},
+    {"u_headroom", kMergedUniforms, &U::headroom},
+    {"u_ab_map", kMergedUniforms, &U::ab_map},
+    {"u_inv_size", kMergedUniforms, &U::inv_size},
+    {"u_border", kMergeUniforms, &U::border},
+    {"u_edge_u", kMergeUniforms, &U::edge_u},
+    {"u_edge_v", kMergeUniforms, &U::edge_v},
+    {"u_projector", kShapeUniforms, &U::projector},
+    {"u_light_rel", kShapeUniforms, &U::light_rel},
 };
 
 }  // namespace
 
+std::span<const UniformSlot> uniformSlots() { return kUniforms; }
+
 unsigned uniformGroup(const std::string& name) {
   const std::string base = name.substr(0, name.find('['));
-  for (const NamedGroup& u : kUniforms)
+  for (const UniformSlot& u : kUniforms)
     if (base == u.name) return u.group;
   return 0;
 }

@@ -5,6 +5,7 @@
 // has. No GL here: the renderer builds from it, and tests hold the shaders
 // to it.
 #include <compare>
+#include <span>
 #include <string>
 
 namespace lucent::render {
@@ -38,6 +39,28 @@ enum UniformGroup : unsigned {
   kMergeUniforms = 1u << 7,     // u_border, u_edge_u, u_edge_v
   kShapeUniforms = 1u << 8,     // u_projector, u_light_rel
 };
+// A program's uniform locations (-1: it has no such uniform, or its row
+// names no group of it). GL-free: a GLint is an int.
+struct ProgramUniforms {
+  int view_proj = -1, ambient = -1, base_color = -1, texture = -1, texture_size = -1;
+  int light_position = -1, light_color = -1, light_atten = -1, light_dir = -1;
+  int floor = -1, scale = -1;                           // LIGHT_PASS
+  int texgen_s = -1, texgen_t = -1, map = -1, color = -1;  // light maps
+  int albedo_scale = -1;
+  int texgen = -1, colors = -1, uv_scale = -1;          // multi, merge
+  int light_texture = -1, headroom = -1, ab_map = -1;   // merged draw
+  int border = -1, edge_u = -1, edge_v = -1, out_scale = -1;  // merge
+  int projector = -1, light_rel = -1;                   // spots' cookies; radial and volume
+  int inv_size = -1;                                    // resolve
+};
+// Every uniform name, its group and where ProgramUniforms keeps it: the one
+// list the renderer looks locations up from and the tests check shaders by.
+struct UniformSlot {
+  const char* name;
+  unsigned group;
+  int ProgramUniforms::*location;
+};
+std::span<const UniformSlot> uniformSlots();
 // The group of a uniform by name ("u_texgen[0]" as "u_texgen"); 0 for the
 // per-light samplers u_map<k> and u_cookie<k>, and for names not above.
 unsigned uniformGroup(const std::string& name);

@@ -140,7 +140,6 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
   fit_error_.assign((kFitGrid + 1) * (kFitGrid + 1), -1.f);
   if (desc_.merged_texels_per_height <= 0) desc_.merged_texels_per_height = kTexelsPerHeight;
   camera_ = cameraMatrices(scene.camera, desc_.width, desc_.height);
-  eps_ = own_.cutoff();
   for (const Surface& s : scene.surfaces) inv_gram_.push_back(quadParams(s.quad).inv_gram);
   // A sphere around every surface's: the Ritter-style grow of the first.
   if (!scene.surfaces.empty()) {
@@ -226,7 +225,7 @@ double Planner::minMergedHeight(int s) const {
     const Light& light = scene_.lights[l];
     if (desc_.method != Method::merged && !is_still_[l]) continue;
     const int samples = light.orbit.enabled ? kOrbitSamples : 1;
-    const double reach = influenceRadius(light, eps_);
+    const double reach = influenceRadius(light, cutoff());
     for (int k = 0; k < samples; ++k) {
       const glm::dvec3 L =
           light.orbit.enabled ? lightPositionAt(light, int(std::lround(k * light.orbit.period_frames / samples)))
@@ -449,7 +448,7 @@ bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit
   }
   m.position = now_->position(size_t(l)), m.color = light.color, m.k = light.attenuation;
   // The renderer's own placement, so both decide on the same extent.
-  const LightOnSurface p = placeLight(scene_.surfaces[s], own_.surfaceFrame(size_t(s)), light, now_->position(size_t(l)), eps_);
+  const LightOnSurface p = placeLight(scene_.surfaces[s], own_.surfaceFrame(size_t(s)), light, now_->position(size_t(l)), cutoff());
   const int size = desc_.map_size > 0 ? desc_.map_size : 128;
   const double max_u = desc_.map_max_u > 0 ? desc_.map_max_u : 256;
   m.ok = maxChannel(p.brightness) <= kMaxMapColor &&
@@ -463,7 +462,7 @@ bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit
 }
 
 double Planner::tailPast(int l, double d) const {
-  return std::min(eps_, now_->brightest(size_t(l)) / std::max(d0For(atten_[l], std::max(d, 0.0)), 1e-12));
+  return std::min(cutoff(), now_->brightest(size_t(l)) / std::max(d0For(atten_[l], std::max(d, 0.0)), 1e-12));
 }
 
 float Planner::SurfaceWork::weightOf(double peak) const {
@@ -557,7 +556,7 @@ void Planner::gather(SurfaceWork& w) {
     for (Candidate& c : candidates_)
       if (c.pass == Method::volume) c.pass = Method::radial, c.shape_error = c.radial_error;
   // Each light past its reach, and each tail past the cut-off: eps at most.
-  left_out += eps_ * double(below_cutoff + int(candidates_.size()));
+  left_out += cutoff() * double(below_cutoff + int(candidates_.size()));
 }
 
 // A curved piece: every light near its bounding sphere, its peak as if head
@@ -579,7 +578,7 @@ void Planner::gatherCurved(std::size_t l, SurfaceWork& w) {
   cand.light = int(l);
   cand.peak = now_->brightest(size_t(l)) / std::max(att, 1e-12);
   cand.curved = true;
-  tails += eps_;  // cut somewhere on the piece, at most eps
+  tails += cutoff();  // cut somewhere on the piece, at most eps
   cand.pass = curvedMethod(int(l), std::max(dc - bound_radius, 0.0), dc + bound_radius, surface_albedo,
                            cand.peak, cand.shape_error, cand.radial_error);
   cand.spot = is_spot_[l] && cand.pass != Method::reference;
@@ -676,7 +675,7 @@ void Planner::cutTails(SurfaceWork& w) {
     int cut = 0;
     for (const Candidate& c : candidates_) cut += c.cut;
     if (cut > kMaxTailLights) {
-      tails += eps_ * cut;
+      tails += cutoff() * cut;
     } else if (cut > 0) {
       constexpr int kGrid = 7;
       double worst = 0;
@@ -687,7 +686,7 @@ void Planner::cutTails(SurfaceWork& w) {
           for (const Candidate& c : candidates_) {
             if (!c.cut) continue;
             const double d = glm::length(now_->position(size_t(c.light)) - p);
-            if (d > now_->reach(size_t(c.light))) sum += std::min(eps_, tailPast(c.light, d) * c.h / d);
+            if (d > now_->reach(size_t(c.light))) sum += std::min(cutoff(), tailPast(c.light, d) * c.h / d);
           }
           worst = std::max(worst, sum);
         }

@@ -192,7 +192,7 @@ class Planner {
   const PlanDesc& desc() const { return desc_; }
   // Never merges surface s again (its texture could not be made).
   void forbidMerge(int s) { merge_ok_[s] = false; }
-  double cutoff() const { return eps_; }  // per-light cut-off level (irradiance)
+  double cutoff() const { return own_.cutoff(); }  // per-light cut-off level (irradiance)
 
  private:
   struct Candidate {
@@ -313,7 +313,6 @@ class Planner {
   std::vector<int> group_;
   std::vector<bool> merge_ok_;      // per surface, within the merge budget
   std::vector<int> by_size_;
-  double eps_ = 0;
   Plan plan_;
 };
 

@@ -58,21 +58,6 @@ Result<std::unique_ptr<RendererCore>> RendererCore::create(Display& display, con
 }
 
 Result<RendererCore::SurfaceProgram> RendererCore::makeProgram(const ProgramKey& key) {
-  // SurfaceProgram's locations by name; each is looked up where the
-  // program's row names its group.
-  using P = SurfaceProgram;
-  static const std::pair<const char*, GLint P::*> kLocations[] = {
-      {"u_view_proj", &P::view_proj},     {"u_ambient", &P::ambient},       {"u_base_color", &P::base_color},
-      {"u_texture", &P::texture},         {"u_texture_size", &P::texture_size}, {"u_light_position", &P::light_position},
-      {"u_light_color", &P::light_color}, {"u_light_atten", &P::light_atten}, {"u_light_dir", &P::light_dir},
-      {"u_floor", &P::floor},             {"u_scale", &P::scale},           {"u_texgen_s", &P::texgen_s},
-      {"u_texgen_t", &P::texgen_t},       {"u_map", &P::map},               {"u_color", &P::color},
-      {"u_albedo_scale", &P::albedo_scale}, {"u_texgen", &P::texgen},       {"u_colors", &P::colors},
-      {"u_uv_scale", &P::uv_scale},       {"u_light", &P::light_texture},   {"u_headroom", &P::headroom},
-      {"u_ab_map", &P::ab_map},           {"u_out_scale", &P::out_scale},   {"u_projector", &P::projector},
-      {"u_light_rel", &P::light_rel},     {"u_border", &P::border},         {"u_edge_u", &P::edge_u},
-      {"u_edge_v", &P::edge_v},           {"u_inv_size", &P::inv_size},
-  };
   const ProgramRow& row = programRow(key.kind);
   const double cookie_edge = key.spots > 0 && shapes_ ? cookieEdge(shapes_->desc().cookie_size) : 0;
   const Limits& limits = display_.caps().limits;
@@ -83,8 +68,8 @@ Result<RendererCore::SurfaceProgram> RendererCore::makeProgram(const ProgramKey&
   p.program = std::move(prog.value());
   const GLuint id = p.program.id();
   cache_.setProgramFetches(id, fetchesPerFragment(key, highp_));
-  for (const auto& [name, location] : kLocations)
-    if (uniformGroup(name) & row.uniforms) p.*location = glGetUniformLocation(id, name);
+  for (const UniformSlot& u : uniformSlots())
+    if (u.group & row.uniforms) p.*u.location = glGetUniformLocation(id, u.name);
   p.light_count = key.lights;
   if (row.light_samplers) {
     // Map (or table, volume) k on texture unit 1 + k, the cookies after

@@ -89,18 +89,9 @@ class RendererCore {
   const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
-  struct SurfaceProgram {
+  // A linked variant and the locations its row's uniform groups name.
+  struct SurfaceProgram : ProgramUniforms {
     ProgramObject program;
-    GLint view_proj = -1, ambient = -1, base_color = -1, texture = -1, texture_size = -1;
-    GLint light_position = -1, light_color = -1, light_atten = -1, light_dir = -1;
-    GLint floor = -1, scale = -1;                      // LIGHT_PASS
-    GLint texgen_s = -1, texgen_t = -1, map = -1, color = -1;  // light maps
-    GLint albedo_scale = -1;
-    GLint texgen = -1, colors = -1, uv_scale = -1;  // multi, merge
-    GLint light_texture = -1, headroom = -1, ab_map = -1;        // merged draw
-    GLint border = -1, edge_u = -1, edge_v = -1, out_scale = -1;  // merge
-    GLint projector = -1, light_rel = -1;  // spots' cookies; radial and volume
-    GLint inv_size = -1;                   // resolve
     int light_count = 0;
   };
   // Lights one reference or vertex pass takes at most (and the size of the
