@@ -131,7 +131,7 @@ target_link_libraries(lucent_platform PRIVATE lucent_layer PkgConfig::EGL PkgCon
 target_compile_definitions(lucent_platform PRIVATE ${LUCENT_BACKEND_DEFS})
 target_include_directories(lucent_platform PRIVATE ${CMAKE_BINARY_DIR}/generated)  # wayland protocols
 # model: scene, camera, image (pure CPU).
-add_library(lucent_model OBJECT model/camera.cpp model/image.cpp model/scene.cpp)
+add_library(lucent_model OBJECT model/camera.cpp model/image.cpp model/scene.cpp model/surface_geometry.cpp)
 target_link_libraries(lucent_model PRIVATE lucent_layer)
 # lighting: light-map math, texgen, shapes' math, evaluator, metrics, the
 # method table, per-frame scene data, the planner (pure CPU, no GL).
@@ -146,8 +146,13 @@ add_library(lucent_gl OBJECT
   gl/state_cache.cpp ${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp)
 target_link_libraries(lucent_gl PRIVATE lucent_layer lucent_lighting lucent_model lucent_platform
                       PkgConfig::GLESV2)
-# render: the Renderer, its frame loop and the methods' draws.
-add_library(lucent_render OBJECT render/light_passes.cpp render/planned_passes.cpp render/renderer.cpp)
+# render: the Renderer and its frame loop, the frame context the methods
+# draw through, and render/methods/: one unit per method or family.
+add_library(lucent_render OBJECT
+  render/frame_context.cpp render/light_resources.cpp render/renderer.cpp
+  render/methods/accumulate.cpp render/methods/map_lights.cpp render/methods/method_unit.cpp
+  render/methods/modulate.cpp render/methods/planned.cpp render/methods/reference.cpp
+  render/methods/unlit.cpp render/methods/vertex.cpp)
 target_link_libraries(lucent_render PRIVATE lucent_layer lucent_gl lucent_lighting lucent_model lucent_platform
                       PkgConfig::GLESV2)
 # assets: scene files, glTF + Draco, .drc, PNG/JPEG (no GL).

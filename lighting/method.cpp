@@ -4,19 +4,19 @@
 namespace lucent::render {
 
 namespace {
-// name, planned, light maps, estimated, benched
+// name, unit, planned, light maps, estimated, benched
 constexpr MethodInfo kMethods[] = {
-    {Method::unlit, "unlit", false, false, false, true},
-    {Method::reference, "reference", false, false, false, true},
-    {Method::reference_mediump, "reference_mediump", false, false, false, false},
-    {Method::vertex, "vertex", false, false, false, true},
-    {Method::modulate, "modulate", false, true, false, true},
-    {Method::accumulate, "accumulate", false, true, false, true},
-    {Method::multi, "multi", true, true, true, true},
-    {Method::merged, "merged", true, true, true, true},
-    {Method::radial, "radial", true, true, false, true},
-    {Method::volume, "volume", true, true, false, true},
-    {Method::automatic, "auto", true, true, true, true},
+    {Method::unlit, "unlit", MethodUnitKind::unlit, false, false, false, true},
+    {Method::reference, "reference", MethodUnitKind::reference, false, false, false, true},
+    {Method::reference_mediump, "reference_mediump", MethodUnitKind::reference, false, false, false, false},
+    {Method::vertex, "vertex", MethodUnitKind::vertex, false, false, false, true},
+    {Method::modulate, "modulate", MethodUnitKind::modulate, false, true, false, true},
+    {Method::accumulate, "accumulate", MethodUnitKind::accumulate, false, true, false, true},
+    {Method::multi, "multi", MethodUnitKind::planned, true, true, true, true},
+    {Method::merged, "merged", MethodUnitKind::planned, true, true, true, true},
+    {Method::radial, "radial", MethodUnitKind::planned, true, true, false, true},
+    {Method::volume, "volume", MethodUnitKind::planned, true, true, false, true},
+    {Method::automatic, "auto", MethodUnitKind::planned, true, true, true, true},
 };
 }  // namespace
 

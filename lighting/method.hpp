@@ -21,9 +21,17 @@ namespace lucent::render {
 enum class Method { unlit, reference, vertex, modulate, accumulate, merged, multi, automatic, reference_mediump,
                     radial, volume };
 
+// The unit that draws a method (render/methods/): a method of its own, or
+// one of a family that shares a drawer (reference and reference_mediump;
+// every planned method). The renderer makes one of each, in this order.
+enum class MethodUnitKind { unlit, reference, modulate, accumulate, vertex, planned };
+inline constexpr int kMethodUnitKinds = 6;
+
 struct MethodInfo {
   Method method;
   const char* name;
+  // How it is made: the unit that draws it.
+  MethodUnitKind unit;
   // Drawn from a Planner's plan (lighting/planner.hpp): its passes, fades and
   // estimates are inspectable with `lucent plan`.
   bool planned;

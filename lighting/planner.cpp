@@ -416,7 +416,7 @@ Method Planner::curvedMethod(int l, double d_lo, double d_hi, double albedo, dou
   // lights go per pixel. (Luminance + alpha pairs do not give 16 bits:
   // llvmpipe returns each filtered channel at 8 bits, 9 levels off.)
   const double top = c / radialScale(atten_[l], R, table) * albedo;
-  if (desc_.l8_maps && (peak * albedo > kL8MaxBrightness || top > kL8MaxBrightness)) return Method::reference;
+  if (desc_.l8_maps && (tooBrightForL8Map(peak, albedo) || tooBrightForL8Map(top, 1.0))) return Method::reference;
   // Their colour uniform (colour / A) is mediump, as the maps' is (see
   // kMaxMapColor): a light of kc = 0.0017, c = 122 was black on a bunny
   // (the corpus' seed 1000717: auto p99.9 211).
@@ -642,7 +642,7 @@ void Planner::gatherPlanar(std::size_t l, SurfaceWork& w) {
                (is_spot_[l] && (!desc_.shapes || !projectable(scene_.lights[l]) || K < 2));
   if (desc_.l8_maps && !pixel) {
     const double brightness = c / std::max(k.x + (k.y + k.z * h) * h, 1e-12);
-    pixel = brightness * surface_albedo > kL8MaxBrightness;
+    pixel = tooBrightForL8Map(brightness, surface_albedo);
   }
   if (!pixel && !curved && desc_.maps) {
     // A light its maps cannot draw (its tail past the largest extent, or

@@ -91,6 +91,13 @@ struct PlanDesc {
 // b * albedo past which an 8-bit map's steps (b / 255 in irradiance, half a
 // level of rounding each) show as bands: 2 keeps them within one level.
 inline constexpr double kL8MaxBrightness = 2.0;
+// The one rule for it, which the planner and modulate and accumulate read:
+// a light of brightness b (c / att(h), its brightest channel) on albedo a
+// (the brightest channel) is drawn per pixel where its maps are 8-bit and
+// b * a passes kL8MaxBrightness. Its step then shows as b * a / 2 levels
+// and would cut its tail off in bands (found by the stability table's
+// h = 0.1 and 0.01 rows: a light just above its surface, b ~ c / h^2).
+inline bool tooBrightForL8Map(double brightness, double albedo) { return brightness * albedo > kL8MaxBrightness; }
 
 // A light in a pass: its scene index and fade weight (1 = full strength).
 struct PlannedLight {

@@ -1,0 +1,155 @@
+#pragma once
+// What every method draws through (docs/architecture.md, "Methods"): the
+// scene and its per-frame data, the target, the state cache, the camera,
+// the scene's geometry and textures, the program variants, and the light
+// maps and shapes that several methods share. One per renderer; the method
+// units (render/methods/) keep a reference and own only their own state.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "render/light_resources.hpp"
+#include "render/renderer.hpp"
+
+#include "platform/display.hpp"
+#include "platform/result.hpp"
+#include "model/camera.hpp"
+#include "model/scene.hpp"
+#include "gl/gl_object.hpp"
+#include "gl/program_table.hpp"
+#include "gl/render_target.hpp"
+#include "gl/state_cache.hpp"
+#include "lighting/scene_frame.hpp"
+
+namespace lucent::render {
+
+// A linked variant and the locations its row's uniform groups name.
+struct SurfaceProgram : ProgramUniforms {
+  ProgramObject program;
+  int light_count = 0;
+};
+
+// A vertex buffer of every surface's triangles and each surface's range.
+struct SurfaceBuffer {
+  Buffer buffer;
+  std::vector<int> first, count;
+};
+
+// A static vertex buffer of `data` (kFloatsPerVertex floats a vertex).
+Buffer uploadVertices(StateCache& cache, const std::vector<float>& data);
+
+// Counts of the frame being drawn, zeroed when it begins.
+struct FrameStats {
+  // Passes modulate or accumulate drew per pixel instead of from maps.
+  std::uint64_t fallback_passes = 0;
+  int merges = 0;  // surfaces drawn into their merged textures
+};
+
+class FrameContext {
+ public:
+  // Lights one reference or vertex pass takes at most (and the size of the
+  // light uniforms' arrays): GLSL loops unroll, and past this a pass
+  // compiles slowly for little gain.
+  static constexpr int kMaxLightsPerPass = 32;
+
+  FrameContext(Display& display, const Scene& scene, RenderTarget target, const RendererDesc& desc);
+  ~FrameContext();
+  FrameContext(const FrameContext&) = delete;
+  FrameContext& operator=(const FrameContext&) = delete;
+  // The geometry, the materials' textures, the shared programs, the light
+  // maps' and shapes' caches.
+  Status init();
+
+  // Re-syncs the state cache with GL when another renderer used the context.
+  void syncState();
+  // Clears the target and starts recording the frame's draws (its counters
+  // and stats from zero).
+  void beginFrame();
+
+  // The variant `key` (gl/program_table.hpp), compiled on first use and
+  // kept (a scene with thousands of lights must not compile a reference
+  // pass per 32 of them to render auto).
+  Result<const SurfaceProgram*> program(const ProgramKey& key);
+
+  void bindGeometry(GLuint buffer);
+  // The buffer drawSurface draws from: the scene's triangles unless a
+  // method (vertex) draws its own tessellation; null: the triangles.
+  void useSurfaces(const SurfaceBuffer* surfaces) { surfaces_in_use_ = surfaces ? surfaces : &triangles_; }
+  // The surface's triangles.
+  void drawSurface(int surface);
+  // The surface's whole quad (a mesh piece's bounding rectangle): merges.
+  void drawQuad(int surface);
+  // Every surface in draw order with `p`, its materials bound.
+  void drawSurfaces(const SurfaceProgram& p);
+  void bindMaterial(const SurfaceProgram& p, int material);
+  // The view-projection, relative to the GPU origin (model/camera.hpp), into
+  // a program's u_view_proj: every program that draws the scene's geometry.
+  void setViewProj(GLint location) const;
+  // Uploads p.light_count lights, lights[0..), at this frame, colours times
+  // weights[k] when given.
+  void setLightUniforms(const SurfaceProgram& p, const int* lights, const float* weights = nullptr);
+
+  // Footprint clipping: the window box around the rectangle [lo, hi] of
+  // surface s's (a, b), appended to this frame's clip boxes; returns its
+  // index, or -1 where the surface is drawn whole (a mesh piece, a corner
+  // behind the eye). The pass draws the surface's own triangles inside the
+  // box, so it lands on the base pass's depth (GL_EQUAL) and covers only its
+  // pixels: a rectangle of other vertices needed a depth offset, which added
+  // its light to a neighbour's pixels along shared edges (seed 1000048 of
+  // the corpus: one pixel lit twice, 39 levels for 20).
+  int appendClipRect(int surface, glm::dvec2 lo, glm::dvec2 hi);
+  void clearClipRects() { clip_rects_.clear(); }
+  void drawClipRect(int rect, int surface);
+
+  const std::vector<int>& drawOrder() const { return draw_order_; }  // surfaces sorted by material
+  const std::vector<int>& allLights() const { return all_lights_; }   // 0..n-1
+  GLuint whiteTexture() const { return white_.id(); }
+  GLuint triangles() const { return triangles_.buffer.id(); }
+  GLuint quads() const { return quads_.id(); }
+  const SurfaceProgram& unlitProgram() const { return unlit_; }
+  const SurfaceProgram& countProgram() const { return count_; }
+  std::size_t textureBytes() const { return texture_bytes_; }
+
+  Display& display;
+  const Scene& scene;
+  const RendererDesc desc;
+  // The scene at the frame being drawn: lights' positions, reach, surface
+  // frames; updated first thing each frame (docs/architecture.md).
+  SceneFrame now;
+  RenderTarget target;
+  StateCache cache;
+  CameraMatrices camera;
+  bool highp = false;       // fragment highp: reference at full accuracy
+  int lights_per_pass = 1;  // lights one reference pass takes on this device
+  // What create() changed to fit the device, one line each.
+  std::vector<std::string> warnings;
+  FrameStats stats;
+  LightResources lights;
+
+ private:
+  Result<SurfaceProgram> makeProgram(const ProgramKey& key);
+  void initGeometry();
+  Status initTextures();
+  Status initPrograms();
+  Result<Texture> uploadTexture(const Image& image, Wrap wrap_s, Wrap wrap_t, const std::string& what,
+                                glm::vec2& uploaded);
+
+  SurfaceBuffer triangles_;  // every surface's triangles: position, normal, uv, (a, b)
+  const SurfaceBuffer* surfaces_in_use_ = &triangles_;
+  Buffer quads_;             // every surface's quad, 6 vertices each
+  std::vector<int> draw_order_;
+  std::vector<Texture> material_textures_;
+  std::vector<glm::vec2> material_texture_sizes_;
+  Texture white_;
+  std::size_t texture_bytes_ = 0;
+  SurfaceProgram unlit_;
+  SurfaceProgram count_;
+  std::map<ProgramKey, SurfaceProgram> programs_;
+  std::vector<int> all_lights_;
+  std::vector<ScissorState> clip_rects_;  // this frame's (see appendClipRect)
+  // Per-frame light uniforms, sized once.
+  std::vector<float> light_position_, light_color_, light_atten_, light_dir_;
+};
+
+}  // namespace lucent::render

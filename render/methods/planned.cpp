@@ -1,0 +1,603 @@
+// The planned methods (docs/architecture.md, "Methods" and "The pass
+// planner"): multi, merged, auto, radial and volume are policies of one
+// drawer. Each has its planner (lighting/planner.hpp); the drawer draws what
+// the plan says per surface: a base pass (the merged texture, or albedo x
+// ambient, maybe with a first pass of lights folded in), then light passes
+// of up to K lights each, clipped to their footprints, added on top.
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <map>
+#include <optional>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "platform/gl_alloc.hpp"
+#include "lighting/planner.hpp"
+#include "render/frame_context.hpp"
+#include "render/methods/method_unit.hpp"
+
+namespace lucent::render {
+
+namespace {
+
+void hashBytes(std::uint64_t& h, const void* data, std::size_t n) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;  // FNV-1a
+}
+template <typename T>
+void hashValue(std::uint64_t& h, const T& v) {
+  hashBytes(h, &v, sizeof v);
+}
+
+class Planned final : public MethodUnit {
+ public:
+  explicit Planned(FrameContext& ctx);
+  Status draw(Method method) override;
+  void report(MethodReport& r) const override {
+    r.plan = last_plan_;
+    r.merged_bytes = merged_bytes_;
+    r.merged_half = merged_half_;
+  }
+
+ private:
+  // The method's planner, made on first use from the device and descriptor.
+  Planner& plannerFor(Method method);
+  // Makes what the plan reads (maps, cookies, tables, volumes) and draws
+  // its merges; false when an allocation failed and the frame must be
+  // planned again without what failed.
+  Result<bool> preparePlanned(Method method, const Plan& plan);
+  // Every surface's base pass (its merge, or ambient and maybe a folded
+  // pass of lights), then the light passes added on top.
+  Status drawBase(const Plan& plan);
+  Status drawLights(const Plan& plan);
+  // setLightUniforms for p.light_count planned lights from plan.lights[first].
+  void setPlannedLightUniforms(const SurfaceProgram& p, const Plan& plan, int first);
+  Status mergeSurface(int surface, const Plan& plan, const PlannedPass& pass);
+  std::uint64_t mergeSignature(int surface, const Plan& plan, const PlannedPass& pass) const;
+  Status ensureMergeScratch(int width, int height);
+  Status setupPass(int surface, const Plan& plan, const PlannedPass& pass, bool with_ambient);
+  Status setupReferencePass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient);
+  // A multi pass (program, maps, texgen, colours) for surface s, its lights
+  // as preparePlanned placed them (planned_placed_).
+  Status setupMultiPass(int surface, const Plan& plan, const PlannedPass& pass, bool with_ambient);
+  // radial and volume passes: any geometry, from light-relative coordinates.
+  Status setupRadialPass(int surface, const Plan& plan, const PlannedPass& pass, bool with_ambient);
+  // The pass's spots' cookies on units first_unit.., their projectors.
+  void bindCookies(const SurfaceProgram& p, const Plan& plan, const PlannedPass& pass, int first_unit);
+  // Makes every cookie, table and volume the plan reads; false when one
+  // could not be (the plan is then made again without them).
+  bool ensureShapes(const Plan& plan);
+
+  std::map<Method, std::optional<Planner>> planners_;  // per planned method, made on its first frame
+  const Plan* last_plan_ = nullptr;
+  struct MergedTexture {
+    Texture texture;
+    Framebuffer fbo;  // RGBA16F only: rendered in place (see mergeSurface)
+    int width = 0, height = 0;
+    std::uint64_t signature = 0;
+    bool valid = false;
+    bool albedo = false;  // holds albedo x E (RGBA8), else E
+    bool half = false;    // RGBA16F, else RGBA8 over kMergedHeadroom8
+    std::size_t bytes = 0;
+    float headroom_8 = RendererDesc::kMergedHeadroom8;  // from the plan's merged_peak
+    float headroom() const { return half ? 1.f : headroom_8; }
+  };
+  std::vector<MergedTexture> merged_;
+  // 8-bit merges render here and are copied into their surface's texture.
+  struct MergeScratch {
+    Texture texture;
+    Framebuffer fbo;
+    int width = 0, height = 0;
+    std::size_t bytes = 0;
+  } merge_scratch_;
+  std::size_t merged_bytes_ = 0;
+  bool merged_half_ = false;
+  bool merge_alloc_failed_ = false;    // mergeSurface's last error was an allocation
+  std::vector<char> merge_forbidden_;  // per surface: its merged texture could not be made
+  std::vector<LightOnSurface> planned_placed_;  // per Plan::lights entry of a multi pass, this frame
+  std::vector<int> clip_first_;  // per planned pass: a clip box, or -1
+  std::vector<int> folded_;      // per surface: the pass drawn as its base, or -1
+  std::array<float, 16 * kMaxSpotsPerPass> projectors_{};
+  std::array<float, 4 * kMaxRadialSlots> light_rel_{};
+  std::array<int, FrameContext::kMaxLightsPerPass> planned_lights_{};  // a pass's lights and fade weights
+  std::array<float, FrameContext::kMaxLightsPerPass> planned_weights_{};
+  std::array<float, 8 * kMaxMultiLights> multi_texgen_{};
+  std::array<float, 3 * kMaxMultiLights> multi_colors_{};
+};
+
+Planned::Planned(FrameContext& ctx) : MethodUnit(ctx) {
+  const Caps& caps = ctx.display.caps();
+  merged_.resize(ctx.scene.surfaces.size());
+  // Merged textures in half-float where they can be rendered to and filtered.
+  merged_half_ = ctx.desc.merged_f16 && caps.half_float_target && caps.hasExtension("GL_OES_texture_half_float_linear");
+}
+
+std::uint64_t Planned::mergeSignature(int s, const Plan& plan, const PlannedPass& pass) const {
+  // Everything a merged texture depends on: a change in any re-merges it.
+  std::uint64_t h = 1469598103934665603ull;
+  const Surface& surface = ctx_.scene.surfaces[s];
+  hashValue(h, ctx_.scene.ambient);
+  hashValue(h, surface.quad);
+  for (int k = 0; k < pass.count; ++k) {
+    const PlannedLight& pl = plan.lights[pass.first + k];
+    const Light& l = ctx_.scene.lights[pl.light];
+    hashValue(h, pl.light);
+    hashValue(h, pl.weight);
+    hashValue(h, ctx_.now.position(size_t(pl.light)));
+    hashValue(h, l.color);
+    hashValue(h, l.attenuation);
+    hashValue(h, l.type);
+    hashValue(h, l.direction);
+    hashValue(h, l.cutoff_deg);
+    hashValue(h, l.exponent);
+  }
+  return h;
+}
+
+void Planned::setPlannedLightUniforms(const SurfaceProgram& p, const Plan& plan, int first) {
+  for (int k = 0; k < p.light_count; ++k) {
+    planned_lights_[k] = plan.lights[first + k].light;
+    planned_weights_[k] = plan.lights[first + k].weight;
+  }
+  ctx_.setLightUniforms(p, planned_lights_.data(), planned_weights_.data());
+}
+
+Status Planned::ensureMergeScratch(int width, int height) {
+  MergeScratch& t = merge_scratch_;
+  if (t.texture && t.width >= width && t.height >= height) return {};
+  const int w = std::max(width, t.width), h = std::max(height, t.height);
+  merged_bytes_ -= t.bytes;
+  t = {};
+  t.texture = genTexture();
+  ctx_.cache.bindNewTexture(0, t.texture.id());
+  setTextureSampling(GL_NEAREST, GL_CLAMP_TO_EDGE);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  t.fbo = genFramebuffer();
+  ctx_.cache.bindNewFramebuffer(t.fbo.id());
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, t.texture.id(), 0);
+  const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+  ctx_.cache.bindFramebuffer(ctx_.target.framebuffer());
+  if (GLenum e = allocationError(GlAlloc::merged); e != GL_NO_ERROR || !complete) {
+    t = {};
+    merge_alloc_failed_ = true;
+    return platformError("cannot make a " + std::to_string(w) + "x" + std::to_string(h) +
+                         " merge target (" + glErrorString(e) + ")");
+  }
+  t.width = w, t.height = h;
+  t.bytes = std::size_t(w) * h * 4;
+  merged_bytes_ += t.bytes;
+  return {};
+}
+
+Status Planned::mergeSurface(int s, const Plan& plan, const PlannedPass& pass) {
+  const SurfacePlan& sp = plan.surfaces[s];
+  MergedTexture& m = merged_[s];
+  const std::uint64_t sig = mergeSignature(s, plan, pass);
+  if (m.valid && m.signature == sig && m.width == sp.merged_width && m.height == sp.merged_height)
+    return {};
+  // albedo x E is a final colour: RGBA8 over the headroom holds it to a
+  // level (its filtering must see values past 1, so not clamped at 1). E
+  // alone, which the draw multiplies by a texture, goes to RGBA16F where it
+  // can.
+  const bool half = merged_half_ && !sp.merged_albedo;
+  if (!m.texture || m.width != sp.merged_width || m.height != sp.merged_height || m.albedo != sp.merged_albedo ||
+      m.half != half) {
+    merged_bytes_ -= m.bytes;
+    m = {};
+    m.texture = genTexture();
+    m.width = sp.merged_width;
+    m.height = sp.merged_height;
+    m.albedo = sp.merged_albedo;
+    m.half = half;
+    ctx_.cache.bindNewTexture(0, m.texture.id());
+    setTextureSampling(GL_LINEAR, GL_CLAMP_TO_EDGE);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, m.width, m.height, 0, GL_RGBA,
+                 half ? GLenum(GL_HALF_FLOAT_OES) : GLenum(GL_UNSIGNED_BYTE), nullptr);
+    if (half) {
+      // Copying out of a float framebuffer is not GLES2 core: render in place.
+      m.fbo = genFramebuffer();
+      ctx_.cache.bindNewFramebuffer(m.fbo.id());
+      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m.texture.id(), 0);
+    }
+    const bool complete = !half || glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+    if (GLenum e = allocationError(GlAlloc::merged); e != GL_NO_ERROR || !complete) {
+      ctx_.cache.bindFramebuffer(ctx_.target.framebuffer());
+      m = {};
+      merge_alloc_failed_ = true;
+      return platformError(std::string("cannot make a ") + std::to_string(sp.merged_width) + "x" +
+                           std::to_string(sp.merged_height) + " merged texture (" + glErrorString(e) + ")");
+    }
+    m.bytes = std::size_t(m.width) * m.height * (half ? 8 : 4);
+    merged_bytes_ += m.bytes;
+  }
+  m.headroom_8 = float(std::clamp(sp.merged_peak, 1.0, double(RendererDesc::kMergedHeadroom8)));
+  // 8-bit merges render into one shared scratch target and are copied out:
+  // llvmpipe samples a texture that has been a render target markedly slower
+  // (measured: merged / unlit 1.44 against 1.12 on goal_room_static).
+  if (!half)
+    if (Status st = ensureMergeScratch(m.width, m.height); !st) {
+      merged_bytes_ -= m.bytes;  // the texture is no use without it
+      m = {};
+      return st;
+    }
+  // albedo x E, or E (over the headroom in 8-bit), per texel exactly as the
+  // reference computes it per pixel, in chunks of its lights per pass.
+  const bool recording = ctx_.cache.recording();
+  ctx_.cache.setRecording(false);  // a merge is not a frame pass (nor counted as one)
+  ctx_.cache.bindFramebuffer(half ? m.fbo.id() : merge_scratch_.fbo.id());
+  ctx_.cache.viewport(0, 0, m.width, m.height);
+  ctx_.cache.setDepth({false, GL_LESS, false});
+  ctx_.bindGeometry(ctx_.quads());
+  for (int first = 0; first < pass.count; first += ctx_.lights_per_pass) {
+    const int n = std::min(ctx_.lights_per_pass, pass.count - first);
+    auto p = ctx_.program({m.albedo ? ProgramKind::merge_albedo : ProgramKind::merge_irradiance, n});
+    if (!p) return p.error();
+    ctx_.cache.setBlend(first == 0 ? BlendState{} : BlendState{true, GL_ONE, GL_ONE});
+    ctx_.cache.useProgram((*p)->program.id());
+    const glm::vec3 amb = first == 0 ? glm::vec3(ctx_.scene.ambient) : glm::vec3(0);
+    glUniform3fv((*p)->ambient, 1, glm::value_ptr(amb));
+    const Quad& quad = ctx_.scene.surfaces[s].quad;
+    glUniform2f((*p)->border, 1.f / float(m.width - 2), 1.f / float(m.height - 2));
+    glUniform3fv((*p)->edge_u, 1, glm::value_ptr(glm::vec3(quad.u)));
+    glUniform3fv((*p)->edge_v, 1, glm::value_ptr(glm::vec3(quad.v)));
+    glUniform2f((*p)->uv_scale, float(ctx_.scene.surfaces[s].uv_scale.x), float(ctx_.scene.surfaces[s].uv_scale.y));
+    const float k = 1.f / m.headroom();
+    if (m.albedo) {
+      glUniform1i((*p)->texture, 0);
+      glUniform1f((*p)->out_scale, k);
+      ctx_.bindMaterial(**p, ctx_.scene.surfaces[s].material);
+    } else {
+      glUniform3f((*p)->floor, 0.f, 0.f, 0.f);
+      glUniform3f((*p)->scale, k, k, k);
+    }
+    setPlannedLightUniforms(**p, plan, pass.first + first);
+    ctx_.drawQuad(s);
+  }
+  if (!half) {
+    ctx_.cache.bindTexture(0, m.texture.id());
+    glCopyTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 0, 0, m.width, m.height);
+  }
+  m.signature = sig;
+  m.valid = true;
+  ++ctx_.stats.merges;
+  ctx_.cache.bindFramebuffer(ctx_.target.framebuffer());
+  ctx_.cache.viewport(0, 0, ctx_.target.width(), ctx_.target.height());
+  ctx_.bindGeometry(ctx_.triangles());
+  ctx_.cache.setRecording(recording);
+  return {};
+}
+
+void Planned::bindCookies(const SurfaceProgram& p, const Plan& plan, const PlannedPass& pass,
+                               int first_unit) {
+  if (pass.spots == 0) return;
+  const int size = ctx_.lights.shapes().desc().cookie_size;
+  for (int j = 0; j < pass.spots; ++j) {
+    const int l = plan.lights[pass.first + j].light;
+    const Light& light = ctx_.scene.lights[l];
+    const glm::mat4 m(spotProjector(light, ctx_.now.position(size_t(l)) - ctx_.camera.origin, size));
+    std::memcpy(&projectors_[16 * j], glm::value_ptr(m), 16 * sizeof(float));
+    const LightShapeCache::Shape* cookie = ctx_.lights.shapes().cookie(light, ctx_.cache);  // made by ensureShapes
+    ctx_.cache.bindTexture(first_unit + j, cookie ? cookie->texture.id() : ctx_.whiteTexture());
+  }
+  glUniformMatrix4fv(p.projector, pass.spots, GL_FALSE, projectors_.data());
+}
+
+bool Planned::ensureShapes(const Plan& plan) {
+  for (const PlannedPass& pass : plan.passes) {
+    if (pass.method != Method::multi && pass.method != Method::radial && pass.method != Method::volume) continue;
+    for (int k = 0; k < pass.count; ++k) {
+      const Light& light = ctx_.scene.lights[plan.lights[pass.first + k].light];
+      if (k < pass.spots && !ctx_.lights.shapes().cookie(light, ctx_.cache)) return false;
+      if (pass.method == Method::multi) continue;
+      const double R = plan.light_extent[plan.lights[pass.first + k].light];
+      if (!(pass.method == Method::radial
+                ? ctx_.lights.shapes().radial(light.attenuation, R, ctx_.cache)
+                : ctx_.lights.shapes().volume(light.attenuation, volumeExtent(R, ctx_.lights.shapes().desc().volume_size), ctx_.cache)))
+        return false;
+    }
+  }
+  return true;
+}
+
+Status Planned::setupPass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient) {
+  switch (pass.method) {
+    case Method::multi: return setupMultiPass(s, plan, pass, with_ambient);
+    case Method::radial:
+    case Method::volume: return setupRadialPass(s, plan, pass, with_ambient);
+    default: return setupReferencePass(s, plan, pass, with_ambient);
+  }
+}
+
+Status Planned::setupRadialPass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient) {
+  const bool volume = pass.method == Method::volume;
+  auto p = ctx_.program({volume ? ProgramKind::volume : ProgramKind::radial, pass.count, pass.spots, ctx_.desc.lambert_per_vertex});
+  if (!p) return p.error();
+  const SurfaceProgram& prog = **p;
+  ctx_.cache.useProgram(prog.program.id());
+  ctx_.setViewProj(prog.view_proj);
+  const glm::vec3 ambient = with_ambient ? glm::vec3(ctx_.scene.ambient) : glm::vec3(0);
+  glUniform3fv(prog.ambient, 1, glm::value_ptr(ambient));
+  glUniform1i(prog.texture, 0);
+  for (int k = 0; k < pass.count; ++k) {
+    const PlannedLight& pl = plan.lights[pass.first + k];
+    const Light& light = ctx_.scene.lights[pl.light];
+    const double R = volume ? volumeExtent(plan.light_extent[pl.light], ctx_.lights.shapes().desc().volume_size)
+                            : plan.light_extent[pl.light];
+    const LightShapeCache::Shape* shape =
+        volume ? ctx_.lights.shapes().volume(light.attenuation, R, ctx_.cache) : ctx_.lights.shapes().radial(light.attenuation, R, ctx_.cache);
+    const glm::dvec3& pos = ctx_.now.position(size_t(pl.light));
+    const glm::vec4 rel(ctx_.camera.toGpu(pos), float(1.0 / (volume ? 2 * R : R)));
+    std::memcpy(&light_rel_[4 * k], glm::value_ptr(rel), 4 * sizeof(float));
+    const glm::vec3 color = shape ? glm::vec3(light.color * (double(pl.weight) * shape->scale)) : glm::vec3(0);
+    std::memcpy(&multi_colors_[3 * k], glm::value_ptr(color), 3 * sizeof(float));
+    const GLuint id = shape ? shape->texture.id() : 0;
+    if (volume)
+      ctx_.cache.bindTexture3D(1 + k, id);
+    else
+      ctx_.cache.bindTexture(1 + k, shape ? id : ctx_.whiteTexture());
+  }
+  glUniform4fv(prog.light_rel, pass.count, light_rel_.data());
+  glUniform3fv(prog.colors, pass.count, multi_colors_.data());
+  bindCookies(prog, plan, pass, 1 + pass.count);
+  ctx_.bindMaterial(prog, ctx_.scene.surfaces[s].material);
+  return {};
+}
+
+Status Planned::setupMultiPass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient) {
+  auto p = ctx_.program({ProgramKind::multi, pass.count, pass.spots});
+  if (!p) return p.error();
+  const SurfaceProgram& prog = **p;
+  const Surface& surface = ctx_.scene.surfaces[s];
+  ctx_.cache.useProgram(prog.program.id());
+  bindCookies(prog, plan, pass, 1 + pass.count);
+  ctx_.setViewProj(prog.view_proj);
+  const glm::vec3 ambient = with_ambient ? glm::vec3(ctx_.scene.ambient) : glm::vec3(0);
+  glUniform3fv(prog.ambient, 1, glm::value_ptr(ambient));
+  glUniform1i(prog.texture, 0);
+  ctx_.bindMaterial(prog, surface.material);
+  for (int k = 0; k < pass.count; ++k) {
+    const PlannedLight& pl = plan.lights[pass.first + k];
+    const LightOnSurface& placed = planned_placed_[pass.first + k];  // placed by renderPlanned
+    const LightMapCache::Entry* map = placed.lit ? ctx_.lights.mapFor(std::size_t(s), placed) : nullptr;
+    const glm::vec3 color = map ? glm::vec3(placed.brightness * double(pl.weight)) : glm::vec3(0);
+    const TexgenMatrix tg = map ? lightTexgen(ctx_.now.surfaceFrame(size_t(s)), placed, ctx_.lights.fittedExtent(s, pl.light, placed, *map)) : TexgenMatrix{};
+    std::memcpy(&multi_texgen_[8 * k], glm::value_ptr(ctx_.camera.rowToGpu(tg.row_s)), 4 * sizeof(float));
+    std::memcpy(&multi_texgen_[8 * k + 4], glm::value_ptr(ctx_.camera.rowToGpu(tg.row_t)), 4 * sizeof(float));
+    std::memcpy(&multi_colors_[3 * k], glm::value_ptr(color), 3 * sizeof(float));
+    ctx_.cache.bindTexture(1 + k, map ? map->texture.id() : ctx_.whiteTexture());
+  }
+  glUniform4fv(prog.texgen, 2 * pass.count, multi_texgen_.data());
+  glUniform3fv(prog.colors, pass.count, multi_colors_.data());
+  return {};
+}
+
+Status Planned::setupReferencePass(int s, const Plan& plan, const PlannedPass& pass,
+                                    bool with_ambient) {
+  auto p = ctx_.program({ProgramKind::reference, pass.count});
+  if (!p) return p.error();
+  ctx_.cache.useProgram((*p)->program.id());
+  ctx_.setViewProj((*p)->view_proj);
+  const glm::vec3 ambient = with_ambient ? glm::vec3(ctx_.scene.ambient) : glm::vec3(0);
+  glUniform3fv((*p)->ambient, 1, glm::value_ptr(ambient));
+  glUniform1i((*p)->texture, 0);
+  ctx_.bindMaterial(**p, ctx_.scene.surfaces[s].material);
+  setPlannedLightUniforms(**p, plan, pass.first);
+  return {};
+}
+
+Planner& Planned::plannerFor(Method method) {
+  std::optional<Planner>& planner = planners_[method];
+  if (!planner) {
+    PlanDesc d;
+    d.method = method;
+    d.budget = ctx_.desc.budget;
+    d.lights_per_pass = ctx_.desc.lights_per_pass;
+    d.reference_lights_per_pass = ctx_.lights_per_pass;
+    d.width = ctx_.target.width();
+    d.height = ctx_.target.height();
+    d.merge_budget_bytes = ctx_.desc.merge_budget_bytes;
+    d.merged_texel_bytes = merged_half_ ? 8 : 4;
+    d.clip = ctx_.desc.clip;
+    d.merged_texels_per_height = ctx_.desc.merged_texels_per_height;
+    d.error_target = ctx_.desc.error_target;
+    d.lattice_steps = ctx_.lights.maps().desc().lattice_steps;
+    d.l8_maps = ctx_.lights.maps().format() == MapFormat::l8;
+    d.map_size = ctx_.lights.maps().size();
+    d.map_max_u = ctx_.lights.maps().desc().max_u;
+    d.map_admits = [this](const Mix& mix, double u, const glm::dvec3& b, double dim) {
+      return ctx_.lights.maps().admit(mix, u, b, dim);
+    };
+    d.maps = !ctx_.lights.mapsFailed();
+    d.shapes = !ctx_.lights.shapesFailed();
+    d.volumes = ctx_.lights.shapes().volumesAvailable() && (ctx_.desc.volumes || method == Method::volume);
+    d.table_size = ctx_.lights.shapes().desc().table_size;
+    d.cookie_size = ctx_.lights.shapes().desc().cookie_size;
+    d.volume_size = ctx_.lights.shapes().desc().volume_size;
+    planner.emplace(ctx_.scene, d);
+    for (size_t s = 0; s < merge_forbidden_.size(); ++s)
+      if (merge_forbidden_[s]) planner->forbidMerge(int(s));
+  }
+  return *planner;
+}
+
+Result<bool> Planned::preparePlanned(Method method, const Plan& plan) {
+  // Light maps only once a multi pass needs them (merged-only frames don't).
+  if (std::any_of(plan.passes.begin(), plan.passes.end(), [](const PlannedPass& p) { return p.method == Method::multi; })) {
+    ctx_.lights.ensureMaps();
+    // Each multi light placed once, and every map the passes read made
+    // before any is bound: a build that runs out of memory remakes them all
+    // (smaller), or fails.
+    planned_placed_.resize(plan.lights.size());
+    for (size_t s = 0; s < plan.surfaces.size(); ++s) {
+      const SurfacePlan& sp = plan.surfaces[s];
+      for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
+        const PlannedPass& pass = plan.passes[i];
+        if (pass.method != Method::multi) continue;
+        for (int k = pass.first; k < pass.first + pass.count; ++k) {
+          const int l = plan.lights[k].light;
+          LightOnSurface& placed = planned_placed_[k];
+          placed = placeLight(ctx_.scene.surfaces[s], ctx_.now.surfaceFrame(s), ctx_.scene.lights[l], ctx_.now.position(size_t(l)),
+                              ctx_.now.cutoff());
+          if (placed.lit) (void)ctx_.lights.mapFor(s, placed);
+        }
+      }
+    }
+    if (ctx_.lights.mapsFailed() && planners_[method]->desc().maps) {
+      // No maps after all (out of GPU memory): plan again without them.
+      planners_[method].reset();
+      return false;
+    }
+  }
+  if (!ctx_.lights.shapesFailed() && !ensureShapes(plan)) {
+    // Out of GPU memory for a cookie, table or volume: those lights per pixel.
+    ctx_.lights.markShapesFailed();
+    ctx_.warnings.push_back("GL_OUT_OF_MEMORY creating a spot cookie or falloff table; spots and curved pieces are drawn per pixel");
+    for (auto& [m, p] : planners_) p.reset();
+    return false;
+  }
+  const size_t nS = ctx_.scene.surfaces.size();
+  // Merges first (they switch framebuffers).
+  for (size_t s = 0; s < nS; ++s) {
+    const SurfacePlan& sp = plan.surfaces[s];
+    if (sp.method != Method::merged) continue;
+    merge_alloc_failed_ = false;
+    if (Status st = mergeSurface(int(s), plan, plan.passes[sp.first_pass]); !st) {
+      if (!merge_alloc_failed_) return st.error();
+      // Out of GPU memory for its texture: this surface is not merged again
+      // (multi or per pixel instead), and the frame is planned anew.
+      ctx_.warnings.push_back("surface " + std::to_string(s) + ": " + st.error().message + "; drawn unmerged");
+      merge_forbidden_.resize(nS, 0);
+      merge_forbidden_[s] = 1;  // for every planner, now and made later
+      for (auto& [m, p] : planners_)
+        if (p) p->forbidMerge(int(s));
+      return false;
+    }
+  }
+  return true;
+}
+
+Status Planned::draw(Method method) {
+  // A GL allocation that fails (the maps, a shape, a merged texture) takes
+  // away what failed, and the frame is planned again. Each can fail once
+  // (the maps and shapes as a whole, a merge per surface), so this ends.
+  const Plan* planned = nullptr;
+  for (;;) {
+    planned = &plannerFor(method).update(ctx_.now);
+    last_plan_ = planned;
+    Result<bool> ready = preparePlanned(method, *planned);
+    if (!ready) return ready.error();
+    if (*ready) break;
+  }
+  const Plan& plan = *planned;
+  const size_t nS = ctx_.scene.surfaces.size();
+  if (ctx_.stats.merges == 0 && merge_scratch_.texture) {
+    // Static merges are done: give the shared target back until one re-merges.
+    merged_bytes_ -= merge_scratch_.bytes;
+    merge_scratch_ = {};
+  }
+  ctx_.clearClipRects();
+  clip_first_.assign(plan.passes.size(), -1);
+  for (size_t s = 0; s < nS; ++s) {
+    const SurfacePlan& sp = plan.surfaces[s];
+    for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
+      const PlannedPass& pass = plan.passes[i];
+      if (pass.method != Method::merged && pass.clipped())
+        clip_first_[i] = ctx_.appendClipRect(int(s), pass.lo, pass.hi);
+    }
+  }
+  // A surface's first multi pass becomes its base pass (ambient + its lights
+  // in one pass) when it covers at least half the surface anyway.
+  folded_.assign(nS, -1);
+  for (size_t s = 0; s < nS; ++s) {
+    const SurfacePlan& sp = plan.surfaces[s];
+    if (sp.method == Method::merged || sp.pass_count == 0) continue;
+    const PlannedPass& first = plan.passes[sp.first_pass];
+    const glm::dvec2 extent = first.hi - first.lo;
+    if (first.method != Method::merged && extent.x * extent.y >= kFoldArea)
+      folded_[s] = sp.first_pass;
+  }
+
+  if (Status st = drawBase(plan); !st) return st;
+  return drawLights(plan);
+}
+
+Status Planned::drawBase(const Plan& plan) {
+  // Base passes: albedo x merged irradiance, else albedo x ambient (and
+  // maybe lights).
+  ctx_.cache.setBlend({});
+  ctx_.cache.setDepth({true, GL_LESS, true});
+  auto base = ctx_.program({ProgramKind::multi});
+  if (!base) return base.error();
+  auto draw = ctx_.program({ProgramKind::merged_draw});
+  if (!draw) return draw.error();
+  auto baked = ctx_.program({ProgramKind::merged_baked});
+  if (!baked) return baked.error();
+  // One loop in ctx_.drawOrder(), as every method draws its first pass: where
+  // two surfaces' depths tie at a pixel (a shared edge, a crossing), the
+  // first drawn owns it under GL_LESS, so it is drawn first under every
+  // method (docs/accuracy.md, "Edges").
+  enum class Base { baked, irradiance, ambient };
+  const SurfaceProgram* programs[3] = {&**baked, &**draw, &**base};
+  for (const Base kind : {Base::baked, Base::irradiance, Base::ambient}) {
+    const SurfaceProgram& p = *programs[int(kind)];
+    ctx_.cache.useProgram(p.program.id());
+    ctx_.setViewProj(p.view_proj);
+    glUniform1i(p.texture, 0);
+    if (kind != Base::ambient) {
+      glUniform1i(p.light_texture, 1);
+    } else {
+      glUniform3fv(p.ambient, 1, glm::value_ptr(glm::vec3(ctx_.scene.ambient)));
+    }
+  }
+  ctx_.bindGeometry(ctx_.triangles());
+  for (int s : ctx_.drawOrder()) {
+    const bool merged = plan.surfaces[s].method == Method::merged;
+    const Base kind = !merged ? Base::ambient : merged_[s].albedo ? Base::baked : Base::irradiance;
+    if (kind != Base::ambient || folded_[s] < 0) {
+      const SurfaceProgram& p = *programs[int(kind)];
+      ctx_.cache.useProgram(p.program.id());
+      if (kind != Base::ambient) {
+        const MergedTexture& m = merged_[s];
+        ctx_.cache.bindTexture(1, m.texture.id());
+        glUniform1f(p.headroom, m.headroom());
+        // (a, b) -> the texels inside the one-texel ring.
+        const float w = float(m.width), h = float(m.height);
+        glUniform4f(p.ab_map, (w - 2) / w, (h - 2) / h, 1 / w, 1 / h);
+      }
+      if (kind != Base::baked) ctx_.bindMaterial(p, ctx_.scene.surfaces[s].material);
+      ctx_.drawSurface(s);
+    }
+    if (folded_[s] >= 0) {
+      if (Status st = setupPass(s, plan, plan.passes[folded_[s]], true); !st) return st;
+      ctx_.drawSurface(s);
+    }
+  }
+  return {};
+}
+
+Status Planned::drawLights(const Plan& plan) {
+  // Light passes, added on top.
+  ctx_.cache.setBlend({true, GL_ONE, GL_ONE});
+  for (int s : ctx_.drawOrder()) {
+    const SurfacePlan& sp = plan.surfaces[s];
+    for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
+      const PlannedPass& pass = plan.passes[i];
+      if (pass.method == Method::merged || i == folded_[s]) continue;
+      if (Status st = setupPass(s, plan, pass, false); !st) return st;
+      ctx_.cache.setDepth({true, GL_EQUAL, false});
+      ctx_.drawClipRect(clip_first_[i], s);
+    }
+  }
+  ctx_.cache.setScissor({});
+  return {};
+}
+
+
+}  // namespace
+
+Result<std::unique_ptr<MethodUnit>> makePlanned(FrameContext& ctx) {
+  return std::unique_ptr<MethodUnit>(std::make_unique<Planned>(ctx));
+}
+
+}  // namespace lucent::render
