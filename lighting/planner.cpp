@@ -181,6 +181,17 @@ bool sameLight(const Light& a, const Light& b) {
 }
 }  // namespace
 
+const char* passKindName(PassKind kind) {
+  switch (kind) {
+    case PassKind::merged: return "merged";
+    case PassKind::map: return "map";
+    case PassKind::radial: return "radial";
+    case PassKind::volume: return "volume";
+    case PassKind::pixel: return "pixel";
+  }
+  return "map";  // not reached
+}
+
 void Planner::refreshLights() {
   const std::vector<Light>& lights = scene_.lights;
   if (lights.size() == lights_seen_.size() &&
@@ -350,7 +361,7 @@ const Plan& Planner::update(const SceneFrame& now) {
     plan_.totals.passes += sp.pass_count;
     plan_.totals.faded += sp.faded_count;
     plan_.totals.max_error_bound = std::max(plan_.totals.max_error_bound, sp.error_bound);
-    if (sp.method == Method::merged) {
+    if (sp.kind == PassKind::merged) {
       ++plan_.totals.merged_surfaces;
       plan_.totals.merged_bytes += mergedBytes(sp);
       if (mergedInScratch(sp)) {
@@ -397,7 +408,7 @@ int packedPasses(int spots, int points, int slots) {
   return std::max(by_spots, (2 * spots + points + slots - 1) / slots);
 }
 
-Method Planner::curvedMethod(int l, double d_lo, double d_hi, double albedo, double peak, double& error,
+PassKind Planner::curvedPass(int l, double d_lo, double d_hi, double albedo, double peak, double& error,
                              double& radial_error) const {
   // Tables and volumes need a finite reach (they span it) and, for spots, a
   // cone a cookie can hold.
@@ -405,7 +416,7 @@ Method Planner::curvedMethod(int l, double d_lo, double d_hi, double albedo, dou
   const Light& light = scene_.lights[l];
   const double R = plan_.light_extent[l];
   if (!desc_.shapes || !std::isfinite(R) || !(R > 0) || (is_spot_[l] && (!projectable(light) || desc_.lights_per_pass < 2)))
-    return Method::reference;
+    return PassKind::pixel;
   const int table = desc_.table_size > 0 ? desc_.table_size : kDefaultTableSize;
   const int volume = desc_.volume_size > 0 ? desc_.volume_size : kDefaultVolumeSize;
   const double c = now_->brightest(size_t(l));
@@ -416,25 +427,25 @@ Method Planner::curvedMethod(int l, double d_lo, double d_hi, double albedo, dou
   // lights go per pixel. (Luminance + alpha pairs do not give 16 bits:
   // llvmpipe returns each filtered channel at 8 bits, 9 levels off.)
   const double top = c / radialScale(atten_[l], R, table) * albedo;
-  if (desc_.l8_maps && (tooBrightForL8Map(peak, albedo) || tooBrightForL8Map(top, 1.0))) return Method::reference;
+  if (desc_.l8_maps && (tooBrightForL8Map(peak, albedo) || tooBrightForL8Map(top, 1.0))) return PassKind::pixel;
   // Their colour uniform (colour / A) is mediump, as the maps' is (see
   // kMaxMapColor): a light of kc = 0.0017, c = 122 was black on a bunny
   // (the corpus' seed 1000717: auto p99.9 211).
   if (c / radialScale(atten_[l], R, table) > kMaxMapColor ||
       c / radialScale(atten_[l], volumeExtent(R, volume), volume) > kMaxMapColor)
-    return Method::reference;
+    return PassKind::pixel;
   const double target = desc_.error_target / (255.0 * std::max(albedo, 1e-3));  // irradiance
   radial_error = c * radialTableError(atten_[l], R, table, d_lo, std::min(d_hi, R));
   if (desc_.volumes && desc_.method != Method::radial) {
     const double e = c * volumeError(atten_[l], volumeExtent(R, volume), volume, d_lo, std::min(d_hi, R));
     if (desc_.method == Method::volume || e <= 0.5 * target) {
       error = e;
-      return Method::volume;
+      return PassKind::volume;
     }
   }
   error = radial_error;
-  if (desc_.method == Method::automatic && error > target) return Method::reference;
-  return Method::radial;
+  if (desc_.method == Method::automatic && error > target) return PassKind::pixel;
+  return PassKind::radial;
 }
 
 bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit_error) {
@@ -552,9 +563,9 @@ void Planner::gather(SurfaceWork& w) {
   // One kind of pass a curved piece: volumes only where all of its lights
   // may take them (a second kind would cost a pass).
   if (curved && desc_.method != Method::volume &&
-      std::any_of(candidates_.begin(), candidates_.end(), [](const Candidate& c) { return c.pass == Method::radial; }))
+      std::any_of(candidates_.begin(), candidates_.end(), [](const Candidate& c) { return c.pass == PassKind::radial; }))
     for (Candidate& c : candidates_)
-      if (c.pass == Method::volume) c.pass = Method::radial, c.shape_error = c.radial_error;
+      if (c.pass == PassKind::volume) c.pass = PassKind::radial, c.shape_error = c.radial_error;
   // Each light past its reach, and each tail past the cut-off: eps at most.
   left_out += cutoff() * double(below_cutoff + int(candidates_.size()));
 }
@@ -579,9 +590,9 @@ void Planner::gatherCurved(std::size_t l, SurfaceWork& w) {
   cand.peak = now_->brightest(size_t(l)) / std::max(att, 1e-12);
   cand.curved = true;
   tails += cutoff();  // cut somewhere on the piece, at most eps
-  cand.pass = curvedMethod(int(l), std::max(dc - bound_radius, 0.0), dc + bound_radius, surface_albedo,
+  cand.pass = curvedPass(int(l), std::max(dc - bound_radius, 0.0), dc + bound_radius, surface_albedo,
                            cand.peak, cand.shape_error, cand.radial_error);
-  cand.spot = is_spot_[l] && cand.pass != Method::reference;
+  cand.spot = is_spot_[l] && cand.pass != PassKind::pixel;
 }
 
 // A planar surface: a light that faces it and reaches it.
@@ -649,7 +660,7 @@ void Planner::gatherPlanar(std::size_t l, SurfaceWork& w) {
     // too fine a peak for the map's texels) is lit per pixel.
     pixel = !mapCanDrawPair(s, int(l), base_color, cand.fit_error);
   }
-  cand.pass = pixel ? Method::reference : Method::multi;
+  cand.pass = pixel ? PassKind::pixel : PassKind::map;
   cand.spot = is_spot_[l] && !pixel;
   if (curved) {
     // radial and volume on a planar surface: gathered and ranked as on any
@@ -658,8 +669,8 @@ void Planner::gatherPlanar(std::size_t l, SurfaceWork& w) {
     for (const glm::dvec3& corner : {quad.origin, quad.origin + quad.u, quad.origin + quad.v, quad.origin + quad.u + quad.v})
       far = std::max(far, glm::length(L - corner));
     cand.curved = true;
-    cand.pass = curvedMethod(int(l), d, far, surface_albedo, peak, cand.shape_error, cand.radial_error);
-    cand.spot = is_spot_[l] && cand.pass != Method::reference;
+    cand.pass = curvedPass(int(l), d, far, surface_albedo, peak, cand.shape_error, cand.radial_error);
+    cand.spot = is_spot_[l] && cand.pass != PassKind::pixel;
   }
 }
 
@@ -733,18 +744,18 @@ bool Planner::mergeable(const Candidate& c, double surface_albedo) const {
                      // cookie would (not where it would go per pixel: a
                      // spot of c / D0 110 merged at 1242 levels' miss
                      // drew 10 / 22 where per pixel drew 0, seed 1000474)
-                     (is_spot_[c.light] && c.pass != Method::reference &&
+                     (is_spot_[c.light] && c.pass != PassKind::pixel &&
                       c.merge_error <= 255.0 * surface_albedo * c.peak * cookie_error_[c.light]));
   // merged: every such light; auto: the static ones.
   return soft && (desc_.method == Method::merged || is_still_[c.light]);
 }
 
 void Planner::Counts::add(const Candidate& c, int sign) {
-  if (c.pass == Method::reference) {
+  if (c.pass == PassKind::pixel) {
     pixel += sign;
     return;
   }
-  const int m = c.pass == Method::multi ? 0 : c.pass == Method::radial ? 1 : 2;
+  const int m = c.pass == PassKind::map ? 0 : c.pass == PassKind::radial ? 1 : 2;
   (c.spot ? spots : points)[m] += sign;
 }
 
@@ -799,7 +810,7 @@ void Planner::choose(SurfaceWork& w) {
     int map_slots = 0, pixel = 0;
     for (const Candidate& c : candidates_) {
       if (merges && mergeable(c)) continue;
-      (c.pass == Method::reference ? pixel : map_slots) += c.pass == Method::reference ? 1 : c.slots();
+      (c.pass == PassKind::pixel ? pixel : map_slots) += c.pass == PassKind::pixel ? 1 : c.slots();
     }
     const double planned = (merges ? kCostMergedDraw : 0.0) +
                            passesCost(map_slots, K, kCostMultiPass, kCostMultiLight, area, !merges) +
@@ -813,7 +824,7 @@ void Planner::choose(SurfaceWork& w) {
   const bool can_merge = merge_ok_[s] && desc_.method != Method::multi && !all_per_pixel && !curved;
   if (can_merge) {
     PlannedPass pass;
-    pass.method = Method::merged;
+    pass.kind = PassKind::merged;
     pass.first = int(plan_.lights.size());
     for (Candidate& c : candidates_) {
       if (!mergeable(c) || merged == kMaxMergedLights) continue;
@@ -831,7 +842,7 @@ void Planner::choose(SurfaceWork& w) {
     const glm::dvec3 base = scene_.materials[surface.material].base_color;
     sp.merged_peak = peak * (sp.merged_albedo ? maxChannel(base) : 1.0);
   }
-  sp.method = merged > 0 ? Method::merged : Method::multi;
+  sp.kind = merged > 0 ? PassKind::merged : PassKind::map;
   w.budget = desc_.budget - (merged > 0 ? 1 : 0);
 
 }
@@ -903,8 +914,8 @@ void Planner::estimate(SurfaceWork& w) {
     double lattice = 0, shapes = 0, cookies = 0;
     for (int i : group_) {
       const Candidate& c = candidates_[i];
-      if (c.pass == Method::radial || c.pass == Method::volume) shapes += c.shape_error;
-      if (c.pass != Method::multi) continue;
+      if (c.pass == PassKind::radial || c.pass == PassKind::volume) shapes += c.shape_error;
+      if (c.pass != PassKind::map) continue;
       if (c.spot) {
         // Largest where the spot is unsaturated: at its peak, or past a
         // saturated one where the lobe still bends (1 + ln of its excess).
@@ -973,15 +984,15 @@ void Planner::pack(SurfaceWork& w) {
   // Pack: per method, spots first, each in Morton order of the footprint
   // centre (neighbours together, so clipped passes stay small).
   const auto passOf = [&](const Candidate& c) {
-    return all_per_pixel || (maps_per_pixel && c.pass == Method::multi) || (curved_per_pixel && c.pass != Method::multi)
-               ? Method::reference
+    return all_per_pixel || (maps_per_pixel && c.pass == PassKind::map) || (curved_per_pixel && c.pass != PassKind::map)
+               ? PassKind::pixel
                : c.pass;
   };
-  for (const Method m : {Method::multi, Method::radial, Method::volume, Method::reference}) {
+  for (const PassKind m : {PassKind::map, PassKind::radial, PassKind::volume, PassKind::pixel}) {
     std::vector<int>& idx = group_;
     auto mid = std::partition(idx.begin(), idx.end(), [&](int i) { return passOf(candidates_[i]) == m; });
     if (mid == idx.begin()) continue;
-    const bool pixel = m == Method::reference;
+    const bool pixel = m == PassKind::pixel;
     const auto spotOf = [&](int i) { return !pixel && candidates_[i].spot; };
     std::sort(idx.begin(), mid, [&](int a, int b) {
       const Candidate& ca = candidates_[a];
@@ -990,7 +1001,7 @@ void Planner::pack(SurfaceWork& w) {
       return ca.key != cb.key ? ca.key < cb.key : ca.light < cb.light;
     });
     const int n = int(mid - idx.begin());
-    const int slots = pixel ? R : m == Method::multi ? K : radial_slots;
+    const int slots = pixel ? R : m == PassKind::map ? K : radial_slots;
     const int per_spots = std::min(slots / 2, kMaxSpotsPerPass);
     PlannedPass pass;
     int used = 0;
@@ -1006,7 +1017,7 @@ void Planner::pack(SurfaceWork& w) {
       if (pass.count > 0 && (used + need > slots || (spotOf(idx[i]) && pass.spots == per_spots))) flush();
       if (pass.count == 0) {
         pass = {};
-        pass.method = m;
+        pass.kind = m;
         pass.first = int(out.size());
         pass.lo = glm::dvec2(1), pass.hi = glm::dvec2(0);
         used = 0;
@@ -1022,7 +1033,7 @@ void Planner::pack(SurfaceWork& w) {
     idx.erase(idx.begin(), mid);
   }
   sp.pass_count = int(plan_.passes.size()) - sp.first_pass;
-  if (sp.method != Method::merged && sp.pass_count > 0) sp.method = plan_.passes[sp.first_pass].method;
+  if (sp.kind != PassKind::merged && sp.pass_count > 0) sp.kind = plan_.passes[sp.first_pass].kind;
   sp.error_bound = 255.0 * albedo * w.left_out;
 }
 

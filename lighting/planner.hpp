@@ -99,6 +99,14 @@ inline constexpr double kL8MaxBrightness = 2.0;
 // h = 0.1 and 0.01 rows: a light just above its surface, b ~ c / h^2).
 inline bool tooBrightForL8Map(double brightness, double albedo) { return brightness * albedo > kL8MaxBrightness; }
 
+// What a planned pass draws, apart from the Method a user picks (several
+// methods plan passes of several kinds): a surface's merged texture, 2D light
+// maps (times cookies for spots), radial tables, falloff volumes, or the
+// lighting contract per pixel.
+enum class PassKind { merged, map, radial, volume, pixel };
+// "merged", "map", "radial", "volume", "pixel": as `lucent plan` prints them.
+const char* passKindName(PassKind kind);
+
 // A light in a pass: its scene index and fade weight (1 = full strength).
 struct PlannedLight {
   int light = 0;
@@ -109,9 +117,8 @@ struct PlannedLight {
 // The pass covers the rectangle [lo, hi] of the quad's (a, b) parameters:
 // the union of its lights' footprints clipped to the quad, or all of it.
 struct PlannedPass {
-  // merged (the base texture), multi (2D maps, times cookies for its spots),
-  // radial, volume or reference. Spots come first among a pass's lights.
-  Method method = Method::multi;
+  // Spots come first among a pass's lights.
+  PassKind kind = PassKind::map;
   int first = 0, count = 0;
   int spots = 0;  // multi, radial, volume: the first `spots` lights are projective spots
   glm::dvec2 lo{0, 0}, hi{1, 1};
@@ -119,7 +126,7 @@ struct PlannedPass {
 };
 
 struct SurfacePlan {
-  Method method = Method::multi;  // what auto chose: merged, or its first pass's method
+  PassKind kind = PassKind::map;  // merged, or its first pass's kind
   int first_pass = 0, pass_count = 0;    // in Plan::passes
   int first_faded = 0, faded_count = 0;  // in Plan::faded
   int reaching = 0;            // lights whose influence reaches the surface
@@ -214,7 +221,7 @@ class Planner {
     bool spot = false;        // drawn with a cookie
     // multi (2D map), radial, volume, or reference: per pixel (a spot that
     // cannot be projected, too bright for 8-bit maps, no maps or shapes)
-    Method pass = Method::multi;
+    PassKind pass = PassKind::map;
     double shape_error = 0;   // radial or volume: estimated error, irradiance
     double radial_error = 0;  // a volume candidate's error as radial (see planSurface)
     double merge_error = 0;   // levels its merge's texels miss (see mergedTexelLevels)
@@ -222,9 +229,9 @@ class Planner {
     bool cut = false;         // its reach ends inside the quad
     int slots() const { return spot ? 2 : 1; }
   };
-  // radial, volume or reference for light l on a curved piece whose points
+  // radial, volume or pixel for light l on a curved piece whose points
   // lie between d_lo and d_hi from it; its estimated error in `error`.
-  Method curvedMethod(int l, double d_lo, double d_hi, double albedo, double peak, double& error,
+  PassKind curvedPass(int l, double d_lo, double d_hi, double albedo, double peak, double& error,
                       double& radial_error) const;
   // Passes a set of lights needs: per pass kind, spots first (see packedPasses).
   struct Counts {

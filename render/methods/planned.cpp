@@ -57,10 +57,10 @@ class Planned final : public MethodUnit {
   std::uint64_t mergeSignature(int surface, const Plan& plan, const PlannedPass& pass) const;
   Status ensureMergeScratch(int width, int height);
   Status setupPass(int surface, const Plan& plan, const PlannedPass& pass, bool with_ambient);
-  Status setupReferencePass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient);
+  Status setupPixelPass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient);
   // A multi pass (program, maps, texgen, colours) for surface s, its lights
   // as preparePlanned placed them (planned_placed_).
-  Status setupMultiPass(int surface, const Plan& plan, const PlannedPass& pass, bool with_ambient);
+  Status setupMapPass(int surface, const Plan& plan, const PlannedPass& pass, bool with_ambient);
   // radial and volume passes: any geometry, from light-relative coordinates.
   Status setupRadialPass(int surface, const Plan& plan, const PlannedPass& pass, bool with_ambient);
   // The pass's spots' cookies on units first_unit.., their projectors.
@@ -285,13 +285,13 @@ void Planned::bindCookies(const SurfaceProgram& p, const Plan& plan, const Plann
 
 bool Planned::ensureShapes(const Plan& plan) {
   for (const PlannedPass& pass : plan.passes) {
-    if (pass.method != Method::multi && pass.method != Method::radial && pass.method != Method::volume) continue;
+    if (pass.kind != PassKind::map && pass.kind != PassKind::radial && pass.kind != PassKind::volume) continue;
     for (int k = 0; k < pass.count; ++k) {
       const Light& light = ctx_.scene.lights[plan.lights[pass.first + k].light];
       if (k < pass.spots && !ctx_.lights.shapes().cookie(light, ctx_.cache)) return false;
-      if (pass.method == Method::multi) continue;
+      if (pass.kind == PassKind::map) continue;
       const double R = plan.light_extent[plan.lights[pass.first + k].light];
-      if (!(pass.method == Method::radial
+      if (!(pass.kind == PassKind::radial
                 ? ctx_.lights.shapes().radial(light.attenuation, R, ctx_.cache)
                 : ctx_.lights.shapes().volume(light.attenuation, volumeExtent(R, ctx_.lights.shapes().desc().volume_size), ctx_.cache)))
         return false;
@@ -301,16 +301,18 @@ bool Planned::ensureShapes(const Plan& plan) {
 }
 
 Status Planned::setupPass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient) {
-  switch (pass.method) {
-    case Method::multi: return setupMultiPass(s, plan, pass, with_ambient);
-    case Method::radial:
-    case Method::volume: return setupRadialPass(s, plan, pass, with_ambient);
-    default: return setupReferencePass(s, plan, pass, with_ambient);
+  switch (pass.kind) {
+    case PassKind::map: return setupMapPass(s, plan, pass, with_ambient);
+    case PassKind::radial:
+    case PassKind::volume: return setupRadialPass(s, plan, pass, with_ambient);
+    case PassKind::pixel: return setupPixelPass(s, plan, pass, with_ambient);
+    case PassKind::merged: break;  // drawn from its texture (drawBase), never set up
   }
+  return platformError("surface " + std::to_string(s) + ": a merged pass has no light pass to set up");
 }
 
 Status Planned::setupRadialPass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient) {
-  const bool volume = pass.method == Method::volume;
+  const bool volume = pass.kind == PassKind::volume;
   auto p = ctx_.program({volume ? ProgramKind::volume : ProgramKind::radial, pass.count, pass.spots, ctx_.desc.lambert_per_vertex});
   if (!p) return p.error();
   const SurfaceProgram& prog = **p;
@@ -344,7 +346,7 @@ Status Planned::setupRadialPass(int s, const Plan& plan, const PlannedPass& pass
   return {};
 }
 
-Status Planned::setupMultiPass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient) {
+Status Planned::setupMapPass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient) {
   auto p = ctx_.program({ProgramKind::multi, pass.count, pass.spots});
   if (!p) return p.error();
   const SurfaceProgram& prog = **p;
@@ -372,7 +374,7 @@ Status Planned::setupMultiPass(int s, const Plan& plan, const PlannedPass& pass,
   return {};
 }
 
-Status Planned::setupReferencePass(int s, const Plan& plan, const PlannedPass& pass,
+Status Planned::setupPixelPass(int s, const Plan& plan, const PlannedPass& pass,
                                     bool with_ambient) {
   auto p = ctx_.program({ProgramKind::reference, pass.count});
   if (!p) return p.error();
@@ -423,7 +425,7 @@ Planner& Planned::plannerFor(Method method) {
 
 Result<bool> Planned::preparePlanned(Method method, const Plan& plan) {
   // Light maps only once a multi pass needs them (merged-only frames don't).
-  if (std::any_of(plan.passes.begin(), plan.passes.end(), [](const PlannedPass& p) { return p.method == Method::multi; })) {
+  if (std::any_of(plan.passes.begin(), plan.passes.end(), [](const PlannedPass& p) { return p.kind == PassKind::map; })) {
     ctx_.lights.ensureMaps();
     // Each multi light placed once, and every map the passes read made
     // before any is bound: a build that runs out of memory remakes them all
@@ -433,7 +435,7 @@ Result<bool> Planned::preparePlanned(Method method, const Plan& plan) {
       const SurfacePlan& sp = plan.surfaces[s];
       for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
         const PlannedPass& pass = plan.passes[i];
-        if (pass.method != Method::multi) continue;
+        if (pass.kind != PassKind::map) continue;
         for (int k = pass.first; k < pass.first + pass.count; ++k) {
           const int l = plan.lights[k].light;
           LightOnSurface& placed = planned_placed_[k];
@@ -460,7 +462,7 @@ Result<bool> Planned::preparePlanned(Method method, const Plan& plan) {
   // Merges first (they switch framebuffers).
   for (size_t s = 0; s < nS; ++s) {
     const SurfacePlan& sp = plan.surfaces[s];
-    if (sp.method != Method::merged) continue;
+    if (sp.kind != PassKind::merged) continue;
     merge_alloc_failed_ = false;
     if (Status st = mergeSurface(int(s), plan, plan.passes[sp.first_pass]); !st) {
       if (!merge_alloc_failed_) return st.error();
@@ -502,7 +504,7 @@ Status Planned::draw(Method method) {
     const SurfacePlan& sp = plan.surfaces[s];
     for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
       const PlannedPass& pass = plan.passes[i];
-      if (pass.method != Method::merged && pass.clipped())
+      if (pass.kind != PassKind::merged && pass.clipped())
         clip_first_[i] = ctx_.appendClipRect(int(s), pass.lo, pass.hi);
     }
   }
@@ -511,10 +513,10 @@ Status Planned::draw(Method method) {
   folded_.assign(nS, -1);
   for (size_t s = 0; s < nS; ++s) {
     const SurfacePlan& sp = plan.surfaces[s];
-    if (sp.method == Method::merged || sp.pass_count == 0) continue;
+    if (sp.kind == PassKind::merged || sp.pass_count == 0) continue;
     const PlannedPass& first = plan.passes[sp.first_pass];
     const glm::dvec2 extent = first.hi - first.lo;
-    if (first.method != Method::merged && extent.x * extent.y >= kFoldArea)
+    if (first.kind != PassKind::merged && extent.x * extent.y >= kFoldArea)
       folded_[s] = sp.first_pass;
   }
 
@@ -552,7 +554,7 @@ Status Planned::drawBase(const Plan& plan) {
   }
   ctx_.bindGeometry(ctx_.triangles());
   for (int s : ctx_.drawOrder()) {
-    const bool merged = plan.surfaces[s].method == Method::merged;
+    const bool merged = plan.surfaces[s].kind == PassKind::merged;
     const Base kind = !merged ? Base::ambient : merged_[s].albedo ? Base::baked : Base::irradiance;
     if (kind != Base::ambient || folded_[s] < 0) {
       const SurfaceProgram& p = *programs[int(kind)];
@@ -583,7 +585,7 @@ Status Planned::drawLights(const Plan& plan) {
     const SurfacePlan& sp = plan.surfaces[s];
     for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
       const PlannedPass& pass = plan.passes[i];
-      if (pass.method == Method::merged || i == folded_[s]) continue;
+      if (pass.kind == PassKind::merged || i == folded_[s]) continue;
       if (Status st = setupPass(s, plan, pass, false); !st) return st;
       ctx_.cache.setDepth({true, GL_EQUAL, false});
       ctx_.drawClipRect(clip_first_[i], s);

@@ -245,7 +245,7 @@ TEST_F(CorpusRootCauses, AutoDrawsCurvedPiecesPerPixelWhereTheirTablesSumPastThe
     if (sp.estimated_error <= 3) continue;
     ++per_pixel;
     for (int p = sp.first_pass; p < sp.first_pass + sp.pass_count; ++p)
-      EXPECT_EQ(plan.passes[p].method, Method::reference) << "surface " << i << " pass " << p;
+      EXPECT_EQ(plan.passes[p].kind, render::PassKind::pixel) << "surface " << i << " pass " << p;
   }
   EXPECT_GE(per_pixel, 1);
 }

@@ -34,7 +34,7 @@ class LightModels : public test::MethodTest {
   static bool halfFloat() { return display().caps().hasExtension("GL_OES_texture_half_float_linear"); }
   // Every pass of the last plan: none per pixel, and how many hold spots.
   static void expectNoReferencePasses(const Plan& plan, const char* what) {
-    for (const PlannedPass& p : plan.passes) EXPECT_NE(p.method, Method::reference) << what;
+    for (const PlannedPass& p : plan.passes) EXPECT_NE(p.kind, PassKind::pixel) << what;
   }
 };
 
@@ -114,12 +114,12 @@ TEST_F(LightModels, GltfRoomWithTwoSpotsUnderAuto) {
   for (std::size_t i = 0; i < s.surfaces.size(); ++i) {
     const SurfacePlan& sp = plan.surfaces[i];
     if (!s.surfaces[i].mesh) {
-      EXPECT_EQ(sp.method, Method::merged) << i;  // the room's quads: static lights, the spots' edges soft enough
+      EXPECT_EQ(sp.kind, PassKind::merged) << i;  // the room's quads: static lights, the spots' edges soft enough
     } else if (s.surfaces[i].planar) {
       continue;  // the Duck's two small planar pieces: light maps as quads have
     } else if (sp.pass_count > 0) {
       ++curved;
-      EXPECT_TRUE(sp.method == Method::radial || sp.method == Method::volume) << methodName(sp.method);
+      EXPECT_TRUE(sp.kind == PassKind::radial || sp.kind == PassKind::volume) << passKindName(sp.kind);
     }
   }
   EXPECT_GE(curved, 1);
@@ -295,7 +295,7 @@ TEST_F(LightModels, WithoutOesTexture3DCurvedMeshesUseRadial) {
     EXPECT_EQ((*rr)->lightShapes()->volumes(), 0);
     int radial = 0;
     for (const PlannedPass& p : (*rr)->lastPlan()->passes) {
-      EXPECT_EQ(p.method, Method::radial) << methodName(m);
+      EXPECT_EQ(p.kind, PassKind::radial) << methodName(m);
       ++radial;
     }
     EXPECT_GE(radial, 1);

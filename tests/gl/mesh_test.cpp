@@ -138,8 +138,8 @@ TEST_F(Meshes, CurvedPiecesTakeRadialOrVolumePasses) {
   // within the target, per pixel only without either (shapes off).
   const Scene room = load("assets/scenes/gltf_room.json");
   for (const auto& [volumes, shapes, want] :
-       {std::tuple{false, true, Method::radial}, std::tuple{true, true, Method::volume},
-        std::tuple{false, false, Method::reference}}) {
+       {std::tuple{false, true, PassKind::radial}, std::tuple{true, true, PassKind::volume},
+        std::tuple{false, false, PassKind::pixel}}) {
     PlanDesc d;
     d.method = Method::automatic;
     d.volumes = volumes;
@@ -155,12 +155,12 @@ TEST_F(Meshes, CurvedPiecesTakeRadialOrVolumePasses) {
       for (int p = 0; p < sp.pass_count; ++p) {
         const PlannedPass& pass = plan.passes[std::size_t(sp.first_pass + p)];
         // The spot's pass carries it first, with its cookie.
-        if (want != Method::reference && volumes) {
-          EXPECT_TRUE(pass.method == Method::volume || pass.method == Method::radial) << methodName(pass.method);
+        if (want != PassKind::pixel && volumes) {
+          EXPECT_TRUE(pass.kind == PassKind::volume || pass.kind == PassKind::radial) << passKindName(pass.kind);
         } else {
-          EXPECT_EQ(pass.method, want) << methodName(pass.method);
+          EXPECT_EQ(pass.kind, want) << passKindName(pass.kind);
         }
-        if (want != Method::reference) {
+        if (want != PassKind::pixel) {
           EXPECT_EQ(pass.spots, 1);
         }
       }

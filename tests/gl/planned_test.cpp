@@ -56,8 +56,8 @@ TEST_F(Planned, LightsTheLatticeMissesGoPerPixelUnlessAutosTargetAllowsThem) {
     Planner automatic(s, PlanDesc{});
     const SurfacePlan& m = multi.update(frame).surfaces[0];
     const SurfacePlan& a = automatic.update(frame).surfaces[0];
-    EXPECT_EQ(m.method, Method::reference);
-    EXPECT_EQ(a.method, Method::reference);
+    EXPECT_EQ(m.kind, PassKind::pixel);
+    EXPECT_EQ(a.kind, PassKind::pixel);
     EXPECT_LE(a.estimated_error, 3.0);
     for (Method method : {Method::multi, Method::automatic, Method::accumulate}) {
       const test::MethodRun r = run(s, method, test::sized(800, 480), frame);
@@ -74,7 +74,7 @@ TEST_F(Planned, LightsTheLatticeMissesGoPerPixelUnlessAutosTargetAllowsThem) {
   ASSERT_TRUE(renderer.ok());
   ASSERT_TRUE((*renderer)->render(Method::automatic, 0).ok());
   const SurfacePlan& lp = (*renderer)->lastPlan()->surfaces[0];
-  EXPECT_EQ(lp.method, Method::multi);
+  EXPECT_EQ(lp.kind, PassKind::map);
   EXPECT_GT(lp.estimated_error, 3.0);
   const test::MethodRun r = run(s, Method::automatic, loose, 0);
   test::printRun("lm_long_tail auto, target 5", r);
@@ -97,10 +97,10 @@ TEST_F(Planned, AutoChoosesByItsCosts) {
   const Plan& dp = p.update(0);
   int spot_passes = 0;
   for (const SurfacePlan& sp : dp.surfaces) {
-    EXPECT_EQ(sp.method, Method::merged);
+    EXPECT_EQ(sp.kind, PassKind::merged);
     ASSERT_EQ(sp.pass_count, 2);
     const PlannedPass& rest = dp.passes[std::size_t(sp.first_pass + 1)];
-    EXPECT_EQ(rest.method, Method::multi);
+    EXPECT_EQ(rest.kind, PassKind::map);
     spot_passes += rest.spots;
     if (rest.spots > 0) {
       EXPECT_EQ(demo.lights[std::size_t(dp.lights[std::size_t(rest.first)].light)].type, LightType::spot);
@@ -111,9 +111,9 @@ TEST_F(Planned, AutoChoosesByItsCosts) {
   const Scene room_scene = load("tests/scenes/goal_room_static.json");
   const Scene floor_scene = load("tests/scenes/goal_floor_32.json");
   Planner room(room_scene, d);
-  for (const SurfacePlan& sp : room.update(0).surfaces) EXPECT_EQ(sp.method, Method::merged);
+  for (const SurfacePlan& sp : room.update(0).surfaces) EXPECT_EQ(sp.kind, PassKind::merged);
   Planner floor(floor_scene, d);
-  EXPECT_EQ(floor.update(0).surfaces[0].method, Method::multi);
+  EXPECT_EQ(floor.update(0).surfaces[0].kind, PassKind::map);
   const test::MethodRun r = run(demo, Method::automatic);
   test::printRun("demo auto", r);
   EXPECT_EQ(r.passes, 8u);  // the merged draw and one multi pass per surface
@@ -129,7 +129,7 @@ TEST_F(Planned, AutoPicksPerSurface) {
   auto r = Renderer::create(display(), still, test::sized(400, 240));
   ASSERT_TRUE(r.ok());
   ASSERT_TRUE((*r)->render(Method::automatic, 0).ok());
-  for (const SurfacePlan& sp : (*r)->lastPlan()->surfaces) EXPECT_EQ(sp.method, Method::merged);
+  for (const SurfacePlan& sp : (*r)->lastPlan()->surfaces) EXPECT_EQ(sp.kind, PassKind::merged);
   EXPECT_EQ((*r)->frameCounters().passes, 4u) << "one pass per surface";
   const Scene moving = load("tests/scenes/goal_room_orbit.json");
   // Its maps over every orbit pass the default memory budget, which sends
@@ -140,7 +140,7 @@ TEST_F(Planned, AutoPicksPerSurface) {
   auto o = Renderer::create(display(), moving, unbounded);
   ASSERT_TRUE(o.ok());
   ASSERT_TRUE((*o)->render(Method::automatic, 0).ok());
-  for (const SurfacePlan& sp : (*o)->lastPlan()->surfaces) EXPECT_EQ(sp.method, Method::multi);
+  for (const SurfacePlan& sp : (*o)->lastPlan()->surfaces) EXPECT_EQ(sp.kind, PassKind::map);
   EXPECT_EQ((*o)->mergesLastFrame(), 0);
 }
 
@@ -249,7 +249,7 @@ TEST_F(Planned, MergedTexturesFollowTheOnScreenSize) {
   EXPECT_FALSE(m.surfaces[0].merged_albedo);
   EXPECT_LE(m.surfaces[0].merged_width, 256 + 2);
   for (int i = 0; i < 4; ++i) {
-    EXPECT_EQ(m.surfaces[i].method, Method::merged);
+    EXPECT_EQ(m.surfaces[i].kind, PassKind::merged);
     EXPECT_LE(m.surfaces[i].merged_width, b.surfaces[i].merged_width) << i;
   }
   EXPECT_LT(m.totals.merged_bytes, b.totals.merged_bytes / 4);
@@ -299,7 +299,7 @@ TEST_F(Planned, OverTheMergeBudgetSurfacesFallBackToMulti) {
   ASSERT_TRUE((*rr)->render(Method::merged, 0).ok());
   int merged = 0, multi = 0;
   for (const SurfacePlan& sp : (*rr)->lastPlan()->surfaces)
-    (sp.method == Method::merged ? merged : multi) += 1;
+    (sp.kind == PassKind::merged ? merged : multi) += 1;
   EXPECT_GT(merged, 0);
   EXPECT_GT(multi, 0);
   EXPECT_LE((*rr)->mergedBytes(), d.merge_budget_bytes);

@@ -2,6 +2,10 @@
 // clear line, and no output file left behind. None of these reach EGL.
 #include <gtest/gtest.h>
 
+#include <set>
+
+#include <nlohmann/json.hpp>
+
 #include "support/run_command.hpp"
 
 namespace {
@@ -64,6 +68,34 @@ TEST(CliUsage, BenchNeedsAnOutputAndPlanChecksItsMethod) {
   EXPECT_EQ(p.exit_code, 2);
   EXPECT_NE(p.err.find("plans exist for multi, merged, radial, volume and auto"), std::string::npos) << p.err;
   EXPECT_EQ(runLucent({"plan", "/nonexistent/scene.json"}).exit_code, 3);
+}
+
+TEST(CliUsage, PlanNamesEachPassByItsKind) {
+  // multi plans 2D-map passes and per-pixel ones, never merges; merged's
+  // surfaces are drawn merged or as multi would draw them.
+  const std::set<std::string> kinds = {"merged", "map", "radial", "volume", "pixel"};
+  for (const char* method : {"multi", "merged", "auto"}) {
+    auto r = runLucent({"plan", kDemo, "--method", method});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    int passes = 0;
+    for (const auto& s : j["surfaces"]) {
+      const std::string drawn = s["drawn"];
+      EXPECT_TRUE(kinds.count(drawn)) << drawn;
+      for (const auto& pass : s["passes"]) {
+        const std::string kind = pass["kind"];
+        EXPECT_TRUE(kinds.count(kind)) << kind;
+        if (std::string(method) == "multi") {
+          EXPECT_TRUE(kind == "map" || kind == "pixel") << kind;
+        }
+        ++passes;
+      }
+      if (std::string(method) == "multi") {
+        EXPECT_NE(drawn, "merged");
+      }
+    }
+    EXPECT_GT(passes, 0) << method;
+  }
 }
 
 TEST(CliUsage, BadSceneIsExitThreeWithOneLine) {

@@ -90,7 +90,7 @@ TEST(Planner, ColoursPastTheMediumpRangeAreDrawnPerPixel) {
     const Plan& plan = p.update(0);
     const SurfacePlan& floor = plan.surfaces[0];
     ASSERT_EQ(floor.pass_count, 1);
-    EXPECT_EQ(plan.passes[floor.first_pass].method, scale > 1 ? Method::reference : Method::multi) << scale;
+    EXPECT_EQ(plan.passes[floor.first_pass].kind, scale > 1 ? PassKind::pixel : PassKind::map) << scale;
   }
 }
 
@@ -141,7 +141,7 @@ TEST(Planner, EstimatesCountTheLatticeLeftOverOverTheUsesOwnExtent) {
   const LatticeFit fit = fitLattice(mix, latticeMix(nearestLatticePoint(mix, 16), 16), placed.needed_u);
   const double levels = 255.0 * maxChannel(placed.brightness) * fit.error;
   ASSERT_EQ(plan.surfaces[0].pass_count, 1);
-  ASSERT_EQ(plan.passes[plan.surfaces[0].first_pass].method, Method::multi);
+  ASSERT_EQ(plan.passes[plan.surfaces[0].first_pass].kind, PassKind::map);
   EXPECT_GT(placed.needed_u, 10);  // past the planner's table of left-overs (u <= 10)
   EXPECT_GT(levels, 1);
   EXPECT_GE(plan.surfaces[0].estimated_error, levels);
@@ -261,7 +261,7 @@ TEST(Planner, MergedTexturesStayWithinTheirBudget) {
   EXPECT_EQ(p.totals.merged_surfaces, 1);
   EXPECT_LE(p.totals.merged_bytes, d.merge_budget_bytes);
   int multi = 0;
-  for (const SurfacePlan& sp : p.surfaces) multi += sp.method == Method::multi;
+  for (const SurfacePlan& sp : p.surfaces) multi += sp.kind == PassKind::map;
   EXPECT_EQ(multi, 1);
 }
 

@@ -125,7 +125,7 @@ SceneScore scoreScene(Display& display, const render::Scene& scene, const std::v
         ss.estimated_error = sp.estimated_error;
         ss.error_bound = sp.error_bound;
         ss.faded = sp.faded_count > 0;
-        ss.drawn = sp.method;
+        ss.drawn = sp.kind;
       }
     }
     out.methods.push_back(std::move(ms));

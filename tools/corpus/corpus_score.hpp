@@ -25,7 +25,7 @@ struct SurfaceScore {
   double estimated_error = -1;  // -1: no plan
   double error_bound = 0;
   bool faded = false;
-  render::Method drawn = render::Method::multi;  // auto's choice
+  render::PassKind drawn = render::PassKind::map;  // auto's choice
 };
 
 struct MethodScore {

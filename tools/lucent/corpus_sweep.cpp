@@ -158,7 +158,7 @@ int runCorpus(const CorpusOptions& opt) {
         for (const corpus::SurfaceScore& ss : ms.surfaces)
           surface_csv << dev->key << "," << seed << "," << render::methodName(ms.method) << "," << ss.surface << ","
                       << ss.pixels << "," << ss.p999 << "," << ss.max << "," << ss.estimated_error << ","
-                      << ss.error_bound << "," << ss.faded << "," << render::methodName(ss.drawn) << "\n";
+                      << ss.error_bound << "," << ss.faded << "," << render::passKindName(ss.drawn) << "\n";
         for (const corpus::SurfaceScore& ss : ms.surfaces) {
           if (ss.estimated_error < 0) continue;
           ++t.pairs;

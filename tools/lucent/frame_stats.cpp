@@ -92,7 +92,7 @@ std::string planToJson(const Plan& plan, const Scene* scene) {
     const SurfacePlan& sp = plan.surfaces[s];
     nlohmann::ordered_json js;
     js["index"] = s;
-    js["method"] = methodName(sp.method);
+    js["drawn"] = passKindName(sp.kind);  // merged, or its first pass's kind
     if (scene && s < scene->surfaces.size()) {
       js["kind"] = surfaceKind(scene->surfaces[s]);
       if (!scene->surfaces[s].source.empty()) js["source"] = scene->surfaces[s].source;
@@ -102,7 +102,7 @@ std::string planToJson(const Plan& plan, const Scene* scene) {
     for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
       const PlannedPass& p = plan.passes[i];
       nlohmann::ordered_json jp;
-      jp["method"] = methodName(p.method);
+      jp["kind"] = passKindName(p.kind);
       std::vector<int> lights;
       std::vector<double> weights;
       for (int k = p.first; k < p.first + p.count; ++k) {
@@ -121,7 +121,7 @@ std::string planToJson(const Plan& plan, const Scene* scene) {
                                    plan.faded.begin() + sp.first_faded + sp.faded_count);
     js["error_bound"] = sp.error_bound;
     js["estimated_error"] = std::round(sp.estimated_error * 1000.0) / 1000.0;
-    if (sp.method == Method::merged) js["merged_size"] = {sp.merged_width, sp.merged_height};
+    if (sp.kind == PassKind::merged) js["merged_size"] = {sp.merged_width, sp.merged_height};
     surfaces.push_back(js);
   }
   j["surfaces"] = surfaces;
