@@ -783,7 +783,6 @@ void Planner::rank(SurfaceWork& w) {
         return a.peak != b.peak ? a.peak > b.peak : a.light < b.light;
       });
   }
-
 }
 
 // Choose: auto's policy (whether the surface's lights all go per pixel) and
@@ -844,7 +843,6 @@ void Planner::choose(SurfaceWork& w) {
   }
   sp.kind = merged > 0 ? PassKind::merged : PassKind::map;
   w.budget = desc_.budget - (merged > 0 ? 1 : 0);
-
 }
 
 // Fade: the lights left after the merge, in rank order, while the passes
@@ -879,7 +877,6 @@ void Planner::fade(SurfaceWork& w) {
     }
   }
   sp.faded_count = int(plan_.faded.size()) - sp.first_faded;
-
 }
 
 // Estimate: the levels the plan's passes miss (docs/accuracy.md, "The
@@ -969,7 +966,6 @@ void Planner::estimate(SurfaceWork& w) {
         curved_per_pixel = maps_per_pixel = true;
     }
   }
-
 }
 
 void Planner::pack(SurfaceWork& w) {

@@ -208,7 +208,11 @@ class Planner {
   void forbidMerge(int s) { merge_ok_[s] = false; }
   double cutoff() const { return own_.cutoff(); }  // per-light cut-off level (irradiance)
 
- private:
+  // The phases of planning one surface (docs/architecture.md, "The pass
+  // planner"): public so that tests run them one at a time
+  // (tests/unit/planner_phases_test.cpp) on a planner that has planned its
+  // frame once; a surface's phases read and write its SurfaceWork, the
+  // candidates and the plan.
   struct Candidate {
     int light = 0;
     double peak = 0;
@@ -219,8 +223,8 @@ class Planner {
     std::uint32_t key = 0;    // Morton order of the footprint centre
     bool curved = false;      // on a curved piece (or radial, volume): unclipped
     bool spot = false;        // drawn with a cookie
-    // multi (2D map), radial, volume, or reference: per pixel (a spot that
-    // cannot be projected, too bright for 8-bit maps, no maps or shapes)
+    // map, radial, volume, or pixel (a spot that cannot be projected, too
+    // bright for 8-bit maps, no maps or shapes)
     PassKind pass = PassKind::map;
     double shape_error = 0;   // radial or volume: estimated error, irradiance
     double radial_error = 0;  // a volume candidate's error as radial (see planSurface)
@@ -229,17 +233,12 @@ class Planner {
     bool cut = false;         // its reach ends inside the quad
     int slots() const { return spot ? 2 : 1; }
   };
-  // radial, volume or pixel for light l on a curved piece whose points
-  // lie between d_lo and d_hi from it; its estimated error in `error`.
-  PassKind curvedPass(int l, double d_lo, double d_hi, double albedo, double peak, double& error,
-                      double& radial_error) const;
   // Passes a set of lights needs: per pass kind, spots first (see packedPasses).
   struct Counts {
     int spots[3] = {0, 0, 0}, points[3] = {0, 0, 0};  // multi, radial, volume
     int pixel = 0;
     void add(const Candidate& c, int sign);
   };
-  int passesFor(const Counts& n, bool per_pixel) const;
   // What planning one surface carries from phase to phase.
   struct SurfaceWork {
     int s = 0;
@@ -262,20 +261,28 @@ class Planner {
     // Fade: weight 0 at the threshold, 1 from (1 + band) x threshold.
     float weightOf(double peak) const;
   };
-  // The phases of planning a surface (docs/architecture.md, "The pass
-  // planner"), in order.
-  void planSurface(int s);
+  // planSurface runs them in this order.
   SurfaceWork beginSurface(int s);
   void gather(SurfaceWork& w);
-  void gatherCurved(std::size_t light, SurfaceWork& w);
-  void gatherPlanar(std::size_t light, SurfaceWork& w);
-  void cutTails(SurfaceWork& w);
   void footprints(SurfaceWork& w);
   void rank(SurfaceWork& w);
   void choose(SurfaceWork& w);
   void fade(SurfaceWork& w);
   void estimate(SurfaceWork& w);
   void pack(SurfaceWork& w);
+  const std::vector<Candidate>& candidates() const { return candidates_; }
+
+ private:
+  void planSurface(int s);
+  // gather's parts: a light on a curved piece or a plane; the tails cut.
+  void gatherCurved(std::size_t light, SurfaceWork& w);
+  void gatherPlanar(std::size_t light, SurfaceWork& w);
+  void cutTails(SurfaceWork& w);
+  // radial, volume or pixel for light l on a curved piece whose points
+  // lie between d_lo and d_hi from it; its estimated error in `error`.
+  PassKind curvedPass(int l, double d_lo, double d_hi, double albedo, double peak, double& error,
+                      double& radial_error) const;
+  int passesFor(const Counts& n, bool per_pixel) const;
   // Whether a merge may take the candidate (merged: every soft light; auto:
   // the static ones).
   bool mergeable(const Candidate& c, double surface_albedo) const;

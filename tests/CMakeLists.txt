@@ -34,6 +34,7 @@ lucent_test(unit_tests unit
   unit/image_test.cpp
   unit/cli_usage_test.cpp
   unit/texgen_test.cpp
+  unit/planner_phases_test.cpp
   unit/planner_test.cpp
   unit/light_shapes_test.cpp
   unit/assets_test.cpp
