@@ -58,7 +58,7 @@ class Planned final : public MethodUnit {
   Status ensureMergeScratch(int width, int height);
   Status setupPass(int surface, const Plan& plan, const PlannedPass& pass, bool with_ambient);
   Status setupPixelPass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient);
-  // A multi pass (program, maps, texgen, colours) for surface s, its lights
+  // A map pass (program, maps, texgen, colours) for surface s, its lights
   // as preparePlanned placed them (planned_placed_).
   Status setupMapPass(int surface, const Plan& plan, const PlannedPass& pass, bool with_ambient);
   // radial and volume passes: any geometry, from light-relative coordinates.
@@ -95,7 +95,7 @@ class Planned final : public MethodUnit {
   bool merged_half_ = false;
   bool merge_alloc_failed_ = false;    // mergeSurface's last error was an allocation
   std::vector<char> merge_forbidden_;  // per surface: its merged texture could not be made
-  std::vector<LightOnSurface> planned_placed_;  // per Plan::lights entry of a multi pass, this frame
+  std::vector<LightOnSurface> planned_placed_;  // per Plan::lights entry of a map pass, this frame
   std::vector<int> clip_first_;  // per planned pass: a clip box, or -1
   std::vector<int> folded_;      // per surface: the pass drawn as its base, or -1
   std::array<float, 16 * kMaxSpotsPerPass> projectors_{};
@@ -360,7 +360,7 @@ Status Planned::setupMapPass(int s, const Plan& plan, const PlannedPass& pass, b
   ctx_.bindMaterial(prog, surface.material);
   for (int k = 0; k < pass.count; ++k) {
     const PlannedLight& pl = plan.lights[pass.first + k];
-    const LightOnSurface& placed = planned_placed_[pass.first + k];  // placed by renderPlanned
+    const LightOnSurface& placed = planned_placed_[pass.first + k];  // placed by preparePlanned
     const LightMapCache::Entry* map = placed.lit ? ctx_.lights.mapFor(std::size_t(s), placed) : nullptr;
     const glm::vec3 color = map ? glm::vec3(placed.brightness * double(pl.weight)) : glm::vec3(0);
     const TexgenMatrix tg = map ? lightTexgen(ctx_.now.surfaceFrame(size_t(s)), placed, ctx_.lights.fittedExtent(s, pl.light, placed, *map)) : TexgenMatrix{};
@@ -424,10 +424,10 @@ Planner& Planned::plannerFor(Method method) {
 }
 
 Result<bool> Planned::preparePlanned(Method method, const Plan& plan) {
-  // Light maps only once a multi pass needs them (merged-only frames don't).
+  // Light maps only once a map pass needs them (merged-only frames don't).
   if (std::any_of(plan.passes.begin(), plan.passes.end(), [](const PlannedPass& p) { return p.kind == PassKind::map; })) {
     ctx_.lights.ensureMaps();
-    // Each multi light placed once, and every map the passes read made
+    // Each map pass light placed once, and every map the passes read made
     // before any is bound: a build that runs out of memory remakes them all
     // (smaller), or fails.
     planned_placed_.resize(plan.lights.size());
@@ -508,7 +508,7 @@ Status Planned::draw(Method method) {
         clip_first_[i] = ctx_.appendClipRect(int(s), pass.lo, pass.hi);
     }
   }
-  // A surface's first multi pass becomes its base pass (ambient + its lights
+  // A surface's first light pass becomes its base pass (ambient + its lights
   // in one pass) when it covers at least half the surface anyway.
   folded_.assign(nS, -1);
   for (size_t s = 0; s < nS; ++s) {

@@ -59,6 +59,134 @@ struct Window {  // per-second report
   std::vector<double> work_ms;
 };
 
+// What the loop ran: the frames it drew, why it ended, each frame's work
+// and the intervals between frames, the last frame when asked for.
+struct LoopRun {
+  int frames = 0;
+  double seconds = 0;
+  std::string ended = "frames";
+  std::vector<double> work, intervals;
+  render::Image shot;
+};
+
+DisplayDesc displayDescFor(const KioskOptions& opt, Backend backend, std::pair<int, int> size) {
+  DisplayDesc dd;
+  dd.backend = backend;
+  dd.width = size.first;
+  dd.height = size.second;
+  dd.fullscreen = opt.fullscreen;
+  dd.title = "lucent kiosk";
+  dd.device = opt.device;
+  dd.connector = opt.connector;
+  dd.mode = opt.mode;
+  dd.swap_interval = opt.swap_interval;
+  return dd;
+}
+
+// One frame: rendered (rebuilt once after a lost context), presented and
+// swapped in a window or finished offscreen; the last one kept for a
+// screenshot.
+Status drawFrame(const KioskOptions& opt, Display& d, render::Renderer& r, render::Method method, int frame,
+                 int w, int h, render::Image& shot) {
+  Status s = r.render(method, frame);
+  if (!s && r.contextLost()) {
+    std::fprintf(stderr, "lucent: warning: %s; rebuilding\n", s.error().message.c_str());
+    if (Status rc = d.recreateContext(); !rc) return rc;
+    if (Status rb = r.rebuild(); !rb) return rb;
+    s = r.render(method, frame);
+  }
+  if (!s) return s;
+  const bool last = opt.frames > 0 && frame + 1 == opt.frames;
+  if (d.hasWindow()) {
+    if (Status p = r.present(w, h); !p) return p;
+    if (last && !opt.screenshot.empty()) shot = readWindow(w, h);
+    return d.swapBuffers();
+  }
+  // Offscreen nothing else waits for the GPU: wait here, so the frame time
+  // is the frame's work.
+  glFinish();
+  if (last && !opt.screenshot.empty()) shot = r.readback();
+  return {};
+}
+
+// Frames until --frames, --seconds, a signal or the window's close, paced
+// to `fps` (0: by swaps, or unpaced offscreen), with a report each second.
+Result<LoopRun> runLoop(const KioskOptions& opt, Display& d, render::Renderer& r, render::Method method, int w,
+                        int h, double fps) {
+  LoopRun run;
+  const Clock::time_point start = Clock::now();
+  Clock::time_point next = start, last = start;
+  Window second{start, 0, {}};
+  int frame = 0;
+  for (;; ++frame) {
+    if (gStop) {
+      run.ended = gStop == SIGINT ? "SIGINT" : "SIGTERM";
+      break;
+    }
+    if (opt.frames > 0 && frame >= opt.frames) break;
+    if (opt.seconds > 0 && msBetween(start, Clock::now()) >= opt.seconds * 1000) {
+      run.ended = "seconds";
+      break;
+    }
+    const Clock::time_point t0 = Clock::now();
+    if (Status s = drawFrame(opt, d, r, method, frame, w, h, run.shot); !s) return s.error();
+    // Start of the frame to the end of its swap (with any wait for vsync in
+    // it) or of its glFinish.
+    run.work.push_back(msBetween(t0, Clock::now()));
+    second.work_ms.push_back(run.work.back());
+    if (fps > 0) {
+      next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / fps));
+      if (next < Clock::now()) next = Clock::now();  // late: no catching up in a burst
+      std::this_thread::sleep_until(next);
+    }
+    if (Status e = d.pollEvents(); !e) return e.error();
+    if (d.closeRequested()) {
+      run.ended = "closed";
+      ++frame;
+      break;
+    }
+    const Clock::time_point now = Clock::now();
+    if (frame > 0) run.intervals.push_back(msBetween(last, now));
+    last = now;
+    ++second.frames;
+    const double span = msBetween(second.start, now);
+    if (span >= 1000) {
+      std::fprintf(stderr, "lucent kiosk: %.1f s: %.1f fps, frame %.2f ms (median) %.2f ms (max), %llu shown\n",
+                   msBetween(start, now) / 1000, second.frames * 1000 / span, percentile(second.work_ms, 0.5),
+                   percentile(second.work_ms, 1.0), static_cast<unsigned long long>(d.framesPresented()));
+      second = Window{now, 0, {}};
+    }
+  }
+  run.frames = frame;
+  run.seconds = msBetween(start, Clock::now()) / 1000;
+  return run;
+}
+
+// --stats: the run as JSON.
+std::string statsJson(const KioskOptions& opt, Backend backend, Display& d, const render::Renderer& r,
+                      render::Method method, int w, int h, double fps, const LoopRun& run) {
+  nlohmann::json j;
+  j["platform"] = backendName(backend);
+  j["output"] = d.hasWindow() ? d.outputName() : "offscreen";
+  j["method"] = opt.method;
+  j["width"] = w;
+  j["height"] = h;
+  j["frames"] = run.frames;
+  j["seconds"] = run.seconds;
+  j["fps"] = run.seconds > 0 ? run.frames / run.seconds : 0;
+  j["ended"] = run.ended;
+  j["frames_shown"] = d.framesPresented();
+  j["refresh_hz"] = d.refreshHz();
+  j["paced_fps"] = fps;
+  j["frame_ms"] = {{"median", percentile(run.work, 0.5)}, {"p99", percentile(run.work, 0.99)},
+                   {"max", percentile(run.work, 1.0)}};
+  j["interval_ms"] = {{"median", percentile(run.intervals, 0.5)}, {"p99", percentile(run.intervals, 0.99)},
+                      {"max", percentile(run.intervals, 1.0)}};
+  j["gl_renderer"] = d.caps().gl_renderer;
+  j["light_map_bytes"] = render::usesLightMaps(method) ? r.lightMapBytes() : 0;
+  return j.dump(2) + "\n";
+}
+
 }  // namespace
 
 int runKiosk(const KioskOptions& opt) {
@@ -87,17 +215,7 @@ int runKiosk(const KioskOptions& opt) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
-  DisplayDesc dd;
-  dd.backend = backend;
-  dd.width = size->first;
-  dd.height = size->second;
-  dd.fullscreen = opt.fullscreen;
-  dd.title = "lucent kiosk";
-  dd.device = opt.device;
-  dd.connector = opt.connector;
-  dd.mode = opt.mode;
-  dd.swap_interval = opt.swap_interval;
-  auto display = Display::create(dd);
+  auto display = Display::create(displayDescFor(opt, backend, *size));
   if (!display) return fail(display.error());
   Display& d = **display;
   const bool window = d.hasWindow();
@@ -117,104 +235,20 @@ int runKiosk(const KioskOptions& opt) {
                        : (window ? ", paced by swaps (vsync)" : ", unpaced"),
                opt.method.c_str());
 
-  const Clock::time_point start = Clock::now();
-  Clock::time_point next = start;
-  Window second{start, 0, {}};
-  std::vector<double> intervals, work;
-  Clock::time_point last = start;
-  int frame = 0;
-  std::string ended = "frames";
-  render::Image shot;
-  for (;; ++frame) {
-    if (gStop) {
-      ended = gStop == SIGINT ? "SIGINT" : "SIGTERM";
-      break;
-    }
-    if (opt.frames > 0 && frame >= opt.frames) break;
-    if (opt.seconds > 0 && msBetween(start, Clock::now()) >= opt.seconds * 1000) {
-      ended = "seconds";
-      break;
-    }
-    const Clock::time_point t0 = Clock::now();
-    Status s = r.render(*method, frame);
-    if (!s && r.contextLost()) {
-      std::fprintf(stderr, "lucent: warning: %s; rebuilding\n", s.error().message.c_str());
-      if (Status rc = d.recreateContext(); !rc) return fail(rc.error());
-      if (Status rb = r.rebuild(); !rb) return fail(rb.error());
-      s = r.render(*method, frame);
-    }
-    if (!s) return fail(s.error());
-    const bool lastFrame = opt.frames > 0 && frame + 1 == opt.frames;
-    if (window) {
-      if (Status p = r.present(w, h); !p) return fail(p.error());
-      if (lastFrame && !opt.screenshot.empty()) shot = readWindow(w, h);
-      if (Status sw = d.swapBuffers(); !sw) return fail(sw.error());
-    } else {
-      // Offscreen nothing else waits for the GPU: wait here, so the frame
-      // time is the frame's work.
-      glFinish();
-      if (lastFrame && !opt.screenshot.empty()) shot = r.readback();
-    }
-    // Start of the frame to the end of its swap (with any wait for vsync in
-    // it) or of its glFinish.
-    work.push_back(msBetween(t0, Clock::now()));
-    second.work_ms.push_back(work.back());
-    if (fps > 0) {
-      next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / fps));
-      if (next < Clock::now()) next = Clock::now();  // late: no catching up in a burst
-      std::this_thread::sleep_until(next);
-    }
-    if (Status e = d.pollEvents(); !e) return fail(e.error());
-    if (d.closeRequested()) {
-      ended = "closed";
-      ++frame;
-      break;
-    }
-    const Clock::time_point now = Clock::now();
-    if (frame > 0) intervals.push_back(msBetween(last, now));
-    last = now;
-    ++second.frames;
-    const double span = msBetween(second.start, now);
-    if (span >= 1000) {
-      std::fprintf(stderr, "lucent kiosk: %.1f s: %.1f fps, frame %.2f ms (median) %.2f ms (max), %llu shown\n",
-                   msBetween(start, now) / 1000, second.frames * 1000 / span,
-                   percentile(second.work_ms, 0.5), percentile(second.work_ms, 1.0),
-                   static_cast<unsigned long long>(d.framesPresented()));
-      second = Window{now, 0, {}};
-    }
-  }
-  const double total = msBetween(start, Clock::now()) / 1000;
+  auto run = runLoop(opt, d, r, *method, w, h, fps);
+  if (!run) return fail(run.error());
   if (GLenum e = glGetError(); e != GL_NO_ERROR) return fail(platformError(glErrorString(e) + " after the kiosk loop"));
-  const double meanFps = total > 0 ? frame / total : 0;
   std::fprintf(stderr,
                "lucent kiosk: done (%s): %d frames in %.2f s, %.1f fps, frame %.2f ms (median) %.2f ms (p99), "
                "interval %.2f ms (median), %llu shown\n",
-               ended.c_str(), frame, total, meanFps, percentile(work, 0.5), percentile(work, 0.99),
-               percentile(intervals, 0.5), static_cast<unsigned long long>(d.framesPresented()));
-  if (!opt.screenshot.empty() && !shot.rgba.empty())
-    if (Status s = assets::writePng(opt.screenshot, shot); !s) return fail(s.error());
-  if (!opt.stats.empty()) {
-    nlohmann::json j;
-    j["platform"] = backendName(backend);
-    j["output"] = window ? d.outputName() : "offscreen";
-    j["method"] = opt.method;
-    j["width"] = w;
-    j["height"] = h;
-    j["frames"] = frame;
-    j["seconds"] = total;
-    j["fps"] = meanFps;
-    j["ended"] = ended;
-    j["frames_shown"] = d.framesPresented();
-    j["refresh_hz"] = d.refreshHz();
-    j["paced_fps"] = fps;
-    j["frame_ms"] = {{"median", percentile(work, 0.5)}, {"p99", percentile(work, 0.99)},
-                     {"max", percentile(work, 1.0)}};
-    j["interval_ms"] = {{"median", percentile(intervals, 0.5)}, {"p99", percentile(intervals, 0.99)},
-                        {"max", percentile(intervals, 1.0)}};
-    j["gl_renderer"] = d.caps().gl_renderer;
-    j["light_map_bytes"] = render::usesLightMaps(*method) ? r.lightMapBytes() : 0;
-    if (Status s = assets::writeFileAtomic(opt.stats, j.dump(2) + "\n"); !s) return fail(s.error());
-  }
+               run->ended.c_str(), run->frames, run->seconds, run->seconds > 0 ? run->frames / run->seconds : 0,
+               percentile(run->work, 0.5), percentile(run->work, 0.99), percentile(run->intervals, 0.5),
+               static_cast<unsigned long long>(d.framesPresented()));
+  if (!opt.screenshot.empty() && !run->shot.rgba.empty())
+    if (Status s = assets::writePng(opt.screenshot, run->shot); !s) return fail(s.error());
+  if (!opt.stats.empty())
+    if (Status s = assets::writeFileAtomic(opt.stats, statsJson(opt, backend, d, r, *method, w, h, fps, *run)); !s)
+      return fail(s.error());
   return 0;
 }
 
