@@ -335,10 +335,21 @@ const Plan& Planner::update(int frame) {
 }
 
 const Plan& Planner::update(const SceneFrame& now) {
+  begin(now);
+  for (size_t s = 0; s < scene_.surfaces.size(); ++s) planSurface(int(s));
+  return finish();
+}
+
+const std::vector<Planner::Candidate>& Planner::gatherOnly(int s) {
+  SurfaceWork w = beginSurface(s);
+  gather(w);
+  return candidates_;
+}
+
+void Planner::begin(const SceneFrame& now) {
   now_ = &now;
-  const int frame = now.frame();
   refreshLights();
-  plan_.frame = frame;
+  plan_.frame = now.frame();
   plan_.passes.clear();
   plan_.lights.clear();
   plan_.faded.clear();
@@ -355,7 +366,9 @@ const Plan& Planner::update(const SceneFrame& now) {
     const double to_far = glm::length(position - scene_bounds_.first) + scene_bounds_.second;
     plan_.light_extent[l] = radialExtent(std::min(now.reach(l), to_far));
   }
-  for (size_t s = 0; s < scene_.surfaces.size(); ++s) planSurface(int(s));
+}
+
+const Plan& Planner::finish() {
   int scratch_w = 0, scratch_h = 0;
   for (const SurfacePlan& sp : plan_.surfaces) {
     plan_.totals.passes += sp.pass_count;

@@ -271,9 +271,19 @@ class Planner {
   void estimate(SurfaceWork& w);
   void pack(SurfaceWork& w);
   const std::vector<Candidate>& candidates() const { return candidates_; }
+  // The frame's start (the lights' data at `now`), which update() runs
+  // before the surfaces' phases; and gather alone on surface s after it:
+  // every light that reaches the surface and whether it is drawn from a
+  // map or per pixel, with no budget, ranks or fades. modulate and
+  // accumulate draw their lights from it, so they and the planner decide
+  // by the same rules (render/methods/map_lights.cpp).
+  void begin(const SceneFrame& now);
+  const std::vector<Candidate>& gatherOnly(int s);
 
  private:
   void planSurface(int s);
+  // update()'s end: the plan's totals.
+  const Plan& finish();
   // gather's parts: a light on a curved piece or a plane; the tails cut.
   void gatherCurved(std::size_t light, SurfaceWork& w);
   void gatherPlanar(std::size_t light, SurfaceWork& w);

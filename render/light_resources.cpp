@@ -93,15 +93,6 @@ double LightResources::fittedExtent(int s, int l, const LightOnSurface& p, const
   return map.u / m.a;
 }
 
-bool LightResources::mapCanDrawPair(std::size_t s, std::size_t l, const LightOnSurface& p,
-                                    const glm::dvec3& albedo) {
-  CanDrawMemo& m = can_draw_[std::uint64_t(s) * scene_.lights.size() + l];
-  const glm::dvec3 b = p.brightness * albedo;
-  if (m.wc != p.mix.wc || m.wl != p.mix.wl || m.u != p.needed_u || m.b != b)
-    m = {p.mix.wc, p.mix.wl, p.needed_u, b, mapFits(p, albedo) && maps_->admit(p.mix, p.needed_u, b, p.dim)};
-  return m.ok;
-}
-
 bool LightResources::mapFits(const LightOnSurface& p, const glm::dvec3& albedo) const {
   return maxChannel(p.brightness) <= kMaxMapColor &&
          mapCanDraw(p.mix, p.needed_u, p.brightness * albedo, maps_->size(), maps_->desc().max_u, kMapPixelLevels,

@@ -43,9 +43,6 @@ class LightResources {
   // U / a for a light on a surface (see latticeFit), remembered per pair
   // while its mix and extent stay the same (static lights, level orbits).
   double fittedExtent(int surface, int light, const LightOnSurface& p, const LightMapCache::Entry& map);
-  // mapFits and the budget's admission, per (surface, light), kept while its
-  // inputs stay.
-  bool mapCanDrawPair(std::size_t surface, std::size_t light, const LightOnSurface& p, const glm::dvec3& albedo);
   // mapCanDraw at the maps' size, without the budget.
   bool mapFits(const LightOnSurface& p, const glm::dvec3& albedo) const;
 
@@ -77,12 +74,6 @@ class LightResources {
     double needed_u = -1, a = 1;
   };
   std::unordered_map<std::uint64_t, FitMemo> fits_;
-  struct CanDrawMemo {
-    double wc = -1, wl = -1, u = -1;
-    glm::dvec3 b{-1};
-    bool ok = true;
-  };
-  std::unordered_map<std::uint64_t, CanDrawMemo> can_draw_;
 };
 
 }  // namespace lucent::render

@@ -9,22 +9,32 @@
 
 namespace lucent::render {
 
-namespace {
-double distanceToQuad(const Quad& q, const glm::dvec3& p) { return glm::length(p - nearestPointOnQuad(q, p)); }
-}  // namespace
-
 MapLights::MapLights(FrameContext& ctx) : MethodUnit(ctx), nL_(ctx.scene.lights.size()) {
   const std::size_t nS = ctx.scene.surfaces.size();
   placed_.assign(nS * nL_, {});
   headroom_.assign(nS, 1.f);
   for (std::size_t l = 0; l < nL_; ++l)
-    (ctx.scene.lights[l].type == LightType::spot ? spot_lights_ : map_lights_).push_back(int(l));
+    if (ctx.scene.lights[l].type != LightType::spot) map_lights_.push_back(int(l));
 }
 
 Status MapLights::init() {
   auto lm = ctx_.program({ProgramKind::lightmap});
   if (!lm) return lm.error();
   lightmap_ = *lm;
+  LightResources& res = ctx_.lights;
+  PlanDesc d;
+  d.method = Method::multi;  // its maps' rules: kMapPixelLevels, no merges
+  d.shapes = false;          // no cookies: spots per pixel
+  d.width = ctx_.target.width();
+  d.height = ctx_.target.height();
+  d.l8_maps = res.maps().format() == MapFormat::l8;
+  d.map_size = res.maps().size();
+  d.map_max_u = res.maps().desc().max_u;
+  d.lattice_steps = res.maps().desc().lattice_steps;
+  d.map_admits = [&res](const Mix& mix, double u, const glm::dvec3& b, double dim) {
+    return res.maps().admit(mix, u, b, dim);
+  };
+  gather_.emplace(ctx_.scene, d);
   return {};
 }
 
@@ -32,86 +42,62 @@ void MapLights::placeLights() {
   const Scene& scene = ctx_.scene;
   const SceneFrame& now = ctx_.now;
   LightResources& res = ctx_.lights;
-  curved_lit_.assign(scene.surfaces.size(), false);
+  std::fill(placed_.begin(), placed_.end(), LightOnSurface{});
+  pixel_lights_.resize(scene.surfaces.size());
+  gather_->begin(now);
   for (std::size_t s = 0; s < scene.surfaces.size(); ++s) {
     const Surface& surface = scene.surfaces[s];
-    for (std::size_t l = 0; l < nL_; ++l) {
-      const glm::dvec3& pos = now.position(l);
-      LightOnSurface& p = placed_[s * nL_ + l];
+    std::vector<int>& pixel = pixel_lights_[s];
+    pixel.clear();
+    for (const Planner::Candidate& c : gather_->gatherOnly(int(s))) {
       if (!surface.planar) {
-        // No light map fits a curved piece: its lights go per pixel.
-        p = {};
-        const auto& [c, r] = now.bounds(s);
-        if (glm::length(pos - c) <= now.reach(l) + r) curved_lit_[s] = true;
+        pixel.push_back(c.light);  // no light map fits a curved piece
         continue;
       }
-      p = placeLight(surface, now.surfaceFrame(s), scene.lights[l], pos, now.cutoff());
-      if (p.lit && distanceToQuad(surface.quad, pos) > now.reach(l)) p.lit = false;
+      LightOnSurface& p = placed(int(s), c.light);
+      p = placeLight(surface, now.surfaceFrame(s), scene.lights[c.light], now.position(std::size_t(c.light)),
+                     now.cutoff());
+      if (c.pass == PassKind::pixel) {
+        p.per_pixel = true;
+        pixel.push_back(c.light);
+      }
     }
+    // Spots first, as the planner packs them.
+    if (surface.planar)
+      std::stable_partition(pixel.begin(), pixel.end(),
+                            [&](int l) { return scene.lights[l].type == LightType::spot; });
   }
-  pixel_lights_.resize(scene.surfaces.size());
-  const bool l8 = res.mapCache() && res.maps().format() == MapFormat::l8;
+  if (!res.mapsBuilt()) return;
   // Every map this frame needs, made first: a build that runs out of memory
   // remakes all of them (smaller) or gives up on all, so no surface is
   // marked against maps that a later one's build replaced.
-  if (res.mapsBuilt())
-    for (std::size_t s = 0; s < scene.surfaces.size() && !res.mapsFailed(); ++s)
-      if (scene.surfaces[s].planar)
-        for (int l : map_lights_)
-          if (placed_[s * nL_ + l].lit) (void)res.mapFor(s, placed_[s * nL_ + l]);
-  for (std::size_t s = 0; s < scene.surfaces.size(); ++s) {
-    std::vector<int>& out = pixel_lights_[s];
-    if (!scene.surfaces[s].planar) {
-      out = ctx_.allLights();
-      continue;
-    }
-    out = spot_lights_;
-    const glm::dvec3& albedo = scene.materials[scene.surfaces[s].material].base_color;
-    // No map for a light (the maps ran out of GPU memory), one its maps
-    // cannot draw (its tail past the largest extent, too fine a peak for
-    // the map's texels), one too bright for an 8-bit map: per pixel, in
-    // that order.
+  for (std::size_t s = 0; s < scene.surfaces.size() && !res.mapsFailed(); ++s)
+    for (int l : map_lights_)
+      if (placed(int(s), l).lit && !placed(int(s), l).per_pixel) (void)res.mapFor(s, placed(int(s), l));
+  // No map for a light (the maps ran out of GPU memory): per pixel.
+  for (std::size_t s = 0; s < scene.surfaces.size(); ++s)
     for (int l : map_lights_) {
-      LightOnSurface& p = placed_[s * nL_ + l];
-      if (p.lit && res.mapsBuilt() && !res.mapFor(s, p)) {
-        out.push_back(l);
+      LightOnSurface& p = placed(int(s), l);
+      if (p.lit && !p.per_pixel && !res.mapFor(s, p)) {
         p.per_pixel = true;
+        pixel_lights_[s].push_back(l);
       }
     }
-    for (int l : map_lights_) {
-      LightOnSurface& p = placed_[s * nL_ + l];
-      if (p.lit && !p.per_pixel && !res.mapCanDrawPair(s, std::size_t(l), p, albedo)) {
-        out.push_back(l);
-        p.per_pixel = true;
-      }
-    }
-    if (!l8) continue;
-    for (int l : map_lights_) {
-      LightOnSurface& p = placed_[s * nL_ + l];
-      if (p.lit && !p.per_pixel && tooBrightForL8Map(maxChannel(p.brightness), maxChannel(albedo))) {
-        out.push_back(l);
-        p.per_pixel = true;  // no map pass: drawPixelLights draws it
-      }
-    }
-  }
 }
 
 int MapLights::lightsReaching(int surface) const {
   int n = 0;
   for (int l : map_lights_) n += placed(surface, l).lit && !placed(surface, l).per_pixel ? 1 : 0;
-  const std::vector<int>& pixel = pixel_lights_[surface];
-  bool any = false;
-  for (int l : pixel) any = any || placed(surface, l).lit;
-  if (!ctx_.scene.surfaces[surface].planar) any = curved_lit_[surface];
-  const int per_pass = ctx_.lights_per_pass;
-  return n + (any ? (int(pixel.size()) + per_pass - 1) / per_pass : 0);
+  const int pixel = int(pixel_lights_[surface].size()), per_pass = ctx_.lights_per_pass;
+  return n + (pixel + per_pass - 1) / per_pass;
 }
 
 Status MapLights::drawPixelLights(int surface, glm::vec3 floor, glm::vec3 scale) {
   const std::vector<int>& lights = pixel_lights_[surface];
-  bool any = false;
+  // On a plane, not where accumulate's footprints found that none of them
+  // lands on the quad.
+  bool any = !ctx_.scene.surfaces[surface].planar && !lights.empty();
   for (int l : lights) any = any || placed(surface, l).lit;
-  if (!ctx_.scene.surfaces[surface].planar) any = curved_lit_[surface];
   if (!any) return {};
   const int n = static_cast<int>(lights.size()), per_pass = ctx_.lights_per_pass;
   for (int first = 0; first < n; first += per_pass) {

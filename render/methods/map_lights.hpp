@@ -3,8 +3,10 @@
 // canonical light map pass per (surface, light), and the lights their maps
 // cannot draw (spots, lights too bright for an 8-bit map, curved pieces)
 // per pixel instead.
+#include <optional>
 #include <vector>
 
+#include "lighting/planner.hpp"
 #include "render/frame_context.hpp"
 #include "render/methods/method_unit.hpp"
 #include "lighting/texgen.hpp"
@@ -14,12 +16,16 @@ namespace lucent::render {
 class MapLights : public MethodUnit {
  public:
   explicit MapLights(FrameContext& ctx);
-  // The light-map program (the makers call it before the unit is used).
+  // The light-map program and the gather's planner (the makers call it
+  // before the unit is used).
   virtual Status init();
 
  protected:
-  // Places every light on every surface for this frame and says which go
-  // per pixel (placed_, pixel_lights_).
+  // Every light that reaches each surface this frame, from the planner's
+  // gather (one set of rules: reach, facing, spots' cones, what a map can
+  // draw, the 8-bit brightness rule), placed for its map (placed_), or
+  // per pixel (pixel_lights_): spots, lights no map can draw, every light
+  // on a curved piece, and those whose map the GL could not make.
   void placeLights();
   const LightOnSurface& placed(int surface, int light) const { return placed_[std::size_t(surface) * nL_ + light]; }
   LightOnSurface& placed(int surface, int light) { return placed_[std::size_t(surface) * nL_ + light]; }
@@ -41,9 +47,10 @@ class MapLights : public MethodUnit {
 
  private:
   std::size_t nL_ = 0;
-  std::vector<int> spot_lights_;
+  // A multi planner without cookies (modulate and accumulate draw spots per
+  // pixel), for its gather alone.
+  std::optional<Planner> gather_;
   std::vector<LightOnSurface> placed_;          // surfaces x lights, this frame
-  std::vector<char> curved_lit_;                // per surface: a light reaches a curved piece
   std::vector<std::vector<int>> pixel_lights_;  // per surface, this frame
 };
 
