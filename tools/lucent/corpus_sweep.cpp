@@ -73,158 +73,9 @@ std::string kib(double bytes) {
 
 }  // namespace
 
-int runCorpus(const CorpusOptions& opt) {
-  auto size = parseSize(opt.size);
-  if (!size) return fail(size.error());
-  if (opt.count < 1) return fail(usageError("--corpus: expected a number of scenes >= 1"));
-  if (Status s = assets::checkOutputPath(opt.output); !s) return fail(s.error());
-  for (const std::string* path : {&opt.csv, &opt.surface_csv, &opt.chart})
-    if (!path->empty())
-      if (Status s = assets::checkOutputPath(*path); !s) return fail(s.error());
-  if (opt.map_size != 0 && (opt.map_size < 8 || (opt.map_size & (opt.map_size - 1)) != 0))
-    return fail(usageError("--map-size: " + std::to_string(opt.map_size) + " is not a power of two >= 8"));
-  std::vector<const Device*> devices;
-  for (const Device& d : kDevices)
-    if (opt.devices == "all" || opt.devices == d.key) devices.push_back(&d);
-  if (devices.empty())
-    return fail(usageError("--devices: expected all, driver, minimum or mali400, got '" + opt.devices + "'"));
-  corpus::CorpusDesc cd;
-  cd.root = opt.root;
-  cd.tier = opt.many ? corpus::Tier::many : corpus::Tier::lights;
-  const std::vector<Method>& methods = corpus::scoredMethods();
-
-  std::ostringstream csv;
-  csv << "device,seed,method,ok,p999,max,worst_surface,light_map_bytes,faded,fallback_passes,pixels\n";
-  std::ostringstream surface_csv;
-  surface_csv << "device,seed,method,surface,pixels,p999,max,estimated_error,error_bound,faded,drawn\n";
-  std::ostringstream md;
-  const auto started = std::chrono::steady_clock::now();
-  std::map<std::string, std::map<Method, Tally>> tallies;
-  int load_failures = 0;
-  for (const Device* dev : devices) {
-    auto display = displayAs(dev->env, size->first, size->second);
-    if (!display) return fail(display.error());
-    auto& by_method = tallies[dev->key];
-    for (int k = 0; k < opt.count; ++k) {
-      const std::uint64_t seed = opt.seed + std::uint64_t(k);
-      if (k % 50 == 0)
-        std::fprintf(stderr, "lucent: corpus: %s: scene %d of %d (seed %llu)\n", dev->key, k + 1, opt.count,
-                     static_cast<unsigned long long>(seed));
-      const std::string text = corpus::generateScene(seed, cd);
-      if (!opt.scenes_dir.empty() && dev == devices.front())
-        if (Status st = assets::writeFileAtomic(opt.scenes_dir + "/seed-" + std::to_string(seed) + ".json", text); !st)
-          return fail(st.error());
-      auto scene = assets::parseScene(text, opt.root + "/corpus-" + std::to_string(seed) + ".json");
-      if (!scene) {
-        ++load_failures;
-        std::fprintf(stderr, "lucent: corpus: seed %llu: %s\n", static_cast<unsigned long long>(seed),
-                     scene.error().message.c_str());
-        continue;
-      }
-      render::RendererDesc rd;
-      rd.width = size->first;
-      rd.height = size->second;
-      rd.maps.size = opt.map_size;
-      rd.maps.budget = std::size_t(opt.map_budget_kib * 1024);
-      const corpus::SceneScore score = corpus::scoreScene(**display, *scene, methods, rd, 0);
-      if (!score.ok) {
-        ++load_failures;
-        std::fprintf(stderr, "lucent: corpus: seed %llu: %s\n", static_cast<unsigned long long>(seed),
-                     score.error.c_str());
-        continue;
-      }
-      for (const corpus::MethodScore& ms : score.methods) {
-        Tally& t = by_method[ms.method];
-        csv << dev->key << "," << seed << "," << render::methodName(ms.method) << "," << ms.ok << ","
-            << ms.err.p999 << "," << ms.err.max << "," << ms.worst_surface << "," << ms.light_map_bytes << ","
-            << ms.faded << "," << ms.fallback_passes << "," << score.covered << "\n";
-        if (!ms.ok) {
-          ++t.failed;
-          continue;
-        }
-        ++t.scenes;
-        t.p999.push_back(ms.err.p999);
-        t.max.push_back(ms.err.max);
-        t.bytes.push_back(double(ms.light_map_bytes));
-        if (auto b = corpus::boundFor(ms.method); b && !(b->unless_faded && ms.faded)) {
-          ++t.bounded;
-          if (ms.err.p999 > b->p999 || ms.err.max > b->max) {
-            ++t.over;
-            if (t.worst.size() < 8)
-              t.worst.push_back(std::to_string(seed) + " (" + std::to_string(ms.err.p999) + "/" +
-                                std::to_string(ms.err.max) + ")");
-          }
-        }
-        for (const corpus::SurfaceScore& ss : ms.surfaces)
-          surface_csv << dev->key << "," << seed << "," << render::methodName(ms.method) << "," << ss.surface << ","
-                      << ss.pixels << "," << ss.p999 << "," << ss.max << "," << ss.estimated_error << ","
-                      << ss.error_bound << "," << ss.faded << "," << render::passKindName(ss.drawn) << "\n";
-        for (const corpus::SurfaceScore& ss : ms.surfaces) {
-          if (ss.estimated_error < 0) continue;
-          ++t.pairs;
-          t.estimate_holds += ss.estimated_error + 1e-9 >= ss.p999;
-          if (ss.p999 > 0) t.looseness.push_back(ss.estimated_error / ss.p999);
-        }
-      }
-    }
-  }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-
-  md << "# Accuracy over the random scene corpus\n\n"
-     << "Generated by `lucent bench --corpus " << opt.count << " --seed " << opt.seed << " --size " << opt.size
-     << (opt.many ? " --many" : "") << (opt.map_size ? " --map-size " + std::to_string(opt.map_size) : "") << (opt.map_budget_kib > 0 ? " --map-budget " + fmt(opt.map_budget_kib) : "") << " -o " << opt.output
-     << (opt.chart.empty() ? "" : " --chart " + opt.chart) << "` in " << fmt(std::round(seconds))
-     << " s. The scenes are those of docs/corpus.md (seeds " << opt.seed << " to " << opt.seed + opt.count - 1
-     << "); each method is rendered at frame 0 and compared with `reference` on the same device, in 8-bit "
-     << "levels over the pixels the scene covers. The bounds are in the section \"Bounds\" below; "
-     << "`modulate`, `vertex` and `reference_mediump` are baselines with none. Scenes that failed to load or "
-     << "render: " << load_failures << ".\n";
-  if (!opt.chart.empty()) {
-    // The chart beside the Markdown is linked by its name.
-    const auto slash = opt.chart.rfind('/');
-    const std::string same_dir = opt.output.substr(0, opt.output.rfind('/') + 1);
-    const std::string name = opt.chart.compare(0, same_dir.size(), same_dir) == 0 ? opt.chart.substr(same_dir.size())
-                                                                                 : opt.chart.substr(slash + 1);
-    md << "\n![Per device, the share of scenes within x levels of the reference, per method: p99.9 (top), "
-       << "max (bottom); the dashed lines are the bounds](" << name << ")\n";
-  }
-  for (const Device* dev : devices) {
-    auto& by_method = tallies[dev->key];
-    md << "\n## On " << dev->title << "\n\n"
-       << "| method | scenes | p99.9: median | 90th | 99th | worst | max: median | 90th | 99th | worst | "
-          "over bound | light maps KiB: median | 99th | worst |\n"
-       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    for (Method m : methods) {
-      const Tally& t = by_method[m];
-      const auto b = corpus::boundFor(m);
-      std::string over = "-";
-      if (b) {
-        over = std::to_string(t.over) + " of " + std::to_string(t.bounded);
-        if (!t.worst.empty()) {
-          over += ": ";
-          for (std::size_t i = 0; i < t.worst.size(); ++i) over += (i ? ", " : "") + t.worst[i];
-        }
-      }
-      md << "| " << render::methodName(m) << " | " << t.scenes << (t.failed ? " (" + std::to_string(t.failed) + " failed)" : "")
-         << " | " << fmt(quantile(t.p999, 0.5)) << " | " << fmt(quantile(t.p999, 0.9)) << " | "
-         << fmt(quantile(t.p999, 0.99)) << " | " << fmt(quantile(t.p999, 1)) << " | " << fmt(quantile(t.max, 0.5))
-         << " | " << fmt(quantile(t.max, 0.9)) << " | " << fmt(quantile(t.max, 0.99)) << " | "
-         << fmt(quantile(t.max, 1)) << " | " << over << " | " << kib(quantile(t.bytes, 0.5)) << " | "
-         << kib(quantile(t.bytes, 0.99)) << " | " << kib(quantile(t.bytes, 1)) << " |\n";
-    }
-    md << "\nThe planned methods' estimate (`estimated_error`, per surface) against the measured p99.9 of "
-          "that surface:\n\n| method | (scene, surface) pairs | estimate >= measured | median estimate / measured |\n"
-          "|---|---|---|---|\n";
-    for (Method m : {Method::multi, Method::merged, Method::automatic}) {
-      const Tally& t = by_method[m];
-      char rate[32];
-      std::snprintf(rate, sizeof rate, "%.2f%%", t.pairs ? 100.0 * t.estimate_holds / t.pairs : 0.0);
-      md << "| " << render::methodName(m) << " | " << t.pairs << " | " << rate << " | "
-         << fmt(quantile(t.looseness, 0.5)) << " |\n";
-    }
-  }
-  md << R"(
+// The sections of docs/accuracy.md after the tables: what the bounds are
+// and how the estimate, map memory, extents, edges and world offsets work.
+constexpr const char* kAccuracyNotes = R"(
 ## Bounds
 
 What each method's documentation states, in 8-bit levels against `reference` on the same device
@@ -379,22 +230,192 @@ as `fallback_passes` for modulate and accumulate, `reference` passes in plans):
 `merged` merges a spot only where its step at the cone's edge is at most 3 levels on the surface
 (as `auto` does); a merge's texels blurred a hard edge to 211 levels (seed 5001).
 )";
+
+// Every scene on every device, scored by every method: the rows of --csv
+// and --surface-csv and each (device, method)'s tally.
+struct Sweep {
+  std::ostringstream csv, surface_csv;
+  std::map<std::string, std::map<Method, Tally>> tallies;
+  int load_failures = 0;
+  double seconds = 0;
+};
+
+Status sweepScenes(const CorpusOptions& opt, const std::vector<const Device*>& devices, std::pair<int, int> size,
+                   Sweep& sw) {
+  corpus::CorpusDesc cd;
+  cd.root = opt.root;
+  cd.tier = opt.many ? corpus::Tier::many : corpus::Tier::lights;
+  const std::vector<Method>& methods = corpus::scoredMethods();
+  sw.csv << "device,seed,method,ok,p999,max,worst_surface,light_map_bytes,faded,fallback_passes,pixels\n";
+  sw.surface_csv << "device,seed,method,surface,pixels,p999,max,estimated_error,error_bound,faded,drawn\n";
+  const auto started = std::chrono::steady_clock::now();
+  for (const Device* dev : devices) {
+    auto display = displayAs(dev->env, size.first, size.second);
+    if (!display) return display.error();
+    auto& by_method = sw.tallies[dev->key];
+    for (int k = 0; k < opt.count; ++k) {
+      const std::uint64_t seed = opt.seed + std::uint64_t(k);
+      if (k % 50 == 0)
+        std::fprintf(stderr, "lucent: corpus: %s: scene %d of %d (seed %llu)\n", dev->key, k + 1, opt.count,
+                     static_cast<unsigned long long>(seed));
+      const std::string text = corpus::generateScene(seed, cd);
+      if (!opt.scenes_dir.empty() && dev == devices.front())
+        if (Status st = assets::writeFileAtomic(opt.scenes_dir + "/seed-" + std::to_string(seed) + ".json", text); !st)
+          return st.error();
+      auto scene = assets::parseScene(text, opt.root + "/corpus-" + std::to_string(seed) + ".json");
+      if (!scene) {
+        ++sw.load_failures;
+        std::fprintf(stderr, "lucent: corpus: seed %llu: %s\n", static_cast<unsigned long long>(seed),
+                     scene.error().message.c_str());
+        continue;
+      }
+      render::RendererDesc rd;
+      rd.width = size.first;
+      rd.height = size.second;
+      rd.maps.size = opt.map_size;
+      rd.maps.budget = std::size_t(opt.map_budget_kib * 1024);
+      const corpus::SceneScore score = corpus::scoreScene(**display, *scene, methods, rd, 0);
+      if (!score.ok) {
+        ++sw.load_failures;
+        std::fprintf(stderr, "lucent: corpus: seed %llu: %s\n", static_cast<unsigned long long>(seed),
+                     score.error.c_str());
+        continue;
+      }
+      for (const corpus::MethodScore& ms : score.methods) {
+        Tally& t = by_method[ms.method];
+        sw.csv << dev->key << "," << seed << "," << render::methodName(ms.method) << "," << ms.ok << ","
+            << ms.err.p999 << "," << ms.err.max << "," << ms.worst_surface << "," << ms.light_map_bytes << ","
+            << ms.faded << "," << ms.fallback_passes << "," << score.covered << "\n";
+        if (!ms.ok) {
+          ++t.failed;
+          continue;
+        }
+        ++t.scenes;
+        t.p999.push_back(ms.err.p999);
+        t.max.push_back(ms.err.max);
+        t.bytes.push_back(double(ms.light_map_bytes));
+        if (auto b = corpus::boundFor(ms.method); b && !(b->unless_faded && ms.faded)) {
+          ++t.bounded;
+          if (ms.err.p999 > b->p999 || ms.err.max > b->max) {
+            ++t.over;
+            if (t.worst.size() < 8)
+              t.worst.push_back(std::to_string(seed) + " (" + std::to_string(ms.err.p999) + "/" +
+                                std::to_string(ms.err.max) + ")");
+          }
+        }
+        for (const corpus::SurfaceScore& ss : ms.surfaces)
+          sw.surface_csv << dev->key << "," << seed << "," << render::methodName(ms.method) << "," << ss.surface << ","
+                      << ss.pixels << "," << ss.p999 << "," << ss.max << "," << ss.estimated_error << ","
+                      << ss.error_bound << "," << ss.faded << "," << render::passKindName(ss.drawn) << "\n";
+        for (const corpus::SurfaceScore& ss : ms.surfaces) {
+          if (ss.estimated_error < 0) continue;
+          ++t.pairs;
+          t.estimate_holds += ss.estimated_error + 1e-9 >= ss.p999;
+          if (ss.p999 > 0) t.looseness.push_back(ss.estimated_error / ss.p999);
+        }
+      }
+    }
+  }
+  sw.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return {};
+}
+
+// docs/accuracy.md: how it was made, per device the methods' figures and
+// the estimate's, then kAccuracyNotes.
+std::string accuracyMarkdown(const CorpusOptions& opt, const std::vector<const Device*>& devices, const Sweep& sw) {
+  const std::vector<Method>& methods = corpus::scoredMethods();
+  std::ostringstream md;
+  md << "# Accuracy over the random scene corpus\n\n"
+     << "Generated by `lucent bench --corpus " << opt.count << " --seed " << opt.seed << " --size " << opt.size
+     << (opt.many ? " --many" : "") << (opt.map_size ? " --map-size " + std::to_string(opt.map_size) : "") << (opt.map_budget_kib > 0 ? " --map-budget " + fmt(opt.map_budget_kib) : "") << " -o " << opt.output
+     << (opt.chart.empty() ? "" : " --chart " + opt.chart) << "` in " << fmt(std::round(sw.seconds))
+     << " s. The scenes are those of docs/corpus.md (seeds " << opt.seed << " to " << opt.seed + opt.count - 1
+     << "); each method is rendered at frame 0 and compared with `reference` on the same device, in 8-bit "
+     << "levels over the pixels the scene covers. The bounds are in the section \"Bounds\" below; "
+     << "`modulate`, `vertex` and `reference_mediump` are baselines with none. Scenes that failed to load or "
+     << "render: " << sw.load_failures << ".\n";
+  if (!opt.chart.empty()) {
+    // The chart beside the Markdown is linked by its name.
+    const auto slash = opt.chart.rfind('/');
+    const std::string same_dir = opt.output.substr(0, opt.output.rfind('/') + 1);
+    const std::string name = opt.chart.compare(0, same_dir.size(), same_dir) == 0 ? opt.chart.substr(same_dir.size())
+                                                                                 : opt.chart.substr(slash + 1);
+    md << "\n![Per device, the share of scenes within x levels of the reference, per method: p99.9 (top), "
+       << "max (bottom); the dashed lines are the bounds](" << name << ")\n";
+  }
+  for (const Device* dev : devices) {
+    auto by_method = sw.tallies.at(dev->key);  // a copy: operator[] makes empty tallies
+    md << "\n## On " << dev->title << "\n\n"
+       << "| method | scenes | p99.9: median | 90th | 99th | worst | max: median | 90th | 99th | worst | "
+          "over bound | light maps KiB: median | 99th | worst |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (Method m : methods) {
+      const Tally& t = by_method[m];
+      const auto b = corpus::boundFor(m);
+      std::string over = "-";
+      if (b) {
+        over = std::to_string(t.over) + " of " + std::to_string(t.bounded);
+        if (!t.worst.empty()) {
+          over += ": ";
+          for (std::size_t i = 0; i < t.worst.size(); ++i) over += (i ? ", " : "") + t.worst[i];
+        }
+      }
+      md << "| " << render::methodName(m) << " | " << t.scenes << (t.failed ? " (" + std::to_string(t.failed) + " failed)" : "")
+         << " | " << fmt(quantile(t.p999, 0.5)) << " | " << fmt(quantile(t.p999, 0.9)) << " | "
+         << fmt(quantile(t.p999, 0.99)) << " | " << fmt(quantile(t.p999, 1)) << " | " << fmt(quantile(t.max, 0.5))
+         << " | " << fmt(quantile(t.max, 0.9)) << " | " << fmt(quantile(t.max, 0.99)) << " | "
+         << fmt(quantile(t.max, 1)) << " | " << over << " | " << kib(quantile(t.bytes, 0.5)) << " | "
+         << kib(quantile(t.bytes, 0.99)) << " | " << kib(quantile(t.bytes, 1)) << " |\n";
+    }
+    md << "\nThe planned methods' estimate (`estimated_error`, per surface) against the measured p99.9 of "
+          "that surface:\n\n| method | (scene, surface) pairs | estimate >= measured | median estimate / measured |\n"
+          "|---|---|---|---|\n";
+    for (Method m : {Method::multi, Method::merged, Method::automatic}) {
+      const Tally& t = by_method[m];
+      char rate[32];
+      std::snprintf(rate, sizeof rate, "%.2f%%", t.pairs ? 100.0 * t.estimate_holds / t.pairs : 0.0);
+      md << "| " << render::methodName(m) << " | " << t.pairs << " | " << rate << " | "
+         << fmt(quantile(t.looseness, 0.5)) << " |\n";
+    }
+  }
+  md << kAccuracyNotes;
+  return md.str();
+}
+
+int runCorpus(const CorpusOptions& opt) {
+  auto size = parseSize(opt.size);
+  if (!size) return fail(size.error());
+  if (opt.count < 1) return fail(usageError("--corpus: expected a number of scenes >= 1"));
+  if (Status s = assets::checkOutputPath(opt.output); !s) return fail(s.error());
+  for (const std::string* path : {&opt.csv, &opt.surface_csv, &opt.chart})
+    if (!path->empty())
+      if (Status s = assets::checkOutputPath(*path); !s) return fail(s.error());
+  if (opt.map_size != 0 && (opt.map_size < 8 || (opt.map_size & (opt.map_size - 1)) != 0))
+    return fail(usageError("--map-size: " + std::to_string(opt.map_size) + " is not a power of two >= 8"));
+  std::vector<const Device*> devices;
+  for (const Device& d : kDevices)
+    if (opt.devices == "all" || opt.devices == d.key) devices.push_back(&d);
+  if (devices.empty())
+    return fail(usageError("--devices: expected all, driver, minimum or mali400, got '" + opt.devices + "'"));
+
+  Sweep sw;
+  if (Status st = sweepScenes(opt, devices, *size, sw); !st) return fail(st.error());
   if (!opt.csv.empty())
-    if (Status st = assets::writeFileAtomic(opt.csv, csv.str()); !st) return fail(st.error());
+    if (Status st = assets::writeFileAtomic(opt.csv, sw.csv.str()); !st) return fail(st.error());
   if (!opt.surface_csv.empty())
-    if (Status st = assets::writeFileAtomic(opt.surface_csv, surface_csv.str()); !st) return fail(st.error());
-  if (Status st = assets::writeFileAtomic(opt.output, md.str()); !st) return fail(st.error());
+    if (Status st = assets::writeFileAtomic(opt.surface_csv, sw.surface_csv.str()); !st) return fail(st.error());
+  if (Status st = assets::writeFileAtomic(opt.output, accuracyMarkdown(opt, devices, sw)); !st) return fail(st.error());
   if (!opt.chart.empty()) {
     // The chart reads the rows as --csv writes them (a file beside the
     // chart where --csv names none).
     const std::string rows = opt.csv.empty() ? opt.chart + ".csv" : opt.csv;
     if (opt.csv.empty())
-      if (Status st = assets::writeFileAtomic(rows, csv.str()); !st) return fail(st.error());
+      if (Status st = assets::writeFileAtomic(rows, sw.csv.str()); !st) return fail(st.error());
     const Status st = drawChart("corpus_chart.py", rows, opt.chart);
     if (opt.csv.empty()) std::remove(rows.c_str());
     if (!st) return fail(st.error());
   }
-  std::fprintf(stderr, "lucent: corpus: %d scenes x %zu devices in %.0f s\n", opt.count, devices.size(), seconds);
+  std::fprintf(stderr, "lucent: corpus: %d scenes x %zu devices in %.0f s\n", opt.count, devices.size(), sw.seconds);
   return 0;
 }
 
