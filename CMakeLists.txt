@@ -146,15 +146,18 @@ add_library(lucent_gl OBJECT
   gl/state_cache.cpp ${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp)
 target_link_libraries(lucent_gl PRIVATE lucent_layer lucent_lighting lucent_model lucent_platform
                       PkgConfig::GLESV2)
-# render: the Renderer and its frame loop, the frame context the methods
-# draw through, and render/methods/: one unit per method or family.
-add_library(lucent_render OBJECT
-  render/frame_context.cpp render/light_resources.cpp render/renderer.cpp
-  render/methods/accumulate.cpp render/methods/map_lights.cpp render/methods/method_unit.cpp
-  render/methods/modulate.cpp render/methods/planned.cpp render/methods/reference.cpp
-  render/methods/unlit.cpp render/methods/vertex.cpp)
-target_link_libraries(lucent_render PRIVATE lucent_layer lucent_gl lucent_lighting lucent_model lucent_platform
+# methods: render/methods/, one unit per method or family, the frame
+# context they draw through and the light maps' and shapes' uses they share.
+add_library(lucent_methods OBJECT
+  render/methods/accumulate.cpp render/methods/frame_context.cpp render/methods/light_resources.cpp
+  render/methods/map_lights.cpp render/methods/method_unit.cpp render/methods/modulate.cpp
+  render/methods/planned.cpp render/methods/reference.cpp render/methods/unlit.cpp render/methods/vertex.cpp)
+target_link_libraries(lucent_methods PRIVATE lucent_layer lucent_gl lucent_lighting lucent_model lucent_platform
                       PkgConfig::GLESV2)
+# render: the Renderer and its frame loop, over the methods.
+add_library(lucent_render OBJECT render/renderer.cpp)
+target_link_libraries(lucent_render PRIVATE lucent_layer lucent_methods lucent_gl lucent_lighting lucent_model
+                      lucent_platform PkgConfig::GLESV2)
 # assets: scene files, glTF + Draco, .drc, PNG/JPEG (no GL).
 add_library(lucent_assets OBJECT
   assets/draco_file.cpp assets/file_bytes.cpp assets/gltf_file.cpp assets/image_file.cpp assets/mesh.cpp
@@ -172,7 +175,8 @@ target_compile_definitions(lucent_api PRIVATE LUCENT_VERSION="${PROJECT_VERSION}
 
 add_library(lucent STATIC
   $<TARGET_OBJECTS:lucent_platform> $<TARGET_OBJECTS:lucent_model> $<TARGET_OBJECTS:lucent_lighting>
-  $<TARGET_OBJECTS:lucent_gl> $<TARGET_OBJECTS:lucent_render> $<TARGET_OBJECTS:lucent_assets>
+  $<TARGET_OBJECTS:lucent_gl> $<TARGET_OBJECTS:lucent_methods> $<TARGET_OBJECTS:lucent_render>
+  $<TARGET_OBJECTS:lucent_assets>
   $<TARGET_OBJECTS:lucent_api>)
 # Inside the build every folder is reachable from the root; installed, only
 # include/ (lucent/lucent.hpp and lucent/result.hpp) is.

@@ -1,6 +1,6 @@
 #pragma once
 // The vertex layout every surface draw uses, and the helpers that fill it
-// (model/surface_geometry.cpp; drawn by render/frame_context.cpp).
+// (model/surface_geometry.cpp; drawn by render/methods/frame_context.cpp).
 #include <vector>
 
 #include <glm/glm.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// The renderer's frame loop: one FrameContext (render/frame_context.hpp)
+// The renderer's frame loop: one FrameContext (render/methods/frame_context.hpp)
 // and a unit per method (render/methods/), all built on one GL context from
 // the CPU-side scene and descriptor. Internal: the public Renderer
 // (renderer.hpp) holds one and builds a fresh one on rebuild(), so nothing
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "render/frame_context.hpp"
+#include "render/methods/frame_context.hpp"
 #include "render/methods/method_unit.hpp"
 #include "render/renderer.hpp"
 

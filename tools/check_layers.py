@@ -21,8 +21,9 @@ ALLOWED = {
     "lighting": {"model", "include/lucent", "platform:pure"},
     "assets": {"model", "include/lucent", "platform:pure"},
     "gl": {"lighting", "model", "platform", "include/lucent"},
-    "render": {"gl", "lighting", "model", "platform", "include/lucent"},
-    "api": {"render", "gl", "lighting", "model", "assets", "platform", "include/lucent"},
+    "render/methods": {"gl", "lighting", "model", "platform", "include/lucent"},
+    "render": {"render/methods", "gl", "lighting", "model", "platform", "include/lucent"},
+    "api": {"render", "render/methods", "gl", "lighting", "model", "assets", "platform", "include/lucent"},
 }
 PURE_PLATFORM = {"platform/result.hpp", "platform/frame_size.hpp"}
 PURE_LAYERS = {"model", "lighting", "assets", "include/lucent"}
@@ -46,12 +47,13 @@ def resolve(root, name):
 
 def main():
     root = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), ".."))
-    files = []
+    files = set()  # a folder inside another layer's (render/methods) is walked twice
     for layer in ALLOWED:
         for dirpath, _, names in os.walk(os.path.join(root, layer)):
             for n in names:
                 if n.endswith((".hpp", ".cpp", ".h")):
-                    files.append(os.path.relpath(os.path.join(dirpath, n), root))
+                    files.add(os.path.relpath(os.path.join(dirpath, n), root))
+    files = sorted(files)
     includes = {}  # file -> ([project files], [system headers])
     problems = []
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "lighting/planner.hpp"
-#include "render/frame_context.hpp"
+#include "render/methods/frame_context.hpp"
 #include "render/methods/method_unit.hpp"
 #include "lighting/texgen.hpp"
 

@@ -14,7 +14,7 @@
 
 #include "platform/gl_alloc.hpp"
 #include "lighting/planner.hpp"
-#include "render/frame_context.hpp"
+#include "render/methods/frame_context.hpp"
 #include "render/methods/method_unit.hpp"
 
 namespace lucent::render {

@@ -4,7 +4,7 @@
 // against it.
 #include <algorithm>
 
-#include "render/frame_context.hpp"
+#include "render/methods/frame_context.hpp"
 #include "render/methods/lit_passes.hpp"
 #include "render/methods/method_unit.hpp"
 

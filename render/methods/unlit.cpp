@@ -1,5 +1,5 @@
 // unlit: albedo alone, the floor every method's frame time is measured against.
-#include "render/frame_context.hpp"
+#include "render/methods/frame_context.hpp"
 #include "render/methods/method_unit.hpp"
 
 namespace lucent::render {

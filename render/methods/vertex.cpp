@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "model/surface_geometry.hpp"
-#include "render/frame_context.hpp"
+#include "render/methods/frame_context.hpp"
 #include "render/methods/lit_passes.hpp"
 #include "render/methods/method_unit.hpp"
 

@@ -1,4 +1,4 @@
-#include "render/frame_context.hpp"
+#include "render/methods/frame_context.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "render/light_resources.hpp"
+#include "render/methods/light_resources.hpp"
 
 #include <algorithm>
 #include <cmath>

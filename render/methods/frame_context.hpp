@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "render/light_resources.hpp"
-#include "render/renderer.hpp"
+#include "render/methods/light_resources.hpp"
+#include "render/methods/renderer_desc.hpp"
 
 #include "platform/display.hpp"
 #include "platform/result.hpp"
