@@ -31,6 +31,21 @@ TEST(Methods, EveryMethodHasOneRowAndItsNameParsesBack) {
   EXPECT_EQ(parseMethod("auto"), Method::automatic);
 }
 
+// The renderer makes one unit of each kind, 0 to kMethodUnitKinds, and
+// draws each method with its row's: every row's unit is one it makes, every
+// unit draws some method, and the families share theirs.
+TEST(Methods, EveryMethodsUnitIsMade) {
+  std::set<int> used;
+  for (const MethodInfo& m : methods()) {
+    EXPECT_GE(int(m.unit), 0) << m.name;
+    EXPECT_LT(int(m.unit), kMethodUnitKinds) << m.name;
+    used.insert(int(m.unit));
+    EXPECT_EQ(m.unit == MethodUnitKind::planned, m.planned) << m.name;
+  }
+  EXPECT_EQ(used.size(), std::size_t(kMethodUnitKinds));
+  EXPECT_EQ(methodInfo(Method::reference_mediump).unit, methodInfo(Method::reference).unit);
+}
+
 TEST(Methods, ListsAreReadFromTheTable) {
   EXPECT_EQ(methodNames(), "unlit, reference, reference_mediump, vertex, modulate, accumulate, multi, merged, "
                            "radial, volume, auto");

@@ -45,10 +45,13 @@ PlanDesc descFor(Method m, int budget = 0, int per_pass = 0) {
 Planner::SurfaceWork runPhases(Planner& p, int last) {
   (void)p.update(0);
   Planner::SurfaceWork w = p.beginSurface(0);
-  void (Planner::*phases[])(Planner::SurfaceWork&) = {&Planner::gather, &Planner::footprints, &Planner::rank,
-                                                      &Planner::choose, &Planner::fade,       &Planner::estimate,
-                                                      &Planner::pack};
-  for (int i = 0; i < last; ++i) (p.*phases[i])(w);
+  if (last >= 1) p.gather(w);
+  if (last >= 2) p.footprints(w);
+  if (last >= 3) p.rank(w);
+  if (last >= 4) p.choose(w);
+  if (last >= 5) p.fade(w);
+  if (last >= 6) p.estimate(w);
+  if (last >= 7) p.pack(w);
   return w;
 }
 
