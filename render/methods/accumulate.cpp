@@ -171,10 +171,10 @@ Status Accumulate::drawLights() {
   }
   cache.setBlend({true, GL_ONE, GL_ONE});
   cache.setDepth({true, GL_EQUAL, false});
+  glUniform3f(lm.floor, 0, 0, 0);  // the light-map program is still bound
   for (int s : ctx_.drawOrder()) {
     const float k = headroom_[s];
-    cache.useProgram(lm.program.id());
-    glUniform3f(lm.floor, 0, 0, 0);
+    cache.useProgram(lm.program.id());  // a per-pixel pass may have bound another
     drawMapLights(s, glm::vec3(k), clip);
     cache.setDepth({true, GL_EQUAL, false});
     if (Status st = drawPixelLights(s, glm::vec3(0.f), glm::vec3(k)); !st) return st;
@@ -217,10 +217,6 @@ double Accumulate::estimatePeakIrradiance(int surface) const {
 
 }  // namespace
 
-Result<std::unique_ptr<MethodUnit>> makeAccumulate(FrameContext& ctx) {
-  auto unit = std::make_unique<Accumulate>(ctx);
-  if (Status st = unit->init(); !st) return st.error();
-  return std::unique_ptr<MethodUnit>(std::move(unit));
-}
+Result<std::unique_ptr<MethodUnit>> makeAccumulate(FrameContext& ctx) { return makeMapLightsUnit<Accumulate>(ctx); }
 
 }  // namespace lucent::render

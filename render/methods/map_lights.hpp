@@ -54,4 +54,12 @@ class MapLights : public MethodUnit {
   std::vector<std::vector<int>> pixel_lights_;  // per surface, this frame
 };
 
+// A map-lights unit made and its init() run: modulate's and accumulate's makers.
+template <typename Unit>
+Result<std::unique_ptr<MethodUnit>> makeMapLightsUnit(FrameContext& ctx) {
+  auto unit = std::make_unique<Unit>(ctx);
+  if (Status st = unit->init(); !st) return st.error();
+  return std::unique_ptr<MethodUnit>(std::move(unit));
+}
+
 }  // namespace lucent::render

@@ -25,7 +25,12 @@ class Modulate final : public MapLights {
     // Each light multiplies: dst = dst * src.
     ctx_.cache.setBlend({true, GL_ZERO, GL_SRC_COLOR});
     ctx_.cache.setDepth({true, GL_EQUAL, false});
+    // The light-map program's view-projection and sampler, once a frame
+    // (a program keeps its uniforms while others are bound).
     const SurfaceProgram& lm = *lightmap_;
+    ctx_.cache.useProgram(lm.program.id());
+    ctx_.setViewProj(lm.view_proj);
+    glUniform1i(lm.map, 0);
     for (int s : ctx_.drawOrder()) {
       const int n = lightsReaching(s);
       // Dynamic range compression: with n factors, a floor f = ambient^(1/n)
@@ -40,9 +45,7 @@ class Modulate final : public MapLights {
         floor[c] = float(f);
         if (n > 1) scale[c] = float(1.0 / std::pow(std::max(f, 1e-3), n - 1));
       }
-      ctx_.cache.useProgram(lm.program.id());
-      ctx_.setViewProj(lm.view_proj);
-      glUniform1i(lm.map, 0);
+      ctx_.cache.useProgram(lm.program.id());  // a per-pixel pass may have bound another
       if (n == 0) {
         if (floor == glm::vec3(1.f)) continue;  // multiplying by 1
         useConstantLight(floor);
@@ -59,10 +62,6 @@ class Modulate final : public MapLights {
 
 }  // namespace
 
-Result<std::unique_ptr<MethodUnit>> makeModulate(FrameContext& ctx) {
-  auto unit = std::make_unique<Modulate>(ctx);
-  if (Status st = unit->init(); !st) return st.error();
-  return std::unique_ptr<MethodUnit>(std::move(unit));
-}
+Result<std::unique_ptr<MethodUnit>> makeModulate(FrameContext& ctx) { return makeMapLightsUnit<Modulate>(ctx); }
 
 }  // namespace lucent::render

@@ -38,11 +38,10 @@ class Vertex final : public MethodUnit {
   }
 
   Status draw(Method) override {
+    // drawSurface binds the buffer in use when another is bound.
     ctx_.useSurfaces(&tessellated_);
-    ctx_.bindGeometry(tessellated_.buffer.id());
     Status st = drawLitPasses(ctx_, ProgramKind::vertex, lights_per_pass_);
     ctx_.useSurfaces(nullptr);
-    ctx_.bindGeometry(ctx_.triangles());
     return st;
   }
 
