@@ -32,6 +32,12 @@ constexpr double kAlignedTexelsPerPixel = 2;
 // both max 3, p99.9 2; merged / unlit 1.15-1.19 at 16 against 1.22-1.26 at
 // 32 (walls 130x66 against 258x130).
 constexpr double kTexelsPerHeight = 16;
+// Tiles (see Planner::tile): no side under this many pixels, at most this
+// many halvings and tiles a surface. 16 pixels: a tile's draw (20 us on
+// llvmpipe) then costs what 2800 fragments of one more map light do.
+constexpr int kMinTilePixels = 16;
+constexpr int kMaxTileDepth = 8;
+constexpr std::size_t kMaxTiles = 1024;
 // A light ranked past the budget has weight 0; lights above it reach full
 // weight once their peak is (1 + kFadeBand) times the first excluded one's.
 constexpr double kFadeBand = 1.0;
@@ -88,6 +94,20 @@ std::uint32_t spread16(std::uint32_t x) {
 std::uint32_t mortonKey(glm::dvec2 ab) {
   const auto q = [](double v) { return std::uint32_t(std::clamp(v, 0.0, 1.0) * 65535.0); };
   return spread16(q(ab.x)) | (spread16(q(ab.y)) << 1);
+}
+
+// Whether the disc (c, r) meets the convex quadrilateral p[0..3] (either
+// winding): c inside, or an edge within r of it.
+bool discMeetsQuad(glm::dvec2 c, double r, const glm::dvec2* p) {
+  bool left = true, right = true;
+  for (int i = 0; i < 4; ++i) {
+    const glm::dvec2 a = p[i], e = p[(i + 1) % 4] - p[i];
+    const double cross = e.x * (c.y - a.y) - e.y * (c.x - a.x);
+    left = left && cross >= 0, right = right && cross <= 0;
+    const double t = std::clamp(glm::dot(c - a, e) / std::max(glm::dot(e, e), 1e-300), 0.0, 1.0);
+    if (glm::length(a + t * e - c) <= r) return true;
+  }
+  return left || right;
 }
 
 int pow2Ceil(double v) {
@@ -198,13 +218,18 @@ void Planner::refreshLights() {
       std::equal(lights.begin(), lights.end(), lights_seen_.begin(), sameLight))
     return;
   const bool first = lights_seen_.empty() && atten_.empty();
-  atten_.clear(), is_spot_.clear(), is_still_.clear(), spot_edge_.clear(),
+  // A light the app edited is no longer still (see kStillFrames).
+  still_since_.resize(lights.size(), -1);
+  for (size_t l = 0; l < lights.size(); ++l)
+    if (l >= lights_seen_.size() || !sameLight(lights[l], lights_seen_[l])) still_since_[l] = -1;
+  atten_.clear(), is_spot_.clear(), is_flagged_still_.clear(), is_still_.clear(), spot_edge_.clear(),
       cookie_error_.clear();
   for (const Light& l : lights) {
     atten_.push_back(l.attenuation);
     const bool spot = l.type == LightType::spot;
     is_spot_.push_back(spot);
-    is_still_.push_back(l.is_static && !l.orbit.enabled);
+    is_flagged_still_.push_back(l.is_static && !l.orbit.enabled);
+    is_still_.push_back(is_flagged_still_.back());
     spot_edge_.push_back(spot ? std::pow(std::max(std::cos(glm::radians(l.cutoff_deg)), 0.0), l.exponent) : 0.0);
     // What a cookie's texels miss of its lobe, relative to its peak: it is
     // point-sampled at texel centres d apart (in tan units), and near the
@@ -351,10 +376,12 @@ void Planner::begin(const SceneFrame& now) {
   refreshLights();
   plan_.frame = now.frame();
   plan_.passes.clear();
+  plan_.tiles.clear();
   plan_.lights.clear();
   plan_.faded.clear();
   plan_.totals = {};
   plan_.light_extent.resize(scene_.lights.size());
+  noteStillLights(now);
   for (size_t l = 0; l < scene_.lights.size(); ++l) {
     const glm::dvec3& position = now.position(l);
     px_[l] = position.x, py_[l] = position.y, pz_[l] = position.z;
@@ -368,11 +395,32 @@ void Planner::begin(const SceneFrame& now) {
   }
 }
 
+void Planner::noteStillLights(const SceneFrame& now) {
+  // A light at the same place (and unedited) since kStillFrames frames ago
+  // is still: auto merges it as a static one, until it moves or is edited.
+  const int frame = now.frame();
+  bool changed = false;
+  still_position_.resize(scene_.lights.size(), glm::dvec3(std::numeric_limits<double>::quiet_NaN()));
+  for (size_t l = 0; l < scene_.lights.size(); ++l) {
+    const glm::dvec3& p = now.position(l);
+    if (still_since_[l] < 0 || p != still_position_[l] || frame < still_since_[l]) {
+      still_since_[l] = frame;
+      still_position_[l] = p;
+    }
+    const bool still = is_flagged_still_[l] || frame - still_since_[l] >= kStillFrames;
+    changed = changed || still != bool(is_still_[l]);
+    is_still_[l] = still;
+  }
+  // Merged textures are sized by their lights' heights.
+  if (changed) mergedSizes();
+}
+
 const Plan& Planner::finish() {
   int scratch_w = 0, scratch_h = 0;
   for (const SurfacePlan& sp : plan_.surfaces) {
     plan_.totals.passes += sp.pass_count;
     plan_.totals.faded += sp.faded_count;
+    plan_.totals.tiles += sp.tile_count;
     plan_.totals.max_error_bound = std::max(plan_.totals.max_error_bound, sp.error_bound);
     if (sp.kind == PassKind::merged) {
       ++plan_.totals.merged_surfaces;
@@ -499,7 +547,13 @@ void Planner::planSurface(int s) {
   gather(w);
   footprints(w);
   rank(w);
+  w.tiling = tilesWanted(w);
   choose(w);
+  if (w.tiling) {
+    tile(w);
+    planTiles(w);
+    return;
+  }
   fade(w);
   estimate(w);
   pack(w);
@@ -517,7 +571,8 @@ Planner::SurfaceWork Planner::beginSurface(int s) {
   SurfacePlan& sp = plan_.surfaces[s];
   sp.first_pass = int(plan_.passes.size());
   sp.first_faded = int(plan_.faded.size());
-  sp.pass_count = sp.faded_count = sp.reaching = 0;
+  sp.first_tile = int(plan_.tiles.size());
+  sp.pass_count = sp.faded_count = sp.reaching = sp.tile_count = 0;
   // radial and volume light planar surfaces as they do curved ones.
   w.curved = !surface.planar || desc_.method == Method::radial || desc_.method == Method::volume;
   // The merge's texel spacing (for merged lights' filtering error).
@@ -814,7 +869,8 @@ void Planner::choose(SurfaceWork& w) {
   double& merge_texels = w.merge_texels;  // levels the merge's texels miss, summed over its lights
   // auto: the surface's lights all per pixel, when that is cheaper than
   // merging the static ones and packing the rest (see kCost*).
-  if (desc_.method == Method::automatic && !candidates_.empty() && !curved) {
+  // (A surface cut into tiles decides it per tile: tilePolicy.)
+  if (desc_.method == Method::automatic && !candidates_.empty() && !curved && !w.tiling) {
     const int n = int(candidates_.size()), still = still_count;
     const double area = area_sum / n;  // mean footprint share: passes are clipped to them
     const bool merges = merge_ok_[s] && still > 0;
@@ -1044,6 +1100,212 @@ void Planner::pack(SurfaceWork& w) {
   sp.pass_count = int(plan_.passes.size()) - sp.first_pass;
   if (sp.kind != PassKind::merged && sp.pass_count > 0) sp.kind = plan_.passes[sp.first_pass].kind;
   sp.error_bound = 255.0 * albedo * w.left_out;
+}
+
+bool Planner::tilesWanted(const SurfaceWork& w) const {
+  // Tiles are cut in the window, where their scissor boxes can meet without
+  // overlapping: boxes of (a, b) rectangles would overlap (a rectangle seen
+  // in perspective is a trapezoid), and add a light two tiles share twice.
+  const Surface& surface = scene_.surfaces[w.s];
+  if (!desc_.tiles || !desc_.clip || w.curved || surface.mesh || !surface.planar) return false;
+  PixelBox all;
+  if (!windowBox(surface.quad, glm::dvec2(0), glm::dvec2(1), all) || all.empty()) return false;
+  // More than one pass of lights once the merge has taken its own.
+  const bool merges = merge_ok_[w.s] && desc_.method != Method::multi;
+  int slots = 0;
+  for (const Candidate& c : candidates_)
+    if (!(merges && mergeable(c, w.albedo))) slots += c.pass == PassKind::pixel ? 1 : c.slots();
+  return slots > desc_.lights_per_pass;
+}
+
+double Planner::tileCost(const PixelBox& box, const std::vector<int>& lights) const {
+  // Passes of K slots in Morton order over the tile: a pass's k lights lie
+  // in about k / n of it, and their footprints reach past that by their
+  // size, so a pass covers about (sqrt(A k / n) + sqrt(F / n))^2 of the
+  // tile's A pixels (F: the footprints' pixels in all), at most A. Each pass
+  // costs a draw, a blended fragment per pixel and its k lights on each.
+  if (lights.empty()) return 0;
+  double footprints = 0;
+  int slots = 0;
+  for (int i : lights) {
+    footprints += intersect(boxes_[i], box).area();
+    slots += candidates_[i].slots();
+  }
+  const int passes = (slots + desc_.lights_per_pass - 1) / desc_.lights_per_pass;
+  const double area = box.area(), k = double(slots) / passes;
+  const double side = std::sqrt(area * k / slots) + std::sqrt(footprints / slots);
+  const double fragments = std::min(area, side * side);
+  const CostProfile& c = desc_.costs;
+  return passes * (c.draw_us * 1e3 + fragments * (c.fragment_ns + k * c.map_light_ns));
+}
+
+// Tile: the surface's window box, halved (both sides, or the long one)
+// breadth first while the halves' lights cost less than the whole's; a
+// light goes to every tile its footprint's box meets.
+void Planner::tile(SurfaceWork& w) {
+  leaves_.clear();
+  const Quad& quad = scene_.surfaces[w.s].quad;
+  PixelBox all;
+  (void)windowBox(quad, glm::dvec2(0), glm::dvec2(1), all);  // tilesWanted: in front
+  boxes_.assign(candidates_.size(), PixelBox{});
+  Leaf root{all, {}};
+  for (size_t i = 0; i < candidates_.size(); ++i) {
+    const Candidate& c = candidates_[i];
+    if (c.light < 0) continue;  // merged
+    PixelBox b;
+    if (!windowBox(quad, c.lo, c.hi, b)) b = all;
+    boxes_[i] = intersect(b, all);
+    if (!boxes_[i].empty()) root.lights.push_back(int(i));  // else off the window
+  }
+  struct Node {
+    Leaf leaf;
+    int depth = 0;
+  };
+  std::vector<Node> open;
+  open.push_back({std::move(root), 0});
+  for (size_t next = 0; next < open.size(); ++next) {
+    Node node = std::move(open[next]);
+    const PixelBox& b = node.leaf.box;
+    const int width = b.x1 - b.x0, height = b.y1 - b.y0;
+    int slots = 0;
+    for (int i : node.leaf.lights) slots += candidates_[i].slots();
+    const bool cut_x = width >= 2 * kMinTilePixels && 2 * width >= height;
+    const bool cut_y = height >= 2 * kMinTilePixels && 2 * height >= width;
+    const std::size_t pending = open.size() - next - 1;
+    if (slots <= desc_.lights_per_pass || node.depth >= kMaxTileDepth || !(cut_x || cut_y) ||
+        leaves_.size() + pending + 4 > kMaxTiles) {
+      leaves_.push_back(std::move(node.leaf));
+      continue;
+    }
+    const int mx = cut_x ? b.x0 + width / 2 : b.x1, my = cut_y ? b.y0 + height / 2 : b.y1;
+    Node kids[4];
+    int count = 0;
+    for (const auto& [x0, x1] : {std::pair{b.x0, mx}, std::pair{mx, b.x1}})
+      for (const auto& [y0, y1] : {std::pair{b.y0, my}, std::pair{my, b.y1}})
+        if (x1 > x0 && y1 > y0) kids[count++].leaf.box = PixelBox{x0, y0, x1, y1};
+    double split = 0;
+    int most = 0;  // the most slots in a half
+    for (int k = 0; k < count; ++k) {
+      int kid_slots = 0;
+      for (int i : node.leaf.lights)
+        if (!intersect(boxes_[i], kids[k].leaf.box).empty()) {
+          kids[k].leaf.lights.push_back(i);
+          kid_slots += candidates_[i].slots();
+        }
+      most = std::max(most, kid_slots);
+      split += tileCost(kids[k].leaf.box, kids[k].leaf.lights);
+    }
+    // Cut where it pays, or where the tile's lights pass its budget and each
+    // half holds a tenth fewer (lights that all cover all of it fade either
+    // way; in perspective most of a tile's lights may crowd into one half).
+    const bool over_budget = (slots + desc_.lights_per_pass - 1) / desc_.lights_per_pass > w.budget;
+    if (!(split < tileCost(b, node.leaf.lights)) && !(over_budget && 10 * most <= 9 * slots)) {
+      leaves_.push_back(std::move(node.leaf));
+      continue;
+    }
+    for (int k = 0; k < count; ++k) open.push_back({std::move(kids[k].leaf), node.depth + 1});
+  }
+  // A light whose footprint's box meets a tile but whose disc does not (a
+  // box's corners) lights none of it: left out of that tile.
+  const SurfaceFrame& f = own_.surfaceFrame(size_t(w.s));
+  const auto inPlane = [&](const glm::dvec3& p) { return glm::dvec2(glm::dot(p - f.origin, f.e_s), glm::dot(p - f.origin, f.e_t)); };
+  for (Leaf& leaf : leaves_) {
+    glm::dvec2 corners[4];
+    if (!tileInPlane(leaf.box, f, corners, inPlane)) continue;
+    std::erase_if(leaf.lights, [&](int i) {
+      const Candidate& c = candidates_[i];
+      const glm::dvec3& L = now_->position(size_t(c.light));
+      const double reach = now_->reach(size_t(c.light));
+      if (!std::isfinite(reach)) return false;
+      const double r = std::sqrt(std::max(reach * reach - c.h * c.h, 0.0));
+      return !discMeetsQuad(inPlane(L - c.h * f.n), r * (1 + 1e-9) + 1e-12, corners);
+    });
+  }
+}
+
+template <class InPlane>
+bool Planner::tileInPlane(const PixelBox& box, const SurfaceFrame& f, glm::dvec2* corners, const InPlane& inPlane) const {
+  // Each corner's view ray, met with the surface's plane in front of the eye.
+  const glm::dvec2 px[4] = {{box.x0, box.y0}, {box.x1, box.y0}, {box.x1, box.y1}, {box.x0, box.y1}};
+  for (int i = 0; i < 4; ++i) {
+    const glm::dvec2 ndc(px[i].x / desc_.width * 2 - 1, px[i].y / desc_.height * 2 - 1);
+    const glm::dvec4 a = camera_.inv_view_proj * glm::dvec4(ndc, -1, 1), b = camera_.inv_view_proj * glm::dvec4(ndc, 1, 1);
+    if (!(a.w != 0 && b.w != 0)) return false;
+    const glm::dvec3 near = glm::dvec3(a) / a.w, dir = glm::dvec3(b) / b.w - near;
+    const double denom = glm::dot(f.n, dir);
+    const double t = denom != 0 ? glm::dot(f.n, f.origin - near) / denom : -1;
+    if (!(t >= 0 && std::isfinite(t))) return false;
+    corners[i] = inPlane(near + t * dir);
+  }
+  return true;
+}
+
+// A tile's share of choose: auto's lights there all per pixel where that
+// costs less than their map passes (the same costs as choose's, over the
+// tile: the surface's base pass is drawn apart).
+void Planner::tilePolicy(SurfaceWork& t, const Leaf& leaf) {
+  t.all_per_pixel = false;
+  if (desc_.method != Method::automatic || candidates_.empty()) return;
+  const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
+  const double tile_area = leaf.box.area();
+  int n = 0, map_slots = 0, pixel = 0;
+  double area_sum = 0;
+  for (size_t k = 0; k < candidates_.size(); ++k) {
+    const Candidate& c = candidates_[k];
+    ++n;
+    if (c.pass == PassKind::pixel)
+      ++pixel;
+    else
+      map_slots += c.slots();
+    area_sum += tile_area > 0 ? intersect(boxes_[leaf.lights[k]], leaf.box).area() / tile_area : 1.0;
+  }
+  const double area = area_sum / n;
+  const double planned = passesCost(map_slots, K, kCostMultiPass, kCostMultiLight, area, false) +
+                         passesCost(pixel, R, kCostReferencePass, kCostReferenceLight, area, false);
+  const double per_pixel = passesCost(n, R, kCostReferencePass, kCostReferenceLight, area, false);
+  t.all_per_pixel = (n + R - 1) / R <= t.budget && per_pixel < planned;
+}
+
+// Per tile: the lights whose footprints meet it, ranked as on the surface,
+// through the policy, fade, estimate and pack; the surface takes the
+// worst tile's estimate and bound, and a light faded in any tile once.
+void Planner::planTiles(SurfaceWork& w) {
+  SurfacePlan& sp = plan_.surfaces[w.s];
+  const bool split = leaves_.size() > 1;
+  std::swap(candidates_, surface_candidates_);
+  double estimated = 0, left_out = w.left_out;
+  for (const Leaf& leaf : leaves_) {
+    candidates_.clear();
+    for (int i : leaf.lights) candidates_.push_back(surface_candidates_[i]);
+    SurfaceWork t = w;
+    tilePolicy(t, leaf);
+    const int first_pass = int(plan_.passes.size()), first_faded = int(plan_.faded.size());
+    fade(t);
+    estimate(t);
+    pack(t);
+    estimated = std::max(estimated, sp.estimated_error);
+    left_out = std::max(left_out, t.left_out);
+    if (!split) continue;
+    PlannedTile pt;
+    pt.box = leaf.box;
+    pt.first_pass = first_pass;
+    pt.pass_count = int(plan_.passes.size()) - first_pass;
+    pt.lights = int(leaf.lights.size());
+    pt.faded = int(plan_.faded.size()) - first_faded;
+    pt.estimated_error = sp.estimated_error;
+    for (int i = first_pass; i < first_pass + pt.pass_count; ++i) plan_.passes[i].tile = int(plan_.tiles.size());
+    plan_.tiles.push_back(pt);
+  }
+  std::swap(candidates_, surface_candidates_);
+  // A light faded in several tiles is one faded (surface, light) pair.
+  std::sort(plan_.faded.begin() + sp.first_faded, plan_.faded.end());
+  plan_.faded.erase(std::unique(plan_.faded.begin() + sp.first_faded, plan_.faded.end()), plan_.faded.end());
+  sp.faded_count = int(plan_.faded.size()) - sp.first_faded;
+  sp.tile_count = split ? int(leaves_.size()) : 0;
+  sp.estimated_error = estimated;
+  sp.pass_count = int(plan_.passes.size()) - sp.first_pass;
+  sp.kind = w.merged > 0 ? PassKind::merged : sp.pass_count > 0 ? plan_.passes[sp.first_pass].kind : PassKind::map;
+  sp.error_bound = 255.0 * w.albedo * left_out;
 }
 
 }  // namespace lucent::render

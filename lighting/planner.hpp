@@ -5,6 +5,7 @@
 // to K lights and stops at the surface's pass budget. Lights past the budget
 // fade out continuously; what they (and every cut-off tail) leave out is the
 // surface's error bound.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -16,6 +17,7 @@
 #include <glm/glm.hpp>
 
 #include "platform/frame_size.hpp"
+#include "lighting/cost_profile.hpp"
 #include "model/camera.hpp"
 #include "lighting/method.hpp"
 #include "model/scene.hpp"
@@ -48,6 +50,14 @@ inline constexpr double kFoldArea = 0.5;
 // Light passes per surface: 8 held the goal scenes' auto within its target
 // at the lowest frame time measured (docs/accuracy.md has the sweep).
 inline constexpr int kDefaultBudget = 8;
+// A light that has not moved, nor been edited, for this many frames is
+// merged by auto as a static one is, and unmerged the frame it moves
+// (docs/planner.md, "Lights that stop moving"): long enough that a light
+// dragged or animated in steps (still for a frame or two between moves) is
+// not merged and unmerged at each step; short enough that one put down
+// merges within a tenth of a second at 60 fps. A merge costs about one
+// frame of the light's passes, so it pays back in a frame or two.
+inline constexpr int kStillFrames = 4;
 // Merged textures in all (RGBA8 or RGBA16F), measured on the static room.
 inline constexpr std::size_t kDefaultMergeBudgetBytes = 8u << 20;
 
@@ -86,6 +96,10 @@ struct PlanDesc {
   // light its maps cannot draw (mapCanDraw) is lit per pixel.
   int map_size = 0;
   double map_max_u = 0;
+  // Tiles (docs/planner.md, "Tiles"): where a surface's lights need more
+  // than one pass, its screen box is cut where that pays by `costs`.
+  bool tiles = true;
+  CostProfile costs;
 };
 
 // b * albedo past which an 8-bit map's steps (b / 255 in irradiance, half a
@@ -122,12 +136,26 @@ struct PlannedPass {
   int first = 0, count = 0;
   int spots = 0;  // multi, radial, volume: the first `spots` lights are projective spots
   glm::dvec2 lo{0, 0}, hi{1, 1};
+  int tile = -1;  // in Plan::tiles: drawn only inside it; -1: an untiled surface
   bool clipped() const { return lo != glm::dvec2(0, 0) || hi != glm::dvec2(1, 1); }
+};
+
+// A window rectangle of a surface (docs/planner.md, "Tiles"): its passes
+// hold only the lights whose footprints meet it and draw only inside it (a
+// scissor box), under a pass budget of its own. A surface's tiles cover its
+// window box without overlapping, so each pixel takes each light once.
+struct PlannedTile {
+  PixelBox box;                        // window pixels, y up
+  int first_pass = 0, pass_count = 0;  // in Plan::passes
+  int lights = 0;                      // lights whose footprints meet it
+  int faded = 0;                       // of them, faded by its budget
+  double estimated_error = 0;          // as SurfacePlan::estimated_error, for the tile
 };
 
 struct SurfacePlan {
   PassKind kind = PassKind::map;  // merged, or its first pass's kind
   int first_pass = 0, pass_count = 0;    // in Plan::passes
+  int first_tile = 0, tile_count = 0;    // in Plan::tiles; 0: untiled
   int first_faded = 0, faded_count = 0;  // in Plan::faded
   int reaching = 0;            // lights whose influence reaches the surface
   double error_bound = 0;      // 8-bit levels the plan may leave out, at most
@@ -155,7 +183,8 @@ struct SurfacePlan {
 struct PlanTotals {
   int passes = 0;          // light passes
   int lights_planned = 0;  // (surface, light) pairs drawn
-  int faded = 0;           // (surface, light) pairs faded out, partly or wholly
+  int faded = 0;           // (surface, light) pairs faded out, partly or wholly (in any of its tiles)
+  int tiles = 0;           // tiles of tiled surfaces
   int merged_surfaces = 0;
   std::size_t merged_bytes = 0;  // merged textures and the 8-bit merges' shared target
   double max_error_bound = 0;
@@ -166,6 +195,7 @@ struct Plan {
   int budget = 0, lights_per_pass = 0;
   std::vector<SurfacePlan> surfaces;  // scene order
   std::vector<PlannedPass> passes;
+  std::vector<PlannedTile> tiles;
   std::vector<PlannedLight> lights;
   std::vector<int> faded;
   // Per scene light: the R its radial table or volume spans this frame (its
@@ -257,7 +287,8 @@ class Planner {
     bool all_per_pixel = false, maps_per_pixel = false, curved_per_pixel = false;
     int merged = 0;                    // lights in the merge
     double merge_texels = 0;           // levels the merge's texels miss, summed
-    int budget = 0;                    // passes left after the merge
+    int budget = 0;                    // passes left after the merge (a tile's own)
+    bool tiling = false;               // tilesWanted: its tiles choose per pixel, not choose()
     // Fade: weight 0 at the threshold, 1 from (1 + band) x threshold.
     float weightOf(double peak) const;
   };
@@ -270,6 +301,21 @@ class Planner {
   void fade(SurfaceWork& w);
   void estimate(SurfaceWork& w);
   void pack(SurfaceWork& w);
+  // Tiles (docs/planner.md, "Tiles"): where the lights a surface draws in
+  // passes (after its merge) need more than one pass, tile() cuts its
+  // window box into tiles, halving them while that saves more fragment
+  // work than their passes' draws cost (PlanDesc::costs); planTiles() then
+  // runs auto's per-pixel policy, fade, estimate and pack once per tile on
+  // the lights whose footprints meet it, each tile under the whole budget.
+  // planSurface runs them between choose and fade when tilesWanted().
+  struct Leaf {
+    PixelBox box;
+    std::vector<int> lights;  // indices into candidates(), in rank order
+  };
+  bool tilesWanted(const SurfaceWork& w) const;
+  void tile(SurfaceWork& w);
+  void planTiles(SurfaceWork& w);
+  const std::vector<Leaf>& leaves() const { return leaves_; }
   const std::vector<Candidate>& candidates() const { return candidates_; }
   // The frame's start (the lights' data at `now`), which update() runs
   // before the surfaces' phases; and gather alone on surface s after it:
@@ -282,6 +328,21 @@ class Planner {
 
  private:
   void planSurface(int s);
+  // tile()'s parts: the window box of a quad's (a, b) rectangle (false when
+  // a corner is behind the eye); what drawing a tile's lights costs, in ns.
+  bool windowBox(const Quad& quad, glm::dvec2 lo, glm::dvec2 hi, PixelBox& box) const {
+    return pixelBoxOf(camera_, desc_.width, desc_.height, quad, lo, hi, box);
+  }
+  double tileCost(const PixelBox& box, const std::vector<int>& lights) const;
+  // The tile's corners on the surface's plane, in its frame (inPlane); false
+  // where a corner's view ray misses the plane in front of the eye.
+  template <class InPlane>
+  bool tileInPlane(const PixelBox& box, const SurfaceFrame& f, glm::dvec2* corners, const InPlane& inPlane) const;
+  // A tile's part of choose: auto's lights all per pixel there when cheaper.
+  void tilePolicy(SurfaceWork& t, const Leaf& leaf);
+  std::vector<PixelBox> boxes_;  // per candidate: its footprint's window box
+  std::vector<Leaf> leaves_;
+  std::vector<Candidate> surface_candidates_;  // planTiles: the surface's, while candidates_ holds a tile's
   // update()'s end: the plan's totals.
   const Plan& finish();
   // gather's parts: a light on a curved piece or a plane; the tails cut.
@@ -330,7 +391,12 @@ class Planner {
   // Per light, packed apart from Light (the gather reads them per pair).
   std::vector<glm::dvec3> atten_;
   std::vector<std::uint8_t> is_spot_;
-  std::vector<std::uint8_t> is_still_;  // static lights (auto merges them; spots with soft edges)
+  std::vector<std::uint8_t> is_still_;  // static or still lights (auto merges them; spots with soft edges)
+  std::vector<std::uint8_t> is_flagged_still_;  // static and not orbiting
+  // Lights that stop moving: where each has stood since which frame.
+  std::vector<int> still_since_;
+  std::vector<glm::dvec3> still_position_;
+  void noteStillLights(const SceneFrame& now);
   std::vector<double> cookie_error_;    // a spot's cookie's left-overs, relative to its peak; 0 for points
   std::vector<double> spot_edge_;       // cos(cutoff)^exponent: a spot's step at its edge; 0 for points
   // The lights these were computed from: the app may edit the scene's

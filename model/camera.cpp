@@ -1,5 +1,8 @@
 #include "model/camera.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace lucent::render {
@@ -33,6 +36,28 @@ Ray pixelRay(const CameraMatrices& m, int x, int y, int width, int height) {
   const glm::dvec3 a = glm::dvec3(nearP) / nearP.w;
   const glm::dvec3 b = glm::dvec3(farP) / farP.w;
   return {a, glm::normalize(b - a)};
+}
+
+PixelBox intersect(const PixelBox& a, const PixelBox& b) {
+  return {std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1), std::min(a.y1, b.y1)};
+}
+
+bool pixelBoxOf(const CameraMatrices& m, int width, int height, const Quad& quad, glm::dvec2 lo, glm::dvec2 hi,
+                PixelBox& box) {
+  const double w = width, h = height;
+  glm::dvec2 box_lo(w, h), box_hi(0.0);
+  for (const glm::dvec2& ab : {lo, glm::dvec2(hi.x, lo.y), glm::dvec2(lo.x, hi.y), hi}) {
+    const glm::dvec4 c = m.view_proj * glm::dvec4(quad.origin + ab.x * quad.u + ab.y * quad.v, 1.0);
+    if (!(c.w > 1e-9 * std::abs(c.z) && c.w > 0)) return false;
+    const glm::dvec2 px((c.x / c.w * 0.5 + 0.5) * w, (c.y / c.w * 0.5 + 0.5) * h);
+    box_lo = glm::min(box_lo, px), box_hi = glm::max(box_hi, px);
+  }
+  // A pixel is drawn where its centre is inside: a pixel's margin for rounding.
+  box.x0 = int(std::clamp(std::floor(box_lo.x) - 1, 0.0, w));
+  box.y0 = int(std::clamp(std::floor(box_lo.y) - 1, 0.0, h));
+  box.x1 = int(std::clamp(std::ceil(box_hi.x) + 1, 0.0, w));
+  box.y1 = int(std::clamp(std::ceil(box_hi.y) + 1, 0.0, h));
+  return true;
 }
 
 }  // namespace lucent::render

@@ -36,6 +36,21 @@ struct Ray {
   glm::dvec3 dir{0, 0, -1};  // unit
 };
 
+// Window pixels [x0, x1) x [y0, y1), y counted from the bottom (GL's).
+struct PixelBox {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  double area() const { return double(x1 > x0 ? x1 - x0 : 0) * double(y1 > y0 ? y1 - y0 : 0); }
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+};
+// The box of two boxes' common pixels (empty when they do not meet).
+PixelBox intersect(const PixelBox& a, const PixelBox& b);
+// The pixels whose centres may fall in the projection of the rectangle [lo,
+// hi] of a quad's (a, b) parameters: its corners' box and a pixel's margin
+// for rounding, within the window. A convex polygon's projection lies in its
+// corners' box where every corner is in front of the eye (false otherwise).
+bool pixelBoxOf(const CameraMatrices& m, int width, int height, const Quad& quad, glm::dvec2 lo, glm::dvec2 hi,
+                PixelBox& box);
+
 // NDC of the centre of pixel (x, y), y counted from the top.
 glm::dvec2 pixelCenterNdc(int x, int y, int width, int height);
 

@@ -306,23 +306,17 @@ void FrameContext::setLightUniforms(const SurfaceProgram& p, const int* lights_i
   glUniform4fv(p.light_dir, p.light_count, light_dir_.data());
 }
 
-int FrameContext::appendClipRect(int surface, glm::dvec2 lo, glm::dvec2 hi) {
+int FrameContext::appendClipRect(int surface, glm::dvec2 lo, glm::dvec2 hi, const PixelBox* tile) {
   const Surface& s = scene.surfaces[surface];
-  if (s.mesh) return -1;
-  // The box of the rectangle's projected corners holds its projection where
-  // every corner is in front of the eye (w > 0).
-  const double w = target.width(), h = target.height();
-  glm::dvec2 box_lo(w, h), box_hi(0.0);
-  for (const glm::dvec2& ab : {lo, glm::dvec2(hi.x, lo.y), glm::dvec2(lo.x, hi.y), hi}) {
-    const glm::dvec4 c = camera.view_proj * glm::dvec4(s.quad.origin + ab.x * s.quad.u + ab.y * s.quad.v, 1.0);
-    if (!(c.w > 1e-9 * std::abs(c.z) && c.w > 0)) return -1;
-    const glm::dvec2 px((c.x / c.w * 0.5 + 0.5) * w, (c.y / c.w * 0.5 + 0.5) * h);
-    box_lo = glm::min(box_lo, px), box_hi = glm::max(box_hi, px);
+  PixelBox box;
+  if (s.mesh || !pixelBoxOf(camera, target.width(), target.height(), s.quad, lo, hi, box)) {
+    if (!tile) return -1;
+    box = *tile;
   }
-  // A pixel is drawn where its centre is inside: a pixel's margin for rounding.
-  const int x0 = int(std::clamp(std::floor(box_lo.x) - 1, 0.0, w)), y0 = int(std::clamp(std::floor(box_lo.y) - 1, 0.0, h));
-  const int x1 = int(std::clamp(std::ceil(box_hi.x) + 1, 0.0, w)), y1 = int(std::clamp(std::ceil(box_hi.y) + 1, 0.0, h));
-  clip_rects_.push_back({true, x0, y0, std::max(x1 - x0, 0), std::max(y1 - y0, 0)});
+  // A tile's pass draws inside its tile only (see PlannedTile): so each
+  // pixel takes a light that two tiles share once.
+  if (tile) box = intersect(box, *tile);
+  clip_rects_.push_back({true, box.x0, box.y0, std::max(box.x1 - box.x0, 0), std::max(box.y1 - box.y0, 0)});
   return int(clip_rects_.size()) - 1;
 }
 

@@ -98,8 +98,11 @@ class FrameContext {
   // pixels: a rectangle of other vertices needed a depth offset, which added
   // its light to a neighbour's pixels along shared edges (seed 1000048 of
   // the corpus: one pixel lit twice, 39 levels for 20).
-  int appendClipRect(int surface, glm::dvec2 lo, glm::dvec2 hi);
+  // Within `tile` (window pixels) where the pass belongs to a tile: a mesh
+  // piece's or a crossing rectangle's pass then draws the whole tile.
+  int appendClipRect(int surface, glm::dvec2 lo, glm::dvec2 hi, const PixelBox* tile = nullptr);
   void clearClipRects() { clip_rects_.clear(); }
+  const ScissorState& clipRect(int rect) const { return clip_rects_[size_t(rect)]; }
   void drawClipRect(int rect, int surface);
 
   const std::vector<int>& drawOrder() const { return draw_order_; }  // surfaces sorted by material

@@ -57,6 +57,8 @@ class Planned final : public MethodUnit {
   std::uint64_t mergeSignature(int surface, const Plan& plan, const PlannedPass& pass) const;
   Status ensureMergeScratch(int width, int height);
   Status setupPass(int surface, const Plan& plan, const PlannedPass& pass, bool with_ambient);
+  // A tiled surface's base passes, one a tile (see draw).
+  Status drawTiledBase(int surface, const Plan& plan, const SurfaceProgram& ambient);
   Status setupPixelPass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient);
   // A map pass (program, maps, texgen, colours) for surface s, its lights
   // as preparePlanned placed them (planned_placed_).
@@ -97,7 +99,7 @@ class Planned final : public MethodUnit {
   std::vector<char> merge_forbidden_;  // per surface: its merged texture could not be made
   std::vector<LightOnSurface> planned_placed_;  // per Plan::lights entry of a map pass, this frame
   std::vector<int> clip_first_;  // per planned pass: a clip box, or -1
-  std::vector<int> folded_;      // per surface: the pass drawn as its base, or -1
+  std::vector<char> folded_;     // per planned pass: drawn as its surface's (or tile's) base
   std::array<float, 16 * kMaxSpotsPerPass> projectors_{};
   std::array<float, 4 * kMaxRadialSlots> light_rel_{};
   std::array<int, FrameContext::kMaxLightsPerPass> planned_lights_{};  // a pass's lights and fade weights
@@ -504,20 +506,31 @@ Status Planned::draw(Method method) {
     const SurfacePlan& sp = plan.surfaces[s];
     for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
       const PlannedPass& pass = plan.passes[i];
-      if (pass.kind != PassKind::merged && pass.clipped())
-        clip_first_[i] = ctx_.appendClipRect(int(s), pass.lo, pass.hi);
+      if (pass.kind != PassKind::merged && (pass.clipped() || pass.tile >= 0))
+        clip_first_[i] = ctx_.appendClipRect(int(s), pass.lo, pass.hi, pass.tile >= 0 ? &plan.tiles[pass.tile].box : nullptr);
     }
   }
   // A surface's first light pass becomes its base pass (ambient + its lights
-  // in one pass) when it covers at least half the surface anyway.
-  folded_.assign(nS, -1);
+  // in one pass) when it covers at least half the surface anyway; a tiled
+  // surface's base is drawn tile by tile, each tile's first pass folded in
+  // where it covers half the tile's box.
+  folded_.assign(plan.passes.size(), 0);
   for (size_t s = 0; s < nS; ++s) {
     const SurfacePlan& sp = plan.surfaces[s];
     if (sp.kind == PassKind::merged || sp.pass_count == 0) continue;
+    if (sp.tile_count > 0) {
+      for (int t = sp.first_tile; t < sp.first_tile + sp.tile_count; ++t) {
+        const PlannedTile& tile = plan.tiles[t];
+        if (tile.pass_count == 0) continue;
+        const int c = clip_first_[tile.first_pass];
+        const double covered = c < 0 ? tile.box.area() : double(ctx_.clipRect(c).width) * ctx_.clipRect(c).height;
+        if (covered >= kFoldArea * tile.box.area()) folded_[tile.first_pass] = 1;
+      }
+      continue;
+    }
     const PlannedPass& first = plan.passes[sp.first_pass];
     const glm::dvec2 extent = first.hi - first.lo;
-    if (first.kind != PassKind::merged && extent.x * extent.y >= kFoldArea)
-      folded_[s] = sp.first_pass;
+    if (first.kind != PassKind::merged && extent.x * extent.y >= kFoldArea) folded_[sp.first_pass] = 1;
   }
 
   if (Status st = drawBase(plan); !st) return st;
@@ -554,9 +567,15 @@ Status Planned::drawBase(const Plan& plan) {
   }
   ctx_.bindGeometry(ctx_.triangles());
   for (int s : ctx_.drawOrder()) {
-    const bool merged = plan.surfaces[s].kind == PassKind::merged;
+    const SurfacePlan& sp = plan.surfaces[s];
+    const bool merged = sp.kind == PassKind::merged;
+    if (!merged && sp.tile_count > 0) {
+      if (Status st = drawTiledBase(s, plan, *programs[int(Base::ambient)]); !st) return st;
+      continue;
+    }
+    const bool folded = !merged && sp.pass_count > 0 && folded_[sp.first_pass];
     const Base kind = !merged ? Base::ambient : merged_[s].albedo ? Base::baked : Base::irradiance;
-    if (kind != Base::ambient || folded_[s] < 0) {
+    if (kind != Base::ambient || !folded) {
       const SurfaceProgram& p = *programs[int(kind)];
       ctx_.cache.useProgram(p.program.id());
       if (kind != Base::ambient) {
@@ -570,11 +589,30 @@ Status Planned::drawBase(const Plan& plan) {
       if (kind != Base::baked) ctx_.bindMaterial(p, ctx_.scene.surfaces[s].material);
       ctx_.drawSurface(s);
     }
-    if (folded_[s] >= 0) {
-      if (Status st = setupPass(s, plan, plan.passes[folded_[s]], true); !st) return st;
+    if (folded) {
+      if (Status st = setupPass(s, plan, plan.passes[sp.first_pass], true); !st) return st;
       ctx_.drawSurface(s);
     }
   }
+  return {};
+}
+
+Status Planned::drawTiledBase(int s, const Plan& plan, const SurfaceProgram& ambient) {
+  // Tile by tile, each inside its box (the boxes meet without overlapping):
+  // its first pass with ambient where folded, else ambient alone.
+  const SurfacePlan& sp = plan.surfaces[s];
+  for (int t = sp.first_tile; t < sp.first_tile + sp.tile_count; ++t) {
+    const PlannedTile& tile = plan.tiles[t];
+    ctx_.cache.setScissor({true, tile.box.x0, tile.box.y0, tile.box.x1 - tile.box.x0, tile.box.y1 - tile.box.y0});
+    if (tile.pass_count > 0 && folded_[tile.first_pass]) {
+      if (Status st = setupPass(s, plan, plan.passes[tile.first_pass], true); !st) return st;
+    } else {
+      ctx_.cache.useProgram(ambient.program.id());
+      ctx_.bindMaterial(ambient, ctx_.scene.surfaces[s].material);
+    }
+    ctx_.drawSurface(s);
+  }
+  ctx_.cache.setScissor({});  // the surfaces after it are drawn whole
   return {};
 }
 
@@ -585,7 +623,7 @@ Status Planned::drawLights(const Plan& plan) {
     const SurfacePlan& sp = plan.surfaces[s];
     for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
       const PlannedPass& pass = plan.passes[i];
-      if (pass.kind == PassKind::merged || i == folded_[s]) continue;
+      if (pass.kind == PassKind::merged || folded_[i]) continue;
       if (Status st = setupPass(s, plan, pass, false); !st) return st;
       ctx_.cache.setDepth({true, GL_EQUAL, false});
       ctx_.drawClipRect(clip_first_[i], s);

@@ -59,6 +59,46 @@ BENCHMARK(BM_Plan)
     ->ArgsProduct({{10, 100, 1000, 10000}, {1, 10, 100, 1000}})
     ->Unit(benchmark::kMicrosecond);
 
+Scene tiledFloor(int lights) {
+  // A 20 x 20 floor seen at an angle, small lights orbiting just over it
+  // (each reaching about 0.5 of it): its planning is mostly tiles'.
+  Scene s;
+  s.camera.position = {0, 14, 14};
+  s.camera.target = {0, 0, 0};
+  s.materials.push_back(Material{});
+  Surface floor;
+  floor.quad = {{-10, 0, 10}, {20, 0, 0}, {0, 0, -20}};
+  s.surfaces.push_back(floor);
+  unsigned state = 11;
+  auto next = [&] {
+    state = state * 1664525u + 1013904223u;
+    return (state >> 8) / double(1 << 24);
+  };
+  for (int i = 0; i < lights; ++i) {
+    Light l;
+    l.color = {0.03, 0.03, 0.03};
+    l.attenuation = {1, 0, 600};
+    l.orbit.enabled = true;
+    l.orbit.center = {-9.5 + 19 * next(), 0.1 + 0.5 * next(), -9.5 + 19 * next()};
+    l.orbit.radius = 0.3;
+    l.orbit.period_frames = 100 + i % 50;
+    s.lights.push_back(l);
+  }
+  return s;
+}
+
+// The tile planning of 2000 and 20 000 lights (issue goal: <= 5 ms for 20 000).
+void BM_PlanTiles(benchmark::State& state) {
+  const Scene s = tiledFloor(int(state.range(0)));
+  Planner planner(s, PlanDesc{});
+  int frame = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(planner.update(frame++).totals.passes);
+  state.counters["tiles"] = planner.plan().totals.tiles;
+  state.counters["passes"] = planner.plan().totals.passes;
+  state.counters["faded"] = planner.plan().totals.faded;
+}
+BENCHMARK(BM_PlanTiles)->Arg(2000)->Arg(20000)->Unit(benchmark::kMillisecond);
+
 void BM_ParseScene(benchmark::State& state) {
   const std::string file = std::string(LUCENT_SOURCE_DIR) + "/assets/scenes/demo.json";
   for (auto _ : state) {

@@ -36,7 +36,10 @@ TEST_F(Planned, GoalScenesStayWithinTheTarget) {
                         Case{"tests/scenes/goal_room_orbit.json", Method::automatic, 33},
                         Case{"tests/scenes/lm_room_32.json", Method::automatic, 0},
                         Case{"tests/scenes/lm_room_mixed.json", Method::automatic, 0},
-                        Case{"tests/scenes/walls.json", Method::automatic, 0}}) {
+                        Case{"tests/scenes/walls.json", Method::automatic, 0},
+                        // tiled (docs/planner.md, "Tiles")
+                        Case{"tests/scenes/tile_floor_32.json", Method::automatic, 0},
+                        Case{"tests/scenes/tile_floor_32.json", Method::multi, 29}}) {
     const test::MethodRun r = run(load(c.file), c.method, test::sized(800, 480), c.frame);
     char what[256];
     std::snprintf(what, sizeof what, "%s %s f%d", c.file, methodName(c.method), c.frame);
@@ -353,10 +356,15 @@ TEST_F(Planned, ManyLightsFadeWithinTheReportedBound) {
   ASSERT_TRUE(rr.ok());
   ASSERT_TRUE((*rr)->render(Method::automatic, 0).ok());
   const Plan& p = *(*rr)->lastPlan();
-  std::printf("2000 lights: max %d p99.9 %d, bound %.1f levels, %d faded, %d passes\n", r.err.max,
-              r.err.p999, p.totals.max_error_bound, p.totals.faded, p.totals.passes);
+  std::printf("2000 lights: max %d p99.9 %d, bound %.1f levels, %d faded, %d passes, %d tiles\n", r.err.max,
+              r.err.p999, p.totals.max_error_bound, p.totals.faded, p.totals.passes, p.totals.tiles);
   EXPECT_GT(p.totals.faded, 1000);
-  EXPECT_LE(p.surfaces[0].pass_count, kDefaultBudget);
+  // The budget holds per tile (docs/planner.md, "Tiles"), or over the floor.
+  const SurfacePlan& sp = p.surfaces[0];
+  if (sp.tile_count == 0) {
+    EXPECT_LE(sp.pass_count, kDefaultBudget);
+  }
+  for (int t = sp.first_tile; t < sp.first_tile + sp.tile_count; ++t) EXPECT_LE(p.tiles[t].pass_count, kDefaultBudget);
   EXPECT_LE(r.err.max, p.totals.max_error_bound + kDefaultBudget);
 }
 

@@ -173,6 +173,7 @@ TEST(Planner, TheBudgetIsRespectedAndWhatItDropsIsBounded) {
     PlanDesc d;
     d.method = Method::multi;
     d.budget = budget;
+    d.tiles = false;  // the surface's one budget (tiles: tile_test.cpp)
     Planner planner(s, d);
     const Plan& p = planner.update(0);
     EXPECT_LE(p.surfaces[0].pass_count, budget);
@@ -192,6 +193,7 @@ TEST(Planner, TheBudgetIsRespectedAndWhatItDropsIsBounded) {
   PlanDesc d;
   d.budget = 2;
   d.lights_per_pass = 3;
+  d.tiles = false;
   Planner k3(s, d);
   for (int i = 0; i < k3.update(0).surfaces[0].pass_count; ++i) EXPECT_LE(k3.plan().passes[i].count, 3);
 }
@@ -226,6 +228,7 @@ TEST(Planner, FadingIsContinuousAcrossFrames) {
   PlanDesc d;
   d.method = Method::multi;
   d.budget = 2;
+  d.tiles = false;  // one weight per light (a tiled surface has one a tile)
   Planner planner(s, d);
   std::map<int, float> last;
   float biggest_step = 0;
@@ -283,3 +286,34 @@ TEST(Planner, FootprintRectanglesHoldTheInfluenceDisc) {
 }
 
 }  // namespace
+
+namespace {
+// Lights in surface 0's merge at `frame` (0: not merged).
+int mergedLights(Planner& p, int frame) {
+  const Plan& plan = p.update(frame);
+  const SurfacePlan& sp = plan.surfaces[0];
+  return sp.kind == PassKind::merged ? plan.passes[sp.first_pass].count : 0;
+}
+}  // namespace
+
+TEST(Planner, LightsThatStopMovingMergeAndLeaveTheMergeWhenMovedOrEdited) {
+  // auto merges static lights; a light not flagged static merges once it
+  // has stood still for kStillFrames frames, and leaves the merge the frame
+  // it moves or is edited.
+  Scene s = twoRooms();  // both lights over the floor, neither static
+  Planner p(s, PlanDesc{});
+  for (int f = 0; f < kStillFrames; ++f) EXPECT_EQ(mergedLights(p, f), 0) << f;
+  int f = kStillFrames;
+  EXPECT_EQ(mergedLights(p, f), 2);
+  s.lights[0].position += glm::dvec3(0.1, 0, 0);  // the app moves one
+  for (const int end = ++f + kStillFrames; f < end; ++f) EXPECT_EQ(mergedLights(p, f), 1) << f;
+  EXPECT_EQ(mergedLights(p, f), 2);
+  s.lights[1].color *= 0.5;  // edited in place
+  for (const int end = ++f + kStillFrames; f < end; ++f) EXPECT_EQ(mergedLights(p, f), 1) << f;
+  EXPECT_EQ(mergedLights(p, f), 2);
+  // An orbiting light never stops.
+  s.lights[0].orbit.enabled = true;
+  s.lights[0].orbit.center = s.lights[0].position;
+  s.lights[0].orbit.radius = 0.5;
+  for (const int end = ++f + 3 * kStillFrames; f < end; ++f) EXPECT_EQ(mergedLights(p, f), 1) << f;
+}

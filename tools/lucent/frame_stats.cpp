@@ -114,9 +114,23 @@ std::string planToJson(const Plan& plan, const Scene* scene) {
       if (p.spots > 0) jp["spots"] = p.spots;
       jp["weights"] = weights;
       jp["rect"] = {p.lo.x, p.lo.y, p.hi.x, p.hi.y};
+      if (p.tile >= 0) jp["tile"] = p.tile - sp.first_tile;  // in the surface's "tiles"
       passes.push_back(jp);
     }
     js["passes"] = passes;
+    if (sp.tile_count > 0) {
+      // Window pixels [x0, y0, x1, y1), y up; each tile's passes, lights, faded.
+      nlohmann::ordered_json tiles = nlohmann::ordered_json::array();
+      for (int i = sp.first_tile; i < sp.first_tile + sp.tile_count; ++i) {
+        const PlannedTile& t = plan.tiles[i];
+        tiles.push_back({{"box", {t.box.x0, t.box.y0, t.box.x1, t.box.y1}},
+                         {"passes", t.pass_count},
+                         {"lights", t.lights},
+                         {"faded", t.faded},
+                         {"estimated_error", t.estimated_error}});
+      }
+      js["tiles"] = tiles;
+    }
     js["faded"] = std::vector<int>(plan.faded.begin() + sp.first_faded,
                                    plan.faded.begin() + sp.first_faded + sp.faded_count);
     js["error_bound"] = sp.error_bound;
@@ -128,6 +142,7 @@ std::string planToJson(const Plan& plan, const Scene* scene) {
   const PlanTotals& t = plan.totals;
   j["totals"] = {{"surfaces", plan.surfaces.size()},
                  {"passes", t.passes},
+                 {"tiles", t.tiles},
                  {"lights_planned", t.lights_planned},
                  {"faded", t.faded},
                  {"merged_surfaces", t.merged_surfaces},
