@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Writes the tile goal scenes of docs/planner.md, "Tiles" (tests/scenes/tile_*.json):
+"""Writes the planner goal scenes of docs/planner.md (tests/scenes/tile_*.json, goal_room_low_light.json,
+goal_room_still.json):
 lights scattered where each lights a small part of a surface, as a user's
 room of many lamps would. Seeded, so the files are the same on every run.
 Needs only the standard library: python3 tools/make_tile_scenes.py"""
@@ -67,8 +68,26 @@ def small(n):
                 {"quad": {"origin": [-10, 0, 10], "u": [0, 0, -20], "v": [0, 6, 0]}, "material": "wall"}]}
 
 
+def room(change):
+    # goal_room_static with one change: the goals of a light just over the
+    # floor in an all-static room, and of a still light not flagged static.
+    with open(os.path.join(OUT, "goal_room_static.json")) as f:
+        scene = json.load(f)
+    change(scene["lights"])
+    return scene
+
+
+def low_light(lights):
+    lights[2]["position"] = [0, 0.05, 1.5]
+
+
+def still_light(lights):
+    lights[0]["static"] = False
+
+
 def main():
-    for name, scene in (("tile_floor_32", floor_32()), ("tile_small_2000", small(2000))):
+    for name, scene in (("tile_floor_32", floor_32()), ("tile_small_2000", small(2000)),
+                        ("goal_room_low_light", room(low_light)), ("goal_room_still", room(still_light))):
         with open(os.path.join(OUT, name + ".json"), "w") as f:
             json.dump(scene, f, indent=1)
             f.write("\n")

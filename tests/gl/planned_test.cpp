@@ -180,6 +180,48 @@ TEST_F(Planned, StaticLightsMergeOnceMovingOnesEveryFrame) {
   EXPECT_GT((*c)->mergesLastFrame(), 0);
 }
 
+TEST_F(Planned, AStillLightMergesAndLeavesTheMergeWhenItMoves) {
+  // goal_room_still: five static lights and one that never moves but is
+  // not flagged static. auto merges it after kStillFrames frames, redoes
+  // the merges it is in when it moves, and stays within the target.
+  Scene s = load("tests/scenes/goal_room_still.json");
+  auto r = Renderer::create(display(), s, test::sized(200, 120));
+  ASSERT_TRUE(r.ok());
+  Renderer& rr = **r;
+  ASSERT_TRUE(rr.render(Method::automatic, 0).ok());
+  EXPECT_GT(rr.mergesLastFrame(), 0);  // the static lights
+  for (int f = 1; f < kStillFrames; ++f) {
+    ASSERT_TRUE(rr.render(Method::automatic, f).ok());
+    EXPECT_EQ(rr.mergesLastFrame(), 0) << f;
+  }
+  ASSERT_TRUE(rr.render(Method::automatic, kStillFrames).ok());
+  EXPECT_GT(rr.mergesLastFrame(), 0);  // it joins
+  const auto lightsMerged = [&] {
+    int n = 0;
+    const Plan& p = *rr.lastPlan();
+    for (const SurfacePlan& sp : p.surfaces)
+      if (sp.kind == PassKind::merged) n += p.passes[sp.first_pass].count;
+    return n;
+  };
+  const int with_it = lightsMerged();
+  const auto measure = [&](int frame) {
+    EXPECT_TRUE(rr.render(Method::reference, frame).ok());
+    const Image want = rr.readback();
+    std::vector<std::uint8_t> covered;
+    rr.countFragments(&covered);
+    EXPECT_TRUE(rr.render(Method::automatic, frame).ok());
+    return compareImages(rr.readback(), want, covered);
+  };
+  const ImageError merged = measure(kStillFrames + 1);
+  EXPECT_LE(merged.p999, 3 + test::kCrossArchLevels);
+  s.lights[0].position += glm::dvec3(0.3, 0, 0);  // the app moves it
+  ASSERT_TRUE(rr.render(Method::automatic, kStillFrames + 2).ok());
+  EXPECT_GT(rr.mergesLastFrame(), 0);  // it leaves
+  EXPECT_LT(lightsMerged(), with_it);
+  const ImageError moved = measure(kStillFrames + 3);
+  EXPECT_LE(moved.p999, 3 + test::kCrossArchLevels);
+}
+
 TEST_F(Planned, EightBitMergesShareOneTargetGivenBackWhenIdle) {
   // 8-bit merges render into one shared target and are copied into their
   // surface's texture; a frame without merges gives the target back, and a
