@@ -161,7 +161,7 @@ target_link_libraries(lucent_render PRIVATE lucent_layer lucent_methods lucent_g
 # assets: scene files, glTF + Draco, .drc, PNG/JPEG (no GL).
 add_library(lucent_assets OBJECT
   assets/draco_file.cpp assets/file_bytes.cpp assets/gltf_file.cpp assets/image_file.cpp assets/mesh.cpp
-  assets/png.cpp assets/scene_file.cpp assets/tinygltf_impl.cpp)
+  assets/png.cpp assets/profile_file.cpp assets/scene_file.cpp assets/tinygltf_impl.cpp)
 target_link_libraries(lucent_assets PRIVATE lucent_layer lucent_model PNG::PNG draco::draco
                       nlohmann_json::nlohmann_json PkgConfig::STB)
 target_include_directories(lucent_assets PRIVATE ${TINYGLTF_INCLUDE_DIR})
@@ -193,7 +193,7 @@ target_compile_definitions(lucent PUBLIC GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENT
 add_library(lucent_corpus STATIC tools/corpus/scene_corpus.cpp tools/corpus/corpus_score.cpp)
 target_link_libraries(lucent_corpus PUBLIC lucent PRIVATE nlohmann_json::nlohmann_json)
 
-add_executable(lucent_cli tools/lucent/main.cpp tools/lucent/bench.cpp tools/lucent/kiosk.cpp
+add_executable(lucent_cli tools/lucent/main.cpp tools/lucent/bench.cpp tools/lucent/calibrate.cpp tools/lucent/kiosk.cpp
                tools/lucent/stability.cpp tools/lucent/corpus_sweep.cpp tools/lucent/frame_stats.cpp)
 set_target_properties(lucent_cli PROPERTIES OUTPUT_NAME lucent)
 target_compile_definitions(lucent_cli PRIVATE LUCENT_CHART_SCRIPT="${CMAKE_SOURCE_DIR}/tools/chart.py")

@@ -5,6 +5,7 @@
 #include "lucent/lucent.hpp"
 
 #include "assets/png.hpp"
+#include "assets/profile_file.hpp"
 #include "assets/scene_file.hpp"
 #include "platform/display.hpp"
 #include "lighting/method.hpp"
@@ -93,6 +94,11 @@ Result<std::unique_ptr<View>> View::create(const std::string& scene_path, const 
   }
   Display& d = *impl->display;
   render::RendererDesc rd;
+  if (!desc.profile.empty()) {
+    auto costs = assets::loadProfile(desc.profile);
+    if (!costs) return costs.error();
+    rd.costs = *costs;
+  }
   rd.width = desc.width > 0 ? desc.width : d.hasWindow() ? d.windowWidth() : kDefaultWidth;
   rd.height = desc.height > 0 ? desc.height : d.hasWindow() ? d.windowHeight() : kDefaultHeight;
   auto r = render::Renderer::create(d, impl->scene, rd);

@@ -33,22 +33,14 @@ constexpr double kAlignedTexelsPerPixel = 2;
 // 32 (walls 130x66 against 258x130).
 constexpr double kTexelsPerHeight = 16;
 // Tiles (see Planner::tile): no side under this many pixels, at most this
-// many halvings and tiles a surface. 16 pixels: a tile's draw (20 us on
-// llvmpipe) then costs what 2800 fragments of one more map light do.
+// many halvings and tiles a surface. 16 pixels: on llvmpipe a tile's pass
+// (4.1 us) costs what 1800 fragments of one more map light do (2.24 ns).
 constexpr int kMinTilePixels = 16;
 constexpr int kMaxTileDepth = 8;
 constexpr std::size_t kMaxTiles = 1024;
 // A light ranked past the budget has weight 0; lights above it reach full
 // weight once their peak is (1 + kFadeBand) times the first excluded one's.
 constexpr double kFadeBand = 1.0;
-// auto's costs, in units of an unlit pass over the surface. Measured on
-// llvmpipe (demo, 800x480: unlit 1.44 ms; reference with 1, 2, 3 lights
-// 4.01, 4.91, 5.74 ms; multi 1 and 2 lights 2.41, 3.19 ms; merged / unlit
-// 1.15 on goal_room_static). A first pass drawn as the base costs what it
-// costs; the ambient pass it replaces is saved.
-constexpr double kCostMergedDraw = 1.15;
-constexpr double kCostMultiPass = 1.15, kCostMultiLight = 0.55;
-constexpr double kCostReferencePass = 2.2, kCostReferenceLight = 0.6;
 // A static spot merges (auto) where its step at the cone's edge, on this
 // surface, is at most this many levels: bilinear filtering of the merge
 // spreads the step over a texel, so a pixel there may be off by it.
@@ -444,20 +436,26 @@ double Planner::computeFitError(int i, int j) {
   return e;
 }
 
-double Planner::passesCost(int lights, int per_pass, double pass, double per_light, double area, bool first) {
+double Planner::passesCost(int lights, int per_pass, bool pixel, double fragments, double area, bool first) const {
   // Full passes of per_pass lights, then the rest in one, each over its
-  // lights' footprints (about k x area of the surface). The first pass of a
-  // surface without a merge is its base when it covers kFoldArea (drawn over
-  // all of it); else an ambient pass (1) comes first. Closed form: this runs
-  // per surface and frame.
+  // lights' footprints (about k x area of the surface's `fragments`), priced
+  // by the cost profile (docs/planner.md, "Costs"). The first pass of a
+  // surface without a merge is its base when it covers kFoldArea (drawn
+  // over all of it, not blended); else an ambient pass comes first. Closed
+  // form: this runs per surface and frame.
   if (lights <= 0) return 0;
+  const CostProfile& c = desc_.costs;
+  const double pass = (c.pass_us + c.draw_us) * 1e3;
+  const double extra = pixel ? c.pixel_fragment_ns : 0.0;
+  const double per_light = pixel ? c.pixel_light_ns : c.fetch_ns;
   const int full = lights / per_pass, rest = lights % per_pass;
-  const auto one = [&](int k) { return std::min(1.0, k * area) * (pass + per_light * k); };
+  const auto one = [&](int k) { return pass + std::min(1.0, k * area) * fragments * (c.blend_ns + extra + per_light * k); };
   double cost = full * one(per_pass) + (rest > 0 ? one(rest) : 0.0);
   if (first) {
     const int k = full > 0 ? per_pass : rest;
     const double f = std::min(1.0, k * area);
-    cost += f >= kFoldArea ? (1 - f) * (pass + per_light * k) : 1.0;
+    cost += f >= kFoldArea ? fragments * ((c.fragment_ns + extra + per_light * k) - f * (c.blend_ns + extra + per_light * k))
+                           : c.draw_us * 1e3 + fragments * c.fragment_ns;
   }
   return cost;
 }
@@ -575,6 +573,9 @@ Planner::SurfaceWork Planner::beginSurface(int s) {
   sp.pass_count = sp.faded_count = sp.reaching = sp.tile_count = 0;
   // radial and volume light planar surfaces as they do curved ones.
   w.curved = !surface.planar || desc_.method == Method::radial || desc_.method == Method::volume;
+  // Its pixels at most (auto's costs): its window box, or the window.
+  PixelBox box;
+  w.fragments = windowBox(quad, glm::dvec2(0), glm::dvec2(1), box) ? box.area() : double(desc_.width) * desc_.height;
   // The merge's texel spacing (for merged lights' filtering error).
   w.merge_texel = std::max(glm::length(quad.u) / std::max(sp.merged_width - 2, 1),
                            glm::length(quad.v) / std::max(sp.merged_height - 2, 1));
@@ -868,7 +869,7 @@ void Planner::choose(SurfaceWork& w) {
   int& merged = w.merged;
   double& merge_texels = w.merge_texels;  // levels the merge's texels miss, summed over its lights
   // auto: the surface's lights all per pixel, when that is cheaper than
-  // merging the static ones and packing the rest (see kCost*).
+  // merging the static ones and packing the rest (passesCost, by the cost profile).
   // (A surface cut into tiles decides it per tile: tilePolicy.)
   if (desc_.method == Method::automatic && !candidates_.empty() && !curved && !w.tiling) {
     const int n = int(candidates_.size()), still = still_count;
@@ -880,11 +881,13 @@ void Planner::choose(SurfaceWork& w) {
       if (merges && mergeable(c)) continue;
       (c.pass == PassKind::pixel ? pixel : map_slots) += c.pass == PassKind::pixel ? 1 : c.slots();
     }
-    const double planned = (merges ? kCostMergedDraw : 0.0) +
-                           passesCost(map_slots, K, kCostMultiPass, kCostMultiLight, area, !merges) +
-                           passesCost(pixel, R, kCostReferencePass, kCostReferenceLight, area,
-                                      !merges && map_slots == 0);
-    const double per_pixel = passesCost(n, R, kCostReferencePass, kCostReferenceLight, area, true);
+    const CostProfile& cost = desc_.costs;
+    const double F = w.fragments;
+    // The merge's draw: a base pass of two fetches (albedo, merge).
+    const double merged_draw = cost.draw_us * 1e3 + F * (cost.fragment_ns + cost.fetch_ns);
+    const double planned = (merges ? merged_draw : 0.0) + passesCost(map_slots, K, false, F, area, !merges) +
+                           passesCost(pixel, R, true, F, area, !merges && map_slots == 0);
+    const double per_pixel = passesCost(n, R, true, F, area, true);
     all_per_pixel = (n + R - 1) / R <= desc_.budget && per_pixel < planned;
   }
 
@@ -1136,7 +1139,7 @@ double Planner::tileCost(const PixelBox& box, const std::vector<int>& lights) co
   const double side = std::sqrt(area * k / slots) + std::sqrt(footprints / slots);
   const double fragments = std::min(area, side * side);
   const CostProfile& c = desc_.costs;
-  return passes * (c.draw_us * 1e3 + fragments * (c.fragment_ns + k * c.map_light_ns));
+  return passes * ((c.pass_us + c.draw_us) * 1e3 + fragments * (c.blend_ns + k * c.fetch_ns));
 }
 
 // Tile: the surface's window box, halved (both sides, or the long one)
@@ -1260,9 +1263,9 @@ void Planner::tilePolicy(SurfaceWork& t, const Leaf& leaf) {
     area_sum += tile_area > 0 ? intersect(boxes_[leaf.lights[k]], leaf.box).area() / tile_area : 1.0;
   }
   const double area = area_sum / n;
-  const double planned = passesCost(map_slots, K, kCostMultiPass, kCostMultiLight, area, false) +
-                         passesCost(pixel, R, kCostReferencePass, kCostReferenceLight, area, false);
-  const double per_pixel = passesCost(n, R, kCostReferencePass, kCostReferenceLight, area, false);
+  const double planned = passesCost(map_slots, K, false, tile_area, area, false) +
+                         passesCost(pixel, R, true, tile_area, area, false);
+  const double per_pixel = passesCost(n, R, true, tile_area, area, false);
   t.all_per_pixel = (n + R - 1) / R <= t.budget && per_pixel < planned;
 }
 

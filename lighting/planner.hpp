@@ -17,7 +17,7 @@
 #include <glm/glm.hpp>
 
 #include "platform/frame_size.hpp"
-#include "lighting/cost_profile.hpp"
+#include "model/cost_profile.hpp"
 #include "model/camera.hpp"
 #include "lighting/method.hpp"
 #include "model/scene.hpp"
@@ -289,6 +289,7 @@ class Planner {
     double merge_texels = 0;           // levels the merge's texels miss, summed
     int budget = 0;                    // passes left after the merge (a tile's own)
     bool tiling = false;               // tilesWanted: its tiles choose per pixel, not choose()
+    double fragments = 0;              // its window box's pixels (auto's costs)
     // Fade: weight 0 at the threshold, 1 from (1 + band) x threshold.
     float weightOf(double peak) const;
   };
@@ -357,7 +358,10 @@ class Planner {
   // Whether a merge may take the candidate (merged: every soft light; auto:
   // the static ones).
   bool mergeable(const Candidate& c, double surface_albedo) const;
-  static double passesCost(int lights, int per_pass, double pass, double per_light, double area, bool first);
+  // What passes of per_pass lights cost (ns) over `fragments` pixels, each
+  // over about its lights' footprints (`area`: their mean share of them);
+  // map passes, or per pixel.
+  double passesCost(int lights, int per_pass, bool pixel, double fragments, double area, bool first) const;
   // The lattice fit's left-over at the grid mix (i, j) / kFitGrid; each is
   // computed once, on first use (fit_error_ holds -1 until then).
   double computeFitError(int i, int j);

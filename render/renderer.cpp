@@ -230,6 +230,7 @@ bool Renderer::usesLightBuffer() const { return core_->usesLightBuffer(); }
 const RenderTarget& Renderer::target() const { return core_->target(); }
 std::size_t Renderer::targetBytes() const { return core_->targetBytes(); }
 const CameraMatrices& Renderer::camera() const { return core_->camera(); }
+const RendererDesc& Renderer::desc() const { return core_->desc(); }
 const Plan* Renderer::lastPlan() const { return core_->lastPlan(); }
 int Renderer::mergesLastFrame() const { return core_->mergesLastFrame(); }
 std::size_t Renderer::mergedBytes() const { return core_->mergedBytes(); }

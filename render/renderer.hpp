@@ -89,6 +89,7 @@ class Renderer {
   // Frame target plus accumulate's half-float light buffer, when made.
   std::size_t targetBytes() const;
   const CameraMatrices& camera() const;
+  const RendererDesc& desc() const;  // as created (its zeros as given)
   // The plan of the last multi, merged or auto frame (null before one, and
   // after a rebuild).
   const Plan* lastPlan() const;

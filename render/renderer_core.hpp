@@ -56,6 +56,7 @@ class RendererCore {
   // Frame target plus accumulate's half-float light buffer, when made.
   std::size_t targetBytes() const { return ctx_.target.bytes() + report().light_buffer_bytes; }
   const CameraMatrices& camera() const { return ctx_.camera; }
+  const RendererDesc& desc() const { return ctx_.desc; }
   // The plan of the last multi, merged or auto frame (null before one).
   const Plan* lastPlan() const { return report().plan; }
   // Surfaces merged (drawn into their textures) in the last frame.

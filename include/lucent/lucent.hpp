@@ -45,6 +45,9 @@ struct ViewDesc {
   // One of methodNames(); empty: auto.
   std::string method;
   int swap_interval = 1;  // windows: 1 paces swap() to vsync
+  // auto's cost profile, a PROFILE.json that `lucent calibrate` wrote on the
+  // target device (docs/planner.md, "Costs"); empty: llvmpipe's, built in.
+  std::string profile;
 };
 
 using Vec3 = std::array<double, 3>;

@@ -405,6 +405,7 @@ Planner& Planned::plannerFor(Method method) {
     d.clip = ctx_.desc.clip;
     d.merged_texels_per_height = ctx_.desc.merged_texels_per_height;
     d.error_target = ctx_.desc.error_target;
+    d.costs = ctx_.desc.costs;
     d.lattice_steps = ctx_.lights.maps().desc().lattice_steps;
     d.l8_maps = ctx_.lights.maps().format() == MapFormat::l8;
     d.map_size = ctx_.lights.maps().size();

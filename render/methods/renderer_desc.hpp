@@ -5,6 +5,7 @@
 #include <cstddef>
 
 #include "gl/light_map.hpp"
+#include "model/cost_profile.hpp"
 #include "gl/light_shapes.hpp"
 
 namespace lucent::render {
@@ -31,6 +32,9 @@ struct RendererDesc {
   std::size_t merge_budget_bytes = 0;
   bool clip = true;
   double error_target = 0;  // auto: see PlanDesc
+  // What auto prices plans with (docs/planner.md, "Costs"): llvmpipe's
+  // built in, or one `lucent calibrate` measured (assets/profile_file.hpp).
+  CostProfile costs;
   // Merged textures (irradiance) in RGBA16F where EXT_color_buffer_half_float
   // and OES_texture_half_float_linear allow, else RGBA8 holding E / 2.
   bool merged_f16 = true;

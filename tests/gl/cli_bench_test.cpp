@@ -1,11 +1,14 @@
 // `lucent bench` end to end: the CSV's columns, every method, and errors
 // measured against the reference (0 for the reference itself).
+#include <algorithm>
 #include <map>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 
 #include "assets/png.hpp"
 #include "support/run_command.hpp"
@@ -109,6 +112,38 @@ TEST(CliBench, QuickSweepWritesEveryMethodAgainstTheReference) {
   }
   for (const char* m : {"unlit", "vertex", "modulate", "accumulate", "multi", "merged", "auto", "reference"})
     EXPECT_GT(rows[m], 0) << m;
+}
+
+TEST(CliBench, CalibrateWritesAProfileThatRenderAndBenchTake) {
+  // lucent calibrate measures this driver's costs (docs/planner.md,
+  // "Costs"); --profile gives them to auto, and the stats name them.
+  const std::string dir = tempDir();
+  auto c = runLucent({"calibrate", "-o", dir + "/p.json", "--size", "160x96", "--frames", "2"});
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_NE(c.out.find("calibrate: "), std::string::npos) << c.out;
+  const nlohmann::json p = nlohmann::json::parse(readFile(dir + "/p.json"));
+  EXPECT_FALSE(p["name"].get<std::string>().empty());
+  for (const char* k : {"pass_us", "draw_us", "fragment_ns", "blend_ns", "fetch_ns", "dependent_fetch_ns",
+                        "pixel_fragment_ns", "pixel_light_ns", "merge_texel_ns"})
+    EXPECT_GE(p[k].get<double>(), 0) << k;
+  EXPECT_GT(p["fragment_ns"].get<double>(), 0);
+  EXPECT_GT(p["fetch_ns"].get<double>(), 0);
+  const std::string scene = sourcePath("tests/scenes/tile_floor_32.json");
+  auto builtin = runLucent({"render", scene, "--size", "160x96", "-o", dir + "/a.png", "--stats", dir + "/a.json"});
+  ASSERT_EQ(builtin.exit_code, 0) << builtin.err;
+  EXPECT_EQ(nlohmann::json::parse(readFile(dir + "/a.json"))["profile"], "llvmpipe (built in)");
+  auto given = runLucent({"render", scene, "--size", "160x96", "-o", dir + "/b.png", "--stats", dir + "/b.json",
+                          "--profile", dir + "/p.json"});
+  ASSERT_EQ(given.exit_code, 0) << given.err;
+  EXPECT_EQ(nlohmann::json::parse(readFile(dir + "/b.json"))["profile"], p["name"]);
+  // bench: an auto row a profile, named in its column.
+  auto b = runLucent({"bench", scene, "--sweep", "profile", "--profile", dir + "/p.json", "--profile",
+                      sourcePath("docs/profiles/softpipe.json"), "--frames", "1", "--size", "160x96", "-o",
+                      dir + "/r.csv"});
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const std::string csv = readFile(dir + "/r.csv");
+  EXPECT_NE(csv.find(",softpipe\n"), std::string::npos) << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;  // the header, two rows
 }
 
 TEST(CliBench, BadInputWritesNothing) {

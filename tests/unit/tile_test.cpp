@@ -129,7 +129,8 @@ TEST(Tiles, TheBudgetHoldsPerTileSoOnlyFullTilesFade) {
 TEST(Tiles, OnlyWhereTheyPay) {
   // One pass of lights: no tiles. Lights that each cover the whole floor:
   // halves would hold the same lights, so cutting only adds draws.
-  Planner few(smallLightFloor(kMaxMultiLights), multi());
+  const Scene seven = smallLightFloor(kMaxMultiLights);  // outlives the planner
+  Planner few(seven, multi());
   EXPECT_EQ(few.update(0).totals.tiles, 0);
   Scene wide = lucent::test::manyLightFloor(30);
   for (Light& l : wide.lights) l.position.y = 30, l.color = glm::dvec3(2);  // far above, reaching all of it

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "assets/png.hpp"
+#include "assets/profile_file.hpp"
 #include "assets/scene_file.hpp"
 #include "platform/display.hpp"
 #include "platform/gl.hpp"
@@ -37,9 +38,11 @@ struct Setting {
   int lights = -1;  // the scene's first n lights; -1: all
   int shape_size = 0;  // cookie_size, table_size, volume_size sweeps
   bool lambert_vertex = false;
+  int profile = 0;  // index into --profile's files (0: the first, or the built-in one)
 };
 
-std::vector<Setting> sweepFor(int scene_lights, bool quick, const std::vector<int>& light_counts) {
+std::vector<Setting> sweepFor(int scene_lights, bool quick, const std::vector<int>& light_counts, int profiles,
+                              const std::vector<std::string>& sweeps) {
   std::vector<Setting> rows;
   for (const render::MethodInfo& m : render::methods())
     if (m.benched) rows.push_back({m.method});
@@ -79,6 +82,14 @@ std::vector<Setting> sweepFor(int scene_lights, bool quick, const std::vector<in
   for (int n : counts)
     for (Method m : {Method::accumulate, Method::multi, Method::automatic, Method::reference})
       rows.push_back({m, "lights", 0, render::MapFormat::automatic, 0, 0, n});
+  // auto under each cost profile given, side by side in one run.
+  for (int i = 0; i < profiles; ++i) {
+    Setting s{Method::automatic, "profile"};
+    s.profile = i;
+    rows.push_back(s);
+  }
+  if (!sweeps.empty())
+    std::erase_if(rows, [&](const Setting& s) { return std::find(sweeps.begin(), sweeps.end(), s.sweep) == sweeps.end(); });
   return rows;
 }
 
@@ -140,7 +151,7 @@ const std::vector<std::string>& benchColumns() {
       "width", "height", "frames", "frame_ms", "unlit_ms", "reference_ms", "ratio_unlit",
       "ratio_reference", "max_err", "p999_err", "rmse", "psnr", "passes", "draw_calls",
       "program_changes", "texture_binds", "state_changes", "fragments_shaded", "texel_fetches", "texture_bytes",
-      "light_map_bytes", "merged_bytes", "resident_bytes", "gl_renderer"};
+      "light_map_bytes", "merged_bytes", "resident_bytes", "gl_renderer", "profile"};
   return columns;
 }
 
@@ -166,6 +177,12 @@ int runBench(const BenchOptions& opt) {
   auto display = Display::create(dd);
   if (!display) return fail(display.error());
   const std::string gl_renderer = (*display)->caps().gl_renderer;
+  std::vector<render::CostProfile> profiles;
+  for (const std::string& file : opt.profiles) {
+    auto p = assets::loadProfile(file);
+    if (!p) return fail(p.error());
+    profiles.push_back(*p);
+  }
 
   std::ostringstream csv;
   const auto& cols = benchColumns();
@@ -174,9 +191,9 @@ int runBench(const BenchOptions& opt) {
 
   const auto t_start = std::chrono::steady_clock::now();
   int row_count = 0, total_rows = 0;
-  for (const render::Scene& s : scenes) total_rows += int(sweepFor(int(s.lights.size()), opt.quick, opt.lights).size());
+  for (const render::Scene& s : scenes) total_rows += int(sweepFor(int(s.lights.size()), opt.quick, opt.lights, int(profiles.size()), opt.sweeps).size());
   for (size_t si = 0; si < scenes.size(); ++si) {
-    for (const Setting& set : sweepFor(int(scenes[si].lights.size()), opt.quick, opt.lights)) {
+    for (const Setting& set : sweepFor(int(scenes[si].lights.size()), opt.quick, opt.lights, int(profiles.size()), opt.sweeps)) {
       ++row_count;
       // The renderer keeps the scene by reference: this copy outlives it.
       render::Scene scene = scenes[si];
@@ -190,6 +207,7 @@ int runBench(const BenchOptions& opt) {
       d.budget = set.budget;
       d.lights_per_pass = set.lights_per_pass;
       d.lambert_per_vertex = set.lambert_vertex;
+      if (!profiles.empty()) d.costs = profiles[size_t(set.profile)];
       const std::string sweep = set.sweep;
       if (sweep == "cookie_size") d.shapes.cookie_size = set.shape_size;
       if (sweep == "table_size") d.shapes.table_size = set.shape_size;
@@ -259,7 +277,7 @@ int runBench(const BenchOptions& opt) {
           << counters.passes << "," << counters.draw_calls << "," << counters.program_changes << ","
           << counters.texture_binds << "," << counters.state_changes << "," << fragments << "," << fetches << "," << tex_bytes
           << "," << map_bytes << "," << merged_bytes << "," << (tex_bytes + map_bytes + merged_bytes) << ","
-          << csvField(gl_renderer) << "\n";
+          << csvField(gl_renderer) << "," << csvField(d.costs.name) << "\n";
       std::fprintf(stderr, "bench: [%d/%d] %s %s %s: %.2f ms (unlit %.2f, reference %.2f), p99.9 %d, max %d\n",
                    row_count, total_rows, opt.scenes[si].c_str(), render::methodName(set.method), set.sweep, ms,
                    unlit_ms, ref_ms, err.p999, err.max);

@@ -19,6 +19,10 @@ struct BenchOptions {
   int frames = 0;           // timed frames per row; 0: 5 quick, 41 full
   std::vector<int> lights;  // the lights sweep's counts; empty: 1, 2, 4, ... (1, 8, 64, ... quick)
   double map_budget_kib = 0;  // light-map memory of every row; 0: the renderer's default
+  // Cost profiles: every row plans with the first (none: the built-in
+  // one), and a "profile" row of auto a scene with each.
+  std::vector<std::string> profiles;
+  std::vector<std::string> sweeps;  // only these sweeps' rows ("default", "lights", "profile", ...); empty: all
 };
 
 // The CSV's columns, in order.

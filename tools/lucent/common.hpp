@@ -10,10 +10,17 @@
 #include <memory>
 #include <optional>
 
+#include "assets/profile_file.hpp"
 #include "platform/display.hpp"
 #include "platform/result.hpp"
 
 namespace lucent::tools {
+
+// --profile: the file's cost profile, or llvmpipe's built in when empty.
+inline Result<render::CostProfile> profileOrDefault(const std::string& path) {
+  if (path.empty()) return render::CostProfile{};
+  return assets::loadProfile(path);
+}
 
 inline int fail(const Error& e) {
   std::fprintf(stderr, "lucent: %s\n", e.message.c_str());

@@ -45,6 +45,7 @@ std::string toJson(const FrameStats& s) {
   j["fallback_passes"] = s.fallback_passes;
   j["target_bytes"] = s.target_bytes;
   j["gl_renderer"] = s.gl_renderer;
+  j["profile"] = s.profile;
   j["gl_version"] = s.gl_version;
   j["target"] = s.target;
   j["fragment_highp"] = s.fragment_highp;

@@ -49,6 +49,7 @@ struct FrameStats {
   std::uint64_t target_bytes = 0;
   std::string gl_renderer;
   std::string gl_version;
+  std::string profile;  // auto's cost profile: its name ("llvmpipe (built in)" by default)
   std::string target;  // "fbo" or "pbuffer"
   bool fragment_highp = false;
   std::string precision;  // "highp", or "mediump (reduced accuracy)"

@@ -169,6 +169,7 @@ std::string statsJson(const KioskOptions& opt, Backend backend, Display& d, cons
   j["platform"] = backendName(backend);
   j["output"] = d.hasWindow() ? d.outputName() : "offscreen";
   j["method"] = opt.method;
+  j["profile"] = r.desc().costs.name;
   j["width"] = w;
   j["height"] = h;
   j["frames"] = run.frames;
@@ -221,9 +222,12 @@ int runKiosk(const KioskOptions& opt) {
   const bool window = d.hasWindow();
   const int w = window ? d.windowWidth() : size->first;
   const int h = window ? d.windowHeight() : size->second;
+  auto costs = profileOrDefault(opt.profile);
+  if (!costs) return fail(costs.error());
   render::RendererDesc rd;
   rd.width = w;
   rd.height = h;
+  rd.costs = *costs;
   auto renderer = render::Renderer::create(d, *scene, rd);
   if (!renderer) return fail(renderer.error());
   render::Renderer& r = **renderer;

@@ -20,6 +20,7 @@ struct KioskOptions {
   int swap_interval = 1;
   std::string stats;       // final summary as JSON
   std::string screenshot;  // the last frame as shown, PNG
+  std::string profile;  // auto's cost profile file; empty: llvmpipe's built in
 };
 
 int runKiosk(const KioskOptions& opt);

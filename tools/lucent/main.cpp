@@ -1,4 +1,4 @@
-// The lucent command: render, plan, bench, kiosk and info (README, "Using it"). Exit codes: 0 done,
+// The lucent command: render, plan, bench, calibrate, kiosk and info (README, "Using it"). Exit codes: 0 done,
 // 2 bad usage, 3 bad input, 4 platform or GL failure.
 #include <chrono>
 #include <cstdio>
@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "assets/png.hpp"
+#include "assets/profile_file.hpp"
 #include "assets/scene_file.hpp"
 #include "platform/display.hpp"
 #include "platform/gl.hpp"
@@ -17,6 +18,7 @@
 #include "lighting/method.hpp"
 #include "render/renderer.hpp"
 #include "tools/lucent/bench.hpp"
+#include "tools/lucent/calibrate.hpp"
 #include "tools/lucent/common.hpp"
 #include "tools/lucent/kiosk.hpp"
 #include "tools/lucent/stability.hpp"
@@ -50,6 +52,7 @@ struct RenderOptions {
   std::string lambert = "fragment";
   int cookie_size = 0, table_size = 0, volume_size = 0;  // 0: ShapeDesc's defaults
   bool no_volumes = false;
+  std::string profile;  // a cost profile (lucent calibrate); empty: llvmpipe's built in
 };
 
 struct PlanOptions {
@@ -61,6 +64,7 @@ struct PlanOptions {
   double error_target = 3;
   int frame = 0;
   bool volumes = false;
+  std::string profile;
 };
 
 int runRender(const RenderOptions& opt, CLI::App& sub) {
@@ -80,6 +84,8 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   auto scene = assets::loadScene(opt.scene);
   if (!scene) return fail(scene.error());
   printWarnings(scene->warnings);
+  auto costs = tools::profileOrDefault(opt.profile);
+  if (!costs) return fail(costs.error());
 
   DisplayDesc desc;
   desc.width = size->first;
@@ -102,6 +108,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   rdesc.shapes.table_size = opt.table_size;
   rdesc.shapes.volume_size = opt.volume_size;
   rdesc.volumes = !opt.no_volumes;
+  rdesc.costs = *costs;
   auto renderer = render::Renderer::create(**display, *scene, rdesc);
   if (!renderer) return fail(renderer.error());
   render::Renderer& r = **renderer;
@@ -162,6 +169,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   st.fallback_passes = r.fallbackPasses();
   st.target_bytes = r.targetBytes();
   st.gl_renderer = (*display)->caps().gl_renderer;
+  st.profile = rdesc.costs.name;
   st.gl_version = (*display)->caps().gl_version;
   st.target = r.target().usesPbuffer() ? "pbuffer" : "fbo";
   st.fragment_highp = r.referenceHighp();
@@ -212,6 +220,9 @@ int runPlan(const PlanOptions& opt) {
   d.merge_budget_bytes = std::size_t(opt.merge_budget_mib * (1 << 20));
   d.error_target = opt.error_target;
   d.volumes = opt.volumes;
+  auto costs = tools::profileOrDefault(opt.profile);
+  if (!costs) return fail(costs.error());
+  d.costs = *costs;
   render::Planner planner(*scene, d);
   std::fputs(render::planToJson(planner.update(opt.frame), &*scene).c_str(), stdout);
   return 0;
@@ -255,6 +266,20 @@ int runInfo() {
     for (const auto& e : c.disabled) std::printf("  %s\n", e.c_str());
   }
   return 0;
+}
+
+const char* const kProfileHelp =
+    "auto's cost profile, PROFILE.json from lucent calibrate (default: llvmpipe's, built in)";
+
+// `lucent calibrate`'s options.
+CLI::App* addCalibrate(CLI::App& app, tools::CalibrateOptions& co) {
+  CLI::App* c = app.add_subcommand("calibrate", "Measure the costs auto prices plans with on this driver, as a profile");
+  c->add_option("-o,--output", co.output, "Profile JSON (for --profile)")->required();
+  c->add_option("--size", co.size, "Frame size WxH")->capture_default_str();
+  c->add_option("--frames", co.frames, "Timed frames per measurement (medians)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  return c;
 }
 
 // `lucent render`'s options.
@@ -308,6 +333,7 @@ CLI::App* addRender(CLI::App& app, RenderOptions& ro) {
       ->check(CLI::IsMember({4, 8, 16, 32, 64}));
   render->add_flag("--no-volumes", ro.no_volumes,
                    "Planned methods light curved pieces with radial tables even where OES_texture_3D exists");
+  render->add_option("--profile", ro.profile, kProfileHelp);
 
   return render;
 }
@@ -333,6 +359,7 @@ CLI::App* addPlan(CLI::App& app, PlanOptions& po) {
   plan->add_option("--frame", po.frame, "Frame to plan (orbiting lights move)")
       ->check(CLI::Range(0, 100000000))
       ->capture_default_str();
+  plan->add_option("--profile", po.profile, kProfileHelp);
   return plan;
 }
 
@@ -362,6 +389,7 @@ CLI::App* addKiosk(CLI::App& app, tools::KioskOptions& ko) {
   kiosk->add_option("--stats", ko.stats, "Write the run's summary as JSON");
   kiosk->add_option("--screenshot", ko.screenshot,
                     "With --frames: the last frame as shown (read from the window before its swap), PNG");
+  kiosk->add_option("--profile", ko.profile, kProfileHelp);
   return kiosk;
 }
 
@@ -401,6 +429,15 @@ CLI::App* addBench(CLI::App& app, tools::BenchOptions& bo, tools::CorpusOptions&
   bench->add_flag("--quick", bo.quick, "A short sweep: fewer settings, 5 timed frames a row");
   bench->add_option("--frames", bo.frames, "Timed frames per row (default 5 with --quick, else 41)")
       ->check(CLI::Range(1, 100000));
+  bench->add_option("--sweep", bo.sweeps,
+                    "Only these sweeps' rows, e.g. default,profile (default, lambert, cookie_size, table_size, "
+                    "volume_size, map_size, map_format, budget, k, lights, profile)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"default", "lambert", "cookie_size", "table_size", "volume_size", "map_size",
+                             "map_format", "budget", "k", "lights", "profile"}));
+  bench->add_option("--profile", bo.profiles,
+                    "Cost profiles (lucent calibrate): every row plans with the first; one auto row a scene "
+                    "with each (sweep \"profile\")");
 
   return bench;
 }
@@ -423,6 +460,8 @@ int main(int argc, char** argv) {
   bool stability = false;
   tools::CorpusOptions co;
   CLI::App* bench = addBench(app, bo, co, stability);
+  tools::CalibrateOptions cal;
+  CLI::App* calibrate = addCalibrate(app, cal);
 
   try {
     app.parse(argc, argv);
@@ -437,6 +476,7 @@ int main(int argc, char** argv) {
                       : plan->parsed()  ? plan
                       : bench->parsed() ? bench
                       : kiosk->parsed() ? kiosk
+                      : calibrate->parsed() ? calibrate
                                         : &app;
     std::fprintf(stderr, "lucent: %s\n%s", e.what(), where->help().c_str());
     return 2;
@@ -446,6 +486,10 @@ int main(int argc, char** argv) {
     return runRender(ro, *render);
   }
   if (app.got_subcommand("info")) return runInfo();
+  if (calibrate->parsed()) {
+    if (calibrate->get_option("--help")->count() > 0) return 0;
+    return tools::runCalibrate(cal);
+  }
   if (kiosk->parsed()) {
     if (kiosk->get_option("--help")->count() > 0) return 0;
     return tools::runKiosk(ko);
