@@ -3,11 +3,13 @@
 goal_room_still.json):
 lights scattered where each lights a small part of a surface, as a user's
 room of many lamps would. Seeded, so the files are the same on every run.
-Needs only the standard library: python3 tools/make_tile_scenes.py"""
+Needs only the standard library: python3 tools/make_tile_scenes.py
+(--growth FILE writes the growth chart's 20 000-light scene to FILE instead)."""
 import json
 import math
 import os
 import random
+import sys
 
 OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "scenes")
 NEGLIGIBLE = 0.5 / 255.0  # lighting/light_math.hpp: the cut-off, over cbrt(lights)
@@ -85,7 +87,28 @@ def still_light(lights):
     lights[0]["static"] = False
 
 
+def growth(n):
+    # n small lights orbiting just over a 20 x 20 floor (each reaching about
+    # 0.5 of it): the growth chart's scene, swept by `bench --lights`.
+    rng = random.Random(n)
+    lights = []
+    for i in range(n):
+        h = rng.uniform(0.1, 0.6)
+        lights.append({"type": "point", "color": [0.03, 0.03, 0.03], "attenuation": [1, 0, 600],
+                       "orbit": {"center": [round(rng.uniform(-9.5, 9.5), 3), round(h, 3), round(rng.uniform(-9.5, 9.5), 3)],
+                                 "radius": 0.3, "axis": [0, 1, 0], "period_frames": 100 + i % 50}})
+    return {"version": 1, "camera": {"position": [0, 14, 14], "target": [0, 0, 0], "fov_y_deg": 60},
+            "ambient": [0.05, 0.05, 0.05], "lights": lights,
+            "materials": {"floor": {"base_color": [0.8, 0.8, 0.8]}},
+            "surfaces": [{"quad": {"origin": [-10, 0, 10], "u": [20, 0, 0], "v": [0, 0, -20]}, "material": "floor"}]}
+
+
 def main():
+    if len(sys.argv) == 3 and sys.argv[1] == "--growth":
+        # Too large to keep in the repository (20 000 lights): written where asked.
+        with open(sys.argv[2], "w") as f:
+            json.dump(growth(20000), f)
+        return
     for name, scene in (("tile_floor_32", floor_32()), ("tile_small_2000", small(2000)),
                         ("goal_room_low_light", room(low_light)), ("goal_room_still", room(still_light))):
         with open(os.path.join(OUT, name + ".json"), "w") as f:

@@ -13,6 +13,10 @@
 #include "assets/png.hpp"
 #include "assets/profile_file.hpp"
 #include "assets/scene_file.hpp"
+#include "lighting/texgen.hpp"
+#include "model/camera.hpp"
+#include "lighting/planner.hpp"
+#include "lighting/light_math.hpp"
 #include "platform/display.hpp"
 #include "platform/gl.hpp"
 #include "platform/gl_alloc.hpp"
@@ -93,6 +97,30 @@ std::vector<Setting> sweepFor(int scene_lights, bool quick, const std::vector<in
   return rows;
 }
 
+// The pixels the lights' footprints cover at frame 0, summed over lights
+// and quads: each the window box of its reach's disc on the plane (the
+// tiles' growth chart: cost against footprint, docs/planner.md).
+double footprintPixels(const render::Scene& scene, int width, int height) {
+  const render::CameraMatrices cam = render::cameraMatrices(scene.camera, width, height);
+  const double eps = render::negligibleFor(scene.lights.size());
+  double sum = 0;
+  for (const render::Surface& s : scene.surfaces) {
+    if (s.mesh) continue;
+    const render::SurfaceFrame f = render::surfaceFrame(s.quad);
+    for (const render::Light& l : scene.lights) {
+      const glm::dvec3 p = render::lightPositionAt(l, 0);
+      const double h = glm::dot(f.n, p - f.origin), reach = render::influenceRadius(l, eps);
+      if (!(h > 0) || !(reach > h)) continue;
+      glm::dvec2 lo, hi;
+      render::PixelBox box;
+      if (render::footprintRect(s.quad, p - h * f.n, std::sqrt(reach * reach - h * h), lo, hi) &&
+          render::pixelBoxOf(cam, width, height, s.quad, lo, hi, box))
+        sum += box.area();
+    }
+  }
+  return sum;
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -151,7 +179,7 @@ const std::vector<std::string>& benchColumns() {
       "width", "height", "frames", "frame_ms", "unlit_ms", "reference_ms", "ratio_unlit",
       "ratio_reference", "max_err", "p999_err", "rmse", "psnr", "passes", "draw_calls",
       "program_changes", "texture_binds", "state_changes", "fragments_shaded", "texel_fetches", "texture_bytes",
-      "light_map_bytes", "merged_bytes", "resident_bytes", "gl_renderer", "profile"};
+      "light_map_bytes", "merged_bytes", "resident_bytes", "gl_renderer", "profile", "footprint_pixels"};
   return columns;
 }
 
@@ -216,12 +244,19 @@ int runBench(const BenchOptions& opt) {
       if (!r) return fail(r.error());
       render::Renderer& rr = **r;
 
-      // Error at frame 0: the method against the reference, over covered pixels.
-      if (Status st = rr.render(Method::reference, 0); !st) return fail(st.error());
+      // The method's steady state first: lights that never move merge under
+      // auto after kStillFrames frames (docs/planner.md), so the error and
+      // the times are taken from the frame after, not from frames before
+      // it (frames 0 to kStillFrames are the method's alone).
+      const int settled = render::kStillFrames + 1;
+      for (int f = 0; f < settled; ++f)
+        if (Status st = rr.render(set.method, f); !st) return fail(st.error());
+      // Error at that frame: the method against the reference, over covered pixels.
+      if (Status st = rr.render(Method::reference, settled); !st) return fail(st.error());
       const render::Image want = rr.readback();
       std::vector<std::uint8_t> covered;
       rr.countFragments(&covered);
-      if (Status st = rr.render(set.method, 0); !st) return fail(st.error());
+      if (Status st = rr.render(set.method, settled); !st) return fail(st.error());
       const render::Image got = rr.readback();
       const render::ImageError err = render::compareImages(got, want, covered);
       const render::DrawCounters counters = rr.frameCounters();
@@ -232,7 +267,7 @@ int runBench(const BenchOptions& opt) {
       // Timing: method, unlit and reference frames alternate, each to
       // glFinish, after a warm-up of each; medians of each.
       std::vector<double> tm, tu, tr;
-      int frame = 1;
+      int frame = settled + 1;
       const auto timed = [&](Method m, std::vector<double>* out) -> Status {
         const auto t0 = std::chrono::steady_clock::now();
         if (Status st = rr.render(m, frame); !st) return st;
@@ -277,7 +312,8 @@ int runBench(const BenchOptions& opt) {
           << counters.passes << "," << counters.draw_calls << "," << counters.program_changes << ","
           << counters.texture_binds << "," << counters.state_changes << "," << fragments << "," << fetches << "," << tex_bytes
           << "," << map_bytes << "," << merged_bytes << "," << (tex_bytes + map_bytes + merged_bytes) << ","
-          << csvField(gl_renderer) << "," << csvField(d.costs.name) << "\n";
+          << csvField(gl_renderer) << "," << csvField(d.costs.name) << "," << std::llround(footprintPixels(scene, width, height))
+          << "\n";
       std::fprintf(stderr, "bench: [%d/%d] %s %s %s: %.2f ms (unlit %.2f, reference %.2f), p99.9 %d, max %d\n",
                    row_count, total_rows, opt.scenes[si].c_str(), render::methodName(set.method), set.sweep, ms,
                    unlit_ms, ref_ms, err.p999, err.max);
