@@ -34,7 +34,7 @@ constexpr double kAlignedTexelsPerPixel = 2;
 constexpr double kTexelsPerHeight = 16;
 // Tiles (see Planner::tile): no side under this many pixels, at most this
 // many halvings and tiles a surface. 16 pixels: on llvmpipe a tile's pass
-// (4.1 us) costs what 1800 fragments of one more map light do (2.24 ns).
+// (7.6 us) costs what 3100 fragments of one more map light do (2.42 ns).
 constexpr int kMinTilePixels = 16;
 constexpr int kMaxTileDepth = 8;
 constexpr std::size_t kMaxTiles = 1024;

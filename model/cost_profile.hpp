@@ -12,15 +12,15 @@ struct CostProfile {
   std::string name = "llvmpipe (built in)";
   // The built-in values: docs/profiles/llvmpipe.json, the medians of three
   // `lucent calibrate` runs on llvmpipe (Mesa 22.3, LLVM 15) at 800x480.
-  double pass_us = 3.148;     // per light pass, besides its draw call: its program, uniforms and state
-  double draw_us = 0.933;     // per draw call
-  double fragment_ns = 4.865;  // per fragment of a base pass (ambient, a merge's draw), its albedo fetch included
-  double blend_ns = 0.784;    // per fragment of an added light pass (depth-equal, blended), apart from its lights
-  double fetch_ns = 2.235;    // per map light per fragment: its texgen and map fetch
-  double dependent_fetch_ns = 1.791;  // per spot per fragment: its cookie (texture2DProj), over its map
-  double pixel_fragment_ns = 5.902;    // per fragment of a per-pixel pass, over a map pass's
-  double pixel_light_ns = 3.167;       // per light evaluated per pixel (the lighting contract)
-  double merge_texel_ns = 5.789;       // per merged texel and light, when a merge is redone
+  double pass_us = 6.663;     // per light pass, besides its draw call: its program, uniforms and state
+  double draw_us = 0.967;     // per draw call
+  double fragment_ns = 4.151;  // per fragment of a base pass (ambient, a merge's draw), its albedo fetch included
+  double blend_ns = 1.773;    // per fragment of an added light pass (depth-equal, blended), apart from its lights
+  double fetch_ns = 2.415;    // per map light per fragment: its texgen and map fetch
+  double dependent_fetch_ns = 1.899;  // per spot per fragment: its cookie (texture2DProj), over its map
+  double pixel_fragment_ns = 6.466;    // per fragment of a per-pixel pass, over a map pass's
+  double pixel_light_ns = 3.119;       // per light evaluated per pixel (the lighting contract)
+  double merge_texel_ns = 5.775;       // per merged texel and light, when a merge is redone
 };
 
 }  // namespace lucent::render

@@ -142,7 +142,7 @@ TEST(CliBench, CalibrateWritesAProfileThatRenderAndBenchTake) {
                       dir + "/r.csv"});
   ASSERT_EQ(b.exit_code, 0) << b.err;
   const std::string csv = readFile(dir + "/r.csv");
-  EXPECT_NE(csv.find(",softpipe\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",softpipe,"), std::string::npos) << csv;
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;  // the header, two rows
 }
 

@@ -51,9 +51,9 @@ Scene floorScene(int points, int spots, bool is_static) {
   return s;
 }
 
-// n tiny quads (a few pixels each, apart) under one light that reaches all.
-Scene tinyQuads(int n, bool lit) {
-  Scene s = floorScene(lit ? 1 : 0, 0, false);
+// n tiny quads (a few pixels each, apart), unlit: each a draw.
+Scene tinyQuads(int n) {
+  Scene s = floorScene(0, 0, false);
   s.surfaces.clear();
   const int side = 20;
   for (int i = 0; i < n; ++i) {
@@ -61,6 +61,20 @@ Scene tinyQuads(int n, bool lit) {
     const double x = -8 + 16.0 * (i % side) / side, z = -4.5 + 9.0 * (i / side) / (n / side + 1);
     q.quad = {{x, 0, z}, {0.05, 0, 0}, {0, 0, -0.05}};
     s.surfaces.push_back(q);
+  }
+  return s;
+}
+
+// n lights just over the floor, each reaching a few pixels of it: with one
+// light a pass, n passes each scissored to its footprint, as tiles' are.
+Scene smallLights(int n) {
+  Scene s = floorScene(0, 0, false);
+  for (int i = 0; i < n; ++i) {
+    Light l;
+    l.position = {-8 + 16.0 * (i % 8) / 8, 0.05, -4 + 8.0 * (i / 8) / (n / 8 + 1)};
+    l.color = {0.05, 0.05, 0.05};
+    l.attenuation = {1, 0, 5000};
+    s.lights.push_back(l);
   }
   return s;
 }
@@ -113,7 +127,7 @@ int runCalibrate(const CalibrateOptions& opt) {
 
   const double F = double(size->first) * size->second;  // every pixel, one fragment
   constexpr int kTiny = 300;
-  Scene empty = tinyQuads(1, false);  // a draw of a few pixels: the frame itself
+  Scene empty = tinyQuads(1);  // a draw of a few pixels: the frame itself
   const double t0 = timed(empty, Method::unlit);
   const double unlit = timed(floorScene(0, 0, false), Method::unlit);  // one base pass
   const double m1 = timed(floorScene(1, 0, false), Method::multi);
@@ -123,8 +137,20 @@ int runCalibrate(const CalibrateOptions& opt) {
   const double s3 = timed(floorScene(0, 3, false), Method::multi);
   const double r1 = timed(floorScene(1, 0, false), Method::reference);
   const double r3 = timed(floorScene(3, 0, false), Method::reference);
-  const double tiny_unlit = timed(tinyQuads(kTiny, false), Method::unlit);
-  const double tiny_lit = timed(tinyQuads(kTiny, true), Method::multi);
+  const double tiny_unlit = timed(tinyQuads(kTiny), Method::unlit);
+  // Passes of one light, scissored to a few pixels each, over the floor.
+  constexpr int kSmall = 64;
+  const double ambient = timed(floorScene(0, 0, false), Method::multi);
+  double small_passes = 0;
+  Scene small = smallLights(kSmall);
+  const double small_lit = [&] {
+    render::RendererDesc one = desc;
+    one.lights_per_pass = 1;
+    const double t = time(small, Method::multi, none, one);
+    auto r = render::Renderer::create(**display, small, one);
+    if (r && (*r)->render(Method::multi, 0)) small_passes = double((*r)->frameCounters().passes);
+    return t;
+  }();
   // A merge redone each frame (one light's colour toggles) against one
   // kept, over a floor merged at 1024 x 1024 (a budget that holds it).
   render::RendererDesc merging = desc;
@@ -151,7 +177,8 @@ int runCalibrate(const CalibrateOptions& opt) {
   p.name = (*display)->caps().gl_renderer;
   const auto ns = [&](double ms, double per) { return std::max(ms * 1e6 / per, 0.0); };
   p.draw_us = std::max((tiny_unlit - t0) * 1e3 / (kTiny - 1), 0.0);
-  p.pass_us = std::max((tiny_lit - tiny_unlit) * 1e3 / kTiny, 0.0);
+  // (Its passes less the base pass; each a draw.)
+  p.pass_us = small_passes > 1 ? std::max((small_lit - ambient) * 1e3 / (small_passes - 1) - p.draw_us, 0.0) : 0.0;
   p.fragment_ns = ns(unlit - t0, F);
   p.fetch_ns = ns(m7 - m1, 6 * F);
   // 14 lights: a base pass of 7, then a blended pass of 7.
