@@ -336,6 +336,7 @@ void Planner::mergedSizes() {
   std::size_t total = 0;
   int scratch_w = 0, scratch_h = 0;
   for (int s : by_size_) {
+    if (s < int(forbidden_.size()) && forbidden_[s]) continue;  // its texture could not be made
     const SurfacePlan& sp = plan_.surfaces[s];
     const int w = mergedInScratch(sp) ? std::max(scratch_w, sp.merged_width) : scratch_w;
     const int h = mergedInScratch(sp) ? std::max(scratch_h, sp.merged_height) : scratch_h;

@@ -235,7 +235,11 @@ class Planner {
   }
   const PlanDesc& desc() const { return desc_; }
   // Never merges surface s again (its texture could not be made).
-  void forbidMerge(int s) { merge_ok_[s] = false; }
+  void forbidMerge(int s) {
+    forbidden_.resize(merge_ok_.size(), false);
+    forbidden_[s] = true;  // kept when the merges are sized again (mergedSizes)
+    merge_ok_[s] = false;
+  }
   double cutoff() const { return own_.cutoff(); }  // per-light cut-off level (irradiance)
 
   // The phases of planning one surface (docs/architecture.md, "The pass
@@ -413,6 +417,7 @@ class Planner {
   std::vector<Candidate> candidates_;
   std::vector<int> group_;
   std::vector<bool> merge_ok_;      // per surface, within the merge budget
+  std::vector<bool> forbidden_;     // per surface: forbidMerge'd
   std::vector<int> by_size_;
   Plan plan_;
 };
