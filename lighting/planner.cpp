@@ -575,8 +575,8 @@ Planner::SurfaceWork Planner::beginSurface(int s) {
   // radial and volume light planar surfaces as they do curved ones.
   w.curved = !surface.planar || desc_.method == Method::radial || desc_.method == Method::volume;
   // Its pixels at most (auto's costs): its window box, or the window.
-  PixelBox box;
-  w.fragments = windowBox(quad, glm::dvec2(0), glm::dvec2(1), box) ? box.area() : double(desc_.width) * desc_.height;
+  w.in_front = windowBox(quad, glm::dvec2(0), glm::dvec2(1), w.window);
+  w.fragments = w.in_front ? w.window.area() : double(desc_.width) * desc_.height;
   // The merge's texel spacing (for merged lights' filtering error).
   w.merge_texel = std::max(glm::length(quad.u) / std::max(sp.merged_width - 2, 1),
                            glm::length(quad.v) / std::max(sp.merged_height - 2, 1));
@@ -1112,8 +1112,7 @@ bool Planner::tilesWanted(const SurfaceWork& w) const {
   // in perspective is a trapezoid), and add a light two tiles share twice.
   const Surface& surface = scene_.surfaces[w.s];
   if (!desc_.tiles || !desc_.clip || w.curved || surface.mesh || !surface.planar) return false;
-  PixelBox all;
-  if (!windowBox(surface.quad, glm::dvec2(0), glm::dvec2(1), all) || all.empty()) return false;
+  if (!w.in_front || w.window.empty()) return false;
   // More than one pass of lights once the merge has taken its own.
   const bool merges = merge_ok_[w.s] && desc_.method != Method::multi;
   int slots = 0;
@@ -1149,8 +1148,7 @@ double Planner::tileCost(const PixelBox& box, const std::vector<int>& lights) co
 void Planner::tile(SurfaceWork& w) {
   leaves_.clear();
   const Quad& quad = scene_.surfaces[w.s].quad;
-  PixelBox all;
-  (void)windowBox(quad, glm::dvec2(0), glm::dvec2(1), all);  // tilesWanted: in front
+  const PixelBox& all = w.window;  // tilesWanted: in front
   boxes_.assign(candidates_.size(), PixelBox{});
   Leaf root{all, {}};
   for (size_t i = 0; i < candidates_.size(); ++i) {

@@ -293,7 +293,9 @@ class Planner {
     double merge_texels = 0;           // levels the merge's texels miss, summed
     int budget = 0;                    // passes left after the merge (a tile's own)
     bool tiling = false;               // tilesWanted: its tiles choose per pixel, not choose()
-    double fragments = 0;              // its window box's pixels (auto's costs)
+    PixelBox window;                   // its window box (tiles cut it)
+    bool in_front = false;             // every corner in front of the eye (window holds)
+    double fragments = 0;              // the window box's pixels, or the window's (auto's costs)
     // Fade: weight 0 at the threshold, 1 from (1 + band) x threshold.
     float weightOf(double peak) const;
   };
