@@ -32,16 +32,41 @@ double influenceRadius(const Light& light, double eps) {
   return std::numeric_limits<double>::infinity();
 }
 
+namespace {
+
+// The root s >= 0 of s (a + b s + c s^2) = T (a, b, c >= 0, T > 0): the
+// left side grows and is convex for s > 0, so Newton from any s where it is
+// at least T comes down to the root without passing it (to rounding). Each
+// term alone reaching T gives such a start. +infinity where none grows.
+double cubicRoot(double a, double b, double c, double T) {
+  double s = std::numeric_limits<double>::infinity();
+  if (a > 0) s = std::min(s, T / a);
+  if (b > 0) s = std::min(s, std::sqrt(T / b));
+  if (c > 0) s = std::min(s, std::cbrt(T / c));
+  if (!std::isfinite(s)) return s;
+  for (int i = 0; i < 100; ++i) {
+    const double f = s * (a + s * (b + s * c)) - T;
+    const double next = s - f / (a + s * (2 * b + 3 * c * s));
+    if (!(next < s)) break;  // at the root, to rounding
+    s = next;
+  }
+  return s;
+}
+
+}  // namespace
+
+double planeReach(const glm::dvec3& k, double c, double h, double eps) {
+  if (!(c > 0) || !(h > 0) || !(eps > 0) || c <= eps * attenuationAt(k, h)) return 0;
+  // c (h / d) / att(d) = eps  <=>  d att(d) = c h / eps.
+  return std::max(cubicRoot(k.x, k.y, k.z, c * h / eps), h);
+}
+
 double cutoffU(const Mix& mix, double brightness, double eps) {
   if (brightness * falloffShape(mix, 0) <= eps) return 0;
-  // g decreases monotonically in u; bracket then bisect.
-  double lo = 0, hi = 1;
-  while (brightness * falloffShape(mix, hi) > eps && hi < 1e12) hi *= 2;
-  for (int i = 0; i < 80; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (brightness * falloffShape(mix, mid) > eps ? lo : hi) = mid;
-  }
-  return hi;
+  // With s = sqrt(1 + u^2), brightness g(u) = eps  <=>  s (wc + wl s + wq s^2) = brightness / eps
+  // (planeReach's equation over h). Past 1e12 it counts as unbounded.
+  const double s = cubicRoot(mix.wc, mix.wl, mix.wq, brightness / eps);
+  return std::min(std::sqrt(std::max(s * s - 1.0, 0.0)), 1e12);
 }
 
 namespace {

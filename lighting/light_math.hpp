@@ -30,6 +30,14 @@ double falloffShape(const Mix& mix, double u);
 // with n.l = 1, falls below `eps`; +infinity for kl = kq = 0.
 double influenceRadius(const Light& light, double eps = kNegligible);
 
+// Where a light of largest channel c at height h over a plane falls below
+// `eps` on that plane: the distance d >= h where c (h / d) / att(d) = eps
+// (the cosine n.l = h / d counted, unlike influenceRadius). Past it every
+// point of the plane gets less than eps, so a pass may be clipped there; a
+// low light's lit footprint is far smaller than its influence sphere's cut
+// (docs/planner.md, "Footprints"). 0 where even its foot gets at most eps.
+double planeReach(const glm::dvec3& attenuation, double c, double h, double eps);
+
 // The smallest u past which (brightness * g(u)) stays below `eps`.
 double cutoffU(const Mix& mix, double brightness, double eps = kNegligible);
 

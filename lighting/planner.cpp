@@ -681,14 +681,18 @@ void Planner::gatherPlanar(std::size_t l, SurfaceWork& w) {
   const int K = desc_.lights_per_pass;
   const glm::dvec3& L = now_->position(size_t(l));
   const double h = glm::dot(f.n, L - f.origin);
-  const double reach = now_->reach(size_t(l));
   if (!(h > kMinHeight) || !std::isfinite(h)) return;  // faces away: lights nothing
+  // On the plane n.l = h / d dims it further: a low light's footprint is
+  // far inside its influence sphere's cut (docs/planner.md, "Footprints").
+  // Its passes are clipped there and it reaches the quad only if its
+  // nearest point is inside (d att(d) grows with d).
+  const double reach = std::min(now_->reach(size_t(l)), planeReach(atten_[l], now_->brightest(size_t(l)), h, cutoff()));
   const glm::dvec2 ab = paramsOf(quad, qp, L);
   const glm::dvec2 near = glm::clamp(ab, 0.0, 1.0);
   const double d = glm::length(L - (quad.origin + near.x * quad.u + near.y * quad.v));
   if (!(d <= reach)) {
     ++below_cutoff;
-    tails += tailPast(int(l), d);
+    tails += tailPast(int(l), d) * std::min(1.0, h / d);
     return;
   }
   const glm::dvec3& k = atten_[l];
@@ -701,6 +705,7 @@ void Planner::gatherPlanar(std::size_t l, SurfaceWork& w) {
   cand.peak = peak;
   cand.ab = ab;
   cand.h = h;
+  cand.reach = reach;
   // A spot's lobe bends its light most where its axis meets the plane:
   // counted where that is on the quad.
   double lobe = 0;
@@ -767,7 +772,7 @@ void Planner::cutTails(SurfaceWork& w) {
           for (const Candidate& c : candidates_) {
             if (!c.cut) continue;
             const double d = glm::length(now_->position(size_t(c.light)) - p);
-            if (d > now_->reach(size_t(c.light))) sum += std::min(cutoff(), tailPast(c.light, d) * c.h / d);
+            if (d > c.reach) sum += std::min(cutoff(), tailPast(c.light, d) * c.h / d);
           }
           worst = std::max(worst, sum);
         }
@@ -791,7 +796,7 @@ void Planner::footprints(SurfaceWork& w) {
       area_sum += 1;
       continue;
     }
-    const double reach = now_->reach(size_t(cand.light));
+    const double reach = cand.reach;
     const double r = std::isfinite(reach) ? std::sqrt(std::max(reach * reach - cand.h * cand.h, 0.0)) : 1e30;
     cand.lo = glm::clamp(cand.ab - r * radius_scale, 0.0, 1.0);
     cand.hi = glm::clamp(cand.ab + r * radius_scale, 0.0, 1.0);
@@ -1217,9 +1222,8 @@ void Planner::tile(SurfaceWork& w) {
     std::erase_if(leaf.lights, [&](int i) {
       const Candidate& c = candidates_[i];
       const glm::dvec3& L = now_->position(size_t(c.light));
-      const double reach = now_->reach(size_t(c.light));
-      if (!std::isfinite(reach)) return false;
-      const double r = std::sqrt(std::max(reach * reach - c.h * c.h, 0.0));
+      if (!std::isfinite(c.reach)) return false;
+      const double r = std::sqrt(std::max(c.reach * c.reach - c.h * c.h, 0.0));
       return !discMeetsQuad(inPlane(L - c.h * f.n), r * (1 + 1e-9) + 1e-12, corners);
     });
   }

@@ -265,6 +265,7 @@ class Planner {
     double merge_error = 0;   // levels its merge's texels miss (see mergedTexelLevels)
     double fit_error = 0;     // its lattice map's left-over over its extent (in g)
     bool cut = false;         // its reach ends inside the quad
+    double reach = 0;         // on this plane (planeReach): its footprint's edge, from the light
     int slots() const { return spot ? 2 : 1; }
   };
   // Passes a set of lights needs: per pass kind, spots first (see packedPasses).

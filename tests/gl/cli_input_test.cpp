@@ -113,8 +113,11 @@ TEST(CliInput, ThousandsOfLightsRenderInEveryMethod) {
       // The planned methods keep their pass budget (8 a surface) and fade
       // the rest: 3000 equal lights mostly fade, and the stats say by how
       // much (the bound is a sum of the faded peaks) instead of hiding it.
+      // The base pass is drawn on its own where the first pass's footprints
+      // cover less than half of the floor (docs/planner.md, "Footprints").
       const auto st = nlohmann::json::parse(readFile(dir + "/s.json"));
-      EXPECT_EQ(st["passes"], 8) << m;
+      EXPECT_GE(st["passes"].get<int>(), 8) << m;
+      EXPECT_LE(st["passes"].get<int>(), 8 + 1) << m;
       EXPECT_GT(st["faded"].get<int>(), 2000) << m;
       EXPECT_GT(st["error_bound"].get<double>(), 1000) << m;
     } else {

@@ -400,7 +400,11 @@ TEST_F(Planned, ManyLightsFadeWithinTheReportedBound) {
   const Plan& p = *(*rr)->lastPlan();
   std::printf("2000 lights: max %d p99.9 %d, bound %.1f levels, %d faded, %d passes, %d tiles\n", r.err.max,
               r.err.p999, p.totals.max_error_bound, p.totals.faded, p.totals.passes, p.totals.tiles);
-  EXPECT_GT(p.totals.faded, 1000);
+  // Fading is what this tests: hundreds of (tile, light) pairs past their
+  // tiles' budgets. Each light's footprint (planeReach: about 2.7 m from its
+  // foot at its mean height and colour) is a small part of the 40 m floor, but
+  // at 200 x 120 no tile is under 16 pixels, and 2000 of them crowd each.
+  EXPECT_GT(p.totals.faded, 500);
   // The budget holds per tile (docs/planner.md, "Tiles"), or over the floor.
   const SurfacePlan& sp = p.surfaces[0];
   if (sp.tile_count == 0) {

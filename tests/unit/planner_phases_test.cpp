@@ -94,9 +94,12 @@ TEST(PlannerPhases, FootprintsHoldEachLightsReachOnThePlane) {
   (void)runPhases(p, 2);
   ASSERT_EQ(p.candidates().size(), 2u);
   for (const Planner::Candidate& c : p.candidates()) {
-    // The disc where the reach's sphere cuts the plane, in (a, b): it holds
-    // the light's foot and reaches r = sqrt(R^2 - h^2) (over 10 m) each way.
-    const double R = influenceRadius(s.lights[c.light], p.cutoff());
+    // The disc where the light on the plane falls below the cut-off, in
+    // (a, b): it holds the light's foot and reaches r = sqrt(R^2 - h^2)
+    // (over 10 m) each way, R its planeReach (within its sphere's cut).
+    const Light& l = s.lights[c.light];
+    const double R = planeReach(l.attenuation, maxChannel(l.color), c.h, p.cutoff());
+    EXPECT_LT(R, influenceRadius(l, p.cutoff()));
     const double r = std::sqrt(R * R - c.h * c.h) / 10.0;
     EXPECT_LE(c.lo.x, c.ab.x);
     EXPECT_GE(c.hi.x, c.ab.x);

@@ -51,6 +51,32 @@ TEST(LightMath, ShapeTimesBrightnessIsTheDiffuseTerm) {
   }
 }
 
+TEST(LightMath, PlaneReachIsWhereTheLightOnThePlaneFallsBelowTheCutoff) {
+  // c (h / d) / att(d): the contract's n.l / att(d) at distance d from a
+  // light h over the plane. Past planeReach every point gets less than eps.
+  const double eps = kNegligible;
+  for (const glm::dvec3 k : {glm::dvec3(0, 0, 1), glm::dvec3(1, 0, 0.5), glm::dvec3(1, 0, 0), glm::dvec3(0, 2, 0),
+                             glm::dvec3(0.2, 0.1, 0.3)})
+    for (double h : {0.05, 0.5, 3.0}) {
+      const double c = 1.5, d = planeReach(k, c, h, eps);
+      const auto on_plane = [&](double r) { return c * (h / r) / attenuationAt(k, r); };
+      ASSERT_GE(d, h) << k.x << " " << k.y << " " << k.z << " h " << h;
+      EXPECT_NEAR(on_plane(d) / eps, 1.0, 1e-6) << k.x << " " << k.y << " " << k.z << " h " << h;
+      for (double past : {1.001, 1.5, 10.0}) EXPECT_LT(on_plane(d * past), eps);
+      Light l;
+      l.color = {c, 0, 0};
+      l.attenuation = k;
+      EXPECT_LE(d, influenceRadius(l, eps) * (1 + 1e-12));  // never past the sphere's cut
+    }
+  // A low light's footprint is a small part of its sphere's cut.
+  Light low;
+  low.color = {1, 1, 1};
+  low.attenuation = {1, 0, 0.5};
+  EXPECT_LT(planeReach(low.attenuation, 1.0, 0.05, eps), 0.25 * influenceRadius(low, eps));
+  // Its foot below eps: it reaches nothing.
+  EXPECT_EQ(planeReach({1, 0, 1}, 0.5 * eps, 0.5, eps), 0.0);
+}
+
 TEST(LightMath, InfluenceRadiusAndCutoff) {
   Light l;
   l.attenuation = {0, 0, 1};

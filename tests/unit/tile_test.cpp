@@ -9,6 +9,7 @@
 
 #include "lighting/light_math.hpp"
 #include "lighting/planner.hpp"
+#include "lighting/texgen.hpp"
 #include "support/scenes.hpp"
 
 namespace {
@@ -67,6 +68,7 @@ TEST(Tiles, CoverTheSurfaceOnceAndHoldEveryLightThatReachesThem) {
   // one of the tile's passes (none faded at this budget), and each pass
   // draws inside its tile.
   const double eps = planner.cutoff();
+  const glm::dvec3 n = surfaceFrame(s.surfaces[0].quad).n;
   int checked = 0;
   for (int t = sp.first_tile; t < sp.first_tile + sp.tile_count; ++t) {
     const PlannedTile& tile = plan.tiles[t];
@@ -84,7 +86,12 @@ TEST(Tiles, CoverTheSurfaceOnceAndHoldEveryLightThatReachesThem) {
         glm::dvec3 p;
         if (!floorPoint(cam, x, y, p)) continue;
         for (size_t l = 0; l < s.lights.size(); ++l) {
-          if (glm::length(s.lights[l].position - p) >= influenceRadius(s.lights[l], eps)) continue;
+          // The contract's c (n.l) / att(d) there, above the cut-off.
+          const glm::dvec3 to = s.lights[l].position - p;
+          const double d = glm::length(to);
+          const double on_floor = maxChannel(s.lights[l].color) * std::max(glm::dot(n, to) / d, 0.0) /
+                                  attenuationAt(s.lights[l].attenuation, d);
+          if (!(on_floor > eps)) continue;
           ++checked;
           EXPECT_TRUE(drawn.count(int(l))) << "light " << l << " reaches pixel (" << x << ", " << y << ") of tile " << t;
         }

@@ -98,7 +98,7 @@ std::vector<Setting> sweepFor(int scene_lights, bool quick, const std::vector<in
 }
 
 // The pixels the lights' footprints cover at frame 0, summed over lights
-// and quads: each the window box of its reach's disc on the plane (the
+// and quads: each the window box of its disc on the plane (planeReach; the
 // tiles' growth chart: cost against footprint, docs/planner.md).
 double footprintPixels(const render::Scene& scene, int width, int height) {
   const render::CameraMatrices cam = render::cameraMatrices(scene.camera, width, height);
@@ -109,7 +109,8 @@ double footprintPixels(const render::Scene& scene, int width, int height) {
     const render::SurfaceFrame f = render::surfaceFrame(s.quad);
     for (const render::Light& l : scene.lights) {
       const glm::dvec3 p = render::lightPositionAt(l, 0);
-      const double h = glm::dot(f.n, p - f.origin), reach = render::influenceRadius(l, eps);
+      const double h = glm::dot(f.n, p - f.origin);
+      const double reach = std::min(render::influenceRadius(l, eps), render::planeReach(l.attenuation, render::maxChannel(l.color), h, eps));
       if (!(h > 0) || !(reach > h)) continue;
       glm::dvec2 lo, hi;
       render::PixelBox box;
