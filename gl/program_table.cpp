@@ -34,18 +34,21 @@ constexpr ProgramRow kRows[kProgramKinds] = {
     {ProgramKind::volume, "radial.vert.glsl", "radial.frag.glsl", "#define VOLUME 1\n", true, 1, 1, true, true,
      kPlanned},
     {ProgramKind::merge_irradiance, "surface.vert.glsl", "reference.frag.glsl",
-     "#define TEXTURE_SPACE 1\n#define LIGHT_PASS 1\n", true, 1, 4, false, false, kMerge},
+     "#define TEXTURE_SPACE 1\n#define LIGHT_PASS 1\n#define WINDOW 1\n", true, 1, 4, false, false, kMerge},
     {ProgramKind::merge_albedo, "surface.vert.glsl", "reference.frag.glsl",
-     "#define TEXTURE_SPACE 1\n#define MERGE_ALBEDO 1\n", true, 1, 4, false, false, kMerge},
+     "#define TEXTURE_SPACE 1\n#define MERGE_ALBEDO 1\n#define WINDOW 1\n", true, 1, 4, false, false, kMerge},
     {ProgramKind::merged_draw, "surface.vert.glsl", "merged.frag.glsl", "#define MERGED_DRAW 1\n", true, 2, 2, false,
      false, kSurface | kMergedUniforms},
     {ProgramKind::merged_baked, "surface.vert.glsl", "merged.frag.glsl", "#define MERGED_DRAW 1\n#define BAKED 1\n",
      true, 1, 1, false, false, kSurface | kMergedUniforms},
+    {ProgramKind::pixel_window, "surface.vert.glsl", "reference.frag.glsl", "#define WINDOW 1\n", true, 1, 4, false,
+     false, kSurface | kLightUniforms | kPassUniforms},
 };
 
 constexpr const char* kKindNames[kProgramKinds] = {
     "unlit", "count", "lightmap", "albedo_scaled", "resolve", "reference", "reference_mediump", "spot_pass", "vertex",
-    "multi", "radial", "volume", "merge_irradiance", "merge_albedo", "merged_draw", "merged_baked"};
+    "multi", "radial", "volume", "merge_irradiance", "merge_albedo", "merged_draw", "merged_baked",
+    "pixel_window"};
 
 using U = ProgramUniforms;
 constexpr UniformSlot kUniforms[] = {

@@ -15,8 +15,9 @@ enum class ProgramKind {
   reference, reference_mediump, spot_pass, vertex,                 // per-pixel and per-vertex lights
   multi, radial, volume,                                           // planned passes: maps, tables, volumes
   merge_irradiance, merge_albedo, merged_draw, merged_baked,       // merges and their draws
+  pixel_window,                                                    // near lights' near fields, per pixel
 };
-inline constexpr int kProgramKinds = int(ProgramKind::merged_baked) + 1;
+inline constexpr int kProgramKinds = int(ProgramKind::pixel_window) + 1;
 
 struct ProgramKey {
   ProgramKind kind = ProgramKind::unlit;

@@ -49,6 +49,9 @@ constexpr double kMergedSpotEdgeLevels = 3;
 // (levels at its peak, the worst cell: gltf_room_spots' wall spot, 3.9 by
 // this model, measures max 3 merged).
 constexpr double kMergedTexelLevels = 4;
+// A split light's far field (splitWindow) is held to a level: its window
+// only doubles for it, and the surface's estimate keeps room for the rest.
+constexpr double kSplitFarLevels = 1;
 // Past this many lights cut inside a quad, their tails count eps each
 // instead of being summed over samples of it.
 constexpr int kMaxTailLights = 256;
@@ -825,6 +828,37 @@ bool Planner::mergeable(const Candidate& c, double surface_albedo) const {
   return soft && (desc_.method == Method::merged || is_still_[c.light]);
 }
 
+double Planner::splitWindow(const Candidate& c, double surface_albedo, double texel, double& far_peak,
+                            double& far_levels) const {
+  // Still point lights on a plane, which the merge would take but for its
+  // texels (too near the plane: mergedTexelLevels past kMergedTexelLevels).
+  far_peak = far_levels = 0;
+  if (c.curved || is_spot_[c.light] || !(c.h > kMinHeight) || !std::isfinite(c.reach) ||
+      (c.pass != PassKind::map && c.pass != PassKind::pixel) ||
+      !(desc_.method == Method::merged || is_still_[c.light]))
+    return 0;
+  // Past W / 2 the far field F = E smoothstep(W / 2, W, d) bends on the
+  // scale of W, not of h: |laplacian F| <= kFarFieldLaplacian E(W / 2) / W^2
+  // (E's own h / d^3-like bend, the step's 24 / W^2 and their cross term,
+  // with a margin), and a texel t apart misses |laplacian F| t^2 / 8 of it.
+  constexpr double kFarFieldLaplacian = 128;
+  const double c_max = now_->brightest(size_t(c.light));
+  const glm::dvec3& k = atten_[c.light];
+  // The smallest window (doubling from 4 h) whose far field the texels hold;
+  // its near field must stay well inside the light's footprint, or the
+  // split saves nothing over one pass of the whole light.
+  for (double W = 4 * c.h; W <= 0.5 * c.reach; W *= 2) {
+    const double d = 0.5 * W;
+    const double peak = c_max * (c.h / d) / std::max(attenuationAt(k, d), 1e-12);
+    const double levels = 255.0 * surface_albedo * peak * std::min(1.0, kFarFieldLaplacian * texel * texel / (8 * W * W));
+    if (levels <= kSplitFarLevels) {
+      far_peak = peak, far_levels = levels;
+      return W;
+    }
+  }
+  return 0;
+}
+
 void Planner::Counts::add(const Candidate& c, int sign) {
   if (c.pass == PassKind::pixel) {
     pixel += sign;
@@ -903,19 +937,38 @@ void Planner::choose(SurfaceWork& w) {
     PlannedPass pass;
     pass.kind = PassKind::merged;
     pass.first = int(plan_.lights.size());
+    double peak = maxChannel(scene_.ambient);
     for (Candidate& c : candidates_) {
-      if (!mergeable(c) || merged == kMaxMergedLights) continue;
-      plan_.lights.push_back({c.light, 1.f});
-      c.light = -1 - c.light;  // taken
+      if (merged == kMaxMergedLights) break;
+      if (mergeable(c)) {
+        plan_.lights.push_back({c.light, 1.f});
+        merge_texels += c.merge_error;
+        peak += c.peak;
+        c.light = -1 - c.light;  // taken
+        ++merged;
+        continue;
+      }
+      // A still light too near the plane for the merge's texels: its far
+      // field merged, its near field a per-pixel candidate clipped to the
+      // window's disc (docs/planner.md, "Near lights").
+      double far_peak = 0, far_levels = 0;
+      const double W = splitWindow(c, w.albedo, w.merge_texel, far_peak, far_levels);
+      if (W <= 0) continue;
+      plan_.lights.push_back({c.light, 1.f, float(W)});
+      merge_texels += far_levels;
+      peak += far_peak;
       ++merged;
+      c.window = W;
+      c.reach = W;
+      c.pass = PassKind::pixel;
+      c.cut = false;  // the merge holds all past the window
+      const double r = std::sqrt(std::max(W * W - c.h * c.h, 0.0));
+      c.lo = glm::clamp(c.ab - r * w.radius_scale, 0.0, 1.0);
+      c.hi = glm::clamp(c.ab + r * w.radius_scale, 0.0, 1.0);
+      c.key = mortonKey(0.5 * (c.lo + c.hi));
     }
     pass.count = merged;
     if (merged > 0) plan_.passes.push_back(pass);
-    for (const Candidate& c : candidates_)
-      if (c.light < 0) merge_texels += c.merge_error;
-    double peak = maxChannel(scene_.ambient);
-    for (const Candidate& c : candidates_)
-      if (c.light < 0) peak += c.peak;
     const glm::dvec3 base = scene_.materials[surface.material].base_color;
     sp.merged_peak = peak * (sp.merged_albedo ? maxChannel(base) : 1.0);
   }
@@ -1096,7 +1149,7 @@ void Planner::pack(SurfaceWork& w) {
         pass.lo = glm::dvec2(1), pass.hi = glm::dvec2(0);
         used = 0;
       }
-      out.push_back({c.light, w.weightOf(c.peak)});
+      out.push_back({c.light, w.weightOf(c.peak), float(-c.window)});
       pass.lo = glm::min(pass.lo, c.lo);
       pass.hi = glm::max(pass.hi, c.hi);
       ++pass.count;

@@ -122,9 +122,14 @@ enum class PassKind { merged, map, radial, volume, pixel };
 const char* passKindName(PassKind kind);
 
 // A light in a pass: its scene index and fade weight (1 = full strength).
+// A near light split between a merge and a per-pixel pass (docs/planner.md,
+// "Near lights") has a window W: W > 0 keeps, in the merge, its far field
+// (times smoothstep(W / 2, W, d) at distance d from the light); W < 0 keeps,
+// per pixel, the rest. 0: the whole light.
 struct PlannedLight {
   int light = 0;
   float weight = 1.f;
+  float window = 0.f;
 };
 
 // One pass on one surface. Lights [first, first + count) of Plan::lights.
@@ -266,6 +271,7 @@ class Planner {
     double fit_error = 0;     // its lattice map's left-over over its extent (in g)
     bool cut = false;         // its reach ends inside the quad
     double reach = 0;         // on this plane (planeReach): its footprint's edge, from the light
+    double window = 0;        // split (splitWindow): per pixel within this distance, merged past it
     int slots() const { return spot ? 2 : 1; }
   };
   // Passes a set of lights needs: per pass kind, spots first (see packedPasses).
@@ -365,6 +371,11 @@ class Planner {
   // Whether a merge may take the candidate (merged: every soft light; auto:
   // the static ones).
   bool mergeable(const Candidate& c, double surface_albedo) const;
+  // The window W at which a still light too near the plane for the merge's
+  // texels splits (near field per pixel, far field merged), or 0; with its
+  // far field's peak and the levels the merge's texels miss of it.
+  double splitWindow(const Candidate& c, double surface_albedo, double texel, double& far_peak,
+                     double& far_levels) const;
   // What passes of per_pass lights cost (ns) over `fragments` pixels, each
   // over about its lights' footprints (`area`: their mean share of them);
   // map passes, or per pixel.

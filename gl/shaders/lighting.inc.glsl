@@ -5,7 +5,7 @@
 uniform vec4 u_light_position[LIGHT_COUNT];  // xyz; w = 1 for a spot
 uniform vec4 u_light_color[LIGHT_COUNT];     // rgb; w = spot exponent
 uniform vec4 u_light_atten[LIGHT_COUNT];     // kc, kl, kq; w = cos(cutoff)
-uniform vec4 u_light_dir[LIGHT_COUNT];       // unit spot direction
+uniform vec4 u_light_dir[LIGHT_COUNT];       // unit spot direction; w = window (WINDOW)
 #endif
 
 vec3 sumLights(vec3 p, vec3 n) {
@@ -23,6 +23,15 @@ vec3 sumLights(vec3 p, vec3 n) {
       // max() keeps pow() defined; exponent 0 gives 1 inside the cone.
       spot = c >= k.w ? pow(max(c, 1e-6), u_light_color[i].w) : 0.0;
     }
+#ifdef WINDOW
+    // A near light split between a merge and a per-pixel pass (docs/planner.md,
+    // "Near lights"): w > 0 keeps its far field, w < 0 the rest; the two sum to it.
+    float w = u_light_dir[i].w;
+    if (w != 0.0) {
+      float t = smoothstep(0.5 * abs(w), abs(w), d);
+      spot *= w > 0.0 ? t : 1.0 - t;
+    }
+#endif
     e += u_light_color[i].rgb * (spot * ndotl / (k.x + k.y * d + k.z * d * d));
   }
 #endif

@@ -280,7 +280,8 @@ void FrameContext::setViewProj(GLint location) const {
   glUniformMatrix4fv(location, 1, GL_FALSE, glm::value_ptr(vp));
 }
 
-void FrameContext::setLightUniforms(const SurfaceProgram& p, const int* lights_in, const float* weights) {
+void FrameContext::setLightUniforms(const SurfaceProgram& p, const int* lights_in, const float* weights,
+                                    const float* windows) {
   for (int k = 0; k < p.light_count; ++k) {
     const Light& l = scene.lights[lights_in[k]];
     const glm::dvec3& pos = now.position(size_t(lights_in[k]));
@@ -297,7 +298,7 @@ void FrameContext::setLightUniforms(const SurfaceProgram& p, const int* lights_i
     la[0] = float(l.attenuation.x), la[1] = float(l.attenuation.y), la[2] = float(l.attenuation.z);
     la[3] = spot ? float(std::cos(glm::radians(l.cutoff_deg))) : -2.f;
     ld[0] = float(l.direction.x), ld[1] = float(l.direction.y), ld[2] = float(l.direction.z);
-    ld[3] = 0.f;
+    ld[3] = windows ? windows[k] : 0.f;
   }
   if (p.light_count == 0) return;
   glUniform4fv(p.light_position, p.light_count, light_position_.data());

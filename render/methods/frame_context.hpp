@@ -88,7 +88,9 @@ class FrameContext {
   void setViewProj(GLint location) const;
   // Uploads p.light_count lights, lights[0..), at this frame, colours times
   // weights[k] when given.
-  void setLightUniforms(const SurfaceProgram& p, const int* lights, const float* weights = nullptr);
+  // windows: PlannedLight::window per light (programs built with WINDOW), or none.
+  void setLightUniforms(const SurfaceProgram& p, const int* lights, const float* weights = nullptr,
+                        const float* windows = nullptr);
 
   // Footprint clipping: the window box around the rectangle [lo, hi] of
   // surface s's (a, b), appended to this frame's clip boxes; returns its

@@ -104,6 +104,7 @@ class Planned final : public MethodUnit {
   std::array<float, 4 * kMaxRadialSlots> light_rel_{};
   std::array<int, FrameContext::kMaxLightsPerPass> planned_lights_{};  // a pass's lights and fade weights
   std::array<float, FrameContext::kMaxLightsPerPass> planned_weights_{};
+  std::array<float, FrameContext::kMaxLightsPerPass> planned_windows_{};
   std::array<float, 8 * kMaxMultiLights> multi_texgen_{};
   std::array<float, 3 * kMaxMultiLights> multi_colors_{};
 };
@@ -126,6 +127,7 @@ std::uint64_t Planned::mergeSignature(int s, const Plan& plan, const PlannedPass
     const Light& l = ctx_.scene.lights[pl.light];
     hashValue(h, pl.light);
     hashValue(h, pl.weight);
+    hashValue(h, pl.window);
     hashValue(h, ctx_.now.position(size_t(pl.light)));
     hashValue(h, l.color);
     hashValue(h, l.attenuation);
@@ -141,8 +143,9 @@ void Planned::setPlannedLightUniforms(const SurfaceProgram& p, const Plan& plan,
   for (int k = 0; k < p.light_count; ++k) {
     planned_lights_[k] = plan.lights[first + k].light;
     planned_weights_[k] = plan.lights[first + k].weight;
+    planned_windows_[k] = plan.lights[first + k].window;
   }
-  ctx_.setLightUniforms(p, planned_lights_.data(), planned_weights_.data());
+  ctx_.setLightUniforms(p, planned_lights_.data(), planned_weights_.data(), planned_windows_.data());
 }
 
 Status Planned::ensureMergeScratch(int width, int height) {
@@ -378,7 +381,10 @@ Status Planned::setupMapPass(int s, const Plan& plan, const PlannedPass& pass, b
 
 Status Planned::setupPixelPass(int s, const Plan& plan, const PlannedPass& pass,
                                     bool with_ambient) {
-  auto p = ctx_.program({ProgramKind::reference, pass.count});
+  // A near light's near field needs the windowed variant (docs/planner.md, "Near lights").
+  const auto windowed = std::any_of(plan.lights.begin() + pass.first, plan.lights.begin() + pass.first + pass.count,
+                                    [](const PlannedLight& l) { return l.window != 0.f; });
+  auto p = ctx_.program({windowed ? ProgramKind::pixel_window : ProgramKind::reference, pass.count});
   if (!p) return p.error();
   ctx_.cache.useProgram((*p)->program.id());
   ctx_.setViewProj((*p)->view_proj);

@@ -49,6 +49,39 @@ TEST_F(Planned, GoalScenesStayWithinTheTarget) {
   }
 }
 
+TEST_F(Planned, ANearLightsFarFieldMergesAndItsNearFieldIsDrawnPerPixel) {
+  // docs/planner.md, "Near lights": the all-static room with a light 0.05
+  // over the floor. The floor stays merged; that light's near field is one
+  // per-pixel pass over a small part of the floor, and the two halves of
+  // it (merged and per pixel) add up to the reference.
+  const Scene s = load("tests/scenes/goal_room_low_light.json");
+  for (Method m : {Method::automatic, Method::merged}) {
+    const RendererDesc d = test::sized(800, 480);
+    const test::MethodRun r = run(s, m, d);
+    test::printRun(methodName(m), r);
+    EXPECT_LE(r.err.p999, 3 + test::kCrossArchLevels + test::referenceRoundingP999(r)) << methodName(m);
+    EXPECT_LE(r.err.max, 6 + test::referenceRoundingMax(r)) << methodName(m);
+    auto rr = Renderer::create(display(), s, d);
+    ASSERT_TRUE(rr.ok());
+    ASSERT_TRUE((*rr)->render(m, 0).ok());
+    const Plan& p = *(*rr)->lastPlan();
+    const SurfacePlan& floor = p.surfaces[0];
+    EXPECT_EQ(floor.kind, PassKind::merged) << methodName(m);
+    int near = 0;
+    for (int i = floor.first_pass; i < floor.first_pass + floor.pass_count; ++i) {
+      const PlannedPass& pass = p.passes[i];
+      for (int k = 0; k < pass.count; ++k) {
+        const PlannedLight& l = p.lights[pass.first + k];
+        if (l.window >= 0.f) continue;
+        ++near;
+        EXPECT_EQ(pass.kind, PassKind::pixel);
+        EXPECT_LT((pass.hi.x - pass.lo.x) * (pass.hi.y - pass.lo.y), 0.05) << methodName(m);
+      }
+    }
+    EXPECT_EQ(near, 1) << methodName(m);
+  }
+}
+
 TEST_F(Planned, LightsTheLatticeMissesGoPerPixelUnlessAutosTargetAllowsThem) {
   // A nearly constant attenuation with a small quadratic share sits where
   // the 16-step lattice fits worst, more than kMapPixelLevels off: multi

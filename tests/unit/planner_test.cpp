@@ -317,3 +317,51 @@ TEST(Planner, LightsThatStopMovingMergeAndLeaveTheMergeWhenMovedOrEdited) {
   s.lights[0].orbit.radius = 0.5;
   for (const int end = ++f + 3 * kStillFrames; f < end; ++f) EXPECT_EQ(mergedLights(p, f), 1) << f;
 }
+
+TEST(Planner, ALightNearThePlaneSplitsBetweenTheMergeAndAClippedPixelPass) {
+  // docs/planner.md, "Near lights": a static light 0.05 over the floor is
+  // too sharp at its foot for the merge's texels. Its far field goes into
+  // the merge (window W > 0), its near field per pixel (window -W), clipped
+  // to the disc of radius W; the floor stays merged.
+  Scene s = twoRooms();
+  s.surfaces.resize(1);
+  for (Light& l : s.lights) l.is_static = true;
+  Light low;
+  low.position = {1, 0.05, 1};
+  low.attenuation = {1, 0, 0.5};
+  low.is_static = true;
+  s.lights.push_back(low);
+  for (Method m : {Method::automatic, Method::merged}) {
+    PlanDesc d;
+    d.method = m;
+    Planner planner(s, d);
+    const Plan& p = planner.update(0);
+    const SurfacePlan& sp = p.surfaces[0];
+    ASSERT_EQ(sp.kind, PassKind::merged) << methodName(m);
+    float far = 0, near = 0;
+    const PlannedPass* near_pass = nullptr;
+    for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i)
+      for (int k = 0; k < p.passes[i].count; ++k) {
+        const PlannedLight& l = p.lights[p.passes[i].first + k];
+        if (l.light != 2) {
+          EXPECT_EQ(l.window, 0.f);
+          continue;
+        }
+        if (p.passes[i].kind == PassKind::merged) far = l.window;
+        if (p.passes[i].kind == PassKind::pixel) near = l.window, near_pass = &p.passes[i];
+      }
+    EXPECT_GE(far, 4 * 0.05f) << methodName(m);
+    EXPECT_EQ(near, -far) << methodName(m);
+    ASSERT_NE(near_pass, nullptr) << methodName(m);
+    // Clipped to the window's disc: W over the 10 m floor each way.
+    const glm::dvec2 extent = near_pass->hi - near_pass->lo;
+    EXPECT_LE(extent.x, 2 * far / 10.0 + 1e-6);
+    EXPECT_LE(extent.y, 2 * far / 10.0 + 1e-6);
+    EXPECT_LE(sp.estimated_error, 3.0) << methodName(m);  // auto's default target
+  }
+  // Not flagged static under auto (and not still yet): no merge, no split.
+  s.lights[2].is_static = false;
+  Planner moving(s, PlanDesc{});
+  const Plan& p = moving.update(0);
+  for (const PlannedLight& l : p.lights) EXPECT_EQ(l.window, 0.f);
+}

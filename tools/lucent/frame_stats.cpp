@@ -105,15 +105,20 @@ std::string planToJson(const Plan& plan, const Scene* scene) {
       nlohmann::ordered_json jp;
       jp["kind"] = passKindName(p.kind);
       std::vector<int> lights;
-      std::vector<double> weights;
+      std::vector<double> weights, windows;
+      bool windowed = false;
       for (int k = p.first; k < p.first + p.count; ++k) {
         lights.push_back(plan.lights[k].light);
         weights.push_back(std::round(plan.lights[k].weight * 1000.0) / 1000.0);
+        windows.push_back(std::round(plan.lights[k].window * 1e4) / 1e4);
+        windowed = windowed || plan.lights[k].window != 0.f;
       }
       jp["lights"] = lights;
       // Projective spots (cookies) among them: the first `spots` lights.
       if (p.spots > 0) jp["spots"] = p.spots;
       jp["weights"] = weights;
+      // Near lights split between the merge and a per-pixel pass (PlannedLight::window).
+      if (windowed) jp["windows"] = windows;
       jp["rect"] = {p.lo.x, p.lo.y, p.hi.x, p.hi.y};
       if (p.tile >= 0) jp["tile"] = p.tile - sp.first_tile;  // in the surface's "tiles"
       passes.push_back(jp);
