@@ -392,6 +392,22 @@ class Planner {
     double fit_error = 0;
   };
   std::unordered_map<std::uint64_t, MapCheck> map_checks_;
+  // mapCanDraw by its inputs, whichever surface asks: a light over many
+  // coplanar surfaces (a tiled floor) has the same height and, away from
+  // its foot, the same extent over each, frame after frame while its height
+  // stays. Direct-mapped; an entry holds its whole key, so a hit is exact.
+  struct MapInputs {
+    int light = -1;
+    double h = 0, needed_u = 0, dim = 1;
+    glm::dvec3 albedo{0}, color{0}, k{0};
+    bool operator==(const MapInputs&) const = default;
+  };
+  struct MapMemo {
+    MapInputs in;
+    bool ok = false;
+    double fit_error = 0;
+  };
+  std::vector<MapMemo> map_memo_;
   // fit_error: the lattice map's left-over over the use's extent.
   bool mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit_error);
   // What light l gives at distance d, head on, capped at eps (a cut tail).

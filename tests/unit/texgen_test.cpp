@@ -299,3 +299,38 @@ TEST(Texgen, FoldMatchesPlanesThenTextureMatrix) {
 }
 
 }  // namespace
+
+namespace {
+// The planner checks a map at the light's extent rounded up (to 2^(1/8),
+// lighting/planner.cpp mapCanDrawPair): that is only sound if a wider
+// extent never passes where the light's own fails.
+TEST(LightMath, AMapThatDrawsAWiderExtentDrawsTheNarrowerOne) {
+  int accepted = 0, checked = 0;
+  for (const glm::dvec3 k : {glm::dvec3(0, 0, 1), glm::dvec3(1, 0, 600), glm::dvec3(1, 0, 0.5), glm::dvec3(0.2, 0.1, 0.3),
+                             glm::dvec3(1, 0.3, 0)})
+    for (double h : {0.05, 0.2, 1.0, 3.0})
+      for (double c : {0.01, 0.3, 2.0, 40.0})
+        for (double u = 0.5; u <= 256; u *= 1.37) {  // past max_u the planner checks the light's own
+          const Mix mix = mixFor(k, h);
+          const glm::dvec3 b(c / d0For(k, h));
+          const double wide = std::min(std::exp2(std::ceil(8 * std::log2(u)) / 8), 256.0);
+          for (double dim : {1.0, 0.3}) {
+            double fit_wide = 0, fit_own = 0;
+            const bool at_wide = mapCanDraw(mix, wide, b, 128, 256, 2.0, 16, &fit_wide, dim);
+            const bool at_own = mapCanDraw(mix, u, b, 128, 256, 2.0, 16, &fit_own, dim);
+            ++checked;
+            accepted += at_wide;
+            if (at_wide) {
+              EXPECT_TRUE(at_own) << "k " << k.x << " " << k.y << " " << k.z << " h " << h << " c " << c << " u " << u;
+              // The fit's samples move with the extent, so its left-over is
+              // not strictly monotone in it; what the estimate takes of it
+              // (255 b times the left-over, in levels) stays within a tenth
+              // of a level of the light's own.
+              EXPECT_LE(255.0 * maxChannel(b) * (fit_own - fit_wide), 0.1) << "u " << u;
+            }
+          }
+        }
+  EXPECT_GT(accepted, checked / 10);  // the sweep reaches both answers
+  EXPECT_LT(accepted, checked);
+}
+}  // namespace
