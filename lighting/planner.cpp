@@ -524,39 +524,41 @@ bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit
   }
   m.position = now_->position(size_t(l)), m.color = light.color, m.k = light.attenuation;
   // The renderer's own placement, so both decide on the same extent.
-  LightOnSurface p = placeLight(scene_.surfaces[s], own_.surfaceFrame(size_t(s)), light, now_->position(size_t(l)), cutoff());
+  const LightOnSurface p = placeLight(scene_.surfaces[s], own_.surfaceFrame(size_t(s)), light, now_->position(size_t(l)), cutoff());
   const int size = desc_.map_size > 0 ? desc_.map_size : 128;
   const double max_u = desc_.map_max_u > 0 ? desc_.map_max_u : 256;
-  // Checked at the extent rounded up to a step of 2^(1/8) (within max_u):
-  // a wider extent only coarsens the map's texels and lengthens the fit, so
-  // what passes there passes at the light's own extent (its fit left-over
-  // within a tenth of a level: LightMath.AMapThatDrawsAWiderExtentDrawsTheNarrowerOne), and
-  // a light over a tiled floor asks the same few questions of every tile
-  // (map_memo_).
-  if (p.needed_u > 0 && p.needed_u <= max_u)
-    p.needed_u = std::min(std::exp2(std::ceil(8 * std::log2(p.needed_u)) / 8), max_u);
-  const MapInputs in{l, p.h, p.needed_u, p.dim, albedo, light.color, light.attenuation};
+  // Whether its map can draw it is checked at the extent rounded up to a
+  // step of 2^(1/8) (within max_u): a wider extent only coarsens the map's
+  // texels and lengthens the fit, so what passes there passes at the
+  // light's own extent (its fit left-over within a tenth of a level:
+  // LightMath.AMapThatDrawsAWiderExtentDrawsTheNarrowerOne), and a light
+  // over a tiled floor asks the same few questions of every tile
+  // (map_memo_). Whether the renderer's maps hold it is asked at its own
+  // extent, every time: that is the map the renderer will look up, and
+  // the answer follows what the map budget holds by then.
+  double checked_u = p.needed_u;
+  if (checked_u > 0 && checked_u <= max_u) checked_u = std::min(std::exp2(std::ceil(8 * std::log2(checked_u)) / 8), max_u);
+  const MapInputs in{l, p.h, checked_u, p.dim, albedo, light.color, light.attenuation};
   // A few entries a light (about 112 bytes each): 0.5 MiB to 7 MiB.
   if (map_memo_.empty()) map_memo_.resize(std::clamp<std::size_t>(std::bit_ceil(4 * scene_.lights.size()), 4096, 65536));
   const std::size_t mask = map_memo_.size() - 1;
   std::uint64_t key = std::uint64_t(l) * 0x9e3779b97f4a7c15ull;
-  for (double v : {p.h, p.needed_u, albedo.x, albedo.y, albedo.z}) {
+  for (double v : {p.h, checked_u, albedo.x, albedo.y, albedo.z}) {
     std::uint64_t bits;
     std::memcpy(&bits, &v, sizeof bits);
     key = (key ^ bits) * 0x100000001b3ull;
   }
   MapMemo& memo = map_memo_[(key ^ (key >> 29)) & mask];
-  if (memo.in == in) {
-    m.ok = memo.ok, m.fit_error = fit_error = memo.fit_error;
-    return m.ok;
+  if (!(memo.in == in)) {
+    memo.in = in;
+    memo.ok = maxChannel(p.brightness) <= kMaxMapColor &&
+              mapCanDraw(p.mix, checked_u, p.brightness * albedo, size, max_u,
+                         desc_.method == Method::automatic ? std::max(kMapPixelLevels, desc_.error_target - 1)
+                                                           : kMapPixelLevels,
+                         desc_.lattice_steps > 0 ? desc_.lattice_steps : 16, &memo.fit_error, p.dim);
   }
-  m.ok = maxChannel(p.brightness) <= kMaxMapColor &&
-         mapCanDraw(p.mix, p.needed_u, p.brightness * albedo, size, max_u,
-                    desc_.method == Method::automatic ? std::max(kMapPixelLevels, desc_.error_target - 1)
-                                                      : kMapPixelLevels,
-                    desc_.lattice_steps > 0 ? desc_.lattice_steps : 16, &m.fit_error, p.dim) &&
-         (!desc_.map_admits || desc_.map_admits(p.mix, p.needed_u, p.brightness * albedo, p.dim));
-  memo = {in, m.ok, m.fit_error};
+  m.fit_error = memo.fit_error;
+  m.ok = memo.ok && (!desc_.map_admits || desc_.map_admits(p.mix, p.needed_u, p.brightness * albedo, p.dim));
   fit_error = m.fit_error;
   return m.ok;
 }
