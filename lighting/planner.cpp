@@ -953,14 +953,27 @@ void Planner::choose(SurfaceWork& w) {
     const double F = w.fragments;
     // The merge's draw: a base pass of two fetches (albedo, merge).
     const double merged_draw = cost.draw_us * 1e3 + F * (cost.fragment_ns + cost.fetch_ns);
-    const double planned = (merges ? merged_draw : 0.0) + passesCost(map_slots, K, false, F, area, !merges) +
-                           passesCost(pixel, R, true, F, area, !merges && map_slots == 0);
+    double planned = (merges ? merged_draw : 0.0) + passesCost(map_slots, K, false, F, area, !merges) +
+                     passesCost(pixel, R, true, F, area, !merges && map_slots == 0);
+    if (merges) {
+      // Or no merge: every light in passes, the first folded into the base.
+      // A merge's draw is a pass of its own; where the lights left beside it
+      // need a pass anyway and all of them fit one, it costs more than it
+      // saves (the demo: one static light and two moving ones a surface).
+      int all_slots = 0, all_pixel = 0;
+      for (const Candidate& c : candidates_) (c.pass == PassKind::pixel ? all_pixel : all_slots) += c.pass == PassKind::pixel ? 1 : c.slots();
+      const double unmerged = passesCost(all_slots, K, false, F, area, true) +
+                              passesCost(all_pixel, R, true, F, area, all_slots == 0);
+      const bool fits = (all_slots + K - 1) / K + (all_pixel + R - 1) / R <= desc_.budget;
+      w.skip_merge = fits && unmerged < planned;
+      if (w.skip_merge) planned = unmerged;
+    }
     const double per_pixel = passesCost(n, R, true, F, area, true);
     all_per_pixel = (n + R - 1) / R <= desc_.budget && per_pixel < planned;
   }
 
   // Merge: static lights in auto, every point light in merged, within the budgets.
-  const bool can_merge = merge_ok_[s] && desc_.method != Method::multi && !all_per_pixel && !curved;
+  const bool can_merge = merge_ok_[s] && desc_.method != Method::multi && !all_per_pixel && !curved && !w.skip_merge;
   if (can_merge) {
     PlannedPass pass;
     pass.kind = PassKind::merged;

@@ -296,6 +296,7 @@ class Planner {
     Counts total, taken;               // every candidate; those within the budget
     double threshold = 0;              // peak of the first light left out
     bool all_per_pixel = false, maps_per_pixel = false, curved_per_pixel = false;
+    bool skip_merge = false;           // auto: its lights cost less in passes than merged (choose)
     int merged = 0;                    // lights in the merge
     double merge_texels = 0;           // levels the merge's texels miss, summed
     int budget = 0;                    // passes left after the merge (a tile's own)

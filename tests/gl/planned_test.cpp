@@ -119,13 +119,13 @@ TEST_F(Planned, LightsTheLatticeMissesGoPerPixelUnlessAutosTargetAllowsThem) {
 }
 
 TEST_F(Planned, AutoChoosesByItsCosts) {
-  // The demo's three lights (static, orbiting, spot): the static one
-  // merges, the orbiting one and the spot (a cookie, two slots) share one
-  // multi pass where the spot's cone meets the surface (the floor only).
-  // Per pixel was auto's choice while spots had no texture method (one
-  // reference pass of all three: 5.6 ms against the reference's 4.9 here;
-  // this plan 3.7 against 5.3, one run each). The goal room's six static
-  // lights stay merged, the floor's 32 moving lights stay in multi passes.
+  // The demo's three lights (static, orbiting, spot): all of a surface's
+  // lights fit one multi pass folded into its base, which costs less than
+  // merging the static one and drawing the rest in a pass beside it (that
+  // plan measured 3.20x unlit against multi's 2.69x, one run). The spot (a
+  // cookie, two slots) is in the floor's pass only, where its cone meets a
+  // surface. The goal room's six static lights stay merged, the floor's 32
+  // moving lights stay in multi passes.
   const Scene demo = load("assets/scenes/demo.json");
   PlanDesc d;
   d.reference_lights_per_pass = 8;
@@ -133,13 +133,13 @@ TEST_F(Planned, AutoChoosesByItsCosts) {
   const Plan& dp = p.update(0);
   int spot_passes = 0;
   for (const SurfacePlan& sp : dp.surfaces) {
-    EXPECT_EQ(sp.kind, PassKind::merged);
-    ASSERT_EQ(sp.pass_count, 2);
-    const PlannedPass& rest = dp.passes[std::size_t(sp.first_pass + 1)];
-    EXPECT_EQ(rest.kind, PassKind::map);
-    spot_passes += rest.spots;
-    if (rest.spots > 0) {
-      EXPECT_EQ(demo.lights[std::size_t(dp.lights[std::size_t(rest.first)].light)].type, LightType::spot);
+    EXPECT_EQ(sp.kind, PassKind::map);
+    ASSERT_EQ(sp.pass_count, 1);
+    const PlannedPass& all = dp.passes[std::size_t(sp.first_pass)];
+    EXPECT_EQ(all.kind, PassKind::map);
+    spot_passes += all.spots;
+    if (all.spots > 0) {
+      EXPECT_EQ(demo.lights[std::size_t(dp.lights[std::size_t(all.first)].light)].type, LightType::spot);
     }
   }
   EXPECT_EQ(spot_passes, 1);
@@ -152,7 +152,7 @@ TEST_F(Planned, AutoChoosesByItsCosts) {
   EXPECT_EQ(floor.update(0).surfaces[0].kind, PassKind::map);
   const test::MethodRun r = run(demo, Method::automatic);
   test::printRun("demo auto", r);
-  EXPECT_EQ(r.passes, 8u);  // the merged draw and one multi pass per surface
+  EXPECT_EQ(r.passes, 4u);  // one multi pass per surface, folded into its base
   // 2 / 3 here, 3 / 4 on the GLES2-minimum rerun (8-bit maps), 4 / 6 on
   // aarch64 (its merge, see test::kCrossArchLevels).
   EXPECT_LE(r.err.p999, 3 + test::kCrossArchLevels);

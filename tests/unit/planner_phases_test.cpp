@@ -141,14 +141,28 @@ TEST(PlannerPhases, ChooseMergesWhatTheMethodMerges) {
     EXPECT_EQ(w.budget, kDefaultBudget);
   }
   {
+    // auto: one static light beside a moving one costs less in one pass of
+    // both (folded into the base) than merged beside a pass: no merge.
     Planner automatic(s, descFor(Method::automatic));
     const Planner::SurfaceWork w = runPhases(automatic, 4);
     ASSERT_FALSE(w.all_per_pixel);
-    EXPECT_EQ(w.merged, 1);  // the static light alone
-    int taken = -1;
-    for (const Planner::Candidate& c : automatic.candidates())
-      if (c.light < 0) taken = -1 - c.light;
-    EXPECT_EQ(taken, 1);
+    EXPECT_TRUE(w.skip_merge);
+    EXPECT_EQ(w.merged, 0);
+  }
+  {
+    // Eight static lights and the moving one: two passes unmerged, so the
+    // merge pays, and it takes the static lights alone.
+    for (int i = 0; i < 8; ++i) {
+      s.lights.push_back(pointAt({-3 + 0.8 * i, 1.5, 1}));
+      s.lights.back().is_static = true;
+    }
+    s.lights.erase(s.lights.begin() + 1);  // light 0 moves; 1 to 8 are static
+    Planner automatic(s, descFor(Method::automatic));
+    const Planner::SurfaceWork w = runPhases(automatic, 4);
+    ASSERT_FALSE(w.all_per_pixel);
+    EXPECT_FALSE(w.skip_merge);
+    EXPECT_EQ(w.merged, 8);  // the static lights alone
+    for (const Planner::Candidate& c : automatic.candidates()) EXPECT_EQ(c.light < 0, c.light != 0) << c.light;
   }
 }
 

@@ -294,6 +294,16 @@ int mergedLights(Planner& p, int frame) {
   const SurfacePlan& sp = plan.surfaces[0];
   return sp.kind == PassKind::merged ? plan.passes[sp.first_pass].count : 0;
 }
+// Whether `light` is in surface 0's merge in the last plan.
+bool inMerge(const Planner& p, int light) {
+  const Plan& plan = p.plan();
+  const SurfacePlan& sp = plan.surfaces[0];
+  if (sp.kind != PassKind::merged) return false;
+  const PlannedPass& merge = plan.passes[sp.first_pass];
+  for (int k = merge.first; k < merge.first + merge.count; ++k)
+    if (plan.lights[k].light == light) return true;
+  return false;
+}
 }  // namespace
 
 TEST(Planner, LightsThatStopMovingMergeAndLeaveTheMergeWhenMovedOrEdited) {
@@ -305,17 +315,29 @@ TEST(Planner, LightsThatStopMovingMergeAndLeaveTheMergeWhenMovedOrEdited) {
   for (int f = 0; f < kStillFrames; ++f) EXPECT_EQ(mergedLights(p, f), 0) << f;
   int f = kStillFrames;
   EXPECT_EQ(mergedLights(p, f), 2);
+  // Once one moves, the other may stay merged or not (auto prices a merge
+  // beside one light's pass against both in one pass: choose); the one
+  // that moved is not merged until it has stood still again.
   s.lights[0].position += glm::dvec3(0.1, 0, 0);  // the app moves one
-  for (const int end = ++f + kStillFrames; f < end; ++f) EXPECT_EQ(mergedLights(p, f), 1) << f;
+  for (const int end = ++f + kStillFrames; f < end; ++f) {
+    (void)p.update(f);
+    EXPECT_FALSE(inMerge(p, 0)) << f;
+  }
   EXPECT_EQ(mergedLights(p, f), 2);
   s.lights[1].color *= 0.5;  // edited in place
-  for (const int end = ++f + kStillFrames; f < end; ++f) EXPECT_EQ(mergedLights(p, f), 1) << f;
+  for (const int end = ++f + kStillFrames; f < end; ++f) {
+    (void)p.update(f);
+    EXPECT_FALSE(inMerge(p, 1)) << f;
+  }
   EXPECT_EQ(mergedLights(p, f), 2);
   // An orbiting light never stops.
   s.lights[0].orbit.enabled = true;
   s.lights[0].orbit.center = s.lights[0].position;
   s.lights[0].orbit.radius = 0.5;
-  for (const int end = ++f + 3 * kStillFrames; f < end; ++f) EXPECT_EQ(mergedLights(p, f), 1) << f;
+  for (const int end = ++f + 3 * kStillFrames; f < end; ++f) {
+    (void)p.update(f);
+    EXPECT_FALSE(inMerge(p, 0)) << f;
+  }
 }
 
 TEST(Planner, ALightNearThePlaneSplitsBetweenTheMergeAndAClippedPixelPass) {
