@@ -958,8 +958,9 @@ void Planner::choose(SurfaceWork& w) {
     if (merges) {
       // Or no merge: every light in passes, the first folded into the base.
       // A merge's draw is a pass of its own; where the lights left beside it
-      // need a pass anyway and all of them fit one, it costs more than it
-      // saves (the demo: one static light and two moving ones a surface).
+      // need passes anyway and all of them fit the budget without it, it may
+      // cost more than it saves (the demo: one static light beside an
+      // orbiting one and a spot, one pass a surface unmerged).
       int all_slots = 0, all_pixel = 0;
       for (const Candidate& c : candidates_) (c.pass == PassKind::pixel ? all_pixel : all_slots) += c.pass == PassKind::pixel ? 1 : c.slots();
       const double unmerged = passesCost(all_slots, K, false, F, area, true) +
@@ -1190,7 +1191,7 @@ void Planner::pack(SurfaceWork& w) {
         pass.lo = glm::dvec2(1), pass.hi = glm::dvec2(0);
         used = 0;
       }
-      out.push_back({c.light, w.weightOf(c.peak), float(-c.window)});
+      out.push_back({c.light, w.weightOf(c.peak), c.window > 0 ? float(-c.window) : 0.f});
       pass.lo = glm::min(pass.lo, c.lo);
       pass.hi = glm::max(pass.hi, c.hi);
       ++pass.count;
