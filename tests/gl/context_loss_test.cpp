@@ -74,10 +74,16 @@ TEST(ContextLoss, HundredCyclesLeaveTheObjectCountAtItsBaseline) {
   const std::int64_t baseline = gLiveGlNames.load();
   ASSERT_GT(baseline, empty);
   // Each cycle rebuilds and draws auto; every tenth draws all three again,
-  // so each kind of resource is made anew and counted. (Under the
-  // sanitizers a rebuild's shader compiles take seconds: this keeps 100
-  // cycles within the test timeout there.)
-  for (int cycle = 1; cycle <= 100; ++cycle) {
+  // so each kind of resource is made anew and counted. Under the
+  // sanitizers a rebuild's shader compiles take about 2 s: 100 cycles took
+  // 221 s there alone, against the 300 s test timeout, and CI runs another
+  // test beside it. 50 cycles there, 100 elsewhere.
+#ifdef LUCENT_SANITIZE
+  constexpr int kCycles = 50;
+#else
+  constexpr int kCycles = 100;
+#endif
+  for (int cycle = 1; cycle <= kCycles; ++cycle) {
     ASSERT_TRUE((*display)->recreateContext().ok()) << cycle;
     ASSERT_FALSE((*r)->render(Method::automatic, 0).ok());
     ASSERT_TRUE((*r)->rebuild().ok()) << cycle;
