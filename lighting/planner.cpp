@@ -820,23 +820,27 @@ void Planner::footprints(SurfaceWork& w) {
   double& area_sum = w.area_sum;  // footprints' shares of the surface
   int& still_count = w.still_count;  // lights a merge may take
   // Footprints (only now, for the lights that reach): the disc where the
-  // influence sphere cuts the plane, as a rectangle of (a, b).
+  // light falls below the cut-off on the plane (planeReach), as a
+  // rectangle of (a, b).
   for (Candidate& cand : candidates_) {
     if (cand.curved) {
       cand.lo = glm::dvec2(0), cand.hi = glm::dvec2(1);
       area_sum += 1;
       continue;
     }
-    const double reach = cand.reach;
-    const double r = std::isfinite(reach) ? std::sqrt(std::max(reach * reach - cand.h * cand.h, 0.0)) : 1e30;
-    cand.lo = glm::clamp(cand.ab - r * radius_scale, 0.0, 1.0);
-    cand.hi = glm::clamp(cand.ab + r * radius_scale, 0.0, 1.0);
-    cand.key = mortonKey(0.5 * (cand.lo + cand.hi));
+    placeFootprint(cand, radius_scale);
     // For auto's costs (below), while the candidate is at hand.
     area_sum += std::min(1.0, (cand.hi.x - cand.lo.x) * (cand.hi.y - cand.lo.y));
     still_count += mergeable(cand, surface_albedo);
   }
   plan_.surfaces[w.s].reaching = int(candidates_.size());
+}
+
+void Planner::placeFootprint(Candidate& c, glm::dvec2 radius_scale) {
+  const double r = c.discRadius();
+  c.lo = glm::clamp(c.ab - r * radius_scale, 0.0, 1.0);
+  c.hi = glm::clamp(c.ab + r * radius_scale, 0.0, 1.0);
+  c.key = mortonKey(0.5 * (c.lo + c.hi));
 }
 
 bool Planner::mergeable(const Candidate& c, double surface_albedo) const {
@@ -943,11 +947,14 @@ void Planner::choose(SurfaceWork& w) {
     const int n = int(candidates_.size()), still = still_count;
     const double area = area_sum / n;  // mean footprint share: passes are clipped to them
     const bool merges = merge_ok_[s] && still > 0;
-    // What is left to draw after the merge: map slots and per-pixel lights.
-    int map_slots = 0, pixel = 0;
+    // What is left to draw after the merge (map slots and per-pixel
+    // lights), and what there is to draw without it.
+    int map_slots = 0, pixel = 0, all_slots = 0, all_pixel = 0;
     for (const Candidate& c : candidates_) {
+      const bool lit_per_pixel = c.pass == PassKind::pixel;
+      (lit_per_pixel ? all_pixel : all_slots) += lit_per_pixel ? 1 : c.slots();
       if (merges && mergeable(c)) continue;
-      (c.pass == PassKind::pixel ? pixel : map_slots) += c.pass == PassKind::pixel ? 1 : c.slots();
+      (lit_per_pixel ? pixel : map_slots) += lit_per_pixel ? 1 : c.slots();
     }
     const CostProfile& cost = desc_.costs;
     const double F = w.fragments;
@@ -961,8 +968,6 @@ void Planner::choose(SurfaceWork& w) {
       // need passes anyway and all of them fit the budget without it, it may
       // cost more than it saves (the demo: one static light beside an
       // orbiting one and a spot, one pass a surface unmerged).
-      int all_slots = 0, all_pixel = 0;
-      for (const Candidate& c : candidates_) (c.pass == PassKind::pixel ? all_pixel : all_slots) += c.pass == PassKind::pixel ? 1 : c.slots();
       const double unmerged = passesCost(all_slots, K, false, F, area, true) +
                               passesCost(all_pixel, R, true, F, area, all_slots == 0);
       const bool fits = (all_slots + K - 1) / K + (all_pixel + R - 1) / R <= desc_.budget;
@@ -1004,10 +1009,7 @@ void Planner::choose(SurfaceWork& w) {
       c.reach = W;
       c.pass = PassKind::pixel;
       c.cut = false;  // the merge holds all past the window
-      const double r = std::sqrt(std::max(W * W - c.h * c.h, 0.0));
-      c.lo = glm::clamp(c.ab - r * w.radius_scale, 0.0, 1.0);
-      c.hi = glm::clamp(c.ab + r * w.radius_scale, 0.0, 1.0);
-      c.key = mortonKey(0.5 * (c.lo + c.hi));
+      placeFootprint(c, w.radius_scale);
     }
     pass.count = merged;
     if (merged > 0) plan_.passes.push_back(pass);
@@ -1318,8 +1320,7 @@ void Planner::tile(SurfaceWork& w) {
       const Candidate& c = candidates_[i];
       const glm::dvec3& L = now_->position(size_t(c.light));
       if (!std::isfinite(c.reach)) return false;
-      const double r = std::sqrt(std::max(c.reach * c.reach - c.h * c.h, 0.0));
-      return !discMeetsQuad(inPlane(L - c.h * f.n), r * (1 + 1e-9) + 1e-12, corners);
+      return !discMeetsQuad(inPlane(L - c.h * f.n), c.discRadius() * (1 + 1e-9) + 1e-12, corners);
     });
   }
 }

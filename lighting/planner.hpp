@@ -6,6 +6,7 @@
 // fade out continuously; what they (and every cut-off tail) leave out is the
 // surface's error bound.
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -273,6 +274,8 @@ class Planner {
     double reach = 0;         // on this plane (planeReach): its footprint's edge, from the light
     double window = 0;        // split (splitWindow): per pixel within this distance, merged past it
     int slots() const { return spot ? 2 : 1; }
+    // Its footprint disc's radius on the plane: where the sphere of `reach` meets it.
+    double discRadius() const { return std::isfinite(reach) ? std::sqrt(std::max(reach * reach - h * h, 0.0)) : 1e30; }
   };
   // Passes a set of lights needs: per pass kind, spots first (see packedPasses).
   struct Counts {
@@ -372,6 +375,8 @@ class Planner {
   // Whether a merge may take the candidate (merged: every soft light; auto:
   // the static ones).
   bool mergeable(const Candidate& c, double surface_albedo) const;
+  // The candidate's footprint rectangle of (a, b) from its disc, and its Morton key.
+  static void placeFootprint(Candidate& c, glm::dvec2 radius_scale);
   // The window W at which a still light too near the plane for the merge's
   // texels splits (near field per pixel, far field merged), or 0; with its
   // far field's peak and the levels the merge's texels miss of it.
