@@ -36,6 +36,7 @@ const std::set<std::string> kSupported = {"KHR_draco_mesh_compression", "KHR_lig
 
 struct ImageContext {
   std::string path;
+  const tg::Model* model = nullptr;  // the one being loaded: its buffers are read before its images
 };
 
 // tinygltf hands every image's bytes (embedded or from its file) here; they
@@ -43,6 +44,23 @@ struct ImageContext {
 bool loadImage(tg::Image* image, const int index, std::string* err, std::string* /*warn*/, int, int,
                const unsigned char* bytes, int size, void* user) {
   const auto* ctx = static_cast<const ImageContext*>(user);
+  // tinygltf 2.7 passes an image's bufferView as (data + byteOffset,
+  // byteLength) without checking it against its buffer, so a view past the
+  // buffer's end would be read past it (tests/data/fuzz/README.md).
+  if (image->bufferView >= 0) {
+    const auto& view = ctx->model->bufferViews.at(std::size_t(image->bufferView));
+    const auto& buffer = ctx->model->buffers.at(std::size_t(view.buffer));
+    const std::size_t have = buffer.data.size();
+    if (view.byteOffset > have || view.byteLength > have - view.byteOffset || size < 0 ||
+        std::size_t(size) != view.byteLength) {
+      if (err)
+        *err = ctx->path + ": images[" + std::to_string(index) + "]: bufferViews[" +
+               std::to_string(image->bufferView) + "] (byteOffset " + std::to_string(view.byteOffset) +
+               ", byteLength " + std::to_string(view.byteLength) + ") lies outside its buffer of " +
+               std::to_string(have) + " bytes";
+      return false;
+    }
+  }
   auto img = decodeImage(bytes, size > 0 ? std::size_t(size) : 0,
                          ctx->path + ": images[" + std::to_string(index) + "]");
   if (!img) {
@@ -546,7 +564,7 @@ Result<GltfScene> parseGltf(std::string data, const std::string& path, const glm
   std::string* bytes = &data;
   tg::Model model;
   tg::TinyGLTF loader;
-  ImageContext ctx{path};
+  ImageContext ctx{path, &model};
   loader.SetImageLoader(&loadImage, &ctx);
   FsContext fs_ctx{limits.max_file_bytes};
   loader.SetFsCallbacks(tg::FsCallbacks{&fsFileExists, &fsExpand, &fsRead, &fsWrite, &fs_ctx});

@@ -515,6 +515,15 @@ TEST(FuzzFindings, SignedIndicesAreRefused) {
       << g.error().message;
 }
 
+TEST(FuzzFindings, AnImageViewPastItsBufferIsRefused) {
+  const std::string path = sourcePath("tests/data/fuzz/glb-image-view-past-its-buffer.glb");
+  auto g = assets::loadGltf(path);
+  ASSERT_FALSE(g.ok());
+  EXPECT_EQ(g.error().kind, ErrorKind::input);
+  EXPECT_EQ(g.error().message,
+            path + ": images[0]: bufferViews[0] (byteOffset 0, byteLength 4096) lies outside its buffer of 48 bytes");
+}
+
 }  // namespace
 
 namespace {
