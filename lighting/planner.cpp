@@ -1,6 +1,7 @@
 #include "lighting/planner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cstring>
 #include <cmath>
@@ -77,6 +78,21 @@ constexpr double kDefaultErrorTarget = 3;
 // Light-map fit left-overs are looked up on a grid of mixes this fine.
 constexpr int kFitGrid = 64;
 constexpr double kFitExtent = 10;  // u over which the left-over is taken
+
+// The least 2^(k/8) (k an integer) at or above u > 0: u's octave from its
+// exponent, the step within it from a table (no log2 or exp2 a pair).
+double eighthOctaveCeil(double u) {
+  static const std::array<double, 9> kSteps = [] {
+    std::array<double, 9> a{};
+    for (int k = 0; k <= 8; ++k) a[size_t(k)] = std::exp2(k / 8.0);
+    return a;
+  }();
+  int e = 0;
+  const double m = 2 * std::frexp(u, &e);  // u = m 2^(e-1), m in [1, 2)
+  std::size_t k = 0;
+  while (kSteps[k] < m) ++k;
+  return std::ldexp(kSteps[k], e - 1);
+}
 
 std::uint32_t spread16(std::uint32_t x) {
   x &= 0xffff;
@@ -371,6 +387,8 @@ const std::vector<Planner::Candidate>& Planner::gatherOnly(int s) {
 
 void Planner::begin(const SceneFrame& now) {
   now_ = &now;
+  ++frame_count_;
+  at_height_.resize(scene_.lights.size());
   refreshLights();
   plan_.frame = now.frame();
   plan_.passes.clear();
@@ -513,8 +531,21 @@ PassKind Planner::curvedPass(int l, double d_lo, double d_hi, double albedo, dou
   return PassKind::radial;
 }
 
+Planner::AtHeight& Planner::atHeight(int l, double h) {
+  AtHeight& a = at_height_[size_t(l)];
+  if (a.frame != frame_count_ || a.h != h) {
+    a.frame = frame_count_, a.h = h, a.placed = false;
+    a.plane_reach = planeReach(atten_[l], now_->brightest(size_t(l)), h, cutoff());
+  }
+  return a;
+}
+
 bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit_error) {
-  MapCheck& m = map_checks_[std::uint64_t(s) * scene_.lights.size() + std::uint64_t(l)];
+  const std::vector<MapCheck>& last = map_checks_[size_t(s)];
+  while (map_check_at_ < last.size() && last[map_check_at_].light < l) ++map_check_at_;
+  MapCheck& m = map_checks_next_.emplace_back();
+  if (map_check_at_ < last.size() && last[map_check_at_].light == l) m = last[map_check_at_];
+  m.light = l;
   const Light& light = scene_.lights[l];
   // Its extent depends on where the light stands over the plane, not only
   // its height: keyed by the position.
@@ -523,8 +554,13 @@ bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit
     return m.ok;
   }
   m.position = now_->position(size_t(l)), m.color = light.color, m.k = light.attenuation;
-  // The renderer's own placement, so both decide on the same extent.
-  const LightOnSurface p = placeLight(scene_.surfaces[s], own_.surfaceFrame(size_t(s)), light, now_->position(size_t(l)), cutoff());
+  // The renderer's own placement (placeLight, from the same height terms),
+  // so both decide on the same extent.
+  const SurfaceFrame& f = own_.surfaceFrame(size_t(s));
+  const glm::dvec3& L = now_->position(size_t(l));
+  AtHeight& at = atHeight(l, glm::dot(f.n, L - f.origin));
+  if (!at.placed) at.at = lightAtHeight(light, at.h, cutoff()), at.placed = true;
+  const LightOnSurface p = placeLight(scene_.surfaces[s], f, at.at, L);
   const int size = desc_.map_size > 0 ? desc_.map_size : 128;
   const double max_u = desc_.map_max_u > 0 ? desc_.map_max_u : 256;
   // Whether its map can draw it is checked at the extent rounded up to a
@@ -536,10 +572,9 @@ bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit
   // (map_memo_). Whether the renderer's maps hold it is asked at its own
   // extent, every time: that is the map the renderer will look up, and
   // the answer follows what the map budget holds by then.
-  double checked_u = p.needed_u;
-  if (checked_u > 0 && checked_u <= max_u) checked_u = std::min(std::exp2(std::ceil(8 * std::log2(checked_u)) / 8), max_u);
+  const double checked_u = p.needed_u > 0 && p.needed_u <= max_u ? std::min(eighthOctaveCeil(p.needed_u), max_u) : p.needed_u;
   const MapInputs in{l, p.h, checked_u, p.dim, albedo, light.color, light.attenuation};
-  // A few entries a light (about 112 bytes each): 0.5 MiB to 7 MiB.
+  // A few entries a light (128 bytes each): 0.5 MiB to 8 MiB.
   if (map_memo_.empty()) map_memo_.resize(std::clamp<std::size_t>(std::bit_ceil(4 * scene_.lights.size()), 4096, 65536));
   const std::size_t mask = map_memo_.size() - 1;
   std::uint64_t key = std::uint64_t(l) * 0x9e3779b97f4a7c15ull;
@@ -548,7 +583,15 @@ bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit
     std::memcpy(&bits, &v, sizeof bits);
     key = (key ^ bits) * 0x100000001b3ull;
   }
-  MapMemo& memo = map_memo_[(key ^ (key >> 29)) & mask];
+  // A multiply carries a difference only upwards: u and 2 u (exponent bits)
+  // would share the low bits. MurmurHash3's finaliser mixes them down.
+  key ^= key >> 33, key *= 0xff51afd7ed558ccdull, key ^= key >> 33, key *= 0xc4ceb9fe1a85ec53ull, key ^= key >> 33;
+  // Two ways a set: a key that meets another in its slot (a few in 20 000
+  // lights over 65 536 entries) evicts the one used least lately, not
+  // each other every frame.
+  MapMemo* set = &map_memo_[key & mask & ~std::size_t(1)];
+  MapMemo& memo = set[0].in == in ? set[0] : set[1].in == in ? set[1] : set[0].used <= set[1].used ? set[0] : set[1];
+  memo.used = frame_count_;
   if (!(memo.in == in)) {
     memo.in = in;
     memo.ok = maxChannel(p.brightness) <= kMaxMapColor &&
@@ -639,15 +682,22 @@ void Planner::gather(SurfaceWork& w) {
   // tails of those that reach it (summed over a grid, below). Many lights
   // just past their reach add up to a near-constant offset over a wall,
   // which no pass brings back: the estimate has to say so.
+  const double eps = cutoff();
   for (size_t l = 0; l < nL; ++l) {
     const double dx = px_[l] - centre.x, dy = py_[l] - centre.y, dz = pz_[l] - centre.z;
     const double limit = now_->reach(size_t(l)) + bound_radius;
     const double d2 = dx * dx + dy * dy + dz * dz;
-    near_[l] = d2 <= limit * limit;
-    near_count += near_[l];
-    if (!near_[l]) tails += tailPast(int(l), std::sqrt(d2) - bound_radius);
+    const bool near = d2 <= limit * limit;
+    near_[l] = near;
+    near_count += near;
+    // tailPast, inline: this loop runs for every (surface, light).
+    if (!near)
+      tails += std::min(eps, now_->brightest(l) / std::max(attenuationAt(atten_[l], std::sqrt(d2) - bound_radius), 1e-12));
   }
   below_cutoff += int(nL) - near_count;
+  map_checks_.resize(scene_.surfaces.size());
+  map_checks_next_.clear();
+  map_check_at_ = 0;
   for (size_t l = 0; l < nL; ++l) {
     if (!near_[l]) continue;
     // A spot whose cone misses the surface's bounds lights none of it: no
@@ -660,6 +710,7 @@ void Planner::gather(SurfaceWork& w) {
     else
       gatherPlanar(l, w);
   }
+  std::swap(map_checks_[size_t(s)], map_checks_next_);
   cutTails(w);
   // One kind of pass a curved piece: volumes only where all of its lights
   // may take them (a second kind would cost a pass).
@@ -717,7 +768,7 @@ void Planner::gatherPlanar(std::size_t l, SurfaceWork& w) {
   // far inside its influence sphere's cut (docs/planner.md, "Footprints").
   // Its passes are clipped there and it reaches the quad only if its
   // nearest point is inside (d att(d) grows with d).
-  const double reach = std::min(now_->reach(size_t(l)), planeReach(atten_[l], now_->brightest(size_t(l)), h, cutoff()));
+  const double reach = std::min(now_->reach(size_t(l)), atHeight(int(l), h).plane_reach);
   const glm::dvec2 ab = paramsOf(quad, qp, L);
   const glm::dvec2 near = glm::clamp(ab, 0.0, 1.0);
   const double d = glm::length(L - (quad.origin + near.x * quad.u + near.y * quad.v));
@@ -752,8 +803,10 @@ void Planner::gatherPlanar(std::size_t l, SurfaceWork& w) {
   // Cut inside the quad unless its reach holds every corner (its tail is
   // summed over samples of the quad below).
   cand.cut = false;
-  for (const glm::dvec3& corner : {quad.origin, quad.origin + quad.u, quad.origin + quad.v, quad.origin + quad.u + quad.v})
-    cand.cut = cand.cut || glm::length(L - corner) > reach;
+  for (const glm::dvec3& corner : {quad.origin, quad.origin + quad.u, quad.origin + quad.v, quad.origin + quad.u + quad.v}) {
+    const glm::dvec3 to = L - corner;
+    cand.cut = cand.cut || glm::dot(to, to) > reach * reach;
+  }
   // A spot is a map light times its cookie (two slots of a pass).
   bool pixel = !desc_.maps ||
                (is_spot_[l] && (!desc_.shapes || !projectable(scene_.lights[l]) || K < 2));
@@ -782,34 +835,41 @@ void Planner::gatherPlanar(std::size_t l, SurfaceWork& w) {
 
 // The tails the candidates leave past their reach, where they add most.
 void Planner::cutTails(SurfaceWork& w) {
+  if (w.curved) return;
   const Quad& quad = scene_.surfaces[w.s].quad;
-  const bool curved = w.curved;
-  double& tails = w.tails;
+  const double eps = cutoff();
   // The tails the candidates leave past their reach, where they add most:
   // their sum at a 7 x 7 grid of the quad (each at most eps, and far less
   // away from its cut, so n eps would send a floor of 32 lights per pixel).
-  if (!curved) {
-    int cut = 0;
-    for (const Candidate& c : candidates_) cut += c.cut;
-    if (cut > kMaxTailLights) {
-      tails += cutoff() * cut;
-    } else if (cut > 0) {
-      constexpr int kGrid = 7;
-      double worst = 0;
-      for (int i = 0; i < kGrid; ++i)
-        for (int j = 0; j < kGrid; ++j) {
-          const glm::dvec3 p = quad.origin + (double(i) / (kGrid - 1)) * quad.u + (double(j) / (kGrid - 1)) * quad.v;
-          double sum = 0;
-          for (const Candidate& c : candidates_) {
-            if (!c.cut) continue;
-            const double d = glm::length(now_->position(size_t(c.light)) - p);
-            if (d > c.reach) sum += std::min(cutoff(), tailPast(c.light, d) * c.h / d);
-          }
-          worst = std::max(worst, sum);
-        }
-      tails += worst;
-    }
+  cut_tails_.clear();
+  for (const Candidate& c : candidates_)
+    if (c.cut) cut_tails_.push_back({now_->position(size_t(c.light)), atten_[c.light], c.reach * c.reach,
+                                     now_->brightest(size_t(c.light)), c.h});
+  const std::size_t cut = cut_tails_.size();
+  // One cut light: eps, its tail where its cut crosses the quad (exactly
+  // at a plane reach, c (h / d) / att(d) = eps; below it at a sphere's).
+  if (cut > kMaxTailLights || cut == 1) {
+    w.tails += eps * double(cut);
+    return;
   }
+  if (cut == 0) return;
+  constexpr int kGrid = 7;
+  double worst = 0;
+  for (int i = 0; i < kGrid; ++i)
+    for (int j = 0; j < kGrid; ++j) {
+      const glm::dvec3 p = quad.origin + (double(i) / (kGrid - 1)) * quad.u + (double(j) / (kGrid - 1)) * quad.v;
+      double sum = 0;
+      for (const CutTail& t : cut_tails_) {
+        const glm::dvec3 to = t.position - p;
+        const double d2 = glm::dot(to, to);
+        if (d2 <= t.reach2) continue;
+        const double d = std::sqrt(d2);
+        // tailPast(l, d) h / d (h / d <= 1: within eps).
+        sum += std::min(eps, t.brightest / std::max(attenuationAt(t.k, d), 1e-12)) * t.h / d;
+      }
+      worst = std::max(worst, sum);
+    }
+  w.tails += worst;
 }
 
 // Footprints: each candidate's rectangle of (a, b), its Morton key, and

@@ -11,7 +11,6 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -391,17 +390,24 @@ class Planner {
   double computeFitError(int i, int j);
   std::vector<float> fit_error_;
   // mapCanDraw per (surface, light), kept while the light's position,
-  // colour and attenuation stay (static lights: computed once).
+  // colour and attenuation stay (static lights: computed once). Per
+  // surface, the last gather's checks in light order: gather asks in light
+  // order too, so a cursor finds each without hashing (map_check_at_), and
+  // the checks asked this time (map_checks_next_) replace them.
   struct MapCheck {
+    int light = -1;
     glm::dvec3 position{std::numeric_limits<double>::quiet_NaN()}, color{0}, k{0};
     bool ok = true;
     double fit_error = 0;
   };
-  std::unordered_map<std::uint64_t, MapCheck> map_checks_;
+  std::vector<std::vector<MapCheck>> map_checks_;
+  std::vector<MapCheck> map_checks_next_;
+  std::size_t map_check_at_ = 0;
   // mapCanDraw by its inputs, whichever surface asks: a light over many
   // coplanar surfaces (a tiled floor) has the same height and, away from
   // its foot, the same extent over each, frame after frame while its height
-  // stays. Direct-mapped; an entry holds its whole key, so a hit is exact.
+  // stays. Two-way set-associative; an entry holds its whole key, so a hit
+  // is exact.
   struct MapInputs {
     int light = -1;
     double h = 0, needed_u = 0, dim = 1;
@@ -412,8 +418,29 @@ class Planner {
     MapInputs in;
     bool ok = false;
     double fit_error = 0;
+    std::uint64_t used = 0;  // frame_count_ when last asked
   };
   std::vector<MapMemo> map_memo_;
+  // What a light's height over a plane decides (its reach on the plane,
+  // its placement's height terms), kept for the last height asked this
+  // frame: coplanar surfaces (a tiled floor, a wall cut into pieces) ask
+  // it once a light.
+  struct AtHeight {
+    std::uint64_t frame = 0;  // frame_count_ when computed; 0 never
+    double h = 0;
+    double plane_reach = 0;
+    bool placed = false;  // `at` computed (only lights its maps may draw ask)
+    LightAtHeight at;
+  };
+  std::vector<AtHeight> at_height_;
+  // cutTails' candidates past their reach somewhere on the quad, packed.
+  struct CutTail {
+    glm::dvec3 position, k;
+    double reach2, brightest, h;
+  };
+  std::vector<CutTail> cut_tails_;
+  std::uint64_t frame_count_ = 0;  // begin() calls
+  AtHeight& atHeight(int l, double h);
   // fit_error: the lattice map's left-over over the use's extent.
   bool mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit_error);
   // What light l gives at distance d, head on, capped at eps (a cut tail).

@@ -24,24 +24,48 @@ TexgenMatrix foldTexgen(const glm::dvec4& plane_s, const glm::dvec4& plane_t,
   return m;
 }
 
-LightOnSurface placeLight(const Surface& surface, const SurfaceFrame& frame, const Light& light,
-                          const glm::dvec3& L, double eps) {
+LightAtHeight lightAtHeight(const Light& light, double h, double eps) {
+  LightAtHeight a;
+  a.h = h;
+  a.mix = mixFor(light.attenuation, h);
+  a.brightness = light.color / d0For(light.attenuation, h);
+  if (light.type == LightType::spot)
+    a.dim = std::pow(std::max(std::cos(glm::radians(light.cutoff_deg)), 0.0), light.exponent);
+  a.cut_u = cutoffU(a.mix, maxChannel(a.brightness), eps);
+  return a;
+}
+
+LightOnSurface placeLight(const Surface& surface, const SurfaceFrame& frame, const LightAtHeight& at,
+                          const glm::dvec3& L) {
   LightOnSurface p;
-  p.h = glm::dot(frame.n, L - frame.origin);
+  p.h = at.h;
   if (!(p.h > kMinHeight) || !std::isfinite(p.h)) return p;
   p.lit = true;
   p.q = L - p.h * frame.n;
-  p.mix = mixFor(light.attenuation, p.h);
-  p.brightness = light.color / d0For(light.attenuation, p.h);
-  if (light.type == LightType::spot)
-    p.dim = std::pow(std::max(std::cos(glm::radians(light.cutoff_deg)), 0.0), light.exponent);
-  const double c = maxChannel(p.brightness);
+  p.mix = at.mix;
+  p.brightness = at.brightness;
+  p.dim = at.dim;
   const Quad& q = surface.quad;
-  double farthest = 0;
-  for (const glm::dvec3& corner : {q.origin, q.origin + q.u, q.origin + q.v, q.origin + q.u + q.v})
-    farthest = std::max(farthest, glm::length(corner - p.q));
-  p.needed_u = std::min(cutoffU(p.mix, c, eps), farthest / p.h);
+  // One square root: sqrt is monotone and correctly rounded, so this is
+  // the largest of the corners' lengths bit for bit.
+  double farthest2 = 0;
+  for (const glm::dvec3& corner : {q.origin, q.origin + q.u, q.origin + q.v, q.origin + q.u + q.v}) {
+    const glm::dvec3 to = corner - p.q;
+    farthest2 = std::max(farthest2, glm::dot(to, to));
+  }
+  p.needed_u = std::min(at.cut_u, std::sqrt(farthest2) / p.h);
   return p;
+}
+
+LightOnSurface placeLight(const Surface& surface, const SurfaceFrame& frame, const Light& light,
+                          const glm::dvec3& L, double eps) {
+  const double h = glm::dot(frame.n, L - frame.origin);
+  if (!(h > kMinHeight) || !std::isfinite(h)) {
+    LightOnSurface p;
+    p.h = h;
+    return p;
+  }
+  return placeLight(surface, frame, lightAtHeight(light, h, eps), L);
 }
 
 TexgenMatrix lightTexgen(const SurfaceFrame& f, const LightOnSurface& placed, double U) {

@@ -53,6 +53,21 @@ struct LightOnSurface {
 LightOnSurface placeLight(const Surface& surface, const SurfaceFrame& frame, const Light& light,
                           const glm::dvec3& light_pos, double eps = kNegligible);
 
+// What a placement takes from the light's height alone (h > kMinHeight):
+// the same for every surface in one plane, so the planner computes it once
+// a light and plane (a tiled floor's thousand pieces ask it once).
+struct LightAtHeight {
+  double h = 0;
+  Mix mix;
+  glm::dvec3 brightness{0};  // c / D0 per channel
+  double dim = 1;            // as LightOnSurface::dim
+  double cut_u = 0;          // cutoffU(mix, max channel of brightness, eps)
+};
+LightAtHeight lightAtHeight(const Light& light, double h, double eps = kNegligible);
+// placeLight's result from its height's part; the same values bit for bit.
+LightOnSurface placeLight(const Surface& surface, const SurfaceFrame& frame, const LightAtHeight& at,
+                          const glm::dvec3& light_pos);
+
 // The texgen for a light placed on a surface and a map covering u in [-U, U]:
 // a translation to q and a scale of 1/(h U), so (s, t) spans [-1, 1] over
 // the map; the shaders read its stored quadrant at (|s|, |t|).

@@ -53,6 +53,11 @@ void BM_Plan(benchmark::State& state) {
   int frame = 0;
   for (auto _ : state) benchmark::DoNotOptimize(planner.update(frame++).totals.passes);
   state.counters["pairs"] = double(state.range(0) * state.range(1));
+  // The pairs that reach (what the planner's per-pair phases work on).
+  double reaching = 0;
+  for (const SurfacePlan& sp : planner.plan().surfaces) reaching += sp.reaching;
+  state.counters["reaching"] = reaching;
+  state.counters["passes"] = planner.plan().totals.passes;
 }
 BENCHMARK(BM_Plan)->Args({1000, 64})->Args({100, 64})->Args({1, 20000})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Plan)
