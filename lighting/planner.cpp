@@ -264,7 +264,7 @@ void Planner::refreshLights() {
   if (!first) mergedSizes();  // the constructor sizes them once its state is whole
 }
 
-double Planner::minMergedHeight(int s) const {
+double Planner::minMergedHeight(int s, bool moving) const {
   // The lowest height over the surface of any light it would merge, over
   // the light's whole orbit (sampled).
   constexpr int kOrbitSamples = 32;
@@ -272,7 +272,7 @@ double Planner::minMergedHeight(int s) const {
   double h_min = std::numeric_limits<double>::infinity();
   for (size_t l = 0; l < scene_.lights.size(); ++l) {
     const Light& light = scene_.lights[l];
-    if (desc_.method != Method::merged && !is_still_[l]) continue;
+    if (desc_.method != Method::merged && !moving && !is_still_[l]) continue;
     const int samples = light.orbit.enabled ? kOrbitSamples : 1;
     const double reach = influenceRadius(light, cutoff());
     for (int k = 0; k < samples; ++k) {
@@ -280,7 +280,9 @@ double Planner::minMergedHeight(int s) const {
           light.orbit.enabled ? lightPositionAt(light, int(std::lround(k * light.orbit.period_frames / samples)))
                               : light.position;
       const double h = glm::dot(f.n, L - f.origin);
-      if (h > kMinHeight && std::isfinite(h) && glm::length(L - centreOf(s)) <= reach + own_.bounds(size_t(s)).second)
+      // As gather takes them: in front, within reach, a spot's cone meeting the quad.
+      if (h > kMinHeight && std::isfinite(h) && glm::length(L - centreOf(s)) <= reach + own_.bounds(size_t(s)).second &&
+          (light.type != LightType::spot || coneMeetsQuad(light, L, scene_.surfaces[s].quad)))
         h_min = std::min(h_min, h);
     }
   }
@@ -293,6 +295,7 @@ void Planner::mergedSizes() {
   const size_t nS = scene_.surfaces.size();
   merge_ok_.assign(nS, false);
   by_size_.clear();
+  moving_sizes_.clear();
   const glm::dvec2 px(desc_.width * 0.5, desc_.height * 0.5);
   for (size_t s = 0; s < nS; ++s) {
     const Quad& q = scene_.surfaces[s].quad;
@@ -342,10 +345,20 @@ void Planner::mergedSizes() {
       } else {
         // E is smooth on the scale of the lights' heights h: a texel of
         // h / kTexelsPerHeight, never finer than the screen.
-        const double texel = minMergedHeight(int(s)) / desc_.merged_texels_per_height;
+        const double texel = minMergedHeight(int(s), false) / desc_.merged_texels_per_height;
         sp.merged_albedo = !mat.texture;  // base colour x E: still one fetch
         sp.merged_width = pow2Ceil(std::min(eu, glm::length(q.u) / texel)) + 2;
         sp.merged_height = pow2Ceil(std::min(ev, glm::length(q.v) / texel)) + 2;
+        // auto: a surface that no still light reaches may merge its moving
+        // ones, redone each frame where that costs less than their passes
+        // (choose). Sized by their heights, after the still lights' merges
+        // have taken the budget.
+        if (desc_.method == Method::automatic && std::isinf(texel)) {
+          const double h = minMergedHeight(int(s), true);
+          if (std::isfinite(h))
+            moving_sizes_.push_back({int(s), pow2Ceil(std::min(eu, glm::length(q.u) / (h / desc_.merged_texels_per_height))) + 2,
+                                     pow2Ceil(std::min(ev, glm::length(q.v) / (h / desc_.merged_texels_per_height))) + 2});
+        }
       }
     }
     by_size_.push_back(int(s));
@@ -365,6 +378,23 @@ void Planner::mergedSizes() {
     total += bytes(s);
     scratch_w = w, scratch_h = h;
     merge_ok_[s] = true;
+  }
+  // Then the moving lights' merges, smallest first, in what is left.
+  std::stable_sort(moving_sizes_.begin(), moving_sizes_.end(),
+                   [](const MovingSize& a, const MovingSize& b) { return a.width * a.height < b.width * b.height; });
+  for (const MovingSize& m : moving_sizes_) {
+    if (m.surface < int(forbidden_.size()) && forbidden_[m.surface]) continue;
+    SurfacePlan& sp = plan_.surfaces[m.surface];
+    SurfacePlan sized = sp;
+    sized.merged_width = m.width, sized.merged_height = m.height;
+    const int w = mergedInScratch(sized) ? std::max(scratch_w, m.width) : scratch_w;
+    const int h = mergedInScratch(sized) ? std::max(scratch_h, m.height) : scratch_h;
+    const std::size_t before = merge_ok_[m.surface] ? bytes(m.surface) : 0;
+    if (total - before + mergedBytes(sized) + std::size_t(w) * h * 4 > desc_.merge_budget_bytes) break;
+    total += mergedBytes(sized) - before;
+    scratch_w = w, scratch_h = h;
+    sp.merged_width = m.width, sp.merged_height = m.height;
+    merge_ok_[m.surface] = true;
   }
 }
 
@@ -903,7 +933,7 @@ void Planner::placeFootprint(Candidate& c, glm::dvec2 radius_scale) {
   c.key = mortonKey(0.5 * (c.lo + c.hi));
 }
 
-bool Planner::mergeable(const Candidate& c, double surface_albedo) const {
+bool Planner::mergeable(const Candidate& c, double surface_albedo, bool moving) const {
   // A merge's texels would blur a spot's step at its cone's edge: spots
   // merge only where that step is small (a hard-edged spot took the
   // corpus' seed 5001 to p99.9 211 under merged), else they get passes.
@@ -916,8 +946,9 @@ bool Planner::mergeable(const Candidate& c, double surface_albedo) const {
                      // drew 10 / 22 where per pixel drew 0, seed 1000474)
                      (is_spot_[c.light] && c.pass != PassKind::pixel &&
                       c.merge_error <= 255.0 * surface_albedo * c.peak * cookie_error_[c.light]));
-  // merged: every such light; auto: the static ones.
-  return soft && (desc_.method == Method::merged || is_still_[c.light]);
+  // merged: every such light; auto: the static ones (and where a merge is
+  // redone each frame, the moving ones).
+  return soft && (desc_.method == Method::merged || moving || is_still_[c.light]);
 }
 
 double Planner::splitWindow(const Candidate& c, double surface_albedo, double texel, double& far_peak,
@@ -996,7 +1027,7 @@ void Planner::choose(SurfaceWork& w) {
   const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
   const int still_count = w.still_count;
   const double area_sum = w.area_sum;
-  const auto mergeable = [&](const Candidate& c) { return this->mergeable(c, w.albedo); };
+  const auto mergeable = [&](const Candidate& c) { return this->mergeable(c, w.albedo, w.merge_moving); };
   bool& all_per_pixel = w.all_per_pixel;
   int& merged = w.merged;
   double& merge_texels = w.merge_texels;  // levels the merge's texels miss, summed over its lights
@@ -1034,8 +1065,32 @@ void Planner::choose(SurfaceWork& w) {
       w.skip_merge = fits && unmerged < planned;
       if (w.skip_merge) planned = unmerged;
     }
+    if (merge_ok_[s] && !merges) {
+      // Or the moving lights merged too, the merge redone each frame: each
+      // of its texels evaluates each of its lights (merge_texel_ns), in
+      // passes of K lights, then the merge's draw. One light whose map
+      // cannot hold its long tail costs a per-pixel pass over the surface
+      // otherwise (tests/scenes/lm_long_tail.json).
+      int moving = 0, rest_slots = 0, rest_pixel = 0;
+      for (const Candidate& c : candidates_) {
+        if (this->mergeable(c, w.albedo, true)) {
+          ++moving;
+          continue;
+        }
+        (c.pass == PassKind::pixel ? rest_pixel : rest_slots) += c.pass == PassKind::pixel ? 1 : c.slots();
+      }
+      const double texels = double(sp.merged_width) * sp.merged_height;
+      const double redo = cost.merge_texel_ns * texels * std::min(moving, kMaxMergedLights) +
+                          (cost.pass_us + cost.draw_us) * 1e3 * double((moving + K - 1) / K);
+      const double remerged = merged_draw + redo + passesCost(rest_slots, K, false, F, area, false) +
+                              passesCost(rest_pixel, R, true, F, area, false);
+      const bool fits = 1 + (rest_slots + K - 1) / K + (rest_pixel + R - 1) / R <= desc_.budget;
+      w.merge_moving = moving > 0 && fits && remerged < planned;
+      if (w.merge_moving) planned = remerged;
+    }
     const double per_pixel = passesCost(n, R, true, F, area, true);
     all_per_pixel = (n + R - 1) / R <= desc_.budget && per_pixel < planned;
+    if (all_per_pixel) w.merge_moving = false;
   }
 
   // Merge: static lights in auto, every point light in merged, within the budgets.

@@ -299,6 +299,7 @@ class Planner {
     double threshold = 0;              // peak of the first light left out
     bool all_per_pixel = false, maps_per_pixel = false, curved_per_pixel = false;
     bool skip_merge = false;           // auto: its lights cost less in passes than merged (choose)
+    bool merge_moving = false;         // auto: moving lights merge too, the merge redone each frame (choose)
     int merged = 0;                    // lights in the merge
     double merge_texels = 0;           // levels the merge's texels miss, summed
     int budget = 0;                    // passes left after the merge (a tile's own)
@@ -372,8 +373,9 @@ class Planner {
                       double& radial_error) const;
   int passesFor(const Counts& n, bool per_pixel) const;
   // Whether a merge may take the candidate (merged: every soft light; auto:
-  // the static ones).
-  bool mergeable(const Candidate& c, double surface_albedo) const;
+  // the static ones, and moving ones where `moving` (the merge redone each
+  // frame: SurfaceWork::merge_moving)).
+  bool mergeable(const Candidate& c, double surface_albedo, bool moving = false) const;
   // The candidate's footprint rectangle of (a, b) from its disc, and its Morton key.
   static void placeFootprint(Candidate& c, glm::dvec2 radius_scale);
   // The window W at which a still light too near the plane for the merge's
@@ -446,7 +448,9 @@ class Planner {
   // What light l gives at distance d, head on, capped at eps (a cut tail).
   double tailPast(int l, double d) const;
   void mergedSizes();
-  double minMergedHeight(int surface) const;
+  // The lowest height of a light the surface's merge would take (moving
+  // ones too where `moving`), over its orbit.
+  double minMergedHeight(int surface, bool moving) const;
   glm::dvec3 centreOf(int surface) const { return own_.bounds(size_t(surface)).first; }
 
   const Scene& scene_;
@@ -482,6 +486,12 @@ class Planner {
   std::vector<bool> merge_ok_;      // per surface, within the merge budget
   std::vector<bool> forbidden_;     // per surface: forbidMerge'd
   std::vector<int> by_size_;
+  // mergedSizes: surfaces that only moving lights reach, and the merge
+  // sizes their heights ask for.
+  struct MovingSize {
+    int surface, width, height;
+  };
+  std::vector<MovingSize> moving_sizes_;
   Plan plan_;
 };
 

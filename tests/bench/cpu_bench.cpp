@@ -2,6 +2,7 @@
 // generation, texgen setup per (surface, light), and the planner per frame
 // at 10 to 10000 surfaces x 1 to 1000 lights, so that its growth shows
 // (planner issue goal: 1000 surfaces x 64 lights <= 1 ms).
+#include <chrono>
 #include <string>
 
 #include <benchmark/benchmark.h>
@@ -46,11 +47,25 @@ Scene grid(int surfaces, int lights) {
   return s;
 }
 
+// A planner's first frame fits every light's map once (the map memo), and
+// google-benchmark makes a new planner for each batch it tries: timed in
+// the loop, that would count a share of it against the per-frame time,
+// more the fewer the iterations. So the first frames run before the loop,
+// and the first's time is a counter of its own (ms).
+double firstFramesMs(Planner& planner, int& frame) {
+  const auto t0 = std::chrono::steady_clock::now();
+  benchmark::DoNotOptimize(planner.update(frame++).totals.passes);
+  const double first = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  for (int i = 0; i < 2; ++i) benchmark::DoNotOptimize(planner.update(frame++).totals.passes);
+  return first;
+}
+
 void BM_Plan(benchmark::State& state) {
   const Scene s = grid(int(state.range(0)), int(state.range(1)));
   PlanDesc d;
   Planner planner(s, d);
   int frame = 0;
+  state.counters["first_frame_ms"] = firstFramesMs(planner, frame);
   for (auto _ : state) benchmark::DoNotOptimize(planner.update(frame++).totals.passes);
   state.counters["pairs"] = double(state.range(0) * state.range(1));
   // The pairs that reach (what the planner's per-pair phases work on).
@@ -97,6 +112,7 @@ void BM_PlanTiles(benchmark::State& state) {
   const Scene s = tiledFloor(int(state.range(0)));
   Planner planner(s, PlanDesc{});
   int frame = 0;
+  state.counters["first_frame_ms"] = firstFramesMs(planner, frame);
   for (auto _ : state) benchmark::DoNotOptimize(planner.update(frame++).totals.passes);
   state.counters["tiles"] = planner.plan().totals.tiles;
   state.counters["passes"] = planner.plan().totals.passes;

@@ -53,8 +53,12 @@ TEST_F(LightModels, ProjectiveSpotsOnAFloorAndAWall) {
   }
   if (!halfFloat()) return;
   // Both spots are drawn from light maps and cookies, none per pixel; the
-  // floor's spot misses the wall (its cone meets the floor first).
-  auto r = Renderer::create(display(), s, test::sized(800, 480));
+  // floor's spot misses the wall (its cone meets the floor first). (At the
+  // built-in costs auto merges these soft spots on frame 0, a merge it
+  // would redo while they move: priced high here, it draws their passes.)
+  RendererDesc desc = test::sized(800, 480);
+  desc.costs.merge_texel_ns = 1e9;
+  auto r = Renderer::create(display(), s, desc);
   ASSERT_TRUE(r.ok());
   ASSERT_TRUE((*r)->render(Method::automatic, 0).ok());
   const Plan& plan = *(*r)->lastPlan();

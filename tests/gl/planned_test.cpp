@@ -85,7 +85,9 @@ TEST_F(Planned, ANearLightsFarFieldMergesAndItsNearFieldIsDrawnPerPixel) {
 TEST_F(Planned, LightsTheLatticeMissesGoPerPixelUnlessAutosTargetAllowsThem) {
   // A nearly constant attenuation with a small quadratic share sits where
   // the 16-step lattice fits worst, more than kMapPixelLevels off: multi
-  // and auto draw the floor per pixel, and the measurements agree.
+  // draws the floor per pixel, auto merges the light (redone each frame,
+  // cheaper than that per-pixel pass: Planner.AMovingLightMerges...), and
+  // neither from the map; the measurements agree.
   const Scene s = load("tests/scenes/lm_long_tail.json");
   for (int frame : {0, 40}) {
     Planner multi(s, [] { PlanDesc d; d.method = Method::multi; return d; }());
@@ -93,7 +95,7 @@ TEST_F(Planned, LightsTheLatticeMissesGoPerPixelUnlessAutosTargetAllowsThem) {
     const SurfacePlan& m = multi.update(frame).surfaces[0];
     const SurfacePlan& a = automatic.update(frame).surfaces[0];
     EXPECT_EQ(m.kind, PassKind::pixel);
-    EXPECT_EQ(a.kind, PassKind::pixel);
+    EXPECT_EQ(a.kind, PassKind::merged);
     EXPECT_LE(a.estimated_error, 3.0);
     for (Method method : {Method::multi, Method::automatic, Method::accumulate}) {
       const test::MethodRun r = run(s, method, test::sized(800, 480), frame);

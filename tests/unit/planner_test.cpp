@@ -5,9 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include "assets/scene_file.hpp"
+
 #include "lighting/light_math.hpp"
 #include "lighting/planner.hpp"
 #include "lighting/scene_frame.hpp"
+#include "support/run_command.hpp"
 #include "support/scenes.hpp"
 
 namespace {
@@ -309,9 +312,13 @@ bool inMerge(const Planner& p, int light) {
 TEST(Planner, LightsThatStopMovingMergeAndLeaveTheMergeWhenMovedOrEdited) {
   // auto merges static lights; a light not flagged static merges once it
   // has stood still for kStillFrames frames, and leaves the merge the frame
-  // it moves or is edited.
+  // it moves or is edited. (A merge redone each frame is priced so high
+  // here that moving lights never merge: that choice has its own test,
+  // AMovingLightMergesWhereRedoingTheMergeCostsLessThanItsPasses.)
   Scene s = twoRooms();  // both lights over the floor, neither static
-  Planner p(s, PlanDesc{});
+  PlanDesc d;
+  d.costs.merge_texel_ns = 1e9;
+  Planner p(s, d);
   for (int f = 0; f < kStillFrames; ++f) EXPECT_EQ(mergedLights(p, f), 0) << f;
   int f = kStillFrames;
   EXPECT_EQ(mergedLights(p, f), 2);
@@ -337,6 +344,33 @@ TEST(Planner, LightsThatStopMovingMergeAndLeaveTheMergeWhenMovedOrEdited) {
   for (const int end = ++f + 3 * kStillFrames; f < end; ++f) {
     (void)p.update(f);
     EXPECT_FALSE(inMerge(p, 0)) << f;
+  }
+}
+
+TEST(Planner, AMovingLightMergesWhereRedoingTheMergeCostsLessThanItsPasses) {
+  // tests/scenes/lm_long_tail.json: one orbiting light whose long tail no
+  // map holds, over an 8 x 8 floor. Its per-pixel pass over the floor
+  // costs more than a merge redone each frame (about 130 x 130 texels, one
+  // light: merge_texel_ns each) and the merge's draw, so auto merges it,
+  // every frame; where redoing a merge is priced high, it goes per pixel.
+  const Scene s = lucent::assets::loadScene(lucent::test::sourcePath("tests/scenes/lm_long_tail.json")).value();
+  for (const double merge_texel_ns : {CostProfile{}.merge_texel_ns, 1e3}) {
+    PlanDesc d;
+    d.costs.merge_texel_ns = merge_texel_ns;
+    Planner p(s, d);
+    for (int frame : {0, 1, 40}) {
+      const Plan& plan = p.update(frame);
+      const SurfacePlan& sp = plan.surfaces[0];
+      if (merge_texel_ns < 100) {
+        ASSERT_EQ(sp.kind, PassKind::merged) << frame;
+        EXPECT_EQ(sp.pass_count, 1) << frame;
+        EXPECT_EQ(plan.passes[sp.first_pass].count, 1) << frame;
+        EXPECT_GE(sp.merged_width, 66) << "sized by the moving light's height";
+      } else {
+        EXPECT_EQ(sp.kind, PassKind::pixel) << frame;
+      }
+      EXPECT_LE(sp.estimated_error, 3.0) << frame;
+    }
   }
 }
 
