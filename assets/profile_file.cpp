@@ -22,6 +22,8 @@ constexpr std::pair<const char*, double render::CostProfile::*> kCosts[] = {
     {"pixel_fragment_ns", &render::CostProfile::pixel_fragment_ns},
     {"pixel_light_ns", &render::CostProfile::pixel_light_ns},
     {"merge_texel_ns", &render::CostProfile::merge_texel_ns},
+    {"radial_fragment_ns", &render::CostProfile::radial_fragment_ns},
+    {"radial_light_ns", &render::CostProfile::radial_light_ns},
 };
 constexpr std::size_t kMaxProfileBytes = 1 << 16;
 

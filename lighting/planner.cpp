@@ -497,11 +497,16 @@ double Planner::passesCost(int lights, int per_pass, bool pixel, double fragment
   // surface without a merge is its base when it covers kFoldArea (drawn
   // over all of it, not blended); else an ambient pass comes first. Closed
   // form: this runs per surface and frame.
+  const CostProfile& c = desc_.costs;
+  return passesCostAt(lights, per_pass, pixel ? c.pixel_fragment_ns : 0.0, pixel ? c.pixel_light_ns : c.fetch_ns,
+                      fragments, area, first);
+}
+
+double Planner::passesCostAt(int lights, int per_pass, double extra, double per_light, double fragments, double area,
+                             bool first) const {
   if (lights <= 0) return 0;
   const CostProfile& c = desc_.costs;
   const double pass = (c.pass_us + c.draw_us) * 1e3;
-  const double extra = pixel ? c.pixel_fragment_ns : 0.0;
-  const double per_light = pixel ? c.pixel_light_ns : c.fetch_ns;
   const int full = lights / per_pass, rest = lights % per_pass;
   const auto one = [&](int k) { return pass + std::min(1.0, k * area) * fragments * (c.blend_ns + extra + per_light * k); };
   double cost = full * one(per_pass) + (rest > 0 ? one(rest) : 0.0);
@@ -1091,6 +1096,31 @@ void Planner::choose(SurfaceWork& w) {
     const double per_pixel = passesCost(n, R, true, F, area, true);
     all_per_pixel = (n + R - 1) / R <= desc_.budget && per_pixel < planned;
     if (all_per_pixel) w.merge_moving = false;
+  }
+  // A curved piece: its tables' (and volumes', priced as tables) passes, or
+  // all of its lights per pixel where that costs less (on llvmpipe the
+  // contract per pixel beats a table's fetch: duck_points). Its passes are
+  // not clipped, so each covers the piece.
+  if (desc_.method == Method::automatic && !candidates_.empty() && curved) {
+    const int n = int(candidates_.size());
+    int shape_slots = 0, shape_lights = 0, spots = 0, pixel = 0;
+    for (const Candidate& c : candidates_) {
+      if (c.pass == PassKind::pixel) {
+        ++pixel;
+        continue;
+      }
+      shape_slots += c.slots(), ++shape_lights, spots += c.spot;
+    }
+    const CostProfile& cost = desc_.costs;
+    const double F = w.fragments;
+    // Per slot: a spot's two are its table and its cookie.
+    const double slot_ns =
+        shape_slots > 0 ? (cost.radial_light_ns * shape_lights + cost.dependent_fetch_ns * spots) / shape_slots : 0.0;
+    const double planned =
+        passesCostAt(shape_slots, std::min(K, kMaxRadialSlots), cost.radial_fragment_ns, slot_ns, F, 1.0, true) +
+        passesCost(pixel, R, true, F, 1.0, shape_slots == 0);
+    const double per_pixel = passesCost(n, R, true, F, 1.0, true);
+    all_per_pixel = pixel < n && (n + R - 1) / R <= desc_.budget && per_pixel < planned;
   }
 
   // Merge: static lights in auto, every point light in merged, within the budgets.

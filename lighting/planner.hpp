@@ -387,6 +387,10 @@ class Planner {
   // over about its lights' footprints (`area`: their mean share of them);
   // map passes, or per pixel.
   double passesCost(int lights, int per_pass, bool pixel, double fragments, double area, bool first) const;
+  // The same for any kind of pass: `extra_ns` per fragment over a map
+  // pass's, `light_ns` per light and fragment.
+  double passesCostAt(int lights, int per_pass, double extra_ns, double light_ns, double fragments, double area,
+                      bool first) const;
   // The lattice fit's left-over at the grid mix (i, j) / kFitGrid; each is
   // computed once, on first use (fit_error_ holds -1 until then).
   double computeFitError(int i, int j);

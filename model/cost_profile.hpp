@@ -21,6 +21,10 @@ struct CostProfile {
   double pixel_fragment_ns = 6.466;    // per fragment of a per-pixel pass, over a map pass's
   double pixel_light_ns = 3.119;       // per light evaluated per pixel (the lighting contract)
   double merge_texel_ns = 5.775;       // per merged texel and light, when a merge is redone
+  // Radial tables (curved pieces): measured apart from the other keys,
+  // three later runs of the same kind (docs/planner.md, "Two drivers").
+  double radial_fragment_ns = 4.33;  // per fragment of a radial-table pass, over a map pass's
+  double radial_light_ns = 5.05;    // per radial-table light per fragment: its distance, table fetch and Lambert
 };
 
 }  // namespace lucent::render

@@ -118,13 +118,15 @@ TEST(CliBench, CalibrateWritesAProfileThatRenderAndBenchTake) {
   // lucent calibrate measures this driver's costs (docs/planner.md,
   // "Costs"); --profile gives them to auto, and the stats name them.
   const std::string dir = tempDir();
-  auto c = runLucent({"calibrate", "-o", dir + "/p.json", "--size", "160x96", "--frames", "2"});
+  // (At 320x192, the median of 5: smaller, a fragment's cost drowned in the noise of a
+  // busy machine, measured 0.)
+  auto c = runLucent({"calibrate", "-o", dir + "/p.json", "--size", "320x192", "--frames", "5"});
   ASSERT_EQ(c.exit_code, 0) << c.err;
   EXPECT_NE(c.out.find("calibrate: "), std::string::npos) << c.out;
   const nlohmann::json p = nlohmann::json::parse(readFile(dir + "/p.json"));
   EXPECT_FALSE(p["name"].get<std::string>().empty());
   for (const char* k : {"pass_us", "draw_us", "fragment_ns", "blend_ns", "fetch_ns", "dependent_fetch_ns",
-                        "pixel_fragment_ns", "pixel_light_ns", "merge_texel_ns"})
+                        "pixel_fragment_ns", "pixel_light_ns", "merge_texel_ns", "radial_fragment_ns", "radial_light_ns"})
     EXPECT_GE(p[k].get<double>(), 0) << k;
   EXPECT_GT(p["fragment_ns"].get<double>(), 0);
   EXPECT_GT(p["fetch_ns"].get<double>(), 0);

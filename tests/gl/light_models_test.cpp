@@ -96,37 +96,48 @@ TEST_F(LightModels, CurvedMeshesUnderThreePointLights) {
 }
 
 TEST_F(LightModels, GltfRoomWithTwoSpotsUnderAuto) {
+  // The Duck's curved piece goes per pixel on llvmpipe's own profile (its
+  // lights cost less so than from tables there: docs/planner.md, "Curved
+  // pieces"), and from tables or volumes where those are priced lower.
   const Scene s = load("tests/scenes/gltf_room_spots.json");
-  const test::MethodRun r = run(s, Method::automatic);
-  test::printRun("gltf_room_spots auto", r);
-  EXPECT_LE(r.err.p999, 3 + test::kCrossArchMergeLevels);  // its quads are merged: 4 / 6 on aarch64
-  // On the GLES2-minimum rerun one pixel on the Duck measured 17: where the
-  // cone's edge crosses a pixel centre, the projected test and the
-  // reference's cos >= cos(cutoff) can round to different sides, and such a
-  // pixel is off by the whole step there. The bound is this driver's.
-  if (!display().caps().minimums) {
-    EXPECT_LE(r.err.max, 8);
-  }
-  EXPECT_LT(r.light_map_bytes, kMemoryGoal);
-  if (!halfFloat()) return;
-  auto rr = Renderer::create(display(), s, test::sized(800, 480));
-  ASSERT_TRUE(rr.ok());
-  ASSERT_TRUE((*rr)->render(Method::automatic, 0).ok());
-  const Plan& plan = *(*rr)->lastPlan();
-  expectNoReferencePasses(plan, "gltf_room_spots");
-  int curved = 0;
-  for (std::size_t i = 0; i < s.surfaces.size(); ++i) {
-    const SurfacePlan& sp = plan.surfaces[i];
-    if (!s.surfaces[i].mesh) {
-      EXPECT_EQ(sp.kind, PassKind::merged) << i;  // the room's quads: static lights, the spots' edges soft enough
-    } else if (s.surfaces[i].planar) {
-      continue;  // the Duck's two small planar pieces: light maps as quads have
-    } else if (sp.pass_count > 0) {
-      ++curved;
-      EXPECT_TRUE(sp.kind == PassKind::radial || sp.kind == PassKind::volume) << passKindName(sp.kind);
+  for (const bool free_tables : {false, true}) {
+    const RendererDesc desc = free_tables ? test::sizedFreeTables(800, 480) : test::sized(800, 480);
+    const char* what = free_tables ? "gltf_room_spots auto, tables" : "gltf_room_spots auto";
+    const test::MethodRun r = run(s, Method::automatic, desc);
+    test::printRun(what, r);
+    EXPECT_LE(r.err.p999, 3 + test::kCrossArchMergeLevels) << what;  // its quads are merged: 4 / 6 on aarch64
+    // On the GLES2-minimum rerun one pixel on the Duck measured 17: where the
+    // cone's edge crosses a pixel centre, the projected test and the
+    // reference's cos >= cos(cutoff) can round to different sides, and such a
+    // pixel is off by the whole step there. The bound is this driver's.
+    if (!display().caps().minimums) {
+      EXPECT_LE(r.err.max, 8) << what;
     }
+    EXPECT_LT(r.light_map_bytes, kMemoryGoal) << what;
+    if (!halfFloat()) continue;
+    auto rr = Renderer::create(display(), s, desc);
+    ASSERT_TRUE(rr.ok());
+    ASSERT_TRUE((*rr)->render(Method::automatic, 0).ok());
+    const Plan& plan = *(*rr)->lastPlan();
+    if (free_tables) expectNoReferencePasses(plan, what);
+    int curved = 0;
+    for (std::size_t i = 0; i < s.surfaces.size(); ++i) {
+      const SurfacePlan& sp = plan.surfaces[i];
+      if (!s.surfaces[i].mesh) {
+        EXPECT_EQ(sp.kind, PassKind::merged) << i;  // the room's quads: static lights, the spots' edges soft enough
+      } else if (s.surfaces[i].planar) {
+        continue;  // the Duck's two small planar pieces: light maps as quads have
+      } else if (sp.pass_count > 0) {
+        ++curved;
+        if (free_tables) {
+          EXPECT_TRUE(sp.kind == PassKind::radial || sp.kind == PassKind::volume) << passKindName(sp.kind);
+        } else {
+          EXPECT_EQ(sp.kind, PassKind::pixel) << passKindName(sp.kind);
+        }
+      }
+    }
+    EXPECT_GE(curved, 1) << what;
   }
-  EXPECT_GE(curved, 1);
 }
 
 TEST_F(LightModels, ProjectiveTexgenAndTexture2DProjMatchTheirDefinition) {
@@ -287,12 +298,14 @@ TEST_F(LightModels, WithoutOesTexture3DCurvedMeshesUseRadial) {
     GTEST_SKIP() << "8-bit tables send these lights per pixel (the GLES2-minimum rerun)";
   const Scene s = load("tests/scenes/duck_points.json");
   for (Method m : {Method::volume, Method::automatic}) {
-    const test::MethodRun r = test::runAgainstReference(**other, s, m, test::sized(800, 480));
+    // (auto priced so that it takes tables: on llvmpipe's own profile it
+    // draws the duck's curved piece per pixel.)
+    const test::MethodRun r = test::runAgainstReference(**other, s, m, test::sizedFreeTables(800, 480));
     ASSERT_TRUE(r.ok) << r.error;
     test::printRun(methodName(m), r);
     EXPECT_LE(r.err.p999, 3) << methodName(m);
     EXPECT_LE(r.err.max, 6) << methodName(m);
-    auto rr = Renderer::create(**other, s, test::sized(200, 120));
+    auto rr = Renderer::create(**other, s, test::sizedFreeTables(200, 120));
     ASSERT_TRUE(rr.ok());
     ASSERT_TRUE((*rr)->render(m, 0).ok());
     EXPECT_FALSE((*rr)->lightShapes()->volumesAvailable());

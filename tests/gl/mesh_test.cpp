@@ -144,6 +144,7 @@ TEST_F(Meshes, CurvedPiecesTakeRadialOrVolumePasses) {
     d.method = Method::automatic;
     d.volumes = volumes;
     d.shapes = shapes;
+    d.costs = test::freeTables();  // llvmpipe's own profile draws the sphere per pixel
     Planner planner(room, d);
     const Plan& plan = planner.update(0);
     int curved = 0;

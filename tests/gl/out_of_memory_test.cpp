@@ -26,7 +26,8 @@ class OutOfMemory : public test::MethodTest {
     bool pbuffer = false;
   };
   // `method` on `scene` with LUCENT_INJECT_OOM=`inject`, against a clean reference.
-  Outcome run(const Scene& scene, Method method, const char* inject) {
+  Outcome run(const Scene& scene, Method method, const char* inject,
+              const RendererDesc& desc = test::sized(200, 120)) {
     auto clean = Renderer::create(display(), scene, test::sized(200, 120));
     EXPECT_TRUE(clean.ok());
     EXPECT_TRUE((*clean)->render(Method::reference, 0).ok());
@@ -38,7 +39,7 @@ class OutOfMemory : public test::MethodTest {
     Outcome o;
     test::ScopedEnv env("LUCENT_INJECT_OOM", inject);
     resetAllocationInjection();
-    auto r = Renderer::create(display(), scene, test::sized(200, 120));
+    auto r = Renderer::create(display(), scene, desc);
     EXPECT_TRUE(r.ok()) << r.error().message;
     if (!r.ok()) return o;
     const Status s = (*r)->render(method, 0);
@@ -96,8 +97,25 @@ TEST_F(OutOfMemory, CookiesAndTablesThatCannotBeMadeSendTheirLightsPerPixel) {
   // the Duck's curved piece are drawn per pixel, with a warning.
   const Scene s = load("tests/scenes/gltf_room_spots.json");
   for (Method m : {Method::multi, Method::radial, Method::automatic}) {
-    const Outcome o = run(s, m, "light_map");
-    EXPECT_TRUE(warned(o, "spot cookie or falloff table")) << methodName(m);
+    // (auto priced so that it takes the Duck's tables where it can: on
+    // llvmpipe's own profile it draws that piece per pixel.) A warning
+    // exactly where the plan, with memory, asks for a cookie or a table:
+    // on the GLES2-minimum rerun auto's Duck goes per pixel in one pass
+    // (8-bit tables send its bright light per pixel), and asks for none.
+    const RendererDesc desc = test::sizedFreeTables(200, 120);
+    bool asks = false;
+    {
+      auto clean = Renderer::create(display(), s, desc);
+      ASSERT_TRUE(clean.ok());
+      ASSERT_TRUE((*clean)->render(m, 0).ok());
+      for (const PlannedPass& p : (*clean)->lastPlan()->passes)
+        asks = asks || p.kind == PassKind::radial || p.kind == PassKind::volume || p.spots > 0;
+    }
+    if (m != Method::automatic) {
+      EXPECT_TRUE(asks) << methodName(m);
+    }
+    const Outcome o = run(s, m, "light_map", desc);
+    EXPECT_EQ(warned(o, "spot cookie or falloff table"), asks) << methodName(m);
     EXPECT_EQ(o.map_bytes, 0u) << methodName(m);
     // auto merges the room's quads: 4 / 5 on aarch64 (kCrossArchMergeLevels).
     EXPECT_LE(o.err.p999, 2 + test::kCrossArchMergeLevels) << methodName(m);

@@ -12,6 +12,21 @@ inline render::RendererDesc sized(int w, int h) {
   return d;
 }
 
+// Costs under which auto draws curved pieces from tables (or volumes):
+// theirs priced at nothing, so per pixel never costs less (docs/planner.md,
+// "Curved pieces"). For the tests of tables under auto: on llvmpipe's own
+// profile auto draws those pieces per pixel.
+inline render::CostProfile freeTables() {
+  render::CostProfile c;
+  c.radial_fragment_ns = c.radial_light_ns = 0;
+  return c;
+}
+inline render::RendererDesc sizedFreeTables(int w, int h) {
+  render::RendererDesc d = sized(w, h);
+  d.costs = freeTables();
+  return d;
+}
+
 // A camera at z = 1 looking down -z with a 90 degree field of view over a
 // quad at z = 0 that covers the whole view (and more).
 inline render::Scene fullScreenQuad(glm::dvec3 base_color) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "assets/profile_file.hpp"
 #include "assets/scene_file.hpp"
 
 #include "lighting/light_math.hpp"
@@ -372,6 +373,38 @@ TEST(Planner, AMovingLightMergesWhereRedoingTheMergeCostsLessThanItsPasses) {
       EXPECT_LE(sp.estimated_error, 3.0) << frame;
     }
   }
+}
+
+TEST(Planner, ACurvedPieceGoesPerPixelWhereThatCostsLessThanItsTables) {
+  // tests/scenes/duck_points.json: three point lights over the duck's
+  // curved piece. auto draws them from radial tables, or all per pixel
+  // where the profile prices a table light over a per-pixel one
+  // (docs/planner.md, "Curved pieces"): so on llvmpipe's profile, and not
+  // on softpipe's, whose tables are cheap next to its per-pixel lights.
+  const Scene s = lucent::assets::loadScene(lucent::test::sourcePath("tests/scenes/duck_points.json")).value();
+  const auto curvedPasses = [&](const CostProfile& costs) {
+    PlanDesc d;
+    d.costs = costs;
+    Planner p(s, d);
+    const Plan& plan = p.update(0);
+    std::map<PassKind, int> lights;
+    for (std::size_t i = 0; i < s.surfaces.size(); ++i) {
+      if (s.surfaces[i].planar) continue;
+      const SurfacePlan& sp = plan.surfaces[i];
+      EXPECT_LE(sp.estimated_error, 3.0);
+      for (int k = sp.first_pass; k < sp.first_pass + sp.pass_count; ++k) lights[plan.passes[k].kind] += plan.passes[k].count;
+    }
+    return lights;
+  };
+  CostProfile dear_tables, cheap_tables;
+  dear_tables.radial_light_ns = 100;
+  cheap_tables.radial_light_ns = cheap_tables.radial_fragment_ns = 0;
+  EXPECT_EQ(curvedPasses(dear_tables), (std::map<PassKind, int>{{PassKind::pixel, 3}}));
+  EXPECT_EQ(curvedPasses(cheap_tables), (std::map<PassKind, int>{{PassKind::radial, 3}}));
+  EXPECT_EQ(curvedPasses(CostProfile{}), (std::map<PassKind, int>{{PassKind::pixel, 3}})) << "llvmpipe's";
+  auto softpipe = lucent::assets::loadProfile(lucent::test::sourcePath("docs/profiles/softpipe.json"));
+  ASSERT_TRUE(softpipe.ok()) << softpipe.error().message;
+  EXPECT_EQ(curvedPasses(*softpipe), (std::map<PassKind, int>{{PassKind::radial, 3}}));
 }
 
 TEST(Planner, ALightNearThePlaneSplitsBetweenTheMergeAndAClippedPixelPass) {
