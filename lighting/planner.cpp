@@ -1100,7 +1100,7 @@ void Planner::choose(SurfaceWork& w) {
   // A curved piece: its tables' (and volumes', priced as tables) passes, or
   // all of its lights per pixel where that costs less (on llvmpipe the
   // contract per pixel beats a table's fetch: duck_points). Its passes are
-  // not clipped, so each covers the piece.
+  // not clipped, so each covers the piece (docs/planner.md, "Curved pieces").
   if (desc_.method == Method::automatic && !candidates_.empty() && curved) {
     const int n = int(candidates_.size());
     int shape_slots = 0, shape_lights = 0, spots = 0, pixel = 0;
