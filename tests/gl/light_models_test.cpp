@@ -45,7 +45,9 @@ TEST_F(LightModels, ProjectiveSpotsOnAFloorAndAWall) {
   for (Method m : {Method::multi, Method::automatic}) {
     const test::MethodRun r = run(s, m);
     test::printRun(methodName(m), r);
-    EXPECT_LE(r.err.p999, 3) << methodName(m);
+    // auto merges these moving spots at the built-in costs (below), and an
+    // 8-bit merge filters coarser on aarch64: measured 4 there, 2 on x86.
+    EXPECT_LE(r.err.p999, 3 + (m == Method::automatic ? test::kCrossArchMergeLevels : 0)) << methodName(m);
     EXPECT_LE(r.err.max, 8) << methodName(m);  // the spots' bound, at the cone's edge
     if (halfFloat()) {
       EXPECT_LT(r.light_map_bytes, kMemoryGoal) << methodName(m);
