@@ -50,7 +50,12 @@ Result<render::CostProfile> parseProfile(const std::string& text, const std::str
     if (!known) return inputError(path + ": " + key + ": unknown key");
   }
   for (const auto& [name, field] : kCosts)
-    if (!j.contains(name)) return inputError(path + ": " + name + ": missing");
+    if (!j.contains(name)) {
+      // Profiles written before calibrate measured the radial tables lack
+      // them (docs/planner.md, "Costs").
+      const bool later = std::string(name).rfind("radial_", 0) == 0;
+      return inputError(path + ": " + name + ": missing" + (later ? " (calibrate again: older profiles lack it)" : ""));
+    }
   if (!j.contains("name")) return inputError(path + ": name: missing");
   return p;
 }

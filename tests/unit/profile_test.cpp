@@ -34,14 +34,18 @@ TEST(Profile, BadFilesAreOneLineInputErrors) {
   struct Case {
     std::string text, says;
   };
-  std::string unknown = good, negative = good, missing = good;
+  std::string unknown = good, negative = good, missing = good, old = good;
   unknown.insert(unknown.find('{') + 1, "\"drawus\": 1,");
   negative.insert(negative.find("\"fetch_ns\": ") + 12, "-");
   missing.erase(missing.find("\"draw_us\""), missing.find('\n', missing.find("\"draw_us\"")) - missing.find("\"draw_us\"") + 1);
+  // A profile from before the radial keys: says to calibrate again.
+  old.erase(old.find("\"radial_fragment_ns\""),
+            old.find('\n', old.find("\"radial_fragment_ns\"")) - old.find("\"radial_fragment_ns\"") + 1);
   for (const Case& c : {Case{"[1, 2]", "p.json: not a JSON object"}, Case{"{", "p.json: not a JSON object"},
                         Case{unknown, "p.json: drawus: unknown key"},
                         Case{negative, "p.json: fetch_ns: not a finite number >= 0"},
-                        Case{missing, "p.json: draw_us: missing"}}) {
+                        Case{missing, "p.json: draw_us: missing"},
+                        Case{old, "p.json: radial_fragment_ns: missing (calibrate again: older profiles lack it)"}}) {
     auto r = assets::parseProfile(c.text, "p.json");
     ASSERT_FALSE(r.ok()) << c.text;
     EXPECT_EQ(r.error().kind, ErrorKind::input);
