@@ -11,8 +11,14 @@ namespace lucent::assets {
 
 namespace {
 
-// Every number of a profile, by its key.
-constexpr std::pair<const char*, double render::CostProfile::*> kCosts[] = {
+// Every number of a profile, by its key; `later`: added after profiles were
+// first written, so an older file lacks it (docs/planner.md, "Costs").
+struct Cost {
+  const char* name;
+  double render::CostProfile::* field;
+  bool later = false;
+};
+constexpr Cost kCosts[] = {
     {"pass_us", &render::CostProfile::pass_us},
     {"draw_us", &render::CostProfile::draw_us},
     {"fragment_ns", &render::CostProfile::fragment_ns},
@@ -22,8 +28,8 @@ constexpr std::pair<const char*, double render::CostProfile::*> kCosts[] = {
     {"pixel_fragment_ns", &render::CostProfile::pixel_fragment_ns},
     {"pixel_light_ns", &render::CostProfile::pixel_light_ns},
     {"merge_texel_ns", &render::CostProfile::merge_texel_ns},
-    {"radial_fragment_ns", &render::CostProfile::radial_fragment_ns},
-    {"radial_light_ns", &render::CostProfile::radial_light_ns},
+    {"radial_fragment_ns", &render::CostProfile::radial_fragment_ns, true},
+    {"radial_light_ns", &render::CostProfile::radial_light_ns, true},
 };
 constexpr std::size_t kMaxProfileBytes = 1 << 16;
 
@@ -40,7 +46,7 @@ Result<render::CostProfile> parseProfile(const std::string& text, const std::str
       continue;
     }
     bool known = false;
-    for (const auto& [name, field] : kCosts)
+    for (const auto& [name, field, later] : kCosts)
       if (key == name) {
         known = true;
         if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0)
@@ -49,13 +55,9 @@ Result<render::CostProfile> parseProfile(const std::string& text, const std::str
       }
     if (!known) return inputError(path + ": " + key + ": unknown key");
   }
-  for (const auto& [name, field] : kCosts)
-    if (!j.contains(name)) {
-      // Profiles written before calibrate measured the radial tables lack
-      // them (docs/planner.md, "Costs").
-      const bool later = std::string(name).rfind("radial_", 0) == 0;
+  for (const auto& [name, field, later] : kCosts)
+    if (!j.contains(name))
       return inputError(path + ": " + name + ": missing" + (later ? " (calibrate again: older profiles lack it)" : ""));
-    }
   if (!j.contains("name")) return inputError(path + ": name: missing");
   return p;
 }
@@ -69,7 +71,7 @@ Result<render::CostProfile> loadProfile(const std::string& path) {
 std::string profileJson(const render::CostProfile& profile) {
   nlohmann::ordered_json j;
   j["name"] = profile.name;
-  for (const auto& [name, field] : kCosts) j[name] = std::round(profile.*field * 1000.0) / 1000.0;
+  for (const auto& [name, field, later] : kCosts) j[name] = std::round(profile.*field * 1000.0) / 1000.0;
   return j.dump(1) + "\n";
 }
 

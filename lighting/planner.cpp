@@ -1103,19 +1103,19 @@ void Planner::choose(SurfaceWork& w) {
   // not clipped, so each covers the piece (docs/planner.md, "Curved pieces").
   if (desc_.method == Method::automatic && !candidates_.empty() && curved) {
     const int n = int(candidates_.size());
-    int shape_slots = 0, shape_lights = 0, spots = 0, pixel = 0;
+    int shape_slots = 0, spots = 0, pixel = 0;
     for (const Candidate& c : candidates_) {
       if (c.pass == PassKind::pixel) {
         ++pixel;
         continue;
       }
-      shape_slots += c.slots(), ++shape_lights, spots += c.spot;
+      shape_slots += c.slots(), spots += c.spot;
     }
     const CostProfile& cost = desc_.costs;
     const double F = w.fragments;
     // Per slot: a spot's two are its table and its cookie.
     const double slot_ns =
-        shape_slots > 0 ? (cost.radial_light_ns * shape_lights + cost.dependent_fetch_ns * spots) / shape_slots : 0.0;
+        shape_slots > 0 ? (cost.radial_light_ns * (n - pixel) + cost.dependent_fetch_ns * spots) / shape_slots : 0.0;
     const double planned =
         passesCostAt(shape_slots, std::min(K, kMaxRadialSlots), cost.radial_fragment_ns, slot_ns, F, 1.0, true) +
         passesCost(pixel, R, true, F, 1.0, shape_slots == 0);

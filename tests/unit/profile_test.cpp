@@ -34,13 +34,17 @@ TEST(Profile, BadFilesAreOneLineInputErrors) {
   struct Case {
     std::string text, says;
   };
-  std::string unknown = good, negative = good, missing = good, old = good;
+  // The profile without one key's line.
+  const auto without = [&](const std::string& key) {
+    std::string t = good;
+    const std::size_t at = t.find("\"" + key + "\"");
+    return t.erase(at, t.find('\n', at) - at + 1);
+  };
+  std::string unknown = good, negative = good;
   unknown.insert(unknown.find('{') + 1, "\"drawus\": 1,");
   negative.insert(negative.find("\"fetch_ns\": ") + 12, "-");
-  missing.erase(missing.find("\"draw_us\""), missing.find('\n', missing.find("\"draw_us\"")) - missing.find("\"draw_us\"") + 1);
-  // A profile from before the radial keys: says to calibrate again.
-  old.erase(old.find("\"radial_fragment_ns\""),
-            old.find('\n', old.find("\"radial_fragment_ns\"")) - old.find("\"radial_fragment_ns\"") + 1);
+  const std::string missing = without("draw_us");
+  const std::string old = without("radial_fragment_ns");  // from before the radial keys: calibrate again
   for (const Case& c : {Case{"[1, 2]", "p.json: not a JSON object"}, Case{"{", "p.json: not a JSON object"},
                         Case{unknown, "p.json: drawus: unknown key"},
                         Case{negative, "p.json: fetch_ns: not a finite number >= 0"},
