@@ -1362,10 +1362,18 @@ bool Planner::tilesWanted(const SurfaceWork& w) const {
   if (!w.in_front || w.window.empty()) return false;
   // More than one pass of lights once the merge has taken its own.
   const bool merges = merge_ok_[w.s] && desc_.method != Method::multi;
-  int slots = 0;
-  for (const Candidate& c : candidates_)
-    if (!(merges && mergeable(c, w.albedo))) slots += c.pass == PassKind::pixel ? 1 : c.slots();
-  return slots > desc_.lights_per_pass;
+  // Past kMaxMergedLights the merge takes no more (choose): the rest
+  // are drawn, so they count (tile_small_2000 once its lights stop moving).
+  int slots = 0, merged = 0;
+  for (const Candidate& c : candidates_) {
+    if (merges && merged < kMaxMergedLights && mergeable(c, w.albedo)) {
+      ++merged;
+      continue;
+    }
+    slots += c.pass == PassKind::pixel ? 1 : c.slots();
+    if (slots > desc_.lights_per_pass) return true;
+  }
+  return false;
 }
 
 double Planner::tileCost(const PixelBox& box, const std::vector<int>& lights) const {

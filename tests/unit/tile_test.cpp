@@ -7,9 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include "assets/scene_file.hpp"
 #include "lighting/light_math.hpp"
 #include "lighting/planner.hpp"
 #include "lighting/texgen.hpp"
+#include "support/run_command.hpp"
 #include "support/scenes.hpp"
 
 namespace {
@@ -131,6 +133,38 @@ TEST(Tiles, TheBudgetHoldsPerTileSoOnlyFullTilesFade) {
   }
   EXPECT_GT(full, 0);
   EXPECT_GT(p1.totals.faded, 0);
+}
+
+TEST(Tiles, StaticLightsPastTheMergesCapAreTiledNotFaded) {
+  // A merge takes at most 256 lights (a merge evaluates each per texel);
+  // the rest of 2000 static ones are drawn in tiles, as moving ones are,
+  // and fade only where a tile's budget is full (tile_small_2000 once its
+  // lights had stood still: 1066 pairs faded over one budget).
+  Scene s = lucent::assets::loadScene(lucent::test::sourcePath("tests/scenes/tile_small_2000.json")).value();
+  for (Light& l : s.lights) l.is_static = true;
+  for (const Method m : {Method::merged, Method::automatic}) {
+    PlanDesc d;
+    d.method = m;
+    Planner planner(s, d);
+    const Plan& plan = planner.update(0);
+    const SurfacePlan& sp = plan.surfaces[0];
+    ASSERT_GT(sp.pass_count, 0);
+    const PlannedPass& merge = plan.passes[sp.first_pass];
+    EXPECT_EQ(merge.kind, PassKind::merged) << methodName(m);
+    EXPECT_EQ(merge.count, 256) << methodName(m);
+    EXPECT_GT(sp.tile_count, 16) << methodName(m);
+    int fit = 0;
+    for (int t = sp.first_tile; t < sp.first_tile + sp.tile_count; ++t) {
+      const PlannedTile& tile = plan.tiles[t];
+      EXPECT_LE(tile.pass_count, plan.budget - 1);  // the merge's draw is one of the budget
+      if (tile.lights <= (plan.budget - 1) * plan.lights_per_pass) {
+        ++fit;
+        EXPECT_EQ(tile.faded, 0) << methodName(m) << " tile " << t;
+      }
+    }
+    EXPECT_GT(fit, sp.tile_count / 2) << methodName(m);
+    EXPECT_LT(plan.totals.faded, 100) << methodName(m);
+  }
 }
 
 TEST(Tiles, OnlyWhereTheyPay) {
