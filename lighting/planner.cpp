@@ -58,6 +58,9 @@ constexpr double kSplitFarLevels = 1;
 // Past this many lights cut inside a quad, their tails count eps each
 // instead of being summed over samples of it.
 constexpr int kMaxTailLights = 256;
+// A surface's kept lights saturate it only where their least albedo x E
+// reaches this (dropPastSaturation): a third of it to spare.
+constexpr double kSaturationMargin = 1.5;
 
 // What bilinear filtering of a merge with texels `texel` apart misses of a
 // light at height h: E is point-sampled at texel centres, so a cell's
@@ -190,6 +193,19 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
       C += (c - C) * ((grown - R) / d);
       R = grown;
     }
+  }
+  // The least albedo anywhere on a material: bilinear filtering stays
+  // within its texels (dropPastSaturation).
+  for (const Material& m : scene.materials) {
+    glm::dvec3 least(1);
+    if (m.texture && !m.texture->empty()) {
+      least = glm::dvec3(255);
+      const std::vector<std::uint8_t>& t = m.texture->rgba;
+      for (std::size_t i = 0; i + 3 < t.size(); i += 4)
+        least = glm::min(least, glm::dvec3(t[i], t[i + 1], t[i + 2]));
+      least /= 255.0;
+    }
+    least_albedo_.push_back(m.base_color * least);
   }
   refreshLights();
   px_.resize(scene.lights.size());
@@ -466,6 +482,7 @@ const Plan& Planner::finish() {
   for (const SurfacePlan& sp : plan_.surfaces) {
     plan_.totals.passes += sp.pass_count;
     plan_.totals.faded += sp.faded_count;
+    plan_.totals.saturated += sp.saturated;
     plan_.totals.tiles += sp.tile_count;
     plan_.totals.max_error_bound = std::max(plan_.totals.max_error_bound, sp.error_bound);
     if (sp.kind == PassKind::merged) {
@@ -680,7 +697,7 @@ Planner::SurfaceWork Planner::beginSurface(int s) {
   sp.first_pass = int(plan_.passes.size());
   sp.first_faded = int(plan_.faded.size());
   sp.first_tile = int(plan_.tiles.size());
-  sp.pass_count = sp.faded_count = sp.reaching = sp.tile_count = 0;
+  sp.pass_count = sp.faded_count = sp.reaching = sp.tile_count = sp.saturated = 0;
   // radial and volume light planar surfaces as they do curved ones.
   w.curved = !surface.planar || desc_.method == Method::radial || desc_.method == Method::volume;
   // Its pixels at most (auto's costs): its window box, or the window.
@@ -746,6 +763,7 @@ void Planner::gather(SurfaceWork& w) {
       gatherPlanar(l, w);
   }
   std::swap(map_checks_[size_t(s)], map_checks_next_);
+  dropPastSaturation(w);
   cutTails(w);
   // One kind of pass a curved piece: volumes only where all of its lights
   // may take them (a second kind would cost a pass).
@@ -868,6 +886,95 @@ void Planner::gatherPlanar(std::size_t l, SurfaceWork& w) {
   }
 }
 
+void Planner::dropPastSaturation(SurfaceWork& w) {
+  SurfacePlan& sp = plan_.surfaces[w.s];
+  sp.saturated = 0;
+  if (!scene_.surfaces[w.s].planar) return;
+  // The quad, or the part of its plane that its window box sees.
+  const Quad& q = scene_.surfaces[w.s].quad;
+  glm::dvec3 corners[4] = {q.origin, q.origin + q.u, q.origin + q.v, q.origin + q.u + q.v};
+  if (!saturatingLights(w.s, corners)) {
+    const SurfaceFrame& f = own_.surfaceFrame(size_t(w.s));
+    const auto inPlane = [&](const glm::dvec3& p) { return glm::dvec2(glm::dot(p - f.origin, f.e_s), glm::dot(p - f.origin, f.e_t)); };
+    glm::dvec2 seen[4];
+    if (!w.in_front || candidates_.size() < 2 || !tileInPlane(w.window, f, seen, inPlane)) return;
+    for (int k = 0; k < 4; ++k) corners[k] = f.origin + seen[k].x * f.e_s + seen[k].y * f.e_t;
+    if (!saturatingLights(w.s, corners)) return;
+  }
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < candidates_.size(); ++i)
+    if (keep_[i]) candidates_[out++] = candidates_[i];
+  sp.saturated = int(candidates_.size() - out);
+  candidates_.resize(out);
+}
+
+bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
+  // The output is clamp(albedo x E) per channel, and every light adds to E:
+  // where the ambient and some lights take albedo x E to 1 or more at every
+  // point of a region of the plane, the other lights change no pixel there.
+  // A point light's least E on a convex region is at its farthest corner
+  // (c (h / d) / att(d) falls with d). A spot's cos to its axis is at least
+  // its least at the corners where those are all inside its cone: {cos >=
+  // t > 0} is convex. Its corners must be inside 0.9 of the cone, off the
+  // cookie's filtered edge; else it counts 0.
+  // Those kept must reach kSaturationMargin, so that what draws them (maps,
+  // merges, tables) would have to fall short of the contract by a third
+  // before a dropped light could show. The fewest are kept, largest first,
+  // and only where they fit the budget in one pass of each kind, so that
+  // none of them can fade.
+  const Surface& surface = scene_.surfaces[s];
+  if (candidates_.size() < 2) return false;
+  // A channel whose base colour is 0 stays 0; the others need their least
+  // albedo (a texture's darkest texel) x E past the margin.
+  const glm::dvec3& albedo = least_albedo_[size_t(surface.material)];
+  const glm::dvec3& base = scene_.materials[surface.material].base_color;
+  const auto saturated = [&](const glm::dvec3& sum) {
+    for (int ch = 0; ch < 3; ++ch)
+      if (base[ch] > 0 && !(sum[ch] >= kSaturationMargin)) return false;
+    return true;
+  };
+  glm::dvec3 sum = albedo * scene_.ambient;
+  saturating_.clear();
+  for (size_t i = 0; i < candidates_.size(); ++i) {
+    const Candidate& c = candidates_[i];
+    if (!(c.h > 0)) continue;
+    const Light& light = scene_.lights[size_t(c.light)];
+    const glm::dvec3& L = now_->position(size_t(c.light));
+    double far = 0, lobe = 1;
+    for (int k = 0; k < 4; ++k) {
+      const double d = glm::length(L - corners[k]);
+      far = std::max(far, d);
+      if (is_spot_[c.light]) lobe = std::min(lobe, d > 0 ? glm::dot(corners[k] - L, light.direction) / d : 0.0);
+    }
+    if (is_spot_[c.light]) {
+      if (!(lobe >= std::cos(glm::radians(0.9 * light.cutoff_deg)) && lobe > 0)) continue;
+      lobe = light.exponent == 0 ? 1.0 : std::pow(lobe, light.exponent);
+    }
+    const double g = lobe * (c.h / std::max(far, c.h)) / std::max(attenuationAt(atten_[c.light], far), 1e-300);
+    const glm::dvec3 least = albedo * light.color * g;
+    // Ranked by its least channel of those the surface has.
+    double share = std::numeric_limits<double>::infinity();
+    for (int ch = 0; ch < 3; ++ch)
+      if (base[ch] > 0) share = std::min(share, least[ch]);
+    if (share > 0 && std::isfinite(share)) saturating_.push_back({share, int(i), least});
+  }
+  std::sort(saturating_.begin(), saturating_.end(),
+            [](const Saturating& a, const Saturating& b) { return a.share > b.share || (a.share == b.share && a.index < b.index); });
+  std::size_t kept = 0;
+  int map_slots = 0, pixel = 0;
+  while (!saturated(sum) && kept < saturating_.size()) {
+    const Candidate& c = candidates_[size_t(saturating_[kept].index)];
+    (c.pass == PassKind::pixel ? pixel : map_slots) += c.pass == PassKind::pixel ? 1 : c.slots();
+    sum += saturating_[kept++].least;
+  }
+  if (!saturated(sum) || kept == candidates_.size()) return false;
+  const int passes = (map_slots > 0 ? 1 : 0) + (pixel > 0 ? 1 : 0);
+  if (map_slots > desc_.lights_per_pass || pixel > desc_.reference_lights_per_pass || passes > desc_.budget) return false;
+  keep_.assign(candidates_.size(), 0);
+  for (std::size_t k = 0; k < kept; ++k) keep_[size_t(saturating_[k].index)] = 1;
+  return true;
+}
+
 // The tails the candidates leave past their reach, where they add most.
 void Planner::cutTails(SurfaceWork& w) {
   if (w.curved) return;
@@ -928,7 +1035,7 @@ void Planner::footprints(SurfaceWork& w) {
     area_sum += std::min(1.0, (cand.hi.x - cand.lo.x) * (cand.hi.y - cand.lo.y));
     still_count += mergeable(cand, surface_albedo);
   }
-  plan_.surfaces[w.s].reaching = int(candidates_.size());
+  plan_.surfaces[w.s].reaching = int(candidates_.size()) + plan_.surfaces[w.s].saturated;
 }
 
 void Planner::placeFootprint(Candidate& c, glm::dvec2 radius_scale) {
@@ -1142,7 +1249,11 @@ void Planner::choose(SurfaceWork& w) {
       }
       // A still light too near the plane for the merge's texels: its far
       // field merged, its near field a per-pixel candidate clipped to the
-      // window's disc (docs/planner.md, "Near lights").
+      // window's disc (docs/planner.md, "Near lights"). auto splits it only
+      // beside a merge it draws anyway: alone, the merge's draw and the near
+      // field's pass cost more than the light's own pass (seed 5010's
+      // saturating light, merged and per pixel on three surfaces).
+      if (desc_.method == Method::automatic && w.still_count == 0 && !w.merge_moving) continue;
       double far_peak = 0, far_levels = 0;
       const double W = splitWindow(c, w.albedo, w.merge_texel, far_peak, far_levels);
       if (W <= 0) continue;
@@ -1529,9 +1640,32 @@ void Planner::planTiles(SurfaceWork& w) {
   const bool split = leaves_.size() > 1;
   std::swap(candidates_, surface_candidates_);
   double estimated = 0, left_out = w.left_out;
-  for (const Leaf& leaf : leaves_) {
+  // A tile that some of its lights saturate draws only those (the region
+  // its box sees of the plane: dropPastSaturation).
+  const SurfaceFrame& f = own_.surfaceFrame(size_t(w.s));
+  const auto inPlane = [&](const glm::dvec3& p) { return glm::dvec2(glm::dot(p - f.origin, f.e_s), glm::dot(p - f.origin, f.e_t)); };
+  saturated_lights_.clear();
+  for (Leaf& leaf : leaves_) {
     candidates_.clear();
     for (int i : leaf.lights) candidates_.push_back(surface_candidates_[i]);
+    glm::dvec2 seen[4];
+    if (candidates_.size() > 1 && tileInPlane(leaf.box, f, seen, inPlane)) {
+      glm::dvec3 corners[4];
+      for (int k = 0; k < 4; ++k) corners[k] = f.origin + seen[k].x * f.e_s + seen[k].y * f.e_t;
+      if (saturatingLights(w.s, corners)) {
+        std::size_t out = 0;
+        for (std::size_t i = 0; i < candidates_.size(); ++i) {
+          if (!keep_[i]) {
+            saturated_lights_.push_back(candidates_[i].light);
+            continue;
+          }
+          candidates_[out] = candidates_[i];
+          leaf.lights[out++] = leaf.lights[i];
+        }
+        candidates_.resize(out);
+        leaf.lights.resize(out);
+      }
+    }
     SurfaceWork t = w;
     tilePolicy(t, leaf);
     const int first_pass = int(plan_.passes.size()), first_faded = int(plan_.faded.size());
@@ -1556,6 +1690,9 @@ void Planner::planTiles(SurfaceWork& w) {
   std::sort(plan_.faded.begin() + sp.first_faded, plan_.faded.end());
   plan_.faded.erase(std::unique(plan_.faded.begin() + sp.first_faded, plan_.faded.end()), plan_.faded.end());
   sp.faded_count = int(plan_.faded.size()) - sp.first_faded;
+  // A light left out of any tile by its saturation counts once, as faded ones do.
+  std::sort(saturated_lights_.begin(), saturated_lights_.end());
+  sp.saturated += int(std::unique(saturated_lights_.begin(), saturated_lights_.end()) - saturated_lights_.begin());
   sp.tile_count = split ? int(leaves_.size()) : 0;
   sp.estimated_error = estimated;
   sp.pass_count = int(plan_.passes.size()) - sp.first_pass;

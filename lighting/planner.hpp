@@ -163,6 +163,9 @@ struct SurfacePlan {
   int first_tile = 0, tile_count = 0;    // in Plan::tiles; 0: untiled
   int first_faded = 0, faded_count = 0;  // in Plan::faded
   int reaching = 0;            // lights whose influence reaches the surface
+  // Of those, the lights not drawn because the others saturate the whole
+  // surface in every channel (Planner::dropPastSaturation): exact, not faded.
+  int saturated = 0;
   double error_bound = 0;      // 8-bit levels the plan may leave out, at most
   // auto's estimate, in whole levels, of the surface's p99.9 against the
   // reference: light-map fit left-overs, 8-bit rounding per pass and the
@@ -189,6 +192,7 @@ struct PlanTotals {
   int passes = 0;          // light passes
   int lights_planned = 0;  // (surface, light) pairs drawn
   int faded = 0;           // (surface, light) pairs faded out, partly or wholly (in any of its tiles)
+  int saturated = 0;       // (surface, light) pairs left out where the others saturate the surface
   int tiles = 0;           // tiles of tiled surfaces
   int merged_surfaces = 0;
   std::size_t merged_bytes = 0;  // merged textures and the 8-bit merges' shared target
@@ -367,6 +371,15 @@ class Planner {
   void gatherCurved(std::size_t light, SurfaceWork& w);
   void gatherPlanar(std::size_t light, SurfaceWork& w);
   void cutTails(SurfaceWork& w);
+  // Saturation (docs/planner.md, "Saturated surfaces"): the fewest
+  // candidates that, with the ambient, take every channel of albedo x E
+  // past 1 all over the surface; the others are dropped (they cannot
+  // change a pixel of it).
+  void dropPastSaturation(SurfaceWork& w);
+  // Whether the fewest of candidates_ that saturate the convex region of
+  // surface s's plane with these 4 corners are fewer than all and fit the
+  // budget: then keep_ marks them.
+  bool saturatingLights(int s, const glm::dvec3* corners);
   // radial, volume or pixel for light l on a curved piece whose points
   // lie between d_lo and d_hi from it; its estimated error in `error`.
   PassKind curvedPass(int l, double d_lo, double d_hi, double albedo, double peak, double& error,
@@ -469,6 +482,15 @@ class Planner {
   std::pair<glm::dvec3, double> scene_bounds_;          // a sphere holding all of them
   // Per light, packed apart from Light (the gather reads them per pair).
   std::vector<glm::dvec3> atten_;
+  std::vector<glm::dvec3> least_albedo_;  // per material: base colour x its texture's least texel
+  struct Saturating {
+    double share = 0;  // its least channel of albedo x E on the surface
+    int index = 0;     // in candidates_
+    glm::dvec3 least{0};
+  };
+  std::vector<Saturating> saturating_;  // dropPastSaturation's
+  std::vector<std::uint8_t> keep_;
+  std::vector<int> saturated_lights_;  // planTiles: lights left out of a tile by its saturation
   std::vector<std::uint8_t> is_spot_;
   std::vector<std::uint8_t> is_still_;  // static or still lights (auto merges them; spots with soft edges)
   std::vector<std::uint8_t> is_flagged_still_;  // static and not orbiting

@@ -449,4 +449,20 @@ TEST_F(Planned, ManyLightsFadeWithinTheReportedBound) {
   EXPECT_LE(r.err.max, p.totals.max_error_bound + kDefaultBudget);
 }
 
+TEST_F(Planned, ASaturatedSurfaceDrawsOnlyTheLightsThatSaturateIt) {
+  // docs/planner.md, "Saturated surfaces": the floor under one bright light
+  // draws only that light, and matches the reference's image of all 21
+  // (the others cannot change a clamped pixel); below saturation all are
+  // drawn, in more passes.
+  for (const Method m : {Method::automatic, Method::multi}) {
+    const test::MethodRun bright = run(test::saturatedFloor(50), m);
+    const test::MethodRun dim = run(test::saturatedFloor(4), m);
+    test::printRun(methodName(m), bright);
+    EXPECT_GT(bright.err.pixels, 50000u);  // the floor covers a quarter of the frame
+    EXPECT_EQ(bright.err.max, 0) << methodName(m);
+    EXPECT_LT(bright.passes, dim.passes) << methodName(m);
+    EXPECT_LE(dim.err.p999, 3 + test::kCrossArchLevels + test::referenceRoundingP999(dim)) << methodName(m);
+  }
+}
+
 }  // namespace

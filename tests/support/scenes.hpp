@@ -76,4 +76,31 @@ inline render::Scene manyLightFloor(int n, double color = 0.02) {
   return s;
 }
 
+// A 10 x 10 floor (base colour 0.8) under 20 dim lights and one bright one
+// 3 over its centre: c (h / d) / att(d) at the far corners (d 7.68) is
+// 0.39 c, so c = 50 takes 0.8 x E past 15 everywhere.
+inline render::Scene saturatedFloor(double bright) {
+  render::Scene s;
+  s.camera.position = {0, 8, 9};
+  s.camera.target = {0, 0, 0};
+  s.materials.push_back(render::Material{});
+  s.materials[0].base_color = glm::dvec3(0.8);
+  render::Surface floor;
+  floor.quad = {{-5, 0, 5}, {10, 0, 0}, {0, 0, -10}};
+  s.surfaces.push_back(floor);
+  render::Light top;
+  top.position = {0, 3, 0};
+  top.color = glm::dvec3(bright);
+  top.attenuation = {1, 0, 0};
+  s.lights.push_back(top);
+  for (int i = 0; i < 20; ++i) {
+    render::Light l;
+    l.position = {-4.5 + 0.45 * i, 0.3 + 0.03 * i, 4 - 0.4 * i};
+    l.color = glm::dvec3(0.3);
+    l.attenuation = {0, 0, 1};
+    s.lights.push_back(l);
+  }
+  return s;
+}
+
 }  // namespace lucent::test

@@ -454,3 +454,78 @@ TEST(Planner, ALightNearThePlaneSplitsBetweenTheMergeAndAClippedPixelPass) {
   const Plan& p = moving.update(0);
   for (const PlannedLight& l : p.lights) EXPECT_EQ(l.window, 0.f);
 }
+
+TEST(Planner, AloneANearStaticLightTakesItsOwnPassNotAMergeAndAPass) {
+  // auto splits a near light between the merge and a pixel pass only beside
+  // a merge it draws anyway: alone, the merge's draw and the near field's
+  // pass would both be drawn where one pass does (the corpus' seed 5010).
+  Scene s = twoRooms();
+  s.surfaces.resize(1);
+  s.lights.clear();
+  Light low;
+  low.position = {1, 0.05, 1};
+  low.attenuation = {1, 0, 0.5};
+  low.is_static = true;
+  s.lights.push_back(low);
+  Planner planner(s, PlanDesc{});
+  const Plan& p = planner.update(0);
+  const SurfacePlan& sp = p.surfaces[0];
+  EXPECT_NE(sp.kind, PassKind::merged);
+  EXPECT_EQ(sp.pass_count, 1);
+  for (const PlannedLight& l : p.lights) EXPECT_EQ(l.window, 0.f);
+}
+
+TEST(Planner, LightsASaturatedSurfaceCannotShowAreLeftOut) {
+  // docs/planner.md, "Saturated surfaces": where the ambient and a few
+  // lights take clamp(albedo x E) to 1 all over a surface, the other lights
+  // change none of its pixels; they are not drawn, and not faded.
+  for (const Method m : {Method::automatic, Method::multi}) {
+    PlanDesc d;
+    d.method = m;
+    const Scene s = lucent::test::saturatedFloor(50);
+    Planner planner(s, d);
+    const Plan& p = planner.update(0);
+    const SurfacePlan& sp = p.surfaces[0];
+    EXPECT_EQ(sp.reaching, 21) << methodName(m);
+    EXPECT_EQ(sp.saturated, 20) << methodName(m);
+    EXPECT_EQ(p.totals.saturated, 20) << methodName(m);
+    EXPECT_EQ(sp.faded_count, 0) << methodName(m);
+    EXPECT_EQ(lightsOf(p, 0), std::vector<int>{0}) << methodName(m);
+  }
+  // Where the bright light leaves the far corners below the margin (0.8 x
+  // 0.39 x 4 = 1.25 < 1.5), every light is drawn.
+  {
+    const Scene s = lucent::test::saturatedFloor(4);
+    Planner planner(s, PlanDesc{});
+    const Plan& p = planner.update(0);
+    EXPECT_EQ(p.surfaces[0].saturated, 0);
+    EXPECT_EQ(p.surfaces[0].reaching, int(lightsOf(p, 0).size()) + p.surfaces[0].faded_count);
+  }
+  // A spot counts where the whole floor is inside 0.9 of its cone: the far
+  // corners are 67 degrees off its axis.
+  for (const double cutoff : {80.0, 70.0}) {
+    Scene s = lucent::test::saturatedFloor(50);
+    s.lights[0].type = LightType::spot;
+    s.lights[0].direction = {0, -1, 0};
+    s.lights[0].cutoff_deg = cutoff;
+    Planner planner(s, PlanDesc{});
+    EXPECT_EQ(planner.update(0).surfaces[0].saturated, cutoff == 80.0 ? 20 : 0) << cutoff;
+  }
+  // A texture's darkest texel bounds the albedo: one black texel, no drop.
+  {
+    Scene s = lucent::test::saturatedFloor(50);
+    auto image = std::make_shared<Image>(2, 2);
+    std::fill(image->rgba.begin(), image->rgba.end(), std::uint8_t(255));
+    image->at(1, 1)[0] = 0;
+    s.materials[0].texture = image;
+    Planner planner(s, PlanDesc{});
+    EXPECT_EQ(planner.update(0).surfaces[0].saturated, 0);
+  }
+  // A base colour of 0 in a channel keeps that channel 0: it needs nothing.
+  {
+    Scene s = lucent::test::saturatedFloor(50);
+    s.materials[0].base_color = {0.8, 0, 0.8};
+    Planner planner(s, PlanDesc{});
+    EXPECT_EQ(planner.update(0).surfaces[0].saturated, 20);
+  }
+}

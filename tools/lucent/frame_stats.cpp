@@ -99,6 +99,8 @@ std::string planToJson(const Plan& plan, const Scene* scene) {
       if (!scene->surfaces[s].source.empty()) js["source"] = scene->surfaces[s].source;
     }
     js["reaching"] = sp.reaching;
+    // Lights left out because the others saturate the surface (exact).
+    if (sp.saturated > 0) js["saturated"] = sp.saturated;
     nlohmann::ordered_json passes = nlohmann::ordered_json::array();
     for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
       const PlannedPass& p = plan.passes[i];
@@ -151,6 +153,7 @@ std::string planToJson(const Plan& plan, const Scene* scene) {
                  {"tiles", t.tiles},
                  {"lights_planned", t.lights_planned},
                  {"faded", t.faded},
+                 {"saturated", t.saturated},
                  {"merged_surfaces", t.merged_surfaces},
                  {"merged_bytes", t.merged_bytes},
                  {"max_error_bound", t.max_error_bound}};
