@@ -427,7 +427,7 @@ const Plan& Planner::update(const SceneFrame& now) {
 
 const std::vector<Planner::Candidate>& Planner::gatherOnly(int s) {
   SurfaceWork w = beginSurface(s);
-  gather(w);
+  gather(w, false);  // modulate and accumulate draw every light they gather
   return candidates_;
 }
 
@@ -712,7 +712,7 @@ Planner::SurfaceWork Planner::beginSurface(int s) {
 // Gather: the lights whose reach meets the surface and that face it, each
 // a candidate with its peak, footprint centre and the pass its maps, shapes
 // or the device allow; the tails the reach cuts off, summed.
-void Planner::gather(SurfaceWork& w) {
+void Planner::gather(SurfaceWork& w, bool drop_saturated) {
   const int s = w.s;
   const Surface& surface = scene_.surfaces[s];
   const Quad& quad = surface.quad;
@@ -763,7 +763,7 @@ void Planner::gather(SurfaceWork& w) {
       gatherPlanar(l, w);
   }
   std::swap(map_checks_[size_t(s)], map_checks_next_);
-  dropPastSaturation(w);
+  if (drop_saturated) dropPastSaturation(w);
   cutTails(w);
   // One kind of pass a curved piece: volumes only where all of its lights
   // may take them (a second kind would cost a pass).

@@ -316,7 +316,7 @@ class Planner {
   };
   // planSurface runs them in this order.
   SurfaceWork beginSurface(int s);
-  void gather(SurfaceWork& w);
+  void gather(SurfaceWork& w, bool drop_saturated = true);
   void footprints(SurfaceWork& w);
   void rank(SurfaceWork& w);
   void choose(SurfaceWork& w);
