@@ -934,6 +934,12 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
     return true;
   };
   glm::dvec3 sum = albedo * scene_.ambient;
+  // First the cheap test that most surfaces fail: no channel can pass the
+  // margin with every light at its peak (its largest channel's most here).
+  double peaks = 0;
+  for (const Candidate& c : candidates_) peaks += c.peak;
+  for (int ch = 0; ch < 3; ++ch)
+    if (base[ch] > 0 && !(sum[ch] + albedo[ch] * peaks >= kSaturationMargin)) return false;
   saturating_.clear();
   for (size_t i = 0; i < candidates_.size(); ++i) {
     const Candidate& c = candidates_[i];
