@@ -55,6 +55,7 @@ std::string toJson(const FrameStats& s) {
   j["merges"] = s.merges;
   j["merged_bytes"] = s.merged_bytes;
   j["faded"] = s.faded;
+  j["saturated"] = s.saturated;
   j["error_bound"] = s.error_bound;
   j["surfaces"] = {{"total", s.surfaces.total},
                    {"quads", s.surfaces.quads},

@@ -180,6 +180,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
     st.merges = r.mergesLastFrame();
     st.merged_bytes = r.mergedBytes();
     st.faded = plan->totals.faded;
+    st.saturated = plan->totals.saturated;
     st.error_bound = plan->totals.max_error_bound;
   }
   st.surfaces = render::countSurfaces(*scene);
