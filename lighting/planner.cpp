@@ -894,11 +894,7 @@ void Planner::dropPastSaturation(SurfaceWork& w) {
   const Quad& q = scene_.surfaces[w.s].quad;
   glm::dvec3 corners[4] = {q.origin, q.origin + q.u, q.origin + q.v, q.origin + q.u + q.v};
   if (!saturatingLights(w.s, corners)) {
-    const SurfaceFrame& f = own_.surfaceFrame(size_t(w.s));
-    const auto inPlane = [&](const glm::dvec3& p) { return glm::dvec2(glm::dot(p - f.origin, f.e_s), glm::dot(p - f.origin, f.e_t)); };
-    glm::dvec2 seen[4];
-    if (!w.in_front || candidates_.size() < 2 || !tileInPlane(w.window, f, seen, inPlane)) return;
-    for (int k = 0; k < 4; ++k) corners[k] = f.origin + seen[k].x * f.e_s + seen[k].y * f.e_t;
+    if (!w.in_front || candidates_.size() < 2 || !seenCorners(w.window, w.s, corners)) return;
     if (!saturatingLights(w.s, corners)) return;
   }
   std::size_t out = 0;
@@ -1595,6 +1591,15 @@ void Planner::tile(SurfaceWork& w) {
   }
 }
 
+bool Planner::seenCorners(const PixelBox& box, int s, glm::dvec3* corners) const {
+  const SurfaceFrame& f = own_.surfaceFrame(size_t(s));
+  const auto inPlane = [&](const glm::dvec3& p) { return glm::dvec2(glm::dot(p - f.origin, f.e_s), glm::dot(p - f.origin, f.e_t)); };
+  glm::dvec2 seen[4];
+  if (!tileInPlane(box, f, seen, inPlane)) return false;
+  for (int k = 0; k < 4; ++k) corners[k] = f.origin + seen[k].x * f.e_s + seen[k].y * f.e_t;
+  return true;
+}
+
 template <class InPlane>
 bool Planner::tileInPlane(const PixelBox& box, const SurfaceFrame& f, glm::dvec2* corners, const InPlane& inPlane) const {
   // Each corner's view ray, met with the surface's plane in front of the eye.
@@ -1648,29 +1653,23 @@ void Planner::planTiles(SurfaceWork& w) {
   double estimated = 0, left_out = w.left_out;
   // A tile that some of its lights saturate draws only those (the region
   // its box sees of the plane: dropPastSaturation).
-  const SurfaceFrame& f = own_.surfaceFrame(size_t(w.s));
-  const auto inPlane = [&](const glm::dvec3& p) { return glm::dvec2(glm::dot(p - f.origin, f.e_s), glm::dot(p - f.origin, f.e_t)); };
   saturated_lights_.clear();
   for (Leaf& leaf : leaves_) {
     candidates_.clear();
     for (int i : leaf.lights) candidates_.push_back(surface_candidates_[i]);
-    glm::dvec2 seen[4];
-    if (candidates_.size() > 1 && tileInPlane(leaf.box, f, seen, inPlane)) {
-      glm::dvec3 corners[4];
-      for (int k = 0; k < 4; ++k) corners[k] = f.origin + seen[k].x * f.e_s + seen[k].y * f.e_t;
-      if (saturatingLights(w.s, corners)) {
-        std::size_t out = 0;
-        for (std::size_t i = 0; i < candidates_.size(); ++i) {
-          if (!keep_[i]) {
-            saturated_lights_.push_back(candidates_[i].light);
-            continue;
-          }
-          candidates_[out] = candidates_[i];
-          leaf.lights[out++] = leaf.lights[i];
+    glm::dvec3 corners[4];
+    if (candidates_.size() > 1 && seenCorners(leaf.box, w.s, corners) && saturatingLights(w.s, corners)) {
+      std::size_t out = 0;
+      for (std::size_t i = 0; i < candidates_.size(); ++i) {
+        if (!keep_[i]) {
+          saturated_lights_.push_back(candidates_[i].light);
+          continue;
         }
-        candidates_.resize(out);
-        leaf.lights.resize(out);
+        candidates_[out] = candidates_[i];
+        leaf.lights[out++] = leaf.lights[i];
       }
+      candidates_.resize(out);
+      leaf.lights.resize(out);
     }
     SurfaceWork t = w;
     tilePolicy(t, leaf);

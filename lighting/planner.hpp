@@ -360,6 +360,9 @@ class Planner {
   // where a corner's view ray misses the plane in front of the eye.
   template <class InPlane>
   bool tileInPlane(const PixelBox& box, const SurfaceFrame& f, glm::dvec2* corners, const InPlane& inPlane) const;
+  // Where the corner rays of a window box meet surface s's plane: the
+  // convex region of it that the box sees (false: a ray misses it).
+  bool seenCorners(const PixelBox& box, int s, glm::dvec3* corners) const;
   // A tile's part of choose: auto's lights all per pixel there when cheaper.
   void tilePolicy(SurfaceWork& t, const Leaf& leaf);
   std::vector<PixelBox> boxes_;  // per candidate: its footprint's window box
