@@ -889,12 +889,12 @@ void Planner::gatherPlanar(std::size_t l, SurfaceWork& w) {
 void Planner::dropPastSaturation(SurfaceWork& w) {
   SurfacePlan& sp = plan_.surfaces[w.s];
   sp.saturated = 0;
-  if (!scene_.surfaces[w.s].planar) return;
+  if (!scene_.surfaces[w.s].planar || !maySaturate(w.s)) return;
   // The quad, or the part of its plane that its window box sees.
   const Quad& q = scene_.surfaces[w.s].quad;
   glm::dvec3 corners[4] = {q.origin, q.origin + q.u, q.origin + q.v, q.origin + q.u + q.v};
   if (!saturatingLights(w.s, corners)) {
-    if (!w.in_front || candidates_.size() < 2 || !seenCorners(w.window, w.s, corners)) return;
+    if (!w.in_front || !seenCorners(w.window, w.s, corners)) return;
     if (!saturatingLights(w.s, corners)) return;
   }
   std::size_t out = 0;
@@ -902,6 +902,21 @@ void Planner::dropPastSaturation(SurfaceWork& w) {
     if (keep_[i]) candidates_[out++] = candidates_[i];
   sp.saturated = int(candidates_.size() - out);
   candidates_.resize(out);
+}
+
+bool Planner::maySaturate(int s) const {
+  // The cheap test that most surfaces fail, before any region is found: no
+  // channel can pass the margin with every light at its peak (its largest
+  // channel's most on the surface).
+  if (candidates_.size() < 2) return false;
+  const Surface& surface = scene_.surfaces[s];
+  const glm::dvec3& albedo = least_albedo_[size_t(surface.material)];
+  const glm::dvec3& base = scene_.materials[surface.material].base_color;
+  double peaks = 0;
+  for (const Candidate& c : candidates_) peaks += c.peak;
+  for (int ch = 0; ch < 3; ++ch)
+    if (base[ch] > 0 && !(albedo[ch] * (scene_.ambient[ch] + peaks) >= kSaturationMargin)) return false;
+  return true;
 }
 
 bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
@@ -930,12 +945,6 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
     return true;
   };
   glm::dvec3 sum = albedo * scene_.ambient;
-  // First the cheap test that most surfaces fail: no channel can pass the
-  // margin with every light at its peak (its largest channel's most here).
-  double peaks = 0;
-  for (const Candidate& c : candidates_) peaks += c.peak;
-  for (int ch = 0; ch < 3; ++ch)
-    if (base[ch] > 0 && !(sum[ch] + albedo[ch] * peaks >= kSaturationMargin)) return false;
   saturating_.clear();
   for (size_t i = 0; i < candidates_.size(); ++i) {
     const Candidate& c = candidates_[i];
@@ -1658,7 +1667,7 @@ void Planner::planTiles(SurfaceWork& w) {
     candidates_.clear();
     for (int i : leaf.lights) candidates_.push_back(surface_candidates_[i]);
     glm::dvec3 corners[4];
-    if (candidates_.size() > 1 && seenCorners(leaf.box, w.s, corners) && saturatingLights(w.s, corners)) {
+    if (maySaturate(w.s) && seenCorners(leaf.box, w.s, corners) && saturatingLights(w.s, corners)) {
       std::size_t out = 0;
       for (std::size_t i = 0; i < candidates_.size(); ++i) {
         if (!keep_[i]) {

@@ -383,6 +383,9 @@ class Planner {
   // surface s's plane with these 4 corners are fewer than all and fit the
   // budget: then keep_ marks them.
   bool saturatingLights(int s, const glm::dvec3* corners);
+  // Whether candidates_ could saturate surface s at all (each at its peak):
+  // the cheap test before any region's corners are found.
+  bool maySaturate(int s) const;
   // radial, volume or pixel for light l on a curved piece whose points
   // lie between d_lo and d_hi from it; its estimated error in `error`.
   PassKind curvedPass(int l, double d_lo, double d_hi, double albedo, double peak, double& error,
