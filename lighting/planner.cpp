@@ -897,12 +897,36 @@ void Planner::dropPastSaturation(SurfaceWork& w) {
     if (!w.in_front || !seenCorners(w.window, w.s, corners)) return;
     if (!saturatingLights(w.s, corners)) return;
   }
-  std::size_t out = 0;
-  for (std::size_t i = 0; i < candidates_.size(); ++i)
-    if (keep_[i]) candidates_[out++] = candidates_[i];
-  sp.saturated = int(candidates_.size() - out);
-  candidates_.resize(out);
+  sp.saturated = dropUnkept(nullptr, nullptr);
 }
+
+int Planner::dropUnkept(std::vector<int>* alongside, std::vector<int>* dropped) {
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < candidates_.size(); ++i) {
+    if (!keep_[i]) {
+      if (dropped) dropped->push_back(candidates_[i].light);
+      continue;
+    }
+    if (alongside) (*alongside)[out] = (*alongside)[i];
+    candidates_[out++] = candidates_[i];
+  }
+  const int gone = int(candidates_.size() - out);
+  candidates_.resize(out);
+  if (alongside) alongside->resize(out);
+  return gone;
+}
+
+namespace {
+
+// Whether every channel the surface has (a base colour above 0: a channel
+// of 0 stays 0) is past the saturation margin.
+bool pastMargin(const glm::dvec3& albedo_e, const glm::dvec3& base) {
+  for (int ch = 0; ch < 3; ++ch)
+    if (base[ch] > 0 && !(albedo_e[ch] >= kSaturationMargin)) return false;
+  return true;
+}
+
+}  // namespace
 
 bool Planner::maySaturate(int s) const {
   // The cheap test that most surfaces fail, before any region is found: no
@@ -910,13 +934,10 @@ bool Planner::maySaturate(int s) const {
   // channel's most on the surface).
   if (candidates_.size() < 2) return false;
   const Surface& surface = scene_.surfaces[s];
-  const glm::dvec3& albedo = least_albedo_[size_t(surface.material)];
-  const glm::dvec3& base = scene_.materials[surface.material].base_color;
   double peaks = 0;
   for (const Candidate& c : candidates_) peaks += c.peak;
-  for (int ch = 0; ch < 3; ++ch)
-    if (base[ch] > 0 && !(albedo[ch] * (scene_.ambient[ch] + peaks) >= kSaturationMargin)) return false;
-  return true;
+  return pastMargin(least_albedo_[size_t(surface.material)] * (scene_.ambient + peaks),
+                    scene_.materials[surface.material].base_color);
 }
 
 bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
@@ -933,17 +954,12 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
   // before a dropped light could show. The fewest are kept, largest first,
   // and only where they fit the budget in one pass of each kind, so that
   // none of them can fade.
+  // (maySaturate first.) A channel whose base colour is 0 stays 0; the
+  // others need their least albedo (a texture's darkest texel) x E past
+  // the margin.
   const Surface& surface = scene_.surfaces[s];
-  if (candidates_.size() < 2) return false;
-  // A channel whose base colour is 0 stays 0; the others need their least
-  // albedo (a texture's darkest texel) x E past the margin.
   const glm::dvec3& albedo = least_albedo_[size_t(surface.material)];
   const glm::dvec3& base = scene_.materials[surface.material].base_color;
-  const auto saturated = [&](const glm::dvec3& sum) {
-    for (int ch = 0; ch < 3; ++ch)
-      if (base[ch] > 0 && !(sum[ch] >= kSaturationMargin)) return false;
-    return true;
-  };
   glm::dvec3 sum = albedo * scene_.ambient;
   saturating_.clear();
   for (size_t i = 0; i < candidates_.size(); ++i) {
@@ -973,12 +989,12 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
             [](const Saturating& a, const Saturating& b) { return a.share > b.share || (a.share == b.share && a.index < b.index); });
   std::size_t kept = 0;
   int map_slots = 0, pixel = 0;
-  while (!saturated(sum) && kept < saturating_.size()) {
+  while (!pastMargin(sum, base) && kept < saturating_.size()) {
     const Candidate& c = candidates_[size_t(saturating_[kept].index)];
     (c.pass == PassKind::pixel ? pixel : map_slots) += c.pass == PassKind::pixel ? 1 : c.slots();
     sum += saturating_[kept++].least;
   }
-  if (!saturated(sum) || kept == candidates_.size()) return false;
+  if (!pastMargin(sum, base) || kept == candidates_.size()) return false;
   const int passes = (map_slots > 0 ? 1 : 0) + (pixel > 0 ? 1 : 0);
   if (map_slots > desc_.lights_per_pass || pixel > desc_.reference_lights_per_pass || passes > desc_.budget) return false;
   keep_.assign(candidates_.size(), 0);
@@ -1242,7 +1258,13 @@ void Planner::choose(SurfaceWork& w) {
   }
 
   // Merge: static lights in auto, every point light in merged, within the budgets.
-  const bool can_merge = merge_ok_[s] && desc_.method != Method::multi && !all_per_pixel && !curved && !w.skip_merge;
+  // auto merges only where some light merges whole: a merge that would hold
+  // only near lights' far fields costs its draw and their near fields'
+  // pass, where each light's own pass does (seed 5010's saturating light,
+  // merged and per pixel on three surfaces).
+  const bool merges_whole = desc_.method != Method::automatic || w.still_count > 0 || w.merge_moving;
+  const bool can_merge =
+      merge_ok_[s] && desc_.method != Method::multi && !all_per_pixel && !curved && !w.skip_merge && merges_whole;
   if (can_merge) {
     PlannedPass pass;
     pass.kind = PassKind::merged;
@@ -1260,11 +1282,7 @@ void Planner::choose(SurfaceWork& w) {
       }
       // A still light too near the plane for the merge's texels: its far
       // field merged, its near field a per-pixel candidate clipped to the
-      // window's disc (docs/planner.md, "Near lights"). auto splits it only
-      // beside a merge it draws anyway: alone, the merge's draw and the near
-      // field's pass cost more than the light's own pass (seed 5010's
-      // saturating light, merged and per pixel on three surfaces).
-      if (desc_.method == Method::automatic && w.still_count == 0 && !w.merge_moving) continue;
+      // window's disc (docs/planner.md, "Near lights").
       double far_peak = 0, far_levels = 0;
       const double W = splitWindow(c, w.albedo, w.merge_texel, far_peak, far_levels);
       if (W <= 0) continue;
@@ -1667,19 +1685,8 @@ void Planner::planTiles(SurfaceWork& w) {
     candidates_.clear();
     for (int i : leaf.lights) candidates_.push_back(surface_candidates_[i]);
     glm::dvec3 corners[4];
-    if (maySaturate(w.s) && seenCorners(leaf.box, w.s, corners) && saturatingLights(w.s, corners)) {
-      std::size_t out = 0;
-      for (std::size_t i = 0; i < candidates_.size(); ++i) {
-        if (!keep_[i]) {
-          saturated_lights_.push_back(candidates_[i].light);
-          continue;
-        }
-        candidates_[out] = candidates_[i];
-        leaf.lights[out++] = leaf.lights[i];
-      }
-      candidates_.resize(out);
-      leaf.lights.resize(out);
-    }
+    if (maySaturate(w.s) && seenCorners(leaf.box, w.s, corners) && saturatingLights(w.s, corners))
+      dropUnkept(&leaf.lights, &saturated_lights_);
     SurfaceWork t = w;
     tilePolicy(t, leaf);
     const int first_pass = int(plan_.passes.size()), first_faded = int(plan_.faded.size());

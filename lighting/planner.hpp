@@ -376,9 +376,12 @@ class Planner {
   void cutTails(SurfaceWork& w);
   // Saturation (docs/planner.md, "Saturated surfaces"): the fewest
   // candidates that, with the ambient, take every channel of albedo x E
-  // past 1 all over the surface; the others are dropped (they cannot
-  // change a pixel of it).
+  // past kSaturationMargin all over the surface are kept; the others are
+  // dropped (they cannot change a pixel of it).
   void dropPastSaturation(SurfaceWork& w);
+  // Removes the candidates keep_ does not mark (and the same entries of
+  // `alongside`), adding their lights to `dropped`; how many it removed.
+  int dropUnkept(std::vector<int>* alongside, std::vector<int>* dropped);
   // Whether the fewest of candidates_ that saturate the convex region of
   // surface s's plane with these 4 corners are fewer than all and fit the
   // budget: then keep_ marks them.
