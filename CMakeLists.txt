@@ -139,6 +139,11 @@ add_library(lucent_lighting OBJECT
   lighting/evaluator.cpp lighting/image_metrics.cpp lighting/light_math.cpp lighting/light_shapes_math.cpp
   lighting/method.cpp lighting/planner.cpp lighting/scene_frame.cpp lighting/texgen.cpp)
 target_link_libraries(lucent_lighting PRIVATE lucent_layer lucent_model)
+# The planner's per-pair loops take square roots and divide, then select:
+# without errno to set or floating-point traps to keep, a compiler runs them
+# in vector lanes (nothing here reads errno or the exception flags; results
+# are IEEE's either way).
+target_compile_options(lucent_lighting PRIVATE -fno-math-errno -fno-trapping-math)
 # gl: state cache, GL names, shaders and the program table, targets, the map
 # and shape caches.
 add_library(lucent_gl OBJECT

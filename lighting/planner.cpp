@@ -177,6 +177,12 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
   if (desc_.merged_texels_per_height <= 0) desc_.merged_texels_per_height = kTexelsPerHeight;
   camera_ = cameraMatrices(scene.camera, desc_.width, desc_.height);
   for (const Surface& s : scene.surfaces) inv_gram_.push_back(quadParams(s.quad).inv_gram);
+  for (size_t s = 0; s < scene.surfaces.size(); ++s) {
+    const Quad& q = scene.surfaces[s].quad;
+    const glm::dvec3 corners[4] = {q.origin, q.origin + q.u, q.origin + q.v, q.origin + q.u + q.v};
+    const auto& [c, r] = own_.bounds(s);
+    out_of_view_.push_back(scene.surfaces[s].planar ? outsideView(camera_, corners, 4) : sphereOutsideView(camera_, c, r));
+  }
   // A sphere around every surface's: the Ritter-style grow of the first.
   if (!scene.surfaces.empty()) {
     scene_bounds_ = own_.bounds(0);
@@ -669,7 +675,13 @@ float Planner::SurfaceWork::weightOf(double peak) const {
 
 void Planner::planSurface(int s) {
   SurfaceWork w = beginSurface(s);
-  gather(w);
+  // A surface the view cannot show takes no lights: its passes would all
+  // be clipped away, and planning them is most of a planner's frame in a
+  // large scene (docs/planner.md, "Surfaces out of view").
+  if (out_of_view_[size_t(s)])
+    candidates_.clear(), plan_.surfaces[s].saturated = 0;
+  else
+    gather(w);
   footprints(w);
   rank(w);
   w.tiling = tilesWanted(w);
@@ -1022,22 +1034,33 @@ void Planner::cutTails(SurfaceWork& w) {
     return;
   }
   if (cut == 0) return;
-  constexpr int kGrid = 7;
-  double worst = 0;
-  for (int i = 0; i < kGrid; ++i)
-    for (int j = 0; j < kGrid; ++j) {
-      const glm::dvec3 p = quad.origin + (double(i) / (kGrid - 1)) * quad.u + (double(j) / (kGrid - 1)) * quad.v;
-      double sum = 0;
-      for (const CutTail& t : cut_tails_) {
-        const glm::dvec3 to = t.position - p;
-        const double d2 = glm::dot(to, to);
-        if (d2 <= t.reach2) continue;
-        const double d = std::sqrt(d2);
-        // tailPast(l, d) h / d (h / d <= 1: within eps).
-        sum += std::min(eps, t.brightest / std::max(attenuationAt(t.k, d), 1e-12)) * t.h / d;
-      }
-      worst = std::max(worst, sum);
+  // Lights outer, the grid's points inner (each point's sum in the lights'
+  // order, as before): the inner loop has no dependence from one point to
+  // the next, so it runs in vector lanes (sqrt without errno: CMakeLists).
+  constexpr int kGrid = 7, kPoints = kGrid * kGrid, kPadded = 52;  // a multiple of 4 lanes
+  alignas(32) double px[kPadded], py[kPadded], pz[kPadded], sum[kPadded] = {};
+  for (int n = 0; n < kPadded; ++n) {
+    const int i = std::min(n, kPoints - 1) / kGrid, j = std::min(n, kPoints - 1) % kGrid;
+    const glm::dvec3 p = quad.origin + (double(i) / (kGrid - 1)) * quad.u + (double(j) / (kGrid - 1)) * quad.v;
+    px[n] = p.x, py[n] = p.y, pz[n] = p.z;
+  }
+  for (const CutTail& t : cut_tails_) {
+    const double tx = t.position.x, ty = t.position.y, tz = t.position.z;
+    const double kc = t.k.x, kl = t.k.y, kq = t.k.z, reach2 = t.reach2, brightest = t.brightest, h = t.h;
+    for (int n = 0; n < kPadded; ++n) {
+      const double dx = tx - px[n], dy = ty - py[n], dz = tz - pz[n];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      const double d = std::sqrt(d2);
+      // tailPast(l, d) h / d (h / d <= 1: within eps); 0 inside its reach.
+      // (std::min and std::max as selects, which vectorise.)
+      const double att = kc + kl * d + kq * d * d;
+      const double lit = brightest / (att < 1e-12 ? 1e-12 : att);
+      const double tail = (lit < eps ? lit : eps) * h / d;
+      sum[n] += d2 > reach2 ? tail : 0.0;
     }
+  }
+  double worst = 0;
+  for (int n = 0; n < kPoints; ++n) worst = std::max(worst, sum[n]);
   w.tails += worst;
 }
 

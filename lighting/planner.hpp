@@ -488,6 +488,9 @@ class Planner {
   // positions, reach and brightest channels are read from it alone.
   const SceneFrame* now_ = &own_;
   std::vector<glm::dmat2> inv_gram_;  // per quad: (a, b) from dots with u, v
+  // Per surface: wholly outside the view volume (no pixel can show it), so
+  // planned with no lights (docs/planner.md, "Surfaces out of view").
+  std::vector<char> out_of_view_;
   std::pair<glm::dvec3, double> scene_bounds_;          // a sphere holding all of them
   // Per light, packed apart from Light (the gather reads them per pair).
   std::vector<glm::dvec3> atten_;

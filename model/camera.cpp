@@ -60,4 +60,31 @@ bool pixelBoxOf(const CameraMatrices& m, int width, int height, const Quad& quad
   return true;
 }
 
+bool outsideView(const CameraMatrices& m, const glm::dvec3* points, int count) {
+  // Bit 2k: past -w on axis k; bit 2k + 1: past +w. Every point past the
+  // same plane: the hull is too.
+  unsigned all = 0x3f;
+  for (int i = 0; i < count && all != 0; ++i) {
+    const glm::dvec4 c = m.view_proj * glm::dvec4(points[i], 1.0);
+    unsigned past = 0;
+    for (int k = 0; k < 3; ++k) past |= (c[k] < -c.w ? 1u : 0u) << (2 * k) | (c[k] > c.w ? 1u : 0u) << (2 * k + 1);
+    all &= past;
+  }
+  return count > 0 && all != 0;
+}
+
+bool sphereOutsideView(const CameraMatrices& m, const glm::dvec3& centre, double radius) {
+  // The planes w + x >= 0, w - x >= 0, ... from view_proj's rows
+  // (Gribb and Hartmann); a sphere is past one when its centre is more
+  // than its radius outside.
+  const glm::dmat4 t = glm::transpose(m.view_proj);  // t[r]: row r
+  for (int k = 0; k < 3; ++k)
+    for (double sign : {1.0, -1.0}) {
+      const glm::dvec4 plane = t[3] + sign * t[k];
+      const double norm = glm::length(glm::dvec3(plane));
+      if (norm > 0 && glm::dot(plane, glm::dvec4(centre, 1.0)) < -radius * norm) return true;
+    }
+  return false;
+}
+
 }  // namespace lucent::render

@@ -51,6 +51,14 @@ PixelBox intersect(const PixelBox& a, const PixelBox& b);
 bool pixelBoxOf(const CameraMatrices& m, int width, int height, const Quad& quad, glm::dvec2 lo, glm::dvec2 hi,
                 PixelBox& box);
 
+// Whether no point of the convex hull of `points` can be seen: all of them
+// are past one of the view volume's six planes (clip space's |x|, |y|, |z|
+// <= w). Conservative: a hull that only straddles a corner of the volume
+// counts as seen.
+bool outsideView(const CameraMatrices& m, const glm::dvec3* points, int count);
+// Whether the sphere (centre, radius) lies wholly past one of those planes.
+bool sphereOutsideView(const CameraMatrices& m, const glm::dvec3& centre, double radius);
+
 // NDC of the centre of pixel (x, y), y counted from the top.
 glm::dvec2 pixelCenterNdc(int x, int y, int width, int height);
 

@@ -17,8 +17,11 @@ namespace {
 
 using namespace lucent::render;
 
-Scene grid(int surfaces, int lights) {
-  // Floor tiles in a square grid, lights orbiting above them.
+Scene grid(int surfaces, int lights, bool all_in_view = false) {
+  // Floor tiles in a square grid, lights orbiting above them. The default
+  // camera sees about a sixth of a 1000-tile grid (the planner plans no
+  // lights for the others: docs/planner.md, "Surfaces out of view");
+  // all_in_view looks down on the whole of it.
   Scene s;
   s.materials.push_back(Material{});
   const int side = 1;
@@ -28,6 +31,12 @@ Scene grid(int surfaces, int lights) {
     Surface q;
     q.quad = {{double(i % n) * side, 0, -double(i / n) * side}, {side, 0, 0}, {0, 0, -side}};
     s.surfaces.push_back(q);
+  }
+  if (all_in_view) {
+    s.camera.position = {n / 2.0, 1.2 * n, -n / 2.0};
+    s.camera.target = {n / 2.0, 0, -n / 2.0};
+    s.camera.up = {0, 0, -1};
+    s.camera.far = 2.0 * n;
   }
   unsigned state = 7;
   auto next = [&] {
@@ -60,8 +69,8 @@ double firstFramesMs(Planner& planner, int& frame) {
   return first;
 }
 
-void BM_Plan(benchmark::State& state) {
-  const Scene s = grid(int(state.range(0)), int(state.range(1)));
+void BM_Plan(benchmark::State& state, bool all_in_view) {
+  const Scene s = grid(int(state.range(0)), int(state.range(1)), all_in_view);
   PlanDesc d;
   Planner planner(s, d);
   int frame = 0;
@@ -73,8 +82,20 @@ void BM_Plan(benchmark::State& state) {
   for (const SurfacePlan& sp : planner.plan().surfaces) reaching += sp.reaching;
   state.counters["reaching"] = reaching;
   state.counters["passes"] = planner.plan().totals.passes;
+  // The surfaces the planner plans lights for.
+  const CameraMatrices m = cameraMatrices(s.camera, lucent::kDefaultWidth, lucent::kDefaultHeight);
+  double in_view = 0;
+  for (const Surface& q : s.surfaces) {
+    const glm::dvec3 c[4] = {q.quad.origin, q.quad.origin + q.quad.u, q.quad.origin + q.quad.v,
+                             q.quad.origin + q.quad.u + q.quad.v};
+    in_view += !outsideView(m, c, 4);
+  }
+  state.counters["in_view"] = in_view;
 }
+void BM_Plan(benchmark::State& state) { BM_Plan(state, false); }
+void BM_PlanInView(benchmark::State& state) { BM_Plan(state, true); }
 BENCHMARK(BM_Plan)->Args({1000, 64})->Args({100, 64})->Args({1, 20000})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PlanInView)->Args({1000, 64})->Args({100, 64})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Plan)
     ->ArgsProduct({{10, 100, 1000, 10000}, {1, 10, 100, 1000}})
     ->Unit(benchmark::kMicrosecond);

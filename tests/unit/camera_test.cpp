@@ -1,5 +1,7 @@
 // Camera, pixel and orbit conventions (README, "Conventions").
+#include <array>
 #include <cmath>
+#include <utility>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -68,6 +70,40 @@ TEST(Camera, GpuCoordinatesAreRelativeToAnOriginNearTheEye) {
   const glm::vec4 r = m.rowToGpu(row);
   const glm::vec3 q = m.toGpu(p);
   EXPECT_NEAR(double(r.x * q.x + r.y * q.y + r.z * q.z + r.w), glm::dot(row, glm::dvec4(p, 1)), 1e-4);
+}
+
+// The view volume's test (the planner plans no lights where it fails):
+// every pixel ray's points between near and far are inside it, so a point
+// on one is never culled; a hull is culled only past one plane.
+TEST(Camera, OutsideViewCullsOnlyWhatNoPixelCanShow) {
+  Camera c;
+  c.position = {0, 2, 0};
+  c.target = {0, 2, -5};
+  const auto m = cameraMatrices(c, 800, 480);
+  for (const auto& [x, y] : {std::pair{0, 0}, {799, 0}, {0, 479}, {799, 479}, {400, 240}}) {
+    const Ray r = pixelRay(m, x, y, 800, 480);
+    for (const double t : {0.01, 1.0, c.far - c.near - 1}) {
+      const glm::dvec3 p = r.origin + t * r.dir;
+      EXPECT_FALSE(outsideView(m, &p, 1)) << x << " " << y << " " << t;
+      EXPECT_FALSE(sphereOutsideView(m, p, 1e-6)) << x << " " << y << " " << t;
+    }
+  }
+  const auto quad = [](glm::dvec3 o, glm::dvec3 u, glm::dvec3 v) {
+    return std::array<glm::dvec3, 4>{o, o + u, o + v, o + u + v};
+  };
+  // Behind the eye, far to the left, beyond the far plane: culled.
+  EXPECT_TRUE(outsideView(m, quad({-5, 0, 5}, {10, 0, 0}, {0, 4, 0}).data(), 4));
+  EXPECT_TRUE(outsideView(m, quad({-100, 0, -5}, {10, 0, 0}, {0, 4, 0}).data(), 4));
+  EXPECT_TRUE(outsideView(m, quad({-5, 0, -200}, {10, 0, 0}, {0, 4, 0}).data(), 4));
+  // A floor that runs from behind the eye to in front of it, and a wall
+  // whose corners are each outside a different plane: seen.
+  EXPECT_FALSE(outsideView(m, quad({-5, 0, 5}, {10, 0, 0}, {0, 0, -10}).data(), 4));
+  EXPECT_FALSE(outsideView(m, quad({-500, -500, -5}, {1000, 0, 0}, {0, 1000, 0}).data(), 4));
+  // Spheres: past the left plane by more than the radius, or not.
+  EXPECT_TRUE(sphereOutsideView(m, {-100, 2, -5}, 10));
+  EXPECT_FALSE(sphereOutsideView(m, {-100, 2, -5}, 100));
+  EXPECT_TRUE(sphereOutsideView(m, {0, 2, 10}, 5));
+  EXPECT_FALSE(sphereOutsideView(m, {0, 2, 1}, 5));
 }
 
 TEST(Orbit, FollowsTheDesignFormula) {

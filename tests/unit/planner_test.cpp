@@ -475,6 +475,52 @@ TEST(Planner, AloneANearStaticLightTakesItsOwnPassNotAMergeAndAPass) {
   for (const PlannedLight& l : p.lights) EXPECT_EQ(l.window, 0.f);
 }
 
+TEST(Planner, SurfacesOutOfViewTakeNoLights) {
+  // docs/planner.md, "Surfaces out of view": a room seen from inside,
+  // looking at its front wall. The wall behind the eye and a panel far to
+  // the left are lit by the same lights, but no pixel shows them: they are
+  // planned with none, and only the surfaces in view cost the planner.
+  Scene s;
+  s.camera.position = {0, 2, 0};
+  s.camera.target = {0, 2, -5};
+  s.materials.push_back(Material{});
+  Surface floor, front, back, panel;
+  floor.quad = {{-5, 0, 5}, {10, 0, 0}, {0, 0, -10}};
+  front.quad = {{-5, 0, -5}, {10, 0, 0}, {0, 4, 0}};
+  back.quad = {{5, 0, 5}, {-10, 0, 0}, {0, 4, 0}};
+  panel.quad = {{-60, 0, -4}, {0, 4, 0}, {0, 0, 8}};  // facing +x, left of the view
+  s.surfaces = {floor, front, back, panel};
+  for (const glm::dvec3 p : {glm::dvec3(0, 3, -3), glm::dvec3(0, 3, 3), glm::dvec3(-55, 2, 0)}) {
+    Light l;
+    l.position = p;
+    l.color = glm::dvec3(0.5);
+    l.attenuation = {0, 0, 0.02};  // reaching every surface
+    s.lights.push_back(l);
+  }
+  for (const Method m : {Method::automatic, Method::multi, Method::merged}) {
+    PlanDesc d;
+    d.method = m;
+    Planner planner(s, d);
+    const Plan& p = planner.update(0);
+    EXPECT_GT(p.surfaces[0].reaching, 0) << methodName(m);
+    EXPECT_GT(p.surfaces[1].reaching, 0) << methodName(m);
+    for (const int hidden : {2, 3}) {
+      EXPECT_EQ(p.surfaces[hidden].reaching, 0) << methodName(m) << " " << hidden;
+      EXPECT_EQ(p.surfaces[hidden].pass_count, 0) << methodName(m) << " " << hidden;
+      EXPECT_EQ(p.surfaces[hidden].faded_count, 0) << methodName(m) << " " << hidden;
+      EXPECT_NE(p.surfaces[hidden].kind, PassKind::merged) << methodName(m) << " " << hidden;
+      // Turned to face it, the same lights reach it and are drawn.
+      Scene turned = s;
+      turned.camera.target = hidden == 2 ? glm::dvec3(0, 2, 5) : glm::dvec3(-60, 2, 0);
+      Planner other(turned, d);
+      const Plan& q = other.update(0);
+      EXPECT_GT(q.surfaces[hidden].reaching, 0) << methodName(m) << " " << hidden;
+      EXPECT_GT(q.surfaces[hidden].pass_count, 0) << methodName(m) << " " << hidden;
+      EXPECT_EQ(q.surfaces[1].reaching, 0) << methodName(m) << " " << hidden;  // now behind the eye
+    }
+  }
+}
+
 TEST(Planner, LightsASaturatedSurfaceCannotShowAreLeftOut) {
   // docs/planner.md, "Saturated surfaces": where the ambient and a few
   // lights take clamp(albedo x E) to 1 all over a surface, the other lights
