@@ -433,7 +433,8 @@ const Plan& Planner::update(const SceneFrame& now) {
 
 const std::vector<Planner::Candidate>& Planner::gatherOnly(int s) {
   SurfaceWork w = beginSurface(s);
-  gather(w, false);  // modulate and accumulate draw every light they gather
+  candidates_.clear();
+  if (!out_of_view_[size_t(s)]) gather(w, false);  // modulate and accumulate draw every light they gather
   return candidates_;
 }
 

@@ -344,7 +344,8 @@ class Planner {
   // every light that reaches the surface and whether it is drawn from a
   // map or per pixel, with no budget, ranks or fades. modulate and
   // accumulate draw their lights from it, so they and the planner decide
-  // by the same rules (render/methods/map_lights.cpp).
+  // by the same rules (render/methods/map_lights.cpp); none on a surface
+  // out of view, as in a plan.
   void begin(const SceneFrame& now);
   const std::vector<Candidate>& gatherOnly(int s);
 
