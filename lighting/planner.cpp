@@ -92,8 +92,10 @@ double eighthOctaveCeil(double u) {
   }();
   int e = 0;
   const double m = 2 * std::frexp(u, &e);  // u = m 2^(e-1), m in [1, 2)
+  // The first step at or above m: the count of those below it (no
+  // branches to mispredict).
   std::size_t k = 0;
-  while (kSteps[k] < m) ++k;
+  for (std::size_t j = 0; j < 8; ++j) k += kSteps[j] < m ? 1 : 0;
   return std::ldexp(kSteps[k], e - 1);
 }
 
@@ -214,9 +216,8 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
     least_albedo_.push_back(m.base_color * least);
   }
   refreshLights();
-  px_.resize(scene.lights.size());
-  py_.resize(scene.lights.size());
-  pz_.resize(scene.lights.size());
+  for (std::vector<double>* v : {&px_, &py_, &pz_, &reach_, &brightest_, &kc_, &kl_, &kq_, &far_tail_})
+    v->resize(scene.lights.size());
   near_.resize(scene.lights.size());
   candidates_.reserve(scene.lights.size());
   group_.reserve(scene.lights.size());
@@ -454,6 +455,8 @@ void Planner::begin(const SceneFrame& now) {
   for (size_t l = 0; l < scene_.lights.size(); ++l) {
     const glm::dvec3& position = now.position(l);
     px_[l] = position.x, py_[l] = position.y, pz_[l] = position.z;
+    reach_[l] = now.reach(l), brightest_[l] = now.brightest(l);
+    kc_[l] = atten_[l].x, kl_[l] = atten_[l].y, kq_[l] = atten_[l].z;
     // A table spans r in [0, 1] of R: R no longer than the light's farthest
     // surface keeps its texels where the light lands (the falloff is
     // steepest near the light, and a reach of 25 over a scene of 3 would
@@ -608,7 +611,8 @@ bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit
   const Light& light = scene_.lights[l];
   // Its extent depends on where the light stands over the plane, not only
   // its height: keyed by the position.
-  if (m.position == now_->position(size_t(l)) && m.color == light.color && m.k == light.attenuation) {
+  const bool same_light = m.color == light.color && m.k == light.attenuation;
+  if (same_light && m.position == now_->position(size_t(l))) {
     fit_error = m.fit_error;
     return m.ok;
   }
@@ -632,7 +636,21 @@ bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit
   // extent, every time: that is the map the renderer will look up, and
   // the answer follows what the map budget holds by then.
   const double checked_u = p.needed_u > 0 && p.needed_u <= max_u ? std::min(eighthOctaveCeil(p.needed_u), max_u) : p.needed_u;
-  const MapInputs in{l, p.h, checked_u, p.dim, albedo, light.color, light.attenuation};
+  if (!(same_light && m.h == p.h && m.checked_u == checked_u && m.dim == p.dim && m.albedo == albedo)) {
+    const MapMemo& memo = mapMemo({l, p.h, checked_u, p.dim, albedo, light.color, light.attenuation}, p, size, max_u);
+    m.h = p.h, m.checked_u = checked_u, m.dim = p.dim, m.albedo = albedo;
+    m.memo_ok = memo.ok, m.memo_fit_error = memo.fit_error;
+  }
+  m.fit_error = m.memo_fit_error;
+  m.ok = m.memo_ok && (!desc_.map_admits || desc_.map_admits(p.mix, p.needed_u, p.brightness * albedo, p.dim));
+  fit_error = m.fit_error;
+  return m.ok;
+}
+
+const Planner::MapMemo& Planner::mapMemo(const MapInputs& in, const LightOnSurface& p, int size, double max_u) {
+  const int l = in.light;
+  const double checked_u = in.needed_u;
+  const glm::dvec3& albedo = in.albedo;
   // A few entries a light (128 bytes each): 0.5 MiB to 8 MiB.
   if (map_memo_.empty()) map_memo_.resize(std::clamp<std::size_t>(std::bit_ceil(4 * scene_.lights.size()), 4096, 65536));
   const std::size_t mask = map_memo_.size() - 1;
@@ -659,10 +677,7 @@ bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit
                                                            : kMapPixelLevels,
                          desc_.lattice_steps > 0 ? desc_.lattice_steps : 16, &memo.fit_error, p.dim);
   }
-  m.fit_error = memo.fit_error;
-  m.ok = memo.ok && (!desc_.map_admits || desc_.map_admits(p.mix, p.needed_u, p.brightness * albedo, p.dim));
-  fit_error = m.fit_error;
-  return m.ok;
+  return memo;
 }
 
 double Planner::tailPast(int l, double d) const {
@@ -748,17 +763,34 @@ void Planner::gather(SurfaceWork& w, bool drop_saturated) {
   // just past their reach add up to a near-constant offset over a wall,
   // which no pass brings back: the estimate has to say so.
   const double eps = cutoff();
+  // Branch-free over packed arrays (std::min and std::max as selects), so
+  // that it runs in vector lanes; the tails are summed after it, in the
+  // lights' order.
+  const double cx = centre.x, cy = centre.y, cz = centre.z;
+  const double* px = px_.data(), *py = py_.data(), *pz = pz_.data(), *reach = reach_.data(), *bright = brightest_.data();
+  const double *kc = kc_.data(), *kl = kl_.data(), *kq = kq_.data();
+  double* far_tail = far_tail_.data();
   for (size_t l = 0; l < nL; ++l) {
-    const double dx = px_[l] - centre.x, dy = py_[l] - centre.y, dz = pz_[l] - centre.z;
-    const double limit = now_->reach(size_t(l)) + bound_radius;
+    const double dx = px[l] - cx, dy = py[l] - cy, dz = pz[l] - cz;
+    const double limit = reach[l] + bound_radius;
     const double d2 = dx * dx + dy * dy + dz * dz;
-    const bool near = d2 <= limit * limit;
+    // tailPast at the bounds' nearest point, inline: this loop runs for
+    // every (surface, light). -1: near.
+    const double d = std::sqrt(d2) - bound_radius;
+    const double att = kc[l] + kl[l] * d + kq[l] * d * d;
+    const double tail = bright[l] / (att < 1e-12 ? 1e-12 : att);
+    far_tail[l] = d2 <= limit * limit ? -1.0 : (tail < eps ? tail : eps);
+  }
+  // Four partial sums: one chain of adds, a light after another, was a
+  // tenth of the planner's frame over 1000 surfaces and 64 lights.
+  double part[4] = {0, 0, 0, 0};
+  for (size_t l = 0; l < nL; ++l) {
+    const bool near = far_tail[l] < 0;
     near_[l] = near;
     near_count += near;
-    // tailPast, inline: this loop runs for every (surface, light).
-    if (!near)
-      tails += std::min(eps, now_->brightest(l) / std::max(attenuationAt(atten_[l], std::sqrt(d2) - bound_radius), 1e-12));
+    part[l & 3] += near ? 0.0 : far_tail[l];
   }
+  tails += (part[0] + part[1]) + (part[2] + part[3]);
   below_cutoff += int(nL) - near_count;
   map_checks_.resize(scene_.surfaces.size());
   map_checks_next_.clear();

@@ -428,6 +428,13 @@ class Planner {
     glm::dvec3 position{std::numeric_limits<double>::quiet_NaN()}, color{0}, k{0};
     bool ok = true;
     double fit_error = 0;
+    // The memo's answer for the inputs last asked (with color and k above):
+    // a moving light keeps its height and rounded extent over a surface for
+    // many frames, and asks the memo only when one of them changes.
+    double h = std::numeric_limits<double>::quiet_NaN(), checked_u = 0, dim = 1;
+    glm::dvec3 albedo{0};
+    bool memo_ok = false;
+    double memo_fit_error = 0;
   };
   std::vector<std::vector<MapCheck>> map_checks_;
   std::vector<MapCheck> map_checks_next_;
@@ -450,6 +457,8 @@ class Planner {
     std::uint64_t used = 0;  // frame_count_ when last asked
   };
   std::vector<MapMemo> map_memo_;
+  // The memo's entry for `in` (p: the placement it came from), computed there if absent.
+  const MapMemo& mapMemo(const MapInputs& in, const LightOnSurface& p, int size, double max_u);
   // What a light's height over a plane decides (its reach on the plane,
   // its placement's height terms), kept for the last height asked this
   // frame: coplanar surfaces (a tiled floor, a wall cut into pieces) ask
@@ -518,8 +527,11 @@ class Planner {
   // them, and the merged sizes that follow from them, when it has.
   std::vector<Light> lights_seen_;
   void refreshLights();
-  std::vector<double> px_, py_, pz_;  // the same, packed for the first test
-  std::vector<std::uint8_t> near_;    // per light: within reach of this quad's bounds
+  // Per light, packed for gather's first test (this frame's position,
+  // reach, brightest channel, attenuation terms).
+  std::vector<double> px_, py_, pz_, reach_, brightest_, kc_, kl_, kq_;
+  std::vector<std::uint8_t> near_;  // per light: within reach of this quad's bounds
+  std::vector<double> far_tail_;    // per light: its tail at the quad's bounds, 0 where near
   std::vector<Candidate> candidates_;
   std::vector<int> group_;
   std::vector<bool> merge_ok_;      // per surface, within the merge budget
