@@ -254,6 +254,7 @@ void Planner::refreshLights() {
       std::equal(lights.begin(), lights.end(), lights_seen_.begin(), sameLight))
     return;
   const bool first = lights_seen_.empty() && atten_.empty();
+  ++lights_epoch_;  // what was kept of the lights before is stale (atHeight)
   // A light the app edited is no longer still (see kStillFrames).
   still_since_.resize(lights.size(), -1);
   for (size_t l = 0; l < lights.size(); ++l)
@@ -595,8 +596,8 @@ PassKind Planner::curvedPass(int l, double d_lo, double d_hi, double albedo, dou
 
 Planner::AtHeight& Planner::atHeight(int l, double h) {
   AtHeight& a = at_height_[size_t(l)];
-  if (a.frame != frame_count_ || a.h != h) {
-    a.frame = frame_count_, a.h = h, a.placed = false;
+  if (a.epoch != lights_epoch_ || a.h != h || a.eps != cutoff()) {
+    a.epoch = lights_epoch_, a.h = h, a.eps = cutoff(), a.placed = false;
     a.plane_reach = planeReach(atten_[l], now_->brightest(size_t(l)), h, cutoff());
   }
   return a;
@@ -1030,6 +1031,11 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
       if (base[ch] > 0) share = std::min(share, least[ch]);
     if (share > 0 && std::isfinite(share)) saturating_.push_back({share, int(i), least});
   }
+  // All of them together short of the margin: no few of them pass it (and
+  // no sort). Tiles of many faint lights end here.
+  glm::dvec3 all = sum;
+  for (const Saturating& x : saturating_) all += x.least;
+  if (!pastMargin(all, base)) return false;
   std::sort(saturating_.begin(), saturating_.end(),
             [](const Saturating& a, const Saturating& b) { return a.share > b.share || (a.share == b.share && a.index < b.index); });
   std::size_t kept = 0;
@@ -1662,14 +1668,29 @@ void Planner::tile(SurfaceWork& w) {
   // box's corners) lights none of it: left out of that tile.
   const SurfaceFrame& f = own_.surfaceFrame(size_t(w.s));
   const auto inPlane = [&](const glm::dvec3& p) { return glm::dvec2(glm::dot(p - f.origin, f.e_s), glm::dot(p - f.origin, f.e_t)); };
+  // Each disc once, not once a tile: its centre in the plane and radius
+  // (infinite: it meets every tile).
+  discs_.resize(candidates_.size());
+  for (size_t i = 0; i < candidates_.size(); ++i) {
+    const Candidate& c = candidates_[i];
+    if (c.light < 0 || !std::isfinite(c.reach)) {
+      discs_[i] = {glm::dvec2(0), std::numeric_limits<double>::infinity()};
+      continue;
+    }
+    discs_[i] = {inPlane(now_->position(size_t(c.light)) - c.h * f.n), c.discRadius() * (1 + 1e-9) + 1e-12};
+  }
   for (Leaf& leaf : leaves_) {
     glm::dvec2 corners[4];
     if (!tileInPlane(leaf.box, f, corners, inPlane)) continue;
+    glm::dvec2 lo = corners[0], hi = corners[0];
+    for (const glm::dvec2& p : corners) lo = glm::min(lo, p), hi = glm::max(hi, p);
     std::erase_if(leaf.lights, [&](int i) {
-      const Candidate& c = candidates_[i];
-      const glm::dvec3& L = now_->position(size_t(c.light));
-      if (!std::isfinite(c.reach)) return false;
-      return !discMeetsQuad(inPlane(L - c.h * f.n), c.discRadius() * (1 + 1e-9) + 1e-12, corners);
+      const auto& [centre, r] = discs_[size_t(i)];
+      if (!std::isfinite(r)) return false;
+      // Off the tile's box by more than r: off the tile (most of a tile's
+      // lights reach it, and pass on to the exact test).
+      if (centre.x + r < lo.x || centre.x - r > hi.x || centre.y + r < lo.y || centre.y - r > hi.y) return true;
+      return !discMeetsQuad(centre, r, corners);
     });
   }
 }
@@ -1729,6 +1750,28 @@ void Planner::tilePolicy(SurfaceWork& t, const Leaf& leaf) {
 // Per tile: the lights whose footprints meet it, ranked as on the surface,
 // through the policy, fade, estimate and pack; the surface takes the
 // worst tile's estimate and bound, and a light faded in any tile once.
+int Planner::uniqueLights(std::vector<int>& v, std::size_t first) {
+  // Marks, not a sort of every entry: 20 000 lights in a few hundred tiles
+  // left tens of thousands, a tenth of the planner's frame to sort. Kept
+  // ascending, as a sort and unique would leave them.
+  const std::size_t nL = scene_.lights.size();
+  if (light_mark_.size() != nL) light_mark_.assign(nL, 0), mark_ = 0;
+  if (++mark_ == 0) std::fill(light_mark_.begin(), light_mark_.end(), 0), mark_ = 1;
+  std::size_t out = first;
+  for (std::size_t i = first; i < v.size(); ++i)
+    if (light_mark_[size_t(v[i])] != mark_) light_mark_[size_t(v[i])] = mark_, v[out++] = v[i];
+  v.resize(out);
+  const std::size_t n = out - first;
+  if (n * 16 >= nL) {  // many: in light order straight from the marks
+    std::size_t k = first;
+    for (std::size_t l = 0; l < nL; ++l)
+      if (light_mark_[l] == mark_) v[k++] = int(l);
+  } else {
+    std::sort(v.begin() + std::ptrdiff_t(first), v.end());
+  }
+  return int(n);
+}
+
 void Planner::planTiles(SurfaceWork& w) {
   SurfacePlan& sp = plan_.surfaces[w.s];
   const bool split = leaves_.size() > 1;
@@ -1763,13 +1806,10 @@ void Planner::planTiles(SurfaceWork& w) {
     plan_.tiles.push_back(pt);
   }
   std::swap(candidates_, surface_candidates_);
-  // A light faded in several tiles is one faded (surface, light) pair.
-  std::sort(plan_.faded.begin() + sp.first_faded, plan_.faded.end());
-  plan_.faded.erase(std::unique(plan_.faded.begin() + sp.first_faded, plan_.faded.end()), plan_.faded.end());
-  sp.faded_count = int(plan_.faded.size()) - sp.first_faded;
-  // A light left out of any tile by its saturation counts once, as faded ones do.
-  std::sort(saturated_lights_.begin(), saturated_lights_.end());
-  sp.saturated += int(std::unique(saturated_lights_.begin(), saturated_lights_.end()) - saturated_lights_.begin());
+  // A light faded in several tiles is one faded (surface, light) pair, and
+  // one left out of any tile by its saturation counts once, as faded ones do.
+  sp.faded_count = uniqueLights(plan_.faded, std::size_t(sp.first_faded));
+  sp.saturated += uniqueLights(saturated_lights_, 0);
   sp.tile_count = split ? int(leaves_.size()) : 0;
   sp.estimated_error = estimated;
   sp.pass_count = int(plan_.passes.size()) - sp.first_pass;

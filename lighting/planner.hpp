@@ -367,6 +367,11 @@ class Planner {
   // A tile's part of choose: auto's lights all per pixel there when cheaper.
   void tilePolicy(SurfaceWork& t, const Leaf& leaf);
   std::vector<PixelBox> boxes_;  // per candidate: its footprint's window box
+  // v[first..] without repeats, ascending; their count.
+  int uniqueLights(std::vector<int>& v, std::size_t first);
+  std::vector<std::uint32_t> light_mark_;  // uniqueLights' marks, per light
+  std::uint32_t mark_ = 0;
+  std::vector<std::pair<glm::dvec2, double>> discs_;  // per candidate: its footprint disc in the plane (tile)
   std::vector<Leaf> leaves_;
   std::vector<Candidate> surface_candidates_;  // planTiles: the surface's, while candidates_ holds a tile's
   // update()'s end: the plan's totals.
@@ -460,12 +465,13 @@ class Planner {
   // The memo's entry for `in` (p: the placement it came from), computed there if absent.
   const MapMemo& mapMemo(const MapInputs& in, const LightOnSurface& p, int size, double max_u);
   // What a light's height over a plane decides (its reach on the plane,
-  // its placement's height terms), kept for the last height asked this
-  // frame: coplanar surfaces (a tiled floor, a wall cut into pieces) ask
-  // it once a light.
+  // its placement's height terms), kept for the last height asked while
+  // the light is unedited: coplanar surfaces (a tiled floor, a wall cut
+  // into pieces) ask it once a light, and a light that orbits at one
+  // height over them once.
   struct AtHeight {
-    std::uint64_t frame = 0;  // frame_count_ when computed; 0 never
-    double h = 0;
+    std::uint64_t epoch = 0;  // lights_epoch_ when computed; 0 never
+    double h = 0, eps = 0;
     double plane_reach = 0;
     bool placed = false;  // `at` computed (only lights its maps may draw ask)
     LightAtHeight at;
@@ -478,6 +484,7 @@ class Planner {
   };
   std::vector<CutTail> cut_tails_;
   std::uint64_t frame_count_ = 0;  // begin() calls
+  std::uint64_t lights_epoch_ = 0;  // refreshLights' changes
   AtHeight& atHeight(int l, double h);
   // fit_error: the lattice map's left-over over the use's extent.
   bool mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit_error);
