@@ -1591,6 +1591,11 @@ double Planner::tileCost(const PixelBox& box, const std::vector<int>& lights) co
     footprints += intersect(boxes_[i], box).area();
     slots += candidates_[i].slots();
   }
+  return tileCost(box, footprints, slots);
+}
+
+double Planner::tileCost(const PixelBox& box, double footprints, int slots) const {
+  if (slots == 0) return 0;
   const int passes = (slots + desc_.lights_per_pass - 1) / desc_.lights_per_pass;
   const double area = box.area(), k = double(slots) / passes;
   const double side = std::sqrt(area * k / slots) + std::sqrt(footprints / slots);
@@ -1619,9 +1624,11 @@ void Planner::tile(SurfaceWork& w) {
   struct Node {
     Leaf leaf;
     int depth = 0;
+    double cost = 0;  // tileCost of its box and lights
   };
   std::vector<Node> open;
-  open.push_back({std::move(root), 0});
+  const double root_cost = tileCost(root.box, root.lights);
+  open.push_back({std::move(root), 0, root_cost});
   for (size_t next = 0; next < open.size(); ++next) {
     Node node = std::move(open[next]);
     const PixelBox& b = node.leaf.box;
@@ -1642,27 +1649,37 @@ void Planner::tile(SurfaceWork& w) {
     for (const auto& [x0, x1] : {std::pair{b.x0, mx}, std::pair{mx, b.x1}})
       for (const auto& [y0, y1] : {std::pair{b.y0, my}, std::pair{my, b.y1}})
         if (x1 > x0 && y1 > y0) kids[count++].leaf.box = PixelBox{x0, y0, x1, y1};
+    // Each light's box read once, for all the kids (in the node's order),
+    // with what the kids' costs take of it.
+    int kid_slots[4] = {0, 0, 0, 0};
+    double kid_footprints[4] = {0, 0, 0, 0};
+    for (int i : node.leaf.lights) {
+      const PixelBox& lb = boxes_[size_t(i)];
+      for (int k = 0; k < count; ++k) {
+        const PixelBox x = intersect(lb, kids[k].leaf.box);
+        if (!x.empty()) {
+          kids[k].leaf.lights.push_back(i);
+          kid_slots[k] += candidates_[size_t(i)].slots();
+          kid_footprints[k] += x.area();
+        }
+      }
+    }
     double split = 0;
     int most = 0;  // the most slots in a half
     for (int k = 0; k < count; ++k) {
-      int kid_slots = 0;
-      for (int i : node.leaf.lights)
-        if (!intersect(boxes_[i], kids[k].leaf.box).empty()) {
-          kids[k].leaf.lights.push_back(i);
-          kid_slots += candidates_[i].slots();
-        }
-      most = std::max(most, kid_slots);
-      split += tileCost(kids[k].leaf.box, kids[k].leaf.lights);
+      most = std::max(most, kid_slots[k]);
+      kids[k].cost = tileCost(kids[k].leaf.box, kid_footprints[k], kid_slots[k]);
+      split += kids[k].cost;
     }
     // Cut where it pays, or where the tile's lights pass its budget and each
     // half holds a tenth fewer (lights that all cover all of it fade either
     // way; in perspective most of a tile's lights may crowd into one half).
     const bool over_budget = (slots + desc_.lights_per_pass - 1) / desc_.lights_per_pass > w.budget;
-    if (!(split < tileCost(b, node.leaf.lights)) && !(over_budget && 10 * most <= 9 * slots)) {
+    if (!(split < node.cost) && !(over_budget && 10 * most <= 9 * slots)) {
       leaves_.push_back(std::move(node.leaf));
       continue;
     }
-    for (int k = 0; k < count; ++k) open.push_back({std::move(kids[k].leaf), node.depth + 1});
+    for (int k = 0; k < count; ++k) open.push_back({std::move(kids[k].leaf), node.depth + 1, kids[k].cost});
   }
   // A light whose footprint's box meets a tile but whose disc does not (a
   // box's corners) lights none of it: left out of that tile.
@@ -1684,12 +1701,17 @@ void Planner::tile(SurfaceWork& w) {
     if (!tileInPlane(leaf.box, f, corners, inPlane)) continue;
     glm::dvec2 lo = corners[0], hi = corners[0];
     for (const glm::dvec2& p : corners) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    // The corners' mean is inside the (convex) tile: a disc that holds it
+    // meets the tile (short of r by a margin, for rounding).
+    const glm::dvec2 mid = 0.25 * (corners[0] + corners[1] + corners[2] + corners[3]);
     std::erase_if(leaf.lights, [&](int i) {
       const auto& [centre, r] = discs_[size_t(i)];
       if (!std::isfinite(r)) return false;
       // Off the tile's box by more than r: off the tile (most of a tile's
       // lights reach it, and pass on to the exact test).
       if (centre.x + r < lo.x || centre.x - r > hi.x || centre.y + r < lo.y || centre.y - r > hi.y) return true;
+      const glm::dvec2 to = centre - mid;
+      if (glm::dot(to, to) <= r * r * (1 - 1e-9)) return false;
       return !discMeetsQuad(centre, r, corners);
     });
   }

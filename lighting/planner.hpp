@@ -357,6 +357,7 @@ class Planner {
     return pixelBoxOf(camera_, desc_.width, desc_.height, quad, lo, hi, box);
   }
   double tileCost(const PixelBox& box, const std::vector<int>& lights) const;
+  double tileCost(const PixelBox& box, double footprints, int slots) const;  // the lights' summed box areas, slots
   // The tile's corners on the surface's plane, in its frame (inPlane); false
   // where a corner's view ray misses the plane in front of the eye.
   template <class InPlane>

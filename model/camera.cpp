@@ -38,9 +38,6 @@ Ray pixelRay(const CameraMatrices& m, int x, int y, int width, int height) {
   return {a, glm::normalize(b - a)};
 }
 
-PixelBox intersect(const PixelBox& a, const PixelBox& b) {
-  return {std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1), std::min(a.y1, b.y1)};
-}
 
 bool pixelBoxOf(const CameraMatrices& m, int width, int height, const Quad& quad, glm::dvec2 lo, glm::dvec2 hi,
                 PixelBox& box) {

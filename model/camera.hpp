@@ -43,7 +43,10 @@ struct PixelBox {
   bool empty() const { return x1 <= x0 || y1 <= y0; }
 };
 // The box of two boxes' common pixels (empty when they do not meet).
-PixelBox intersect(const PixelBox& a, const PixelBox& b);
+// Inline: tiling asks it of every (tile, light).
+inline PixelBox intersect(const PixelBox& a, const PixelBox& b) {
+  return {a.x0 > b.x0 ? a.x0 : b.x0, a.y0 > b.y0 ? a.y0 : b.y0, a.x1 < b.x1 ? a.x1 : b.x1, a.y1 < b.y1 ? a.y1 : b.y1};
+}
 // The pixels whose centres may fall in the projection of the rectangle [lo,
 // hi] of a quad's (a, b) parameters: its corners' box and a pixel's margin
 // for rounding, within the window. A convex polygon's projection lies in its
