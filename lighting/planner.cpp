@@ -123,7 +123,8 @@ bool discMeetsQuad(glm::dvec2 c, double r, const glm::dvec2* p) {
     const double cross = e.x * (c.y - a.y) - e.y * (c.x - a.x);
     left = left && cross >= 0, right = right && cross <= 0;
     const double t = std::clamp(glm::dot(c - a, e) / std::max(glm::dot(e, e), 1e-300), 0.0, 1.0);
-    if (glm::length(a + t * e - c) <= r) return true;
+    const glm::dvec2 off = a + t * e - c;
+    if (glm::dot(off, off) <= r * r) return true;  // squared: no root an edge
   }
   return left || right;
 }
@@ -1211,10 +1212,18 @@ void Planner::rank(SurfaceWork& w) {
   // of them fit the budget the rank changes nothing, so it is skipped.
   {
     const bool all_fit = passesFor(total, false) <= desc_.budget - 1;
-    if (!all_fit || merge_ok_[s])
-      std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) {
+    if (!all_fit || merge_ok_[s]) {
+      // Keys sorted, then the candidates moved once: a sort of 20 000
+      // candidates themselves was a twelfth of the tile planning.
+      rank_keys_.clear();
+      for (std::size_t i = 0; i < candidates_.size(); ++i) rank_keys_.push_back({candidates_[i].peak, candidates_[i].light, int(i)});
+      std::sort(rank_keys_.begin(), rank_keys_.end(), [](const RankKey& a, const RankKey& b) {
         return a.peak != b.peak ? a.peak > b.peak : a.light < b.light;
       });
+      ranked_.clear();
+      for (const RankKey& k : rank_keys_) ranked_.push_back(candidates_[size_t(k.index)]);
+      std::swap(candidates_, ranked_);
+    }
   }
 }
 

@@ -368,6 +368,12 @@ class Planner {
   // A tile's part of choose: auto's lights all per pixel there when cheaper.
   void tilePolicy(SurfaceWork& t, const Leaf& leaf);
   std::vector<PixelBox> boxes_;  // per candidate: its footprint's window box
+  struct RankKey {
+    double peak;
+    int light, index;
+  };
+  std::vector<RankKey> rank_keys_;  // rank's sort
+  std::vector<Candidate> ranked_;
   // v[first..] without repeats, ascending; their count.
   int uniqueLights(std::vector<int>& v, std::size_t first);
   std::vector<std::uint32_t> light_mark_;  // uniqueLights' marks, per light
