@@ -325,6 +325,14 @@ void Planner::mergedSizes() {
   for (size_t s = 0; s < nS; ++s) {
     const Quad& q = scene_.surfaces[s].quad;
     if (!scene_.surfaces[s].planar) continue;  // lit per pixel, never merged
+    SurfacePlan& sp = plan_.surfaces[s];
+    if (out_of_view_[s]) {
+      // Takes no lights (planSurface), so no merge, and none of the budget:
+      // a wall behind the eye crosses no camera plane, but its corners are
+      // all behind it, and it used to be sized as one that does.
+      sp.merged_width = sp.merged_height = 0;
+      continue;
+    }
     const glm::dvec3 corners[4] = {q.origin, q.origin + q.u, q.origin + q.u + q.v, q.origin + q.v};
     glm::dvec2 p[4] = {};
     bool behind = false;
@@ -339,7 +347,6 @@ void Planner::mergedSizes() {
       left += p[i].x < -1, right += p[i].x > 1, below += p[i].y < -1, above += p[i].y > 1;
       p[i] = (p[i] + 1.0) * px;
     }
-    SurfacePlan& sp = plan_.surfaces[s];
     if (behind) {
       // Crossing the camera plane: as large as it can be.
       sp.merged_width = sp.merged_height = kMaxMergedSize + 2;

@@ -509,6 +509,9 @@ TEST(Planner, SurfacesOutOfViewTakeNoLights) {
       EXPECT_EQ(p.surfaces[hidden].pass_count, 0) << methodName(m) << " " << hidden;
       EXPECT_EQ(p.surfaces[hidden].faded_count, 0) << methodName(m) << " " << hidden;
       EXPECT_NE(p.surfaces[hidden].kind, PassKind::merged) << methodName(m) << " " << hidden;
+      // Nor a share of the merge budget (the wall behind the eye was sized
+      // as one crossing the camera plane: 1026 texels a side).
+      EXPECT_EQ(p.surfaces[hidden].merged_width, 0) << methodName(m) << " " << hidden;
       // Turned to face it, the same lights reach it and are drawn.
       Scene turned = s;
       turned.camera.target = hidden == 2 ? glm::dvec3(0, 2, 5) : glm::dvec3(-60, 2, 0);
