@@ -181,10 +181,9 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
   camera_ = cameraMatrices(scene.camera, desc_.width, desc_.height);
   for (const Surface& s : scene.surfaces) inv_gram_.push_back(quadParams(s.quad).inv_gram);
   for (size_t s = 0; s < scene.surfaces.size(); ++s) {
-    const Quad& q = scene.surfaces[s].quad;
-    const glm::dvec3 corners[4] = {q.origin, q.origin + q.u, q.origin + q.v, q.origin + q.u + q.v};
     const auto& [c, r] = own_.bounds(s);
-    out_of_view_.push_back(scene.surfaces[s].planar ? outsideView(camera_, corners, 4) : sphereOutsideView(camera_, c, r));
+    out_of_view_.push_back(scene.surfaces[s].planar ? quadOutsideView(camera_, scene.surfaces[s].quad)
+                                                    : sphereOutsideView(camera_, c, r));
   }
   // A sphere around every surface's: the Ritter-style grow of the first.
   if (!scene.surfaces.empty()) {
@@ -327,8 +326,8 @@ void Planner::mergedSizes() {
     if (!scene_.surfaces[s].planar) continue;  // lit per pixel, never merged
     SurfacePlan& sp = plan_.surfaces[s];
     if (out_of_view_[s]) {
-      // Takes no lights (planSurface), so no merge, and none of the budget:
-      // a wall behind the eye crosses no camera plane, but its corners are
+      // Takes no lights (gather), so no merge, and none of the budget: a
+      // wall behind the eye crosses no camera plane, but its corners are
       // all behind it, and it used to be sized as one that does.
       sp.merged_width = sp.merged_height = 0;
       continue;
@@ -336,23 +335,17 @@ void Planner::mergedSizes() {
     const glm::dvec3 corners[4] = {q.origin, q.origin + q.u, q.origin + q.u + q.v, q.origin + q.v};
     glm::dvec2 p[4] = {};
     bool behind = false;
-    int left = 0, right = 0, below = 0, above = 0;
     for (int i = 0; i < 4; ++i) {
       const glm::dvec4 c = camera_.view_proj * glm::dvec4(corners[i], 1);
       if (c.w <= 1e-9) {
         behind = true;
         continue;
       }
-      p[i] = glm::dvec2(c) / c.w;
-      left += p[i].x < -1, right += p[i].x > 1, below += p[i].y < -1, above += p[i].y > 1;
-      p[i] = (p[i] + 1.0) * px;
+      p[i] = (glm::dvec2(c) / c.w + 1.0) * px;
     }
     if (behind) {
       // Crossing the camera plane: as large as it can be.
       sp.merged_width = sp.merged_height = kMaxMergedSize + 2;
-    } else if (left == 4 || right == 4 || below == 4 || above == 4) {
-      sp.merged_width = sp.merged_height = 0;  // off screen: never merged
-      continue;
     } else {
       // What a merged texture holds and how many texels (see SurfacePlan).
       const double eu = std::max(glm::length(p[1] - p[0]), glm::length(p[2] - p[3]));
@@ -443,8 +436,7 @@ const Plan& Planner::update(const SceneFrame& now) {
 
 const std::vector<Planner::Candidate>& Planner::gatherOnly(int s) {
   SurfaceWork w = beginSurface(s);
-  candidates_.clear();
-  if (!out_of_view_[size_t(s)]) gather(w, false);  // modulate and accumulate draw every light they gather
+  gather(w, false);  // modulate and accumulate draw every light they gather
   return candidates_;
 }
 
@@ -604,8 +596,8 @@ PassKind Planner::curvedPass(int l, double d_lo, double d_hi, double albedo, dou
 
 Planner::AtHeight& Planner::atHeight(int l, double h) {
   AtHeight& a = at_height_[size_t(l)];
-  if (a.epoch != lights_epoch_ || a.h != h || a.eps != cutoff()) {
-    a.epoch = lights_epoch_, a.h = h, a.eps = cutoff(), a.placed = false;
+  if (a.epoch != lights_epoch_ || a.h != h) {
+    a.epoch = lights_epoch_, a.h = h, a.placed = false;
     a.plane_reach = planeReach(atten_[l], now_->brightest(size_t(l)), h, cutoff());
   }
   return a;
@@ -700,13 +692,7 @@ float Planner::SurfaceWork::weightOf(double peak) const {
 
 void Planner::planSurface(int s) {
   SurfaceWork w = beginSurface(s);
-  // A surface the view cannot show takes no lights: its passes would all
-  // be clipped away, and planning them is most of a planner's frame in a
-  // large scene (docs/planner.md, "Surfaces out of view").
-  if (out_of_view_[size_t(s)])
-    candidates_.clear(), plan_.surfaces[s].saturated = 0;
-  else
-    gather(w);
+  gather(w);
   footprints(w);
   rank(w);
   w.tiling = tilesWanted(w);
@@ -759,6 +745,13 @@ void Planner::gather(SurfaceWork& w, bool drop_saturated) {
   double& tails = w.tails;
   // Gather: lights in front of the plane whose influence sphere meets the quad.
   candidates_.clear();
+  // A surface the view cannot show takes none: its passes would all be
+  // clipped away, and planning them is most of a planner's frame in a
+  // large scene (docs/planner.md, "Surfaces out of view").
+  if (out_of_view_[size_t(s)]) {
+    plan_.surfaces[s].saturated = 0;
+    return;
+  }
   const glm::dvec3 centre = own_.bounds(size_t(s)).first;
   const double bound_radius = own_.bounds(size_t(s)).second;
   // Past its reach from the quad's bounding sphere a light is below the
@@ -1785,9 +1778,6 @@ void Planner::tilePolicy(SurfaceWork& t, const Leaf& leaf) {
   t.all_per_pixel = (n + R - 1) / R <= t.budget && per_pixel < planned;
 }
 
-// Per tile: the lights whose footprints meet it, ranked as on the surface,
-// through the policy, fade, estimate and pack; the surface takes the
-// worst tile's estimate and bound, and a light faded in any tile once.
 int Planner::uniqueLights(std::vector<int>& v, std::size_t first) {
   // Marks, not a sort of every entry: 20 000 lights in a few hundred tiles
   // left tens of thousands, a tenth of the planner's frame to sort. Kept
@@ -1810,6 +1800,9 @@ int Planner::uniqueLights(std::vector<int>& v, std::size_t first) {
   return int(n);
 }
 
+// Per tile: the lights whose footprints meet it, ranked as on the surface,
+// through the policy, fade, estimate and pack; the surface takes the
+// worst tile's estimate and bound, and a light faded in any tile once.
 void Planner::planTiles(SurfaceWork& w) {
   SurfacePlan& sp = plan_.surfaces[w.s];
   const bool split = leaves_.size() > 1;

@@ -345,7 +345,7 @@ class Planner {
   // map or per pixel, with no budget, ranks or fades. modulate and
   // accumulate draw their lights from it, so they and the planner decide
   // by the same rules (render/methods/map_lights.cpp); none on a surface
-  // out of view, as in a plan.
+  // out of view, as in a plan (gather itself skips those).
   void begin(const SceneFrame& now);
   const std::vector<Candidate>& gatherOnly(int s);
 
@@ -478,7 +478,7 @@ class Planner {
   // height over them once.
   struct AtHeight {
     std::uint64_t epoch = 0;  // lights_epoch_ when computed; 0 never
-    double h = 0, eps = 0;
+    double h = 0;
     double plane_reach = 0;
     bool placed = false;  // `at` computed (only lights its maps may draw ask)
     LightAtHeight at;
@@ -545,7 +545,7 @@ class Planner {
   // reach, brightest channel, attenuation terms).
   std::vector<double> px_, py_, pz_, reach_, brightest_, kc_, kl_, kq_;
   std::vector<std::uint8_t> near_;  // per light: within reach of this quad's bounds
-  std::vector<double> far_tail_;    // per light: its tail at the quad's bounds, 0 where near
+  std::vector<double> far_tail_;    // per light: its tail at the quad's bounds; -1 where near
   std::vector<Candidate> candidates_;
   std::vector<int> group_;
   std::vector<bool> merge_ok_;      // per surface, within the merge budget

@@ -38,7 +38,6 @@ Ray pixelRay(const CameraMatrices& m, int x, int y, int width, int height) {
   return {a, glm::normalize(b - a)};
 }
 
-
 bool pixelBoxOf(const CameraMatrices& m, int width, int height, const Quad& quad, glm::dvec2 lo, glm::dvec2 hi,
                 PixelBox& box) {
   const double w = width, h = height;
@@ -68,6 +67,11 @@ bool outsideView(const CameraMatrices& m, const glm::dvec3* points, int count) {
     all &= past;
   }
   return count > 0 && all != 0;
+}
+
+bool quadOutsideView(const CameraMatrices& m, const Quad& q) {
+  const glm::dvec3 corners[4] = {q.origin, q.origin + q.u, q.origin + q.v, q.origin + q.u + q.v};
+  return outsideView(m, corners, 4);
 }
 
 bool sphereOutsideView(const CameraMatrices& m, const glm::dvec3& centre, double radius) {

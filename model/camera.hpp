@@ -59,6 +59,8 @@ bool pixelBoxOf(const CameraMatrices& m, int width, int height, const Quad& quad
 // <= w). Conservative: a hull that only straddles a corner of the volume
 // counts as seen.
 bool outsideView(const CameraMatrices& m, const glm::dvec3* points, int count);
+// The same for a quad's four corners.
+bool quadOutsideView(const CameraMatrices& m, const Quad& quad);
 // Whether the sphere (centre, radius) lies wholly past one of those planes.
 bool sphereOutsideView(const CameraMatrices& m, const glm::dvec3& centre, double radius);
 

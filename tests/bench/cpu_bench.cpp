@@ -85,11 +85,7 @@ void BM_Plan(benchmark::State& state, bool all_in_view) {
   // The surfaces the planner plans lights for.
   const CameraMatrices m = cameraMatrices(s.camera, lucent::kDefaultWidth, lucent::kDefaultHeight);
   double in_view = 0;
-  for (const Surface& q : s.surfaces) {
-    const glm::dvec3 c[4] = {q.quad.origin, q.quad.origin + q.quad.u, q.quad.origin + q.quad.v,
-                             q.quad.origin + q.quad.u + q.quad.v};
-    in_view += !outsideView(m, c, 4);
-  }
+  for (const Surface& q : s.surfaces) in_view += !quadOutsideView(m, q.quad);
   state.counters["in_view"] = in_view;
 }
 void BM_Plan(benchmark::State& state) { BM_Plan(state, false); }
