@@ -116,17 +116,54 @@ std::uint32_t mortonKey(glm::dvec2 ab) {
 
 // Whether the disc (c, r) meets the convex quadrilateral p[0..3] (either
 // winding): c inside, or an edge within r of it.
-bool discMeetsQuad(glm::dvec2 c, double r, const glm::dvec2* p) {
-  bool left = true, right = true;
-  for (int i = 0; i < 4; ++i) {
-    const glm::dvec2 a = p[i], e = p[(i + 1) % 4] - p[i];
-    const double cross = e.x * (c.y - a.y) - e.y * (c.x - a.x);
-    left = left && cross >= 0, right = right && cross <= 0;
-    const double t = std::clamp(glm::dot(c - a, e) / std::max(glm::dot(e, e), 1e-300), 0.0, 1.0);
-    const glm::dvec2 off = a + t * e - c;
-    if (glm::dot(off, off) <= r * r) return true;  // squared: no root an edge
+// A convex quad's edges, set up once for the many discs tested against it.
+struct QuadEdges {
+  glm::dvec2 a[4], e[4];
+  double inv_len2[4];
+  explicit QuadEdges(const glm::dvec2* p) {
+    for (int i = 0; i < 4; ++i) a[i] = p[i], e[i] = p[(i + 1) % 4] - p[i], inv_len2[i] = 1 / std::max(glm::dot(e[i], e[i]), 1e-300);
   }
-  return left || right;
+  // Whether a disc meets the quad: its centre inside, or within r of an edge.
+  bool meetDisc(glm::dvec2 c, double r) const {
+    bool left = true, right = true;
+    for (int i = 0; i < 4; ++i) {
+      const glm::dvec2 to = c - a[i];
+      const double cross = e[i].x * to.y - e[i].y * to.x;
+      left = left && cross >= 0, right = right && cross <= 0;
+      const double t = std::clamp(glm::dot(to, e[i]) * inv_len2[i], 0.0, 1.0);
+      const glm::dvec2 off = t * e[i] - to;
+      if (glm::dot(off, off) <= r * r) return true;  // squared: no root an edge
+    }
+    return left || right;
+  }
+};
+
+// Descending by peak, ties in the order given: a stable LSD radix sort of
+// the peaks' bits, 8 at a time (a double's bits, sign folded, order as the
+// double does), skipping the digits that every key shares.
+template <class Key>
+void sortByPeakDescending(std::vector<Key>& v, std::vector<Key>& scratch) {
+  const std::size_t n = v.size();
+  const auto descending = [](double peak) {
+    std::uint64_t u;
+    std::memcpy(&u, &peak, sizeof u);
+    constexpr std::uint64_t sign = std::uint64_t(1) << 63;
+    return ~((u & sign) ? ~u : u ^ sign);
+  };
+  std::array<std::array<std::uint32_t, 256>, 8> counts{};
+  for (const Key& k : v) {
+    const std::uint64_t d = descending(k.peak);
+    for (int p = 0; p < 8; ++p) ++counts[size_t(p)][(d >> (8 * p)) & 255];
+  }
+  scratch.resize(n);
+  for (int p = 0; p < 8; ++p) {
+    std::array<std::uint32_t, 256>& c = counts[size_t(p)];
+    if (std::any_of(c.begin(), c.end(), [n](std::uint32_t x) { return x == n; })) continue;
+    std::uint32_t at = 0;
+    for (std::uint32_t& x : c) at += std::exchange(x, at);
+    for (const Key& k : v) scratch[c[(descending(k.peak) >> (8 * p)) & 255]++] = k;
+    v.swap(scratch);
+  }
 }
 
 int pow2Ceil(double v) {
@@ -1216,10 +1253,20 @@ void Planner::rank(SurfaceWork& w) {
       // Keys sorted, then the candidates moved once: a sort of 20 000
       // candidates themselves was a twelfth of the tile planning.
       rank_keys_.clear();
-      for (std::size_t i = 0; i < candidates_.size(); ++i) rank_keys_.push_back({candidates_[i].peak, candidates_[i].light, int(i)});
-      std::sort(rank_keys_.begin(), rank_keys_.end(), [](const RankKey& a, const RankKey& b) {
-        return a.peak != b.peak ? a.peak > b.peak : a.light < b.light;
-      });
+      bool light_order = true;  // as gather leaves them
+      for (std::size_t i = 0; i < candidates_.size(); ++i) {
+        rank_keys_.push_back({candidates_[i].peak, candidates_[i].light, int(i)});
+        light_order = light_order && (i == 0 || candidates_[i - 1].light < candidates_[i].light);
+      }
+      // Many, in light order: a stable radix sort of the peaks gives the
+      // same order, in linear time (a comparison sort of 20 000 was a
+      // sixteenth of the tile planning).
+      if (light_order && rank_keys_.size() >= 256)
+        sortByPeakDescending(rank_keys_, rank_scratch_);
+      else
+        std::sort(rank_keys_.begin(), rank_keys_.end(), [](const RankKey& a, const RankKey& b) {
+          return a.peak != b.peak ? a.peak > b.peak : a.light < b.light;
+        });
       ranked_.clear();
       for (const RankKey& k : rank_keys_) ranked_.push_back(candidates_[size_t(k.index)]);
       std::swap(candidates_, ranked_);
@@ -1621,29 +1668,35 @@ void Planner::tile(SurfaceWork& w) {
   const Quad& quad = scene_.surfaces[w.s].quad;
   const PixelBox& all = w.window;  // tilesWanted: in front
   boxes_.assign(candidates_.size(), PixelBox{});
+  // Each candidate's slots apart from the (large) candidates: the cuts below
+  // read them for every (node, light).
+  tile_slots_.assign(candidates_.size(), 0);
   Leaf root{all, {}};
+  int root_slots = 0;
   for (size_t i = 0; i < candidates_.size(); ++i) {
     const Candidate& c = candidates_[i];
     if (c.light < 0) continue;  // merged
     PixelBox b;
     if (!windowBox(quad, c.lo, c.hi, b)) b = all;
     boxes_[i] = intersect(b, all);
-    if (!boxes_[i].empty()) root.lights.push_back(int(i));  // else off the window
+    tile_slots_[i] = std::uint8_t(c.slots());
+    if (!boxes_[i].empty()) root.lights.push_back(int(i)), root_slots += c.slots();  // else off the window
   }
   struct Node {
     Leaf leaf;
     int depth = 0;
     double cost = 0;  // tileCost of its box and lights
+    int slots = 0;    // its lights' slots
   };
   std::vector<Node> open;
   const double root_cost = tileCost(root.box, root.lights);
-  open.push_back({std::move(root), 0, root_cost});
+  open.push_back({std::move(root), 0, root_cost, root_slots});
+  const std::uint8_t* light_slots = tile_slots_.data();
   for (size_t next = 0; next < open.size(); ++next) {
     Node node = std::move(open[next]);
     const PixelBox& b = node.leaf.box;
     const int width = b.x1 - b.x0, height = b.y1 - b.y0;
-    int slots = 0;
-    for (int i : node.leaf.lights) slots += candidates_[i].slots();
+    const int slots = node.slots;
     const bool cut_x = width >= 2 * kMinTilePixels && 2 * width >= height;
     const bool cut_y = height >= 2 * kMinTilePixels && 2 * height >= width;
     const std::size_t pending = open.size() - next - 1;
@@ -1655,21 +1708,32 @@ void Planner::tile(SurfaceWork& w) {
     const int mx = cut_x ? b.x0 + width / 2 : b.x1, my = cut_y ? b.y0 + height / 2 : b.y1;
     Node kids[4];
     int count = 0;
-    for (const auto& [x0, x1] : {std::pair{b.x0, mx}, std::pair{mx, b.x1}})
-      for (const auto& [y0, y1] : {std::pair{b.y0, my}, std::pair{my, b.y1}})
-        if (x1 > x0 && y1 > y0) kids[count++].leaf.box = PixelBox{x0, y0, x1, y1};
+    int kid_at[2][2] = {{-1, -1}, {-1, -1}};  // [right][top]: its index in kids, or -1
+    for (int xi = 0; xi < 2; ++xi)
+      for (int yi = 0; yi < 2; ++yi) {
+        const int x0 = xi ? mx : b.x0, x1 = xi ? b.x1 : mx, y0 = yi ? my : b.y0, y1 = yi ? b.y1 : my;
+        if (x1 > x0 && y1 > y0) kid_at[xi][yi] = count, kids[count++].leaf.box = PixelBox{x0, y0, x1, y1};
+      }
+    for (int k = 0; k < count; ++k) kids[k].leaf.lights.reserve(node.leaf.lights.size());
     // Each light's box read once, for all the kids (in the node's order),
-    // with what the kids' costs take of it.
+    // with what the kids' costs take of it. Every light here meets the
+    // node's box, so its part of a kid is its part of the node on that kid's
+    // side of each cut: two compares a cut, not four boxes met.
     int kid_slots[4] = {0, 0, 0, 0};
     double kid_footprints[4] = {0, 0, 0, 0};
     for (int i : node.leaf.lights) {
-      const PixelBox& lb = boxes_[size_t(i)];
-      for (int k = 0; k < count; ++k) {
-        const PixelBox x = intersect(lb, kids[k].leaf.box);
-        if (!x.empty()) {
+      const PixelBox x = intersect(boxes_[size_t(i)], b);
+      const int wide[2] = {std::min(x.x1, mx) - x.x0, x.x1 - std::max(x.x0, mx)};
+      const int tall[2] = {std::min(x.y1, my) - x.y0, x.y1 - std::max(x.y0, my)};
+      const int slots_i = light_slots[i];
+      for (int xi = 0; xi < 2; ++xi) {
+        if (wide[xi] <= 0) continue;
+        for (int yi = 0; yi < 2; ++yi) {
+          const int k = kid_at[xi][yi];
+          if (k < 0 || tall[yi] <= 0) continue;
           kids[k].leaf.lights.push_back(i);
-          kid_slots[k] += candidates_[size_t(i)].slots();
-          kid_footprints[k] += x.area();
+          kid_slots[k] += slots_i;
+          kid_footprints[k] += double(wide[xi]) * double(tall[yi]);
         }
       }
     }
@@ -1688,7 +1752,7 @@ void Planner::tile(SurfaceWork& w) {
       leaves_.push_back(std::move(node.leaf));
       continue;
     }
-    for (int k = 0; k < count; ++k) open.push_back({std::move(kids[k].leaf), node.depth + 1, kids[k].cost});
+    for (int k = 0; k < count; ++k) open.push_back({std::move(kids[k].leaf), node.depth + 1, kids[k].cost, kid_slots[k]});
   }
   // A light whose footprint's box meets a tile but whose disc does not (a
   // box's corners) lights none of it: left out of that tile.
@@ -1713,15 +1777,17 @@ void Planner::tile(SurfaceWork& w) {
     // The corners' mean is inside the (convex) tile: a disc that holds it
     // meets the tile (short of r by a margin, for rounding).
     const glm::dvec2 mid = 0.25 * (corners[0] + corners[1] + corners[2] + corners[3]);
+    const QuadEdges edges(corners);
     std::erase_if(leaf.lights, [&](int i) {
       const auto& [centre, r] = discs_[size_t(i)];
       if (!std::isfinite(r)) return false;
-      // Off the tile's box by more than r: off the tile (most of a tile's
+      // Further than r from the tile's box: off the tile (most of a tile's
       // lights reach it, and pass on to the exact test).
-      if (centre.x + r < lo.x || centre.x - r > hi.x || centre.y + r < lo.y || centre.y - r > hi.y) return true;
+      const double ox = std::max({lo.x - centre.x, centre.x - hi.x, 0.0}), oy = std::max({lo.y - centre.y, centre.y - hi.y, 0.0});
+      if (ox * ox + oy * oy > r * r) return true;
       const glm::dvec2 to = centre - mid;
       if (glm::dot(to, to) <= r * r * (1 - 1e-9)) return false;
-      return !discMeetsQuad(centre, r, corners);
+      return !edges.meetDisc(centre, r);
     });
   }
 }

@@ -368,11 +368,12 @@ class Planner {
   // A tile's part of choose: auto's lights all per pixel there when cheaper.
   void tilePolicy(SurfaceWork& t, const Leaf& leaf);
   std::vector<PixelBox> boxes_;  // per candidate: its footprint's window box
+  std::vector<std::uint8_t> tile_slots_;  // per candidate: its slots (tile)
   struct RankKey {
     double peak;
     int light, index;
   };
-  std::vector<RankKey> rank_keys_;  // rank's sort
+  std::vector<RankKey> rank_keys_, rank_scratch_;  // rank's sort
   std::vector<Candidate> ranked_;
   // v[first..] without repeats, ascending; their count.
   int uniqueLights(std::vector<int>& v, std::size_t first);
