@@ -78,9 +78,6 @@ double mergedTexelLevels(double peak_levels, const glm::dvec3& k, double h, doub
 }
 // auto's default target: a 99.9th percentile, in levels (docs/accuracy.md, "Bounds").
 constexpr double kDefaultErrorTarget = 3;
-// Light-map fit left-overs are looked up on a grid of mixes this fine.
-constexpr int kFitGrid = 64;
-constexpr double kFitExtent = 10;  // u over which the left-over is taken
 
 // The least 2^(k/8) (k an integer) at or above u > 0: u's octave from its
 // exponent, the step within it from a table (no log2 or exp2 a pair).
@@ -213,7 +210,6 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
   if (desc_.merged_texel_bytes <= 0) desc_.merged_texel_bytes = 4;
   if (desc_.error_target <= 0) desc_.error_target = kDefaultErrorTarget;
   if (desc_.lattice_steps <= 0) desc_.lattice_steps = 16;
-  fit_error_.assign((kFitGrid + 1) * (kFitGrid + 1), -1.f);
   if (desc_.merged_texels_per_height <= 0) desc_.merged_texels_per_height = kTexelsPerHeight;
   camera_ = cameraMatrices(scene.camera, desc_.width, desc_.height);
   for (const Surface& s : scene.surfaces) inv_gram_.push_back(quadParams(s.quad).inv_gram);
@@ -545,14 +541,6 @@ const Plan& Planner::finish() {
   plan_.totals.merged_bytes += std::size_t(scratch_w) * scratch_h * 4;
   plan_.totals.lights_planned = int(plan_.lights.size());
   return plan_;
-}
-
-double Planner::computeFitError(int i, int j) {
-  const Mix m{double(i) / kFitGrid, double(j) / kFitGrid, 1.0 - double(i + j) / kFitGrid};
-  const Mix lattice = latticeMix(nearestLatticePoint(m, desc_.lattice_steps), desc_.lattice_steps);
-  const float e = float(fitLattice(m, lattice, kFitExtent).error);
-  fit_error_[i * (kFitGrid + 1) + j] = e;
-  return e;
 }
 
 double Planner::passesCost(int lights, int per_pass, bool pixel, double fragments, double area, bool first) const {
@@ -982,6 +970,7 @@ void Planner::dropPastSaturation(SurfaceWork& w) {
     if (!saturatingLights(w.s, corners)) return;
   }
   sp.saturated = dropUnkept(nullptr, nullptr);
+  w.past_saturation = true;
 }
 
 int Planner::dropUnkept(std::vector<int>* alongside, std::vector<int>* dropped) {
@@ -1159,7 +1148,7 @@ void Planner::footprints(SurfaceWork& w) {
     }
     placeFootprint(cand, radius_scale);
     // For auto's costs (below), while the candidate is at hand.
-    area_sum += std::min(1.0, (cand.hi.x - cand.lo.x) * (cand.hi.y - cand.lo.y));
+    area_sum += cand.footprintShare();
     still_count += mergeable(cand, surface_albedo);
   }
   plan_.surfaces[w.s].reaching = int(candidates_.size()) + plan_.surfaces[w.s].saturated;
@@ -1297,27 +1286,37 @@ void Planner::choose(SurfaceWork& w) {
     const bool merges = merge_ok_[s] && still > 0;
     // What is left to draw after the merge (map slots and per-pixel
     // lights), and what there is to draw without it.
+    // Each kind's passes over its own lights' footprints (their mean share):
+    // one small spot per pixel beside two lights that cover the wall was
+    // priced over the mean of all three, 0.69 of it for its 0.08 (seed
+    // 6022, sent all per pixel at 1.3 times multi's time).
     int map_slots = 0, pixel = 0, all_slots = 0, all_pixel = 0;
+    double map_area = 0, pixel_area = 0, all_map_area = 0, all_pixel_area = 0;
     for (const Candidate& c : candidates_) {
       const bool lit_per_pixel = c.pass == PassKind::pixel;
-      (lit_per_pixel ? all_pixel : all_slots) += lit_per_pixel ? 1 : c.slots();
+      const int slots = lit_per_pixel ? 1 : c.slots();
+      const double share = slots * c.footprintShare();
+      (lit_per_pixel ? all_pixel : all_slots) += slots;
+      (lit_per_pixel ? all_pixel_area : all_map_area) += share;
       if (merges && mergeable(c)) continue;
-      (lit_per_pixel ? pixel : map_slots) += lit_per_pixel ? 1 : c.slots();
+      (lit_per_pixel ? pixel : map_slots) += slots;
+      (lit_per_pixel ? pixel_area : map_area) += share;
     }
+    const auto mean = [](double sum, int count) { return count > 0 ? sum / count : 0.0; };
     const CostProfile& cost = desc_.costs;
     const double F = w.fragments;
     // The merge's draw: a base pass of two fetches (albedo, merge).
     const double merged_draw = cost.draw_us * 1e3 + F * (cost.fragment_ns + cost.fetch_ns);
-    double planned = (merges ? merged_draw : 0.0) + passesCost(map_slots, K, false, F, area, !merges) +
-                     passesCost(pixel, R, true, F, area, !merges && map_slots == 0);
+    double planned = (merges ? merged_draw : 0.0) + passesCost(map_slots, K, false, F, mean(map_area, map_slots), !merges) +
+                     passesCost(pixel, R, true, F, mean(pixel_area, pixel), !merges && map_slots == 0);
     if (merges) {
       // Or no merge: every light in passes, the first folded into the base.
       // A merge's draw is a pass of its own; where the lights left beside it
       // need passes anyway and all of them fit the budget without it, it may
       // cost more than it saves (the demo: one static light beside an
       // orbiting one and a spot, one pass a surface unmerged).
-      const double unmerged = passesCost(all_slots, K, false, F, area, true) +
-                              passesCost(all_pixel, R, true, F, area, all_slots == 0);
+      const double unmerged = passesCost(all_slots, K, false, F, mean(all_map_area, all_slots), true) +
+                              passesCost(all_pixel, R, true, F, mean(all_pixel_area, all_pixel), all_slots == 0);
       const bool fits = (all_slots + K - 1) / K + (all_pixel + R - 1) / R <= desc_.budget;
       w.skip_merge = fits && unmerged < planned;
       if (w.skip_merge) planned = unmerged;
@@ -1329,18 +1328,21 @@ void Planner::choose(SurfaceWork& w) {
       // cannot hold its long tail costs a per-pixel pass over the surface
       // otherwise (tests/scenes/lm_long_tail.json).
       int moving = 0, rest_slots = 0, rest_pixel = 0;
+      double rest_map_area = 0, rest_pixel_area = 0;
       for (const Candidate& c : candidates_) {
         if (this->mergeable(c, w.albedo, true)) {
           ++moving;
           continue;
         }
-        (c.pass == PassKind::pixel ? rest_pixel : rest_slots) += c.pass == PassKind::pixel ? 1 : c.slots();
+        const int slots = c.pass == PassKind::pixel ? 1 : c.slots();
+        (c.pass == PassKind::pixel ? rest_pixel : rest_slots) += slots;
+        (c.pass == PassKind::pixel ? rest_pixel_area : rest_map_area) += slots * c.footprintShare();
       }
       const double texels = double(sp.merged_width) * sp.merged_height;
       const double redo = cost.merge_texel_ns * texels * std::min(moving, kMaxMergedLights) +
                           (cost.pass_us + cost.draw_us) * 1e3 * double((moving + K - 1) / K);
-      const double remerged = merged_draw + redo + passesCost(rest_slots, K, false, F, area, false) +
-                              passesCost(rest_pixel, R, true, F, area, false);
+      const double remerged = merged_draw + redo + passesCost(rest_slots, K, false, F, mean(rest_map_area, rest_slots), false) +
+                              passesCost(rest_pixel, R, true, F, mean(rest_pixel_area, rest_pixel), false);
       const bool fits = 1 + (rest_slots + K - 1) / K + (rest_pixel + R - 1) / R <= desc_.budget;
       w.merge_moving = moving > 0 && fits && remerged < planned;
       if (w.merge_moving) planned = remerged;
@@ -1481,8 +1483,15 @@ void Planner::estimate(SurfaceWork& w) {
   bool& maps_per_pixel = w.maps_per_pixel;
   bool& curved_per_pixel = w.curved_per_pixel;
   maps_per_pixel = all_per_pixel;
+  // Past saturation (dropPastSaturation) every pixel is clamp(albedo x E)
+  // = 1 in each channel it has, drawn or exact, while what the passes miss
+  // of the kept lights stays within the margin: nothing to see but the one
+  // level any difference may flip (seed 6022's wall, a light 0.06 from it
+  // 120 times past white, was sent per pixel at an estimate of 13; it
+  // measures 0).
+  const double margin_levels = 255.0 * (kSaturationMargin - 1);
   if (all_per_pixel) {
-    sp.estimated_error = wholeLevels(rounding(passesFor(taken, true)) + tail_levels);
+    sp.estimated_error = wholeLevels(w.past_saturation ? 0.0 : rounding(passesFor(taken, true)) + tail_levels);
   } else {
     // Cookies' left-overs sit at their lobes' peaks, which seldom meet:
     // the largest of them, not their sum.
@@ -1497,16 +1506,16 @@ void Planner::estimate(SurfaceWork& w) {
         const double a = albedo * c.peak;
         cookies = std::max(cookies, (a <= 1 ? a : 1 + std::log(a)) * cookie_error_[c.light]);
       }
-      // The mix's grid cell, inline (this runs for every planned pair).
-      const glm::dvec3& k = atten_[c.light];
-      const double inv_d0 = 1.0 / (k.x + (k.y + k.z * c.h) * c.h);
-      const int ci = std::min(int(k.x * inv_d0 * kFitGrid + 0.5), kFitGrid);
-      const int cj = std::min(int(k.y * c.h * inv_d0 * kFitGrid + 0.5), kFitGrid - ci);
-      const float e = fit_error_[ci * (kFitGrid + 1) + cj];
-      // The pair's own left-over over its extent where larger: a mix near
-      // the constant corner with kq = 1.4e-6 needed u to 43, past the
-      // table's 10 (seed 1000533: estimated 1, measured 5).
-      lattice += c.peak * std::max(double(e >= 0 ? e : computeFitError(ci, cj)), c.fit_error);
+      // Its own left-over, over the extent it lights on this surface
+      // (mapCanDrawPair). It was the larger of that and a table's, taken
+      // over u to 10 at the mix's nearest cell of a 64 x 64 grid: a dim
+      // light 7.6 from a wall (mix 98% constant, its extent u < 0.6) was
+      // counted at 11 levels for its 0.3, and sent the wall per pixel (seed
+      // 6022, measured 0 with maps). The renderer may draw a dim light from
+      // a coarser lattice's map, within half a level of this (LightMapCache
+      // kShareLevels): over 1000 corpus scenes the estimates hold the
+      // measured p99.9 as often either way (docs/accuracy.md).
+      lattice += c.peak * c.fit_error;
       // An 8-bit map rounds g to 1/255: half a step of its peak.
       if (desc_.l8_maps) lattice += c.peak * (0.5 / 255.0);
     }
@@ -1516,8 +1525,10 @@ void Planner::estimate(SurfaceWork& w) {
     // Not the maps' filtering model (mapFilterLevels): it bounds the worst
     // texel cell of a peak, and added here it sent the demo's floor per
     // pixel (2 levels predicted, p99.9 2 measured with maps).
-    sp.estimated_error =
-        wholeLevels(255.0 * (albedo * (lattice + shapes) + cookies) + rounding(passes) + merge + tail_levels);
+    const double short_levels = 255.0 * (albedo * (lattice + shapes) + cookies) + merge;
+    sp.estimated_error = wholeLevels(w.past_saturation && short_levels <= margin_levels
+                                         ? 0.0
+                                         : short_levels + rounding(passes) + tail_levels);
     // Per pixel: the map lights first; then the tables' and volumes' too,
     // where the maps' alone leave the surface past the target (the tables
     // of 43 lights over a curved piece summed 9 levels, seed 1000902).
@@ -1881,9 +1892,11 @@ void Planner::planTiles(SurfaceWork& w) {
     candidates_.clear();
     for (int i : leaf.lights) candidates_.push_back(surface_candidates_[i]);
     glm::dvec3 corners[4];
-    if (maySaturate(w.s) && seenCorners(leaf.box, w.s, corners) && saturatingLights(w.s, corners))
-      dropUnkept(&leaf.lights, &saturated_lights_);
     SurfaceWork t = w;
+    if (maySaturate(w.s) && seenCorners(leaf.box, w.s, corners) && saturatingLights(w.s, corners)) {
+      dropUnkept(&leaf.lights, &saturated_lights_);
+      t.past_saturation = true;
+    }
     tilePolicy(t, leaf);
     const int first_pass = int(plan_.passes.size()), first_faded = int(plan_.faded.size());
     fade(t);

@@ -277,6 +277,8 @@ class Planner {
     double reach = 0;         // on this plane (planeReach): its footprint's edge, from the light
     double window = 0;        // split (splitWindow): per pixel within this distance, merged past it
     int slots() const { return spot ? 2 : 1; }
+    // Its footprint's share of the surface.
+    double footprintShare() const { return std::min(1.0, (hi.x - lo.x) * (hi.y - lo.y)); }
     // Its footprint disc's radius on the plane: where the sphere of `reach` meets it.
     double discRadius() const { return std::isfinite(reach) ? std::sqrt(std::max(reach * reach - h * h, 0.0)) : 1e30; }
   };
@@ -308,6 +310,7 @@ class Planner {
     double merge_texels = 0;           // levels the merge's texels miss, summed
     int budget = 0;                    // passes left after the merge (a tile's own)
     bool tiling = false;               // tilesWanted: its tiles choose per pixel, not choose()
+    bool past_saturation = false;      // the lights kept take every pixel past saturation's margin
     PixelBox window;                   // its window box (tiles cut it)
     bool in_front = false;             // every corner in front of the eye (window holds)
     double fragments = 0;              // the window box's pixels, or the window's (auto's costs)
@@ -427,10 +430,6 @@ class Planner {
   // pass's, `light_ns` per light and fragment.
   double passesCostAt(int lights, int per_pass, double extra_ns, double light_ns, double fragments, double area,
                       bool first) const;
-  // The lattice fit's left-over at the grid mix (i, j) / kFitGrid; each is
-  // computed once, on first use (fit_error_ holds -1 until then).
-  double computeFitError(int i, int j);
-  std::vector<float> fit_error_;
   // mapCanDraw per (surface, light), kept while the light's position,
   // colour and attenuation stay (static lights: computed once). Per
   // surface, the last gather's checks in light order: gather asks in light
