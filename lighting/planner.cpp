@@ -1486,9 +1486,7 @@ void Planner::estimate(SurfaceWork& w) {
   // Past saturation (dropPastSaturation) every pixel is clamp(albedo x E)
   // = 1 in each channel it has, drawn or exact, while what the passes miss
   // of the kept lights stays within the margin: nothing to see but the one
-  // level any difference may flip (seed 6022's wall, a light 0.06 from it
-  // 120 times past white, was sent per pixel at an estimate of 13; it
-  // measures 0).
+  // level any difference may flip.
   const double margin_levels = 255.0 * (kSaturationMargin - 1);
   if (all_per_pixel) {
     sp.estimated_error = wholeLevels(w.past_saturation ? 0.0 : rounding(passesFor(taken, true)) + tail_levels);

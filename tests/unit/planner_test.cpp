@@ -151,6 +151,72 @@ TEST(Planner, EstimatesCountTheLatticeLeftOverOverTheUsesOwnExtent) {
   EXPECT_GE(plan.surfaces[0].estimated_error, levels);
 }
 
+// Corpus seed 6022's wall (x = -3.35, facing +x) and three of its lights:
+// a dim one 7.6 away (mix 98% constant), a bright one 0.06 from it and a
+// sharp spot whose footprint is a tenth of the wall.
+Scene seed6022Wall() {
+  const char* text = R"({"version": 1,
+    "camera": {"position": [0.8966715, 1.21293, 1.241963], "target": [-0.9172772, 1.965015, 1.689263],
+               "fov_y_deg": 47.81995, "near": 0.03085498, "far": 30.85498},
+    "ambient": [0.00018869, 0.0002197824, 0.0001684687],
+    "materials": {"m0": {"base_color": [0.3911409, 0.6805636, 0.6045621]}},
+    "lights": [
+      {"type": "point", "color": [0.2608633, 0.2608633, 0.2608633], "attenuation": [0.1784481, 0, 6.418949e-05],
+       "position": [4.230982, 2.064513, 2.206026], "static": true},
+      {"type": "point", "color": [26.46836, 18.20696, 39.395], "attenuation": [0.2220562, 0, 0],
+       "position": [-3.293805, 0.06034704, 1.675672], "static": true},
+      {"type": "spot", "color": [0.1916521, 0.3622121, 0.2256853], "attenuation": [0.09846027, 6.577718, 102.049],
+       "position": [-3.325342, 1.385458, -1.56171], "direction": [-0.8157629, -0.1595762, 0.5559374],
+       "cutoff_deg": 90, "exponent": 10.38355}],
+    "surfaces": [{"material": "m0", "quad": {"origin": [-3.353377, 0, -2.174287], "u": [0, 2.108754, 0],
+                                             "v": [0, 0, 4.348573]}}]})";
+  auto scene = lucent::assets::parseScene(text, "seed6022Wall");
+  EXPECT_TRUE(scene.ok());
+  return scene.value();
+}
+
+TEST(Planner, EstimatesCountAMapLightsLeftOverOverTheExtentItLights) {
+  // The dim light's own left-over over the wall (u < 0.6 at 7.6 away) is a
+  // fraction of a level; a table taken over u to 10 at the nearest of a
+  // 64 x 64 grid of mixes counted 11 and sent the wall per pixel.
+  const Scene s = seed6022Wall();
+  PlanDesc d;
+  d.method = Method::multi;
+  Planner p(s, d);
+  const Plan& plan = p.update(0);
+  const Light& dim = s.lights[0];
+  const double h = dim.position.x - s.surfaces[0].quad.origin.x;
+  const Mix mix = mixFor(dim.attenuation, h);
+  const Mix grid{63 / 64.0, 0, 1 / 64.0};  // the table's cell for this mix
+  const LatticeFit over10 = fitLattice(grid, latticeMix(nearestLatticePoint(grid, 16), 16), 10);
+  const double peak = maxChannel(dim.color) / attenuationAt(dim.attenuation, h);
+  const double albedo = maxChannel(s.materials[0].base_color);
+  ASSERT_NEAR(mix.wc, grid.wc, 0.5 / 64);
+  ASSERT_GT(255 * albedo * peak * over10.error, 5);  // what the table said
+  EXPECT_LE(plan.surfaces[0].estimated_error, 2);
+}
+
+TEST(Planner, PassesArePricedOverTheirOwnLightsFootprints) {
+  // The spot is drawn per pixel, clipped to its footprint (a tenth of the
+  // wall); the other two are map lights over all of it. Priced over the
+  // mean footprint of all three (0.69 of the wall) its pass cost more than
+  // a per-pixel pass of all three; over its own, auto keeps the maps.
+  const Scene s = seed6022Wall();
+  Planner p(s, PlanDesc{});
+  const Plan& plan = p.update(0);
+  const SurfacePlan& sp = plan.surfaces[0];
+  std::map<PassKind, std::vector<int>> by_kind;
+  for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i)
+    for (int k = 0; k < plan.passes[i].count; ++k)
+      by_kind[plan.passes[i].kind].push_back(plan.lights[plan.passes[i].first + k].light);
+  EXPECT_EQ(by_kind[PassKind::pixel], std::vector<int>{2});
+  EXPECT_EQ(by_kind[PassKind::map].size(), 2u);
+  for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
+    if (plan.passes[i].kind != PassKind::pixel) continue;
+    EXPECT_LT((plan.passes[i].hi.x - plan.passes[i].lo.x) * (plan.passes[i].hi.y - plan.passes[i].lo.y), 0.2);
+  }
+}
+
 TEST(Planner, NoLightNoPassAndUnreachedLightsCostNothing) {
   Scene s = twoRooms();
   s.lights.clear();
@@ -522,6 +588,27 @@ TEST(Planner, SurfacesOutOfViewTakeNoLights) {
       EXPECT_EQ(q.surfaces[1].reaching, 0) << methodName(m) << " " << hidden;  // now behind the eye
     }
   }
+}
+
+TEST(Planner, PastSaturationTheEstimateIsTheFlipLevelAlone) {
+  // The kept light takes the whole floor past 1.5 (clamp(albedo x E) = 1
+  // everywhere): what its map misses (0.9 of a level at its peak of 50,
+  // and half a level of rounding, 2 whole levels) cannot show while it
+  // stays within the margin.
+  Scene s = lucent::test::saturatedFloor(50);
+  s.lights[0].attenuation = {1, 0.15, 0};
+  PlanDesc d;
+  d.method = Method::multi;
+  Planner planner(s, d);
+  const Plan& p = planner.update(0);
+  ASSERT_EQ(p.surfaces[0].saturated, 20);
+  ASSERT_EQ(p.passes[p.surfaces[0].first_pass].kind, PassKind::map);
+  const Mix mix = mixFor(s.lights[0].attenuation, 3);
+  const LightOnSurface placed = placeLight(s.surfaces[0], surfaceFrame(s.surfaces[0].quad), s.lights[0],
+                                           s.lights[0].position, negligibleFor(1));
+  const LatticeFit fit = fitLattice(mix, latticeMix(nearestLatticePoint(mix, 16), 16), placed.needed_u);
+  ASSERT_GT(255 * 0.8 * maxChannel(placed.brightness) * fit.error, 0.5);  // unsaturated: 2 levels or more
+  EXPECT_EQ(p.surfaces[0].estimated_error, 1);
 }
 
 TEST(Planner, LightsASaturatedSurfaceCannotShowAreLeftOut) {

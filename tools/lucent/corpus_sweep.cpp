@@ -105,7 +105,10 @@ where the surface is still past it, its radial tables' and volumes' lights too (
 over a glTF piece, each within the target, summed past it: seed 1000902, auto p99.9 10, now 0). It
 is a 99.9th percentile in whole levels, the sum of:
 
-- each map light's lattice fit left-over times its peak;
+- each map light's lattice fit left-over over the extent it lights on that surface, times its peak
+  (a table of left-overs over u to 10 at the nearest of a 64 x 64 grid of mixes counted a dim light
+  7.6 from a wall at 11 levels for its 0.3; over seeds 7000 to 7999 the estimates held the measured
+  p99.9 as often either way);
 - the largest of the spots' cookie left-overs: a cookie is point-sampled at texel centres d apart,
   and its lobe cos^n bends by 2n at the axis, so a cell misses n d^2 / 4 of the peak (an exponent of
   128 in a 64-degree cookie of 64 texels measured p99.9 16, max 32: seed 63 of the CI corpus);
@@ -118,6 +121,11 @@ is a 99.9th percentile in whole levels, the sum of:
   lights that miss it and over a 7 x 7 grid of the quad for those cut inside it;
 - then one level, because two values that differ at all may round a level apart (most estimates
   under the measured figure were 0.5 against 1, and even a surface no light reaches measured 1).
+
+Where the lights a surface keeps take every pixel of it past saturation's margin (1.5 in each
+channel its material has; docs/planner.md, "Saturated surfaces"), the output there is 1 whether
+drawn or exact, so the estimate is that one level alone, while what the passes miss of those lights
+stays within the margin.
 
 A light whose merge texels miss it by more than 4 levels (at its peak, the worst cell) is not merged
 but drawn in passes: a merge one screen pixel a texel over a 50 m floor missed a light 0.005 above it
