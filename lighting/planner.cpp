@@ -213,6 +213,8 @@ Planner::Planner(const Scene& scene, const PlanDesc& desc) : scene_(scene), desc
   if (desc_.merged_texels_per_height <= 0) desc_.merged_texels_per_height = kTexelsPerHeight;
   camera_ = cameraMatrices(scene.camera, desc_.width, desc_.height);
   for (const Surface& s : scene.surfaces) inv_gram_.push_back(quadParams(s.quad).inv_gram);
+  tables_ = desc_.method == Method::radial || desc_.method == Method::volume ||
+            std::any_of(scene.surfaces.begin(), scene.surfaces.end(), [](const Surface& s) { return !s.planar; });
   for (size_t s = 0; s < scene.surfaces.size(); ++s) {
     const auto& [c, r] = own_.bounds(s);
     out_of_view_.push_back(scene.surfaces[s].planar ? quadOutsideView(camera_, scene.surfaces[s].quad)
@@ -484,7 +486,7 @@ void Planner::begin(const SceneFrame& now) {
   plan_.lights.clear();
   plan_.faded.clear();
   plan_.totals = {};
-  plan_.light_extent.resize(scene_.lights.size());
+  plan_.light_extent.assign(scene_.lights.size(), 0.0);
   noteStillLights(now);
   for (size_t l = 0; l < scene_.lights.size(); ++l) {
     const glm::dvec3& position = now.position(l);
@@ -496,6 +498,9 @@ void Planner::begin(const SceneFrame& now) {
     // steepest near the light, and a reach of 25 over a scene of 3 would
     // leave it a few texels). Rounded (radialExtent) so moving lights reuse
     // a few tables.
+    // Only tables and volumes read it (a log2 and an exp2 a light and frame
+    // over 20 000 lights on a floor were a fiftieth of the planner's time).
+    if (!tables_) continue;
     const double to_far = glm::length(position - scene_bounds_.first) + scene_bounds_.second;
     plan_.light_extent[l] = radialExtent(std::min(now.reach(l), to_far));
   }

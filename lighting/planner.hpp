@@ -208,7 +208,8 @@ struct Plan {
   std::vector<PlannedLight> lights;
   std::vector<int> faded;
   // Per scene light: the R its radial table or volume spans this frame (its
-  // reach, or less where the scene ends sooner; see Planner::update).
+  // reach, or less where the scene ends sooner; see Planner::update). 0 in
+  // a scene of planar surfaces planned for maps, which draws no tables.
   std::vector<double> light_extent;
   PlanTotals totals;
 };
@@ -515,6 +516,7 @@ class Planner {
   // Per surface: wholly outside the view volume (no pixel can show it), so
   // planned with no lights (docs/planner.md, "Surfaces out of view").
   std::vector<char> out_of_view_;
+  bool tables_ = false;  // curved pieces, or radial or volume: light_extent is read
   std::pair<glm::dvec3, double> scene_bounds_;          // a sphere holding all of them
   // Per light, packed apart from Light (the gather reads them per pair).
   std::vector<glm::dvec3> atten_;
