@@ -126,7 +126,8 @@ TEST(Planner, EstimatesCountTheLatticeLeftOverOverTheUsesOwnExtent) {
   // Near the constant corner (as corpus seed 1000533): a small kq decides
   // the tail only far out, and over a 120 m floor 2.9 below the light the
   // map is read out to u ~ 29, where the lattice's constant map is far from
-  // it; the planner's table of left-overs (taken to u = 10) said 1 level.
+  // it; the table of left-overs the planner kept then (taken to u = 10)
+  // said 1 level. It now counts each light's own left-over alone.
   Scene s = lucent::test::manyLightFloor(0);
   s.surfaces[0].quad = {{-60, 0, 60}, {120, 0, 0}, {0, 0, -120}};
   Light l;
@@ -146,7 +147,7 @@ TEST(Planner, EstimatesCountTheLatticeLeftOverOverTheUsesOwnExtent) {
   const double levels = 255.0 * maxChannel(placed.brightness) * fit.error;
   ASSERT_EQ(plan.surfaces[0].pass_count, 1);
   ASSERT_EQ(plan.passes[plan.surfaces[0].first_pass].kind, PassKind::map);
-  EXPECT_GT(placed.needed_u, 10);  // past the planner's table of left-overs (u <= 10)
+  EXPECT_GT(placed.needed_u, 10);  // past that table's u <= 10
   EXPECT_GT(levels, 1);
   EXPECT_GE(plan.surfaces[0].estimated_error, levels);
 }
