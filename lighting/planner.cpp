@@ -111,16 +111,15 @@ std::uint32_t mortonKey(glm::dvec2 ab) {
   return spread16(q(ab.x)) | (spread16(q(ab.y)) << 1);
 }
 
-// Whether the disc (c, r) meets the convex quadrilateral p[0..3] (either
-// winding): c inside, or an edge within r of it.
-// A convex quad's edges, set up once for the many discs tested against it.
+// A convex quadrilateral's edges (either winding), set up once for the many
+// discs tested against it.
 struct QuadEdges {
   glm::dvec2 a[4], e[4];
   double inv_len2[4];
   explicit QuadEdges(const glm::dvec2* p) {
     for (int i = 0; i < 4; ++i) a[i] = p[i], e[i] = p[(i + 1) % 4] - p[i], inv_len2[i] = 1 / std::max(glm::dot(e[i], e[i]), 1e-300);
   }
-  // Whether a disc meets the quad: its centre inside, or within r of an edge.
+  // Whether the disc (c, r) meets the quad: c inside, or an edge within r of it.
   bool meetDisc(glm::dvec2 c, double r) const {
     bool left = true, right = true;
     for (int i = 0; i < 4; ++i) {
@@ -1289,41 +1288,47 @@ void Planner::choose(SurfaceWork& w) {
     const int n = int(candidates_.size()), still = still_count;
     const double area = area_sum / n;  // mean footprint share: passes are clipped to them
     const bool merges = merge_ok_[s] && still > 0;
-    // What is left to draw after the merge (map slots and per-pixel
-    // lights), and what there is to draw without it.
-    // Each kind's passes over its own lights' footprints (their mean share):
-    // one small spot per pixel beside two lights that cover the wall was
-    // priced over the mean of all three, 0.69 of it for its 0.08 (seed
-    // 6022, sent all per pixel at 1.3 times multi's time).
-    int map_slots = 0, pixel = 0, all_slots = 0, all_pixel = 0;
-    double map_area = 0, pixel_area = 0, all_map_area = 0, all_pixel_area = 0;
-    for (const Candidate& c : candidates_) {
-      const bool lit_per_pixel = c.pass == PassKind::pixel;
-      const int slots = lit_per_pixel ? 1 : c.slots();
-      const double share = slots * c.footprintShare();
-      (lit_per_pixel ? all_pixel : all_slots) += slots;
-      (lit_per_pixel ? all_pixel_area : all_map_area) += share;
-      if (merges && mergeable(c)) continue;
-      (lit_per_pixel ? pixel : map_slots) += slots;
-      (lit_per_pixel ? pixel_area : map_area) += share;
-    }
-    const auto mean = [](double sum, int count) { return count > 0 ? sum / count : 0.0; };
     const CostProfile& cost = desc_.costs;
     const double F = w.fragments;
+    // Lights drawn in passes, per kind: map slots and per-pixel lights, and
+    // their footprints' shares summed per slot. Each kind's passes are priced
+    // over its own lights' mean share: one small spot per pixel beside two
+    // lights that cover the wall was priced over the mean of all three, 0.69
+    // of it for its 0.08 (seed 6022, sent all per pixel at 1.3 times multi's
+    // time).
+    struct Load {
+      int map_slots = 0, pixel = 0;
+      double map_area = 0, pixel_area = 0;
+      void add(const Candidate& c) {
+        if (c.pass == PassKind::pixel)
+          ++pixel, pixel_area += c.footprintShare();
+        else
+          map_slots += c.slots(), map_area += c.slots() * c.footprintShare();
+      }
+    };
+    const auto priced = [&](const Load& l, bool first) {
+      const auto mean = [](double sum, int count) { return count > 0 ? sum / count : 0.0; };
+      return passesCost(l.map_slots, K, false, F, mean(l.map_area, l.map_slots), first) +
+             passesCost(l.pixel, R, true, F, mean(l.pixel_area, l.pixel), first && l.map_slots == 0);
+    };
+    const auto passes = [&](const Load& l) { return (l.map_slots + K - 1) / K + (l.pixel + R - 1) / R; };
+    // What is left to draw after the merge, and what there is to draw without it.
+    Load left, all;
+    for (const Candidate& c : candidates_) {
+      all.add(c);
+      if (!(merges && mergeable(c))) left.add(c);
+    }
     // The merge's draw: a base pass of two fetches (albedo, merge).
     const double merged_draw = cost.draw_us * 1e3 + F * (cost.fragment_ns + cost.fetch_ns);
-    double planned = (merges ? merged_draw : 0.0) + passesCost(map_slots, K, false, F, mean(map_area, map_slots), !merges) +
-                     passesCost(pixel, R, true, F, mean(pixel_area, pixel), !merges && map_slots == 0);
+    double planned = (merges ? merged_draw : 0.0) + priced(left, !merges);
     if (merges) {
       // Or no merge: every light in passes, the first folded into the base.
       // A merge's draw is a pass of its own; where the lights left beside it
       // need passes anyway and all of them fit the budget without it, it may
       // cost more than it saves (the demo: one static light beside an
       // orbiting one and a spot, one pass a surface unmerged).
-      const double unmerged = passesCost(all_slots, K, false, F, mean(all_map_area, all_slots), true) +
-                              passesCost(all_pixel, R, true, F, mean(all_pixel_area, all_pixel), all_slots == 0);
-      const bool fits = (all_slots + K - 1) / K + (all_pixel + R - 1) / R <= desc_.budget;
-      w.skip_merge = fits && unmerged < planned;
+      const double unmerged = priced(all, true);
+      w.skip_merge = passes(all) <= desc_.budget && unmerged < planned;
       if (w.skip_merge) planned = unmerged;
     }
     if (merge_ok_[s] && !merges) {
@@ -1332,24 +1337,19 @@ void Planner::choose(SurfaceWork& w) {
       // passes of K lights, then the merge's draw. One light whose map
       // cannot hold its long tail costs a per-pixel pass over the surface
       // otherwise (tests/scenes/lm_long_tail.json).
-      int moving = 0, rest_slots = 0, rest_pixel = 0;
-      double rest_map_area = 0, rest_pixel_area = 0;
+      int moving = 0;
+      Load rest;
       for (const Candidate& c : candidates_) {
-        if (this->mergeable(c, w.albedo, true)) {
+        if (this->mergeable(c, w.albedo, true))
           ++moving;
-          continue;
-        }
-        const int slots = c.pass == PassKind::pixel ? 1 : c.slots();
-        (c.pass == PassKind::pixel ? rest_pixel : rest_slots) += slots;
-        (c.pass == PassKind::pixel ? rest_pixel_area : rest_map_area) += slots * c.footprintShare();
+        else
+          rest.add(c);
       }
       const double texels = double(sp.merged_width) * sp.merged_height;
       const double redo = cost.merge_texel_ns * texels * std::min(moving, kMaxMergedLights) +
                           (cost.pass_us + cost.draw_us) * 1e3 * double((moving + K - 1) / K);
-      const double remerged = merged_draw + redo + passesCost(rest_slots, K, false, F, mean(rest_map_area, rest_slots), false) +
-                              passesCost(rest_pixel, R, true, F, mean(rest_pixel_area, rest_pixel), false);
-      const bool fits = 1 + (rest_slots + K - 1) / K + (rest_pixel + R - 1) / R <= desc_.budget;
-      w.merge_moving = moving > 0 && fits && remerged < planned;
+      const double remerged = merged_draw + redo + priced(rest, false);
+      w.merge_moving = moving > 0 && 1 + passes(rest) <= desc_.budget && remerged < planned;
       if (w.merge_moving) planned = remerged;
     }
     const double per_pixel = passesCost(n, R, true, F, area, true);
@@ -1733,7 +1733,6 @@ void Planner::tile(SurfaceWork& w) {
     // with what the kids' costs take of it. Every light here meets the
     // node's box, so its part of a kid is its part of the node on that kid's
     // side of each cut: two compares a cut, not four boxes met.
-    int kid_slots[4] = {0, 0, 0, 0};
     double kid_footprints[4] = {0, 0, 0, 0};
     for (int i : node.leaf.lights) {
       const PixelBox x = intersect(boxes_[size_t(i)], b);
@@ -1746,7 +1745,7 @@ void Planner::tile(SurfaceWork& w) {
           const int k = kid_at[xi][yi];
           if (k < 0 || tall[yi] <= 0) continue;
           kids[k].leaf.lights.push_back(i);
-          kid_slots[k] += slots_i;
+          kids[k].slots += slots_i;
           kid_footprints[k] += double(wide[xi]) * double(tall[yi]);
         }
       }
@@ -1754,8 +1753,8 @@ void Planner::tile(SurfaceWork& w) {
     double split = 0;
     int most = 0;  // the most slots in a half
     for (int k = 0; k < count; ++k) {
-      most = std::max(most, kid_slots[k]);
-      kids[k].cost = tileCost(kids[k].leaf.box, kid_footprints[k], kid_slots[k]);
+      most = std::max(most, kids[k].slots);
+      kids[k].cost = tileCost(kids[k].leaf.box, kid_footprints[k], kids[k].slots);
       split += kids[k].cost;
     }
     // Cut where it pays, or where the tile's lights pass its budget and each
@@ -1766,7 +1765,7 @@ void Planner::tile(SurfaceWork& w) {
       leaves_.push_back(std::move(node.leaf));
       continue;
     }
-    for (int k = 0; k < count; ++k) open.push_back({std::move(kids[k].leaf), node.depth + 1, kids[k].cost, kid_slots[k]});
+    for (int k = 0; k < count; ++k) kids[k].depth = node.depth + 1, open.push_back(std::move(kids[k]));
   }
   // A light whose footprint's box meets a tile but whose disc does not (a
   // box's corners) lights none of it: left out of that tile.
