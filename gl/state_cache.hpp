@@ -72,8 +72,9 @@ class StateCache {
   void bindArrayBuffer(GLuint buffer);
   void bindFramebuffer(GLuint framebuffer);
   void setFrameTarget(GLuint framebuffer) { frame_target_ = framebuffer; }
-  // A second buffer whose draws are passes of the frame (a light buffer).
-  void setLightTarget(GLuint framebuffer) { light_target_ = framebuffer; }
+  // Buffers besides the frame whose draws are passes of the frame (light
+  // buffers: a sum, and a group's sum).
+  void setLightTarget(GLuint framebuffer, GLuint group = ~0u) { light_target_ = framebuffer, group_target_ = group; }
   void viewport(int x, int y, int w, int h);
   void setBlend(const BlendState& b);
   void setDepth(const DepthState& d);
@@ -111,6 +112,7 @@ class StateCache {
   GLuint framebuffer_ = 0;
   GLuint frame_target_ = 0;
   GLuint light_target_ = ~0u;
+  GLuint group_target_ = ~0u;
   std::array<int, 4> viewport_{-1, -1, -1, -1};
   BlendState blend_;
   DepthState depth_;

@@ -53,7 +53,7 @@ class RendererCore {
   // headroom); known after the first accumulate frame.
   bool usesLightBuffer() const { return report().light_buffer; }
   const RenderTarget& target() const { return ctx_.target; }
-  // Frame target plus accumulate's half-float light buffer, when made.
+  // Frame target plus the half-float light buffers made (accumulate's, the reference's).
   std::size_t targetBytes() const { return ctx_.target.bytes() + report().light_buffer_bytes; }
   const CameraMatrices& camera() const { return ctx_.camera; }
   const RendererDesc& desc() const { return ctx_.desc; }

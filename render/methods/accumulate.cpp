@@ -6,7 +6,6 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
-#include "platform/gl_alloc.hpp"
 #include "lighting/evaluator.hpp"
 #include "render/methods/map_lights.hpp"
 
@@ -33,12 +32,12 @@ class Accumulate final : public MapLights {
     ctx_.lights.ensureMaps();
     ensureLightBuffer();
     placeLights();
-    return light_fbo_ ? drawInLightBuffer() : drawWithHeadroom();
+    return light_ ? drawInLightBuffer() : drawWithHeadroom();
   }
 
   void report(MethodReport& r) const override {
-    r.light_buffer = static_cast<bool>(light_fbo_);
-    r.light_buffer_bytes = light_fbo_ ? std::size_t(ctx_.target.width()) * ctx_.target.height() * 8 : 0;
+    r.light_buffer = r.light_buffer || static_cast<bool>(light_);
+    r.light_buffer_bytes += light_.bytes;
   }
 
  private:
@@ -55,43 +54,21 @@ class Accumulate final : public MapLights {
 
   const SurfaceProgram* albedo_scaled_ = nullptr;
   const SurfaceProgram* resolve_ = nullptr;
-  Texture light_texture_;
-  Framebuffer light_fbo_;
+  LightBuffer light_;
   bool light_buffer_tried_ = false;
 };
 
 void Accumulate::ensureLightBuffer() {
   if (light_buffer_tried_) return;
   light_buffer_tried_ = true;
-  RenderTarget& target = ctx_.target;
-  StateCache& cache = ctx_.cache;
-  if (!ctx_.desc.light_buffer || !ctx_.display.caps().half_float_target || target.usesPbuffer()) return;
-  // The light buffer shares the frame's depth so its passes test GL_EQUAL.
-  light_texture_ = genTexture();
-  cache.bindNewTexture(0, light_texture_.id());
-  setTextureSampling(GL_NEAREST, GL_CLAMP_TO_EDGE);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, target.width(), target.height(), 0, GL_RGBA, GL_HALF_FLOAT_OES, nullptr);
-  light_fbo_ = genFramebuffer();
-  cache.bindNewFramebuffer(light_fbo_.id());
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, light_texture_.id(), 0);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, target.depthRenderbuffer());
-  const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
-  cache.bindFramebuffer(target.framebuffer());
-  if (const GLenum e = allocationError(GlAlloc::light_buffer); e != GL_NO_ERROR || !complete) {
-    ctx_.warnings.push_back("accumulate: no half-float light buffer (" +
-                            (e != GL_NO_ERROR ? glErrorString(e) : std::string("incomplete")) +
-                            "); summing in the 8-bit framebuffer with headroom");
-    light_fbo_.reset();
-    light_texture_.reset();
-  } else {
-    cache.setLightTarget(light_fbo_.id());
-  }
+  light_ = makeLightBuffer(ctx_, "accumulate", "summing in the 8-bit framebuffer with headroom");
 }
 
 Status Accumulate::drawInLightBuffer() {
   StateCache& cache = ctx_.cache;
   std::fill(headroom_.begin(), headroom_.end(), 1.f);
-  cache.bindFramebuffer(light_fbo_.id());
+  cache.setLightTarget(light_.fbo.id());
+  cache.bindFramebuffer(light_.fbo.id());
   glClearColor(0.f, 0.f, 0.f, 0.f);
   glClear(GL_COLOR_BUFFER_BIT);  // depth is shared and already cleared
   if (Status st = drawLights(); !st) return st;
@@ -104,7 +81,7 @@ Status Accumulate::drawInLightBuffer() {
   glUniform1i(rs.texture, 0);
   glUniform1i(rs.light_texture, 1);
   glUniform2f(rs.inv_size, 1.f / ctx_.target.width(), 1.f / ctx_.target.height());
-  cache.bindTexture(1, light_texture_.id());
+  cache.bindTexture(1, light_.texture.id());
   ctx_.drawSurfaces(rs);
   return {};
 }

@@ -328,6 +328,30 @@ void FrameContext::drawClipRect(int rect, int surface) {
   drawSurface(surface);
 }
 
+LightBuffer makeLightBuffer(FrameContext& ctx, const char* who, const char* fallback) {
+  LightBuffer b;
+  RenderTarget& target = ctx.target;
+  StateCache& cache = ctx.cache;
+  if (!ctx.desc.light_buffer || !ctx.display.caps().half_float_target || target.usesPbuffer()) return b;
+  b.texture = genTexture();
+  cache.bindNewTexture(0, b.texture.id());
+  setTextureSampling(GL_NEAREST, GL_CLAMP_TO_EDGE);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, target.width(), target.height(), 0, GL_RGBA, GL_HALF_FLOAT_OES, nullptr);
+  b.fbo = genFramebuffer();
+  cache.bindNewFramebuffer(b.fbo.id());
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, b.texture.id(), 0);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, target.depthRenderbuffer());
+  const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+  cache.bindFramebuffer(target.framebuffer());
+  if (const GLenum e = allocationError(GlAlloc::light_buffer); e != GL_NO_ERROR || !complete) {
+    ctx.warnings.push_back(std::string(who) + ": no half-float light buffer (" +
+                           (e != GL_NO_ERROR ? glErrorString(e) : std::string("incomplete")) + "); " + fallback);
+    return LightBuffer{};
+  }
+  b.bytes = std::size_t(target.width()) * target.height() * 8;
+  return b;
+}
+
 Buffer uploadVertices(StateCache& cache, const std::vector<float>& data) {
   Buffer b = genBuffer();
   cache.bindArrayBuffer(b.id());

@@ -46,6 +46,23 @@ struct FrameStats {
   int merges = 0;  // surfaces drawn into their merged textures
 };
 
+class FrameContext;
+
+// A half-float light buffer of the target's size (EXT_color_buffer_half_float)
+// that shares the target's depth, so its passes test GL_EQUAL: many additive
+// passes summed without an 8-bit rounding each (accumulate; the reference
+// past one pass: docs/accuracy.md, "The reference's passes").
+struct LightBuffer {
+  Texture texture;
+  Framebuffer fbo;
+  std::size_t bytes = 0;
+  explicit operator bool() const { return static_cast<bool>(fbo); }
+};
+// Empty where desc.light_buffer is off, the device has no half-float
+// target or the frame is a pbuffer; where making it fails, empty too, with a
+// warning "WHO: no half-float light buffer (why); FALLBACK".
+LightBuffer makeLightBuffer(FrameContext& ctx, const char* who, const char* fallback);
+
 class FrameContext {
  public:
   // Lights one reference or vertex pass takes at most (and the size of the

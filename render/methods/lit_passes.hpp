@@ -8,8 +8,9 @@ namespace lucent::render {
 
 class FrameContext;
 
-// All lights over every surface, `per_pass` a pass: pass 0 writes ambient
-// plus its lights, later ones add theirs on the same fragments.
-Status drawLitPasses(FrameContext& ctx, ProgramKind kind, int per_pass);
+// Lights [begin, end) over every surface (end -1: every light), `per_pass`
+// a pass: the pass of light 0 writes ambient plus its lights (and depth),
+// later ones add theirs on the same fragments.
+Status drawLitPasses(FrameContext& ctx, ProgramKind kind, int per_pass, int begin = 0, int end = -1);
 
 }  // namespace lucent::render

@@ -1,8 +1,10 @@
 // reference and reference_mediump: the per-pixel evaluation of the lighting
 // contract (docs/architecture.md, "The lighting contract"), in as many
 // passes as the device's uniforms need; every other method is measured
-// against it.
+// against it. Past one pass they are summed in a half-float light buffer
+// where the device has one (docs/accuracy.md, "The reference's passes").
 #include <algorithm>
+#include <cmath>
 
 #include "render/methods/frame_context.hpp"
 #include "render/methods/lit_passes.hpp"
@@ -10,11 +12,11 @@
 
 namespace lucent::render {
 
-Status drawLitPasses(FrameContext& ctx, ProgramKind kind, int per_pass) {
-  // One 8-bit rounding per extra pass.
-  const int n = static_cast<int>(ctx.scene.lights.size());
-  for (int first = 0; first == 0 || first < n; first += per_pass) {
-    auto p = ctx.program({kind, std::min(per_pass, n - first)});
+Status drawLitPasses(FrameContext& ctx, ProgramKind kind, int per_pass, int begin, int end) {
+  // One 8-bit rounding per extra pass (in the frame).
+  const int n = end < 0 ? static_cast<int>(ctx.scene.lights.size()) : end;
+  for (int first = begin; first == begin || first < n; first += per_pass) {
+    auto p = ctx.program({kind, std::max(std::min(per_pass, n - first), 0)});
     if (!p) return p.error();
     if (first == 0) {
       ctx.cache.setBlend({});
@@ -38,10 +40,74 @@ class Reference final : public MethodUnit {
  public:
   using MethodUnit::MethodUnit;
   Status draw(Method method) override {
-    return drawLitPasses(ctx_, method == Method::reference_mediump ? ProgramKind::reference_mediump
-                                                                   : ProgramKind::reference,
-                         ctx_.lights_per_pass);
+    const ProgramKind kind = method == Method::reference_mediump ? ProgramKind::reference_mediump : ProgramKind::reference;
+    const int n = static_cast<int>(ctx_.scene.lights.size()), per_pass = ctx_.lights_per_pass;
+    const int passes = (n + per_pass - 1) / per_pass;
+    // One pass rounds once, wherever it is drawn. Past one, each pass's
+    // 8-bit rounding adds up, and a pass's light below half a level is lost
+    // whole: 20 000 dim lights in 625 passes drew a floor 5 levels under the
+    // CPU evaluator.
+    if (passes > 1 && !tried_) {
+      tried_ = true;
+      light_ = makeLightBuffer(ctx_, "reference", "summing its passes in the 8-bit framebuffer");
+      // Half floats round too (2^-11 of the sum a pass): over many passes
+      // they are summed in groups of about sqrt(passes), each group added
+      // to the total once (625 passes: 2 levels under the CPU evaluator
+      // summed in one buffer, 1 in groups).
+      if (light_ && passes > kGroupedPasses)
+        group_ = makeLightBuffer(ctx_, "reference", "summing its passes in one half-float buffer");
+    }
+    if (!light_ || passes <= 1) return drawLitPasses(ctx_, kind, per_pass);
+    StateCache& cache = ctx_.cache;
+    cache.setLightTarget(light_.fbo.id(), group_ ? group_.fbo.id() : ~0u);
+    auto rs = ctx_.program({ProgramKind::resolve});
+    if (!rs) return rs.error();
+    const int group = group_ ? int(std::ceil(std::sqrt(double(passes)))) * per_pass : n;
+    for (int begin = 0; begin < n; begin += group) {
+      const LightBuffer& into = group_ ? group_ : light_;
+      cache.bindFramebuffer(into.fbo.id());
+      glClearColor(0.f, 0.f, 0.f, 0.f);
+      glClear(GL_COLOR_BUFFER_BIT);  // depth is shared and already cleared
+      if (Status st = drawLitPasses(ctx_, kind, per_pass, begin, std::min(begin + group, n)); !st) return st;
+      if (!group_) break;
+      // The group's sum added to the total (cleared by the first group).
+      cache.bindFramebuffer(light_.fbo.id());
+      if (begin == 0) glClear(GL_COLOR_BUFFER_BIT);
+      copy(**rs, group_, true);
+    }
+    // albedo x E is summed already: copied with a white albedo, clamped once.
+    cache.bindFramebuffer(ctx_.target.framebuffer());
+    copy(**rs, light_, false);
+    return {};
   }
+
+  void report(MethodReport& r) const override {
+    r.light_buffer = r.light_buffer || static_cast<bool>(light_);
+    r.light_buffer_bytes += light_.bytes;
+  }
+
+ private:
+  static constexpr int kGroupedPasses = 16;
+  // Draws `from` (albedo x E) over the surfaces' pixels into the bound
+  // framebuffer, added or replacing, clamped to [0, 1].
+  void copy(const SurfaceProgram& p, const LightBuffer& from, bool add) {
+    StateCache& cache = ctx_.cache;
+    cache.setBlend(add ? BlendState{true, GL_ONE, GL_ONE} : BlendState{});
+    cache.setDepth({true, GL_EQUAL, false});
+    cache.useProgram(p.program.id());
+    ctx_.setViewProj(p.view_proj);
+    glUniform1i(p.texture, 0);
+    glUniform1i(p.light_texture, 1);
+    glUniform2f(p.inv_size, 1.f / float(ctx_.target.width()), 1.f / float(ctx_.target.height()));
+    glUniform3f(p.base_color, 1.f, 1.f, 1.f);
+    cache.bindTexture(0, ctx_.whiteTexture());
+    cache.bindTexture(1, from.texture.id());
+    for (int s : ctx_.drawOrder()) ctx_.drawSurface(s);
+  }
+
+  LightBuffer light_;  // the sum of every pass
+  LightBuffer group_;  // a group of passes' sum, past kGroupedPasses
+  bool tried_ = false;
 };
 
 }  // namespace

@@ -21,14 +21,17 @@ using lucent::test::GlTest;
 
 class Reference : public GlTest {
  protected:
-  test::PixelDiff run(const Scene& scene, int w, int h, int frame, int stride = 1) {
-    auto r = Renderer::create(display(), scene, test::sized(w, h));
+  test::PixelDiff run(const Scene& scene, int w, int h, int frame, int stride = 1, bool light_buffer = true) {
+    RendererDesc desc = test::sized(w, h);
+    desc.light_buffer = light_buffer;
+    auto r = Renderer::create(display(), scene, desc);
     EXPECT_TRUE(r.ok()) << r.error().message;
     if (!r.ok()) return {};
     EXPECT_TRUE((*r)->referenceHighp());
     EXPECT_TRUE((*r)->render(Method::reference, frame).ok());
     passes_ = (*r)->frameCounters().passes;
     lightsPerPass_ = (*r)->lightsPerReferencePass();
+    lightBuffer_ = (*r)->usesLightBuffer();
     return test::compareWithEvaluator(scene, (*r)->readback(), frame, stride);
   }
   static void report(const char* what, const test::PixelDiff& d) {
@@ -42,6 +45,7 @@ class Reference : public GlTest {
   }
   std::uint64_t passes_ = 0;
   int lightsPerPass_ = 1;
+  bool lightBuffer_ = false;
 };
 
 TEST_F(Reference, FloorWithPointAndSpotLights) {
@@ -68,8 +72,9 @@ TEST_F(Reference, OrbitingLightAtALaterFrame) {
 }
 
 TEST_F(Reference, ManyLightsSpanSeveralPasses) {
-  // More lights than one pass holds: later passes add on the framebuffer,
-  // each adding one rounding, so two passes may differ by two levels.
+  // More lights than one pass holds: summed in the half-float light buffer
+  // where the device has one (one rounding), else each later pass adds on
+  // the framebuffer with one rounding, so two passes may differ by two levels.
   Scene s = load("tests/scenes/floor.json");
   std::mt19937 rng(1234);
   std::uniform_real_distribution<double> pos(-3.5, 3.5), height(0.3, 2.5), col(0.02, 0.12);
@@ -85,10 +90,45 @@ TEST_F(Reference, ManyLightsSpanSeveralPasses) {
   report("reference 48 lights", d);
   EXPECT_GE(passes_, 2u);
   EXPECT_GE(d.compared, 1000u);
-  // Under LUCENT_GLES2_MINIMUMS a pass holds 3 lights, not 32: 16 passes.
-  const int per_pass = (48 + lightsPerPass_ - 1) / lightsPerPass_;
-  EXPECT_LE(d.max, 2 + test::referenceRoundingMax(per_pass)) << d.worst;
-  EXPECT_LE(d.p999, 1 + test::referenceRoundingP999(per_pass));
+  EXPECT_EQ(lightBuffer_, display().caps().half_float_target);
+  // Under LUCENT_GLES2_MINIMUMS a pass holds 3 lights, not 32: 16 passes,
+  // in 8 bits (no half-float target there).
+  const int roundings = lightBuffer_ ? 1 : (48 + lightsPerPass_ - 1) / lightsPerPass_;
+  EXPECT_LE(d.max, lightBuffer_ ? 1 : 2 + test::referenceRoundingMax(roundings)) << d.worst;
+  EXPECT_LE(d.p999, 1 + test::referenceRoundingP999(roundings));
+}
+
+TEST_F(Reference, DimLightsOverManyPassesAreSummedInTheLightBuffer) {
+  // 2000 lights far over the floor, none falling off, each a 200th of a
+  // level: 63 passes of 32 lights add 0.16 of a level each, which 8-bit
+  // passes round away whole (the 20 000-light growth scene drew its floor
+  // 5 levels under the CPU evaluator so). Summed in half floats, in groups
+  // of about the root of the passes, the sum is within a level.
+  Scene s = load("tests/scenes/floor.json");
+  s.lights.clear();
+  s.ambient = glm::dvec3(0.02);
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> pos(-40, 40);
+  for (int i = 0; i < 2000; ++i) {
+    Light l;
+    l.position = {pos(rng), 30.0, pos(rng)};
+    l.color = glm::dvec3(1.0 / 255 / 200 / 0.8);
+    l.attenuation = {1, 0, 0};
+    s.lights.push_back(l);
+  }
+  const test::PixelDiff d = run(s, 160, 120, 0);
+  report("reference 2000 dim lights", d);
+  ASSERT_GE(d.compared, 1000u);
+  if (!display().caps().half_float_target)
+    GTEST_SKIP() << "no half-float target: the reference sums its passes in 8 bits (docs/accuracy.md)";
+  EXPECT_TRUE(lightBuffer_);
+  EXPECT_GE(passes_, 63u);  // every pass counted, the groups' sums and the copy too
+  EXPECT_LE(d.max, 1) << d.worst;
+  // The same in 8-bit passes: the lights' 6 levels or so are lost.
+  const test::PixelDiff eight = run(s, 160, 120, 0, 1, false);
+  report("reference 2000 dim lights, 8-bit passes", eight);
+  EXPECT_FALSE(lightBuffer_);
+  EXPECT_GE(eight.max, 4) << eight.worst;
 }
 
 TEST_F(Reference, NoLightsIsAmbientTimesAlbedo) {

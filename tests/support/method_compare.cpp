@@ -19,8 +19,9 @@ MethodRun runAgainstReference(Display& display, const render::Scene& scene, rend
     return out;
   }
   out.reference = rr.readback();
+  // Its passes summed in a half-float light buffer round once.
   const int lpp = std::max(rr.lightsPerReferencePass(), 1);
-  out.reference_passes = std::max(1, int((scene.lights.size() + lpp - 1) / lpp));
+  out.reference_passes = rr.usesLightBuffer() ? 1 : std::max(1, int((scene.lights.size() + lpp - 1) / lpp));
   std::vector<std::uint8_t> covered;
   rr.countFragments(&covered);
   if (Status s = rr.render(method, frame); !s) {

@@ -30,7 +30,7 @@ struct MethodRun {
   int light_maps = 0;
   int lattice_points = 0;  // distinct mixes among the maps (each has a map per extent class it needs)
   double max_u = 0;  // largest map extent
-  int reference_passes = 1;  // the golden's passes a surface: lights / its lights per pass
+  int reference_passes = 1;  // the golden's 8-bit roundings: lights / its lights per pass, 1 in a light buffer
   render::Image image;
   render::Image reference;
 };
