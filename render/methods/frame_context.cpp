@@ -352,6 +352,25 @@ LightBuffer makeLightBuffer(FrameContext& ctx, const char* who, const char* fall
   return b;
 }
 
+Status copyLightBuffer(FrameContext& ctx, const LightBuffer& from, bool add) {
+  auto rs = ctx.program({ProgramKind::resolve});
+  if (!rs) return rs.error();
+  const SurfaceProgram& p = **rs;
+  StateCache& cache = ctx.cache;
+  cache.setBlend(add ? BlendState{true, GL_ONE, GL_ONE} : BlendState{});
+  cache.setDepth({true, GL_EQUAL, false});
+  cache.useProgram(p.program.id());
+  ctx.setViewProj(p.view_proj);
+  glUniform1i(p.texture, 0);
+  glUniform1i(p.light_texture, 1);
+  glUniform2f(p.inv_size, 1.f / float(ctx.target.width()), 1.f / float(ctx.target.height()));
+  glUniform3f(p.base_color, 1.f, 1.f, 1.f);
+  cache.bindTexture(0, ctx.whiteTexture());
+  cache.bindTexture(1, from.texture.id());
+  for (int s : ctx.drawOrder()) ctx.drawSurface(s);
+  return {};
+}
+
 Buffer uploadVertices(StateCache& cache, const std::vector<float>& data) {
   Buffer b = genBuffer();
   cache.bindArrayBuffer(b.id());

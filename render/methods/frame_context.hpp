@@ -62,6 +62,10 @@ struct LightBuffer {
 // target or the frame is a pbuffer; where making it fails, empty too, with a
 // warning "WHO: no half-float light buffer (why); FALLBACK".
 LightBuffer makeLightBuffer(FrameContext& ctx, const char* who, const char* fallback);
+// Draws a light buffer holding albedo x E over every surface's pixels into
+// the bound framebuffer (depth GL_EQUAL), added or replacing, clamped to
+// [0, 1]: `resolve` with a white albedo.
+Status copyLightBuffer(FrameContext& ctx, const LightBuffer& from, bool add);
 
 class FrameContext {
  public:

@@ -60,8 +60,6 @@ class Reference final : public MethodUnit {
     if (!light_ || passes <= 1) return drawLitPasses(ctx_, kind, per_pass);
     StateCache& cache = ctx_.cache;
     cache.setLightTarget(light_.fbo.id(), group_ ? group_.fbo.id() : ~0u);
-    auto rs = ctx_.program({ProgramKind::resolve});
-    if (!rs) return rs.error();
     const int group = group_ ? int(std::ceil(std::sqrt(double(passes)))) * per_pass : n;
     for (int begin = 0; begin < n; begin += group) {
       const LightBuffer& into = group_ ? group_ : light_;
@@ -73,12 +71,11 @@ class Reference final : public MethodUnit {
       // The group's sum added to the total (cleared by the first group).
       cache.bindFramebuffer(light_.fbo.id());
       if (begin == 0) glClear(GL_COLOR_BUFFER_BIT);
-      copy(**rs, group_, true);
+      if (Status st = copyLightBuffer(ctx_, group_, true); !st) return st;
     }
     // albedo x E is summed already: copied with a white albedo, clamped once.
     cache.bindFramebuffer(ctx_.target.framebuffer());
-    copy(**rs, light_, false);
-    return {};
+    return copyLightBuffer(ctx_, light_, false);
   }
 
   void report(MethodReport& r) const override {
@@ -88,23 +85,6 @@ class Reference final : public MethodUnit {
 
  private:
   static constexpr int kGroupedPasses = 16;
-  // Draws `from` (albedo x E) over the surfaces' pixels into the bound
-  // framebuffer, added or replacing, clamped to [0, 1].
-  void copy(const SurfaceProgram& p, const LightBuffer& from, bool add) {
-    StateCache& cache = ctx_.cache;
-    cache.setBlend(add ? BlendState{true, GL_ONE, GL_ONE} : BlendState{});
-    cache.setDepth({true, GL_EQUAL, false});
-    cache.useProgram(p.program.id());
-    ctx_.setViewProj(p.view_proj);
-    glUniform1i(p.texture, 0);
-    glUniform1i(p.light_texture, 1);
-    glUniform2f(p.inv_size, 1.f / float(ctx_.target.width()), 1.f / float(ctx_.target.height()));
-    glUniform3f(p.base_color, 1.f, 1.f, 1.f);
-    cache.bindTexture(0, ctx_.whiteTexture());
-    cache.bindTexture(1, from.texture.id());
-    for (int s : ctx_.drawOrder()) ctx_.drawSurface(s);
-  }
-
   LightBuffer light_;  // the sum of every pass
   LightBuffer group_;  // a group of passes' sum, past kGroupedPasses
   bool tried_ = false;

@@ -74,7 +74,8 @@ std::string kib(double bytes) {
 }  // namespace
 
 // The sections of docs/accuracy.md after the tables: what the bounds are
-// and how the estimate, map memory, extents, edges and world offsets work.
+// and how the reference's passes, the estimate, map memory, extents, edges
+// and world offsets work.
 constexpr const char* kAccuracyNotes = R"(
 ## Bounds
 
@@ -96,6 +97,24 @@ These are the goals, and the renderer does not meet them yet on every scene: the
 column counts the scenes over them. The differential test holds the CI seeds (1 to 150) to them
 except the (seed, method) pairs listed in tests/corpus/known_failures.txt, a ratchet: each listed
 pair is held to the figures it last measured, and the test says when one is within its bound again.
+
+## The reference's passes
+
+`reference` draws as many lights a pass as the device's fragment uniforms hold (32 at most; 3 at
+the GLES2 minimums). One pass rounds to 8 bits once. Past one pass, where the device renders to
+half floats (EXT_color_buffer_half_float) and the frame is an FBO, the passes are summed in a
+half-float light buffer (8 bytes a pixel, sharing the frame's depth) and copied to the frame once,
+clamped. Past 16 passes they are summed in groups of about the root of the passes in a second such
+buffer, and each group is added to the sum once, because half floats round too (by up to 2^-11 of
+the sum, a pass). Without a half-float target (the GLES2 minimums, a pbuffer frame,
+`RendererDesc::light_buffer` off) the passes add on the 8-bit frame, each with its own rounding,
+and a pass whose light is under half a level at a pixel adds nothing there. Against the CPU
+evaluator (lighting/evaluator.hpp) on the 20 000-light growth scene (docs/planner.md, "Growth") at
+800x480, frame 2, every 4th pixel: 625 8-bit passes drew the floor darker throughout, p99.9 5, max
+5; one half-float buffer p99.9 2, max 2; in groups p99.9 1, max 1. Test:
+Reference.DimLightsOverManyPassesAreSummedInTheLightBuffer (2000 lights of a 200th of a level each:
+8-bit passes max 7, the light buffer 0). The tests that hold a method to a multi-pass golden allow
+the golden one rounding where it was summed so, and one a pass where it was not.
 
 ## The estimate
 
