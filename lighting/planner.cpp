@@ -1648,22 +1648,11 @@ bool Planner::tilesWanted(const SurfaceWork& w) const {
   return false;
 }
 
-double Planner::tileCost(const PixelBox& box, const std::vector<int>& lights) const {
-  // Passes of K slots in Morton order over the tile: a pass's k lights lie
-  // in about k / n of it, and their footprints reach past that by their
-  // size, so a pass covers about (sqrt(A k / n) + sqrt(F / n))^2 of the
-  // tile's A pixels (F: the footprints' pixels in all), at most A. Each pass
-  // costs a draw, a blended fragment per pixel and its k lights on each.
-  if (lights.empty()) return 0;
-  double footprints = 0;
-  int slots = 0;
-  for (int i : lights) {
-    footprints += intersect(boxes_[i], box).area();
-    slots += candidates_[i].slots();
-  }
-  return tileCost(box, footprints, slots);
-}
-
+// Passes of K slots in Morton order over the tile: a pass's k lights lie
+// in about k / n of it, and their footprints reach past that by their
+// size, so a pass covers about (sqrt(A k / n) + sqrt(F / n))^2 of the
+// tile's A pixels (F: the footprints' pixels in all), at most A. Each pass
+// costs a draw, a blended fragment per pixel and its k lights on each.
 double Planner::tileCost(const PixelBox& box, double footprints, int slots) const {
   if (slots == 0) return 0;
   const int passes = (slots + desc_.lights_per_pass - 1) / desc_.lights_per_pass;
@@ -1677,84 +1666,176 @@ double Planner::tileCost(const PixelBox& box, double footprints, int slots) cons
 // Tile: the surface's window box, halved (both sides, or the long one)
 // breadth first while the halves' lights cost less than the whole's; a
 // light goes to every tile its footprint's box meets.
+//
+// A node's cost needs only two sums over the lights' boxes: the slots of
+// those that meet it and the pixels they cover in it. Both are read from
+// tables over the coordinates a cut can take, in O(1) a node, so no node
+// holds a list of lights (20 000 lights' 651 nodes held 245 000 entries a
+// frame); each light then goes to the leaves its box meets. The sums are
+// integers, the same as the boxes' met one by one. With X, Y cut
+// coordinates, a box [x0, x1) x [y0, y1) meets [X0, X1) x [Y0, Y1) when
+// x0 < X1, y0 < Y1, x1 > X0 and y1 > Y0; those with x0 < X1 and y0 < Y1
+// less those with x1 <= X0 (then x0 < X1) or y1 <= Y0 are
+//   met = T1(X1, Y1) - T2(X0, Y1) - T3(X1, Y0) + T4(X0, Y0),
+// T1 counting [x0 < X][y0 < Y], T2 [x1 <= X][y0 < Y], T3 [x0 < X][y1 <= Y],
+// T4 [x1 <= X][y1 <= Y]. Its pixels below X and Y are
+// (r(X - x0) - r(X - x1)) (r(Y - y0) - r(Y - y1)), r(t) = max(t, 0): over
+// its corners (p, q) with signs s (+ - - +), s (X - p)(Y - q) where p < X
+// and q < Y, so summed over boxes
+//   F(X, Y) = X Y S - X Sq - Y Sp + Spq
+// with S, Sp, Sq, Spq the sums of s, s p, s q, s p q over corners below X
+// and Y, and a node's pixels F(X1, Y1) - F(X0, Y1) - F(X1, Y0) + F(X0, Y0).
+namespace {
+
+// The tables, [table][j][l] for coordinates cut_x[j], cut_y[l], each the
+// sum over j' <= j, l' <= l of what was added at (j', l').
+enum TileTable { kT1, kT2, kT3, kT4, kS, kSp, kSq, kSpq, kTileTables };
+
+// Every halving of [lo, hi) down to kMinTilePixels, depth cuts deep: the
+// coordinates a node's cut can take on one axis (a node cut on the other
+// axis alone keeps its interval on this one).
+void halvings(std::vector<int>& out, int lo, int hi, int depth) {
+  if (depth >= kMaxTileDepth || hi - lo < 2 * kMinTilePixels) return;
+  const int mid = lo + (hi - lo) / 2;
+  out.push_back(mid);
+  halvings(out, lo, mid, depth + 1);
+  halvings(out, mid, hi, depth + 1);
+}
+
+// The coordinates sorted, and for each pixel p in [lo, hi] the index of the
+// last coordinate <= p and of the first >= p.
+void placeCuts(std::vector<int>& cuts, int lo, int hi, std::vector<int>& at_or_below, std::vector<int>& at_or_above) {
+  cuts.clear();
+  cuts.push_back(lo);
+  cuts.push_back(hi);
+  halvings(cuts, lo, hi, 0);
+  std::sort(cuts.begin(), cuts.end());
+  cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+  at_or_below.resize(std::size_t(hi - lo + 1));
+  at_or_above.resize(std::size_t(hi - lo + 1));
+  std::size_t k = 0;
+  for (int p = lo; p <= hi; ++p) {
+    while (k + 1 < cuts.size() && cuts[k + 1] <= p) ++k;
+    at_or_below[std::size_t(p - lo)] = int(k);
+    at_or_above[std::size_t(p - lo)] = cuts[k] == p ? int(k) : int(k + 1);
+  }
+}
+
+}  // namespace
+
 void Planner::tile(SurfaceWork& w) {
   leaves_.clear();
   const Quad& quad = scene_.surfaces[w.s].quad;
   const PixelBox& all = w.window;  // tilesWanted: in front
   boxes_.assign(candidates_.size(), PixelBox{});
-  // Each candidate's slots apart from the (large) candidates: the cuts below
-  // read them for every (node, light).
-  tile_slots_.assign(candidates_.size(), 0);
-  Leaf root{all, {}};
+  placeCuts(cut_x_, all.x0, all.x1, at_or_below_x_, at_or_above_x_);
+  placeCuts(cut_y_, all.y0, all.y1, at_or_below_y_, at_or_above_y_);
+  const int nx = int(cut_x_.size()), ny = int(cut_y_.size());
+  const std::size_t plane = std::size_t(nx) * std::size_t(ny);
+  tile_sums_.assign(plane * kTileTables, 0);
+  std::int64_t* sums = tile_sums_.data();
+  const auto cell = [&](int table, int j, int l) -> std::int64_t& { return sums[std::size_t(table) * plane + std::size_t(j) * ny + l]; };
+  const auto below_x = [&](int p) { return at_or_below_x_[std::size_t(p - all.x0)]; };
+  const auto below_y = [&](int p) { return at_or_below_y_[std::size_t(p - all.y0)]; };
+  const auto above_x = [&](int p) { return at_or_above_x_[std::size_t(p - all.x0)]; };
+  const auto above_y = [&](int p) { return at_or_above_y_[std::size_t(p - all.y0)]; };
   int root_slots = 0;
   for (size_t i = 0; i < candidates_.size(); ++i) {
     const Candidate& c = candidates_[i];
     if (c.light < 0) continue;  // merged
     PixelBox b;
     if (!windowBox(quad, c.lo, c.hi, b)) b = all;
-    boxes_[i] = intersect(b, all);
-    tile_slots_[i] = std::uint8_t(c.slots());
-    if (!boxes_[i].empty()) root.lights.push_back(int(i)), root_slots += c.slots();  // else off the window
+    b = intersect(b, all);
+    boxes_[i] = b;
+    if (b.empty()) continue;  // off the window
+    const int slots = c.slots();
+    root_slots += slots;
+    // [x0 < cut_x[j]] from j = below_x(x0) + 1 on; [x1 <= cut_x[j]] from above_x(x1).
+    const int jx0 = below_x(b.x0) + 1, jy0 = below_y(b.y0) + 1, jx1 = above_x(b.x1), jy1 = above_y(b.y1);
+    cell(kT1, jx0, jy0) += slots;
+    cell(kT2, jx1, jy0) += slots;
+    cell(kT3, jx0, jy1) += slots;
+    cell(kT4, jx1, jy1) += slots;
+    // Corners below X from j = below_x(p) + 1 on (none where that is past
+    // the last coordinate).
+    const int px[2] = {b.x0, b.x1}, py[2] = {b.y0, b.y1};
+    for (int u = 0; u < 2; ++u) {
+      const int j = below_x(px[u]) + 1;
+      if (j >= nx) continue;
+      for (int v = 0; v < 2; ++v) {
+        const int l = below_y(py[v]) + 1;
+        if (l >= ny) continue;
+        const std::int64_t sign = u == v ? 1 : -1, p = px[u], q = py[v];
+        cell(kS, j, l) += sign;
+        cell(kSp, j, l) += sign * p;
+        cell(kSq, j, l) += sign * q;
+        cell(kSpq, j, l) += sign * p * q;
+      }
+    }
   }
+  for (int t = 0; t < kTileTables; ++t)
+    for (int j = 0; j < nx; ++j)
+      for (int l = 0; l < ny; ++l) {
+        std::int64_t v = cell(t, j, l);
+        if (j > 0) v += cell(t, j - 1, l);
+        if (l > 0) v += cell(t, j, l - 1);
+        if (j > 0 && l > 0) v -= cell(t, j - 1, l - 1);
+        cell(t, j, l) = v;
+      }
+  // A node: its box and its coordinates' indices [j0, j1) x [l0, l1).
   struct Node {
-    Leaf leaf;
+    PixelBox box;
+    int j0 = 0, j1 = 0, l0 = 0, l1 = 0;
     int depth = 0;
     double cost = 0;  // tileCost of its box and lights
     int slots = 0;    // its lights' slots
   };
+  const auto slotsIn = [&](const Node& n) {
+    return int(cell(kT1, n.j1, n.l1) - cell(kT2, n.j0, n.l1) - cell(kT3, n.j1, n.l0) + cell(kT4, n.j0, n.l0));
+  };
+  const auto coveredBelow = [&](int j, int l) {
+    const std::int64_t X = cut_x_[std::size_t(j)], Y = cut_y_[std::size_t(l)];
+    return X * Y * cell(kS, j, l) - X * cell(kSq, j, l) - Y * cell(kSp, j, l) + cell(kSpq, j, l);
+  };
+  const auto footprintsIn = [&](const Node& n) {
+    return double(coveredBelow(n.j1, n.l1) - coveredBelow(n.j0, n.l1) - coveredBelow(n.j1, n.l0) + coveredBelow(n.j0, n.l0));
+  };
   std::vector<Node> open;
-  const double root_cost = tileCost(root.box, root.lights);
-  open.push_back({std::move(root), 0, root_cost, root_slots});
-  const std::uint8_t* light_slots = tile_slots_.data();
+  std::vector<Node> leaf_nodes;
+  Node root{all, 0, nx - 1, 0, ny - 1, 0, 0, root_slots};
+  root.cost = tileCost(root.box, footprintsIn(root), root_slots);
+  open.push_back(root);
   for (size_t next = 0; next < open.size(); ++next) {
-    Node node = std::move(open[next]);
-    const PixelBox& b = node.leaf.box;
+    const Node node = open[next];
+    const PixelBox& b = node.box;
     const int width = b.x1 - b.x0, height = b.y1 - b.y0;
     const int slots = node.slots;
     const bool cut_x = width >= 2 * kMinTilePixels && 2 * width >= height;
     const bool cut_y = height >= 2 * kMinTilePixels && 2 * height >= width;
     const std::size_t pending = open.size() - next - 1;
     if (slots <= desc_.lights_per_pass || node.depth >= kMaxTileDepth || !(cut_x || cut_y) ||
-        leaves_.size() + pending + 4 > kMaxTiles) {
-      leaves_.push_back(std::move(node.leaf));
+        leaf_nodes.size() + pending + 4 > kMaxTiles) {
+      leaf_nodes.push_back(node);
       continue;
     }
     const int mx = cut_x ? b.x0 + width / 2 : b.x1, my = cut_y ? b.y0 + height / 2 : b.y1;
+    const int jm = below_x(mx), lm = below_y(my);  // mx and my are coordinates
     Node kids[4];
     int count = 0;
-    int kid_at[2][2] = {{-1, -1}, {-1, -1}};  // [right][top]: its index in kids, or -1
     for (int xi = 0; xi < 2; ++xi)
       for (int yi = 0; yi < 2; ++yi) {
         const int x0 = xi ? mx : b.x0, x1 = xi ? b.x1 : mx, y0 = yi ? my : b.y0, y1 = yi ? b.y1 : my;
-        if (x1 > x0 && y1 > y0) kid_at[xi][yi] = count, kids[count++].leaf.box = PixelBox{x0, y0, x1, y1};
+        if (!(x1 > x0 && y1 > y0)) continue;
+        Node& k = kids[count++];
+        k.box = PixelBox{x0, y0, x1, y1};
+        k.j0 = xi ? jm : node.j0, k.j1 = xi ? node.j1 : jm, k.l0 = yi ? lm : node.l0, k.l1 = yi ? node.l1 : lm;
       }
-    for (int k = 0; k < count; ++k) kids[k].leaf.lights.reserve(node.leaf.lights.size());
-    // Each light's box read once, for all the kids (in the node's order),
-    // with what the kids' costs take of it. Every light here meets the
-    // node's box, so its part of a kid is its part of the node on that kid's
-    // side of each cut: two compares a cut, not four boxes met.
-    double kid_footprints[4] = {0, 0, 0, 0};
-    for (int i : node.leaf.lights) {
-      const PixelBox x = intersect(boxes_[size_t(i)], b);
-      const int wide[2] = {std::min(x.x1, mx) - x.x0, x.x1 - std::max(x.x0, mx)};
-      const int tall[2] = {std::min(x.y1, my) - x.y0, x.y1 - std::max(x.y0, my)};
-      const int slots_i = light_slots[i];
-      for (int xi = 0; xi < 2; ++xi) {
-        if (wide[xi] <= 0) continue;
-        for (int yi = 0; yi < 2; ++yi) {
-          const int k = kid_at[xi][yi];
-          if (k < 0 || tall[yi] <= 0) continue;
-          kids[k].leaf.lights.push_back(i);
-          kids[k].slots += slots_i;
-          kid_footprints[k] += double(wide[xi]) * double(tall[yi]);
-        }
-      }
-    }
     double split = 0;
     int most = 0;  // the most slots in a half
     for (int k = 0; k < count; ++k) {
+      kids[k].slots = slotsIn(kids[k]);
       most = std::max(most, kids[k].slots);
-      kids[k].cost = tileCost(kids[k].leaf.box, kid_footprints[k], kids[k].slots);
+      kids[k].cost = tileCost(kids[k].box, footprintsIn(kids[k]), kids[k].slots);
       split += kids[k].cost;
     }
     // Cut where it pays, or where the tile's lights pass its budget and each
@@ -1762,26 +1843,51 @@ void Planner::tile(SurfaceWork& w) {
     // way; in perspective most of a tile's lights may crowd into one half).
     const bool over_budget = (slots + desc_.lights_per_pass - 1) / desc_.lights_per_pass > w.budget;
     if (!(split < node.cost) && !(over_budget && 10 * most <= 9 * slots)) {
-      leaves_.push_back(std::move(node.leaf));
+      leaf_nodes.push_back(node);
       continue;
     }
-    for (int k = 0; k < count; ++k) kids[k].depth = node.depth + 1, open.push_back(std::move(kids[k]));
+    for (int k = 0; k < count; ++k) kids[k].depth = node.depth + 1, open.push_back(kids[k]);
+  }
+  // Each light to the leaves its box meets, in the candidates' order: the
+  // leaves cover the root's cells (between coordinates) without overlap.
+  leaf_of_cell_.assign(plane, -1);
+  leaves_.resize(leaf_nodes.size());
+  for (size_t n = 0; n < leaf_nodes.size(); ++n) {
+    const Node& node = leaf_nodes[n];
+    leaves_[n].box = node.box;
+    for (int j = node.j0; j < node.j1; ++j)
+      for (int l = node.l0; l < node.l1; ++l) leaf_of_cell_[std::size_t(j) * ny + l] = int(n);
+  }
+  leaf_mark_.assign(leaves_.size(), -1);
+  for (size_t i = 0; i < candidates_.size(); ++i) {
+    const PixelBox& b = boxes_[i];
+    if (b.empty()) continue;  // merged or off the window
+    const int ja = below_x(b.x0), jb = below_x(b.x1 - 1), la = below_y(b.y0), lb = below_y(b.y1 - 1);
+    for (int j = ja; j <= jb; ++j)
+      for (int l = la; l <= lb; ++l) {
+        const int leaf = leaf_of_cell_[std::size_t(j) * ny + l];
+        if (leaf_mark_[std::size_t(leaf)] == int(i)) continue;
+        leaf_mark_[std::size_t(leaf)] = int(i);
+        leaves_[std::size_t(leaf)].lights.push_back(int(i));
+      }
   }
   // A light whose footprint's box meets a tile but whose disc does not (a
   // box's corners) lights none of it: left out of that tile.
   const SurfaceFrame& f = own_.surfaceFrame(size_t(w.s));
   const auto inPlane = [&](const glm::dvec3& p) { return glm::dvec2(glm::dot(p - f.origin, f.e_s), glm::dot(p - f.origin, f.e_t)); };
   // Each disc once, not once a tile: its centre in the plane and radius
-  // (infinite: it meets every tile).
-  discs_.resize(candidates_.size());
+  // (infinite: it meets every tile), in arrays read in the leaves' order.
+  disc_x_.resize(candidates_.size()), disc_y_.resize(candidates_.size()), disc_r_.resize(candidates_.size());
   for (size_t i = 0; i < candidates_.size(); ++i) {
     const Candidate& c = candidates_[i];
     if (c.light < 0 || !std::isfinite(c.reach)) {
-      discs_[i] = {glm::dvec2(0), std::numeric_limits<double>::infinity()};
+      disc_x_[i] = disc_y_[i] = 0, disc_r_[i] = std::numeric_limits<double>::infinity();
       continue;
     }
-    discs_[i] = {inPlane(now_->position(size_t(c.light)) - c.h * f.n), c.discRadius() * (1 + 1e-9) + 1e-12};
+    const glm::dvec2 centre = inPlane(now_->position(size_t(c.light)) - c.h * f.n);
+    disc_x_[i] = centre.x, disc_y_[i] = centre.y, disc_r_[i] = c.discRadius() * (1 + 1e-9) + 1e-12;
   }
+  const double *dx = disc_x_.data(), *dy = disc_y_.data(), *dr = disc_r_.data();
   for (Leaf& leaf : leaves_) {
     glm::dvec2 corners[4];
     if (!tileInPlane(leaf.box, f, corners, inPlane)) continue;
@@ -1791,17 +1897,22 @@ void Planner::tile(SurfaceWork& w) {
     // meets the tile (short of r by a margin, for rounding).
     const glm::dvec2 mid = 0.25 * (corners[0] + corners[1] + corners[2] + corners[3]);
     const QuadEdges edges(corners);
-    std::erase_if(leaf.lights, [&](int i) {
-      const auto& [centre, r] = discs_[size_t(i)];
-      if (!std::isfinite(r)) return false;
-      // Further than r from the tile's box: off the tile (most of a tile's
-      // lights reach it, and pass on to the exact test).
-      const double ox = std::max({lo.x - centre.x, centre.x - hi.x, 0.0}), oy = std::max({lo.y - centre.y, centre.y - hi.y, 0.0});
-      if (ox * ox + oy * oy > r * r) return true;
-      const glm::dvec2 to = centre - mid;
-      if (glm::dot(to, to) <= r * r * (1 - 1e-9)) return false;
-      return !edges.meetDisc(centre, r);
-    });
+    std::size_t kept = 0;
+    for (const int i : leaf.lights) {
+      const double cx = dx[i], cy = dy[i], r = dr[i];
+      bool keep = true;
+      if (std::isfinite(r)) {
+        // Further than r from the tile's box: off the tile (most of a tile's
+        // lights reach it, and pass on to the exact test).
+        const double ox = std::max({lo.x - cx, cx - hi.x, 0.0}), oy = std::max({lo.y - cy, cy - hi.y, 0.0});
+        const double tx = cx - mid.x, ty = cy - mid.y;
+        keep = !(ox * ox + oy * oy > r * r) &&
+               (tx * tx + ty * ty <= r * r * (1 - 1e-9) || edges.meetDisc(glm::dvec2(cx, cy), r));
+      }
+      leaf.lights[kept] = i;
+      kept += keep;
+    }
+    leaf.lights.resize(kept);
   }
 }
 

@@ -360,7 +360,6 @@ class Planner {
   bool windowBox(const Quad& quad, glm::dvec2 lo, glm::dvec2 hi, PixelBox& box) const {
     return pixelBoxOf(camera_, desc_.width, desc_.height, quad, lo, hi, box);
   }
-  double tileCost(const PixelBox& box, const std::vector<int>& lights) const;
   double tileCost(const PixelBox& box, double footprints, int slots) const;  // the lights' summed box areas, slots
   // The tile's corners on the surface's plane, in its frame (inPlane); false
   // where a corner's view ray misses the plane in front of the eye.
@@ -372,7 +371,11 @@ class Planner {
   // A tile's part of choose: auto's lights all per pixel there when cheaper.
   void tilePolicy(SurfaceWork& t, const Leaf& leaf);
   std::vector<PixelBox> boxes_;  // per candidate: its footprint's window box
-  std::vector<std::uint8_t> tile_slots_;  // per candidate: its slots (tile)
+  // tile's sums over boxes (TileSums in planner.cpp): the cuts' possible
+  // coordinates per axis, each pixel's place among them, the tables.
+  std::vector<int> cut_x_, cut_y_, at_or_below_x_, at_or_above_x_, at_or_below_y_, at_or_above_y_;
+  std::vector<std::int64_t> tile_sums_;
+  std::vector<int> leaf_of_cell_, leaf_mark_;
   struct RankKey {
     double peak;
     int light, index;
@@ -383,7 +386,7 @@ class Planner {
   int uniqueLights(std::vector<int>& v, std::size_t first);
   std::vector<std::uint32_t> light_mark_;  // uniqueLights' marks, per light
   std::uint32_t mark_ = 0;
-  std::vector<std::pair<glm::dvec2, double>> discs_;  // per candidate: its footprint disc in the plane (tile)
+  std::vector<double> disc_x_, disc_y_, disc_r_;  // per candidate: its footprint disc in the plane (tile)
   std::vector<Leaf> leaves_;
   std::vector<Candidate> surface_candidates_;  // planTiles: the surface's, while candidates_ holds a tile's
   // update()'s end: the plan's totals.
