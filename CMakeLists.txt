@@ -137,7 +137,7 @@ target_link_libraries(lucent_model PRIVATE lucent_layer)
 # method table, per-frame scene data, the planner (pure CPU, no GL).
 add_library(lucent_lighting OBJECT
   lighting/evaluator.cpp lighting/image_metrics.cpp lighting/light_math.cpp lighting/light_shapes_math.cpp
-  lighting/method.cpp lighting/planner.cpp lighting/scene_frame.cpp lighting/texgen.cpp)
+  lighting/method.cpp lighting/planner.cpp lighting/box_sums.cpp lighting/scene_frame.cpp lighting/texgen.cpp)
 target_link_libraries(lucent_lighting PRIVATE lucent_layer lucent_model)
 # The planner's per-pair loops take square roots and divide, then select:
 # without errno to set or floating-point traps to keep, a compiler runs them

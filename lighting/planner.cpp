@@ -1395,9 +1395,17 @@ void Planner::choose(SurfaceWork& w) {
     pass.kind = PassKind::merged;
     pass.first = int(plan_.lights.size());
     double peak = maxChannel(scene_.ambient);
+    // An 8-bit merge of E clamps it at the headroom, where albedo x E may
+    // still be under 1: a light that would take the merge's peaks past it
+    // stays in passes (seed 1000102 on a GLES2-minimum device: E of 133
+    // merged over 2 drew a textured wall 149 levels dark).
+    const bool clamps = desc_.merged_texel_bytes == 4 && !plan_.surfaces[s].merged_albedo;
+    const auto fits = [&](double more) { return !clamps || peak + more <= kMergedHeadroom8; };
     for (Candidate& c : candidates_) {
       if (merged == kMaxMergedLights) break;
-      if (mergeable(c)) {
+      const bool whole = mergeable(c);
+      if (whole && !fits(c.peak)) continue;  // drawn in passes
+      if (whole) {
         plan_.lights.push_back({c.light, 1.f});
         merge_texels += c.merge_error;
         peak += c.peak;
@@ -1410,7 +1418,7 @@ void Planner::choose(SurfaceWork& w) {
       // window's disc (docs/planner.md, "Near lights").
       double far_peak = 0, far_levels = 0;
       const double W = splitWindow(c, w.albedo, w.merge_texel, far_peak, far_levels);
-      if (W <= 0) continue;
+      if (W <= 0 || !fits(far_peak)) continue;
       plan_.lights.push_back({c.light, 1.f, float(W)});
       merge_texels += far_levels;
       peak += far_peak;
@@ -1667,33 +1675,16 @@ double Planner::tileCost(const PixelBox& box, double footprints, int slots) cons
 // breadth first while the halves' lights cost less than the whole's; a
 // light goes to every tile its footprint's box meets.
 //
-// A node's cost needs only two sums over the lights' boxes: the slots of
-// those that meet it and the pixels they cover in it. Both are read from
-// tables over the coordinates a cut can take, in O(1) a node, so no node
-// holds a list of lights (20 000 lights' 651 nodes held 245 000 entries a
-// frame); each light then goes to the leaves its box meets. The sums are
-// integers, the same as the boxes' met one by one. With X, Y cut
-// coordinates, a box [x0, x1) x [y0, y1) meets [X0, X1) x [Y0, Y1) when
-// x0 < X1, y0 < Y1, x1 > X0 and y1 > Y0; those with x0 < X1 and y0 < Y1
-// less those with x1 <= X0 (then x0 < X1) or y1 <= Y0 are
-//   met = T1(X1, Y1) - T2(X0, Y1) - T3(X1, Y0) + T4(X0, Y0),
-// T1 counting [x0 < X][y0 < Y], T2 [x1 <= X][y0 < Y], T3 [x0 < X][y1 <= Y],
-// T4 [x1 <= X][y1 <= Y]. Its pixels below X and Y are
-// (r(X - x0) - r(X - x1)) (r(Y - y0) - r(Y - y1)), r(t) = max(t, 0): over
-// its corners (p, q) with signs s (+ - - +), s (X - p)(Y - q) where p < X
-// and q < Y, so summed over boxes
-//   F(X, Y) = X Y S - X Sq - Y Sp + Spq
-// with S, Sp, Sq, Spq the sums of s, s p, s q, s p q over corners below X
-// and Y, and a node's pixels F(X1, Y1) - F(X0, Y1) - F(X1, Y0) + F(X0, Y0).
+// A node's cost needs two sums over the lights' boxes: the slots of those
+// that meet it and the pixels they cover in it. BoxSums reads both in O(1)
+// a node from tables over the coordinates a cut can take, so no node holds
+// a list of lights (20 000 lights' 651 nodes held 245 000 entries a frame);
+// each light then goes to the leaves its box meets.
 namespace {
-
-// The tables, [table][j][l] for coordinates cut_x[j], cut_y[l], each the
-// sum over j' <= j, l' <= l of what was added at (j', l').
-enum TileTable { kT1, kT2, kT3, kT4, kS, kSp, kSq, kSpq, kTileTables };
 
 // Every halving of [lo, hi) down to kMinTilePixels, depth cuts deep: the
 // coordinates a node's cut can take on one axis (a node cut on the other
-// axis alone keeps its interval on this one).
+// axis alone keeps its interval on this one), sorted, with lo and hi.
 void halvings(std::vector<int>& out, int lo, int hi, int depth) {
   if (depth >= kMaxTileDepth || hi - lo < 2 * kMinTilePixels) return;
   const int mid = lo + (hi - lo) / 2;
@@ -1701,24 +1692,11 @@ void halvings(std::vector<int>& out, int lo, int hi, int depth) {
   halvings(out, lo, mid, depth + 1);
   halvings(out, mid, hi, depth + 1);
 }
-
-// The coordinates sorted, and for each pixel p in [lo, hi] the index of the
-// last coordinate <= p and of the first >= p.
-void placeCuts(std::vector<int>& cuts, int lo, int hi, std::vector<int>& at_or_below, std::vector<int>& at_or_above) {
-  cuts.clear();
-  cuts.push_back(lo);
-  cuts.push_back(hi);
+void cutsOf(std::vector<int>& cuts, int lo, int hi) {
+  cuts.assign({lo, hi});
   halvings(cuts, lo, hi, 0);
   std::sort(cuts.begin(), cuts.end());
   cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
-  at_or_below.resize(std::size_t(hi - lo + 1));
-  at_or_above.resize(std::size_t(hi - lo + 1));
-  std::size_t k = 0;
-  for (int p = lo; p <= hi; ++p) {
-    while (k + 1 < cuts.size() && cuts[k + 1] <= p) ++k;
-    at_or_below[std::size_t(p - lo)] = int(k);
-    at_or_above[std::size_t(p - lo)] = cuts[k] == p ? int(k) : int(k + 1);
-  }
 }
 
 }  // namespace
@@ -1728,17 +1706,9 @@ void Planner::tile(SurfaceWork& w) {
   const Quad& quad = scene_.surfaces[w.s].quad;
   const PixelBox& all = w.window;  // tilesWanted: in front
   boxes_.assign(candidates_.size(), PixelBox{});
-  placeCuts(cut_x_, all.x0, all.x1, at_or_below_x_, at_or_above_x_);
-  placeCuts(cut_y_, all.y0, all.y1, at_or_below_y_, at_or_above_y_);
-  const int nx = int(cut_x_.size()), ny = int(cut_y_.size());
-  const std::size_t plane = std::size_t(nx) * std::size_t(ny);
-  tile_sums_.assign(plane * kTileTables, 0);
-  std::int64_t* sums = tile_sums_.data();
-  const auto cell = [&](int table, int j, int l) -> std::int64_t& { return sums[std::size_t(table) * plane + std::size_t(j) * ny + l]; };
-  const auto below_x = [&](int p) { return at_or_below_x_[std::size_t(p - all.x0)]; };
-  const auto below_y = [&](int p) { return at_or_below_y_[std::size_t(p - all.y0)]; };
-  const auto above_x = [&](int p) { return at_or_above_x_[std::size_t(p - all.x0)]; };
-  const auto above_y = [&](int p) { return at_or_above_y_[std::size_t(p - all.y0)]; };
+  cutsOf(cut_x_, all.x0, all.x1);
+  cutsOf(cut_y_, all.y0, all.y1);
+  box_sums_.reset(cut_x_, cut_y_);
   int root_slots = 0;
   for (size_t i = 0; i < candidates_.size(); ++i) {
     const Candidate& c = candidates_[i];
@@ -1748,62 +1718,23 @@ void Planner::tile(SurfaceWork& w) {
     b = intersect(b, all);
     boxes_[i] = b;
     if (b.empty()) continue;  // off the window
-    const int slots = c.slots();
-    root_slots += slots;
-    // [x0 < cut_x[j]] from j = below_x(x0) + 1 on; [x1 <= cut_x[j]] from above_x(x1).
-    const int jx0 = below_x(b.x0) + 1, jy0 = below_y(b.y0) + 1, jx1 = above_x(b.x1), jy1 = above_y(b.y1);
-    cell(kT1, jx0, jy0) += slots;
-    cell(kT2, jx1, jy0) += slots;
-    cell(kT3, jx0, jy1) += slots;
-    cell(kT4, jx1, jy1) += slots;
-    // Corners below X from j = below_x(p) + 1 on (none where that is past
-    // the last coordinate).
-    const int px[2] = {b.x0, b.x1}, py[2] = {b.y0, b.y1};
-    for (int u = 0; u < 2; ++u) {
-      const int j = below_x(px[u]) + 1;
-      if (j >= nx) continue;
-      for (int v = 0; v < 2; ++v) {
-        const int l = below_y(py[v]) + 1;
-        if (l >= ny) continue;
-        const std::int64_t sign = u == v ? 1 : -1, p = px[u], q = py[v];
-        cell(kS, j, l) += sign;
-        cell(kSp, j, l) += sign * p;
-        cell(kSq, j, l) += sign * q;
-        cell(kSpq, j, l) += sign * p * q;
-      }
-    }
+    root_slots += c.slots();
+    box_sums_.add(b, c.slots());
   }
-  for (int t = 0; t < kTileTables; ++t)
-    for (int j = 0; j < nx; ++j)
-      for (int l = 0; l < ny; ++l) {
-        std::int64_t v = cell(t, j, l);
-        if (j > 0) v += cell(t, j - 1, l);
-        if (l > 0) v += cell(t, j, l - 1);
-        if (j > 0 && l > 0) v -= cell(t, j - 1, l - 1);
-        cell(t, j, l) = v;
-      }
-  // A node: its box and its coordinates' indices [j0, j1) x [l0, l1).
+  box_sums_.finish();
+  const int nx = box_sums_.cutsX(), ny = box_sums_.cutsY();
   struct Node {
     PixelBox box;
-    int j0 = 0, j1 = 0, l0 = 0, l1 = 0;
+    BoxSums::Cell cell;  // its box's cuts
     int depth = 0;
     double cost = 0;  // tileCost of its box and lights
     int slots = 0;    // its lights' slots
   };
-  const auto slotsIn = [&](const Node& n) {
-    return int(cell(kT1, n.j1, n.l1) - cell(kT2, n.j0, n.l1) - cell(kT3, n.j1, n.l0) + cell(kT4, n.j0, n.l0));
-  };
-  const auto coveredBelow = [&](int j, int l) {
-    const std::int64_t X = cut_x_[std::size_t(j)], Y = cut_y_[std::size_t(l)];
-    return X * Y * cell(kS, j, l) - X * cell(kSq, j, l) - Y * cell(kSp, j, l) + cell(kSpq, j, l);
-  };
-  const auto footprintsIn = [&](const Node& n) {
-    return double(coveredBelow(n.j1, n.l1) - coveredBelow(n.j0, n.l1) - coveredBelow(n.j1, n.l0) + coveredBelow(n.j0, n.l0));
-  };
+  const auto costOf = [&](const Node& n) { return tileCost(n.box, double(box_sums_.pixelsCovered(n.cell)), n.slots); };
   std::vector<Node> open;
   std::vector<Node> leaf_nodes;
-  Node root{all, 0, nx - 1, 0, ny - 1, 0, 0, root_slots};
-  root.cost = tileCost(root.box, footprintsIn(root), root_slots);
+  Node root{all, {0, nx - 1, 0, ny - 1}, 0, 0, root_slots};
+  root.cost = costOf(root);
   open.push_back(root);
   for (size_t next = 0; next < open.size(); ++next) {
     const Node node = open[next];
@@ -1819,7 +1750,7 @@ void Planner::tile(SurfaceWork& w) {
       continue;
     }
     const int mx = cut_x ? b.x0 + width / 2 : b.x1, my = cut_y ? b.y0 + height / 2 : b.y1;
-    const int jm = below_x(mx), lm = below_y(my);  // mx and my are coordinates
+    const int jm = box_sums_.cutAtOrBelowX(mx), lm = box_sums_.cutAtOrBelowY(my);  // both are cuts
     Node kids[4];
     int count = 0;
     for (int xi = 0; xi < 2; ++xi)
@@ -1828,14 +1759,14 @@ void Planner::tile(SurfaceWork& w) {
         if (!(x1 > x0 && y1 > y0)) continue;
         Node& k = kids[count++];
         k.box = PixelBox{x0, y0, x1, y1};
-        k.j0 = xi ? jm : node.j0, k.j1 = xi ? node.j1 : jm, k.l0 = yi ? lm : node.l0, k.l1 = yi ? node.l1 : lm;
+        k.cell = {xi ? jm : node.cell.j0, xi ? node.cell.j1 : jm, yi ? lm : node.cell.l0, yi ? node.cell.l1 : lm};
       }
     double split = 0;
     int most = 0;  // the most slots in a half
     for (int k = 0; k < count; ++k) {
-      kids[k].slots = slotsIn(kids[k]);
+      kids[k].slots = int(box_sums_.weightMeeting(kids[k].cell));
       most = std::max(most, kids[k].slots);
-      kids[k].cost = tileCost(kids[k].box, footprintsIn(kids[k]), kids[k].slots);
+      kids[k].cost = costOf(kids[k]);
       split += kids[k].cost;
     }
     // Cut where it pays, or where the tile's lights pass its budget and each
@@ -1850,19 +1781,20 @@ void Planner::tile(SurfaceWork& w) {
   }
   // Each light to the leaves its box meets, in the candidates' order: the
   // leaves cover the root's cells (between coordinates) without overlap.
-  leaf_of_cell_.assign(plane, -1);
+  leaf_of_cell_.assign(std::size_t(nx) * std::size_t(ny), -1);
   leaves_.resize(leaf_nodes.size());
   for (size_t n = 0; n < leaf_nodes.size(); ++n) {
     const Node& node = leaf_nodes[n];
     leaves_[n].box = node.box;
-    for (int j = node.j0; j < node.j1; ++j)
-      for (int l = node.l0; l < node.l1; ++l) leaf_of_cell_[std::size_t(j) * ny + l] = int(n);
+    for (int j = node.cell.j0; j < node.cell.j1; ++j)
+      for (int l = node.cell.l0; l < node.cell.l1; ++l) leaf_of_cell_[std::size_t(j) * ny + l] = int(n);
   }
   leaf_mark_.assign(leaves_.size(), -1);
   for (size_t i = 0; i < candidates_.size(); ++i) {
     const PixelBox& b = boxes_[i];
     if (b.empty()) continue;  // merged or off the window
-    const int ja = below_x(b.x0), jb = below_x(b.x1 - 1), la = below_y(b.y0), lb = below_y(b.y1 - 1);
+    const int ja = box_sums_.cutAtOrBelowX(b.x0), jb = box_sums_.cutAtOrBelowX(b.x1 - 1);
+    const int la = box_sums_.cutAtOrBelowY(b.y0), lb = box_sums_.cutAtOrBelowY(b.y1 - 1);
     for (int j = ja; j <= jb; ++j)
       for (int l = la; l <= lb; ++l) {
         const int leaf = leaf_of_cell_[std::size_t(j) * ny + l];

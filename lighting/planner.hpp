@@ -19,6 +19,7 @@
 #include "platform/frame_size.hpp"
 #include "model/cost_profile.hpp"
 #include "model/camera.hpp"
+#include "lighting/box_sums.hpp"
 #include "lighting/method.hpp"
 #include "model/scene.hpp"
 #include "lighting/scene_frame.hpp"
@@ -60,6 +61,10 @@ inline constexpr int kDefaultBudget = 8;
 inline constexpr int kStillFrames = 4;
 // Merged textures in all (RGBA8 or RGBA16F), measured on the static room.
 inline constexpr std::size_t kDefaultMergeBudgetBytes = 8u << 20;
+// An 8-bit merge of E holds it over this headroom (E / 2 a texel): past it E
+// clamps, so such a merge takes lights only while their summed peaks stay
+// within it (docs/planner.md, "Merges in 8 bits").
+inline constexpr double kMergedHeadroom8 = 2.0;
 
 struct PlanDesc {
   Method method = Method::automatic;  // multi, merged, automatic, radial or volume
@@ -371,10 +376,10 @@ class Planner {
   // A tile's part of choose: auto's lights all per pixel there when cheaper.
   void tilePolicy(SurfaceWork& t, const Leaf& leaf);
   std::vector<PixelBox> boxes_;  // per candidate: its footprint's window box
-  // tile's sums over boxes (TileSums in planner.cpp): the cuts' possible
-  // coordinates per axis, each pixel's place among them, the tables.
-  std::vector<int> cut_x_, cut_y_, at_or_below_x_, at_or_above_x_, at_or_below_y_, at_or_above_y_;
-  std::vector<std::int64_t> tile_sums_;
+  // tile: the cuts' possible coordinates per axis, the boxes' sums over
+  // them, and the leaf each cell between cuts belongs to.
+  std::vector<int> cut_x_, cut_y_;
+  BoxSums box_sums_;
   std::vector<int> leaf_of_cell_, leaf_mark_;
   struct RankKey {
     double peak;

@@ -7,6 +7,7 @@
 #include "gl/light_map.hpp"
 #include "model/cost_profile.hpp"
 #include "gl/light_shapes.hpp"
+#include "lighting/planner.hpp"
 
 namespace lucent::render {
 
@@ -50,7 +51,7 @@ struct RendererDesc {
   // radial and volume: Lambert's term per vertex (interpolated) instead of
   // per fragment from the interpolated normal.
   bool lambert_per_vertex = false;
-  static constexpr float kMergedHeadroom8 = 2.f;
+  static constexpr float kMergedHeadroom8 = float(render::kMergedHeadroom8);  // lighting/planner.hpp
   static constexpr int kDefaultTessellation = 8;
 };
 

@@ -522,6 +522,53 @@ TEST(Planner, ALightNearThePlaneSplitsBetweenTheMergeAndAClippedPixelPass) {
   for (const PlannedLight& l : p.lights) EXPECT_EQ(l.window, 0.f);
 }
 
+TEST(Planner, AnEightBitMergeOfETakesNoLightPastItsHeadroom) {
+  // docs/planner.md, "Merges in 8 bits": a textured floor whose uv scale is
+  // not whole merges E, not albedo x E; in 8 bits E is held over a headroom
+  // of 2, so a light that lights this dark floor to E ~ 3 (albedo x E 0.7,
+  // not saturated) is drawn in passes (merged, such a light drew a
+  // GLES2-minimum device's wall 149 levels dark: seed 1000102), while a dim
+  // one still merges. In half floats both merge.
+  Scene s = twoRooms();
+  s.surfaces.resize(1);
+  auto texture = std::make_shared<Image>(4, 4);
+  std::fill(texture->rgba.begin(), texture->rgba.end(), std::uint8_t(200));
+  s.materials[0].texture = texture;
+  s.materials[0].base_color = glm::dvec3(0.3);
+  s.surfaces[0].uv_scale = {0.55, 0.55};
+  s.lights.resize(2);
+  s.lights[0].position = {0, 3, 0};
+  s.lights[0].color = glm::dvec3(3);
+  s.lights[0].attenuation = {1, 0, 0};
+  s.lights[1].position = {2, 3, 2};
+  s.lights[1].color = glm::dvec3(0.3);
+  s.lights[1].attenuation = {1, 0, 0.5};
+  for (Light& l : s.lights) l.is_static = true;
+  const auto mergedLights = [](const Plan& p) {
+    std::vector<int> out;
+    const SurfacePlan& sp = p.surfaces[0];
+    for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i)
+      if (p.passes[i].kind == PassKind::merged)
+        for (int k = 0; k < p.passes[i].count; ++k) out.push_back(p.lights[p.passes[i].first + k].light);
+    return out;
+  };
+  for (Method m : {Method::merged, Method::automatic}) {
+    PlanDesc eight;
+    eight.method = m;
+    eight.merged_texel_bytes = 4;
+    Planner p8(s, eight);
+    const Plan& plan8 = p8.update(0);
+    ASSERT_FALSE(plan8.surfaces[0].merged_albedo) << methodName(m);
+    EXPECT_EQ(mergedLights(plan8), std::vector<int>{1}) << methodName(m);
+    EXPECT_EQ(lightsOf(plan8, 0), (std::vector<int>{0, 1})) << methodName(m);  // the bright one in a pass
+    EXPECT_LE(plan8.surfaces[0].merged_peak, kMergedHeadroom8) << methodName(m);
+    PlanDesc half = eight;
+    half.merged_texel_bytes = 8;
+    Planner p16(s, half);
+    EXPECT_EQ(mergedLights(p16.update(0)), (std::vector<int>{0, 1})) << methodName(m);
+  }
+}
+
 TEST(Planner, AloneANearStaticLightTakesItsOwnPassNotAMergeAndAPass) {
   // auto splits a near light between the merge and a pixel pass only beside
   // a merge it draws anyway: alone, the merge's draw and the near field's
