@@ -24,8 +24,10 @@ class SceneFrame {
   void update(int frame);
   int frame() const { return frame_; }
 
-  // The cut-off per light: all of them together leave out less than half
-  // a level (negligibleFor).
+  // The cut-off per light (negligibleFor): what the lights leave out past
+  // it stays within the accuracy goals where a few dozen overlap, not where
+  // thousands do (20 000 over one floor: 1.6 levels at a point,
+  // docs/planner.md, "Where this stands").
   double cutoff() const { return eps_; }
   const glm::dvec3& position(std::size_t light) const { return lights_[light].position; }
   // Where the light's largest contribution falls below cutoff().
