@@ -1396,9 +1396,11 @@ void Planner::choose(SurfaceWork& w) {
     pass.first = int(plan_.lights.size());
     double peak = maxChannel(scene_.ambient);
     // An 8-bit merge of E clamps it at the headroom, where albedo x E may
-    // still be under 1: a light that would take the merge's peaks past it
-    // stays in passes (seed 1000102 on a GLES2-minimum device: E of 133
-    // merged over 2 drew a textured wall 149 levels dark).
+    // still be under 1: a light that would take the merge's summed peaks
+    // past it stays in passes (seed 1000102 on a GLES2-minimum device: E of
+    // 133 merged over 2 drew a textured wall 149 levels dark). The sum bounds
+    // E loosely, and costs goal_room_static's floor a pass there; a light's
+    // own peak alone left another corpus scene at p99.9 75.
     const bool clamps = desc_.merged_texel_bytes == 4 && !plan_.surfaces[s].merged_albedo;
     const auto fits = [&](double more) { return !clamps || peak + more <= kMergedHeadroom8; };
     for (Candidate& c : candidates_) {

@@ -168,7 +168,10 @@ TEST_F(Planned, AutoPicksPerSurface) {
   ASSERT_TRUE(r.ok());
   ASSERT_TRUE((*r)->render(Method::automatic, 0).ok());
   for (const SurfacePlan& sp : (*r)->lastPlan()->surfaces) EXPECT_EQ(sp.kind, PassKind::merged);
-  EXPECT_EQ((*r)->frameCounters().passes, 4u) << "one pass per surface";
+  // One pass per surface; in 8-bit merges (the GLES2-minimum rerun) the
+  // tiled floor's E merge keeps a light whose peak would sum past its
+  // headroom in a pass of its own (docs/planner.md, "Merges in 8 bits").
+  EXPECT_EQ((*r)->frameCounters().passes, (*r)->mergedHalfFloat() ? 4u : 5u);
   const Scene moving = load("tests/scenes/goal_room_orbit.json");
   // Its maps over every orbit pass the default memory budget, which sends
   // some of the lights per pixel (LightMaps.MemoryBudget*): not the choice
@@ -194,7 +197,7 @@ TEST_F(Planned, StaticLightsMergeOnceMovingOnesEveryFrame) {
     EXPECT_EQ((*r)->mergesLastFrame(), 0) << f;
   }
   EXPECT_LT((*r)->frameCounters().draw_calls, first_draws);
-  EXPECT_EQ((*r)->frameCounters().passes, 4u);
+  EXPECT_EQ((*r)->frameCounters().passes, (*r)->mergedHalfFloat() ? 4u : 5u);  // as in AutoPicksPerSurface
   EXPECT_GT((*r)->mergedBytes(), 0u);
   EXPECT_LE((*r)->mergedBytes(), kDefaultMergeBudgetBytes);
 
