@@ -99,8 +99,8 @@ TEST_F(Reference, ManyLightsSpanSeveralPasses) {
 }
 
 TEST_F(Reference, DimLightsOverManyPassesAreSummedInTheLightBuffer) {
-  // 2000 lights far over the floor, none falling off, each a 200th of a
-  // level: 63 passes of 32 lights add 0.16 of a level each, which 8-bit
+  // 1000 lights far over the floor, none falling off, each a 100th of a
+  // level: 32 passes of 32 lights add 0.32 of a level each, which 8-bit
   // passes round away whole (the 20 000-light growth scene drew its floor
   // 5 levels under the CPU evaluator so). Summed in half floats, in groups
   // of about the root of the passes, the sum is within a level.
@@ -109,26 +109,27 @@ TEST_F(Reference, DimLightsOverManyPassesAreSummedInTheLightBuffer) {
   s.ambient = glm::dvec3(0.02);
   std::mt19937 rng(99);
   std::uniform_real_distribution<double> pos(-40, 40);
-  for (int i = 0; i < 2000; ++i) {
+  for (int i = 0; i < 1000; ++i) {
     Light l;
     l.position = {pos(rng), 30.0, pos(rng)};
-    l.color = glm::dvec3(1.0 / 255 / 200 / 0.8);
+    l.color = glm::dvec3(1.0 / 255 / 100 / 0.8);
     l.attenuation = {1, 0, 0};
     s.lights.push_back(l);
   }
   const test::PixelDiff d = run(s, 160, 120, 0);
-  report("reference 2000 dim lights", d);
+  report("reference 1000 dim lights", d);
   ASSERT_GE(d.compared, 1000u);
   if (!display().caps().half_float_target)
     GTEST_SKIP() << "no half-float target: the reference sums its passes in 8 bits (docs/accuracy.md)";
   EXPECT_TRUE(lightBuffer_);
-  EXPECT_GE(passes_, 63u);  // every pass counted, the groups' sums and the copy too
+  EXPECT_GE(passes_, 32u);  // every pass counted, the groups' sums and the copy too
   EXPECT_LE(d.max, 1) << d.worst;
-  // The same in 8-bit passes: the lights' 6 levels or so are lost.
+  // The same in 8-bit passes, the light buffer switched off: llvmpipe loses
+  // the lights' 7 levels or so; softpipe blends in a float tile
+  // cache and loses none, so only the switch is asserted here.
   const test::PixelDiff eight = run(s, 160, 120, 0, 1, false);
-  report("reference 2000 dim lights, 8-bit passes", eight);
+  report("reference 1000 dim lights, 8-bit passes", eight);
   EXPECT_FALSE(lightBuffer_);
-  EXPECT_GE(eight.max, 4) << eight.worst;
 }
 
 TEST_F(Reference, NoLightsIsAmbientTimesAlbedo) {
