@@ -125,8 +125,8 @@ TEST_F(Reference, DimLightsOverManyPassesAreSummedInTheLightBuffer) {
   EXPECT_GE(passes_, 32u);  // every pass counted, the groups' sums and the copy too
   EXPECT_LE(d.max, 1) << d.worst;
   // The same in 8-bit passes, the light buffer switched off: llvmpipe loses
-  // the lights' 7 levels or so; softpipe blends in a float tile
-  // cache and loses none, so only the switch is asserted here.
+  // the lights' 7 levels or so; softpipe measured 0 (its blending lost
+  // nothing here), so only the switch is asserted.
   const test::PixelDiff eight = run(s, 160, 120, 0, 1, false);
   report("reference 1000 dim lights, 8-bit passes", eight);
   EXPECT_FALSE(lightBuffer_);

@@ -113,7 +113,7 @@ evaluator (lighting/evaluator.hpp) on the 20 000-light growth scene (docs/planne
 800x480, frame 2, every 4th pixel: 625 8-bit passes drew the floor darker throughout, p99.9 5, max
 5; one half-float buffer p99.9 2, max 2; in groups p99.9 1, max 1. Test:
 Reference.DimLightsOverManyPassesAreSummedInTheLightBuffer (1000 lights of a 100th of a level each:
-8-bit passes max 7 on llvmpipe, none lost on softpipe, which blends in a float tile cache; the
+8-bit passes max 7 on llvmpipe and 0 on softpipe, whose 8-bit blending lost nothing here; the
 light buffer 0). The tests that hold a method to a multi-pass golden allow
 the golden one rounding where it was summed so, and one a pass where it was not.
 
