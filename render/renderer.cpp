@@ -5,8 +5,6 @@
 #include <string>
 
 #include "platform/gl_alloc.hpp"
-#include "gl/shader.hpp"
-#include "model/surface_geometry.hpp"
 
 namespace lucent::render {
 
@@ -148,29 +146,13 @@ Status RendererCore::present(int width, int height, GLuint framebuffer) {
                          "into another framebuffer");
   }
   ctx_.syncState();
-  if (!present_program_) {
-    auto p = buildProgram({"present.vert.glsl", "present.frag.glsl", "", 0, 0});
-    if (!p) return p.error();
-    present_program_ = std::move(p.value());
-    std::vector<float> v;
-    const glm::vec2 corner[6] = {{0, 0}, {1, 0}, {1, 1}, {0, 0}, {1, 1}, {0, 1}};
-    for (const glm::vec2& c : corner)
-      appendVertex(v, glm::vec3(c * 2.f - 1.f, 0.f), glm::vec3(0, 0, 1), c, c);
-    present_quad_ = genBuffer();
-    ctx_.cache.bindArrayBuffer(present_quad_.id());
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(float)), v.data(), GL_STATIC_DRAW);
-  }
   ctx_.cache.bindFramebuffer(framebuffer);
   ctx_.cache.viewport(0, 0, width, height);
   ctx_.cache.setBlend({});
   ctx_.cache.setDepth({});
   ctx_.cache.setCull(false);
-  ctx_.cache.useProgram(present_program_.id());
-  glUniform1i(glGetUniformLocation(present_program_.id(), "u_texture"), 0);
-  ctx_.cache.bindTexture(0, ctx_.target.colorTexture());
-  ctx_.bindGeometry(present_quad_.id());
-  // Not through the cache's drawArrays: presenting is no pass of the frame.
-  glDrawArrays(GL_TRIANGLES, 0, 6);
+  // Not a pass of the frame.
+  if (Status st = ctx_.drawScreenTexture(ctx_.target.colorTexture(), false); !st) return st;
   if (const GLenum e = glGetError(); e != GL_NO_ERROR)
     return platformError("present: " + glErrorString(e));
   return {};

@@ -84,8 +84,6 @@ class RendererCore {
   std::array<std::unique_ptr<MethodUnit>, kMethodUnitKinds> units_;
   std::uint64_t texel_fetches_ = 0;
   // present(): made on its first call.
-  ProgramObject present_program_;
-  Buffer present_quad_;
 };
 
 }  // namespace lucent::render

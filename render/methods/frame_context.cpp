@@ -352,6 +352,33 @@ LightBuffer makeLightBuffer(FrameContext& ctx, const char* who, const char* fall
   return b;
 }
 
+Status FrameContext::drawScreenTexture(GLuint texture, bool pass) {
+  if (!screen_program_) {
+    auto p = buildProgram({"present.vert.glsl", "present.frag.glsl", "", 0, 0});
+    if (!p) return p.error();
+    screen_program_ = std::move(p.value());
+    std::vector<float> v;
+    const glm::vec2 corner[6] = {{0, 0}, {1, 0}, {1, 1}, {0, 0}, {1, 1}, {0, 1}};
+    for (const glm::vec2& c : corner) appendVertex(v, glm::vec3(c * 2.f - 1.f, 0.f), glm::vec3(0, 0, 1), c, c);
+    screen_quad_ = genBuffer();
+    cache.bindArrayBuffer(screen_quad_.id());
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(float)), v.data(), GL_STATIC_DRAW);
+  }
+  cache.useProgram(screen_program_.id());
+  glUniform1i(glGetUniformLocation(screen_program_.id(), "u_texture"), 0);
+  cache.bindTexture(0, texture);
+  bindGeometry(screen_quad_.id());
+  if (!pass) {
+    glDrawArrays(GL_TRIANGLES, 0, 6);  // no pass of the frame
+    return {};
+  }
+  const bool recording = cache.recording();
+  cache.setRecording(false);
+  cache.drawArrays(GL_TRIANGLES, 0, 6);
+  cache.setRecording(recording);
+  return {};
+}
+
 Status copyLightBuffer(FrameContext& ctx, const LightBuffer& from, bool add) {
   auto rs = ctx.program({ProgramKind::resolve});
   if (!rs) return rs.error();

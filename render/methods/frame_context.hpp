@@ -133,6 +133,13 @@ class FrameContext {
   GLuint whiteTexture() const { return white_.id(); }
   GLuint triangles() const { return triangles_.buffer.id(); }
   GLuint quads() const { return quads_.id(); }
+  // `texture` over the whole bound framebuffer, texel for texel
+  // (present.vert and .frag), with the blend and depth state as set: the
+  // frame onto a window, or a group of passes' sum onto the reference's
+  // light buffer, where drawing the surfaces would add a pixel twice where
+  // two of them tie in depth. `pass`: counted as a pass of the frame (never
+  // recorded: the fragment count replays surfaces).
+  Status drawScreenTexture(GLuint texture, bool pass);
   const SurfaceProgram& unlitProgram() const { return unlit_; }
   const SurfaceProgram& countProgram() const { return count_; }
   std::size_t textureBytes() const { return texture_bytes_; }
@@ -154,6 +161,8 @@ class FrameContext {
   LightResources lights;
 
  private:
+  ProgramObject screen_program_;  // drawScreenTexture's, made on first use
+  Buffer screen_quad_;
   Result<SurfaceProgram> makeProgram(const ProgramKey& key);
   void initGeometry();
   Status initTextures();

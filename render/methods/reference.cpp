@@ -68,10 +68,13 @@ class Reference final : public MethodUnit {
       glClear(GL_COLOR_BUFFER_BIT);  // depth is shared and already cleared
       if (Status st = drawLitPasses(ctx_, kind, per_pass, begin, std::min(begin + group, n)); !st) return st;
       if (!group_) break;
-      // The group's sum added to the total (cleared by the first group).
+      // The group's sum added to the total (cleared by the first group),
+      // once a pixel: over the window, not the surfaces.
       cache.bindFramebuffer(light_.fbo.id());
       if (begin == 0) glClear(GL_COLOR_BUFFER_BIT);
-      if (Status st = copyLightBuffer(ctx_, group_, true); !st) return st;
+      cache.setBlend({true, GL_ONE, GL_ONE});
+      cache.setDepth({});
+      if (Status st = ctx_.drawScreenTexture(group_.texture.id(), true); !st) return st;
     }
     // albedo x E is summed already: copied with a white albedo, clamped once.
     cache.bindFramebuffer(ctx_.target.framebuffer());

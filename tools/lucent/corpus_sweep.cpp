@@ -210,8 +210,8 @@ Both are ties in depth, so any change of coordinates moves them from scene to sc
   passes' GL_EQUAL test there, and a pixel gets one surface's light and the other's albedo (seed
   1000755 measured max 51, a box's side lit with the floor's light, and 1 here). The reference draws
   up to 32 lights in one pass and is not affected; past that its later passes add at such pixels
-  too, and past 16 passes, where it sums its passes in groups, each group's sum is added there
-  twice (both surfaces pass the copy's GL_EQUAL test).
+  too. (Its groups' sums, past 16 passes, are added over the window, once a pixel: drawn as the
+  surfaces, both tied surfaces would pass GL_EQUAL and add a group twice.)
 
 A fix for both needs an owner per pixel that every pass tests (a stencil of surface ids), which GLES2
 offers only with a separate stencil buffer. The planned methods' base pass draws the surfaces in the
