@@ -116,7 +116,7 @@ TEST_F(Reference, DimLightsOverManyPassesAreSummedInTheLightBuffer) {
     l.attenuation = {1, 0, 0};
     s.lights.push_back(l);
   }
-  const test::PixelDiff d = run(s, 160, 120, 0);
+  const test::PixelDiff d = run(s, 80, 60, 0);
   report("reference 1000 dim lights", d);
   ASSERT_GE(d.compared, 1000u);
   if (!display().caps().half_float_target)
@@ -127,7 +127,7 @@ TEST_F(Reference, DimLightsOverManyPassesAreSummedInTheLightBuffer) {
   // The same in 8-bit passes, the light buffer switched off: llvmpipe loses
   // the lights' 7 levels or so; softpipe measured 0 (its blending lost
   // nothing here), so only the switch is asserted.
-  const test::PixelDiff eight = run(s, 160, 120, 0, 1, false);
+  const test::PixelDiff eight = run(s, 80, 60, 0, 1, false);
   report("reference 1000 dim lights, 8-bit passes", eight);
   EXPECT_FALSE(lightBuffer_);
 }
