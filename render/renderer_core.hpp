@@ -49,12 +49,12 @@ class RendererCore {
   std::size_t lightMapBytes() const { return ctx_.lights.bytes(); }
   const LightMapCache* lightMaps() const { return ctx_.lights.mapCache(); }
   const LightShapeCache* lightShapes() const { return ctx_.lights.shapeCache(); }
-  // Whether accumulate summed in a half-float light buffer (else 8-bit +
-  // headroom); known after the first accumulate frame.
-  bool usesLightBuffer() const { return report().light_buffer; }
+  // Whether a half-float light buffer was made (accumulate's sum, else 8-bit
+  // + headroom; the reference's past one pass): known after their first frame.
+  bool usesLightBuffer() const { return ctx_.usesLightBuffer(); }
   const RenderTarget& target() const { return ctx_.target; }
   // Frame target plus the half-float light buffers made (accumulate's, the reference's).
-  std::size_t targetBytes() const { return ctx_.target.bytes() + report().light_buffer_bytes; }
+  std::size_t targetBytes() const { return ctx_.target.bytes() + ctx_.lightBufferBytes(); }
   const CameraMatrices& camera() const { return ctx_.camera; }
   const RendererDesc& desc() const { return ctx_.desc; }
   // The plan of the last multi, merged or auto frame (null before one).

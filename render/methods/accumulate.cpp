@@ -30,19 +30,14 @@ class Accumulate final : public MapLights {
 
   Status draw(Method) override {
     ctx_.lights.ensureMaps();
-    ensureLightBuffer();
+    // Made on the first accumulate frame (or reference's past one pass): 8
+    // bytes a pixel the other methods need not hold.
+    light_ = ctx_.lightBuffer(LightBufferUse::sum, "accumulate", "summing in the 8-bit framebuffer with headroom");
     placeLights();
     return light_ ? drawInLightBuffer() : drawWithHeadroom();
   }
 
-  void report(MethodReport& r) const override {
-    r.light_buffer = r.light_buffer || static_cast<bool>(light_);
-    r.light_buffer_bytes += light_.bytes;
-  }
-
  private:
-  // Made on the first accumulate frame: 8 bytes a pixel other methods need not hold.
-  void ensureLightBuffer();
   // Ambient and lights summed in the half-float light buffer, then
   // multiplied by albedo into the frame: no 8-bit rounding per light pass.
   Status drawInLightBuffer();
@@ -54,21 +49,14 @@ class Accumulate final : public MapLights {
 
   const SurfaceProgram* albedo_scaled_ = nullptr;
   const SurfaceProgram* resolve_ = nullptr;
-  LightBuffer light_;
-  bool light_buffer_tried_ = false;
+  const LightBuffer* light_ = nullptr;  // this frame's, or null
 };
-
-void Accumulate::ensureLightBuffer() {
-  if (light_buffer_tried_) return;
-  light_buffer_tried_ = true;
-  light_ = makeLightBuffer(ctx_, "accumulate", "summing in the 8-bit framebuffer with headroom");
-}
 
 Status Accumulate::drawInLightBuffer() {
   StateCache& cache = ctx_.cache;
   std::fill(headroom_.begin(), headroom_.end(), 1.f);
-  cache.setLightTarget(light_.fbo.id());
-  cache.bindFramebuffer(light_.fbo.id());
+  cache.setLightTarget(light_->fbo.id());
+  cache.bindFramebuffer(light_->fbo.id());
   glClearColor(0.f, 0.f, 0.f, 0.f);
   glClear(GL_COLOR_BUFFER_BIT);  // depth is shared and already cleared
   if (Status st = drawLights(); !st) return st;
@@ -81,7 +69,7 @@ Status Accumulate::drawInLightBuffer() {
   glUniform1i(rs.texture, 0);
   glUniform1i(rs.light_texture, 1);
   glUniform2f(rs.inv_size, 1.f / ctx_.target.width(), 1.f / ctx_.target.height());
-  cache.bindTexture(1, light_.texture.id());
+  cache.bindTexture(1, light_->texture.id());
   ctx_.drawSurfaces(rs);
   return {};
 }

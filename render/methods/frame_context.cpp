@@ -328,11 +328,11 @@ void FrameContext::drawClipRect(int rect, int surface) {
   drawSurface(surface);
 }
 
-LightBuffer makeLightBuffer(FrameContext& ctx, const char* who, const char* fallback) {
-  LightBuffer b;
-  RenderTarget& target = ctx.target;
-  StateCache& cache = ctx.cache;
-  if (!ctx.desc.light_buffer || !ctx.display.caps().half_float_target || target.usesPbuffer()) return b;
+const LightBuffer* FrameContext::lightBuffer(LightBufferUse use, const char* who, const char* fallback) {
+  LightBuffer& b = light_buffers_[int(use)];
+  if (light_buffer_tried_[int(use)]) return b ? &b : nullptr;
+  light_buffer_tried_[int(use)] = true;
+  if (!desc.light_buffer || !display.caps().half_float_target || target.usesPbuffer()) return nullptr;
   b.texture = genTexture();
   cache.bindNewTexture(0, b.texture.id());
   setTextureSampling(GL_NEAREST, GL_CLAMP_TO_EDGE);
@@ -344,12 +344,13 @@ LightBuffer makeLightBuffer(FrameContext& ctx, const char* who, const char* fall
   const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
   cache.bindFramebuffer(target.framebuffer());
   if (const GLenum e = allocationError(GlAlloc::light_buffer); e != GL_NO_ERROR || !complete) {
-    ctx.warnings.push_back(std::string(who) + ": no half-float light buffer (" +
-                           (e != GL_NO_ERROR ? glErrorString(e) : std::string("incomplete")) + "); " + fallback);
-    return LightBuffer{};
+    warnings.push_back(std::string(who) + ": no half-float light buffer (" +
+                       (e != GL_NO_ERROR ? glErrorString(e) : std::string("incomplete")) + "); " + fallback);
+    b = LightBuffer{};
+    return nullptr;
   }
   b.bytes = std::size_t(target.width()) * target.height() * 8;
-  return b;
+  return &b;
 }
 
 Status FrameContext::drawScreenTexture(GLuint texture, bool pass) {

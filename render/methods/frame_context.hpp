@@ -58,10 +58,9 @@ struct LightBuffer {
   std::size_t bytes = 0;
   explicit operator bool() const { return static_cast<bool>(fbo); }
 };
-// Empty where desc.light_buffer is off, the device has no half-float
-// target or the frame is a pbuffer; where making it fails, empty too, with a
-// warning "WHO: no half-float light buffer (why); FALLBACK".
-LightBuffer makeLightBuffer(FrameContext& ctx, const char* who, const char* fallback);
+// FrameContext holds two: the sum (accumulate's, the reference's) and a
+// group of the reference's passes.
+enum class LightBufferUse { sum, group };
 // Draws a light buffer holding albedo x E over every surface's pixels into
 // the bound framebuffer (depth GL_EQUAL), added or replacing, clamped to
 // [0, 1]: `resolve` with a white albedo.
@@ -140,6 +139,13 @@ class FrameContext {
   // two of them tie in depth. `pass`: counted as a pass of the frame (never
   // recorded: the fragment count replays surfaces).
   Status drawScreenTexture(GLuint texture, bool pass);
+  // The light buffer for `use`, made on the first ask and kept; null where
+  // desc.light_buffer is off, the device has no half-float target or the
+  // frame is a pbuffer, and where making it failed (the first asker's
+  // warning then: "WHO: no half-float light buffer (why); FALLBACK").
+  const LightBuffer* lightBuffer(LightBufferUse use, const char* who, const char* fallback);
+  bool usesLightBuffer() const { return light_buffers_[0] || light_buffers_[1]; }
+  std::size_t lightBufferBytes() const { return light_buffers_[0].bytes + light_buffers_[1].bytes; }
   const SurfaceProgram& unlitProgram() const { return unlit_; }
   const SurfaceProgram& countProgram() const { return count_; }
   std::size_t textureBytes() const { return texture_bytes_; }
@@ -161,6 +167,8 @@ class FrameContext {
   LightResources lights;
 
  private:
+  LightBuffer light_buffers_[2];  // by LightBufferUse
+  bool light_buffer_tried_[2] = {false, false};
   ProgramObject screen_program_;  // drawScreenTexture's, made on first use
   Buffer screen_quad_;
   Result<SurfaceProgram> makeProgram(const ProgramKey& key);

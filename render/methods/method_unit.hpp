@@ -17,8 +17,6 @@ struct Plan;
 // What a unit holds or did last, for the renderer's accessors.
 struct MethodReport {
   const Plan* plan = nullptr;            // planned: the last frame's plan
-  bool light_buffer = false;             // accumulate or reference: summing in half-float
-  std::size_t light_buffer_bytes = 0;
   std::size_t merged_bytes = 0;          // planned: merged textures and their scratch target
   bool merged_half = false;              // planned: merged irradiance in RGBA16F
 };

@@ -47,50 +47,39 @@ class Reference final : public MethodUnit {
     // 8-bit rounding adds up, and a pass's light below half a level is lost
     // whole: 20 000 dim lights in 625 passes drew a floor 5 levels under the
     // CPU evaluator.
-    if (passes > 1 && !tried_) {
-      tried_ = true;
-      light_ = makeLightBuffer(ctx_, "reference", "summing its passes in the 8-bit framebuffer");
-      // Half floats round too (2^-11 of the sum a pass): over many passes
-      // they are summed in groups of about sqrt(passes), each group added
-      // to the total once (625 passes: 2 levels under the CPU evaluator
-      // summed in one buffer, 1 in groups).
-      if (light_ && passes > kGroupedPasses)
-        group_ = makeLightBuffer(ctx_, "reference", "summing its passes in one half-float buffer");
-    }
-    if (!light_ || passes <= 1) return drawLitPasses(ctx_, kind, per_pass);
+    const LightBuffer* sum =
+        passes > 1 ? ctx_.lightBuffer(LightBufferUse::sum, "reference", "summing its passes in the 8-bit framebuffer") : nullptr;
+    if (!sum) return drawLitPasses(ctx_, kind, per_pass);
+    // Half floats round too (2^-11 of the sum a pass): over many passes
+    // they are summed in groups of about sqrt(passes), each group added to
+    // the total once (625 passes: 2 levels under the CPU evaluator summed in
+    // one buffer, 1 in groups).
+    const LightBuffer* group =
+        passes > kGroupedPasses ? ctx_.lightBuffer(LightBufferUse::group, "reference", "summing its passes in one half-float buffer") : nullptr;
     StateCache& cache = ctx_.cache;
-    cache.setLightTarget(light_.fbo.id(), group_ ? group_.fbo.id() : ~0u);
-    const int group = group_ ? int(std::ceil(std::sqrt(double(passes)))) * per_pass : n;
-    for (int begin = 0; begin < n; begin += group) {
-      const LightBuffer& into = group_ ? group_ : light_;
-      cache.bindFramebuffer(into.fbo.id());
+    cache.setLightTarget(sum->fbo.id(), group ? group->fbo.id() : ~0u);
+    const int lights_a_group = group ? int(std::ceil(std::sqrt(double(passes)))) * per_pass : n;
+    for (int begin = 0; begin < n; begin += lights_a_group) {
+      cache.bindFramebuffer((group ? group : sum)->fbo.id());
       glClearColor(0.f, 0.f, 0.f, 0.f);
       glClear(GL_COLOR_BUFFER_BIT);  // depth is shared and already cleared
-      if (Status st = drawLitPasses(ctx_, kind, per_pass, begin, std::min(begin + group, n)); !st) return st;
-      if (!group_) break;
+      if (Status st = drawLitPasses(ctx_, kind, per_pass, begin, std::min(begin + lights_a_group, n)); !st) return st;
+      if (!group) break;
       // The group's sum added to the total (cleared by the first group),
       // once a pixel: over the window, not the surfaces.
-      cache.bindFramebuffer(light_.fbo.id());
+      cache.bindFramebuffer(sum->fbo.id());
       if (begin == 0) glClear(GL_COLOR_BUFFER_BIT);
       cache.setBlend({true, GL_ONE, GL_ONE});
       cache.setDepth({});
-      if (Status st = ctx_.drawScreenTexture(group_.texture.id(), true); !st) return st;
+      if (Status st = ctx_.drawScreenTexture(group->texture.id(), true); !st) return st;
     }
     // albedo x E is summed already: copied with a white albedo, clamped once.
     cache.bindFramebuffer(ctx_.target.framebuffer());
-    return copyLightBuffer(ctx_, light_, false);
-  }
-
-  void report(MethodReport& r) const override {
-    r.light_buffer = r.light_buffer || static_cast<bool>(light_);
-    r.light_buffer_bytes += light_.bytes;
+    return copyLightBuffer(ctx_, *sum, false);
   }
 
  private:
   static constexpr int kGroupedPasses = 16;
-  LightBuffer light_;  // the sum of every pass
-  LightBuffer group_;  // a group of passes' sum, past kGroupedPasses
-  bool tried_ = false;
 };
 
 }  // namespace
