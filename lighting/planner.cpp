@@ -115,22 +115,28 @@ std::uint32_t mortonKey(glm::dvec2 ab) {
 // discs tested against it.
 struct QuadEdges {
   glm::dvec2 a[4], e[4];
-  double inv_len2[4];
+  double inv_len2[4] = {};
+  QuadEdges() = default;
   explicit QuadEdges(const glm::dvec2* p) {
     for (int i = 0; i < 4; ++i) a[i] = p[i], e[i] = p[(i + 1) % 4] - p[i], inv_len2[i] = 1 / std::max(glm::dot(e[i], e[i]), 1e-300);
   }
-  // Whether the disc (c, r) meets the quad: c inside, or an edge within r of it.
+  // Whether the disc (c, r) meets the quad: c inside, or an edge within r of
+  // it. Inside first, without branches: a tile's lights are mostly small
+  // discs inside it, which then skip the edges' distances.
   bool meetDisc(glm::dvec2 c, double r) const {
-    bool left = true, right = true;
+    int left = 1, right = 1;
+    for (int i = 0; i < 4; ++i) {
+      const double cross = e[i].x * (c.y - a[i].y) - e[i].y * (c.x - a[i].x);
+      left &= int(cross >= 0), right &= int(cross <= 0);
+    }
+    if (left | right) return true;
     for (int i = 0; i < 4; ++i) {
       const glm::dvec2 to = c - a[i];
-      const double cross = e[i].x * to.y - e[i].y * to.x;
-      left = left && cross >= 0, right = right && cross <= 0;
       const double t = std::clamp(glm::dot(to, e[i]) * inv_len2[i], 0.0, 1.0);
       const glm::dvec2 off = t * e[i] - to;
       if (glm::dot(off, off) <= r * r) return true;  // squared: no root an edge
     }
-    return left || right;
+    return false;
   }
 };
 
@@ -1791,10 +1797,47 @@ void Planner::tile(SurfaceWork& w) {
     for (int j = node.cell.j0; j < node.cell.j1; ++j)
       for (int l = node.cell.l0; l < node.cell.l1; ++l) leaf_of_cell_[std::size_t(j) * ny + l] = int(n);
   }
+  // A light whose footprint's box meets a tile but whose disc does not (a
+  // box's corners) lights none of it: left out of that tile.
+  const SurfaceFrame& f = own_.surfaceFrame(size_t(w.s));
+  const auto inPlane = [&](const glm::dvec3& p) { return glm::dvec2(glm::dot(p - f.origin, f.e_s), glm::dot(p - f.origin, f.e_t)); };
+  // Each leaf's tile in the plane, set up once for its many discs (one whose
+  // corners' rays miss the plane keeps every light its box meets).
+  struct LeafInPlane {
+    bool seen = false;
+    glm::dvec2 lo{0}, hi{0}, mid{0};
+    QuadEdges edges;
+  };
+  std::vector<LeafInPlane> in_plane(leaves_.size());
+  for (size_t n = 0; n < leaves_.size(); ++n) {
+    LeafInPlane& t = in_plane[n];
+    glm::dvec2 corners[4];
+    if (!tileInPlane(leaves_[n].box, f, corners, inPlane)) continue;
+    t.seen = true;
+    t.lo = t.hi = corners[0];
+    for (const glm::dvec2& p : corners) t.lo = glm::min(t.lo, p), t.hi = glm::max(t.hi, p);
+    // The corners' mean is inside the (convex) tile: a disc that holds it
+    // meets the tile (short of r by a margin, for rounding).
+    t.mid = 0.25 * (corners[0] + corners[1] + corners[2] + corners[3]);
+    t.edges = QuadEdges(corners);
+  }
+  // Each light to the leaves that its box meets and its disc reaches, in the
+  // candidates' order. One pass over the lights, each tested against its few
+  // leaves while its disc is at hand: a second pass over each leaf's lists
+  // read the discs in scattered order, most of tile()'s time for 20 000.
   leaf_mark_.assign(leaves_.size(), -1);
   for (size_t i = 0; i < candidates_.size(); ++i) {
     const PixelBox& b = boxes_[i];
     if (b.empty()) continue;  // merged or off the window
+    const Candidate& c = candidates_[i];
+    // Its disc: centre in the plane and radius (infinite: it meets every tile).
+    const bool finite = c.light >= 0 && std::isfinite(c.reach);
+    glm::dvec2 centre(0);
+    double r = 0;
+    if (finite) {
+      centre = inPlane(now_->position(size_t(c.light)) - c.h * f.n);
+      r = c.discRadius() * (1 + 1e-9) + 1e-12;
+    }
     const int ja = box_sums_.cutAtOrBelowX(b.x0), jb = box_sums_.cutAtOrBelowX(b.x1 - 1);
     const int la = box_sums_.cutAtOrBelowY(b.y0), lb = box_sums_.cutAtOrBelowY(b.y1 - 1);
     for (int j = ja; j <= jb; ++j)
@@ -1802,51 +1845,18 @@ void Planner::tile(SurfaceWork& w) {
         const int leaf = leaf_of_cell_[std::size_t(j) * ny + l];
         if (leaf_mark_[std::size_t(leaf)] == int(i)) continue;
         leaf_mark_[std::size_t(leaf)] = int(i);
+        const LeafInPlane& t = in_plane[std::size_t(leaf)];
+        if (finite && t.seen) {
+          // Further than r from the tile's box: off the tile (most of a
+          // tile's lights reach it, and pass on to the exact test).
+          const double ox = std::max({t.lo.x - centre.x, centre.x - t.hi.x, 0.0});
+          const double oy = std::max({t.lo.y - centre.y, centre.y - t.hi.y, 0.0});
+          if (ox * ox + oy * oy > r * r) continue;
+          const double tx = centre.x - t.mid.x, ty = centre.y - t.mid.y;
+          if (!(tx * tx + ty * ty <= r * r * (1 - 1e-9)) && !t.edges.meetDisc(centre, r)) continue;
+        }
         leaves_[std::size_t(leaf)].lights.push_back(int(i));
       }
-  }
-  // A light whose footprint's box meets a tile but whose disc does not (a
-  // box's corners) lights none of it: left out of that tile.
-  const SurfaceFrame& f = own_.surfaceFrame(size_t(w.s));
-  const auto inPlane = [&](const glm::dvec3& p) { return glm::dvec2(glm::dot(p - f.origin, f.e_s), glm::dot(p - f.origin, f.e_t)); };
-  // Each disc once, not once a tile: its centre in the plane and radius
-  // (infinite: it meets every tile), in arrays read in the leaves' order.
-  disc_x_.resize(candidates_.size()), disc_y_.resize(candidates_.size()), disc_r_.resize(candidates_.size());
-  for (size_t i = 0; i < candidates_.size(); ++i) {
-    const Candidate& c = candidates_[i];
-    if (c.light < 0 || !std::isfinite(c.reach)) {
-      disc_x_[i] = disc_y_[i] = 0, disc_r_[i] = std::numeric_limits<double>::infinity();
-      continue;
-    }
-    const glm::dvec2 centre = inPlane(now_->position(size_t(c.light)) - c.h * f.n);
-    disc_x_[i] = centre.x, disc_y_[i] = centre.y, disc_r_[i] = c.discRadius() * (1 + 1e-9) + 1e-12;
-  }
-  const double *dx = disc_x_.data(), *dy = disc_y_.data(), *dr = disc_r_.data();
-  for (Leaf& leaf : leaves_) {
-    glm::dvec2 corners[4];
-    if (!tileInPlane(leaf.box, f, corners, inPlane)) continue;
-    glm::dvec2 lo = corners[0], hi = corners[0];
-    for (const glm::dvec2& p : corners) lo = glm::min(lo, p), hi = glm::max(hi, p);
-    // The corners' mean is inside the (convex) tile: a disc that holds it
-    // meets the tile (short of r by a margin, for rounding).
-    const glm::dvec2 mid = 0.25 * (corners[0] + corners[1] + corners[2] + corners[3]);
-    const QuadEdges edges(corners);
-    std::size_t kept = 0;
-    for (const int i : leaf.lights) {
-      const double cx = dx[i], cy = dy[i], r = dr[i];
-      bool keep = true;
-      if (std::isfinite(r)) {
-        // Further than r from the tile's box: off the tile (most of a tile's
-        // lights reach it, and pass on to the exact test).
-        const double ox = std::max({lo.x - cx, cx - hi.x, 0.0}), oy = std::max({lo.y - cy, cy - hi.y, 0.0});
-        const double tx = cx - mid.x, ty = cy - mid.y;
-        keep = !(ox * ox + oy * oy > r * r) &&
-               (tx * tx + ty * ty <= r * r * (1 - 1e-9) || edges.meetDisc(glm::dvec2(cx, cy), r));
-      }
-      leaf.lights[kept] = i;
-      kept += keep;
-    }
-    leaf.lights.resize(kept);
   }
 }
 

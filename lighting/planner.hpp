@@ -391,7 +391,6 @@ class Planner {
   int uniqueLights(std::vector<int>& v, std::size_t first);
   std::vector<std::uint32_t> light_mark_;  // uniqueLights' marks, per light
   std::uint32_t mark_ = 0;
-  std::vector<double> disc_x_, disc_y_, disc_r_;  // per candidate: its footprint disc in the plane (tile)
   std::vector<Leaf> leaves_;
   std::vector<Candidate> surface_candidates_;  // planTiles: the surface's, while candidates_ holds a tile's
   // update()'s end: the plan's totals.
