@@ -1050,13 +1050,21 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
     if (!(c.h > 0)) continue;
     const Light& light = scene_.lights[size_t(c.light)];
     const glm::dvec3& L = now_->position(size_t(c.light));
-    double far = 0, lobe = 1;
+    // One square root for a point light: the largest of the corners'
+    // lengths bit for bit (sqrt is monotone and correctly rounded).
+    double far2 = 0, lobe = 1;
+    const bool spot = is_spot_[c.light];
     for (int k = 0; k < 4; ++k) {
-      const double d = glm::length(L - corners[k]);
-      far = std::max(far, d);
-      if (is_spot_[c.light]) lobe = std::min(lobe, d > 0 ? glm::dot(corners[k] - L, light.direction) / d : 0.0);
+      const glm::dvec3 to = L - corners[k];
+      const double d2 = glm::dot(to, to);
+      far2 = std::max(far2, d2);
+      if (spot) {
+        const double d = std::sqrt(d2);
+        lobe = std::min(lobe, d > 0 ? glm::dot(corners[k] - L, light.direction) / d : 0.0);
+      }
     }
-    if (is_spot_[c.light]) {
+    const double far = std::sqrt(far2);
+    if (spot) {
       if (!(lobe >= std::cos(glm::radians(0.9 * light.cutoff_deg)) && lobe > 0)) continue;
       lobe = light.exponent == 0 ? 1.0 : std::pow(lobe, light.exponent);
     }
@@ -1718,11 +1726,12 @@ void Planner::tile(SurfaceWork& w) {
   cutsOf(cut_y_, all.y0, all.y1);
   box_sums_.reset(cut_x_, cut_y_);
   int root_slots = 0;
+  const QuadPixelBoxes boxOf(camera_, desc_.width, desc_.height, quad);
   for (size_t i = 0; i < candidates_.size(); ++i) {
     const Candidate& c = candidates_[i];
     if (c.light < 0) continue;  // merged
     PixelBox b;
-    if (!windowBox(quad, c.lo, c.hi, b)) b = all;
+    if (!boxOf(c.lo, c.hi, b)) b = all;
     b = intersect(b, all);
     boxes_[i] = b;
     if (b.empty()) continue;  // off the window

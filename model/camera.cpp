@@ -38,12 +38,19 @@ Ray pixelRay(const CameraMatrices& m, int x, int y, int width, int height) {
   return {a, glm::normalize(b - a)};
 }
 
-bool pixelBoxOf(const CameraMatrices& m, int width, int height, const Quad& quad, glm::dvec2 lo, glm::dvec2 hi,
-                PixelBox& box) {
-  const double w = width, h = height;
+QuadPixelBoxes::QuadPixelBoxes(const CameraMatrices& m, int width, int height, const Quad& quad)
+    : origin_(m.view_proj * glm::dvec4(quad.origin, 1.0)),
+      u_(m.view_proj * glm::dvec4(quad.u, 0.0)),
+      v_(m.view_proj * glm::dvec4(quad.v, 0.0)),
+      width_(width),
+      height_(height) {}
+
+bool QuadPixelBoxes::operator()(glm::dvec2 lo, glm::dvec2 hi, PixelBox& box) const {
+  const double w = width_, h = height_;
   glm::dvec2 box_lo(w, h), box_hi(0.0);
-  for (const glm::dvec2& ab : {lo, glm::dvec2(hi.x, lo.y), glm::dvec2(lo.x, hi.y), hi}) {
-    const glm::dvec4 c = m.view_proj * glm::dvec4(quad.origin + ab.x * quad.u + ab.y * quad.v, 1.0);
+  const glm::dvec2 corners[4] = {lo, {hi.x, lo.y}, {lo.x, hi.y}, hi};
+  for (const glm::dvec2& ab : corners) {
+    const glm::dvec4 c = origin_ + ab.x * u_ + ab.y * v_;
     if (!(c.w > 1e-9 * std::abs(c.z) && c.w > 0)) return false;
     const glm::dvec2 px((c.x / c.w * 0.5 + 0.5) * w, (c.y / c.w * 0.5 + 0.5) * h);
     box_lo = glm::min(box_lo, px), box_hi = glm::max(box_hi, px);
@@ -54,6 +61,11 @@ bool pixelBoxOf(const CameraMatrices& m, int width, int height, const Quad& quad
   box.x1 = int(std::clamp(std::ceil(box_hi.x) + 1, 0.0, w));
   box.y1 = int(std::clamp(std::ceil(box_hi.y) + 1, 0.0, h));
   return true;
+}
+
+bool pixelBoxOf(const CameraMatrices& m, int width, int height, const Quad& quad, glm::dvec2 lo, glm::dvec2 hi,
+                PixelBox& box) {
+  return QuadPixelBoxes(m, width, height, quad)(lo, hi, box);
 }
 
 bool outsideView(const CameraMatrices& m, const glm::dvec3* points, int count) {

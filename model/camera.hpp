@@ -53,6 +53,18 @@ inline PixelBox intersect(const PixelBox& a, const PixelBox& b) {
 // corners' box where every corner is in front of the eye (false otherwise).
 bool pixelBoxOf(const CameraMatrices& m, int width, int height, const Quad& quad, glm::dvec2 lo, glm::dvec2 hi,
                 PixelBox& box);
+// The same for many rectangles of one quad: a point's clip coordinates are
+// affine in (a, b), so they are set up once a quad (tiling asks it of every
+// light over a surface). pixelBoxOf is one of these.
+class QuadPixelBoxes {
+ public:
+  QuadPixelBoxes(const CameraMatrices& m, int width, int height, const Quad& quad);
+  bool operator()(glm::dvec2 lo, glm::dvec2 hi, PixelBox& box) const;
+
+ private:
+  glm::dvec4 origin_, u_, v_;  // clip coordinates: origin_ + a u_ + b v_
+  double width_, height_;
+};
 
 // Whether no point of the convex hull of `points` can be seen: all of them
 // are past one of the view volume's six planes (clip space's |x|, |y|, |z|
