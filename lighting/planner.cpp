@@ -641,8 +641,11 @@ Planner::AtHeight& Planner::atHeight(int l, double h) {
 bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit_error) {
   const std::vector<MapCheck>& last = map_checks_[size_t(s)];
   while (map_check_at_ < last.size() && last[map_check_at_].light < l) ++map_check_at_;
-  MapCheck& m = map_checks_next_.emplace_back();
-  if (map_check_at_ < last.size() && last[map_check_at_].light == l) m = last[map_check_at_];
+  // Copied in place from last frame's, else made fresh (not made, then
+  // overwritten: that was a tenth of this function over 20 000 lights).
+  MapCheck& m = map_check_at_ < last.size() && last[map_check_at_].light == l
+                    ? map_checks_next_.emplace_back(last[map_check_at_])
+                    : map_checks_next_.emplace_back();
   m.light = l;
   const Light& light = scene_.lights[l];
   // Its extent depends on where the light stands over the plane, not only
@@ -1834,6 +1837,8 @@ void Planner::tile(SurfaceWork& w) {
   // candidates' order. One pass over the lights, each tested against its few
   // leaves while its disc is at hand: a second pass over each leaf's lists
   // read the discs in scattered order, most of tile()'s time for 20 000.
+  const glm::dvec2 foot_origin = inPlane(quad.origin);
+  const glm::dvec2 foot_u(glm::dot(quad.u, f.e_s), glm::dot(quad.u, f.e_t)), foot_v(glm::dot(quad.v, f.e_s), glm::dot(quad.v, f.e_t));
   leaf_mark_.assign(leaves_.size(), -1);
   for (size_t i = 0; i < candidates_.size(); ++i) {
     const PixelBox& b = boxes_[i];
@@ -1841,10 +1846,12 @@ void Planner::tile(SurfaceWork& w) {
     const Candidate& c = candidates_[i];
     // Its disc: centre in the plane and radius (infinite: it meets every tile).
     const bool finite = c.light >= 0 && std::isfinite(c.reach);
+    // The centre from its foot's (a, b), which the candidate holds: the
+    // light's position is a scattered read in rank order.
     glm::dvec2 centre(0);
     double r = 0;
     if (finite) {
-      centre = inPlane(now_->position(size_t(c.light)) - c.h * f.n);
+      centre = foot_origin + c.ab.x * foot_u + c.ab.y * foot_v;
       r = c.discRadius() * (1 + 1e-9) + 1e-12;
     }
     const int ja = box_sums_.cutAtOrBelowX(b.x0), jb = box_sums_.cutAtOrBelowX(b.x1 - 1);
