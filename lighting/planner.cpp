@@ -1015,13 +1015,17 @@ bool pastMargin(const glm::dvec3& albedo_e, const glm::dvec3& base) {
 }  // namespace
 
 bool Planner::maySaturate(int s) const {
+  double peaks = 0;
+  for (const Candidate& c : candidates_) peaks += c.peak;
+  return maySaturate(s, candidates_.size(), peaks);
+}
+
+bool Planner::maySaturate(int s, std::size_t count, double peaks) const {
   // The cheap test that most surfaces fail, before any region is found: no
   // channel can pass the margin with every light at its peak (its largest
   // channel's most on the surface).
-  if (candidates_.size() < 2) return false;
+  if (count < 2) return false;
   const Surface& surface = scene_.surfaces[s];
-  double peaks = 0;
-  for (const Candidate& c : candidates_) peaks += c.peak;
   return pastMargin(least_albedo_[size_t(surface.material)] * (scene_.ambient + peaks),
                     scene_.materials[surface.material].base_color);
 }
@@ -1468,13 +1472,10 @@ void Planner::fade(SurfaceWork& w) {
   group_.clear();
   for (Candidate& c : candidates_) {
     if (c.light < 0) continue;
-    Counts next = taken;
-    next.add(c, 1);
-    if (passesFor(next, w.all_per_pixel) > w.budget) {
+    if (!fitsBudget(taken, c, w)) {
       threshold = c.peak;
       break;
     }
-    taken = next;
     group_.push_back(int(&c - candidates_.data()));
     c.in = true;
   }
@@ -1489,6 +1490,14 @@ void Planner::fade(SurfaceWork& w) {
     }
   }
   sp.faded_count = int(plan_.faded.size()) - sp.first_faded;
+}
+
+bool Planner::fitsBudget(Counts& taken, const Candidate& c, const SurfaceWork& w) const {
+  Counts next = taken;
+  next.add(c, 1);
+  if (passesFor(next, w.all_per_pixel) > w.budget) return false;
+  taken = next;
+  return true;
 }
 
 // Estimate: the levels the plan's passes miss (docs/accuracy.md, "The
@@ -1907,13 +1916,13 @@ bool Planner::tileInPlane(const PixelBox& box, const SurfaceFrame& f, glm::dvec2
 // tile: the surface's base pass is drawn apart).
 void Planner::tilePolicy(SurfaceWork& t, const Leaf& leaf) {
   t.all_per_pixel = false;
-  if (desc_.method != Method::automatic || candidates_.empty()) return;
+  if (desc_.method != Method::automatic || leaf.lights.empty()) return;
   const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
   const double tile_area = leaf.box.area();
   int n = 0, map_slots = 0, pixel = 0;
   double area_sum = 0;
-  for (size_t k = 0; k < candidates_.size(); ++k) {
-    const Candidate& c = candidates_[k];
+  for (size_t k = 0; k < leaf.lights.size(); ++k) {
+    const Candidate& c = surface_candidates_[size_t(leaf.lights[k])];
     ++n;
     if (c.pass == PassKind::pixel)
       ++pixel;
@@ -1962,17 +1971,44 @@ void Planner::planTiles(SurfaceWork& w) {
   // its box sees of the plane: dropPastSaturation).
   saturated_lights_.clear();
   for (Leaf& leaf : leaves_) {
+    // The tile's lights are read from the surface's through leaf.lights, and
+    // copied (candidates_, what fade, estimate and pack work on) only as far
+    // as fade takes them: in 20 000 lights' tiles most are faded, and their
+    // copies were a tenth of the planner's frame.
+    const std::vector<Candidate>& all = surface_candidates_;
     candidates_.clear();
-    for (int i : leaf.lights) candidates_.push_back(surface_candidates_[i]);
     glm::dvec3 corners[4];
     SurfaceWork t = w;
-    if (maySaturate(w.s) && seenCorners(leaf.box, w.s, corners) && saturatingLights(w.s, corners)) {
-      dropUnkept(&leaf.lights, &saturated_lights_);
-      t.past_saturation = true;
+    double peaks = 0;
+    for (int i : leaf.lights) peaks += all[size_t(i)].peak;
+    if (maySaturate(w.s, leaf.lights.size(), peaks) && seenCorners(leaf.box, w.s, corners)) {
+      for (int i : leaf.lights) candidates_.push_back(all[size_t(i)]);
+      if (saturatingLights(w.s, corners)) {
+        dropUnkept(&leaf.lights, &saturated_lights_);
+        t.past_saturation = true;
+      }
     }
     tilePolicy(t, leaf);
+    // Up to and with the first light past the budget (fade's threshold).
+    std::size_t end = leaf.lights.size();
+    Counts taken = t.taken;
+    for (std::size_t k = 0; k < end; ++k) {
+      const Candidate& c = all[size_t(leaf.lights[k])];
+      if (c.light >= 0 && !fitsBudget(taken, c, t)) end = k + 1;
+    }
+    if (candidates_.empty())
+      for (std::size_t k = 0; k < end; ++k) candidates_.push_back(all[size_t(leaf.lights[k])]);
+    else
+      candidates_.resize(end);  // the saturation's copy, as leaf.lights
     const int first_pass = int(plan_.passes.size()), first_faded = int(plan_.faded.size());
     fade(t);
+    // The rest fade wholly (weight 0), in order, as fade would have them.
+    for (std::size_t k = end; k < leaf.lights.size(); ++k) {
+      const Candidate& c = all[size_t(leaf.lights[k])];
+      if (c.light < 0) continue;
+      plan_.faded.push_back(c.light);
+      t.left_out += c.peak;
+    }
     estimate(t);
     pack(t);
     estimated = std::max(estimated, sp.estimated_error);

@@ -412,8 +412,13 @@ class Planner {
   // budget: then keep_ marks them.
   bool saturatingLights(int s, const glm::dvec3* corners);
   // Whether candidates_ could saturate surface s at all (each at its peak):
-  // the cheap test before any region's corners are found.
+  // the cheap test before any region's corners are found. The second form
+  // takes their count and summed peaks (planTiles: before a tile's copy).
   bool maySaturate(int s) const;
+  bool maySaturate(int s, std::size_t count, double peaks) const;
+  // fade's step: whether c's passes fit w's budget beside `taken` (then
+  // added to it).
+  bool fitsBudget(Counts& taken, const Candidate& c, const SurfaceWork& w) const;
   // radial, volume or pixel for light l on a curved piece whose points
   // lie between d_lo and d_hi from it; its estimated error in `error`.
   PassKind curvedPass(int l, double d_lo, double d_hi, double albedo, double peak, double& error,
