@@ -43,12 +43,14 @@ constexpr ProgramRow kRows[kProgramKinds] = {
      true, 1, 1, false, false, kSurface | kMergedUniforms},
     {ProgramKind::pixel_window, "surface.vert.glsl", "reference.frag.glsl", "#define WINDOW 1\n", true, 1, 4, false,
      false, kSurface | kLightUniforms | kPassUniforms},
+    {ProgramKind::batch, "batch.vert.glsl", "batch.frag.glsl", "", true, 1, 1, false, false,
+     kViewUniforms | kMapUniforms},
 };
 
 constexpr const char* kKindNames[kProgramKinds] = {
     "unlit", "count", "lightmap", "albedo_scaled", "resolve", "reference", "reference_mediump", "spot_pass", "vertex",
     "multi", "radial", "volume", "merge_irradiance", "merge_albedo", "merged_draw", "merged_baked",
-    "pixel_window"};
+    "pixel_window", "batch"};
 
 using U = ProgramUniforms;
 constexpr UniformSlot kUniforms[] = {

@@ -16,8 +16,9 @@ enum class ProgramKind {
   multi, radial, volume,                                           // planned passes: maps, tables, volumes
   merge_irradiance, merge_albedo, merged_draw, merged_baked,       // merges and their draws
   pixel_window,                                                    // near lights' near fields, per pixel
+  batch,                                                           // map lights' footprint quads, batched
 };
-inline constexpr int kProgramKinds = int(ProgramKind::pixel_window) + 1;
+inline constexpr int kProgramKinds = int(ProgramKind::batch) + 1;
 
 struct ProgramKey {
   ProgramKind kind = ProgramKind::unlit;

@@ -41,6 +41,8 @@ constexpr double kTexelsPerHeight = 16;
 constexpr int kMinTilePixels = 16;
 constexpr int kMaxTileDepth = 8;
 constexpr std::size_t kMaxTiles = 1024;
+// A batch's draws, guessed before its maps are known (Planner::batchWanted).
+constexpr double kBatchLightsPerMap = 64, kBatchMaps = 64;
 // A light ranked past the budget has weight 0; lights above it reach full
 // weight once their peak is (1 + kFadeBand) times the first excluded one's.
 constexpr double kFadeBand = 1.0;
@@ -284,6 +286,7 @@ const char* passKindName(PassKind kind) {
     case PassKind::radial: return "radial";
     case PassKind::volume: return "volume";
     case PassKind::pixel: return "pixel";
+    case PassKind::batch: return "batch";
   }
   return "map";  // not reached
 }
@@ -538,6 +541,8 @@ const Plan& Planner::finish() {
     plan_.totals.faded += sp.faded_count;
     plan_.totals.saturated += sp.saturated;
     plan_.totals.tiles += sp.tile_count;
+    for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i)
+      if (plan_.passes[i].kind == PassKind::batch) plan_.totals.batched += plan_.passes[i].count;
     plan_.totals.max_error_bound = std::max(plan_.totals.max_error_bound, sp.error_bound);
     if (sp.kind == PassKind::merged) {
       ++plan_.totals.merged_surfaces;
@@ -737,7 +742,10 @@ void Planner::planSurface(int s) {
   choose(w);
   if (w.tiling) {
     tile(w);
-    planTiles(w);
+    if (batchWanted(w))
+      batch(w);
+    else
+      planTiles(w);
     return;
   }
   fade(w);
@@ -1492,6 +1500,11 @@ void Planner::fade(SurfaceWork& w) {
   sp.faded_count = int(plan_.faded.size()) - sp.first_faded;
 }
 
+double Planner::mapLeftOver(const Candidate& c) const {
+  // An 8-bit map rounds g to 1/255: half a step of its peak.
+  return c.peak * c.fit_error + (desc_.l8_maps ? c.peak * (0.5 / 255.0) : 0.0);
+}
+
 bool Planner::fitsBudget(Counts& taken, const Candidate& c, const SurfaceWork& w) const {
   Counts next = taken;
   next.add(c, 1);
@@ -1554,9 +1567,7 @@ void Planner::estimate(SurfaceWork& w) {
       // a coarser lattice's map, within half a level of this (LightMapCache
       // kShareLevels): over 1000 corpus scenes the estimates hold the
       // measured p99.9 as often either way (docs/accuracy.md).
-      lattice += c.peak * c.fit_error;
-      // An 8-bit map rounds g to 1/255: half a step of its peak.
-      if (desc_.l8_maps) lattice += c.peak * (0.5 / 255.0);
+      lattice += mapLeftOver(c);
     }
     const int passes = passesFor(taken, false) + (merged > 0 ? 1 : 0);
     // An 8-bit merge holds E over a headroom of 2: a level of quantization.
@@ -1808,6 +1819,14 @@ void Planner::tile(SurfaceWork& w) {
     }
     for (int k = 0; k < count; ++k) kids[k].depth = node.depth + 1, open.push_back(kids[k]);
   }
+  footprint_pixels_ = double(box_sums_.pixelsCovered(root.cell));
+  PixelBox lit{all.x1, all.y1, all.x0, all.y0};  // the boxes' union
+  for (const PixelBox& b : boxes_)
+    if (!b.empty())
+      lit = {std::min(lit.x0, b.x0), std::min(lit.y0, b.y0), std::max(lit.x1, b.x1), std::max(lit.y1, b.y1)};
+  union_pixels_ = lit.area();
+  tiled_cost_ = 0;
+  for (const Node& node : leaf_nodes) tiled_cost_ += node.cost;
   // Each light to the leaves its box meets, in the candidates' order: the
   // leaves cover the root's cells (between coordinates) without overlap.
   leaf_of_cell_.assign(std::size_t(nx) * std::size_t(ny), -1);
@@ -1883,6 +1902,59 @@ void Planner::tile(SurfaceWork& w) {
         leaves_[std::size_t(leaf)].lights.push_back(int(i));
       }
   }
+}
+
+bool Planner::batchWanted(const SurfaceWork& w) const {
+  if (!desc_.batches || desc_.method != Method::automatic || w.curved || w.all_per_pixel) return false;
+  int lights = 0;
+  for (const Candidate& c : candidates_) {
+    if (c.light < 0) continue;  // merged
+    if (c.pass != PassKind::map || c.spot) return false;  // drawn in passes: the tiles keep them
+    ++lights;
+  }
+  if (lights == 0) return false;
+  // What a batch costs (docs/planner.md, "Batches"), priced as passes are
+  // (passesCostAt): its quads' fragments (the footprints' window boxes),
+  // a blend and a map fetch each; a draw a map (guessed: one per
+  // kBatchLightsPerMap lights, at most kBatchMaps); the light buffer's
+  // clear and the pass that adds albedo x E over the footprints' union box,
+  // two fetches a fragment, as two passes. Against the tiles' own sum
+  // (tileCost), which leaves out their fades: where a tile's budget is
+  // full, the batch also draws more.
+  const CostProfile& c = desc_.costs;
+  const double draws = std::min(kBatchMaps, std::ceil(lights / kBatchLightsPerMap));
+  const double cost = footprint_pixels_ * (c.blend_ns + c.fetch_ns) + draws * c.draw_us * 1e3 +
+                      2 * (c.pass_us + c.draw_us) * 1e3 + union_pixels_ * (c.blend_ns + 2 * c.fetch_ns);
+  return cost < tiled_cost_;
+}
+
+void Planner::batch(SurfaceWork& w) {
+  SurfacePlan& sp = plan_.surfaces[w.s];
+  PlannedPass pass;
+  pass.kind = PassKind::batch;
+  pass.first = int(plan_.lights.size());
+  pass.lo = glm::dvec2(1), pass.hi = glm::dvec2(0);
+  double left_over = 0;
+  for (const Candidate& c : candidates_) {
+    if (c.light < 0) continue;  // merged
+    plan_.lights.push_back({c.light, 1.f});
+    pass.lo = glm::min(pass.lo, c.lo), pass.hi = glm::max(pass.hi, c.hi);
+    ++pass.count;
+    left_over += mapLeftOver(c);
+  }
+  plan_.passes.push_back(pass);
+  // None fades. What it misses (as estimate's): the maps' left-overs, one
+  // 8-bit rounding for the batch and one for a merge, the merge's texels
+  // and the cut tails. The light buffer's half floats sum the quads (p99.9
+  // within a level of the summed reference on 20 000 lights: docs).
+  const int passes = 1 + (w.merged > 0 ? 1 : 0);
+  const double merge = (w.merged > 0 && mergedInScratch(sp) ? 1.0 : 0.0) + w.merge_texels;
+  sp.estimated_error = wholeLevels(255.0 * w.albedo * (left_over + w.tails) + merge + 0.5 * std::sqrt(double(passes)));
+  sp.pass_count = int(plan_.passes.size()) - sp.first_pass;
+  sp.kind = w.merged > 0 ? PassKind::merged : PassKind::batch;
+  sp.faded_count = 0;
+  sp.tile_count = 0;
+  sp.error_bound = 255.0 * w.albedo * w.left_out;
 }
 
 bool Planner::seenCorners(const PixelBox& box, int s, glm::dvec3* corners) const {

@@ -104,6 +104,11 @@ struct PlanDesc {
   // Tiles (docs/planner.md, "Tiles"): where a surface's lights need more
   // than one pass, its screen box is cut where that pays by `costs`.
   bool tiles = true;
+  // Batches (docs/planner.md, "Batches"): the device sums light in a
+  // half-float light buffer, so auto may draw a dense surface's map lights
+  // as footprint quads there, one draw a map, and add albedo x their sum
+  // in one pass, where that costs less than its tiles.
+  bool batches = false;
   CostProfile costs;
 };
 
@@ -122,8 +127,11 @@ inline bool tooBrightForL8Map(double brightness, double albedo) { return brightn
 // methods plan passes of several kinds): a surface's merged texture, 2D light
 // maps (times cookies for spots), radial tables, falloff volumes, or the
 // lighting contract per pixel.
-enum class PassKind { merged, map, radial, volume, pixel };
-// "merged", "map", "radial", "volume", "pixel": as `lucent plan` prints them.
+enum class PassKind { merged, map, radial, volume, pixel, batch };
+// "merged", "map", "radial", "volume", "pixel", "batch": as `lucent plan`
+// prints them. A batch pass holds all of a surface's map lights, drawn as
+// footprint quads into the light buffer (PlanDesc::batches).
+const char* passKindName(PassKind kind);
 const char* passKindName(PassKind kind);
 
 // A light in a pass: its scene index and fade weight (1 = full strength).
@@ -199,6 +207,7 @@ struct PlanTotals {
   int faded = 0;           // (surface, light) pairs faded out, partly or wholly (in any of its tiles)
   int saturated = 0;       // (surface, light) pairs left out where the others saturate the surface
   int tiles = 0;           // tiles of tiled surfaces
+  int batched = 0;         // (surface, light) pairs drawn in batch passes
   int merged_surfaces = 0;
   std::size_t merged_bytes = 0;  // merged textures and the 8-bit merges' shared target
   double max_error_bound = 0;
@@ -255,6 +264,8 @@ class Planner {
     forbidden_[s] = true;  // kept when the merges are sized again (mergedSizes)
     merge_ok_[s] = false;
   }
+  // Never batches again (the light buffer could not be made).
+  void forbidBatches() { desc_.batches = false; }
   double cutoff() const { return own_.cutoff(); }  // per-light cut-off level (irradiance)
 
   // The phases of planning one surface (docs/architecture.md, "The pass
@@ -346,6 +357,10 @@ class Planner {
   bool tilesWanted(const SurfaceWork& w) const;
   void tile(SurfaceWork& w);
   void planTiles(SurfaceWork& w);
+  // After tile: whether one batch pass costs less than the tiles (every
+  // light a map point light; PlanDesc::batches), and the pass itself.
+  bool batchWanted(const SurfaceWork& w) const;
+  void batch(SurfaceWork& w);
   const std::vector<Leaf>& leaves() const { return leaves_; }
   const std::vector<Candidate>& candidates() const { return candidates_; }
   // The frame's start (the lights' data at `now`), which update() runs
@@ -376,6 +391,9 @@ class Planner {
   // A tile's part of choose: auto's lights all per pixel there when cheaper.
   void tilePolicy(SurfaceWork& t, const Leaf& leaf);
   std::vector<PixelBox> boxes_;  // per candidate: its footprint's window box
+  double tiled_cost_ = 0;        // tile: its leaves' summed tileCost, ns
+  double footprint_pixels_ = 0;  // tile: the boxes' summed pixels
+  double union_pixels_ = 0;      // tile: the pixels of the boxes' union box
   // tile: the cuts' possible coordinates per axis, the boxes' sums over
   // them, and the leaf each cell between cuts belongs to.
   std::vector<int> cut_x_, cut_y_;
@@ -424,6 +442,9 @@ class Planner {
   PassKind curvedPass(int l, double d_lo, double d_hi, double albedo, double peak, double& error,
                       double& radial_error) const;
   int passesFor(const Counts& n, bool per_pixel) const;
+  // A map light's left-over on its surface (estimate): its map's fit, and
+  // an 8-bit map's half step, times its peak (irradiance).
+  double mapLeftOver(const Candidate& c) const;
   // Whether a merge may take the candidate (merged: every soft light; auto:
   // the static ones, and moving ones where `moving` (the merge redone each
   // frame: SurfaceWork::merge_moving)).

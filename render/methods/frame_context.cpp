@@ -328,11 +328,15 @@ void FrameContext::drawClipRect(int rect, int surface) {
   drawSurface(surface);
 }
 
+bool FrameContext::mayUseLightBuffer() const {
+  return desc.light_buffer && display.caps().half_float_target && !target.usesPbuffer();
+}
+
 const LightBuffer* FrameContext::lightBuffer(LightBufferUse use, const char* who, const char* fallback) {
   LightBuffer& b = light_buffers_[int(use)];
   if (light_buffer_tried_[int(use)]) return b ? &b : nullptr;
   light_buffer_tried_[int(use)] = true;
-  if (!desc.light_buffer || !display.caps().half_float_target || target.usesPbuffer()) return nullptr;
+  if (!mayUseLightBuffer()) return nullptr;
   b.texture = genTexture();
   cache.bindNewTexture(0, b.texture.id());
   setTextureSampling(GL_NEAREST, GL_CLAMP_TO_EDGE);

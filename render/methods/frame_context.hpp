@@ -145,6 +145,8 @@ class FrameContext {
   // warning then: "WHO: no half-float light buffer (why); FALLBACK").
   const LightBuffer* lightBuffer(LightBufferUse use, const char* who, const char* fallback);
   bool usesLightBuffer() const { return light_buffers_[0] || light_buffers_[1]; }
+  // Whether lightBuffer may make one here (it may still run out of memory).
+  bool mayUseLightBuffer() const;
   std::size_t lightBufferBytes() const { return light_buffers_[0].bytes + light_buffers_[1].bytes; }
   const SurfaceProgram& unlitProgram() const { return unlit_; }
   const SurfaceProgram& countProgram() const { return count_; }

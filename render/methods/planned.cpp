@@ -14,6 +14,7 @@
 
 #include "platform/gl_alloc.hpp"
 #include "lighting/planner.hpp"
+#include "model/surface_geometry.hpp"
 #include "render/methods/frame_context.hpp"
 #include "render/methods/method_unit.hpp"
 
@@ -51,6 +52,10 @@ class Planned final : public MethodUnit {
   // pass of lights), then the light passes added on top.
   Status drawBase(const Plan& plan);
   Status drawLights(const Plan& plan);
+  // A batch pass (docs/planner.md, "Batches"): its lights' footprint quads
+  // summed in the light buffer, one draw a map, then albedo x that sum added
+  // to the frame over the surface.
+  Status drawBatch(int surface, const Plan& plan, const PlannedPass& pass);
   // setLightUniforms for p.light_count planned lights from plan.lights[first].
   void setPlannedLightUniforms(const SurfaceProgram& p, const Plan& plan, int first);
   Status mergeSurface(int surface, const Plan& plan, const PlannedPass& pass);
@@ -97,7 +102,12 @@ class Planned final : public MethodUnit {
   bool merged_half_ = false;
   bool merge_alloc_failed_ = false;    // mergeSurface's last error was an allocation
   std::vector<char> merge_forbidden_;  // per surface: its merged texture could not be made
-  std::vector<LightOnSurface> planned_placed_;  // per Plan::lights entry of a map pass, this frame
+  std::vector<LightOnSurface> planned_placed_;  // per Plan::lights entry of a map or batch pass, this frame
+  const LightBuffer* light_buffer_ = nullptr;   // where batches sum (made on the first batch)
+  bool batches_forbidden_ = false;              // the light buffer could not be made
+  Buffer batch_vertices_;                       // this frame's batch quads, refilled per batch
+  std::vector<float> batch_data_;
+  std::vector<std::pair<GLuint, int>> batch_order_;  // (map texture, light in the pass)
   std::vector<int> clip_first_;  // per planned pass: a clip box, or -1
   std::vector<char> folded_;     // per planned pass: drawn as its surface's (or tile's) base
   std::array<float, 16 * kMaxSpotsPerPass> projectors_{};
@@ -312,8 +322,10 @@ Status Planned::setupPass(int s, const Plan& plan, const PlannedPass& pass, bool
     case PassKind::volume: return setupRadialPass(s, plan, pass, with_ambient);
     case PassKind::pixel: return setupPixelPass(s, plan, pass, with_ambient);
     case PassKind::merged: break;  // drawn from its texture (drawBase), never set up
+    case PassKind::batch: break;   // drawn as quads (drawBatch), never set up
   }
-  return platformError("surface " + std::to_string(s) + ": a merged pass has no light pass to set up");
+  return platformError("surface " + std::to_string(s) + ": a " + passKindName(pass.kind) +
+                       " pass has no light pass to set up");
 }
 
 Status Planned::setupRadialPass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient) {
@@ -425,6 +437,7 @@ Planner& Planned::plannerFor(Method method) {
     d.table_size = ctx_.lights.shapes().desc().table_size;
     d.cookie_size = ctx_.lights.shapes().desc().cookie_size;
     d.volume_size = ctx_.lights.shapes().desc().volume_size;
+    d.batches = ctx_.desc.batches && !batches_forbidden_ && ctx_.mayUseLightBuffer();
     planner.emplace(ctx_.scene, d);
     for (size_t s = 0; s < merge_forbidden_.size(); ++s)
       if (merge_forbidden_[s]) planner->forbidMerge(int(s));
@@ -433,8 +446,19 @@ Planner& Planned::plannerFor(Method method) {
 }
 
 Result<bool> Planned::preparePlanned(Method method, const Plan& plan) {
+  const auto readsMaps = [](const PlannedPass& p) { return p.kind == PassKind::map || p.kind == PassKind::batch; };
+  if (std::any_of(plan.passes.begin(), plan.passes.end(), [](const PlannedPass& p) { return p.kind == PassKind::batch; })) {
+    light_buffer_ = ctx_.lightBuffer(LightBufferUse::sum, "auto", "no batches: dense surfaces drawn in tiles");
+    if (!light_buffer_) {
+      // Out of GPU memory for it: plan again without batches, for good.
+      batches_forbidden_ = true;
+      for (auto& [m, p] : planners_)
+        if (p) p->forbidBatches();
+      return false;
+    }
+  }
   // Light maps only once a map pass needs them (merged-only frames don't).
-  if (std::any_of(plan.passes.begin(), plan.passes.end(), [](const PlannedPass& p) { return p.kind == PassKind::map; })) {
+  if (std::any_of(plan.passes.begin(), plan.passes.end(), readsMaps)) {
     ctx_.lights.ensureMaps();
     // Each map pass light placed once, and every map the passes read made
     // before any is bound: a build that runs out of memory remakes them all
@@ -444,7 +468,7 @@ Result<bool> Planned::preparePlanned(Method method, const Plan& plan) {
       const SurfacePlan& sp = plan.surfaces[s];
       for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
         const PlannedPass& pass = plan.passes[i];
-        if (pass.kind != PassKind::map) continue;
+        if (!readsMaps(pass)) continue;
         for (int k = pass.first; k < pass.first + pass.count; ++k) {
           const int l = plan.lights[k].light;
           LightOnSurface& placed = planned_placed_[k];
@@ -513,7 +537,7 @@ Status Planned::draw(Method method) {
     const SurfacePlan& sp = plan.surfaces[s];
     for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
       const PlannedPass& pass = plan.passes[i];
-      if (pass.kind != PassKind::merged && (pass.clipped() || pass.tile >= 0))
+      if (pass.kind != PassKind::merged && pass.kind != PassKind::batch && (pass.clipped() || pass.tile >= 0))
         clip_first_[i] = ctx_.appendClipRect(int(s), pass.lo, pass.hi, pass.tile >= 0 ? &plan.tiles[pass.tile].box : nullptr);
     }
   }
@@ -537,7 +561,8 @@ Status Planned::draw(Method method) {
     }
     const PlannedPass& first = plan.passes[sp.first_pass];
     const glm::dvec2 extent = first.hi - first.lo;
-    if (first.kind != PassKind::merged && extent.x * extent.y >= kFoldArea) folded_[sp.first_pass] = 1;
+    if (first.kind != PassKind::merged && first.kind != PassKind::batch && extent.x * extent.y >= kFoldArea)
+      folded_[sp.first_pass] = 1;
   }
 
   if (Status st = drawBase(plan); !st) return st;
@@ -631,6 +656,11 @@ Status Planned::drawLights(const Plan& plan) {
     for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
       const PlannedPass& pass = plan.passes[i];
       if (pass.kind == PassKind::merged || folded_[i]) continue;
+      if (pass.kind == PassKind::batch) {
+        if (Status st = drawBatch(s, plan, pass); !st) return st;
+        ctx_.cache.setBlend({true, GL_ONE, GL_ONE});
+        continue;
+      }
       if (Status st = setupPass(s, plan, pass, false); !st) return st;
       ctx_.cache.setDepth({true, GL_EQUAL, false});
       ctx_.drawClipRect(clip_first_[i], s);
@@ -640,6 +670,93 @@ Status Planned::drawLights(const Plan& plan) {
   return {};
 }
 
+Status Planned::drawBatch(int s, const Plan& plan, const PlannedPass& pass) {
+  const Surface& surface = ctx_.scene.surfaces[s];
+  const SurfaceFrame& frame = ctx_.now.surfaceFrame(size_t(s));
+  StateCache& cache = ctx_.cache;
+  // Each light's quad: its map's footprint on the quad (accumulate's clip
+  // rectangle), its corners' map coordinates from its texgen (affine in the
+  // plane, so exact at every fragment) and c / D0 x its weight. In map
+  // order, so that a map is bound once.
+  batch_order_.clear();
+  for (int k = pass.first; k < pass.first + pass.count; ++k) {
+    const LightOnSurface& placed = planned_placed_[k];  // placed by preparePlanned
+    const LightMapCache::Entry* map = placed.lit ? ctx_.lights.mapFor(std::size_t(s), placed) : nullptr;
+    if (map) batch_order_.push_back({map->texture.id(), k});
+  }
+  std::stable_sort(batch_order_.begin(), batch_order_.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  batch_data_.clear();
+  std::vector<std::pair<GLuint, int>> runs;  // (map, quads), in order
+  glm::dvec2 lit_lo(1), lit_hi(0);           // the quads' union in (a, b)
+  for (const auto& [texture, k] : batch_order_) {
+    const PlannedLight& pl = plan.lights[k];
+    const LightOnSurface& placed = planned_placed_[k];
+    const LightMapCache::Entry& map = *ctx_.lights.mapFor(std::size_t(s), placed);
+    glm::dvec2 lo, hi;
+    if (!footprintRect(surface.quad, placed.q, placed.h * placed.needed_u, lo, hi)) continue;  // off the quad
+    lit_lo = glm::min(lit_lo, lo), lit_hi = glm::max(lit_hi, hi);
+    const TexgenMatrix tg = lightTexgen(frame, placed, ctx_.lights.fittedExtent(s, pl.light, placed, map));
+    const glm::vec3 color(placed.brightness * double(pl.weight));
+    const glm::dvec2 corner[6] = {lo, {hi.x, lo.y}, hi, lo, hi, {lo.x, hi.y}};
+    for (const glm::dvec2& ab : corner) {
+      const glm::dvec3 p = surface.quad.origin + ab.x * surface.quad.u + ab.y * surface.quad.v;
+      const glm::dvec4 p1(p, 1.0);
+      appendVertex(batch_data_, ctx_.camera.toGpu(p), color,
+                   glm::vec2(float(glm::dot(tg.row_s, p1)), float(glm::dot(tg.row_t, p1))), glm::vec2(ab));
+    }
+    if (runs.empty() || runs.back().first != texture) runs.push_back({texture, 0});
+    ++runs.back().second;
+  }
+  if (!batch_vertices_) batch_vertices_ = genBuffer();
+  cache.bindArrayBuffer(batch_vertices_.id());
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(batch_data_.size() * sizeof(float)), batch_data_.data(), GL_STREAM_DRAW);
+  ctx_.bindGeometry(batch_vertices_.id());
+  if (runs.empty()) return {};  // no quad lands on the surface
+  // Summed in the light buffer over the quads' window box, cleared first:
+  // the box holds this surface's lights alone when its pass reads it
+  // (another surface's quads may lie under its pixels). No depth test: the
+  // adding pass below draws only where the surface is seen, in that box.
+  PixelBox box{0, 0, ctx_.target.width(), ctx_.target.height()};
+  (void)pixelBoxOf(ctx_.camera, ctx_.target.width(), ctx_.target.height(), surface.quad, lit_lo, lit_hi, box);
+  const ScissorState scissor{true, box.x0, box.y0, std::max(box.x1 - box.x0, 0), std::max(box.y1 - box.y0, 0)};
+  cache.setLightTarget(light_buffer_->fbo.id());
+  cache.bindFramebuffer(light_buffer_->fbo.id());
+  cache.setScissor(scissor);
+  glClearColor(0.f, 0.f, 0.f, 0.f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  auto bp = ctx_.program({ProgramKind::batch});
+  if (!bp) return bp.error();
+  const SurfaceProgram& batch = **bp;
+  cache.useProgram(batch.program.id());
+  ctx_.setViewProj(batch.view_proj);
+  glUniform1i(batch.map, 0);
+  cache.setBlend({true, GL_ONE, GL_ONE});
+  cache.setDepth({false, GL_ALWAYS, false});
+  int first = 0;
+  for (const auto& [texture, quads] : runs) {
+    cache.bindTexture(0, texture);
+    cache.drawArrays(GL_TRIANGLES, first, 6 * quads);
+    first += 6 * quads;
+  }
+  // albedo x the sum, added to the frame where the surface is seen.
+  cache.bindFramebuffer(ctx_.target.framebuffer());
+  auto rp = ctx_.program({ProgramKind::resolve});
+  if (!rp) return rp.error();
+  const SurfaceProgram& resolve = **rp;
+  cache.useProgram(resolve.program.id());
+  ctx_.setViewProj(resolve.view_proj);
+  glUniform1i(resolve.texture, 0);
+  glUniform1i(resolve.light_texture, 1);
+  glUniform2f(resolve.inv_size, 1.f / float(ctx_.target.width()), 1.f / float(ctx_.target.height()));
+  ctx_.bindMaterial(resolve, surface.material);
+  cache.bindTexture(1, light_buffer_->texture.id());
+  cache.setBlend({true, GL_ONE, GL_ONE});
+  cache.setDepth({true, GL_EQUAL, false});
+  ctx_.drawSurface(s);  // rebinds the surfaces' triangles
+  cache.setScissor({});
+  return {};
+}
 
 }  // namespace
 

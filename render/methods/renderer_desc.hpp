@@ -25,6 +25,9 @@ struct RendererDesc {
   // accumulate sums light in a half-float light buffer where the device can
   // render to one (EXT_color_buffer_half_float); headroom then is not needed.
   bool light_buffer = true;
+  // auto may batch a dense surface's map lights into that light buffer
+  // (docs/planner.md, "Batches"); false: tiles, as without a light buffer.
+  bool batches = true;
   // multi, merged and auto (the planner): light passes per surface (0:
   // kDefaultBudget), lights per multi pass (0: kMaxMultiLights), merged
   // textures' memory (0: kDefaultMergeBudgetBytes), footprint clipping.

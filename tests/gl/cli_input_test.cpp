@@ -116,6 +116,17 @@ TEST(CliInput, ThousandsOfLightsRenderInEveryMethod) {
       // The base pass is drawn on its own where the first pass's footprints
       // cover less than half of the floor (docs/planner.md, "Footprints").
       const auto st = nlohmann::json::parse(readFile(dir + "/s.json"));
+      if (st["batched"].get<int>() > 0) {
+        // auto with a half-float light buffer batches them (docs/planner.md,
+        // "Batches"): every light drawn, none faded, in one map's draw
+        // between the base pass and the adding pass.
+        EXPECT_EQ(method, "auto");
+        EXPECT_EQ(st["batched"].get<int>(), 3000) << m;
+        EXPECT_EQ(st["faded"].get<int>(), 0) << m;
+        EXPECT_EQ(st["passes"].get<int>(), 3) << m;
+        EXPECT_GT(lit, 64 * 40 / 4) << m << ": the floor is lit";
+        continue;
+      }
       EXPECT_GE(st["passes"].get<int>(), 8) << m;
       EXPECT_LE(st["passes"].get<int>(), 8 + 1) << m;
       EXPECT_GT(st["faded"].get<int>(), 2000) << m;

@@ -151,6 +151,21 @@ TEST_F(OutOfMemory, LightBufferFallsBackToEightBitSums) {
   EXPECT_LE(o.err.max, 2);
 }
 
+TEST_F(OutOfMemory, WithoutItsLightBufferAutoDrawsTheBatchInTiles) {
+  // docs/planner.md, "Batches": the floor auto batches, its light buffer
+  // refused. The frame is planned again without batches: tiles, as on a
+  // device without half floats, within their own bound.
+  if (!display().caps().half_float_target) GTEST_SKIP() << "no half-float light buffer to lose on this device";
+  const Scene s = test::manyLightFloor(2000, 0.004);
+  const Outcome o = run(s, Method::automatic, "light_buffer");
+  EXPECT_TRUE(warned(o, "no batches"));
+  RendererDesc tiles = test::sized(200, 120);
+  tiles.batches = false;
+  const Outcome t = run(s, Method::automatic, "", tiles);
+  EXPECT_EQ(o.err.max, t.err.max);
+  EXPECT_EQ(o.err.p999, t.err.p999);
+}
+
 TEST_F(OutOfMemory, TexturesShrinkAndTheFrameTargetFallsBackToAPbuffer) {
   const Scene room = load("assets/scenes/gltf_room.json");
   const Outcome t = run(room, Method::reference, "texture:1");

@@ -429,8 +429,10 @@ TEST_F(Planned, MultiAppliesUpToSevenLightsAPass) {
 TEST_F(Planned, ManyLightsFadeWithinTheReportedBound) {
   // 2000 lights on one floor, budget 8 x 7: most fade; the image stays within
   // the plan's bound of the reference (plus a level of rounding per pass).
+  // In tiles: batches would draw them all (the next test).
   const Scene s = test::manyLightFloor(2000, 0.004);
   RendererDesc d = test::sized(200, 120);
+  d.batches = false;
   const test::MethodRun r = run(s, Method::automatic, d);
   auto rr = Renderer::create(display(), s, d);
   ASSERT_TRUE(rr.ok());
@@ -450,6 +452,43 @@ TEST_F(Planned, ManyLightsFadeWithinTheReportedBound) {
   }
   for (int t = sp.first_tile; t < sp.first_tile + sp.tile_count; ++t) EXPECT_LE(p.tiles[t].pass_count, kDefaultBudget);
   EXPECT_LE(r.err.max, p.totals.max_error_bound + kDefaultBudget);
+}
+
+TEST_F(Planned, ADenseFloorBatchesItsLightsAndFadesNone) {
+  // docs/planner.md, "Batches": the floor of the test above, where tiles
+  // fade hundreds of (tile, light) pairs. Where the device sums light in
+  // half floats, auto draws every light's footprint quad into the light
+  // buffer instead, one draw a map, and adds albedo x the sum in one pass.
+  const Scene s = test::manyLightFloor(2000, 0.004);
+  const RendererDesc d = test::sized(200, 120);
+  auto rr = Renderer::create(display(), s, d);
+  ASSERT_TRUE(rr.ok());
+  ASSERT_TRUE((*rr)->render(Method::automatic, 0).ok());
+  const Plan& p = *(*rr)->lastPlan();
+  const SurfacePlan& sp = p.surfaces[0];
+  if (!display().caps().half_float_target) {
+    // No light buffer (the GLES2 minimums): tiles, as before.
+    EXPECT_EQ(sp.kind, PassKind::map);
+    GTEST_SKIP() << "no half-float render target: no batches (the floor is drawn in tiles)";
+  }
+  ASSERT_EQ(sp.kind, PassKind::batch);
+  ASSERT_EQ(sp.pass_count, 1);
+  const PlannedPass& batch = p.passes[sp.first_pass];
+  EXPECT_EQ(batch.kind, PassKind::batch);
+  EXPECT_EQ(batch.count, sp.reaching);  // every light that reaches the floor
+  EXPECT_EQ(p.totals.faded, 0);
+  EXPECT_EQ(p.totals.tiles, 0);
+  const test::MethodRun batched = run(s, Method::automatic, d);
+  RendererDesc tiled_desc = d;
+  tiled_desc.batches = false;
+  const test::MethodRun tiled = run(s, Method::automatic, tiled_desc);
+  test::printRun("2000 lights batched", batched);
+  test::printRun("2000 lights in tiles", tiled);
+  // The fades' error is gone: the batch is within the target where the
+  // tiles are not, and within the plan's estimate.
+  EXPECT_LE(batched.err.p999, 3 + test::kCrossArchLevels + test::referenceRoundingP999(batched));
+  EXPECT_LT(batched.err.max, tiled.err.max);
+  EXPECT_LE(batched.err.max, sp.estimated_error + test::referenceRoundingMax(batched));
 }
 
 TEST_F(Planned, ASaturatedSurfaceDrawsOnlyTheLightsThatSaturateIt) {

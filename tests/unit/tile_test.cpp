@@ -181,4 +181,69 @@ TEST(Tiles, OnlyWhereTheyPay) {
   EXPECT_EQ(p.totals.tiles, 0);
 }
 
+PlanDesc batching() {
+  PlanDesc d;  // auto
+  d.batches = true;
+  return d;
+}
+
+TEST(Batches, ADenseFloorTakesOneBatchOfEveryLightWhereItCostsLessThanItsTiles) {
+  // docs/planner.md, "Batches": 2000 small lights. In tiles, most of them
+  // fade where tiles' budgets are full; one batch pass holds them all.
+  // At 200 x 120 (as in the GL test of it), where the tiles crowd.
+  const Scene s = lucent::test::manyLightFloor(2000, 0.004);
+  PlanDesc small;
+  small.width = 200, small.height = 120;
+  Planner tiled(s, small);
+  const Plan& t = tiled.update(0);
+  ASSERT_GT(t.totals.tiles, 1);
+  EXPECT_GT(t.totals.faded, 0);
+  PlanDesc d = batching();
+  d.width = 200, d.height = 120;
+  Planner batched(s, d);
+  const Plan& b = batched.update(0);
+  const SurfacePlan& sp = b.surfaces[0];
+  ASSERT_EQ(sp.kind, PassKind::batch);
+  ASSERT_EQ(sp.pass_count, 1);
+  const PlannedPass& pass = b.passes[sp.first_pass];
+  EXPECT_EQ(pass.kind, PassKind::batch);
+  EXPECT_EQ(pass.count, sp.reaching);
+  EXPECT_EQ(b.totals.faded, 0);
+  EXPECT_EQ(b.totals.tiles, 0);
+  // Each light once, at full weight.
+  std::set<int> lights;
+  for (int k = pass.first; k < pass.first + pass.count; ++k) {
+    EXPECT_EQ(b.lights[k].weight, 1.f);
+    lights.insert(b.lights[k].light);
+  }
+  EXPECT_EQ(int(lights.size()), pass.count);
+  EXPECT_LE(sp.estimated_error, t.surfaces[0].estimated_error);
+}
+
+TEST(Batches, OnlyAutoOnlyMapPointLightsAndOnlyWhereTheyPay) {
+  const Scene dense = smallLightFloor(2000);
+  PlanDesc m = batching();
+  m.method = Method::multi;
+  Planner multi_planner(dense, m);
+  EXPECT_NE(multi_planner.update(0).surfaces[0].kind, PassKind::batch);
+  // A spot among them (a cookie a pass): tiles.
+  Scene spot = dense;
+  spot.lights[0].type = LightType::spot;
+  spot.lights[0].direction = {0, -1, 0};
+  spot.lights[0].cutoff_deg = 40;
+  Planner spot_planner(spot, batching());
+  EXPECT_NE(spot_planner.update(0).surfaces[0].kind, PassKind::batch);
+  // Where the tiles cost less: with fragments free, a batch costs its
+  // clear, its adding pass and its draws, and two passes of lights less.
+  const Scene few = smallLightFloor(2 * kMaxMultiLights);
+  PlanDesc free_fragments = batching();
+  free_fragments.costs.fetch_ns = free_fragments.costs.blend_ns = free_fragments.costs.fragment_ns = 0;
+  Planner few_planner(few, free_fragments);
+  EXPECT_NE(few_planner.update(0).surfaces[0].kind, PassKind::batch);
+  // The same lights with the built-in profile do batch (the adding pass
+  // over their union box against their passes' union rectangles).
+  Planner priced(few, batching());
+  EXPECT_EQ(priced.update(0).surfaces[0].kind, PassKind::batch);
+}
+
 }  // namespace

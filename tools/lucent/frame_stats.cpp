@@ -55,6 +55,7 @@ std::string toJson(const FrameStats& s) {
   j["merges"] = s.merges;
   j["merged_bytes"] = s.merged_bytes;
   j["faded"] = s.faded;
+  j["batched"] = s.batched;
   j["saturated"] = s.saturated;
   j["error_bound"] = s.error_bound;
   j["surfaces"] = {{"total", s.surfaces.total},
@@ -154,6 +155,7 @@ std::string planToJson(const Plan& plan, const Scene* scene) {
                  {"tiles", t.tiles},
                  {"lights_planned", t.lights_planned},
                  {"faded", t.faded},
+                 {"batched", t.batched},
                  {"saturated", t.saturated},
                  {"merged_surfaces", t.merged_surfaces},
                  {"merged_bytes", t.merged_bytes},

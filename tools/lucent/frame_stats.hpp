@@ -59,6 +59,7 @@ struct FrameStats {
   int merges = 0;               // surfaces re-merged in the last frame
   std::uint64_t merged_bytes = 0;
   int faded = 0;                // (surface, light) pairs faded by the budget
+  int batched = 0;              // (surface, light) pairs drawn in batches (docs/planner.md, "Batches")
   int saturated = 0;            // (surface, light) pairs left out where the others saturate (exact)
   double error_bound = 0;       // largest per-surface bound, 8-bit levels
   SurfaceCounts surfaces;

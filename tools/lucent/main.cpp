@@ -52,6 +52,7 @@ struct RenderOptions {
   std::string lambert = "fragment";
   int cookie_size = 0, table_size = 0, volume_size = 0;  // 0: ShapeDesc's defaults
   bool no_volumes = false;
+  bool no_batches = false;
   std::string profile;  // a cost profile (lucent calibrate); empty: llvmpipe's built in
 };
 
@@ -108,6 +109,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   rdesc.shapes.table_size = opt.table_size;
   rdesc.shapes.volume_size = opt.volume_size;
   rdesc.volumes = !opt.no_volumes;
+  rdesc.batches = !opt.no_batches;
   rdesc.costs = *costs;
   auto renderer = render::Renderer::create(**display, *scene, rdesc);
   if (!renderer) return fail(renderer.error());
@@ -180,6 +182,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
     st.merges = r.mergesLastFrame();
     st.merged_bytes = r.mergedBytes();
     st.faded = plan->totals.faded;
+    st.batched = plan->totals.batched;
     st.saturated = plan->totals.saturated;
     st.error_bound = plan->totals.max_error_bound;
   }
@@ -334,6 +337,8 @@ CLI::App* addRender(CLI::App& app, RenderOptions& ro) {
       ->check(CLI::IsMember({4, 8, 16, 32, 64}));
   render->add_flag("--no-volumes", ro.no_volumes,
                    "Planned methods light curved pieces with radial tables even where OES_texture_3D exists");
+  render->add_flag("--no-batches", ro.no_batches,
+                   "auto draws dense surfaces in tiles, never batched into the half-float light buffer");
   render->add_option("--profile", ro.profile, kProfileHelp);
 
   return render;
