@@ -30,6 +30,7 @@ constexpr Cost kCosts[] = {
     {"merge_texel_ns", &render::CostProfile::merge_texel_ns},
     {"radial_fragment_ns", &render::CostProfile::radial_fragment_ns, true},
     {"radial_light_ns", &render::CostProfile::radial_light_ns, true},
+    {"buffer_light_ns", &render::CostProfile::buffer_light_ns, true},
 };
 constexpr std::size_t kMaxProfileBytes = 1 << 16;
 

@@ -41,7 +41,7 @@ constexpr double kTexelsPerHeight = 16;
 constexpr int kMinTilePixels = 16;
 constexpr int kMaxTileDepth = 8;
 constexpr std::size_t kMaxTiles = 1024;
-// A batch's draws, guessed before its maps are known (Planner::batchWanted).
+// A batch's draws, guessed before its maps are known (Planner::batchCost).
 constexpr double kBatchLightsPerMap = 64, kBatchMaps = 64;
 // A light ranked past the budget has weight 0; lights above it reach full
 // weight once their peak is (1 + kFadeBand) times the first excluded one's.
@@ -742,10 +742,29 @@ void Planner::planSurface(int s) {
   choose(w);
   if (w.tiling) {
     tile(w);
-    if (batchWanted(w))
-      batch(w);
-    else
+    if (!batchable(w)) {
       planTiles(w);
+      return;
+    }
+    // Tiles and a batch both (docs/planner.md, "Batches"). The batch where
+    // the tiles fade lights (it draws them: the estimates leave fades out),
+    // or where only it meets the target, or both do and it costs less, or
+    // neither does and it misses less. The tiles' cost is their passes'
+    // own; tileCost's estimate of them overpriced folded passes.
+    const SurfacePlan before = plan_.surfaces[w.s];
+    const std::size_t passes = plan_.passes.size(), lights = plan_.lights.size(), tiles = plan_.tiles.size(),
+                      faded = plan_.faded.size();
+    planTiles(w);
+    const double tiled_error = plan_.surfaces[w.s].estimated_error, batch_error = batchEstimate(w);
+    const double target = desc_.error_target;
+    const bool tiles_fade = plan_.surfaces[w.s].faded_count > 0;
+    const bool tiles_meet = tiled_error <= target && !tiles_fade, batch_meets = batch_error <= target;
+    const bool take = tiles_fade || (batch_meets ? !tiles_meet || batchCost() < plannedCost(w, int(passes))
+                                                 : !tiles_meet && batch_error < tiled_error);
+    if (!take) return;
+    plan_.passes.resize(passes), plan_.lights.resize(lights), plan_.tiles.resize(tiles), plan_.faded.resize(faded);
+    plan_.surfaces[w.s] = before;
+    batch(w);
     return;
   }
   fade(w);
@@ -1904,7 +1923,7 @@ void Planner::tile(SurfaceWork& w) {
   }
 }
 
-bool Planner::batchWanted(const SurfaceWork& w) const {
+bool Planner::batchable(const SurfaceWork& w) const {
   if (!desc_.batches || desc_.method != Method::automatic || w.curved || w.all_per_pixel) return false;
   int lights = 0;
   for (const Candidate& c : candidates_) {
@@ -1912,20 +1931,63 @@ bool Planner::batchWanted(const SurfaceWork& w) const {
     if (c.pass != PassKind::map || c.spot) return false;  // drawn in passes: the tiles keep them
     ++lights;
   }
-  if (lights == 0) return false;
-  // What a batch costs (docs/planner.md, "Batches"), priced as passes are
-  // (passesCostAt): its quads' fragments (the footprints' window boxes),
-  // a blend and a map fetch each; a draw a map (guessed: one per
-  // kBatchLightsPerMap lights, at most kBatchMaps); the light buffer's
-  // clear and the pass that adds albedo x E over the footprints' union box,
-  // two fetches a fragment, as two passes. Against the tiles' own sum
-  // (tileCost), which leaves out their fades: where a tile's budget is
-  // full, the batch also draws more.
+  return lights > 0;
+}
+
+double Planner::batchCost() const {
+  // Priced as passes are (passesCostAt): its quads' fragments (the
+  // footprints' window boxes, from tile), each a light added into the light
+  // buffer (buffer_light_ns: half floats blend slower than 8 bits); a
+  // draw a map (guessed: one per kBatchLightsPerMap lights, at most
+  // kBatchMaps); and two passes, the light buffer's clear and the one that
+  // adds albedo x E over the quads' union box, two fetches a fragment.
   const CostProfile& c = desc_.costs;
+  int lights = 0;
+  for (const Candidate& cand : candidates_) lights += cand.light >= 0 ? 1 : 0;
   const double draws = std::min(kBatchMaps, std::ceil(lights / kBatchLightsPerMap));
-  const double cost = footprint_pixels_ * (c.blend_ns + c.fetch_ns) + draws * c.draw_us * 1e3 +
-                      2 * (c.pass_us + c.draw_us) * 1e3 + union_pixels_ * (c.blend_ns + 2 * c.fetch_ns);
-  return cost < tiled_cost_;
+  return footprint_pixels_ * c.buffer_light_ns + draws * c.draw_us * 1e3 + 2 * (c.pass_us + c.draw_us) * 1e3 +
+         union_pixels_ * (c.blend_ns + 2 * c.fetch_ns);
+}
+
+double Planner::plannedCost(const SurfaceWork& w, int first) const {
+  // Each pass over its clip box (its lights' footprints in its tile), as
+  // the renderer draws it. A tile's first pass that covers kFoldArea of it
+  // is drawn with the base (Planned::draw): only its lights' fetches over
+  // the tile, no pass or blend of its own.
+  const CostProfile& c = desc_.costs;
+  const QuadPixelBoxes boxOf(camera_, desc_.width, desc_.height, scene_.surfaces[w.s].quad);
+  const SurfacePlan& sp = plan_.surfaces[w.s];
+  const bool merged = sp.kind == PassKind::merged;
+  double cost = sp.tile_count * c.draw_us * 1e3;  // a tiled base pass draws once a tile
+  for (std::size_t i = std::size_t(first); i < plan_.passes.size(); ++i) {
+    const PlannedPass& p = plan_.passes[i];
+    if (p.kind == PassKind::merged) continue;  // the batch has it too
+    PixelBox b;
+    if (!boxOf(p.lo, p.hi, b)) b = w.window;
+    const PlannedTile* tile = p.tile >= 0 ? &plan_.tiles[std::size_t(p.tile)] : nullptr;
+    if (tile) b = intersect(b, tile->box);
+    const double per_fragment = p.kind == PassKind::pixel ? c.pixel_fragment_ns + p.count * c.pixel_light_ns
+                                                          : (p.count + p.spots) * c.fetch_ns;
+    if (tile && !merged && tile->first_pass == int(i) && b.area() >= kFoldArea * tile->box.area())
+      cost += tile->box.area() * per_fragment;
+    else
+      cost += (c.pass_us + c.draw_us) * 1e3 + b.area() * (c.blend_ns + per_fragment);
+  }
+  return cost;
+}
+
+double Planner::batchEstimate(const SurfaceWork& w) const {
+  // None fades. What it misses (as estimate's): the maps' left-overs, one
+  // 8-bit rounding for the batch and one for a merge, the merge's texels
+  // and the cut tails. The light buffer's half floats sum the quads (the
+  // 20 000-light growth scene measured within a level of the summed
+  // reference: docs/planner.md, "Batches").
+  double left_over = 0;
+  for (const Candidate& c : candidates_)
+    if (c.light >= 0) left_over += mapLeftOver(c);
+  const int passes = 1 + (w.merged > 0 ? 1 : 0);
+  const double merge = (w.merged > 0 && mergedInScratch(plan_.surfaces[w.s]) ? 1.0 : 0.0) + w.merge_texels;
+  return wholeLevels(255.0 * w.albedo * (left_over + w.tails) + merge + 0.5 * std::sqrt(double(passes)));
 }
 
 void Planner::batch(SurfaceWork& w) {
@@ -1934,22 +1996,14 @@ void Planner::batch(SurfaceWork& w) {
   pass.kind = PassKind::batch;
   pass.first = int(plan_.lights.size());
   pass.lo = glm::dvec2(1), pass.hi = glm::dvec2(0);
-  double left_over = 0;
   for (const Candidate& c : candidates_) {
     if (c.light < 0) continue;  // merged
-    plan_.lights.push_back({c.light, 1.f});
+    plan_.lights.push_back({c.light, 1.f, 0.f, c.lo, c.hi});
     pass.lo = glm::min(pass.lo, c.lo), pass.hi = glm::max(pass.hi, c.hi);
     ++pass.count;
-    left_over += mapLeftOver(c);
   }
   plan_.passes.push_back(pass);
-  // None fades. What it misses (as estimate's): the maps' left-overs, one
-  // 8-bit rounding for the batch and one for a merge, the merge's texels
-  // and the cut tails. The light buffer's half floats sum the quads (p99.9
-  // within a level of the summed reference on 20 000 lights: docs).
-  const int passes = 1 + (w.merged > 0 ? 1 : 0);
-  const double merge = (w.merged > 0 && mergedInScratch(sp) ? 1.0 : 0.0) + w.merge_texels;
-  sp.estimated_error = wholeLevels(255.0 * w.albedo * (left_over + w.tails) + merge + 0.5 * std::sqrt(double(passes)));
+  sp.estimated_error = batchEstimate(w);
   sp.pass_count = int(plan_.passes.size()) - sp.first_pass;
   sp.kind = w.merged > 0 ? PassKind::merged : PassKind::batch;
   sp.faded_count = 0;

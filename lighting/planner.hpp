@@ -143,6 +143,7 @@ struct PlannedLight {
   int light = 0;
   float weight = 1.f;
   float window = 0.f;
+  glm::dvec2 lo{0}, hi{1};  // a batch pass's light: its footprint in (a, b), as passes are clipped
 };
 
 // One pass on one surface. Lights [first, first + count) of Plan::lights.
@@ -357,10 +358,17 @@ class Planner {
   bool tilesWanted(const SurfaceWork& w) const;
   void tile(SurfaceWork& w);
   void planTiles(SurfaceWork& w);
-  // After tile: whether one batch pass costs less than the tiles (every
-  // light a map point light; PlanDesc::batches), and the pass itself.
-  bool batchWanted(const SurfaceWork& w) const;
+  // After tile: whether the surface may take one batch pass (every light a
+  // map point light; PlanDesc::batches); what it would cost (ns) and miss
+  // (levels); the pass itself. planSurface plans the tiles too and keeps
+  // the better (docs/planner.md, "Batches").
+  bool batchable(const SurfaceWork& w) const;
+  double batchCost() const;
+  double batchEstimate(const SurfaceWork& w) const;
   void batch(SurfaceWork& w);
+  // What surface s's planned passes from `first` on cost, each over its
+  // clip box (ns): the tiles' side of that choice.
+  double plannedCost(const SurfaceWork& w, int first) const;
   const std::vector<Leaf>& leaves() const { return leaves_; }
   const std::vector<Candidate>& candidates() const { return candidates_; }
   // The frame's start (the lights' data at `now`), which update() runs

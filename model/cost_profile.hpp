@@ -25,6 +25,10 @@ struct CostProfile {
   // three later runs of the same kind (docs/planner.md, "Two drivers").
   double radial_fragment_ns = 4.33;  // per fragment of a radial-table pass, over a map pass's
   double radial_light_ns = 5.05;    // per radial-table light per fragment: its distance, table fetch and Lambert
+  // Batches (docs/planner.md, "Batches"): per fragment of a light added into
+  // the half-float light buffer (accumulate's pass, a batch's quad), its map
+  // fetch and blend included. Measured apart, later still.
+  double buffer_light_ns = 4.25;
 };
 
 }  // namespace lucent::render

@@ -674,10 +674,10 @@ Status Planned::drawBatch(int s, const Plan& plan, const PlannedPass& pass) {
   const Surface& surface = ctx_.scene.surfaces[s];
   const SurfaceFrame& frame = ctx_.now.surfaceFrame(size_t(s));
   StateCache& cache = ctx_.cache;
-  // Each light's quad: its map's footprint on the quad (accumulate's clip
-  // rectangle), its corners' map coordinates from its texgen (affine in the
-  // plane, so exact at every fragment) and c / D0 x its weight. In map
-  // order, so that a map is bound once.
+  // Each light's quad: its footprint on the quad as the planner found it
+  // (where a pass of it would be clipped), its corners' map coordinates
+  // from its texgen (affine in the plane, so exact at every fragment) and
+  // c / D0 x its weight. In map order, so that a map is bound once.
   batch_order_.clear();
   for (int k = pass.first; k < pass.first + pass.count; ++k) {
     const LightOnSurface& placed = planned_placed_[k];  // placed by preparePlanned
@@ -693,8 +693,8 @@ Status Planned::drawBatch(int s, const Plan& plan, const PlannedPass& pass) {
     const PlannedLight& pl = plan.lights[k];
     const LightOnSurface& placed = planned_placed_[k];
     const LightMapCache::Entry& map = *ctx_.lights.mapFor(std::size_t(s), placed);
-    glm::dvec2 lo, hi;
-    if (!footprintRect(surface.quad, placed.q, placed.h * placed.needed_u, lo, hi)) continue;  // off the quad
+    const glm::dvec2 lo = pl.lo, hi = pl.hi;
+    if (!(hi.x > lo.x && hi.y > lo.y)) continue;  // off the quad
     lit_lo = glm::min(lit_lo, lo), lit_hi = glm::max(lit_hi, hi);
     const TexgenMatrix tg = lightTexgen(frame, placed, ctx_.lights.fittedExtent(s, pl.light, placed, map));
     const glm::vec3 color(placed.brightness * double(pl.weight));

@@ -140,6 +140,9 @@ int runCalibrate(const CalibrateOptions& opt) {
   // radial draws a plane as a curved piece: from tables, its passes unclipped.
   const double t1 = timed(floorScene(1, 0, false), Method::radial);
   const double t3 = timed(floorScene(3, 0, false), Method::radial);
+  // accumulate adds each light in a pass of its own into the light buffer.
+  const double a1 = timed(floorScene(1, 0, false), Method::accumulate);
+  const double a7 = timed(floorScene(7, 0, false), Method::accumulate);
   const double tiny_unlit = timed(tinyQuads(kTiny), Method::unlit);
   // Passes of one light, scissored to a few pixels each, over the floor.
   constexpr int kSmall = 64;
@@ -192,13 +195,14 @@ int runCalibrate(const CalibrateOptions& opt) {
   p.merge_texel_ns = ns(remerge - merge_kept, texels * 4);
   p.radial_light_ns = ns(t3 - t1, 2 * F);
   p.radial_fragment_ns = std::max(ns(t1 - t0, F) - p.fragment_ns - p.radial_light_ns, 0.0);
+  p.buffer_light_ns = ns(a7 - a1 - 6 * (p.pass_us + p.draw_us) * 1e-3, 6 * F);
   if (Status st = assets::writeFileAtomic(opt.output, assets::profileJson(p)); !st) return fail(st.error());
   std::printf("calibrate: %s at %dx%d: pass %.1f us, draw %.1f us, fragment %.2f ns, blend %.2f ns, fetch %.2f ns, "
               "dependent fetch %.2f ns, per-pixel fragment %.2f ns, per-pixel light %.2f ns, merge texel %.2f ns, "
-              "radial fragment %.2f ns, radial light %.2f ns\n",
+              "radial fragment %.2f ns, radial light %.2f ns, buffer light %.2f ns\n",
               p.name.c_str(), size->first, size->second, p.pass_us, p.draw_us, p.fragment_ns, p.blend_ns, p.fetch_ns,
               p.dependent_fetch_ns, p.pixel_fragment_ns, p.pixel_light_ns, p.merge_texel_ns, p.radial_fragment_ns,
-              p.radial_light_ns);
+              p.radial_light_ns, p.buffer_light_ns);
   return 0;
 }
 

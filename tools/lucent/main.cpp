@@ -65,6 +65,7 @@ struct PlanOptions {
   double error_target = 3;
   int frame = 0;
   bool volumes = false;
+  bool batches = false;
   std::string profile;
 };
 
@@ -224,6 +225,7 @@ int runPlan(const PlanOptions& opt) {
   d.merge_budget_bytes = std::size_t(opt.merge_budget_mib * (1 << 20));
   d.error_target = opt.error_target;
   d.volumes = opt.volumes;
+  d.batches = opt.batches;
   auto costs = tools::profileOrDefault(opt.profile);
   if (!costs) return fail(costs.error());
   d.costs = *costs;
@@ -351,6 +353,8 @@ CLI::App* addPlan(CLI::App& app, PlanOptions& po) {
   plan->add_option("--method", po.method, "multi, merged, radial, volume or auto")->capture_default_str();
   plan->add_flag("--volumes", po.volumes,
                  "Plan for a device with OES_texture_3D (curved pieces may take falloff volumes)");
+  plan->add_flag("--batches", po.batches,
+                 "Plan for a device with a half-float light buffer (auto may batch dense surfaces' lights)");
   plan->add_option("--budget", po.budget, "Light passes per surface")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
