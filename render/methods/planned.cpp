@@ -55,7 +55,10 @@ class Planned final : public MethodUnit {
   // A batch pass (docs/planner.md, "Batches"): its lights' footprint quads
   // summed in the light buffer, one draw a map, then albedo x that sum added
   // to the frame over the surface.
-  Status drawBatch(int surface, const Plan& plan, const PlannedPass& pass);
+  Status drawBatch(int surface, int pass);
+  // Every batch pass's quads, in one buffer for the frame (the fragment
+  // count replays the frame's draws from their buffers after it).
+  void prepareBatches(const Plan& plan);
   // setLightUniforms for p.light_count planned lights from plan.lights[first].
   void setPlannedLightUniforms(const SurfaceProgram& p, const Plan& plan, int first);
   Status mergeSurface(int surface, const Plan& plan, const PlannedPass& pass);
@@ -105,9 +108,16 @@ class Planned final : public MethodUnit {
   std::vector<LightOnSurface> planned_placed_;  // per Plan::lights entry of a map or batch pass, this frame
   const LightBuffer* light_buffer_ = nullptr;   // where batches sum (made on the first batch)
   bool batches_forbidden_ = false;              // the light buffer could not be made
-  Buffer batch_vertices_;                       // this frame's batch quads, refilled per batch
+  Buffer batch_vertices_;  // this frame's batch quads (prepareBatches)
   std::vector<float> batch_data_;
   std::vector<std::pair<GLuint, int>> batch_order_;  // (map texture, light in the pass)
+  struct BatchRun {
+    GLuint map = 0;
+    int first = 0, count = 0;  // vertices in batch_vertices_
+  };
+  std::vector<BatchRun> batch_runs_;
+  std::vector<std::pair<int, int>> batch_range_;  // per planned pass: its runs [first, last)
+  std::vector<PixelBox> batch_box_;               // per planned pass: its quads' window box
   std::vector<int> clip_first_;  // per planned pass: a clip box, or -1
   std::vector<char> folded_;     // per planned pass: drawn as its surface's (or tile's) base
   std::array<float, 16 * kMaxSpotsPerPass> projectors_{};
@@ -565,6 +575,7 @@ Status Planned::draw(Method method) {
       folded_[sp.first_pass] = 1;
   }
 
+  prepareBatches(plan);
   if (Status st = drawBase(plan); !st) return st;
   return drawLights(plan);
 }
@@ -657,7 +668,7 @@ Status Planned::drawLights(const Plan& plan) {
       const PlannedPass& pass = plan.passes[i];
       if (pass.kind == PassKind::merged || folded_[i]) continue;
       if (pass.kind == PassKind::batch) {
-        if (Status st = drawBatch(s, plan, pass); !st) return st;
+        if (Status st = drawBatch(s, i); !st) return st;
         ctx_.cache.setBlend({true, GL_ONE, GL_ONE});
         continue;
       }
@@ -670,55 +681,75 @@ Status Planned::drawLights(const Plan& plan) {
   return {};
 }
 
-Status Planned::drawBatch(int s, const Plan& plan, const PlannedPass& pass) {
-  const Surface& surface = ctx_.scene.surfaces[s];
-  const SurfaceFrame& frame = ctx_.now.surfaceFrame(size_t(s));
-  StateCache& cache = ctx_.cache;
-  // Each light's quad: its footprint on the quad as the planner found it
-  // (where a pass of it would be clipped), its corners' map coordinates
-  // from its texgen (affine in the plane, so exact at every fragment) and
-  // c / D0 x its weight. In map order, so that a map is bound once.
-  batch_order_.clear();
-  for (int k = pass.first; k < pass.first + pass.count; ++k) {
-    const LightOnSurface& placed = planned_placed_[k];  // placed by preparePlanned
-    const LightMapCache::Entry* map = placed.lit ? ctx_.lights.mapFor(std::size_t(s), placed) : nullptr;
-    if (map) batch_order_.push_back({map->texture.id(), k});
-  }
-  std::stable_sort(batch_order_.begin(), batch_order_.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
+void Planned::prepareBatches(const Plan& plan) {
   batch_data_.clear();
-  std::vector<std::pair<GLuint, int>> runs;  // (map, quads), in order
-  glm::dvec2 lit_lo(1), lit_hi(0);           // the quads' union in (a, b)
-  for (const auto& [texture, k] : batch_order_) {
-    const PlannedLight& pl = plan.lights[k];
-    const LightOnSurface& placed = planned_placed_[k];
-    const LightMapCache::Entry& map = *ctx_.lights.mapFor(std::size_t(s), placed);
-    const glm::dvec2 lo = pl.lo, hi = pl.hi;
-    if (!(hi.x > lo.x && hi.y > lo.y)) continue;  // off the quad
-    lit_lo = glm::min(lit_lo, lo), lit_hi = glm::max(lit_hi, hi);
-    const TexgenMatrix tg = lightTexgen(frame, placed, ctx_.lights.fittedExtent(s, pl.light, placed, map));
-    const glm::vec3 color(placed.brightness * double(pl.weight));
-    const glm::dvec2 corner[6] = {lo, {hi.x, lo.y}, hi, lo, hi, {lo.x, hi.y}};
-    for (const glm::dvec2& ab : corner) {
-      const glm::dvec3 p = surface.quad.origin + ab.x * surface.quad.u + ab.y * surface.quad.v;
-      const glm::dvec4 p1(p, 1.0);
-      appendVertex(batch_data_, ctx_.camera.toGpu(p), color,
-                   glm::vec2(float(glm::dot(tg.row_s, p1)), float(glm::dot(tg.row_t, p1))), glm::vec2(ab));
+  batch_runs_.clear();
+  batch_range_.assign(plan.passes.size(), {0, 0});
+  batch_box_.assign(plan.passes.size(), PixelBox{});
+  for (size_t s = 0; s < plan.surfaces.size(); ++s) {
+    const SurfacePlan& sp = plan.surfaces[s];
+    const Surface& surface = ctx_.scene.surfaces[s];
+    const SurfaceFrame& frame = ctx_.now.surfaceFrame(s);
+    for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) {
+      const PlannedPass& pass = plan.passes[i];
+      if (pass.kind != PassKind::batch) continue;
+      // Each light's quad: its footprint on the quad as the planner found
+      // it (where a pass of it would be clipped), its corners' map
+      // coordinates from its texgen (affine in the plane, so exact at every
+      // fragment) and c / D0 x its weight. In map order, so that a map is
+      // bound once.
+      batch_order_.clear();
+      for (int k = pass.first; k < pass.first + pass.count; ++k) {
+        const LightOnSurface& placed = planned_placed_[k];  // placed by preparePlanned
+        const LightMapCache::Entry* map = placed.lit ? ctx_.lights.mapFor(s, placed) : nullptr;
+        if (map) batch_order_.push_back({map->texture.id(), k});
+      }
+      std::stable_sort(batch_order_.begin(), batch_order_.end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
+      const int first_run = int(batch_runs_.size());
+      glm::dvec2 lit_lo(1), lit_hi(0);  // the quads' union in (a, b)
+      for (const auto& [texture, k] : batch_order_) {
+        const PlannedLight& pl = plan.lights[k];
+        const LightOnSurface& placed = planned_placed_[k];
+        const glm::dvec2 lo = pl.lo, hi = pl.hi;
+        if (!(hi.x > lo.x && hi.y > lo.y)) continue;  // off the quad
+        lit_lo = glm::min(lit_lo, lo), lit_hi = glm::max(lit_hi, hi);
+        const TexgenMatrix tg =
+            lightTexgen(frame, placed, ctx_.lights.fittedExtent(int(s), pl.light, placed, *ctx_.lights.mapFor(s, placed)));
+        const glm::vec3 color(placed.brightness * double(pl.weight));
+        const glm::dvec2 corner[6] = {lo, {hi.x, lo.y}, hi, lo, hi, {lo.x, hi.y}};
+        for (const glm::dvec2& ab : corner) {
+          const glm::dvec4 p(surface.quad.origin + ab.x * surface.quad.u + ab.y * surface.quad.v, 1.0);
+          appendVertex(batch_data_, ctx_.camera.toGpu(glm::dvec3(p)), color,
+                       glm::vec2(float(glm::dot(tg.row_s, p)), float(glm::dot(tg.row_t, p))), glm::vec2(ab));
+        }
+        const int vertex = int(batch_data_.size() / kFloatsPerVertex) - 6;
+        if (int(batch_runs_.size()) == first_run || batch_runs_.back().map != texture)
+          batch_runs_.push_back({texture, vertex, 0});
+        batch_runs_.back().count += 6;
+      }
+      batch_range_[size_t(i)] = {first_run, int(batch_runs_.size())};
+      PixelBox& box = batch_box_[size_t(i)];
+      box = {0, 0, ctx_.target.width(), ctx_.target.height()};
+      (void)pixelBoxOf(ctx_.camera, ctx_.target.width(), ctx_.target.height(), surface.quad, lit_lo, lit_hi, box);
     }
-    if (runs.empty() || runs.back().first != texture) runs.push_back({texture, 0});
-    ++runs.back().second;
   }
+  if (batch_runs_.empty()) return;
   if (!batch_vertices_) batch_vertices_ = genBuffer();
-  cache.bindArrayBuffer(batch_vertices_.id());
+  ctx_.cache.bindArrayBuffer(batch_vertices_.id());
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(batch_data_.size() * sizeof(float)), batch_data_.data(), GL_STREAM_DRAW);
-  ctx_.bindGeometry(batch_vertices_.id());
-  if (runs.empty()) return {};  // no quad lands on the surface
+}
+
+Status Planned::drawBatch(int s, int i) {
+  const auto [first_run, last_run] = batch_range_[size_t(i)];
+  if (first_run == last_run) return {};  // no quad lands on the surface
+  const Surface& surface = ctx_.scene.surfaces[s];
+  StateCache& cache = ctx_.cache;
   // Summed in the light buffer over the quads' window box, cleared first:
   // the box holds this surface's lights alone when its pass reads it
   // (another surface's quads may lie under its pixels). No depth test: the
   // adding pass below draws only where the surface is seen, in that box.
-  PixelBox box{0, 0, ctx_.target.width(), ctx_.target.height()};
-  (void)pixelBoxOf(ctx_.camera, ctx_.target.width(), ctx_.target.height(), surface.quad, lit_lo, lit_hi, box);
+  const PixelBox& box = batch_box_[size_t(i)];
   const ScissorState scissor{true, box.x0, box.y0, std::max(box.x1 - box.x0, 0), std::max(box.y1 - box.y0, 0)};
   cache.setLightTarget(light_buffer_->fbo.id());
   cache.bindFramebuffer(light_buffer_->fbo.id());
@@ -733,11 +764,10 @@ Status Planned::drawBatch(int s, const Plan& plan, const PlannedPass& pass) {
   glUniform1i(batch.map, 0);
   cache.setBlend({true, GL_ONE, GL_ONE});
   cache.setDepth({false, GL_ALWAYS, false});
-  int first = 0;
-  for (const auto& [texture, quads] : runs) {
-    cache.bindTexture(0, texture);
-    cache.drawArrays(GL_TRIANGLES, first, 6 * quads);
-    first += 6 * quads;
+  ctx_.bindGeometry(batch_vertices_.id());
+  for (int r = first_run; r < last_run; ++r) {
+    cache.bindTexture(0, batch_runs_[size_t(r)].map);
+    cache.drawArrays(GL_TRIANGLES, batch_runs_[size_t(r)].first, batch_runs_[size_t(r)].count);
   }
   // albedo x the sum, added to the frame where the surface is seen.
   cache.bindFramebuffer(ctx_.target.framebuffer());
