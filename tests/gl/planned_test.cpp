@@ -491,6 +491,25 @@ TEST_F(Planned, ADenseFloorBatchesItsLightsAndFadesNone) {
   EXPECT_LE(batched.err.max, sp.estimated_error + test::referenceRoundingMax(batched));
 }
 
+TEST_F(Planned, BatchedSurfacesSideBySideEachReadOnlyTheirOwnLight) {
+  // tile_small_2000 at 200 x 120 batches its floor and a wall, which meet
+  // on screen: each clears its quads' box of the light buffer before its
+  // quads, and its adding pass reads it only where it is seen.
+  const Scene s = load("tests/scenes/tile_small_2000.json");
+  const RendererDesc d = test::sized(200, 120);
+  if (!display().caps().half_float_target) GTEST_SKIP() << "no half-float render target: no batches";
+  auto rr = Renderer::create(display(), s, d);
+  ASSERT_TRUE(rr.ok());
+  ASSERT_TRUE((*rr)->render(Method::automatic, 0).ok());
+  int batched_surfaces = 0;
+  for (const SurfacePlan& sp : (*rr)->lastPlan()->surfaces) batched_surfaces += sp.kind == PassKind::batch;
+  EXPECT_GE(batched_surfaces, 2);
+  const test::MethodRun r = run(s, Method::automatic, d);
+  test::printRun("tile_small_2000 batched, 200x120", r);
+  EXPECT_LE(r.err.p999, 3 + test::kCrossArchLevels + test::referenceRoundingP999(r));
+  EXPECT_LE(r.err.max, 6 + test::referenceRoundingMax(r));
+}
+
 TEST_F(Planned, ASaturatedSurfaceDrawsOnlyTheLightsThatSaturateIt) {
   // docs/planner.md, "Saturated surfaces": the floor under one bright light
   // draws only that light, and matches the reference's image of all 21
