@@ -1844,8 +1844,6 @@ void Planner::tile(SurfaceWork& w) {
     if (!b.empty())
       lit = {std::min(lit.x0, b.x0), std::min(lit.y0, b.y0), std::max(lit.x1, b.x1), std::max(lit.y1, b.y1)};
   union_pixels_ = lit.area();
-  tiled_cost_ = 0;
-  for (const Node& node : leaf_nodes) tiled_cost_ += node.cost;
   // Each light to the leaves its box meets, in the candidates' order: the
   // leaves cover the root's cells (between coordinates) without overlap.
   leaf_of_cell_.assign(std::size_t(nx) * std::size_t(ny), -1);

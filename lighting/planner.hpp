@@ -399,7 +399,6 @@ class Planner {
   // A tile's part of choose: auto's lights all per pixel there when cheaper.
   void tilePolicy(SurfaceWork& t, const Leaf& leaf);
   std::vector<PixelBox> boxes_;  // per candidate: its footprint's window box
-  double tiled_cost_ = 0;        // tile: its leaves' summed tileCost, ns
   double footprint_pixels_ = 0;  // tile: the boxes' summed pixels
   double union_pixels_ = 0;      // tile: the pixels of the boxes' union box
   // tile: the cuts' possible coordinates per axis, the boxes' sums over
