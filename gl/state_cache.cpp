@@ -143,13 +143,13 @@ void StateCache::setScissor(const ScissorState& s) {
   scissor_.enabled = s.enabled;
 }
 
-void StateCache::drawArrays(GLenum mode, GLint first, GLsizei count) {
+void StateCache::drawArrays(GLenum mode, GLint first, GLsizei count, GLsizei piece) {
   glDrawArrays(mode, first, count);
   ++counters_.draw_calls;
   if (framebuffer_ == frame_target_ || framebuffer_ == light_target_ || framebuffer_ == group_target_) ++counters_.passes;
   if (recording_) {
     const auto it = fetches_.find(program_);
-    recorded_.push_back({array_buffer_, mode, first, count, it == fetches_.end() ? 0 : it->second, scissor_});
+    recorded_.push_back({array_buffer_, mode, first, count, it == fetches_.end() ? 0 : it->second, scissor_, piece});
   }
 }
 

@@ -35,6 +35,9 @@ struct RecordedDraw {
   GLsizei count = 0;
   int fetches = 0;  // texture lookups per fragment of the program drawn with
   ScissorState scissor;
+  // Vertices of a piece that covers a pixel at most once (0: the whole
+  // draw): a batch's quads overlap one another in one draw.
+  GLsizei piece = 0;
 };
 
 struct BlendState {
@@ -82,7 +85,8 @@ class StateCache {
   void setScissor(const ScissorState& s);
   const ScissorState& scissor() const { return scissor_; }
 
-  void drawArrays(GLenum mode, GLint first, GLsizei count);
+  // `piece`: see RecordedDraw (the fragment count replays such a draw piece by piece).
+  void drawArrays(GLenum mode, GLint first, GLsizei count, GLsizei piece = 0);
 
   const DrawCounters& counters() const { return counters_; }
   void resetCounters() { counters_ = {}; }

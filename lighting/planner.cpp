@@ -1966,8 +1966,13 @@ double Planner::plannedCost(const SurfaceWork& w, int first) const {
     if (tile) b = intersect(b, tile->box);
     const double per_fragment = p.kind == PassKind::pixel ? c.pixel_fragment_ns + p.count * c.pixel_light_ns
                                                           : (p.count + p.spots) * c.fetch_ns;
+    // Untiled (one leaf), the surface's first pass folds where its (a, b)
+    // extent covers kFoldArea of the quad, over the surface's window box.
+    const glm::dvec2 extent = p.hi - p.lo;
     if (tile && !merged && tile->first_pass == int(i) && b.area() >= kFoldArea * tile->box.area())
       cost += tile->box.area() * per_fragment;
+    else if (!tile && !merged && int(i) == sp.first_pass && extent.x * extent.y >= kFoldArea)
+      cost += w.window.area() * per_fragment;
     else
       cost += (c.pass_us + c.draw_us) * 1e3 + b.area() * (c.blend_ns + per_fragment);
   }

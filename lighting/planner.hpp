@@ -132,7 +132,6 @@ enum class PassKind { merged, map, radial, volume, pixel, batch };
 // prints them. A batch pass holds all of a surface's map lights, drawn as
 // footprint quads into the light buffer (PlanDesc::batches).
 const char* passKindName(PassKind kind);
-const char* passKindName(PassKind kind);
 
 // A light in a pass: its scene index and fade weight (1 = full strength).
 // A near light split between a merge and a per-pixel pass (docs/planner.md,

@@ -61,10 +61,22 @@ Image RendererCore::readback() {
 
 std::uint64_t RendererCore::countFragments(std::vector<std::uint8_t>* covered) {
   // Each draw adds one level per fragment; read back before any pixel could
-  // pass 255 (a quad covers a pixel at most once per draw).
+  // pass 255 (a quad covers a pixel at most once per draw, or per piece of
+  // a draw whose quads overlap: a batch's, RecordedDraw::piece).
   constexpr size_t kDrawsPerReadback = 250;
   ctx_.syncState();
-  const std::vector<RecordedDraw> draws = ctx_.cache.recorded();
+  std::vector<RecordedDraw> draws;
+  for (const RecordedDraw& d : ctx_.cache.recorded()) {
+    if (d.piece <= 0) {
+      draws.push_back(d);
+      continue;
+    }
+    for (GLsizei at = 0; at < d.count; at += d.piece) {
+      RecordedDraw p = d;
+      p.first = d.first + at, p.count = std::min(d.piece, d.count - at), p.piece = 0;
+      draws.push_back(p);
+    }
+  }
   const DrawCounters saved = ctx_.cache.counters();
   ctx_.cache.bindFramebuffer(ctx_.target.framebuffer());
   ctx_.cache.viewport(0, 0, ctx_.target.width(), ctx_.target.height());

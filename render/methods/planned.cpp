@@ -767,7 +767,7 @@ Status Planned::drawBatch(int s, int i) {
   ctx_.bindGeometry(batch_vertices_.id());
   for (int r = first_run; r < last_run; ++r) {
     cache.bindTexture(0, batch_runs_[size_t(r)].map);
-    cache.drawArrays(GL_TRIANGLES, batch_runs_[size_t(r)].first, batch_runs_[size_t(r)].count);
+    cache.drawArrays(GL_TRIANGLES, batch_runs_[size_t(r)].first, batch_runs_[size_t(r)].count, 6);  // a quad a light
   }
   // albedo x the sum, added to the frame where the surface is seen.
   cache.bindFramebuffer(ctx_.target.framebuffer());
