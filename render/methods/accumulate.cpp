@@ -22,9 +22,8 @@ class Accumulate final : public MapLights {
     auto as = ctx_.program({ProgramKind::albedo_scaled});
     if (!as) return as.error();
     albedo_scaled_ = *as;
-    auto rs = ctx_.program({ProgramKind::resolve});
-    if (!rs) return rs.error();
-    resolve_ = *rs;
+    // Its final multiply (useResolve), made now so that a failure shows at init.
+    if (auto rs = ctx_.program({ProgramKind::resolve}); !rs) return rs.error();
     return {};
   }
 
@@ -48,7 +47,6 @@ class Accumulate final : public MapLights {
   double estimatePeakIrradiance(int surface) const;
 
   const SurfaceProgram* albedo_scaled_ = nullptr;
-  const SurfaceProgram* resolve_ = nullptr;
   const LightBuffer* light_ = nullptr;  // this frame's, or null
 };
 
@@ -61,16 +59,9 @@ Status Accumulate::drawInLightBuffer() {
   glClear(GL_COLOR_BUFFER_BIT);  // depth is shared and already cleared
   if (Status st = drawLights(); !st) return st;
   cache.bindFramebuffer(ctx_.target.framebuffer());
-  cache.setBlend({});
-  cache.setDepth({true, GL_EQUAL, false});
-  const SurfaceProgram& rs = *resolve_;
-  cache.useProgram(rs.program.id());
-  ctx_.setViewProj(rs.view_proj);
-  glUniform1i(rs.texture, 0);
-  glUniform1i(rs.light_texture, 1);
-  glUniform2f(rs.inv_size, 1.f / ctx_.target.width(), 1.f / ctx_.target.height());
-  cache.bindTexture(1, light_->texture.id());
-  ctx_.drawSurfaces(rs);
+  auto rs = useResolve(ctx_, *light_, false);
+  if (!rs) return rs.error();
+  ctx_.drawSurfaces(**rs);
   return {};
 }
 

@@ -384,7 +384,7 @@ Status FrameContext::drawScreenTexture(GLuint texture, bool pass) {
   return {};
 }
 
-Status copyLightBuffer(FrameContext& ctx, const LightBuffer& from, bool add) {
+Result<const SurfaceProgram*> useResolve(FrameContext& ctx, const LightBuffer& from, bool add) {
   auto rs = ctx.program({ProgramKind::resolve});
   if (!rs) return rs.error();
   const SurfaceProgram& p = **rs;
@@ -396,9 +396,15 @@ Status copyLightBuffer(FrameContext& ctx, const LightBuffer& from, bool add) {
   glUniform1i(p.texture, 0);
   glUniform1i(p.light_texture, 1);
   glUniform2f(p.inv_size, 1.f / float(ctx.target.width()), 1.f / float(ctx.target.height()));
-  glUniform3f(p.base_color, 1.f, 1.f, 1.f);
-  cache.bindTexture(0, ctx.whiteTexture());
   cache.bindTexture(1, from.texture.id());
+  return &p;
+}
+
+Status copyLightBuffer(FrameContext& ctx, const LightBuffer& from, bool add) {
+  auto p = useResolve(ctx, from, add);
+  if (!p) return p.error();
+  glUniform3f((*p)->base_color, 1.f, 1.f, 1.f);
+  ctx.cache.bindTexture(0, ctx.whiteTexture());
   for (int s : ctx.drawOrder()) ctx.drawSurface(s);
   return {};
 }

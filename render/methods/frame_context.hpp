@@ -61,6 +61,11 @@ struct LightBuffer {
 // FrameContext holds two: the sum (accumulate's, the reference's) and a
 // group of the reference's passes.
 enum class LightBufferUse { sum, group };
+// The `resolve` program bound to read `from` (unit 1) under GL_EQUAL,
+// added or replacing: its draws write albedo (unit 0, the bound material's)
+// x the light buffer's texel at each pixel, clamped to [0, 1]. Accumulate's
+// multiply, the reference's copy and a batch's adding pass.
+Result<const SurfaceProgram*> useResolve(FrameContext& ctx, const LightBuffer& from, bool add);
 // Draws a light buffer holding albedo x E over every surface's pixels into
 // the bound framebuffer (depth GL_EQUAL), added or replacing, clamped to
 // [0, 1]: `resolve` with a white albedo.

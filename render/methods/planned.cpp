@@ -771,18 +771,9 @@ Status Planned::drawBatch(int s, int i) {
   }
   // albedo x the sum, added to the frame where the surface is seen.
   cache.bindFramebuffer(ctx_.target.framebuffer());
-  auto rp = ctx_.program({ProgramKind::resolve});
+  auto rp = useResolve(ctx_, *light_buffer_, true);
   if (!rp) return rp.error();
-  const SurfaceProgram& resolve = **rp;
-  cache.useProgram(resolve.program.id());
-  ctx_.setViewProj(resolve.view_proj);
-  glUniform1i(resolve.texture, 0);
-  glUniform1i(resolve.light_texture, 1);
-  glUniform2f(resolve.inv_size, 1.f / float(ctx_.target.width()), 1.f / float(ctx_.target.height()));
-  ctx_.bindMaterial(resolve, surface.material);
-  cache.bindTexture(1, light_buffer_->texture.id());
-  cache.setBlend({true, GL_ONE, GL_ONE});
-  cache.setDepth({true, GL_EQUAL, false});
+  ctx_.bindMaterial(**rp, surface.material);
   ctx_.drawSurface(s);  // rebinds the surfaces' triangles
   cache.setScissor({});
   return {};
