@@ -113,35 +113,6 @@ std::uint32_t mortonKey(glm::dvec2 ab) {
   return spread16(q(ab.x)) | (spread16(q(ab.y)) << 1);
 }
 
-// A convex quadrilateral's edges (either winding), set up once for the many
-// discs tested against it.
-struct QuadEdges {
-  glm::dvec2 a[4], e[4];
-  double inv_len2[4] = {};
-  QuadEdges() = default;
-  explicit QuadEdges(const glm::dvec2* p) {
-    for (int i = 0; i < 4; ++i) a[i] = p[i], e[i] = p[(i + 1) % 4] - p[i], inv_len2[i] = 1 / std::max(glm::dot(e[i], e[i]), 1e-300);
-  }
-  // Whether the disc (c, r) meets the quad: c inside, or an edge within r of
-  // it. Inside first, without branches: a tile's lights are mostly small
-  // discs inside it, which then skip the edges' distances.
-  bool meetDisc(glm::dvec2 c, double r) const {
-    int left = 1, right = 1;
-    for (int i = 0; i < 4; ++i) {
-      const double cross = e[i].x * (c.y - a[i].y) - e[i].y * (c.x - a[i].x);
-      left &= int(cross >= 0), right &= int(cross <= 0);
-    }
-    if (left | right) return true;
-    for (int i = 0; i < 4; ++i) {
-      const glm::dvec2 to = c - a[i];
-      const double t = std::clamp(glm::dot(to, e[i]) * inv_len2[i], 0.0, 1.0);
-      const glm::dvec2 off = t * e[i] - to;
-      if (glm::dot(off, off) <= r * r) return true;  // squared: no root an edge
-    }
-    return false;
-  }
-};
-
 // Descending by peak, ties in the order given: a stable LSD radix sort of
 // the peaks' bits, 8 at a time (a double's bits, sign folded, order as the
 // double does), skipping the digits that every key shares.
@@ -1079,6 +1050,27 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
   const glm::dvec3& base = scene_.materials[surface.material].base_color;
   glm::dvec3 sum = albedo * scene_.ambient;
   saturating_.clear();
+  // A bound first, with no corner's distance: every light's farthest corner
+  // is at least half the corners' widest span away, and its g falls with
+  // distance (attenuation terms >= 0; a spot's lobe <= 1). Where all of
+  // them at that bound fall short of the margin, so do the exact ones
+  // (most of a surface's many faint lights: 20 000 over a floor).
+  {
+    double span2 = 0;
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b) span2 = std::max(span2, glm::dot(corners[a] - corners[b], corners[a] - corners[b]));
+    const double near = 0.5 * std::sqrt(span2);
+    glm::dvec3 bound = sum;
+    for (const Candidate& c : candidates_) {
+      if (!(c.h > 0)) continue;
+      const glm::dvec3& k = atten_[c.light];
+      const double g = k.x >= 0 && k.y >= 0 && k.z >= 0
+                           ? (c.h / std::max(near, c.h)) / std::max(attenuationAt(k, near), 1e-300)
+                           : std::numeric_limits<double>::infinity();
+      bound += albedo * scene_.lights[size_t(c.light)].color * g;
+    }
+    if (!pastMargin(bound * (1 + 1e-9), base)) return false;
+  }
   for (size_t i = 0; i < candidates_.size(); ++i) {
     const Candidate& c = candidates_[i];
     if (!(c.h > 0)) continue;
@@ -1648,12 +1640,15 @@ void Planner::pack(SurfaceWork& w) {
     if (mid == idx.begin()) continue;
     const bool pixel = m == PassKind::pixel;
     const auto spotOf = [&](int i) { return !pixel && candidates_[i].spot; };
-    std::sort(idx.begin(), mid, [&](int a, int b) {
-      const Candidate& ca = candidates_[a];
-      const Candidate& cb = candidates_[b];
-      if (spotOf(a) != spotOf(b)) return spotOf(a);
-      return ca.key != cb.key ? ca.key < cb.key : ca.light < cb.light;
-    });
+    // Spots first, then by Morton key and light: one 64-bit key each (a
+    // light's index is below 2^31), sorted without reading the candidates.
+    pack_keys_.clear();
+    for (auto it = idx.begin(); it != mid; ++it) {
+      const Candidate& c = candidates_[*it];
+      pack_keys_.push_back({std::uint64_t(spotOf(*it) ? 0 : 1) << 63 | std::uint64_t(c.key) << 31 | std::uint64_t(c.light), *it});
+    }
+    std::sort(pack_keys_.begin(), pack_keys_.end(), [](const PackKey& a, const PackKey& b) { return a.key < b.key; });
+    for (std::size_t k = 0; k < pack_keys_.size(); ++k) idx[k] = pack_keys_[k].index;
     const int n = int(mid - idx.begin());
     const int slots = pixel ? R : m == PassKind::map ? K : radial_slots;
     const int per_spots = std::min(slots / 2, kMaxSpotsPerPass);
@@ -1760,7 +1755,6 @@ void cutsOf(std::vector<int>& cuts, int lo, int hi) {
 }  // namespace
 
 void Planner::tile(SurfaceWork& w) {
-  leaves_.clear();
   const Quad& quad = scene_.surfaces[w.s].quad;
   const PixelBox& all = w.window;  // tilesWanted: in front
   boxes_.assign(candidates_.size(), PixelBox{});
@@ -1846,11 +1840,15 @@ void Planner::tile(SurfaceWork& w) {
   union_pixels_ = lit.area();
   // Each light to the leaves its box meets, in the candidates' order: the
   // leaves cover the root's cells (between coordinates) without overlap.
+  // The leaves' lists keep their storage from frame to frame.
   leaf_of_cell_.assign(std::size_t(nx) * std::size_t(ny), -1);
   leaves_.resize(leaf_nodes.size());
+  leaf_cells_.resize(leaf_nodes.size());
   for (size_t n = 0; n < leaf_nodes.size(); ++n) {
     const Node& node = leaf_nodes[n];
     leaves_[n].box = node.box;
+    leaves_[n].lights.clear();
+    leaf_cells_[n] = node.cell;
     for (int j = node.cell.j0; j < node.cell.j1; ++j)
       for (int l = node.cell.l0; l < node.cell.l1; ++l) leaf_of_cell_[std::size_t(j) * ny + l] = int(n);
   }
@@ -1860,12 +1858,8 @@ void Planner::tile(SurfaceWork& w) {
   const auto inPlane = [&](const glm::dvec3& p) { return glm::dvec2(glm::dot(p - f.origin, f.e_s), glm::dot(p - f.origin, f.e_t)); };
   // Each leaf's tile in the plane, set up once for its many discs (one whose
   // corners' rays miss the plane keeps every light its box meets).
-  struct LeafInPlane {
-    bool seen = false;
-    glm::dvec2 lo{0}, hi{0}, mid{0};
-    QuadEdges edges;
-  };
-  std::vector<LeafInPlane> in_plane(leaves_.size());
+  std::vector<LeafInPlane>& in_plane = leaf_in_plane_;
+  in_plane.assign(leaves_.size(), LeafInPlane{});
   for (size_t n = 0; n < leaves_.size(); ++n) {
     LeafInPlane& t = in_plane[n];
     glm::dvec2 corners[4];
@@ -1884,7 +1878,6 @@ void Planner::tile(SurfaceWork& w) {
   // read the discs in scattered order, most of tile()'s time for 20 000.
   const glm::dvec2 foot_origin = inPlane(quad.origin);
   const glm::dvec2 foot_u(glm::dot(quad.u, f.e_s), glm::dot(quad.u, f.e_t)), foot_v(glm::dot(quad.v, f.e_s), glm::dot(quad.v, f.e_t));
-  leaf_mark_.assign(leaves_.size(), -1);
   for (size_t i = 0; i < candidates_.size(); ++i) {
     const PixelBox& b = boxes_[i];
     if (b.empty()) continue;  // merged or off the window
@@ -1901,11 +1894,15 @@ void Planner::tile(SurfaceWork& w) {
     }
     const int ja = box_sums_.cutAtOrBelowX(b.x0), jb = box_sums_.cutAtOrBelowX(b.x1 - 1);
     const int la = box_sums_.cutAtOrBelowY(b.y0), lb = box_sums_.cutAtOrBelowY(b.y1 - 1);
+    // The leaves its cells meet, each once: down a column of cells a leaf
+    // is skipped past, and it is taken in the first column of the box's
+    // that it spans.
     for (int j = ja; j <= jb; ++j)
-      for (int l = la; l <= lb; ++l) {
+      for (int l = la; l <= lb;) {
         const int leaf = leaf_of_cell_[std::size_t(j) * ny + l];
-        if (leaf_mark_[std::size_t(leaf)] == int(i)) continue;
-        leaf_mark_[std::size_t(leaf)] = int(i);
+        const BoxSums::Cell& cell = leaf_cells_[std::size_t(leaf)];
+        l = cell.l1;
+        if (j != std::max(ja, cell.j0)) continue;
         const LeafInPlane& t = in_plane[std::size_t(leaf)];
         if (finite && t.seen) {
           // Further than r from the tile's box: off the tile (most of a
@@ -2045,8 +2042,9 @@ bool Planner::tileInPlane(const PixelBox& box, const SurfaceFrame& f, glm::dvec2
 // tile: the surface's base pass is drawn apart).
 void Planner::tilePolicy(SurfaceWork& t, const Leaf& leaf) {
   t.all_per_pixel = false;
-  if (desc_.method != Method::automatic || leaf.lights.empty()) return;
   const int K = desc_.lights_per_pass, R = desc_.reference_lights_per_pass;
+  // Past the budget per pixel it cannot be (a dense tile: no areas summed).
+  if (desc_.method != Method::automatic || leaf.lights.empty() || (int(leaf.lights.size()) + R - 1) / R > t.budget) return;
   const double tile_area = leaf.box.area();
   int n = 0, map_slots = 0, pixel = 0;
   double area_sum = 0;
@@ -2099,6 +2097,10 @@ void Planner::planTiles(SurfaceWork& w) {
   // A tile that some of its lights saturate draws only those (the region
   // its box sees of the plane: dropPastSaturation).
   saturated_lights_.clear();
+  // Each candidate's light and peak, packed: a tile's are read in scattered
+  // order, most of them only to sum or fade.
+  light_of_.clear(), peak_of_.clear();
+  for (const Candidate& c : surface_candidates_) light_of_.push_back(c.light), peak_of_.push_back(c.peak);
   for (Leaf& leaf : leaves_) {
     // The tile's lights are read from the surface's through leaf.lights, and
     // copied (candidates_, what fade, estimate and pack work on) only as far
@@ -2109,7 +2111,7 @@ void Planner::planTiles(SurfaceWork& w) {
     glm::dvec3 corners[4];
     SurfaceWork t = w;
     double peaks = 0;
-    for (int i : leaf.lights) peaks += all[size_t(i)].peak;
+    for (int i : leaf.lights) peaks += peak_of_[size_t(i)];
     if (maySaturate(w.s, leaf.lights.size(), peaks) && seenCorners(leaf.box, w.s, corners)) {
       for (int i : leaf.lights) candidates_.push_back(all[size_t(i)]);
       if (saturatingLights(w.s, corners)) {
@@ -2133,10 +2135,10 @@ void Planner::planTiles(SurfaceWork& w) {
     fade(t);
     // The rest fade wholly (weight 0), in order, as fade would have them.
     for (std::size_t k = end; k < leaf.lights.size(); ++k) {
-      const Candidate& c = all[size_t(leaf.lights[k])];
-      if (c.light < 0) continue;
-      plan_.faded.push_back(c.light);
-      t.left_out += c.peak;
+      const std::size_t i = std::size_t(leaf.lights[k]);
+      if (light_of_[i] < 0) continue;
+      plan_.faded.push_back(light_of_[i]);
+      t.left_out += peak_of_[i];
     }
     estimate(t);
     pack(t);

@@ -21,6 +21,7 @@
 #include "model/camera.hpp"
 #include "lighting/box_sums.hpp"
 #include "lighting/method.hpp"
+#include "lighting/quad_edges.hpp"
 #include "model/scene.hpp"
 #include "lighting/scene_frame.hpp"
 #include "lighting/texgen.hpp"
@@ -404,7 +405,17 @@ class Planner {
   // them, and the leaf each cell between cuts belongs to.
   std::vector<int> cut_x_, cut_y_;
   BoxSums box_sums_;
-  std::vector<int> leaf_of_cell_, leaf_mark_;
+  std::vector<int> leaf_of_cell_;
+  std::vector<BoxSums::Cell> leaf_cells_;  // each leaf's cells
+  // A leaf's tile in its surface's plane, set up once for its many discs
+  // (not seen: a corner's ray misses the plane, and it keeps every light
+  // its box meets).
+  struct LeafInPlane {
+    bool seen = false;
+    glm::dvec2 lo{0}, hi{0}, mid{0};
+    QuadEdges edges;
+  };
+  std::vector<LeafInPlane> leaf_in_plane_;
   struct RankKey {
     double peak;
     int light, index;
@@ -417,6 +428,8 @@ class Planner {
   std::uint32_t mark_ = 0;
   std::vector<Leaf> leaves_;
   std::vector<Candidate> surface_candidates_;  // planTiles: the surface's, while candidates_ holds a tile's
+  std::vector<int> light_of_;                  // planTiles: surface_candidates_' lights
+  std::vector<double> peak_of_;                // and peaks
   // update()'s end: the plan's totals.
   const Plan& finish();
   // gather's parts: a light on a curved piece or a plane; the tails cut.
@@ -589,6 +602,11 @@ class Planner {
   std::vector<double> far_tail_;    // per light: its tail at the quad's bounds; -1 where near
   std::vector<Candidate> candidates_;
   std::vector<int> group_;
+  struct PackKey {
+    std::uint64_t key;
+    int index;
+  };
+  std::vector<PackKey> pack_keys_;  // pack's sort
   std::vector<bool> merge_ok_;      // per surface, within the merge budget
   std::vector<bool> forbidden_;     // per surface: forbidMerge'd
   std::vector<int> by_size_;

@@ -11,6 +11,7 @@ SurfaceFrame surfaceFrame(const Quad& q) {
   f.n = glm::normalize(glm::cross(q.u, q.v));
   f.e_s = glm::normalize(q.u);
   f.e_t = glm::cross(f.n, f.e_s);
+  f.half_diagonal = 0.5 * std::max(glm::length(q.u + q.v), glm::length(q.u - q.v));
   return f;
 }
 
@@ -45,6 +46,13 @@ LightOnSurface placeLight(const Surface& surface, const SurfaceFrame& frame, con
   p.mix = at.mix;
   p.brightness = at.brightness;
   p.dim = at.dim;
+  // The farthest corner is at least half_diagonal away: where that is
+  // past the cut by a margin for rounding, the cut decides, bit for bit,
+  // with no corner's distance (a light over a large floor).
+  if (frame.half_diagonal > at.cut_u * p.h * (1 + 1e-9)) {
+    p.needed_u = at.cut_u;
+    return p;
+  }
   const Quad& q = surface.quad;
   // One square root: sqrt is monotone and correctly rounded, so this is
   // the largest of the corners' lengths bit for bit.

@@ -14,6 +14,9 @@ namespace lucent::render {
 struct SurfaceFrame {
   glm::dvec3 origin{0};
   glm::dvec3 n{0, 0, 1}, e_s{1, 0, 0}, e_t{0, 1, 0};
+  // Half the quad's longer diagonal: no point is nearer than this to all
+  // four corners (the triangle inequality on a diagonal's ends).
+  double half_diagonal = 0;
 };
 SurfaceFrame surfaceFrame(const Quad& q);
 
