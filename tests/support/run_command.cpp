@@ -28,10 +28,31 @@ std::string sourcePath(const std::string& relative) {
   return std::string(LUCENT_SOURCE_DIR) + "/" + relative;
 }
 
+namespace {
+// Every folder tempDir made in this process, removed when it exits: a
+// test's files are read within the test, and thousands of runs a day
+// otherwise fill /tmp.
+struct TempDirs {
+  std::vector<std::string> made;
+  ~TempDirs() {
+    for (const std::string& dir : made) {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  }
+};
+TempDirs& tempDirs() {
+  static TempDirs dirs;
+  return dirs;
+}
+}  // namespace
+
 std::string tempDir() {
   std::string tmpl = (std::filesystem::temp_directory_path() / "lucent-test-XXXXXX").string();
   char* dir = ::mkdtemp(tmpl.data());
-  return dir ? std::string(dir) : std::string();
+  if (!dir) return std::string();
+  tempDirs().made.emplace_back(dir);
+  return std::string(dir);
 }
 
 bool fileExists(const std::string& path) { return std::filesystem::exists(path); }

@@ -22,7 +22,8 @@ CommandResult runCommand(std::vector<std::string> argv, const std::map<std::stri
 std::vector<std::string> environmentWith(const std::map<std::string, std::string>& overrides);
 
 std::string sourcePath(const std::string& relative);
-// A fresh empty folder for one test's files.
+// A fresh empty folder for one test's files, removed with all it holds
+// when the test process exits.
 std::string tempDir();
 bool fileExists(const std::string& path);
 std::string readFile(const std::string& path);
