@@ -203,6 +203,7 @@ FrameStats View::stats() const {
   st.light_map_bytes = render::usesLightMaps(impl_->method) ? r.lightMapBytes() : 0;
   st.texture_bytes = r.textureBytes();
   st.target_bytes = r.targetBytes();
+  st.buffer_bytes = r.bufferBytes();
   st.frames_shown = impl_->display->framesPresented();
   st.warnings = impl_->scene.warnings;
   st.warnings.insert(st.warnings.end(), r.warnings().begin(), r.warnings().end());

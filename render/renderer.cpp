@@ -223,6 +223,7 @@ const LightShapeCache* Renderer::lightShapes() const { return core_->lightShapes
 bool Renderer::usesLightBuffer() const { return core_->usesLightBuffer(); }
 const RenderTarget& Renderer::target() const { return core_->target(); }
 std::size_t Renderer::targetBytes() const { return core_->targetBytes(); }
+std::size_t Renderer::bufferBytes() const { return core_->bufferBytes(); }
 const CameraMatrices& Renderer::camera() const { return core_->camera(); }
 const RendererDesc& Renderer::desc() const { return core_->desc(); }
 const Plan* Renderer::lastPlan() const { return core_->lastPlan(); }

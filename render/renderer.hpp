@@ -88,6 +88,9 @@ class Renderer {
   const RenderTarget& target() const;
   // Frame target plus accumulate's half-float light buffer, when made.
   std::size_t targetBytes() const;
+  // Vertex buffers: the scene's geometry, vertex's tessellation and the
+  // last frame's batch quads (240 bytes a batched light).
+  std::size_t bufferBytes() const;
   const CameraMatrices& camera() const;
   const RendererDesc& desc() const;  // as created (its zeros as given)
   // The plan of the last multi, merged or auto frame (null before one, and

@@ -55,6 +55,9 @@ class RendererCore {
   const RenderTarget& target() const { return ctx_.target; }
   // Frame target plus the half-float light buffers made (accumulate's, the reference's).
   std::size_t targetBytes() const { return ctx_.target.bytes() + ctx_.lightBufferBytes(); }
+  // Vertex buffers: the scene's geometry, vertex's tessellation and the
+  // last frame's batch quads.
+  std::size_t bufferBytes() const { return ctx_.geometryBytes() + report().buffer_bytes; }
   const CameraMatrices& camera() const { return ctx_.camera; }
   const RendererDesc& desc() const { return ctx_.desc; }
   // The plan of the last multi, merged or auto frame (null before one).

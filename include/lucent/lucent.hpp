@@ -67,6 +67,7 @@ struct FrameStats {
   double frame_ms = 0;      // the last render() call, CPU side
   std::uint64_t passes = 0, draw_calls = 0;
   std::uint64_t light_map_bytes = 0, texture_bytes = 0, target_bytes = 0;
+  std::uint64_t buffer_bytes = 0;  // vertex buffers (Renderer::bufferBytes)
   std::uint64_t frames_shown = 0;  // windows: frames the display said it showed
   std::vector<std::string> warnings;  // what loading or rendering changed to fit the device
 };

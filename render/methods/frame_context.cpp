@@ -108,6 +108,7 @@ void FrameContext::initGeometry() {
   }
   triangles_.buffer = uploadVertices(cache, v);
   quads_ = uploadVertices(cache, quads);
+  geometry_bytes_ = (v.size() + quads.size()) * sizeof(float);
   draw_order_.resize(scene.surfaces.size());
   std::iota(draw_order_.begin(), draw_order_.end(), 0);
   std::stable_sort(draw_order_.begin(), draw_order_.end(), [&](int a, int b) {
@@ -368,6 +369,7 @@ Status FrameContext::drawScreenTexture(GLuint texture, bool pass) {
     screen_quad_ = genBuffer();
     cache.bindArrayBuffer(screen_quad_.id());
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(float)), v.data(), GL_STATIC_DRAW);
+    geometry_bytes_ += v.size() * sizeof(float);
   }
   cache.useProgram(screen_program_.id());
   glUniform1i(glGetUniformLocation(screen_program_.id(), "u_texture"), 0);

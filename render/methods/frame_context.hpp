@@ -156,6 +156,8 @@ class FrameContext {
   const SurfaceProgram& unlitProgram() const { return unlit_; }
   const SurfaceProgram& countProgram() const { return count_; }
   std::size_t textureBytes() const { return texture_bytes_; }
+  // The scene's vertex buffers (its triangles and quads) and the screen quad.
+  std::size_t geometryBytes() const { return geometry_bytes_; }
 
   Display& display;
   const Scene& scene;
@@ -193,6 +195,7 @@ class FrameContext {
   std::vector<glm::vec2> material_texture_sizes_;
   Texture white_;
   std::size_t texture_bytes_ = 0;
+  std::size_t geometry_bytes_ = 0;
   SurfaceProgram unlit_;
   SurfaceProgram count_;
   std::map<ProgramKey, SurfaceProgram> programs_;

@@ -19,6 +19,7 @@ struct MethodReport {
   const Plan* plan = nullptr;            // planned: the last frame's plan
   std::size_t merged_bytes = 0;          // planned: merged textures and their scratch target
   bool merged_half = false;              // planned: merged irradiance in RGBA16F
+  std::size_t buffer_bytes = 0;          // vertex buffers: planned's batch quads, vertex's tessellation
 };
 
 class MethodUnit {

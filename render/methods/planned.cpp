@@ -39,6 +39,7 @@ class Planned final : public MethodUnit {
     r.plan = last_plan_;
     r.merged_bytes = merged_bytes_;
     r.merged_half = merged_half_;
+    r.buffer_bytes += batch_bytes_;
   }
 
  private:
@@ -109,6 +110,7 @@ class Planned final : public MethodUnit {
   const LightBuffer* light_buffer_ = nullptr;   // where batches sum (made on the first batch)
   bool batches_forbidden_ = false;              // the light buffer could not be made
   Buffer batch_vertices_;  // this frame's batch quads (prepareBatches)
+  std::size_t batch_bytes_ = 0;  // its store, as last uploaded
   std::vector<float> batch_data_;
   std::vector<std::pair<GLuint, int>> batch_order_;  // (map texture, light in the pass)
   struct BatchRun {
@@ -738,6 +740,7 @@ void Planned::prepareBatches(const Plan& plan) {
   if (!batch_vertices_) batch_vertices_ = genBuffer();
   ctx_.cache.bindArrayBuffer(batch_vertices_.id());
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(batch_data_.size() * sizeof(float)), batch_data_.data(), GL_STREAM_DRAW);
+  batch_bytes_ = batch_data_.size() * sizeof(float);
 }
 
 Status Planned::drawBatch(int s, int i) {

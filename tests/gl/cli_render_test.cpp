@@ -47,7 +47,7 @@ TEST(CliRender, WritesTheLastFrameAndStats) {
   const auto j = nlohmann::json::parse(readFile(dir + "/stats.json"));
   for (const char* key : {"method", "width", "height", "frames", "frame_ms", "passes", "draw_calls",
                           "program_changes", "texture_binds", "fragments_shaded", "texture_bytes",
-                          "light_map_bytes", "gl_renderer"})
+                          "light_map_bytes", "buffer_bytes", "gl_renderer"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["method"], "reference");
   EXPECT_EQ(j["rendered_method"], "reference");
@@ -60,6 +60,11 @@ TEST(CliRender, WritesTheLastFrameAndStats) {
   EXPECT_LE(j["fragments_shaded"].get<int>(), 400 * 240);  // no overdraw in this view
   EXPECT_EQ(j["texture_bytes"], 128 * 128 * 4 + 4);
   EXPECT_EQ(j["light_map_bytes"], 0);
+  // The scene's vertex buffers: each surface's vertices (a quad's 6 or a
+  // mesh piece's own) and its quad's 6, 10 floats each.
+  std::size_t vertices = 0;
+  for (const render::Surface& s : scene->surfaces) vertices += (s.mesh ? s.mesh->vertices.size() : 6) + 6;
+  EXPECT_EQ(j["buffer_bytes"], vertices * 10 * sizeof(float));
   EXPECT_GT(j["frame_ms"]["median"].get<double>(), 0);
   EXPECT_LE(j["frame_ms"]["min"].get<double>(), j["frame_ms"]["median"].get<double>());
   // The Gallium driver the run asked for (llvmpipe, or softpipe in tools/test.sh's rerun).

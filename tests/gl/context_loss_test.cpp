@@ -38,7 +38,8 @@ TEST(ContextLoss, NextFrameAfterARecreatedContextEqualsTheFrameBefore) {
       ASSERT_TRUE(r.ok()) << r.error().message;
       ASSERT_TRUE((*r)->render(m, 2).ok());
       const Image before = (*r)->readback();
-      const std::size_t maps = (*r)->lightMapBytes(), merged = (*r)->mergedBytes(), textures = (*r)->textureBytes();
+      const std::size_t maps = (*r)->lightMapBytes(), merged = (*r)->mergedBytes(), textures = (*r)->textureBytes(),
+                        buffers = (*r)->bufferBytes();
 
       ASSERT_TRUE((*display)->recreateContext().ok());
       const Status lost = (*r)->render(m, 2);
@@ -55,6 +56,7 @@ TEST(ContextLoss, NextFrameAfterARecreatedContextEqualsTheFrameBefore) {
       EXPECT_EQ((*r)->lightMapBytes(), maps) << methodName(m);
       EXPECT_EQ((*r)->mergedBytes(), merged) << methodName(m);
       EXPECT_EQ((*r)->textureBytes(), textures) << methodName(m);
+      EXPECT_EQ((*r)->bufferBytes(), buffers) << methodName(m);
       EXPECT_EQ((*r)->rebuilds(), 1);
     }
   }

@@ -478,6 +478,9 @@ TEST_F(Planned, ADenseFloorBatchesItsLightsAndFadesNone) {
   EXPECT_EQ(batch.count, sp.reaching);  // every light that reaches the floor
   EXPECT_EQ(p.totals.faded, 0);
   EXPECT_EQ(p.totals.tiles, 0);
+  // Its quads' vertex stream: 6 vertices of 10 floats a light, beside the
+  // floor's own 12 (bufferBytes, the stats' buffer_bytes).
+  EXPECT_EQ((*rr)->bufferBytes(), (12 + 6 * std::size_t(batch.count)) * 10 * sizeof(float));
   const test::MethodRun batched = run(s, Method::automatic, d);
   RendererDesc tiled_desc = d;
   tiled_desc.batches = false;

@@ -46,4 +46,23 @@ TEST_F(Unlit, TexturedMatchesBilinearSampling) {
               d.max, d.p999, d.over(0));
 }
 
+TEST_F(Unlit, VertexBuffersHoldTheSceneAndVertexTessellatesOnlyOnceDrawn) {
+  // bufferBytes (the stats' buffer_bytes): the floor quad's two triangles
+  // and its quad for merges, 6 vertices each of 10 floats; vertex's N x N
+  // quads only after a vertex frame (a copy the other methods never read).
+  auto scene = assets::loadScene(test::sourcePath("tests/scenes/floor.json"));
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  ASSERT_EQ(scene->surfaces.size(), 1u);
+  ASSERT_FALSE(scene->surfaces[0].mesh);
+  RendererDesc d = test::sized(64, 48);
+  d.tessellate = 4;
+  auto r = Renderer::create(display(), *scene, d);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const std::size_t vertex_bytes = 10 * sizeof(float);
+  ASSERT_TRUE((*r)->render(Method::unlit, 0).ok());
+  EXPECT_EQ((*r)->bufferBytes(), 2 * 6 * vertex_bytes);
+  ASSERT_TRUE((*r)->render(Method::vertex, 0).ok());
+  EXPECT_EQ((*r)->bufferBytes(), 2 * 6 * vertex_bytes + 4 * 4 * 6 * vertex_bytes);
+}
+
 }  // namespace

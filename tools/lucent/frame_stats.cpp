@@ -44,6 +44,7 @@ std::string toJson(const FrameStats& s) {
   j["map_format"] = s.map_format;
   j["fallback_passes"] = s.fallback_passes;
   j["target_bytes"] = s.target_bytes;
+  j["buffer_bytes"] = s.buffer_bytes;
   j["gl_renderer"] = s.gl_renderer;
   j["profile"] = s.profile;
   j["gl_version"] = s.gl_version;

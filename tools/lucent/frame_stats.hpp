@@ -47,6 +47,7 @@ struct FrameStats {
   std::string map_format;    // "l8" or "f16"; empty without light maps
   std::uint64_t fallback_passes = 0;  // per-pixel passes inside a light-map method
   std::uint64_t target_bytes = 0;
+  std::uint64_t buffer_bytes = 0;
   std::string gl_renderer;
   std::string gl_version;
   std::string profile;  // auto's cost profile: its name ("llvmpipe (built in)" by default)

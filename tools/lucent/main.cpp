@@ -171,6 +171,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   st.map_format = usesMaps && r.lightMaps() ? render::mapFormatName(r.lightMaps()->format()) : "";
   st.fallback_passes = r.fallbackPasses();
   st.target_bytes = r.targetBytes();
+  st.buffer_bytes = r.bufferBytes();
   st.gl_renderer = (*display)->caps().gl_renderer;
   st.profile = rdesc.costs.name;
   st.gl_version = (*display)->caps().gl_version;
