@@ -718,23 +718,35 @@ void Planner::planSurface(int s) {
       return;
     }
     // Tiles and a batch both (docs/planner.md, "Batches"). The batch where
-    // the tiles fade lights (it draws them: the estimates leave fades out),
-    // or where only it meets the target, or both do and it costs less, or
-    // neither does and it misses less. The tiles' cost is their passes'
-    // own; tileCost's estimate of them overpriced folded passes.
+    // the tiles fade more lights (the estimates leave fades out), or where
+    // only it meets the target, or both do and it costs less, or neither
+    // does and it misses less (as much: costs less). The tiles' cost is their passes' own;
+    // tileCost's estimate of them overpriced folded passes. The batch is
+    // planned first: it is cheap to plan again where it wins.
     const SurfacePlan before = plan_.surfaces[w.s];
     const std::size_t passes = plan_.passes.size(), lights = plan_.lights.size(), tiles = plan_.tiles.size(),
                       faded = plan_.faded.size();
+    const auto rollBack = [&] {
+      plan_.passes.resize(passes), plan_.lights.resize(lights), plan_.tiles.resize(tiles), plan_.faded.resize(faded);
+      plan_.surfaces[w.s] = before;
+    };
+    batch(w);
+    const SurfacePlan batched = plan_.surfaces[w.s];
+    const double batch_cost = batchCost() + plannedCost(w, int(passes));
+    rollBack();
     planTiles(w);
-    const double tiled_error = plan_.surfaces[w.s].estimated_error, batch_error = batchEstimate(w);
+    const SurfacePlan& tiled = plan_.surfaces[w.s];
     const double target = desc_.error_target;
-    const bool tiles_fade = plan_.surfaces[w.s].faded_count > 0;
-    const bool tiles_meet = tiled_error <= target && !tiles_fade, batch_meets = batch_error <= target;
-    const bool take = tiles_fade || (batch_meets ? !tiles_meet || batchCost() < plannedCost(w, int(passes))
-                                                 : !tiles_meet && batch_error < tiled_error);
+    const bool tiles_fade = tiled.faded_count > batched.faded_count;
+    const bool tiles_meet = tiled.estimated_error <= target && tiled.faded_count == 0;
+    const bool batch_meets = batched.estimated_error <= target && batched.faded_count == 0;
+    const auto cheaper = [&] { return batch_cost < plannedCost(w, int(passes)); };
+    const bool take =
+        tiles_fade || (batch_meets ? !tiles_meet || cheaper()
+                                   : !tiles_meet && (batched.estimated_error < tiled.estimated_error ||
+                                                     (batched.estimated_error == tiled.estimated_error && cheaper())));
     if (!take) return;
-    plan_.passes.resize(passes), plan_.lights.resize(lights), plan_.tiles.resize(tiles), plan_.faded.resize(faded);
-    plan_.surfaces[w.s] = before;
+    rollBack();
     batch(w);
     return;
   }
@@ -1832,12 +1844,6 @@ void Planner::tile(SurfaceWork& w) {
     }
     for (int k = 0; k < count; ++k) kids[k].depth = node.depth + 1, open.push_back(kids[k]);
   }
-  footprint_pixels_ = double(box_sums_.pixelsCovered(root.cell));
-  PixelBox lit{all.x1, all.y1, all.x0, all.y0};  // the boxes' union
-  for (const PixelBox& b : boxes_)
-    if (!b.empty())
-      lit = {std::min(lit.x0, b.x0), std::min(lit.y0, b.y0), std::max(lit.x1, b.x1), std::max(lit.y1, b.y1)};
-  union_pixels_ = lit.area();
   // Each light to the leaves its box meets, in the candidates' order: the
   // leaves cover the root's cells (between coordinates) without overlap.
   // The leaves' lists keep their storage from frame to frame.
@@ -1920,13 +1926,14 @@ void Planner::tile(SurfaceWork& w) {
 
 bool Planner::batchable(const SurfaceWork& w) const {
   if (!desc_.batches || desc_.method != Method::automatic || w.curved || w.all_per_pixel) return false;
-  int lights = 0;
+  // Its map point lights in the batch, the rest (spots, lights per pixel)
+  // in passes beside it, within the budget the batch leaves.
+  int lights = 0, rest = 0;
   for (const Candidate& c : candidates_) {
     if (c.light < 0) continue;  // merged
-    if (c.pass != PassKind::map || c.spot) return false;  // drawn in passes: the tiles keep them
-    ++lights;
+    (inBatch(c) ? lights : rest) += 1;
   }
-  return lights > 0;
+  return lights > 0 && (rest == 0 || w.budget >= 2);
 }
 
 double Planner::batchCost() const {
@@ -1938,10 +1945,19 @@ double Planner::batchCost() const {
   // adds albedo x E over the quads' union box, two fetches a fragment.
   const CostProfile& c = desc_.costs;
   int lights = 0;
-  for (const Candidate& cand : candidates_) lights += cand.light >= 0 ? 1 : 0;
+  double footprints = 0;
+  PixelBox lit{desc_.width, desc_.height, 0, 0};  // the boxes' union
+  for (std::size_t i = 0; i < candidates_.size(); ++i) {
+    if (candidates_[i].light < 0 || !inBatch(candidates_[i])) continue;
+    ++lights;
+    const PixelBox& b = boxes_[i];
+    if (b.empty()) continue;
+    footprints += b.area();
+    lit = {std::min(lit.x0, b.x0), std::min(lit.y0, b.y0), std::max(lit.x1, b.x1), std::max(lit.y1, b.y1)};
+  }
   const double draws = std::min(kBatchMaps, std::ceil(lights / kBatchLightsPerMap));
-  return footprint_pixels_ * c.buffer_light_ns + draws * c.draw_us * 1e3 + 2 * (c.pass_us + c.draw_us) * 1e3 +
-         union_pixels_ * (c.blend_ns + 2 * c.fetch_ns);
+  return footprints * c.buffer_light_ns + draws * c.draw_us * 1e3 + 2 * (c.pass_us + c.draw_us) * 1e3 +
+         lit.area() * (c.blend_ns + 2 * c.fetch_ns);
 }
 
 double Planner::plannedCost(const SurfaceWork& w, int first) const {
@@ -1956,7 +1972,7 @@ double Planner::plannedCost(const SurfaceWork& w, int first) const {
   double cost = sp.tile_count * c.draw_us * 1e3;  // a tiled base pass draws once a tile
   for (std::size_t i = std::size_t(first); i < plan_.passes.size(); ++i) {
     const PlannedPass& p = plan_.passes[i];
-    if (p.kind == PassKind::merged) continue;  // the batch has it too
+    if (p.kind == PassKind::merged || p.kind == PassKind::batch) continue;  // priced apart (batchCost)
     PixelBox b;
     if (!boxOf(p.lo, p.hi, b)) b = w.window;
     const PlannedTile* tile = p.tile >= 0 ? &plan_.tiles[std::size_t(p.tile)] : nullptr;
@@ -1984,7 +2000,7 @@ double Planner::batchEstimate(const SurfaceWork& w) const {
   // reference: docs/planner.md, "Batches").
   double left_over = 0;
   for (const Candidate& c : candidates_)
-    if (c.light >= 0) left_over += mapLeftOver(c);
+    if (c.light >= 0 && inBatch(c)) left_over += mapLeftOver(c);
   const int passes = 1 + (w.merged > 0 ? 1 : 0);
   const double merge = (w.merged > 0 && mergedInScratch(plan_.surfaces[w.s]) ? 1.0 : 0.0) + w.merge_texels;
   return wholeLevels(255.0 * w.albedo * (left_over + w.tails) + merge + 0.5 * std::sqrt(double(passes)));
@@ -1992,23 +2008,51 @@ double Planner::batchEstimate(const SurfaceWork& w) const {
 
 void Planner::batch(SurfaceWork& w) {
   SurfacePlan& sp = plan_.surfaces[w.s];
+  // The lights the batch cannot take (spots, lights per pixel) first, in
+  // passes of their own under the budget less the batch's pass, faded,
+  // estimated and packed as an untiled surface's; the first of them may
+  // fold into the base pass.
+  batch_rest_.clear();
+  for (const Candidate& c : candidates_)
+    if (c.light >= 0 && !inBatch(c)) batch_rest_.push_back(c);
+  SurfaceWork t = w;
+  double rest_error = 0;
+  if (!batch_rest_.empty()) {
+    t.budget = w.budget - 1;
+    std::swap(candidates_, batch_rest_);
+    fade(t);
+    estimate(t);
+    pack(t);
+    std::swap(candidates_, batch_rest_);
+    rest_error = sp.estimated_error;
+  }
   PlannedPass pass;
   pass.kind = PassKind::batch;
   pass.first = int(plan_.lights.size());
   pass.lo = glm::dvec2(1), pass.hi = glm::dvec2(0);
   for (const Candidate& c : candidates_) {
-    if (c.light < 0) continue;  // merged
+    if (c.light < 0 || !inBatch(c)) continue;  // merged, or in a pass
     plan_.lights.push_back({c.light, 1.f, 0.f, c.lo, c.hi});
     pass.lo = glm::min(pass.lo, c.lo), pass.hi = glm::max(pass.hi, c.hi);
     ++pass.count;
   }
   plan_.passes.push_back(pass);
-  sp.estimated_error = batchEstimate(w);
+  if (batch_rest_.empty()) {
+    sp.estimated_error = batchEstimate(w);
+    sp.faded_count = 0;
+  } else {
+    // The passes' estimate (their tails, merge and roundings) plus the
+    // batch's maps' left-overs and its own rounding: floor(x + y) + 1 <=
+    // floor(x) + 1 + ceil(y), so never below the sum's.
+    double left_over = 0;
+    for (const Candidate& c : candidates_)
+      if (c.light >= 0 && inBatch(c)) left_over += mapLeftOver(c);
+    sp.estimated_error = rest_error + std::ceil(255.0 * w.albedo * left_over + 0.5);
+  }
   sp.pass_count = int(plan_.passes.size()) - sp.first_pass;
   sp.kind = w.merged > 0 ? PassKind::merged : PassKind::batch;
-  sp.faded_count = 0;
   sp.tile_count = 0;
-  sp.error_bound = 255.0 * w.albedo * w.left_out;
+  sp.error_bound = 255.0 * w.albedo * t.left_out;
 }
 
 bool Planner::seenCorners(const PixelBox& box, int s, glm::dvec3* corners) const {

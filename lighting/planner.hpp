@@ -358,10 +358,12 @@ class Planner {
   bool tilesWanted(const SurfaceWork& w) const;
   void tile(SurfaceWork& w);
   void planTiles(SurfaceWork& w);
-  // After tile: whether the surface may take one batch pass (every light a
-  // map point light; PlanDesc::batches); what it would cost (ns) and miss
-  // (levels); the pass itself. planSurface plans the tiles too and keeps
-  // the better (docs/planner.md, "Batches").
+  // After tile: whether the surface may take one batch pass of its map
+  // point lights (PlanDesc::batches), the rest in passes beside it; what
+  // the batch would cost (ns) and miss (levels); the batch and those
+  // passes. planSurface plans the tiles too and keeps the better
+  // (docs/planner.md, "Batches").
+  static bool inBatch(const Candidate& c) { return c.pass == PassKind::map && !c.spot; }
   bool batchable(const SurfaceWork& w) const;
   double batchCost() const;
   double batchEstimate(const SurfaceWork& w) const;
@@ -399,8 +401,7 @@ class Planner {
   // A tile's part of choose: auto's lights all per pixel there when cheaper.
   void tilePolicy(SurfaceWork& t, const Leaf& leaf);
   std::vector<PixelBox> boxes_;  // per candidate: its footprint's window box
-  double footprint_pixels_ = 0;  // tile: the boxes' summed pixels
-  double union_pixels_ = 0;      // tile: the pixels of the boxes' union box
+  std::vector<Candidate> batch_rest_;  // batch: the lights drawn in passes beside it
   // tile: the cuts' possible coordinates per axis, the boxes' sums over
   // them, and the leaf each cell between cuts belongs to.
   std::vector<int> cut_x_, cut_y_;

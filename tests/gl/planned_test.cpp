@@ -494,6 +494,48 @@ TEST_F(Planned, ADenseFloorBatchesItsLightsAndFadesNone) {
   EXPECT_LE(batched.err.max, sp.estimated_error + test::referenceRoundingMax(batched));
 }
 
+TEST_F(Planned, ASpotOverADenseFloorTakesItsOwnPassBesideTheBatch) {
+  // docs/planner.md, "Batches": the floor of the test above with a bright
+  // spot among its lights. The batch takes the point lights; the spot (a
+  // cookie, which the batch's quads do not carry) is drawn in a pass of its
+  // own, before the batch.
+  Scene s = test::manyLightFloor(2000, 0.004);
+  Light& spot = s.lights[0];
+  spot.type = LightType::spot;
+  spot.position = {0, 3, 0};
+  spot.direction = {0, -1, 0};
+  spot.cutoff_deg = 30;
+  spot.exponent = 2;
+  spot.color = glm::dvec3(0.6);
+  const RendererDesc d = test::sized(200, 120);
+  if (!display().caps().half_float_target) GTEST_SKIP() << "no half-float render target: no batches";
+  auto rr = Renderer::create(display(), s, d);
+  ASSERT_TRUE(rr.ok());
+  ASSERT_TRUE((*rr)->render(Method::automatic, 0).ok());
+  const Plan& p = *(*rr)->lastPlan();
+  const SurfacePlan& sp = p.surfaces[0];
+  ASSERT_EQ(sp.kind, PassKind::batch);
+  ASSERT_EQ(sp.pass_count, 2);
+  const PlannedPass& own = p.passes[sp.first_pass];
+  const PlannedPass& batch = p.passes[sp.first_pass + 1];
+  EXPECT_EQ(own.kind, PassKind::map);
+  EXPECT_EQ(own.spots, 1);
+  ASSERT_EQ(own.count, 1);
+  EXPECT_EQ(p.lights[own.first].light, 0);
+  EXPECT_EQ(batch.kind, PassKind::batch);
+  EXPECT_EQ(batch.count, sp.reaching - 1);
+  EXPECT_EQ(p.totals.faded, 0);
+  const test::MethodRun hybrid = run(s, Method::automatic, d);
+  RendererDesc tiled_desc = d;
+  tiled_desc.batches = false;
+  const test::MethodRun tiled = run(s, Method::automatic, tiled_desc);
+  test::printRun("2000 lights and a spot, batched", hybrid);
+  test::printRun("2000 lights and a spot, in tiles", tiled);
+  EXPECT_LE(hybrid.err.p999, 3 + test::kCrossArchLevels + test::referenceRoundingP999(hybrid));
+  EXPECT_LT(hybrid.err.max, tiled.err.max);
+  EXPECT_LE(hybrid.err.max, sp.estimated_error + test::referenceRoundingMax(hybrid));
+}
+
 TEST_F(Planned, BatchedSurfacesSideBySideEachReadOnlyTheirOwnLight) {
   // tile_small_2000 at 200 x 120 batches its floor and a wall, which meet
   // on screen: each clears its quads' box of the light buffer before its
