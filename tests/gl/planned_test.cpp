@@ -18,7 +18,23 @@ using namespace lucent;
 using namespace lucent::render;
 using lucent::test::GlTest;
 
-class Planned : public test::MethodTest {};
+class Planned : public test::MethodTest {
+ protected:
+  // A batched scene against its tiles (docs/planner.md, "Batches"): the
+  // fades' error gone, the batch within the target where the tiles are
+  // not, and within the plan's estimate.
+  void expectBatchBeatsTiles(const Scene& s, const RendererDesc& d, double estimated, const std::string& what) {
+    const test::MethodRun batched = run(s, Method::automatic, d);
+    RendererDesc tiled_desc = d;
+    tiled_desc.batches = false;
+    const test::MethodRun tiled = run(s, Method::automatic, tiled_desc);
+    test::printRun((what + ", batched").c_str(), batched);
+    test::printRun((what + ", in tiles").c_str(), tiled);
+    EXPECT_LE(batched.err.p999, 3 + test::kCrossArchLevels + test::referenceRoundingP999(batched)) << what;
+    EXPECT_LT(batched.err.max, tiled.err.max) << what;
+    EXPECT_LE(batched.err.max, estimated + test::referenceRoundingMax(batched)) << what;
+  }
+};
 
 TEST_F(Planned, GoalScenesStayWithinTheTarget) {
   // The target: 99.9th percentile <= 3 levels against the reference
@@ -481,17 +497,7 @@ TEST_F(Planned, ADenseFloorBatchesItsLightsAndFadesNone) {
   // Its quads' vertex stream: 6 vertices of 10 floats a light, beside the
   // floor's own 12 (bufferBytes, the stats' buffer_bytes).
   EXPECT_EQ((*rr)->bufferBytes(), (12 + 6 * std::size_t(batch.count)) * 10 * sizeof(float));
-  const test::MethodRun batched = run(s, Method::automatic, d);
-  RendererDesc tiled_desc = d;
-  tiled_desc.batches = false;
-  const test::MethodRun tiled = run(s, Method::automatic, tiled_desc);
-  test::printRun("2000 lights batched", batched);
-  test::printRun("2000 lights in tiles", tiled);
-  // The fades' error is gone: the batch is within the target where the
-  // tiles are not, and within the plan's estimate.
-  EXPECT_LE(batched.err.p999, 3 + test::kCrossArchLevels + test::referenceRoundingP999(batched));
-  EXPECT_LT(batched.err.max, tiled.err.max);
-  EXPECT_LE(batched.err.max, sp.estimated_error + test::referenceRoundingMax(batched));
+  expectBatchBeatsTiles(s, d, sp.estimated_error, "2000 lights");
 }
 
 TEST_F(Planned, ASpotOverADenseFloorTakesItsOwnPassBesideTheBatch) {
@@ -525,15 +531,7 @@ TEST_F(Planned, ASpotOverADenseFloorTakesItsOwnPassBesideTheBatch) {
   EXPECT_EQ(batch.kind, PassKind::batch);
   EXPECT_EQ(batch.count, sp.reaching - 1);
   EXPECT_EQ(p.totals.faded, 0);
-  const test::MethodRun hybrid = run(s, Method::automatic, d);
-  RendererDesc tiled_desc = d;
-  tiled_desc.batches = false;
-  const test::MethodRun tiled = run(s, Method::automatic, tiled_desc);
-  test::printRun("2000 lights and a spot, batched", hybrid);
-  test::printRun("2000 lights and a spot, in tiles", tiled);
-  EXPECT_LE(hybrid.err.p999, 3 + test::kCrossArchLevels + test::referenceRoundingP999(hybrid));
-  EXPECT_LT(hybrid.err.max, tiled.err.max);
-  EXPECT_LE(hybrid.err.max, sp.estimated_error + test::referenceRoundingMax(hybrid));
+  expectBatchBeatsTiles(s, d, sp.estimated_error, "2000 lights and a spot");
 }
 
 TEST_F(Planned, BatchedSurfacesSideBySideEachReadOnlyTheirOwnLight) {
