@@ -34,6 +34,7 @@ Result<LightMapCache> LightMapCache::create(const Caps& caps, const LightMapDesc
   if (d.lattice_steps == 0) d.lattice_steps = LightMapDesc::kDefaultSteps;
   if (d.max_u == 0) d.max_u = LightMapDesc::kDefaultMaxU;
   if (d.budget == 0) d.budget = LightMapDesc::kDefaultBudget;
+  if (d.fine_budget == 0) d.fine_budget = LightMapDesc::kDefaultFineBudget;
   c.f16_available_ = caps.hasExtension("GL_OES_texture_half_float") &&
                      caps.hasExtension("GL_OES_texture_half_float_linear");
   if (d.format != MapFormat::l8) d.format = c.f16_available_ ? MapFormat::f16 : MapFormat::l8;
@@ -44,6 +45,7 @@ Result<LightMapCache> LightMapCache::create(const Caps& caps, const LightMapDesc
   if (d.size > caps.limits.max_texture_size)
     return platformError("light map size " + std::to_string(d.size) + " exceeds GL_MAX_TEXTURE_SIZE " +
                          std::to_string(caps.limits.max_texture_size));
+  c.fine_ok_ = 2 * d.size <= caps.limits.max_texture_size;
   const int points = (d.lattice_steps + 1) * (d.lattice_steps + 2) / 2;
   c.classes_ = 1 + classOf(std::max(d.max_u, LightMapDesc::kMinExtent));
   c.needed_.assign(std::size_t(points) * c.classes_ * kTiers, 0);
@@ -92,14 +94,21 @@ LightMapCache::Use LightMapCache::useOf(const Mix& mix, double needed_u, const g
   // The map is read at a u (see latticeFit): its extent covers a needed_u.
   const double u = std::clamp(a * needed_u, LightMapDesc::kMinExtent, desc_.max_u);
   use.lo = std::clamp(classOf(u), 0, classes_ - 1);
-  // Per size tier (n, n/2, n/4): the largest class whose texels stay fine
-  // enough for this light (the full size always takes the smallest class).
+  // Where n does not filter it and 2n does (mapFiltersAt, as mapCanDraw
+  // asks), only the finer tier serves it.
+  const bool fine_only = fine_ok_ && !mapFiltersAt(mix, needed_u, brightness, desc_.size, steps, dim) &&
+                         mapFiltersAt(mix, needed_u, brightness, 2 * desc_.size, steps, dim);
+  // Per size tier (n, n/2, n/4; 2n): the largest class whose texels stay
+  // fine enough for this light (the full size, or the finer tier where it
+  // alone serves, always takes the smallest class).
   for (int t = 0; t < kTiers; ++t) {
-    const int n = desc_.size >> t;
+    use.hi[t] = use.lo - 1;
+    if ((t == kFineTier) != fine_only) continue;
+    const int n = tierSize(t);
     const auto fine = [&](int k) {
       return mapFilterLevels(lattice, extentOf(k) * n / (n - 4), n, a * needed_u, brightness, dim) <= kFilterLevels;
     };
-    int hi = t == 0 || (n >= kMinSize && fine(use.lo)) ? use.lo : use.lo - 1;
+    int hi = t == 0 || t == kFineTier || (n >= kMinSize && fine(use.lo)) ? use.lo : use.lo - 1;
     while (hi >= use.lo && hi + 1 < classes_ && extentOf(hi + 1) > extentOf(hi) && fine(hi + 1)) ++hi;
     use.hi[t] = hi;
   }
@@ -108,7 +117,7 @@ LightMapCache::Use LightMapCache::useOf(const Mix& mix, double needed_u, const g
 }
 
 int LightMapCache::entryFor(const Use& u) const {
-  // The smallest map that serves it.
+  // The smallest map that serves it (the finer tier serves alone).
   for (int t = kTiers - 1; t >= 0; --t)
     for (int k = u.lo; k <= u.hi[t]; ++k)
       if (int e = entry_of_[slotOf(u.point, k, t)]; e >= 0) return e;
@@ -135,7 +144,7 @@ std::size_t LightMapCache::slotFor(const Use& u) const {
 }
 
 std::size_t LightMapCache::slotBytes(std::size_t slot) const {
-  const std::size_t m = std::size_t(quadrantSide(desc_.size >> (slot % kTiers)));
+  const std::size_t m = std::size_t(quadrantSide(tierSize(int(slot % kTiers))));
   return m * m * (desc_.format == MapFormat::f16 ? 2 : 1);
 }
 
@@ -151,6 +160,12 @@ void LightMapCache::choose() {
   for (const Use& u : pending_) {
     if (served(u)) continue;
     const std::size_t slot = slotFor(u);
+    if (isFine(slot)) {  // charged to its own budget, not weighed below
+      if (fine_bytes_ + slotBytes(slot) > desc_.fine_budget) continue;
+      needed_[slot] = 1;
+      fine_bytes_ += slotBytes(slot);
+      continue;
+    }
     needed_[slot] = 1;
     chosen_bytes_ += slotBytes(slot);
     fresh.push_back(slot);
@@ -170,8 +185,8 @@ void LightMapCache::choose() {
       needed_[fresh[i]] = 0;
       chosen_bytes_ -= slotBytes(fresh[i]);
     }
-    for (const Use& u : pending_) refused_ += !served(u);
   }
+  for (const Use& u : pending_) refused_ += !served(u);
   pending_.clear();
 }
 
@@ -180,12 +195,13 @@ bool LightMapCache::admit(const Mix& mix, double needed_u, const glm::dvec3& bri
   const Use u = useOf(mix, needed_u, brightness, dim);
   if (served(u)) return true;
   const std::size_t slot = slotFor(u);
-  if (chosen_bytes_ + slotBytes(slot) > desc_.budget) {
+  std::size_t& charged = isFine(slot) ? fine_bytes_ : chosen_bytes_;
+  if (charged + slotBytes(slot) > (isFine(slot) ? desc_.fine_budget : desc_.budget)) {
     ++refused_;
     return false;
   }
   needed_[slot] = 1;
-  chosen_bytes_ += slotBytes(slot);
+  charged += slotBytes(slot);
   return true;
 }
 
@@ -199,7 +215,7 @@ Status LightMapCache::build(StateCache& cache) {
       const LatticePoint p{i, j};
       const std::size_t index = slotOf(latticeIndex(p, steps), k, t);
       if (!needed_[index] || entry_of_[index] >= 0) continue;
-      const int n = desc_.size >> t;
+      const int n = tierSize(t);
       Entry e;
       e.point = p;
       e.size = n;
@@ -235,6 +251,7 @@ Status LightMapCache::build(StateCache& cache) {
         std::fill(entry_of_.begin(), entry_of_.end(), -1);
         bytes_ = 0;
         chosen_bytes_ /= 4;  // the same slots at half the size
+        fine_bytes_ /= 4;
         if (err != GL_OUT_OF_MEMORY || desc_.size <= kMinSize)
           return platformError(glErrorString(err) + " creating a " + std::to_string(n) + "x" +
                                std::to_string(n) + " light map");

@@ -37,6 +37,12 @@ struct LightMapDesc {
   // within the budget serves is lit per pixel (docs/accuracy.md, "Map
   // memory"): a scene of many distinct falloffs costs time, not memory.
   std::size_t budget = 0;
+  // The finer tier's maps (twice size, for the few lights size does not
+  // filter) have a budget of their own beside it, so that one of them
+  // cannot crowd out the maps of many lights: in `budget`, seed 5013 of
+  // the corpus took 7% longer. 0: kDefaultFineBudget, one f16 map.
+  std::size_t fine_budget = 0;
+  static constexpr std::size_t kDefaultFineBudget = 32 * 1024;
   // Eight full-size f16 quadrants (the 256 KiB of eight whole maps before
   // maps were stored as quadrants: the same maps, a quarter of the bytes).
   static constexpr std::size_t kDefaultBudget = 64 * 1024;
@@ -56,7 +62,7 @@ class LightMapCache {
  public:
   struct Entry {
     LatticePoint point;
-    int size = 0;  // texels a side: the cache's size, or a half or a quarter of it
+    int size = 0;  // texels a side: the cache's size, a half or a quarter of it, or twice it (the finer tier)
     Mix mix;
     double u = 0;       // the map covers u in [-U, U]
     MapFormat format = MapFormat::l8;  // l8 or f16
@@ -90,12 +96,17 @@ class LightMapCache {
   // error within kFilterLevels (where the light is not saturated).
   // Maps come in size tiers: the cache's size n, n/2 and n/4 (at least
   // kMinSize); a smaller one serves the uses whose lights its texels
-  // still filter within kFilterLevels.
-  static constexpr int kTiers = 3;
+  // still filter within kFilterLevels. And a finer tier, 2n (where the
+  // device's textures are that large), which serves only the uses whose
+  // lights n does not filter (mapFiltersAt) and 2n does: a bright light
+  // near its surface, which would else be drawn per pixel
+  // (docs/map_sizes.md, "The finer tier").
+  static constexpr int kTiers = 4;
+  static constexpr int kFineTier = 3;
   struct Use {
     int point = 0;  // dense lattice index
     int lo = 0;
-    int hi[kTiers] = {0, -1, -1};  // per tier; below lo: that tier cannot serve it
+    int hi[kTiers] = {0, -1, -1, -1};  // per tier; below lo: that tier cannot serve it
   };
   Use useOf(const Mix& mix, double needed_u, const glm::dvec3& brightness, double dim = 1) const;
   // A larger class than needed must keep its filtering error (see
@@ -112,6 +123,9 @@ class LightMapCache {
   std::uint64_t refused() const { return refused_; }
   int count() const { return static_cast<int>(entries_.size()); }
   int size() const { return desc_.size; }
+  // The finer tier's size (twice size()), or 0 where the device's
+  // GL_MAX_TEXTURE_SIZE holds no map that large.
+  int fineSize() const { return fine_ok_ ? 2 * desc_.size : 0; }
   MapFormat format() const { return desc_.format; }  // l8 or f16 once created
   bool halfFloatAvailable() const { return f16_available_; }
   const LightMapDesc& desc() const { return desc_; }
@@ -122,6 +136,8 @@ class LightMapCache {
  private:
   LightMapDesc desc_;
   bool f16_available_ = false;
+  bool fine_ok_ = false;
+  int tierSize(int tier) const { return tier == kFineTier ? 2 * desc_.size : desc_.size >> tier; }
   double extentOf(int k) const;
   static int classOf(double u);  // the smallest class holding u >= kMinExtent
   std::size_t slotOf(int point, int k, int tier) const {
@@ -149,9 +165,11 @@ class LightMapCache {
   std::size_t slotFor(const Use& u) const;
   bool served(const Use& u) const;
   std::size_t slotBytes(std::size_t slot) const;
+  bool isFine(std::size_t slot) const { return int(slot % kTiers) == kFineTier; }
   std::vector<Entry> entries_;
   std::size_t bytes_ = 0;
   std::size_t chosen_bytes_ = 0;  // of the slots needed or made
+  std::size_t fine_bytes_ = 0;    // the same, of the finer tier's
   std::uint64_t refused_ = 0;
   std::vector<std::string> notes_;
 };

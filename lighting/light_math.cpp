@@ -106,6 +106,18 @@ double mapFilterLevels(const Mix& mix, double U, int size, double needed_u, cons
   return worst;
 }
 
+namespace {
+// The filtering model at the tightest class, which is within
+// kMapExtentRatio of the fitted extent (maps end two texels inside their
+// edge). It bounds the peak's worst texel cell, a few pixels that a 99.9th
+// percentile rarely sees (the demo's orbiting light measures p99.9 2 where
+// it says 11): it refuses only past kMapFilterPixelLevels.
+bool filtersAt(const Mix& lattice, double a, double needed_u, const glm::dvec3& b, int size, double dim) {
+  const double U = std::max(a * needed_u, 0.25) * kMapExtentRatio * size / (size - 4);
+  return mapFilterLevels(lattice, U, size, a * needed_u, b, dim) <= kMapFilterPixelLevels;
+}
+}  // namespace
+
 bool mapCanDraw(const Mix& mix, double needed_u, const glm::dvec3& b, int size, double max_u, double levels,
                 int lattice_steps, double* fit_error, double dim) {
   if (fit_error) *fit_error = 0;
@@ -113,14 +125,18 @@ bool mapCanDraw(const Mix& mix, double needed_u, const glm::dvec3& b, int size, 
   const Mix lattice = latticeMix(nearestLatticePoint(mix, lattice_steps), lattice_steps);
   const LatticeFit fit = fitLattice(mix, lattice, needed_u);
   if (fit_error) *fit_error = fit.error;
-  // The tightest class is within kMapExtentRatio of needed_u; maps end two
-  // texels inside their edge.
-  const double U = std::max(fit.a * needed_u, 0.25) * kMapExtentRatio * size / (size - 4);
-  // The filtering model bounds the peak's worst texel cell, a few pixels
-  // that a 99.9th percentile rarely sees (the demo's orbiting light measures
-  // p99.9 2 where it says 11): it refuses only past kMapFilterPixelLevels.
-  return 255.0 * maxChannel(b) * fit.error <= levels &&
-         mapFilterLevels(lattice, U, size, fit.a * needed_u, b, dim) <= kMapFilterPixelLevels;
+  return 255.0 * maxChannel(b) * fit.error <= levels && filtersAt(lattice, fit.a, needed_u, b, size, dim);
+}
+
+bool mapFiltersAt(const Mix& mix, double needed_u, const glm::dvec3& b, int size, int lattice_steps, double dim) {
+  const Mix lattice = latticeMix(nearestLatticePoint(mix, lattice_steps), lattice_steps);
+  return filtersAt(lattice, fitLattice(mix, lattice, needed_u).a, needed_u, b, size, dim);
+}
+
+bool mapCanDrawAtEither(const Mix& mix, double needed_u, const glm::dvec3& b, int size, int fine_size, double max_u,
+                        double levels, int lattice_steps, double* fit_error, double dim) {
+  if (mapCanDraw(mix, needed_u, b, size, max_u, levels, lattice_steps, fit_error, dim)) return true;
+  return fine_size > 0 && mapCanDraw(mix, needed_u, b, fine_size, max_u, levels, lattice_steps, nullptr, dim);
 }
 
 LatticeFit fitLattice(const Mix& mix, const Mix& lattice, double u_max) {

@@ -96,6 +96,15 @@ inline constexpr double kMaxMapColor = 16384.0;
 // extent (in g, whose peak is 1).
 bool mapCanDraw(const Mix& mix, double needed_u, const glm::dvec3& brightness, int size, double max_u, double levels,
                 int lattice_steps, double* fit_error = nullptr, double dim = 1);
+// mapCanDraw's filtering test alone: whether a map of `size` texels at the
+// use's tightest extent class filters it within kMapFilterPixelLevels.
+bool mapFiltersAt(const Mix& mix, double needed_u, const glm::dvec3& brightness, int size, int lattice_steps,
+                  double dim = 1);
+// mapCanDraw at the light-map cache's size, or else at its finer tier's
+// (fine_size 0: none), whose maps serve only the uses the size does not
+// filter (docs/map_sizes.md, "The finer tier").
+bool mapCanDrawAtEither(const Mix& mix, double needed_u, const glm::dvec3& brightness, int size, int fine_size,
+                        double max_u, double levels, int lattice_steps, double* fit_error = nullptr, double dim = 1);
 
 // Canonical mixes: the lattice (i, j, steps-i-j)/steps on the simplex.
 struct LatticePoint {

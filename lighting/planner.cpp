@@ -687,7 +687,7 @@ const Planner::MapMemo& Planner::mapMemo(const MapInputs& in, const LightOnSurfa
   if (!(memo.in == in)) {
     memo.in = in;
     memo.ok = maxChannel(p.brightness) <= kMaxMapColor &&
-              mapCanDraw(p.mix, checked_u, p.brightness * albedo, size, max_u,
+              mapCanDrawAtEither(p.mix, checked_u, p.brightness * albedo, size, fineSize(size), max_u,
                          desc_.method == Method::automatic ? std::max(kMapPixelLevels, desc_.error_target - 1)
                                                            : kMapPixelLevels,
                          desc_.lattice_steps > 0 ? desc_.lattice_steps : 16, &memo.fit_error, p.dim);

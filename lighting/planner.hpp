@@ -99,8 +99,10 @@ struct PlanDesc {
   int table_size = 0, volume_size = 0;  // 0: ShapeDesc's defaults
   int cookie_size = 0;                  // 0: ShapeDesc's default
   // The 2D light maps' texels a side and largest extent (0: 128 and 256): a
-  // light its maps cannot draw (mapCanDraw) is lit per pixel.
+  // light its maps cannot draw (mapCanDraw), at map_size or at the finer
+  // tier's map_fine_size (0: twice map_size; -1: none), is lit per pixel.
   int map_size = 0;
+  int map_fine_size = 0;
   double map_max_u = 0;
   // Tiles (docs/planner.md, "Tiles"): where a surface's lights need more
   // than one pass, its screen box is cut where that pays by `costs`.
@@ -525,6 +527,8 @@ class Planner {
   std::vector<MapMemo> map_memo_;
   // The memo's entry for `in` (p: the placement it came from), computed there if absent.
   const MapMemo& mapMemo(const MapInputs& in, const LightOnSurface& p, int size, double max_u);
+  // PlanDesc::map_fine_size for maps of `size` (0: none).
+  int fineSize(int size) const { return desc_.map_fine_size == 0 ? 2 * size : std::max(desc_.map_fine_size, 0); }
   // What a light's height over a plane decides (its reach on the plane,
   // its placement's height terms), kept for the last height asked while
   // the light is unedited: coplanar surfaces (a tiled floor, a wall cut

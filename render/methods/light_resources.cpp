@@ -95,8 +95,8 @@ double LightResources::fittedExtent(int s, int l, const LightOnSurface& p, const
 
 bool LightResources::mapFits(const LightOnSurface& p, const glm::dvec3& albedo) const {
   return maxChannel(p.brightness) <= kMaxMapColor &&
-         mapCanDraw(p.mix, p.needed_u, p.brightness * albedo, maps_->size(), maps_->desc().max_u, kMapPixelLevels,
-                    maps_->desc().lattice_steps, nullptr, p.dim);
+         mapCanDrawAtEither(p.mix, p.needed_u, p.brightness * albedo, maps_->size(), maps_->fineSize(),
+                            maps_->desc().max_u, kMapPixelLevels, maps_->desc().lattice_steps, nullptr, p.dim);
 }
 
 }  // namespace lucent::render

@@ -29,6 +29,7 @@ Status MapLights::init() {
   d.height = ctx_.target.height();
   d.l8_maps = res.maps().format() == MapFormat::l8;
   d.map_size = res.maps().size();
+  d.map_fine_size = res.maps().fineSize() > 0 ? res.maps().fineSize() : -1;
   d.map_max_u = res.maps().desc().max_u;
   d.lattice_steps = res.maps().desc().lattice_steps;
   d.map_admits = [&res](const Mix& mix, double u, const glm::dvec3& b, double dim) {

@@ -439,6 +439,7 @@ Planner& Planned::plannerFor(Method method) {
     d.lattice_steps = ctx_.lights.maps().desc().lattice_steps;
     d.l8_maps = ctx_.lights.maps().format() == MapFormat::l8;
     d.map_size = ctx_.lights.maps().size();
+    d.map_fine_size = ctx_.lights.maps().fineSize() > 0 ? ctx_.lights.maps().fineSize() : -1;
     d.map_max_u = ctx_.lights.maps().desc().max_u;
     d.map_admits = [this](const Mix& mix, double u, const glm::dvec3& b, double dim) {
       return ctx_.lights.maps().admit(mix, u, b, dim);

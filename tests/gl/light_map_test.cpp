@@ -10,6 +10,8 @@
 
 #include "assets/scene_file.hpp"
 #include "lighting/evaluator.hpp"
+#include "lighting/light_math.hpp"
+#include "lighting/texgen.hpp"
 #include "support/gl_fixture.hpp"
 #include "support/scoped_env.hpp"
 #include "support/method_compare.hpp"
@@ -39,6 +41,57 @@ TEST_F(LightMaps, AccumulateInverseSquare) {
     EXPECT_LE(r.err.max, 4 + test::referenceRoundingMax(r)) << file;
     EXPECT_EQ(r.fallback_passes, 0u);
   }
+}
+
+TEST_F(LightMaps, ABrightLowLightTakesTheFinerTierNotAPerPixelPass) {
+  // docs/map_sizes.md, "The finer tier": the corpus' seed 5017, a light of
+  // c 4.6 0.42 over a 10 x 10 floor. A 128-texel map does not filter its
+  // peak (mapFiltersAt), a 256-texel one does: multi draws it from that
+  // map, beside the budget, where it drew a per-pixel pass; without room
+  // in the finer tier's budget, per pixel as before.
+  Scene s;
+  s.camera.position = {8.6, 8.9, 6.7};
+  s.camera.target = {-0.56, 0.99, -1.68};
+  s.ambient = glm::dvec3(0.04);
+  Material m;
+  m.base_color = {0.33, 0.57, 0.48};
+  s.materials.push_back(m);
+  Surface floor;
+  floor.quad = {{-5.2, 0, 5.2}, {10.4, 0, 0}, {0, 0, -10.4}};
+  s.surfaces.push_back(floor);
+  Light l;
+  l.position = {0.37, 0.42, 2.28};
+  l.color = glm::dvec3(4.63);
+  l.attenuation = {0, 0, 1.067};
+  s.lights.push_back(l);
+  const LightOnSurface p = placeLight(s.surfaces[0], surfaceFrame(floor.quad), l, l.position);
+  const glm::dvec3 b = p.brightness * m.base_color;
+  ASSERT_FALSE(mapFiltersAt(p.mix, p.needed_u, b, 128, 16, p.dim));
+  ASSERT_TRUE(mapFiltersAt(p.mix, p.needed_u, b, 256, 16, p.dim));
+  const RendererDesc d = test::sized(400, 240);
+  auto r = Renderer::create(display(), s, d);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_TRUE((*r)->render(Method::multi, 0).ok());
+  const LightMapCache* maps = (*r)->lightMaps();
+  ASSERT_NE(maps, nullptr);
+  if (maps->fineSize() == 0) GTEST_SKIP() << "GL_MAX_TEXTURE_SIZE below 256: no finer tier";
+  ASSERT_EQ(maps->size(), 128);
+  ASSERT_EQ(maps->entries().size(), 1u);
+  EXPECT_EQ(maps->entries()[0].size, 256);
+  const Plan& plan = *(*r)->lastPlan();
+  ASSERT_EQ(plan.totals.passes, 1);
+  EXPECT_EQ(plan.passes[0].kind, PassKind::map);
+  const test::MethodRun fine = run(s, Method::multi, d);
+  test::printRun("a bright low light, finer tier", fine);
+  EXPECT_LE(fine.err.p999, 3 + test::kCrossArchLevels + test::referenceRoundingP999(fine));
+  // No room for it: a per-pixel pass, as before the finer tier.
+  RendererDesc no_room = d;
+  no_room.maps.fine_budget = 1;
+  auto r2 = Renderer::create(display(), s, no_room);
+  ASSERT_TRUE(r2.ok()) << r2.error().message;
+  ASSERT_TRUE((*r2)->render(Method::multi, 0).ok());
+  EXPECT_EQ((*r2)->lastPlan()->passes[0].kind, PassKind::pixel);
+  EXPECT_EQ((*r2)->lightMapBytes(), 0u);
 }
 
 TEST_F(LightMaps, AccumulateUsesTheHalfFloatLightBufferWhereItCan) {
