@@ -215,6 +215,7 @@ Status FrameContext::initPrograms() {
 
 void FrameContext::bindGeometry(GLuint buffer) {
   cache.bindArrayBuffer(buffer);
+  geometry_ = buffer;
   glEnableVertexAttribArray(kAttribPosition);
   glEnableVertexAttribArray(kAttribNormal);
   glEnableVertexAttribArray(kAttribUv);
@@ -252,12 +253,12 @@ void FrameContext::bindMaterial(const SurfaceProgram& p, int material) {
 void FrameContext::drawSurface(int surface) {
   // A clip buffer or the quads left bound are not the surface's triangles.
   const SurfaceBuffer& b = *surfaces_in_use_;
-  if (cache.arrayBuffer() != b.buffer.id()) bindGeometry(b.buffer.id());
+  if (geometry_ != b.buffer.id()) bindGeometry(b.buffer.id());
   cache.drawArrays(GL_TRIANGLES, b.first[surface], b.count[surface]);
 }
 
 void FrameContext::drawQuad(int surface) {
-  if (cache.arrayBuffer() != quads_.id()) bindGeometry(quads_.id());
+  if (geometry_ != quads_.id()) bindGeometry(quads_.id());
   cache.drawArrays(GL_TRIANGLES, surface * 6, 6);
 }
 

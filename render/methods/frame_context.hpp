@@ -196,6 +196,10 @@ class FrameContext {
   Texture white_;
   std::size_t texture_bytes_ = 0;
   std::size_t geometry_bytes_ = 0;
+  // The buffer the vertex attributes last pointed into (bindGeometry): not
+  // the cache's array buffer, which an upload binds without them (vertex's
+  // tessellation on its first frame drew from the scene's buffer).
+  GLuint geometry_ = 0;
   SurfaceProgram unlit_;
   SurfaceProgram count_;
   std::map<ProgramKey, SurfaceProgram> programs_;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "assets/scene_file.hpp"
+#include "lighting/image_metrics.hpp"
 #include "render/renderer.hpp"
 #include "support/gl_fixture.hpp"
 #include "support/scenes.hpp"
@@ -63,6 +64,11 @@ TEST_F(Unlit, VertexBuffersHoldTheSceneAndVertexTessellatesOnlyOnceDrawn) {
   EXPECT_EQ((*r)->bufferBytes(), 2 * 6 * vertex_bytes);
   ASSERT_TRUE((*r)->render(Method::vertex, 0).ok());
   EXPECT_EQ((*r)->bufferBytes(), 2 * 6 * vertex_bytes + 4 * 4 * 6 * vertex_bytes);
+  // The frame that tessellates draws from the new buffer, as the next does
+  // (the upload binds it without pointing the attributes into it).
+  const Image first = (*r)->readback();
+  ASSERT_TRUE((*r)->render(Method::vertex, 0).ok());
+  EXPECT_EQ(compareImages(first, (*r)->readback(), {}).max, 0);
 }
 
 }  // namespace
