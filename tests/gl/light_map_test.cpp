@@ -75,6 +75,9 @@ TEST_F(LightMaps, ABrightLowLightTakesTheFinerTierNotAPerPixelPass) {
   const LightMapCache* maps = (*r)->lightMaps();
   ASSERT_NE(maps, nullptr);
   if (maps->fineSize() == 0) GTEST_SKIP() << "GL_MAX_TEXTURE_SIZE below 256: no finer tier";
+  // 8-bit maps (no half floats) are 256 a side already, and this light is
+  // too bright for them (tooBrightForL8Map): per pixel either way.
+  if (maps->format() != MapFormat::f16) GTEST_SKIP() << "8-bit light maps: the light is drawn per pixel";
   ASSERT_EQ(maps->size(), 128);
   ASSERT_EQ(maps->entries().size(), 1u);
   EXPECT_EQ(maps->entries()[0].size, 256);
