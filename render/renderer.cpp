@@ -102,7 +102,7 @@ std::uint64_t RendererCore::countFragments(std::vector<std::uint8_t>* covered) {
     size_t end = start;
     while (end < order.size() && end - start < kDrawsPerReadback && draws[order[end]].fetches == fetches) {
       const RecordedDraw& d = draws[order[end++]];
-      if (d.buffer != ctx_.cache.arrayBuffer()) ctx_.bindGeometry(d.buffer);
+      if (d.buffer != ctx_.geometry()) ctx_.bindGeometry(d.buffer);
       ctx_.cache.setScissor(d.scissor);
       glDrawArrays(d.mode, d.first, d.count);
     }

@@ -98,6 +98,7 @@ class FrameContext {
   Result<const SurfaceProgram*> program(const ProgramKey& key);
 
   void bindGeometry(GLuint buffer);
+  GLuint geometry() const { return geometry_; }  // what bindGeometry last pointed the attributes into
   // The buffer drawSurface draws from: the scene's triangles unless a
   // method (vertex) draws its own tessellation; null: the triangles.
   void useSurfaces(const SurfaceBuffer* surfaces) { surfaces_in_use_ = surfaces ? surfaces : &triangles_; }
