@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "assets/scene_file.hpp"
+#include "support/plan_checks.hpp"
 #include "support/gl_fixture.hpp"
 #include "support/method_compare.hpp"
 #include "support/run_command.hpp"
@@ -519,18 +520,9 @@ TEST_F(Planned, ASpotOverADenseFloorTakesItsOwnPassBesideTheBatch) {
   ASSERT_TRUE(rr.ok());
   ASSERT_TRUE((*rr)->render(Method::automatic, 0).ok());
   const Plan& p = *(*rr)->lastPlan();
+  test::expectSpotBesideBatch(p, 0);
+  if (HasFatalFailure()) return;
   const SurfacePlan& sp = p.surfaces[0];
-  ASSERT_EQ(sp.kind, PassKind::batch);
-  ASSERT_EQ(sp.pass_count, 2);
-  const PlannedPass& own = p.passes[sp.first_pass];
-  const PlannedPass& batch = p.passes[sp.first_pass + 1];
-  EXPECT_EQ(own.kind, PassKind::map);
-  EXPECT_EQ(own.spots, 1);
-  ASSERT_EQ(own.count, 1);
-  EXPECT_EQ(p.lights[own.first].light, 0);
-  EXPECT_EQ(batch.kind, PassKind::batch);
-  EXPECT_EQ(batch.count, sp.reaching - 1);
-  EXPECT_EQ(p.totals.faded, 0);
   expectBatchBeatsTiles(s, d, sp.estimated_error, "2000 lights and a spot");
 }
 

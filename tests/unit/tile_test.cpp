@@ -11,6 +11,7 @@
 #include "lighting/light_math.hpp"
 #include "lighting/planner.hpp"
 #include "lighting/texgen.hpp"
+#include "support/plan_checks.hpp"
 #include "support/run_command.hpp"
 #include "support/scenes.hpp"
 
@@ -233,20 +234,8 @@ TEST(Batches, OnlyAutoOnlyMapPointLightsAndOnlyWhereTheyPay) {
   spot.lights[0].direction = {0, -1, 0};
   spot.lights[0].cutoff_deg = 40;
   Planner spot_planner(spot, batching());
-  const Plan& p = spot_planner.update(0);
-  const SurfacePlan& sp = p.surfaces[0];
-  ASSERT_EQ(sp.kind, PassKind::batch);
-  ASSERT_EQ(sp.pass_count, 2);
-  const PlannedPass& spot_pass = p.passes[sp.first_pass];
-  const PlannedPass& batch = p.passes[sp.first_pass + 1];
-  EXPECT_EQ(spot_pass.kind, PassKind::map);
-  ASSERT_EQ(spot_pass.count, 1);
-  EXPECT_EQ(spot_pass.spots, 1);
-  EXPECT_EQ(p.lights[spot_pass.first].light, 0);
-  EXPECT_EQ(batch.kind, PassKind::batch);
-  EXPECT_EQ(batch.count, sp.reaching - 1);
-  for (int k = batch.first; k < batch.first + batch.count; ++k) EXPECT_NE(p.lights[k].light, 0);
-  EXPECT_EQ(p.totals.faded, 0);
+  lucent::test::expectSpotBesideBatch(spot_planner.update(0), 0);
+  if (HasFatalFailure()) return;
   // Where the tiles cost less: with fragments free, a batch costs its
   // clear, its adding pass and its draws, and two passes of lights less.
   const Scene few = smallLightFloor(2 * kMaxMultiLights);
