@@ -120,12 +120,7 @@ bool filtersAt(const Mix& lattice, double a, double needed_u, const glm::dvec3& 
 
 bool mapCanDraw(const Mix& mix, double needed_u, const glm::dvec3& b, int size, double max_u, double levels,
                 int lattice_steps, double* fit_error, double dim) {
-  if (fit_error) *fit_error = 0;
-  if (!(needed_u <= max_u)) return false;
-  const Mix lattice = latticeMix(nearestLatticePoint(mix, lattice_steps), lattice_steps);
-  const LatticeFit fit = fitLattice(mix, lattice, needed_u);
-  if (fit_error) *fit_error = fit.error;
-  return 255.0 * maxChannel(b) * fit.error <= levels && filtersAt(lattice, fit.a, needed_u, b, size, dim);
+  return mapCanDrawAtEither(mix, needed_u, b, size, 0, max_u, levels, lattice_steps, fit_error, dim);
 }
 
 bool mapFiltersAt(const Mix& mix, double needed_u, const glm::dvec3& b, int size, int lattice_steps, double dim) {
@@ -135,8 +130,15 @@ bool mapFiltersAt(const Mix& mix, double needed_u, const glm::dvec3& b, int size
 
 bool mapCanDrawAtEither(const Mix& mix, double needed_u, const glm::dvec3& b, int size, int fine_size, double max_u,
                         double levels, int lattice_steps, double* fit_error, double dim) {
-  if (mapCanDraw(mix, needed_u, b, size, max_u, levels, lattice_steps, fit_error, dim)) return true;
-  return fine_size > 0 && mapCanDraw(mix, needed_u, b, fine_size, max_u, levels, lattice_steps, nullptr, dim);
+  // The lattice's fit is the same at either size: found once.
+  if (fit_error) *fit_error = 0;
+  if (!(needed_u <= max_u)) return false;
+  const Mix lattice = latticeMix(nearestLatticePoint(mix, lattice_steps), lattice_steps);
+  const LatticeFit fit = fitLattice(mix, lattice, needed_u);
+  if (fit_error) *fit_error = fit.error;
+  if (!(255.0 * maxChannel(b) * fit.error <= levels)) return false;
+  return filtersAt(lattice, fit.a, needed_u, b, size, dim) ||
+         (fine_size > 0 && filtersAt(lattice, fit.a, needed_u, b, fine_size, dim));
 }
 
 LatticeFit fitLattice(const Mix& mix, const Mix& lattice, double u_max) {

@@ -1992,15 +1992,20 @@ double Planner::plannedCost(const SurfaceWork& w, int first) const {
   return cost;
 }
 
+double Planner::batchLeftOver() const {
+  double left_over = 0;
+  for (const Candidate& c : candidates_)
+    if (c.light >= 0 && inBatch(c)) left_over += mapLeftOver(c);
+  return left_over;
+}
+
 double Planner::batchEstimate(const SurfaceWork& w) const {
   // None fades. What it misses (as estimate's): the maps' left-overs, one
   // 8-bit rounding for the batch and one for a merge, the merge's texels
   // and the cut tails. The light buffer's half floats sum the quads (the
   // 20 000-light growth scene measured within a level of the summed
   // reference: docs/planner.md, "Batches").
-  double left_over = 0;
-  for (const Candidate& c : candidates_)
-    if (c.light >= 0 && inBatch(c)) left_over += mapLeftOver(c);
+  const double left_over = batchLeftOver();
   const int passes = 1 + (w.merged > 0 ? 1 : 0);
   const double merge = (w.merged > 0 && mergedInScratch(plan_.surfaces[w.s]) ? 1.0 : 0.0) + w.merge_texels;
   return wholeLevels(255.0 * w.albedo * (left_over + w.tails) + merge + 0.5 * std::sqrt(double(passes)));
@@ -2044,10 +2049,7 @@ void Planner::batch(SurfaceWork& w) {
     // The passes' estimate (their tails, merge and roundings) plus the
     // batch's maps' left-overs and its own rounding: floor(x + y) + 1 <=
     // floor(x) + 1 + ceil(y), so never below the sum's.
-    double left_over = 0;
-    for (const Candidate& c : candidates_)
-      if (c.light >= 0 && inBatch(c)) left_over += mapLeftOver(c);
-    sp.estimated_error = rest_error + std::ceil(255.0 * w.albedo * left_over + 0.5);
+    sp.estimated_error = rest_error + std::ceil(255.0 * w.albedo * batchLeftOver() + 0.5);
   }
   sp.pass_count = int(plan_.passes.size()) - sp.first_pass;
   sp.kind = w.merged > 0 ? PassKind::merged : PassKind::batch;

@@ -369,6 +369,7 @@ class Planner {
   bool batchable(const SurfaceWork& w) const;
   double batchCost() const;
   double batchEstimate(const SurfaceWork& w) const;
+  double batchLeftOver() const;  // the batch's lights' maps' left-overs, summed (irradiance)
   void batch(SurfaceWork& w);
   // What surface s's planned passes from `first` on cost, each over its
   // clip box (ns): the tiles' side of that choice.
