@@ -14,7 +14,7 @@ namespace lucent::render {
 struct RendererDesc {
   int width = 0;   // 0: 800
   int height = 0;  // 0: 480
-  LightMapDesc maps;  // modulate and accumulate
+  LightMapDesc maps;  // light maps: modulate's, accumulate's and the planned methods' map passes
   int tessellate = 0;  // vertex: quads split N x N; 0: kDefaultTessellation
   // accumulate's headroom. Adaptive (default): each surface stores k * E
   // with k = 1 / (its estimated peak E), within [1/2, 16], so its lights use
