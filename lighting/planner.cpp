@@ -1224,11 +1224,15 @@ bool Planner::mergeable(const Candidate& c, double surface_albedo, bool moving) 
   const bool soft = (!is_spot_[c.light] ||
                      c.peak * spot_edge_[c.light] * surface_albedo * 255.0 <= kMergedSpotEdgeLevels) &&
                     (c.merge_error <= kMergedTexelLevels ||
-                     // or no worse than its cookie would draw it, where a
-                     // cookie would (not where it would go per pixel: a
-                     // spot of c / D0 110 merged at 1242 levels' miss
-                     // drew 10 / 22 where per pixel drew 0, seed 1000474)
-                     (is_spot_[c.light] && c.pass != PassKind::pixel &&
+                     // or, under merged, no worse than its cookie would draw
+                     // it, where a cookie would (not where it would go per
+                     // pixel: a spot of c / D0 110 merged at 1242 levels'
+                     // miss drew 10 / 22 where per pixel drew 0, seed
+                     // 1000474). Not under auto, which draws a cookie past
+                     // its target per pixel: a spot of exponent 128 merged
+                     // at up to 122 levels' miss drew p99.9 8 over a floor
+                     // whose other lights went per pixel (seed 2000084).
+                     (desc_.method == Method::merged && is_spot_[c.light] && c.pass != PassKind::pixel &&
                       c.merge_error <= 255.0 * surface_albedo * c.peak * cookie_error_[c.light]));
   // merged: every such light; auto: the static ones (and where a merge is
   // redone each frame, the moving ones).
@@ -1565,8 +1569,13 @@ void Planner::estimate(SurfaceWork& w) {
   // of the kept lights stays within the margin: nothing to see but the one
   // level any difference may flip.
   const double margin_levels = 255.0 * (kSaturationMargin - 1);
+  // A tile's lights may all go per pixel beside the surface's merge: what
+  // the merge misses stays (it counted for nothing here, so seed 2000084's
+  // floor estimated 1 where it measured p99.9 8).
+  const double merge = (merged > 0 && mergedInScratch(sp) ? 1.0 : 0.0) + merge_texels;
   if (all_per_pixel) {
-    sp.estimated_error = wholeLevels(w.past_saturation ? 0.0 : rounding(passesFor(taken, true)) + tail_levels);
+    sp.estimated_error =
+        wholeLevels(w.past_saturation ? 0.0 : rounding(passesFor(taken, true) + (merged > 0 ? 1 : 0)) + merge + tail_levels);
   } else {
     // Cookies' left-overs sit at their lobes' peaks, which seldom meet:
     // the largest of them, not their sum.
@@ -1593,8 +1602,7 @@ void Planner::estimate(SurfaceWork& w) {
       lattice += mapLeftOver(c);
     }
     const int passes = passesFor(taken, false) + (merged > 0 ? 1 : 0);
-    // An 8-bit merge holds E over a headroom of 2: a level of quantization.
-    const double merge = (merged > 0 && mergedInScratch(sp) ? 1.0 : 0.0) + merge_texels;
+    // (An 8-bit merge holds E over a headroom of 2: a level of quantization.)
     // Not the maps' filtering model (mapFilterLevels): it bounds the worst
     // texel cell of a peak, and added here it sent the demo's floor per
     // pixel (2 levels predicted, p99.9 2 measured with maps).

@@ -13,6 +13,7 @@
 #include "lighting/scene_frame.hpp"
 #include "support/run_command.hpp"
 #include "support/scenes.hpp"
+#include "tools/corpus/scene_corpus.hpp"
 
 namespace {
 
@@ -713,3 +714,66 @@ TEST(Planner, LightsASaturatedSurfaceCannotShowAreLeftOut) {
     EXPECT_EQ(planner.update(0).surfaces[0].saturated, 20);
   }
 }
+
+namespace {
+// A tile beside its surface's merge keeps what the merge misses in its
+// estimate, whatever its own lights take (maps or per pixel): the merge's
+// texels t apart miss a light at height h by kappa (t / h)^2 / 2 of its
+// peak (docs/accuracy.md, "The estimate"). Tiles whose lights all went
+// per pixel left it out (corpus seed 2000084: estimated 1, measured 8).
+TEST(Planner, ATileBesideAMergeCountsTheMergesMisses) {
+  Scene s;
+  s.camera.position = {0, 8, 8};
+  s.camera.target = {0, 0, 0};
+  Material m;
+  m.base_color = {0.8, 0.8, 0.8};
+  s.materials.push_back(m);
+  Surface floor;
+  floor.quad = {{-5, 0, 5}, {10, 0, 0}, {0, 0, -10}};
+  s.surfaces.push_back(floor);
+  Light still;  // constant attenuation: kappa = 1/2
+  still.position = {0.3, 0.5, 0.2};
+  still.color = {0.5, 0.5, 0.5};
+  still.attenuation = {1, 0, 0};
+  still.is_static = true;
+  s.lights.push_back(still);
+  unsigned state = 5;
+  const auto next = [&] {
+    state = state * 1664525u + 1013904223u;
+    return (state >> 8) / double(1 << 24);
+  };
+  for (int i = 0; i < 40; ++i) {  // small and moving, more than a pass holds: tiles
+    Light l;
+    l.color = {0.03, 0.03, 0.03};
+    l.attenuation = {1, 0, 600};
+    l.orbit.enabled = true;
+    l.orbit.center = {-4.5 + 9 * next(), 0.1 + 0.3 * next(), -4.5 + 9 * next()};
+    l.orbit.radius = 0.2;
+    l.orbit.period_frames = 100 + i % 7;
+    s.lights.push_back(l);
+  }
+  PlanDesc d;
+  d.merged_texels_per_height = 3;  // a coarse merge, whose texels miss the still light
+  d.reference_lights_per_pass = 32;
+  d.costs.pixel_light_ns = d.costs.pixel_fragment_ns = 0;  // a device where per pixel costs nothing more: tiles take it
+  Planner planner(s, d);
+  const Plan& plan = planner.update(3);
+  const SurfacePlan& sp = plan.surfaces[0];
+  ASSERT_EQ(sp.kind, PassKind::merged);
+  ASSERT_GT(sp.tile_count, 1);
+  const double t = std::max(10.0 / (sp.merged_width - 2), 10.0 / (sp.merged_height - 2));
+  const double h = 0.5;
+  const double miss = 255.0 * 0.8 * 0.5 * std::min(1.0, 0.5 * (t / h) * (t / h) / 2);
+  ASSERT_GT(miss, 1);  // enough to see
+  int per_pixel = 0;  // tiles whose passes are all per pixel
+  for (int k = sp.first_tile; k < sp.first_tile + sp.tile_count; ++k) {
+    const PlannedTile& tile = plan.tiles[size_t(k)];
+    EXPECT_GE(tile.estimated_error, std::floor(miss) + 1) << "tile " << k << " t " << t;
+    bool all = tile.pass_count > 0;
+    for (int i = tile.first_pass; i < tile.first_pass + tile.pass_count; ++i)
+      all = all && plan.passes[size_t(i)].kind == PassKind::pixel;
+    per_pixel += all;
+  }
+  EXPECT_GT(per_pixel, 0);  // the case that left it out
+}
+}  // namespace
