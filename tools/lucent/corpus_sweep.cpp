@@ -139,6 +139,9 @@ is a 99.9th percentile in whole levels, the sum of:
   axis meets the surface) is missed by kappa (t / h)^2 / 2 of its peak, at most the peak;
 - the tails cut past each light's reach: below eps each, summed at the quad's nearest point for the
   lights that miss it and over a 7 x 7 grid of the quad for those cut inside it;
+- in a tile (docs/planner.md, "Tiles"), the surface's merge too, whichever way the tile's own lights
+  are drawn. Tiles whose lights all went per pixel left the merge out: seed 2000084's floor estimated
+  1 where it measured p99.9 8;
 - then one level, because two values that differ at all may round a level apart (most estimates
   under the measured figure were 0.5 against 1, and even a surface no light reaches measured 1).
 
@@ -182,7 +185,8 @@ channel: a channel saturates on its own, and a light 2.5 in red and 9 in green a
 its brightest channel, read a map whose texels spanned a floor where red was not saturated, 10%
 dark at its peak: seed 1000501, auto p99.9 22, now 1), and the classes are chosen per mix by interval stabbing,
 the fewest maps that serve every use. Each map is made at the map size N, or at N/2 or N/4 where every
-light it serves still filters within half a level at that size; and a dim light reads the map of the
+light it serves still filters within half a level at that size, or at 2N for a light whose peak N's
+texels do not filter (docs/map_sizes.md, "The finer tier"); and a dim light reads the map of the
 coarsest lattice (1, 2, 4 or 8 steps, whose points are points of the 16-step one) whose shape fits it
 within half a level, so dim lights share a few maps near the simplex' corners. docs/map_sizes.md
 holds the accuracy-for-memory trade of N.
@@ -258,7 +262,13 @@ as `fallback_passes` for modulate and accumulate, `reference` passes in plans):
 - a use that the maps' memory budget refuses (above).
 
 `merged` merges a spot only where its step at the cone's edge is at most 3 levels on the surface
-(as `auto` does); a merge's texels blurred a hard edge to 211 levels (seed 5001).
+(as `auto` does); a merge's texels blurred a hard edge to 211 levels (seed 5001). Its lobe must also
+bend little over the merge's texels (at most 4 levels at its peak, as a point light's falloff
+must). `merged` still merges a spot whose lobe its cookie would miss by as much, since a cookie pass
+is what it has instead. `auto` does not, because it draws a spot per pixel where the cookie would
+pass its target. On the corpus' seed 2000084 a spot of exponent 128 was merged at up to 122 levels'
+miss beside a floor whose other lights went per pixel: auto measured p99.9 8, max 22. Now it
+measures 1 / 1, and seed 2000274 went from 5 / 12 to 0 / 0.
 )";
 
 // Every scene on every device, scored by every method: the rows of --csv
