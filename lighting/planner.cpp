@@ -962,6 +962,17 @@ void Planner::gatherPlanar(std::size_t l, SurfaceWork& w) {
     const double brightness = c / std::max(k.x + (k.y + k.z * h) * h, 1e-12);
     pixel = tooBrightForL8Map(brightness, surface_albedo);
   }
+  // What a light's map may miss before it is lit per pixel (mapMemo's).
+  const double map_levels =
+      desc_.method == Method::automatic ? std::max(kMapPixelLevels, desc_.error_target - 1) : kMapPixelLevels;
+  if (!pixel && !curved && is_spot_[l] && lobe > 0) {
+    // So is a spot whose cookie misses its lobe past that, where its axis
+    // meets the quad (where the lobe bends most; the estimate's cookie
+    // term): an exponent of 128 in a 76-degree cone, seed 2000274, multi
+    // p99.9 162.
+    const double a = surface_albedo * peak;
+    pixel = 255.0 * (a <= 1 ? a : 1 + std::log(a)) * cookie_error_[l] > map_levels;
+  }
   if (!pixel && !curved && desc_.maps) {
     // A light its maps cannot draw (its tail past the largest extent, or
     // too fine a peak for the map's texels) is lit per pixel.

@@ -222,26 +222,19 @@ TEST_F(CorpusRootCauses, ASpotNoCookieDrawsIsLitPerPixelNotMerged) {
   expectWithinBounds(1000474, score(1000474, scene));
 }
 
-TEST_F(CorpusRootCauses, AutoMergesNoSpotPastItsTarget) {
-  // A static spot of exponent 128 whose merge texels miss its lobe by up to
-  // 122 levels, merged under auto because its cookie would miss as much,
-  // beside tiles whose lights all went per pixel: those tiles' estimates
-  // left the merge out (1 where the floor measured auto p99.9 8, max 22;
-  // seed 2000274: 5 and 12). auto draws such a spot per pixel now, and a
-  // tile beside a merge counts the merge's misses. (multi is past its
-  // bound on both, p99.9 8 and 162, as it was: not what this tests.)
-  const auto bound = corpus::boundFor(Method::automatic);
-  ASSERT_TRUE(bound);
+TEST_F(CorpusRootCauses, ASpotItsCookieMissesIsLitPerPixel) {
+  // A static spot of exponent 128 in a 76-degree cone over a floor, which
+  // its cookie misses by up to 169 levels and the floor's merge texels by
+  // 122. multi drew it from the cookie (seed 2000274: p99.9 162, max 172;
+  // 2000084: 8, 19); auto merged it, because its cookie would miss as
+  // much, beside tiles whose lights all went per pixel and whose estimates
+  // left the merge out (2000084: estimated 1, measured 8 and 22; 2000274:
+  // 5 and 12). Now every light-map method lights it per pixel where its
+  // cookie misses more than a map may, auto merges no such spot, and a
+  // tile beside a merge counts the merge's misses.
   for (std::uint64_t seed : {2000084u, 2000274u}) {
     render::Scene scene;
-    const corpus::SceneScore sc = score(seed, scene);
-    ASSERT_TRUE(sc.ok) << seed << ": " << sc.error;
-    for (const corpus::MethodScore& ms : sc.methods) {
-      if (ms.method != Method::automatic) continue;
-      ASSERT_TRUE(ms.ok) << seed;
-      EXPECT_LE(ms.err.p999, bound->p999) << seed;
-      EXPECT_LE(ms.err.max, bound->max) << seed;
-    }
+    expectWithinBounds(seed, score(seed, scene));
   }
 }
 

@@ -777,3 +777,41 @@ TEST(Planner, ATileBesideAMergeCountsTheMergesMisses) {
   EXPECT_GT(per_pixel, 0);  // the case that left it out
 }
 }  // namespace
+
+namespace {
+// A spot whose cookie misses its lobe by more than a map may miss its
+// falloff (kMapPixelLevels) is lit per pixel by the light-map methods, as
+// a light its map cannot draw is: a cookie is point-sampled texels d apart
+// and misses n d^2 / 4 of the peak near the axis (docs/accuracy.md, "The
+// estimate"; corpus seed 2000274, multi p99.9 162).
+TEST(Planner, ASpotItsCookieMissesGoesPerPixel) {
+  for (const double exponent : {128.0, 1.0}) {
+    Scene s;
+    Material m;
+    m.base_color = {0.8, 0.8, 0.8};
+    s.materials.push_back(m);
+    Surface floor;
+    floor.quad = {{-6, 0, 6}, {12, 0, 0}, {0, 0, -12}};
+    s.surfaces.push_back(floor);
+    Light spot;  // seed 2000084's light 3
+    spot.type = LightType::spot;
+    spot.position = {-1, 1.81, 0};
+    spot.direction = {-0.057, -0.966, -0.252};
+    spot.cutoff_deg = 76.5;
+    spot.exponent = exponent;
+    spot.color = {11.3, 11.3, 11.3};
+    spot.attenuation = {3.75, 0, 1.54};
+    s.lights.push_back(spot);
+    for (const Method method : {Method::multi, Method::automatic}) {
+      PlanDesc d;
+      d.method = method;
+      Planner planner(s, d);
+      const Plan& plan = planner.update(0);
+      const SurfacePlan& sp = plan.surfaces[0];
+      ASSERT_EQ(sp.pass_count, 1) << exponent;
+      EXPECT_EQ(plan.passes[size_t(sp.first_pass)].kind, exponent > 64 ? PassKind::pixel : PassKind::map)
+          << "exponent " << exponent << " " << methodName(method);
+    }
+  }
+}
+}  // namespace

@@ -259,7 +259,12 @@ as `fallback_passes` for modulate and accumulate, `reference` passes in plans):
   uniform, and a driver that computes mediump in half floats makes it infinite past 65504, which
   times a spot's zero outside its cone is black (seed 103 of the CI corpus, a spot 15.8 above a room
   of c / D0 = 4e5: multi 255 / 255, now 1 / 2);
-- a use that the maps' memory budget refuses (above).
+- a use that the maps' memory budget refuses (above);
+- for the planned methods (multi, merged, auto; not yet modulate and accumulate), a spot whose
+  cookie misses its lobe by more than that, where its axis meets the surface: 255
+  times its peak at the surface's albedo (1 + its log past 1) times n d^2 / 4 (the estimate's
+  cookie term). An exponent of 128 in a 76-degree cone over a floor was drawn from its cookie
+  under multi at p99.9 162, max 172 (the corpus' seed 2000274); now 0 / 0.
 
 `merged` merges a spot only where its step at the cone's edge is at most 3 levels on the surface
 (as `auto` does); a merge's texels blurred a hard edge to 211 levels (seed 5001). Its lobe must also
