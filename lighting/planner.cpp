@@ -965,13 +965,17 @@ void Planner::gatherPlanar(std::size_t l, SurfaceWork& w) {
   // What a light's map may miss before it is lit per pixel (mapMemo's).
   const double map_levels =
       desc_.method == Method::automatic ? std::max(kMapPixelLevels, desc_.error_target - 1) : kMapPixelLevels;
-  if (!pixel && !curved && is_spot_[l] && lobe > 0) {
-    // So is a spot whose cookie misses its lobe past that, where its axis
-    // meets the quad (where the lobe bends most; the estimate's cookie
-    // term): an exponent of 128 in a 76-degree cone, seed 2000274, multi
-    // p99.9 162.
+  if (!pixel && !curved && is_spot_[l]) {
+    // So is a spot whose cookie misses its lobe past that: the estimate's
+    // cookie term where its axis meets the quad (where the lobe bends
+    // most: an exponent of 128 in a 76-degree cone, seed 2000274, multi
+    // p99.9 162), else on its flank. cos^n ~ exp(-n t^2 / 2) bends by n at
+    // the axis and by at most 2 n exp(-3/2) = 0.45 n past it, at t =
+    // sqrt(3 / n) (seeds 1000477, 1000657, 1000674: multi 16, 25, 20).
+    constexpr double kFlankBend = 0.45;
     const double a = surface_albedo * peak;
-    pixel = 255.0 * (a <= 1 ? a : 1 + std::log(a)) * cookie_error_[l] > map_levels;
+    const double levels = 255.0 * (a <= 1 ? a : 1 + std::log(a)) * cookie_error_[l];
+    pixel = (lobe > 0 ? 1.0 : kFlankBend) * levels > map_levels;
   }
   if (!pixel && !curved && desc_.maps) {
     // A light its maps cannot draw (its tail past the largest extent, or

@@ -238,6 +238,16 @@ TEST_F(CorpusRootCauses, ASpotItsCookieMissesIsLitPerPixel) {
   }
 }
 
+TEST_F(CorpusRootCauses, ASpotsFlankItsCookieMissesIsLitPerPixel) {
+  // Spots of high exponents whose axes miss a surface their lobes' flanks
+  // cross, drawn from their cookies by multi at p99.9 16, 19 and 9 (max
+  // 16, 25, 20): a lobe bends by up to 0.45 of its axis' bend there.
+  for (std::uint64_t seed : {1000477u, 1000657u, 1000674u}) {
+    render::Scene scene;
+    expectWithinBounds(seed, score(seed, scene));
+  }
+}
+
 TEST_F(CorpusRootCauses, AutoDrawsCurvedPiecesPerPixelWhereTheirTablesSumPastTheTarget) {
   // 43 lights over a glTF piece, each light's radial table within the
   // target, their sum not: auto drew it radial at p99.9 10.

@@ -785,33 +785,44 @@ namespace {
 // and misses n d^2 / 4 of the peak near the axis (docs/accuracy.md, "The
 // estimate"; corpus seed 2000274, multi p99.9 162).
 TEST(Planner, ASpotItsCookieMissesGoesPerPixel) {
-  for (const double exponent : {128.0, 1.0}) {
-    Scene s;
-    Material m;
-    m.base_color = {0.8, 0.8, 0.8};
-    s.materials.push_back(m);
-    Surface floor;
-    floor.quad = {{-6, 0, 6}, {12, 0, 0}, {0, 0, -12}};
-    s.surfaces.push_back(floor);
-    Light spot;  // seed 2000084's light 3
-    spot.type = LightType::spot;
-    spot.position = {-1, 1.81, 0};
-    spot.direction = {-0.057, -0.966, -0.252};
-    spot.cutoff_deg = 76.5;
-    spot.exponent = exponent;
-    spot.color = {11.3, 11.3, 11.3};
-    spot.attenuation = {3.75, 0, 1.54};
-    s.lights.push_back(spot);
-    for (const Method method : {Method::multi, Method::automatic}) {
-      PlanDesc d;
-      d.method = method;
-      Planner planner(s, d);
-      const Plan& plan = planner.update(0);
-      const SurfacePlan& sp = plan.surfaces[0];
-      ASSERT_EQ(sp.pass_count, 1) << exponent;
-      EXPECT_EQ(plan.passes[size_t(sp.first_pass)].kind, exponent > 64 ? PassKind::pixel : PassKind::map)
-          << "exponent " << exponent << " " << methodName(method);
+  // Its axis on the floor, or past the floor's edge with the lobe's flank
+  // on it (which bends by up to 0.45 of the axis' bend).
+  for (const bool flank : {false, true})
+    for (const double exponent : {128.0, 1.0}) {
+      Scene s;
+      Material m;
+      m.base_color = {0.8, 0.8, 0.8};
+      s.materials.push_back(m);
+      Surface floor;
+      floor.quad = {{-6, 0, 6}, {12, 0, 0}, {0, 0, -12}};
+      s.surfaces.push_back(floor);
+      Light spot;  // seed 2000084's light 3
+      spot.type = LightType::spot;
+      spot.position = flank ? glm::dvec3(5.9, 1.81, 0) : glm::dvec3(-1, 1.81, 0);
+      spot.direction = flank ? glm::normalize(glm::dvec3(1, -0.5, 0)) : glm::dvec3(-0.057, -0.966, -0.252);
+      spot.cutoff_deg = 76.5;
+      spot.exponent = exponent;
+      spot.color = {11.3, 11.3, 11.3};
+      spot.attenuation = {3.75, 0, 1.54};
+      s.lights.push_back(spot);
+      for (const Method method : {Method::multi, Method::automatic}) {
+        PlanDesc d;
+        d.method = method;
+        Planner planner(s, d);
+        const Plan& plan = planner.update(0);
+        const SurfacePlan& sp = plan.surfaces[0];
+        ASSERT_EQ(sp.pass_count, 1) << exponent;
+        // Not from its cookie: per pixel (auto may merge it instead, where
+        // the merge's texels hold it: a still light).
+        const PassKind kind = plan.passes[size_t(sp.first_pass)].kind;
+        const std::string what =
+            "exponent " + std::to_string(exponent) + (flank ? " flank " : " axis ") + methodName(method);
+        if (exponent > 64) {
+          EXPECT_TRUE(kind == PassKind::pixel || (method == Method::automatic && kind == PassKind::merged)) << what;
+        } else if (method == Method::multi) {
+          EXPECT_EQ(kind, PassKind::map) << what;
+        }
+      }
     }
-  }
 }
 }  // namespace

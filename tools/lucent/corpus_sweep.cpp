@@ -261,10 +261,12 @@ as `fallback_passes` for modulate and accumulate, `reference` passes in plans):
   of c / D0 = 4e5: multi 255 / 255, now 1 / 2);
 - a use that the maps' memory budget refuses (above);
 - for the planned methods (multi, merged, auto; not yet modulate and accumulate), a spot whose
-  cookie misses its lobe by more than that, where its axis meets the surface: 255
-  times its peak at the surface's albedo (1 + its log past 1) times n d^2 / 4 (the estimate's
-  cookie term). An exponent of 128 in a 76-degree cone over a floor was drawn from its cookie
-  under multi at p99.9 162, max 172 (the corpus' seed 2000274); now 0 / 0.
+  cookie misses its lobe by more than that: 255 times its peak at the surface's albedo (1 + its log
+  past 1) times n d^2 / 4 (the estimate's cookie term) where its axis meets the surface, 0.45 of
+  that where only its flank does (cos^n ~ exp(-n t^2 / 2) bends by n at the axis and by at most
+  2 n exp(-3/2) past it). An exponent of 128 in a 76-degree cone over a floor was drawn from its
+  cookie under multi at p99.9 162, max 172 (the corpus' seed 2000274); now 0 / 0. Flanks: seeds
+  1000477, 1000657 and 1000674, multi 16 / 16, 19 / 25 and 9 / 20, now within the bound.
 
 `merged` merges a spot only where its step at the cone's edge is at most 3 levels on the surface
 (as `auto` does); a merge's texels blurred a hard edge to 211 levels (seed 5001). Its lobe must also
