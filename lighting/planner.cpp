@@ -965,8 +965,10 @@ void Planner::gatherPlanar(std::size_t l, SurfaceWork& w) {
   // What a light's map may miss before it is lit per pixel (mapMemo's).
   const double map_levels =
       desc_.method == Method::automatic ? std::max(kMapPixelLevels, desc_.error_target - 1) : kMapPixelLevels;
-  if (!pixel && !curved && is_spot_[l]) {
-    // So is a spot whose cookie misses its lobe past that: the estimate's
+  if (!pixel && !curved && is_spot_[l] && desc_.per_pixel_highp) {
+    // So is a spot whose cookie misses its lobe past that (where per pixel
+    // is highp: in mediump it missed more, seed 1000717 on a Mali-400-class
+    // device, auto max 1 from the cookie, 33 per pixel): the estimate's
     // cookie term where its axis meets the quad (where the lobe bends
     // most: an exponent of 128 in a 76-degree cone, seed 2000274, multi
     // p99.9 162), else on its flank. cos^n ~ exp(-n t^2 / 2) bends by n at
@@ -1243,11 +1245,15 @@ bool Planner::mergeable(const Candidate& c, double surface_albedo, bool moving) 
                      // it, where a cookie would (not where it would go per
                      // pixel: a spot of c / D0 110 merged at 1242 levels'
                      // miss drew 10 / 22 where per pixel drew 0, seed
-                     // 1000474). Not under auto, which draws a cookie past
-                     // its target per pixel: a spot of exponent 128 merged
-                     // at up to 122 levels' miss drew p99.9 8 over a floor
-                     // whose other lights went per pixel (seed 2000084).
-                     (desc_.method == Method::merged && is_spot_[c.light] && c.pass != PassKind::pixel &&
+                     // 1000474). Not under auto where per pixel is highp,
+                     // which draws a cookie past its target per pixel: a
+                     // spot of exponent 128 merged at up to 122 levels'
+                     // miss drew p99.9 8 over a floor whose other lights
+                     // went per pixel (seed 2000084). In mediump per pixel
+                     // missed more (seed 1000717 on a Mali-400-class
+                     // device: max 1 merged, 33 per pixel).
+                     ((desc_.method == Method::merged || !desc_.per_pixel_highp) && is_spot_[c.light] &&
+                      c.pass != PassKind::pixel &&
                       c.merge_error <= 255.0 * surface_albedo * c.peak * cookie_error_[c.light]));
   // merged: every such light; auto: the static ones (and where a merge is
   // redone each frame, the moving ones).

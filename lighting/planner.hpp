@@ -112,6 +112,9 @@ struct PlanDesc {
   // as footprint quads there, one draw a map, and add albedo x their sum
   // in one pass, where that costs less than its tiles.
   bool batches = false;
+  // Per-pixel passes evaluate the contract in highp (false on a device
+  // without fragment highp, where they are mediump and miss more).
+  bool per_pixel_highp = true;
   CostProfile costs;
 };
 

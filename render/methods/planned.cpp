@@ -451,6 +451,7 @@ Planner& Planned::plannerFor(Method method) {
     d.cookie_size = ctx_.lights.shapes().desc().cookie_size;
     d.volume_size = ctx_.lights.shapes().desc().volume_size;
     d.batches = ctx_.desc.batches && !batches_forbidden_ && ctx_.mayUseLightBuffer();
+    d.per_pixel_highp = ctx_.highp;
     planner.emplace(ctx_.scene, d);
     for (size_t s = 0; s < merge_forbidden_.size(); ++s)
       if (merge_forbidden_[s]) planner->forbidMerge(int(s));
