@@ -46,6 +46,19 @@ inline render::Scene fullScreenQuad(glm::dvec3 base_color) {
   return s;
 }
 
+// A side x side floor at y = 0 centred on the origin, of one grey base
+// colour, with no lights and the default camera.
+inline render::Scene greyFloor(double side, double grey) {
+  render::Scene s;
+  render::Material m;
+  m.base_color = {grey, grey, grey};
+  s.materials.push_back(m);
+  render::Surface floor;
+  floor.quad = {{-side / 2, 0, side / 2}, {side, 0, 0}, {0, 0, -side}};
+  s.surfaces.push_back(floor);
+  return s;
+}
+
 }  // namespace lucent::test
 
 namespace lucent::test {

@@ -722,15 +722,9 @@ namespace {
 // peak (docs/accuracy.md, "The estimate"). Tiles whose lights all went
 // per pixel left it out (corpus seed 2000084: estimated 1, measured 8).
 TEST(Planner, ATileBesideAMergeCountsTheMergesMisses) {
-  Scene s;
+  Scene s = lucent::test::greyFloor(10, 0.8);
   s.camera.position = {0, 8, 8};
   s.camera.target = {0, 0, 0};
-  Material m;
-  m.base_color = {0.8, 0.8, 0.8};
-  s.materials.push_back(m);
-  Surface floor;
-  floor.quad = {{-5, 0, 5}, {10, 0, 0}, {0, 0, -10}};
-  s.surfaces.push_back(floor);
   Light still;  // constant attenuation: kappa = 1/2
   still.position = {0.3, 0.5, 0.2};
   still.color = {0.5, 0.5, 0.5};
@@ -789,13 +783,7 @@ TEST(Planner, ASpotItsCookieMissesGoesPerPixel) {
   // on it (which bends by up to 0.45 of the axis' bend).
   for (const bool flank : {false, true})
     for (const double exponent : {128.0, 1.0}) {
-      Scene s;
-      Material m;
-      m.base_color = {0.8, 0.8, 0.8};
-      s.materials.push_back(m);
-      Surface floor;
-      floor.quad = {{-6, 0, 6}, {12, 0, 0}, {0, 0, -12}};
-      s.surfaces.push_back(floor);
+      Scene s = lucent::test::greyFloor(12, 0.8);
       Light spot;  // seed 2000084's light 3
       spot.type = LightType::spot;
       spot.position = flank ? glm::dvec3(5.9, 1.81, 0) : glm::dvec3(-1, 1.81, 0);
