@@ -242,7 +242,13 @@ TEST_F(CorpusRootCauses, ASpotsFlankItsCookieMissesIsLitPerPixel) {
   // Spots of high exponents whose axes miss a surface their lobes' flanks
   // cross, drawn from their cookies by multi at p99.9 16, 19 and 9 (max
   // 16, 25, 20): a lobe bends by up to 0.45 of its axis' bend there.
+  corpus::CorpusDesc cd;
+  cd.root = LUCENT_SOURCE_DIR;
   for (std::uint64_t seed : {1000477u, 1000657u, 1000674u}) {
+    if (sharedDataMissing(corpus::generateScene(seed, cd))) {  // 1000657 holds the Duck
+      std::printf("seed %llu skipped: ../shared/data is missing\n", static_cast<unsigned long long>(seed));
+      continue;
+    }
     render::Scene scene;
     expectWithinBounds(seed, score(seed, scene));
   }
