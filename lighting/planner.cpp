@@ -966,14 +966,13 @@ void Planner::gatherPlanar(std::size_t l, SurfaceWork& w) {
   const double map_levels =
       desc_.method == Method::automatic ? std::max(kMapPixelLevels, desc_.error_target - 1) : kMapPixelLevels;
   if (!pixel && !curved && is_spot_[l] && desc_.per_pixel_highp) {
-    // So is a spot whose cookie misses its lobe past that (where per pixel
-    // is highp: in mediump it missed more, seed 1000717 on a Mali-400-class
-    // device, auto max 1 from the cookie, 33 per pixel): the estimate's
-    // cookie term where its axis meets the quad (where the lobe bends
-    // most: an exponent of 128 in a 76-degree cone, seed 2000274, multi
-    // p99.9 162), else on its flank. cos^n ~ exp(-n t^2 / 2) bends by n at
-    // the axis and by at most 2 n exp(-3/2) = 0.45 n past it, at t =
-    // sqrt(3 / n) (seeds 1000477, 1000657, 1000674: multi 16, 25, 20).
+    // So is a spot whose cookie misses its lobe past that: the estimate's
+    // cookie term where its axis meets the quad (an exponent of 128 in a
+    // 76-degree cone, seed 2000274, multi p99.9 162), else on its flank:
+    // cos^n ~ exp(-n t^2 / 2) bends by n at the axis and by at most
+    // 2 n exp(-3/2) = 0.45 n past it (seeds 1000477, 1000657, 1000674:
+    // multi 16, 25, 20). Only where per pixel is highp: in mediump it
+    // missed more (seed 1000717, Mali-400-class: max 1 from the cookie, 33).
     constexpr double kFlankBend = 0.45;
     const double a = surface_albedo * peak;
     const double levels = 255.0 * (a <= 1 ? a : 1 + std::log(a)) * cookie_error_[l];
@@ -1241,17 +1240,15 @@ bool Planner::mergeable(const Candidate& c, double surface_albedo, bool moving) 
   const bool soft = (!is_spot_[c.light] ||
                      c.peak * spot_edge_[c.light] * surface_albedo * 255.0 <= kMergedSpotEdgeLevels) &&
                     (c.merge_error <= kMergedTexelLevels ||
-                     // or, under merged, no worse than its cookie would draw
-                     // it, where a cookie would (not where it would go per
-                     // pixel: a spot of c / D0 110 merged at 1242 levels'
-                     // miss drew 10 / 22 where per pixel drew 0, seed
-                     // 1000474). Not under auto where per pixel is highp,
-                     // which draws a cookie past its target per pixel: a
-                     // spot of exponent 128 merged at up to 122 levels'
-                     // miss drew p99.9 8 over a floor whose other lights
-                     // went per pixel (seed 2000084). In mediump per pixel
-                     // missed more (seed 1000717 on a Mali-400-class
-                     // device: max 1 merged, 33 per pixel).
+                     // or no worse than its cookie would draw it, where a
+                     // cookie would (not where it would go per pixel: a
+                     // spot of c / D0 110 merged at 1242 levels' miss
+                     // drew 10 / 22 where per pixel drew 0, seed 1000474).
+                     // Under merged; under auto only where per pixel is
+                     // mediump, else auto draws such a spot per pixel (seed
+                     // 2000084: merged at up to 122 levels' miss, p99.9 8;
+                     // seed 1000717, Mali-400-class: max 1 merged, 33 per
+                     // pixel in mediump).
                      ((desc_.method == Method::merged || !desc_.per_pixel_highp) && is_spot_[c.light] &&
                       c.pass != PassKind::pixel &&
                       c.merge_error <= 255.0 * surface_albedo * c.peak * cookie_error_[c.light]));
@@ -1590,13 +1587,14 @@ void Planner::estimate(SurfaceWork& w) {
   // of the kept lights stays within the margin: nothing to see but the one
   // level any difference may flip.
   const double margin_levels = 255.0 * (kSaturationMargin - 1);
-  // A tile's lights may all go per pixel beside the surface's merge: what
-  // the merge misses stays (it counted for nothing here, so seed 2000084's
-  // floor estimated 1 where it measured p99.9 8).
+  // What the merge misses: an 8-bit merge holds E over a headroom of 2 (a
+  // level of quantization), and its texels (merge_texels). It stays where a
+  // tile's lights all go per pixel beside the surface's merge (counted for
+  // nothing there, seed 2000084's floor estimated 1, measured p99.9 8).
   const double merge = (merged > 0 && mergedInScratch(sp) ? 1.0 : 0.0) + merge_texels;
   if (all_per_pixel) {
-    sp.estimated_error =
-        wholeLevels(w.past_saturation ? 0.0 : rounding(passesFor(taken, true) + (merged > 0 ? 1 : 0)) + merge + tail_levels);
+    const int passes = passesFor(taken, true) + (merged > 0 ? 1 : 0);
+    sp.estimated_error = wholeLevels(w.past_saturation ? 0.0 : rounding(passes) + merge + tail_levels);
   } else {
     // Cookies' left-overs sit at their lobes' peaks, which seldom meet:
     // the largest of them, not their sum.
@@ -1623,7 +1621,6 @@ void Planner::estimate(SurfaceWork& w) {
       lattice += mapLeftOver(c);
     }
     const int passes = passesFor(taken, false) + (merged > 0 ? 1 : 0);
-    // (An 8-bit merge holds E over a headroom of 2: a level of quantization.)
     // Not the maps' filtering model (mapFilterLevels): it bounds the worst
     // texel cell of a peak, and added here it sent the demo's floor per
     // pixel (2 levels predicted, p99.9 2 measured with maps).

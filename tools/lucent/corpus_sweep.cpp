@@ -261,23 +261,23 @@ as `fallback_passes` for modulate and accumulate, `reference` passes in plans):
   of c / D0 = 4e5: multi 255 / 255, now 1 / 2);
 - a use that the maps' memory budget refuses (above);
 - for the planned methods (multi, merged, auto; not yet modulate and accumulate) on a device with
-  fragment highp, a spot whose cookie misses its lobe by more than that: 255 times its peak at the surface's albedo (1 + its log
-  past 1) times n d^2 / 4 (the estimate's cookie term) where its axis meets the surface, 0.45 of
-  that where only its flank does (cos^n ~ exp(-n t^2 / 2) bends by n at the axis and by at most
-  2 n exp(-3/2) past it). An exponent of 128 in a 76-degree cone over a floor was drawn from its
-  cookie under multi at p99.9 162, max 172 (the corpus' seed 2000274); now 0 / 0. Flanks: seeds
-  1000477, 1000657 and 1000674, multi 16 / 16, 19 / 25 and 9 / 20, now within the bound. Without
-  fragment highp, per-pixel passes are mediump and may miss more than the cookie: seed 1000717 on
-  a Mali-400-class device, auto max 1 from the cookie and 33 per pixel.
+  fragment highp, a spot whose cookie misses its lobe by more than that: 255 times its peak at the
+  surface's albedo (1 + its log past 1) times n d^2 / 4 (the estimate's cookie term) where its axis
+  meets the surface, 0.45 of that where only its flank does (cos^n ~ exp(-n t^2 / 2) bends by n at
+  the axis and by at most 2 n exp(-3/2) past it). An exponent of 128 in a 76-degree cone over a
+  floor was drawn from its cookie under multi at p99.9 162, max 172 (the corpus' seed 2000274); now
+  0 / 0. Flanks: seeds 1000477, 1000657 and 1000674, multi 16 / 16, 19 / 25 and 9 / 20, now within
+  the bound. Without fragment highp, per-pixel passes are mediump and may miss more than the cookie:
+  seed 1000717 on a Mali-400-class device, auto max 1 from the cookie and 33 per pixel.
 
-`merged` merges a spot only where its step at the cone's edge is at most 3 levels on the surface
-(as `auto` does); a merge's texels blurred a hard edge to 211 levels (seed 5001). Its lobe must also
-bend little over the merge's texels (at most 4 levels at its peak, as a point light's falloff
-must). `merged` still merges a spot whose lobe its cookie would miss by as much, since a cookie pass
-is what it has instead. `auto` does not where per-pixel passes are highp, because it draws a spot
-per pixel where the cookie would pass its target. On the corpus' seed 2000084 a spot of exponent 128 was merged at up to 122 levels'
-miss beside a floor whose other lights went per pixel: auto measured p99.9 8, max 22. Now it
-measures 1 / 1, and seed 2000274 went from 5 / 12 to 0 / 0.
+`merged` merges a spot only where its step at the cone's edge is at most 3 levels on the surface (as
+`auto` does); a merge's texels blurred a hard edge to 211 levels (seed 5001). Its lobe must also
+bend little over the merge's texels (at most 4 levels at its peak, as a point light's falloff must).
+`merged` still merges a spot whose lobe its cookie would miss by as much, since a cookie pass is
+what it has instead. `auto` does not where per-pixel passes are highp, because it draws a spot per
+pixel where the cookie would pass its target. On the corpus' seed 2000084 a spot of exponent 128 was
+merged at up to 122 levels' miss beside a floor whose other lights went per pixel: auto measured
+p99.9 8, max 22. Now it measures 1 / 1, and seed 2000274 went from 5 / 12 to 0 / 0.
 )";
 
 // Every scene on every device, scored by every method: the rows of --csv
