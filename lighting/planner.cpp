@@ -688,8 +688,7 @@ const Planner::MapMemo& Planner::mapMemo(const MapInputs& in, const LightOnSurfa
     memo.in = in;
     memo.ok = maxChannel(p.brightness) <= kMaxMapColor &&
               mapCanDrawAtEither(p.mix, checked_u, p.brightness * albedo, size, fineSize(size), max_u,
-                         desc_.method == Method::automatic ? std::max(kMapPixelLevels, desc_.error_target - 1)
-                                                           : kMapPixelLevels,
+                         mapPixelLevels(),
                          desc_.lattice_steps > 0 ? desc_.lattice_steps : 16, &memo.fit_error, p.dim);
   }
   return memo;
@@ -962,9 +961,6 @@ void Planner::gatherPlanar(std::size_t l, SurfaceWork& w) {
     const double brightness = c / std::max(k.x + (k.y + k.z * h) * h, 1e-12);
     pixel = tooBrightForL8Map(brightness, surface_albedo);
   }
-  // What a light's map may miss before it is lit per pixel (mapMemo's).
-  const double map_levels =
-      desc_.method == Method::automatic ? std::max(kMapPixelLevels, desc_.error_target - 1) : kMapPixelLevels;
   if (!pixel && !curved && is_spot_[l] && desc_.per_pixel_highp) {
     // So is a spot whose cookie misses its lobe past that: the estimate's
     // cookie term where its axis meets the quad (an exponent of 128 in a
@@ -974,9 +970,8 @@ void Planner::gatherPlanar(std::size_t l, SurfaceWork& w) {
     // multi 16, 25, 20). Only where per pixel is highp: in mediump it
     // missed more (seed 1000717, Mali-400-class: max 1 from the cookie, 33).
     constexpr double kFlankBend = 0.45;
-    const double a = surface_albedo * peak;
-    const double levels = 255.0 * (a <= 1 ? a : 1 + std::log(a)) * cookie_error_[l];
-    pixel = (lobe > 0 ? 1.0 : kFlankBend) * levels > map_levels;
+    const double levels = 255.0 * cookieLeftOver(int(l), surface_albedo * peak);
+    pixel = (lobe > 0 ? 1.0 : kFlankBend) * levels > mapPixelLevels();
   }
   if (!pixel && !curved && desc_.maps) {
     // A light its maps cannot draw (its tail past the largest extent, or
@@ -1545,6 +1540,22 @@ void Planner::fade(SurfaceWork& w) {
   sp.faded_count = int(plan_.faded.size()) - sp.first_faded;
 }
 
+double Planner::mapPixelLevels() const {
+  return desc_.method == Method::automatic ? std::max(kMapPixelLevels, desc_.error_target - 1) : kMapPixelLevels;
+}
+
+double Planner::cookieLeftOver(int l, double a) const {
+  // Largest where the spot is unsaturated: at its peak, or past a saturated
+  // one where the lobe still bends (1 + ln of its excess).
+  return (a <= 1 ? a : 1 + std::log(a)) * cookie_error_[size_t(l)];
+}
+
+double Planner::mergeMisses(const SurfaceWork& w) const {
+  // An 8-bit merge holds E over a headroom of 2 (a level of quantization);
+  // and its texels (merge_texels).
+  return (w.merged > 0 && mergedInScratch(plan_.surfaces[w.s]) ? 1.0 : 0.0) + w.merge_texels;
+}
+
 double Planner::mapLeftOver(const Candidate& c) const {
   // An 8-bit map rounds g to 1/255: half a step of its peak.
   return c.peak * c.fit_error + (desc_.l8_maps ? c.peak * (0.5 / 255.0) : 0.0);
@@ -1567,7 +1578,6 @@ void Planner::estimate(SurfaceWork& w) {
   const bool all_per_pixel = w.all_per_pixel;
   const Counts& taken = w.taken;
   const int merged = w.merged, budget = w.budget;
-  const double merge_texels = w.merge_texels;
   // What the passes miss besides (docs/accuracy.md, "The estimate"): each
   // light map's fit left-over times the light's peak (a table's or volume's
   // filtering error for radial and volume); half a level of 8-bit rounding
@@ -1587,11 +1597,10 @@ void Planner::estimate(SurfaceWork& w) {
   // of the kept lights stays within the margin: nothing to see but the one
   // level any difference may flip.
   const double margin_levels = 255.0 * (kSaturationMargin - 1);
-  // What the merge misses: an 8-bit merge holds E over a headroom of 2 (a
-  // level of quantization), and its texels (merge_texels). It stays where a
-  // tile's lights all go per pixel beside the surface's merge (counted for
-  // nothing there, seed 2000084's floor estimated 1, measured p99.9 8).
-  const double merge = (merged > 0 && mergedInScratch(sp) ? 1.0 : 0.0) + merge_texels;
+  // What the merge misses stays where a tile's lights all go per pixel
+  // beside the surface's merge (counted for nothing there, seed 2000084's
+  // floor estimated 1, measured p99.9 8).
+  const double merge = mergeMisses(w);
   if (all_per_pixel) {
     const int passes = passesFor(taken, true) + (merged > 0 ? 1 : 0);
     sp.estimated_error = wholeLevels(w.past_saturation ? 0.0 : rounding(passes) + merge + tail_levels);
@@ -1603,12 +1612,7 @@ void Planner::estimate(SurfaceWork& w) {
       const Candidate& c = candidates_[i];
       if (c.pass == PassKind::radial || c.pass == PassKind::volume) shapes += c.shape_error;
       if (c.pass != PassKind::map) continue;
-      if (c.spot) {
-        // Largest where the spot is unsaturated: at its peak, or past a
-        // saturated one where the lobe still bends (1 + ln of its excess).
-        const double a = albedo * c.peak;
-        cookies = std::max(cookies, (a <= 1 ? a : 1 + std::log(a)) * cookie_error_[c.light]);
-      }
+      if (c.spot) cookies = std::max(cookies, cookieLeftOver(c.light, albedo * c.peak));
       // Its own left-over, over the extent it lights on this surface
       // (mapCanDrawPair). It was the larger of that and a table's, taken
       // over u to 10 at the mix's nearest cell of a 64 x 64 grid: a dim
@@ -2033,7 +2037,7 @@ double Planner::batchEstimate(const SurfaceWork& w) const {
   // reference: docs/planner.md, "Batches").
   const double left_over = batchLeftOver();
   const int passes = 1 + (w.merged > 0 ? 1 : 0);
-  const double merge = (w.merged > 0 && mergedInScratch(plan_.surfaces[w.s]) ? 1.0 : 0.0) + w.merge_texels;
+  const double merge = mergeMisses(w);
   return wholeLevels(255.0 * w.albedo * (left_over + w.tails) + merge + 0.5 * std::sqrt(double(passes)));
 }
 

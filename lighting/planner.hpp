@@ -471,6 +471,12 @@ class Planner {
   // A map light's left-over on its surface (estimate): its map's fit, and
   // an 8-bit map's half step, times its peak (irradiance).
   double mapLeftOver(const Candidate& c) const;
+  // What a light's map may miss (levels) before it is lit per pixel.
+  double mapPixelLevels() const;
+  // A spot l's cookie left-over at albedo x peak a (irradiance x albedo).
+  double cookieLeftOver(int l, double a) const;
+  // Levels a surface's merge misses: its 8-bit quantization and its texels.
+  double mergeMisses(const SurfaceWork& w) const;
   // Whether a merge may take the candidate (merged: every soft light; auto:
   // the static ones, and moving ones where `moving` (the merge redone each
   // frame: SurfaceWork::merge_moving)).
