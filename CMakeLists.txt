@@ -126,7 +126,8 @@ target_compile_definitions(lucent_layer INTERFACE GLM_FORCE_RADIANS GLM_ENABLE_E
 add_library(lucent_platform OBJECT
   platform/caps.cpp platform/display.cpp platform/egl_display.cpp platform/egl_surfaceless.cpp
   ${LUCENT_BACKEND_SOURCES}
-  platform/gl_context.cpp platform/gl_alloc.cpp platform/gl_debug.cpp platform/gl_ext.cpp)
+  platform/gl_context.cpp platform/gl_alloc.cpp platform/gl_debug.cpp platform/gl_ext.cpp
+  platform/environment.cpp)
 target_link_libraries(lucent_platform PRIVATE lucent_layer PkgConfig::EGL PkgConfig::GLESV2 ${LUCENT_BACKEND_LIBS})
 target_compile_definitions(lucent_platform PRIVATE ${LUCENT_BACKEND_DEFS})
 target_include_directories(lucent_platform PRIVATE ${CMAKE_BINARY_DIR}/generated)  # wayland protocols
@@ -199,7 +200,8 @@ add_library(lucent_corpus STATIC tools/corpus/scene_corpus.cpp tools/corpus/corp
 target_link_libraries(lucent_corpus PUBLIC lucent PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(lucent_cli tools/lucent/main.cpp tools/lucent/bench.cpp tools/lucent/calibrate.cpp tools/lucent/kiosk.cpp
-               tools/lucent/stability.cpp tools/lucent/corpus_sweep.cpp tools/lucent/frame_stats.cpp)
+               tools/lucent/stability.cpp tools/lucent/corpus_sweep.cpp tools/lucent/frame_stats.cpp
+               tools/lucent/usage.cpp)
 set_target_properties(lucent_cli PROPERTIES OUTPUT_NAME lucent)
 target_compile_definitions(lucent_cli PRIVATE LUCENT_CHART_SCRIPT="${CMAKE_SOURCE_DIR}/tools/chart.py")
 target_link_libraries(lucent_cli PRIVATE lucent lucent_corpus CLI11::CLI11 nlohmann_json::nlohmann_json)

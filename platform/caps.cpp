@@ -88,7 +88,7 @@ Caps probeCaps() {
   glGetShaderPrecisionFormat(GL_FRAGMENT_SHADER, GL_HIGH_FLOAT, range, &precision);
   caps.fragment_highp = precision > 0;
   caps.fragment_highp_bits = precision;
-  if (std::getenv("LUCENT_DISABLE_FRAGMENT_HIGHP")) {
+  if (const char* env = std::getenv("LUCENT_DISABLE_FRAGMENT_HIGHP"); env && *env && std::string(env) != "0") {
     caps.fragment_highp = false;
     caps.fragment_highp_bits = 0;
   }

@@ -47,9 +47,11 @@ TEST(CliInput, UnwritableOutputsAreUsageErrorsBeforeAnyWork) {
   const std::string dir = tempDir();
   // A directory as the image; a missing folder; stats that cannot be
   // written (checked before rendering, so no image is left either).
-  auto a = runLucent({"render", kScene, "-o", dir, "--size", "8x8"});
+  const std::string folder = tempDir() + "/image.png";  // a folder, named as an image
+  std::filesystem::create_directory(folder);
+  auto a = runLucent({"render", kScene, "-o", folder, "--size", "8x8"});
   EXPECT_EQ(a.exit_code, 2);
-  EXPECT_NE(a.err.find(dir + ": is a directory"), std::string::npos) << a.err;
+  EXPECT_NE(a.err.find(folder + ": is a directory"), std::string::npos) << a.err;
   auto b = runLucent({"render", "no-such-scene.json", "-o", dir + "/missing/o.png"});
   EXPECT_EQ(b.exit_code, 2) << "the output is checked before the scene is read: " << b.err;
   EXPECT_NE(b.err.find("missing/o.png: cannot write: No such file or directory"), std::string::npos) << b.err;
@@ -135,6 +137,48 @@ TEST(CliInput, ThousandsOfLightsRenderInEveryMethod) {
       EXPECT_GT(lit, 64 * 40 / 4) << m << ": the floor is lit";
     }
   }
+}
+
+}  // namespace
+
+namespace {
+
+// What ran, on one line; --stats - to standard output, the same JSON as
+// the file; and a warning for each option the method does not read.
+TEST(CliInput, RenderSaysWhatRanAndWarnsOfOptionsThatDoNothing) {
+  const std::string dir = tempDir();
+  auto a = runLucent({"render", kScene, "-o", dir + "/a.png", "--size", "16x8", "--method", "multi", "--stats", "-"});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_FALSE(fileExists("-"));
+  EXPECT_EQ(a.err.rfind("lucent: multi, 16x8, 1 frame, ", 0), 0u) << a.err;
+  EXPECT_NE(a.err.find(" passes: " + dir + "/a.png\n"), std::string::npos) << a.err;
+  EXPECT_EQ(lines(a.err), 1) << a.err;
+  const nlohmann::json j = nlohmann::json::parse(a.out);
+  EXPECT_EQ(j.value("rendered_method", ""), "multi");
+  EXPECT_EQ(j.value("width", 0), 16);
+
+  auto b = runLucent({"render", kScene, "-o", dir + "/b.png", "--size", "16x8", "--method", "multi", "--lambert",
+                      "vertex", "--tessellate", "4", "--error-target", "2", "--budget", "3"});
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_NE(b.err.find("lucent: warning: --tessellate does nothing with multi (it applies to vertex)\n"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("lucent: warning: --lambert does nothing with multi in a scene without curved pieces"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("lucent: warning: --error-target does nothing with multi (it applies to auto)\n"), std::string::npos) << b.err;
+  EXPECT_EQ(b.err.find("--budget"), std::string::npos) << "multi plans within --budget: " << b.err;
+  EXPECT_EQ(lines(b.err), 4) << b.err;
+
+  auto c = runLucent({"render", kScene, "-o", dir + "/c.png", "--size", "16x8", "--method", "vertex", "--tessellate", "4"});
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_EQ(c.err.find("warning"), std::string::npos) << c.err;
+}
+
+TEST(CliInput, KioskWarnsOfOtherPlatformsOptions) {
+  auto r = runLucent({"kiosk", kScene, "--frames", "2", "--fps", "0", "--size", "16x8", "--mode", "800x480",
+                      "--fullscreen", "--method", "modulate", "--profile", sourcePath("docs/profiles/llvmpipe.json")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("lucent: warning: --mode does nothing on surfaceless (it applies to kms)\n"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("lucent: warning: --fullscreen does nothing on surfaceless (it applies to x11 and wayland)\n"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("lucent: warning: --profile does nothing with modulate"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find(" shown"), std::string::npos) << "offscreen, nothing is shown: " << r.err;
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // clear line, and no output file left behind. None of these reach EGL.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -23,28 +25,98 @@ TEST(CliUsage, HelpExitsZero) {
   EXPECT_NE(s.out.find("--method"), std::string::npos);
 }
 
+// Newlines in a command's stderr: a usage error is one line.
+int lineCount(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
+
 TEST(CliUsage, NoSubcommandIsUsage) {
   auto r = runLucent({});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("Usage"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err, "lucent: a command is required: render, info, plan, kiosk, bench, calibrate (see `lucent --help`)\n");
 }
 
-TEST(CliUsage, UnknownMethodPrintsUsage) {
+TEST(CliUsage, UnknownMethodIsOneLineWithTheNearestName) {
   const std::string dir = tempDir();
   auto r = runLucent({"render", kDemo, "-o", dir + "/o.png", "--method", "phong"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("lucent: --method: unknown method 'phong'"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("Usage"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("lucent: --method: expected one of unlit, reference,"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("got 'phong'"), std::string::npos) << r.err;
+  EXPECT_EQ(lineCount(r.err), 1) << r.err;
   EXPECT_FALSE(fileExists(dir + "/o.png"));
 }
 
-TEST(CliUsage, UnknownFlagPrintsUsage) {
+TEST(CliUsage, UnknownFlagIsNamedWithTheNearestOption) {
   const std::string dir = tempDir();
   auto r = runLucent({"render", kDemo, "-o", dir + "/o.png", "--sise", "10x10"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--sise"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("Usage"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err, "lucent: unknown option '--sise' (did you mean --size?) (see `lucent render --help`)\n");
   EXPECT_FALSE(fileExists(dir + "/o.png"));
+}
+
+// Each case of the usage errors a new user met: one line that names the
+// word, a near name where there is one, and where the help is.
+TEST(CliUsage, UsageErrorsAreOneLineThatNamesTheWord) {
+  const std::string dir = tempDir(), out = dir + "/o.png";
+  struct Case {
+    std::vector<std::string> args;
+    std::string says;
+  };
+  const Case cases[] = {
+      {{"render", kDemo, "-o", out, "--method", "aut"}, "got 'aut' (did you mean auto?) (see `lucent render --help`)"},
+      {{"render", kDemo}, "lucent: --output is required (see `lucent render --help`)"},
+      {{"render", kDemo, "-o", out, "--frames", "0"}, "lucent: --frames: expected 1 to 1000000, got 0 ("},
+      {{"render", kDemo, "-o", out, "--frames", "abc"}, "lucent: --frames: expected a whole number, got 'abc' ("},
+      {{"render", kDemo, "-o", out, "--frames", "2.5"}, "expected a whole number, got '2.5'"},
+      {{"render", kDemo, "-o", out, "--error-target", "x"}, "--error-target: expected a number, got 'x'"},
+      {{"render", kDemo, "-o", out, "--map-size", "4"}, "lucent: --map-size: expected 8 to 4096, got 4 ("},
+      {{"render", kDemo, "-o", out, "--cookie-size", "100"}, "--cookie-size: expected one of 8, 16, 32, 64, 128, 256, got '100'"},
+      {{"render", kDemo, "-o", out, "--map-format", "l9"}, "got 'l9' (did you mean l8?)"},
+      {{"kiosk", kDemo, "--fps", "-1"}, "lucent: --fps: expected 0 to 10000, got -1 (see `lucent kiosk --help`)"},
+      {{"plan", kDemo, "--frame", "-1"}, "lucent: --frame: expected 0 to 100000000, got -1 (see `lucent plan --help`)"},
+      {{"rendr", "x"}, "lucent: unknown command 'rendr' (did you mean render?); one of: render, info, plan,"},
+      {{"--hlep"}, "lucent: unknown option '--hlep' (did you mean --help?) (see `lucent --help`)"},
+      {{"render", kDemo, "-o", out, "--methd", "auto"}, "lucent: unknown option '--methd' (did you mean --method?) ("},
+      {{"render", kDemo, kDemo, "-o", out}, "lucent: unexpected argument '" + kDemo + "' ("},
+      {{"render", kDemo, "-o", dir + "/a.jpg"}, "'" + dir + "/a.jpg' must end in .png"},
+      {{"render", kDemo, "-o", "-"}, "'-' must end in .png"},
+  };
+  for (const Case& c : cases) {
+    auto r = runLucent(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.says << ": " << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
+    EXPECT_EQ(lineCount(r.err), 1) << r.err;
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+TEST(CliUsage, DashIsStandardOutputForThePlan) {
+  const std::string dir = tempDir();
+  auto a = runLucent({"plan", kDemo});
+  auto b = runLucent({"plan", kDemo, "-o", "-"});
+  auto c = runLucent({"plan", kDemo, "-o", dir + "/plan.json"});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_FALSE(fileExists("-"));
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_TRUE(c.out.empty());
+  EXPECT_EQ(readFile(dir + "/plan.json"), a.out);
+  EXPECT_EQ(nlohmann::json::parse(a.out).value("budget", 0), 8);
+}
+
+TEST(CliUsage, UnknownValuesOfTheSwitchesWarn) {
+  auto r = runLucent({"plan", kDemo}, {{"LUCENT_INJECT_OOM", "foo,merged:x"},
+                                       {"LUCENT_DISABLE_EXTENSIONS", "bogus,GL_OES_depth24"},
+                                       {"LUCENT_GLES2_MINIMUMS", "yes"}});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("lucent: warning: LUCENT_INJECT_OOM: 'foo' is not an allocation"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("LUCENT_INJECT_OOM: 'merged:x': the count after ':' is not a whole number"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("LUCENT_DISABLE_EXTENSIONS: 'bogus' is not an extension name"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("GL_OES_depth24"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("LUCENT_GLES2_MINIMUMS: 'yes' is taken as 1"), std::string::npos) << r.err;
+  EXPECT_EQ(lineCount(r.err), 4) << r.err;
+  auto fine = runLucent({"plan", kDemo}, {{"LUCENT_INJECT_OOM", "all:2,light_map"}, {"LUCENT_GLES2_MINIMUMS", "1"},
+                                          {"LUCENT_DISABLE_EXTENSIONS", "all"}});
+  EXPECT_EQ(fine.err, "");
 }
 
 TEST(CliUsage, BadValues) {

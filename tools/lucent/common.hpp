@@ -1,6 +1,7 @@
 #pragma once
 // What the command's subcommands share: the one-line error and its exit
 // code (docs/architecture.md, "Errors and exit codes"), and --size.
+#include <chrono>
 #include <cstdio>
 #include <string>
 #include <utility>
@@ -10,7 +11,11 @@
 #include <memory>
 #include <optional>
 
+#include <unistd.h>
+
+#include "assets/png.hpp"
 #include "assets/profile_file.hpp"
+#include "lighting/method.hpp"
 #include "platform/display.hpp"
 #include "platform/result.hpp"
 
@@ -22,10 +27,60 @@ inline Result<render::CostProfile> profileOrDefault(const std::string& path) {
   return assets::loadProfile(path);
 }
 
+// Every method's name, in the order lists show them.
+inline std::vector<std::string> methodWords() {
+  std::vector<std::string> out;
+  for (const render::MethodInfo& m : render::methods()) out.push_back(m.name);
+  return out;
+}
+
 inline int fail(const Error& e) {
   std::fprintf(stderr, "lucent: %s\n", e.message.c_str());
   return e.exitCode();
 }
+
+// A text output (--stats, plan's -o): "-" is standard output, else a file
+// written whole or not at all.
+inline Status checkTextOutput(const std::string& path) {
+  return path == "-" ? Status{} : assets::checkOutputPath(path);
+}
+inline Status writeTextOutput(const std::string& path, const std::string& text) {
+  if (path != "-") return assets::writeFileAtomic(path, text);
+  if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0)
+    return usageError("standard output: cannot write");
+  return {};
+}
+
+// "what: N of M" on stderr where it is a terminal, redrawn at most twice a
+// second once a run has taken 2 s; nothing where stderr is a log or a pipe.
+class Progress {
+ public:
+  Progress(std::string what, int total) : what_(std::move(what)), total_(total), tty_(::isatty(2) == 1) {}
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+  ~Progress() { done(); }
+  void at(int done_count) {
+    if (!tty_) return;
+    const auto t = Clock::now();
+    if (t - start_ < std::chrono::seconds(2) || t - last_ < std::chrono::milliseconds(500)) return;
+    last_ = t;
+    std::fprintf(stderr, "\r%s: %d of %d\033[K", what_.c_str(), done_count, total_);
+    shown_ = true;
+  }
+  // The line cleared, for what comes after it.
+  void done() {
+    if (shown_) std::fprintf(stderr, "\r\033[K");
+    shown_ = false;
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  std::string what_;
+  int total_;
+  bool tty_;
+  bool shown_ = false;
+  Clock::time_point start_ = Clock::now(), last_{};
+};
 
 // Loader and renderer notes (what was skipped or changed), one line each.
 inline void printWarnings(const std::vector<std::string>& lines) {

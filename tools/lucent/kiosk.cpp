@@ -19,6 +19,7 @@
 #include "lighting/method.hpp"
 #include "render/renderer.hpp"
 #include "tools/lucent/common.hpp"
+#include "tools/lucent/usage.hpp"
 
 namespace lucent::tools {
 
@@ -109,6 +110,11 @@ Status drawFrame(const KioskOptions& opt, Display& d, render::Renderer& r, rende
   return {};
 }
 
+// ", N shown" on a screen; offscreen, nothing is shown.
+std::string shownText(const Display& d) {
+  return d.hasWindow() ? ", " + std::to_string(d.framesPresented()) + " shown" : "";
+}
+
 // Frames until --frames, --seconds, a signal or the window's close, paced
 // to `fps` (0: by swaps, or unpaced offscreen), with a report each second.
 Result<LoopRun> runLoop(const KioskOptions& opt, Display& d, render::Renderer& r, render::Method method, int w,
@@ -151,9 +157,10 @@ Result<LoopRun> runLoop(const KioskOptions& opt, Display& d, render::Renderer& r
     ++second.frames;
     const double span = msBetween(second.start, now);
     if (span >= 1000) {
-      std::fprintf(stderr, "lucent kiosk: %.1f s: %.1f fps, frame %.2f ms (median) %.2f ms (max), %llu shown\n",
+      // Frames shown only where there is a screen (offscreen, none is).
+      std::fprintf(stderr, "lucent kiosk: %.1f s: %.1f fps, frame %.2f ms (median) %.2f ms (max)%s\n",
                    msBetween(start, now) / 1000, second.frames * 1000 / span, percentile(second.work_ms, 0.5),
-                   percentile(second.work_ms, 1.0), static_cast<unsigned long long>(d.framesPresented()));
+                   percentile(second.work_ms, 1.0), shownText(d).c_str());
       second = Window{now, 0, {}};
     }
   }
@@ -193,16 +200,17 @@ std::string statsJson(const KioskOptions& opt, Backend backend, Display& d, cons
 int runKiosk(const KioskOptions& opt) {
   Backend backend{};
   if (!parseBackend(opt.platform, &backend))
-    return fail(usageError("--platform: unknown platform '" + opt.platform + "' (surfaceless, x11, wayland, kms)"));
+    return fail(usageError("--platform: unknown platform '" + opt.platform + "' (surfaceless, x11, wayland, kms)" + seeHelp("kiosk")));
   auto method = render::parseMethod(opt.method);
-  if (!method) return fail(usageError("--method: unknown method '" + opt.method + "'"));
+  if (!method) return fail(usageError("--method: " + unknownWord("method", opt.method, methodWords()) + seeHelp("kiosk")));
   auto size = parseSize(opt.size);
   if (!size) return fail(size.error());
   if (!opt.screenshot.empty() && opt.frames <= 0)
     return fail(usageError("--screenshot saves the last of --frames N; give --frames"));
-  for (const std::string& out : {opt.stats, opt.screenshot})
-    if (!out.empty())
-      if (Status s = assets::checkOutputPath(out); !s) return fail(s.error());
+  if (!opt.stats.empty())
+    if (Status s = checkTextOutput(opt.stats); !s) return fail(s.error());
+  if (!opt.screenshot.empty())
+    if (Status s = assets::checkOutputPath(opt.screenshot); !s) return fail(s.error());
   auto scene = assets::loadScene(opt.scene);
   if (!scene) return fail(scene.error());
   printWarnings(scene->warnings);
@@ -244,14 +252,14 @@ int runKiosk(const KioskOptions& opt) {
   if (GLenum e = glGetError(); e != GL_NO_ERROR) return fail(platformError(glErrorString(e) + " after the kiosk loop"));
   std::fprintf(stderr,
                "lucent kiosk: done (%s): %d frames in %.2f s, %.1f fps, frame %.2f ms (median) %.2f ms (p99), "
-               "interval %.2f ms (median), %llu shown\n",
+               "interval %.2f ms (median)%s\n",
                run->ended.c_str(), run->frames, run->seconds, run->seconds > 0 ? run->frames / run->seconds : 0,
                percentile(run->work, 0.5), percentile(run->work, 0.99), percentile(run->intervals, 0.5),
-               static_cast<unsigned long long>(d.framesPresented()));
+               shownText(d).c_str());
   if (!opt.screenshot.empty() && !run->shot.rgba.empty())
     if (Status s = assets::writePng(opt.screenshot, run->shot); !s) return fail(s.error());
   if (!opt.stats.empty())
-    if (Status s = assets::writeFileAtomic(opt.stats, statsJson(opt, backend, d, r, *method, w, h, fps, *run)); !s)
+    if (Status s = writeTextOutput(opt.stats, statsJson(opt, backend, d, r, *method, w, h, fps, *run)); !s)
       return fail(s.error());
   return 0;
 }

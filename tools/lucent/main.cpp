@@ -1,10 +1,13 @@
 // The lucent command: render, plan, bench, calibrate, kiosk and info (README, "Using it"). Exit codes: 0 done,
 // 2 bad usage, 3 bad input, 4 platform or GL failure.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -12,6 +15,7 @@
 #include "assets/profile_file.hpp"
 #include "assets/scene_file.hpp"
 #include "platform/display.hpp"
+#include "platform/environment.hpp"
 #include "platform/gl.hpp"
 #include "platform/gl_alloc.hpp"
 #include "tools/lucent/frame_stats.hpp"
@@ -22,6 +26,7 @@
 #include "tools/lucent/common.hpp"
 #include "tools/lucent/kiosk.hpp"
 #include "tools/lucent/stability.hpp"
+#include "tools/lucent/usage.hpp"
 #include "tools/lucent/corpus_sweep.hpp"
 
 namespace {
@@ -67,25 +72,90 @@ struct PlanOptions {
   bool volumes = false;
   bool batches = false;
   std::string profile;
+  std::string output = "-";  // the plan's JSON; -: standard output
 };
+
+// A warning for each option given that the method does not read: it would
+// change nothing, and say nothing.
+void warnUnused(const CLI::App& sub, render::Method m, const render::Scene& scene) {
+  using render::Method;
+  const auto in = [m](std::initializer_list<Method> ms) { return std::find(ms.begin(), ms.end(), m) != ms.end(); };
+  const bool planned = render::isPlanned(m);
+  const bool maps = in({Method::modulate, Method::accumulate, Method::multi, Method::merged, Method::automatic});
+  // Radial and volume passes: every surface under radial and volume, curved
+  // pieces under the other planned methods.
+  const bool curved = std::any_of(scene.surfaces.begin(), scene.surfaces.end(), [](const render::Surface& q) { return !q.planar; });
+  const bool shapes = in({Method::radial, Method::volume}) || (planned && curved);
+  const char* const kMaps = "modulate, accumulate, multi, merged and auto";
+  const char* const kShapes = "radial and volume, and the planned methods' curved pieces";
+  const char* const kPlanned = "the planned methods: multi, merged, radial, volume and auto";
+  struct Rule {
+    const char* option;
+    bool applies;
+    const char* where;
+  };
+  const Rule rules[] = {
+      {"--map-size", maps, kMaps},       {"--map-budget", maps, kMaps},
+      {"--map-format", maps, kMaps},     {"--cookie-size", maps, kMaps},
+      {"--tessellate", m == Method::vertex, "vertex"},
+      {"--lambert", shapes, kShapes},    {"--table-size", shapes, kShapes},
+      {"--volume-size", shapes, kShapes}, {"--no-volumes", shapes, kShapes},
+      {"--budget", planned, kPlanned},   {"--profile", planned, kPlanned},
+      {"--merge-budget", in({Method::merged, Method::automatic}), "merged and auto"},
+      {"--error-target", m == Method::automatic, "auto"},
+      {"--no-batches", m == Method::automatic, "auto"},
+      {"--no-clip", maps || planned, "modulate, accumulate and the planned methods"},
+  };
+  for (const Rule& r : rules)
+    if (!r.applies && sub.get_option(r.option)->count() > 0)
+      std::fprintf(stderr, "lucent: warning: %s does nothing with %s%s (it applies to %s)\n", r.option,
+                   render::methodName(m), r.where == kShapes && planned ? " in a scene without curved pieces" : "",
+                   r.where);
+}
+
+// kiosk's: the options of other platforms, and --profile where nothing is planned.
+void warnUnusedKiosk(const CLI::App& sub, const tools::KioskOptions& ko) {
+  const std::string& p = ko.platform;
+  const bool windowed = p == "x11" || p == "wayland";
+  struct Rule {
+    const char* option;
+    bool applies;
+    const char* where;
+  };
+  const auto method = render::parseMethod(ko.method);
+  const Rule rules[] = {
+      {"--device", p == "kms", "kms"},
+      {"--connector", p == "kms", "kms"},
+      {"--mode", p == "kms", "kms"},
+      {"--fullscreen", windowed, "x11 and wayland"},
+      {"--swap-interval", windowed, "x11 and wayland"},
+      {"--size", p != "kms", "surfaceless, x11 and wayland (kms takes --mode)"},
+  };
+  for (const Rule& r : rules)
+    if (!r.applies && sub.get_option(r.option)->count() > 0)
+      std::fprintf(stderr, "lucent: warning: %s does nothing on %s (it applies to %s)\n", r.option, p.c_str(), r.where);
+  if (method && !render::isPlanned(*method) && sub.get_option("--profile")->count() > 0)
+    std::fprintf(stderr, "lucent: warning: --profile does nothing with %s (it applies to the planned methods)\n",
+                 ko.method.c_str());
+}
 
 int runRender(const RenderOptions& opt, CLI::App& sub) {
   auto method = render::parseMethod(opt.method);
   if (!method) {
-    std::fprintf(stderr, "lucent: --method: unknown method '%s' (one of: %s)\n%s", opt.method.c_str(),
-                 kMethods.c_str(), sub.help().c_str());
-    return 2;
+    return fail(usageError("--method: " + tools::unknownWord("method", opt.method, tools::methodWords()) +
+                           tools::seeHelp(sub.get_name())));
   }
   auto size = parseSize(opt.size);
   if (!size) return fail(size.error());
   // Before any work: an output that cannot be written is bad usage.
-  for (const std::string& out : {opt.output, opt.stats})
-    if (!out.empty())
-      if (Status s = assets::checkOutputPath(out); !s) return fail(s.error());
+  if (Status s = assets::checkOutputPath(opt.output); !s) return fail(s.error());
+  if (!opt.stats.empty())
+    if (Status s = tools::checkTextOutput(opt.stats); !s) return fail(s.error());
 
   auto scene = assets::loadScene(opt.scene);
   if (!scene) return fail(scene.error());
   printWarnings(scene->warnings);
+  warnUnused(sub, *method, *scene);
   auto costs = tools::profileOrDefault(opt.profile);
   if (!costs) return fail(costs.error());
 
@@ -129,7 +199,10 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
 
   std::vector<double> times;
   times.reserve(static_cast<size_t>(opt.frames));
+  // Progress, on a terminal only, for runs long enough to wonder about.
+  tools::Progress progress("render", opt.frames);
   for (int f = 0; f < opt.frames; ++f) {
+    progress.at(f);
     const auto t0 = std::chrono::steady_clock::now();
     Status s = r.render(*method, f);
     if (!s && r.contextLost()) {
@@ -196,9 +269,14 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   if (GLenum e = glGetError(); e != GL_NO_ERROR)
     return fail(platformError(glErrorString(e) + " after rendering"));
 
+  progress.done();
   if (Status s = assets::writePng(opt.output, image); !s) return fail(s.error());
   if (!opt.stats.empty())
-    if (Status s = assets::writeFileAtomic(opt.stats, render::toJson(st)); !s) return fail(s.error());
+    if (Status s = tools::writeTextOutput(opt.stats, render::toJson(st)); !s) return fail(s.error());
+  // What ran, on one line (stderr: stdout may be the stats).
+  std::fprintf(stderr, "lucent: %s, %dx%d, %d frame%s, %.2f ms a frame (median), %llu passes: %s\n",
+               st.rendered_method.c_str(), st.width, st.height, st.frames, st.frames == 1 ? "" : "s",
+               st.frame_ms.median, static_cast<unsigned long long>(st.passes), opt.output.c_str());
   return 0;
 }
 
@@ -215,6 +293,7 @@ int runPlan(const PlanOptions& opt) {
   }
   auto size = parseSize(opt.size);
   if (!size) return fail(size.error());
+  if (Status s = tools::checkTextOutput(opt.output); !s) return fail(s.error());
   auto scene = assets::loadScene(opt.scene);
   if (!scene) return fail(scene.error());
   printWarnings(scene->warnings);
@@ -231,7 +310,8 @@ int runPlan(const PlanOptions& opt) {
   if (!costs) return fail(costs.error());
   d.costs = *costs;
   render::Planner planner(*scene, d);
-  std::fputs(render::planToJson(planner.update(opt.frame), &*scene).c_str(), stdout);
+  if (Status s = tools::writeTextOutput(opt.output, render::planToJson(planner.update(opt.frame), &*scene)); !s)
+    return fail(s.error());
   return 0;
 }
 
@@ -284,7 +364,7 @@ CLI::App* addCalibrate(CLI::App& app, tools::CalibrateOptions& co) {
   c->add_option("-o,--output", co.output, "Profile JSON (for --profile)")->required();
   c->add_option("--size", co.size, "Frame size WxH")->capture_default_str();
   c->add_option("--frames", co.frames, "Timed frames per measurement (medians)")
-      ->check(CLI::Range(1, 1000))
+      ->check(tools::wholeIn(1, 1000))
       ->capture_default_str();
   return c;
 }
@@ -293,51 +373,52 @@ CLI::App* addCalibrate(CLI::App& app, tools::CalibrateOptions& co) {
 CLI::App* addRender(CLI::App& app, RenderOptions& ro) {
   CLI::App* render = app.add_subcommand("render", "Render a scene to a PNG");
   render->add_option("SCENE", ro.scene, "Scene file (JSON, version 1)")->required();
-  render->add_option("-o,--output", ro.output, "Output PNG (the last frame rendered)")->required();
+  render->add_option("-o,--output", ro.output, "Output PNG (the last frame rendered)")->required()->check(tools::pngPath());
   render->add_option("--method", ro.method, std::string("Lighting method: ") + kMethods)
+      ->check(tools::oneOf(tools::methodWords()))
       ->capture_default_str();
   render->add_option("--size", ro.size, "Image size WxH")->capture_default_str();
   render->add_option("--map-size", ro.map_size,
                      "Light-map texels per side, a power of two (default 128 for f16 maps, 256 for l8)")
-      ->check(CLI::Range(8, 4096));
+      ->check(tools::wholeIn(8, 4096));
   render->add_option("--map-budget", ro.map_budget_kib,
                      "Light-map memory, KiB: uses past it are lit per pixel")
-      ->check(CLI::Range(1.0, 1048576.0))
+      ->check(tools::numberIn(1.0, 1048576.0))
       ->capture_default_str();
   render->add_option("--map-format", ro.map_format,
                      "Light-map texels: auto (f16 where OES_texture_half_float_linear exists, else "
                      "l8), l8, or f16 (l8 where unsupported)")
-      ->check(CLI::IsMember({"auto", "l8", "f16"}))
+      ->check(tools::oneOf({"auto", "l8", "f16"}))
       ->capture_default_str();
   render->add_option("--tessellate", ro.tessellate, "vertex: split each quad N x N")
-      ->check(CLI::Range(1, 256))
+      ->check(tools::wholeIn(1, 256))
       ->capture_default_str();
   render->add_option("--budget", ro.budget, "Light passes per surface (planner)")
-      ->check(CLI::Range(1, 1024))
+      ->check(tools::wholeIn(1, 1024))
       ->capture_default_str();
   render->add_option("--merge-budget", ro.merge_budget_mib, "merged/auto: merged-texture memory, MiB")
-      ->check(CLI::Range(0.0, 4096.0))
+      ->check(tools::numberIn(0.0, 4096.0))
       ->capture_default_str();
   render->add_flag("--no-clip", ro.no_clip, "Light passes cover whole surfaces, not footprints");
   render->add_option("--error-target", ro.error_target,
                      "auto: estimated 99.9th-percentile levels past which a surface's lights go per pixel")
-      ->check(CLI::Range(0.01, 255.0))
+      ->check(tools::numberIn(0.01, 255.0))
       ->capture_default_str();
   render->add_option("--frames", ro.frames, "Frames to render; orbiting lights move per frame")
-      ->check(CLI::Range(1, 1000000))
+      ->check(tools::wholeIn(1, 1000000))
       ->capture_default_str();
-  render->add_option("--stats", ro.stats, "Write frame statistics as JSON");
+  render->add_option("--stats", ro.stats, "Write frame statistics as JSON (-: standard output)");
   render->add_option("--lambert", ro.lambert,
                      "radial, volume: Lambert's term per fragment (from the interpolated normal) or per vertex")
-      ->check(CLI::IsMember({"fragment", "vertex"}))
+      ->check(tools::oneOf({"fragment", "vertex"}))
       ->capture_default_str();
   render->add_option("--cookie-size", ro.cookie_size, "Spot cookie texels per side, a power of two (default 64)")
-      ->check(CLI::IsMember({8, 16, 32, 64, 128, 256}));
+      ->check(tools::oneOf({"8", "16", "32", "64", "128", "256"}));
   render->add_option("--table-size", ro.table_size, "Radial falloff table texels (default 1024)")
-      ->check(CLI::IsMember({16, 32, 64, 128, 256, 512, 1024, 2048, 4096}));
+      ->check(tools::oneOf({"16", "32", "64", "128", "256", "512", "1024", "2048", "4096"}));
   render->add_option("--volume-size", ro.volume_size,
                      "Falloff volume texels per side (default " + std::to_string(render::ShapeDesc::kDefaultVolume) + ")")
-      ->check(CLI::IsMember({4, 8, 16, 32, 64}));
+      ->check(tools::oneOf({"4", "8", "16", "32", "64"}));
   render->add_flag("--no-volumes", ro.no_volumes,
                    "Planned methods light curved pieces with radial tables even where OES_texture_3D exists");
   render->add_flag("--no-batches", ro.no_batches,
@@ -351,24 +432,25 @@ CLI::App* addRender(CLI::App& app, RenderOptions& ro) {
 CLI::App* addPlan(CLI::App& app, PlanOptions& po) {
   CLI::App* plan = app.add_subcommand("plan", "Print the per-surface pass plan as JSON");
   plan->add_option("SCENE", po.scene, "Scene file (JSON, version 1)")->required();
+  plan->add_option("-o,--output", po.output, "The plan's JSON (-: standard output)")->capture_default_str();
   plan->add_option("--method", po.method, "multi, merged, radial, volume or auto")->capture_default_str();
   plan->add_flag("--volumes", po.volumes,
                  "Plan for a device with OES_texture_3D (curved pieces may take falloff volumes)");
   plan->add_flag("--batches", po.batches,
                  "Plan for a device with a half-float light buffer (auto may batch dense surfaces' lights)");
   plan->add_option("--budget", po.budget, "Light passes per surface")
-      ->check(CLI::Range(1, 1024))
+      ->check(tools::wholeIn(1, 1024))
       ->capture_default_str();
   plan->add_option("--size", po.size, "Frame size WxH (merged textures follow it)")->capture_default_str();
   plan->add_option("--merge-budget", po.merge_budget_mib, "Merged-texture memory, MiB")
-      ->check(CLI::Range(0.0, 4096.0))
+      ->check(tools::numberIn(0.0, 4096.0))
       ->capture_default_str();
   plan->add_option("--error-target", po.error_target,
                    "auto: estimated 99.9th-percentile levels past which a surface's lights go per pixel")
-      ->check(CLI::Range(0.01, 255.0))
+      ->check(tools::numberIn(0.01, 255.0))
       ->capture_default_str();
   plan->add_option("--frame", po.frame, "Frame to plan (orbiting lights move)")
-      ->check(CLI::Range(0, 100000000))
+      ->check(tools::wholeIn(0, 100000000))
       ->capture_default_str();
   plan->add_option("--profile", po.profile, kProfileHelp);
   return plan;
@@ -379,27 +461,30 @@ CLI::App* addKiosk(CLI::App& app, tools::KioskOptions& ko) {
   CLI::App* kiosk = app.add_subcommand("kiosk", "Animate a scene on a display until stopped (SIGINT, SIGTERM)");
   kiosk->add_option("SCENE", ko.scene, "Scene file (JSON, version 1)")->required();
   kiosk->add_option("--platform", ko.platform, "surfaceless, x11, wayland or kms")
-      ->check(CLI::IsMember({"surfaceless", "x11", "wayland", "kms"}))
+      ->check(tools::oneOf({"surfaceless", "x11", "wayland", "kms"}))
       ->capture_default_str();
   kiosk->add_option("--device", ko.device, "kms: DRM device (default: the first card with a connected connector)");
   kiosk->add_option("--connector", ko.connector, "kms: connector name (HDMI-A-1) or index (default: first connected)");
   kiosk->add_option("--mode", ko.mode, "kms: mode WxH or WxH@Hz (default: the preferred mode)");
-  kiosk->add_option("--method", ko.method, std::string("Lighting method: ") + kMethods)->capture_default_str();
+  kiosk->add_option("--method", ko.method, std::string("Lighting method: ") + kMethods)
+      ->check(tools::oneOf(tools::methodWords()))
+      ->capture_default_str();
   kiosk->add_option("--size", ko.size, "surfaceless: frame size; x11, wayland: window size, WxH")
       ->capture_default_str();
   kiosk->add_flag("--fullscreen", ko.fullscreen, "x11, wayland: a fullscreen window (the output's size)");
   kiosk->add_option("--frames", ko.frames, "Stop after N frames (default: run until stopped)")
-      ->check(CLI::Range(1, 2000000000));
-  kiosk->add_option("--seconds", ko.seconds, "Stop after S seconds")->check(CLI::Range(0.001, 1e9));
+      ->check(tools::wholeIn(1, 2000000000));
+  kiosk->add_option("--seconds", ko.seconds, "Stop after S seconds")->check(tools::numberIn(0.001, 1e9));
   kiosk->add_option("--fps", ko.fps,
                     "Pace to F frames a second (default 60 on surfaceless; windows are paced by vsync; 0: unpaced)")
-      ->check(CLI::Range(0.0, 10000.0));
+      ->check(tools::numberIn(0.0, 10000.0));
   kiosk->add_option("--swap-interval", ko.swap_interval, "Windows: 1 waits for vsync, 0 does not")
-      ->check(CLI::Range(0, 1))
+      ->check(tools::wholeIn(0, 1))
       ->capture_default_str();
-  kiosk->add_option("--stats", ko.stats, "Write the run's summary as JSON");
+  kiosk->add_option("--stats", ko.stats, "Write the run's summary as JSON (-: standard output)");
   kiosk->add_option("--screenshot", ko.screenshot,
-                    "With --frames: the last frame as shown (read from the window before its swap), PNG");
+                    "With --frames: the last frame as shown (read from the window before its swap), PNG")
+      ->check(tools::pngPath());
   kiosk->add_option("--profile", ko.profile, kProfileHelp);
   return kiosk;
 }
@@ -418,7 +503,7 @@ CLI::App* addBench(CLI::App& app, tools::BenchOptions& bo, tools::CorpusOptions&
   bench->add_option("--corpus", co.count,
                     "The accuracy sweep instead: N scenes of the random corpus (docs/corpus.md), every lit method "
                     "against reference on three devices, written to -o as Markdown (docs/accuracy.md)")
-      ->check(CLI::Range(1, 1000000));
+      ->check(tools::wholeIn(1, 1000000));
   bench->add_option("--seed", co.seed, "--corpus: the first scene's seed")->capture_default_str();
   bench->add_option("--csv", co.csv, "--corpus: every (device, scene, method) row as CSV");
   bench->add_option("--surface-csv", co.surface_csv,
@@ -429,23 +514,23 @@ CLI::App* addBench(CLI::App& app, tools::BenchOptions& bo, tools::CorpusOptions&
   bench->add_option("--scenes", co.scenes_dir, "--corpus: write each scene file into this folder");
   bench->add_option("--map-size", co.map_size, "--corpus: light-map texels a side (a power of two >= 8; default 128 f16, 256 l8)");
   bench->add_option("--map-budget", co.map_budget_kib, "Light-map memory of every row, KiB (default 64)")
-      ->check(CLI::Range(1.0, 1048576.0));
+      ->check(tools::numberIn(1.0, 1048576.0));
   bench->add_flag("--many", co.many, "--corpus: the many-lights tier (256 to 20 000 lights)");
-  bench->add_option("--chart", bo.chart, "Chart PNG (and SVG beside it) of the results, by tools/chart.py");
+  bench->add_option("--chart", bo.chart, "Chart PNG (and SVG beside it) of the results, by tools/chart.py")
+      ->check(tools::pngPath());
   bench->add_option("--size", bo.size, "Image size WxH (--corpus: default 320x192)")->capture_default_str();
   bench->add_option("--lights", bo.lights,
                     "Light counts for the lights sweep, e.g. 1,4,16 (default 1, 2, 4, ... below the scene's)")
       ->delimiter(',')
-      ->check(CLI::Range(0, 1000000));
+      ->check(tools::wholeIn(0, 1000000));
   bench->add_flag("--quick", bo.quick, "A short sweep: fewer settings, 5 timed frames a row");
   bench->add_option("--frames", bo.frames, "Timed frames per row (default 5 with --quick, else 41)")
-      ->check(CLI::Range(1, 100000));
+      ->check(tools::wholeIn(1, 100000));
   bench->add_option("--sweep", bo.sweeps,
                     "Only these sweeps' rows, e.g. default,profile (default, lambert, cookie_size, table_size, "
                     "volume_size, map_size, map_format, budget, k, lights, profile)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"default", "lambert", "cookie_size", "table_size", "volume_size", "map_size",
-                             "map_format", "budget", "k", "lights", "profile"}));
+      ->check(tools::oneOf({"default", "lambert", "cookie_size", "table_size", "volume_size", "map_size", "map_format", "budget", "k", "lights", "profile"}));
   bench->add_option("--profile", bo.profiles,
                     "Cost profiles (lucent calibrate): every row plans with the first; one auto row a scene "
                     "with each (sweep \"profile\")");
@@ -489,9 +574,11 @@ int main(int argc, char** argv) {
                       : kiosk->parsed() ? kiosk
                       : calibrate->parsed() ? calibrate
                                         : &app;
-    std::fprintf(stderr, "lucent: %s\n%s", e.what(), where->help().c_str());
+    const std::vector<std::string> args(argv + 1, argv + argc);
+    std::fprintf(stderr, "lucent: %s\n", tools::usageLine(e, app, where == &app ? nullptr : where, args).c_str());
     return 2;
   }
+  tools::printWarnings(environmentWarnings());
   if (render->parsed()) {
     if (render->get_option("--help")->count() > 0) return 0;
     return runRender(ro, *render);
@@ -503,6 +590,7 @@ int main(int argc, char** argv) {
   }
   if (kiosk->parsed()) {
     if (kiosk->get_option("--help")->count() > 0) return 0;
+    warnUnusedKiosk(*kiosk, ko);
     return tools::runKiosk(ko);
   }
   if (plan->parsed()) {

@@ -1,0 +1,14 @@
+#pragma once
+// The LUCENT_* variables that change what lucent does at run time (the
+// switches of docs/testing.md, "Switches"), checked: a value lucent cannot
+// use would otherwise do nothing, or something else, without a word.
+#include <string>
+#include <vector>
+
+namespace lucent {
+
+// One line for each such variable set to a value it does not take
+// ("LUCENT_INJECT_OOM: 'foo' is not ..."); none where all are fine or unset.
+std::vector<std::string> environmentWarnings();
+
+}  // namespace lucent
