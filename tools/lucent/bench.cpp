@@ -45,6 +45,23 @@ struct Setting {
   int profile = 0;  // index into --profile's files (0: the first, or the built-in one)
 };
 
+// The row's setting with its value ("map_size 64", "lights 16"), as the
+// CSV's columns hold it; "default" for the defaults' rows.
+std::string settingText(const Setting& set, int map_size, const std::string& map_format, int shape_size, int budget,
+                        int per_pass, int lights, const std::string& profile) {
+  const std::string sweep = set.sweep;
+  if (sweep == "default") return sweep;
+  if (sweep == "map_size") return sweep + " " + std::to_string(map_size);
+  if (sweep == "map_format") return sweep + " " + map_format;
+  if (sweep == "cookie_size" || sweep == "table_size" || sweep == "volume_size") return sweep + " " + std::to_string(shape_size);
+  if (sweep == "lambert") return sweep + (set.lambert_vertex ? " vertex" : " fragment");
+  if (sweep == "budget") return sweep + " " + std::to_string(budget);
+  if (sweep == "k") return sweep + " " + std::to_string(per_pass);
+  if (sweep == "lights") return sweep + " " + std::to_string(lights);
+  if (sweep == "profile") return sweep + " " + profile;
+  return sweep;
+}
+
 std::vector<Setting> sweepFor(int scene_lights, bool quick, const std::vector<int>& light_counts, int profiles,
                               const std::vector<std::string>& sweeps) {
   std::vector<Setting> rows;
@@ -219,6 +236,7 @@ int runBench(const BenchOptions& opt) {
   csv << "\n";
 
   const auto t_start = std::chrono::steady_clock::now();
+  const bool tty = ::isatty(2) == 1;
   int row_count = 0, total_rows = 0;
   for (const render::Scene& s : scenes) total_rows += int(sweepFor(int(s.lights.size()), opt.quick, opt.lights, int(profiles.size()), opt.sweeps).size());
   for (size_t si = 0; si < scenes.size(); ++si) {
@@ -315,9 +333,14 @@ int runBench(const BenchOptions& opt) {
           << "," << map_bytes << "," << merged_bytes << "," << (tex_bytes + map_bytes + merged_bytes) << ","
           << csvField(gl_renderer) << "," << csvField(d.costs.name) << "," << std::llround(footprintPixels(scene, width, height))
           << "\n";
-      std::fprintf(stderr, "bench: [%d/%d] %s %s %s: %.2f ms (unlit %.2f, reference %.2f), p99.9 %d, max %d\n",
-                   row_count, total_rows, opt.scenes[si].c_str(), render::methodName(set.method), set.sweep, ms,
-                   unlit_ms, ref_ms, err.p999, err.max);
+      // A row a line, on a terminal only (a log gets the summary below).
+      if (tty)
+        std::fprintf(stderr, "bench: [%d/%d] %s %s %s: %.2f ms (unlit %.2f, reference %.2f), p99.9 %d, max %d\n",
+                     row_count, total_rows, opt.scenes[si].c_str(), render::methodName(set.method),
+                     settingText(set, map_size, map_format, shape_size, planned && plan ? plan->budget : 0,
+                                 planned && plan ? plan->lights_per_pass : 0, int(scene.lights.size()), d.costs.name)
+                         .c_str(),
+                     ms, unlit_ms, ref_ms, err.p999, err.max);
     }
   }
   if (GLenum e = glGetError(); e != GL_NO_ERROR)

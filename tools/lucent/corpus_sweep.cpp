@@ -10,6 +10,8 @@
 #include <sstream>
 #include <vector>
 
+#include <unistd.h>
+
 #include "assets/png.hpp"
 #include "assets/scene_file.hpp"
 #include "platform/display.hpp"
@@ -304,7 +306,7 @@ Status sweepScenes(const CorpusOptions& opt, const std::vector<const Device*>& d
     auto& by_method = sw.tallies[dev->key];
     for (int k = 0; k < opt.count; ++k) {
       const std::uint64_t seed = opt.seed + std::uint64_t(k);
-      if (k % 50 == 0)
+      if (k % 50 == 0 && ::isatty(2) == 1)  // progress on a terminal; a log gets the summary
         std::fprintf(stderr, "lucent: corpus: %s: scene %d of %d (seed %llu)\n", dev->key, k + 1, opt.count,
                      static_cast<unsigned long long>(seed));
       const std::string text = corpus::generateScene(seed, cd);

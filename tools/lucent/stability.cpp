@@ -7,6 +7,8 @@
 #include <sstream>
 #include <vector>
 
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include "assets/file_bytes.hpp"
@@ -111,7 +113,7 @@ int runStability(const StabilityOptions& opt) {
     md << "---|\n";
 
     for (const Case& c : *cases) {
-      std::fprintf(stderr, "lucent: stability: %s: %s\n", dev.title, c.name.c_str());
+      if (::isatty(2) == 1) std::fprintf(stderr, "lucent: stability: %s: %s\n", dev.title, c.name.c_str());
       std::vector<std::string> cells;
       std::string pixels = "-";
       auto scene = assets::loadScene((dir / c.scene).string());
