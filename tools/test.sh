@@ -9,8 +9,17 @@
 # extensions hidden) and on Mesa's softpipe; then the fuzz targets under
 # ASan + UBSan, LUCENT_FUZZ_SECONDS (40 here) each (tools/fuzz.sh). .ci/run
 # runs exactly this.
+#
+# `bash tools/test.sh quick`: the release build's whole suite and its GL
+# suite again as a GLES2-minimum device, nothing else (minutes, not the
+# full run's three quarters of an hour: README, "Testing").
 set -euo pipefail
 cd "$(dirname "$0")/.."
+tier=${1:-full}
+case $tier in
+  full|quick) ;;
+  *) echo "tools/test.sh: unknown tier '$tier' (quick, or nothing for the full run)" >&2; exit 2 ;;
+esac
 bash tools/deps.sh
 
 status=0
@@ -58,6 +67,15 @@ rerun_gl() {  # name, then environment assignments
   env "$@" ctest --preset release -L gl || return 1
   echo "=== release gl suite, $name: $((SECONDS - start)) s"
 }
+
+if [ "$tier" = quick ]; then
+  start=$SECONDS
+  run_preset release || { echo "=== release: FAILED"; exit 1; }
+  rerun_gl "GLES2 minimums" "${minimum_device[@]}" || { echo "=== GLES2 minimums: FAILED"; exit 1; }
+  rm -f build-*.configure.log build-*.build.log
+  echo "=== quick tier passed in $((SECONDS - start)) s (the full run: bash tools/test.sh)"
+  exit 0
+fi
 
 for preset in release asan aarch64 armhf; do
   if run_preset "$preset"; then
