@@ -779,9 +779,11 @@ def make_room(tmp):
     spot_q = [math.sin(theta / 2), 0.0, 0.0, math.cos(theta / 2)]
     check(np.allclose(quat_to_matrix(spot_q) @ [0, 0, -1], d), "spot rotation")
     lights = [
-        {"name": "warm_point", "type": "point", "color": [1.0, 0.85, 0.7], "intensity": 8.0, "range": 8.0},
+        # No "range": lucent does not apply it and would warn on every run
+        # of the sample (light_range.gltf tests that warning).
+        {"name": "warm_point", "type": "point", "color": [1.0, 0.85, 0.7], "intensity": 8.0},
         {"name": "cool_point", "type": "point", "color": [0.6, 0.75, 1.0], "intensity": 6.0},
-        {"name": "spot", "type": "spot", "color": [1.0, 0.95, 0.85], "intensity": 15.0, "range": 10.0,
+        {"name": "spot", "type": "spot", "color": [1.0, 0.95, 0.85], "intensity": 15.0,
          "spot": {"innerConeAngle": 0.25, "outerConeAngle": 0.45}},
     ]
 
@@ -1106,6 +1108,21 @@ def make_gltf_tests():
             check(warns == ["optional extension KHR_materials_made_up ignored"], "optional_ext warnings")
             notes[path] = "loads; warning: " + warns[0]
 
+    # light_range: two point lights with a range over the square: it loads,
+    # with one warning that the range is not applied.
+    b, attrs, ind = basic_quad(with_uv=False)
+    lights = [{"name": "near", "type": "point", "color": [1, 1, 1], "intensity": 2.0, "range": 3.0},
+              {"name": "far", "type": "point", "color": [1, 1, 1], "intensity": 1.0, "range": 5.0}]
+    nodes = [{"name": "quad", "mesh": 0, "children": [1, 2]},
+             {"name": "near_light", "translation": [0.5, 0.5, 1.0], "extensions": {"KHR_lights_punctual": {"light": 0}}},
+             {"name": "far_light", "translation": [0.2, 0.8, 2.0], "extensions": {"KHR_lights_punctual": {"light": 1}}}]
+    g = simple_gltf(b, attrs, ind, nodes=nodes,
+                    extra={"extensionsUsed": ["KHR_lights_punctual"], "extensions": {"KHR_lights_punctual": {"lights": lights}}})
+    path = os.path.join(GLTF_DIR, "light_range.gltf")
+    write_gltf(path, g)
+    validate(path)
+    notes[path] = "loads; 2 lights with a range: one warning that it is not applied"
+
     # lines: the only primitive is LINES (mode 1), a valid file with nothing to fill.
     b = Builder()
     p, _, _, _ = unit_quad()
@@ -1261,6 +1278,9 @@ a crash, never a huge allocation.
   (python3-pil 9.4): red ramps along x, green down y, blue in 4 x 4 checks.
 - `jpeg.gltf`: the square textured with `tiny.jpg` (uri, mimeType image/jpeg),
   LINEAR, REPEAT.
+- `light_range.gltf`: the square (+z normal) under two KHR_lights_punctual point
+  lights that set `range` (3 and 5): lucent's lights fall off without a window,
+  so it must load with its two lights and one warning that range is not applied.
 - `optional_ext.gltf`: valid; a material carries the made-up extension
   `KHR_materials_made_up`, listed in extensionsUsed only (not required): it
   must load, with one warning that the extension is ignored.

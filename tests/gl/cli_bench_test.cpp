@@ -77,7 +77,9 @@ TEST(CliBench, QuickSweepWritesEveryMethodAgainstTheReference) {
   ASSERT_TRUE(png.ok()) << png.error().message;
   EXPECT_GT(png->width, 600);
   EXPECT_NE(readFile(dir + "/chart.svg").find("<svg"), std::string::npos);
-  EXPECT_NE(r.err.find("bench: [1/"), std::string::npos) << "progress goes to stderr";
+  // Not a terminal: no progress, one summary line.
+  EXPECT_EQ(r.err.find("bench: [1/"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" rows in "), std::string::npos) << r.err;
   std::istringstream in(readFile(dir + "/r.csv"));
   std::string line;
   ASSERT_TRUE(std::getline(in, line));
@@ -156,6 +158,21 @@ TEST(CliBench, BadInputWritesNothing) {
   EXPECT_EQ(bad.exit_code, 3);
   EXPECT_NE(bad.err.find("/nonexistent/scene.json"), std::string::npos) << bad.err;
   EXPECT_FALSE(fileExists(dir + "/r.csv"));
+}
+
+}  // namespace
+
+namespace {
+
+// On a terminal, a line a row, naming its setting's value.
+TEST(CliBench, OnATerminalEachRowSaysItsSetting) {
+  const std::string dir = tempDir();
+  auto r = runLucentOnTerminal({"bench", sourcePath("tests/stability/h_1.json"), "--quick", "--frames", "1", "--size",
+                                "32x16", "--sweep", "default,map_size", "-o", dir + "/r.csv"});
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("bench: [1/"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" multi map_size 32: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" auto default: "), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -265,8 +265,8 @@ TEST(CliMeshes, TheGltfRoomRendersAndCountsItsSurfaces) {
   const std::string stats = test::readFile(dir + "/s.json");
   EXPECT_NE(stats.find("\"planar\": 9"), std::string::npos) << stats;
   EXPECT_NE(stats.find("\"curved\": 1"), std::string::npos) << stats;
-  // The file sets a range on two lights, which lucent does not apply: said once.
-  EXPECT_NE(r.err.find("warning: "), std::string::npos);
+  // The sample loads without a warning (a light's range would be one).
+  EXPECT_EQ(r.err.find("warning: "), std::string::npos) << r.err;
   const auto p = test::runLucent({"plan", sourcePath("assets/scenes/gltf_room.json")});
   ASSERT_EQ(p.exit_code, 0) << p.err;
   EXPECT_NE(p.out.find("\"kind\": \"curved\""), std::string::npos);

@@ -73,6 +73,22 @@ CommandResult runLucent(const std::vector<std::string>& args,
   return runCommand(argv, extra_env);
 }
 
+CommandResult runLucentOnTerminal(const std::vector<std::string>& args) {
+  std::string cmd;
+  std::stringstream emu(LUCENT_EMULATOR);
+  std::vector<std::string> argv;
+  for (std::string part; std::getline(emu, part, ';');)
+    if (!part.empty()) argv.push_back(part);
+  argv.push_back(LUCENT_BINARY);
+  argv.insert(argv.end(), args.begin(), args.end());
+  for (const std::string& a : argv) {
+    std::string q = "'";
+    for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    cmd += (cmd.empty() ? "" : " ") + q + "'";
+  }
+  return runCommand({"/usr/bin/script", "-qec", cmd, "/dev/null"});
+}
+
 std::vector<std::string> environmentWith(const std::map<std::string, std::string>& overrides) {
   std::map<std::string, std::string> env;
   for (char** e = environ; *e; ++e) {

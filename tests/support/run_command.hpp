@@ -14,6 +14,9 @@ struct CommandResult {
 
 CommandResult runLucent(const std::vector<std::string>& args,
                         const std::map<std::string, std::string>& extra_env = {});
+// As runLucent, on a pseudo-terminal (util-linux's script): what it writes
+// to stdout and stderr both come back in out, with "\r\n" line ends.
+CommandResult runLucentOnTerminal(const std::vector<std::string>& args);
 // Any program (argv[0] a path), with this process's environment plus extra_env.
 CommandResult runCommand(std::vector<std::string> argv, const std::map<std::string, std::string>& extra_env = {});
 

@@ -451,6 +451,20 @@ TEST(SceneMesh, MeshAndGltfEntriesExpandIntoSurfaces) {
   EXPECT_EQ(s->surfaces[0].material, 1);
 }
 
+// A light's range is not applied (lucent's falloffs have no window): the
+// file loads with its lights and says so once, not once a light.
+TEST(SceneMesh, GltfLightRangeLoadsWithOneWarning) {
+  auto g = assets::loadGltf(sourcePath("tests/data/gltf/light_range.gltf"));
+  ASSERT_TRUE(g.ok()) << g.error().message;
+  EXPECT_EQ(g->lights.size(), 2u);
+  ASSERT_EQ(g->warnings.size(), 1u);
+  EXPECT_NE(g->warnings[0].find("light range is not applied"), std::string::npos) << g->warnings[0];
+  // The sample room sets no range: it loads without a word.
+  auto room = assets::loadGltf(sourcePath("assets/meshes/room.glb"));
+  ASSERT_TRUE(room.ok()) << room.error().message;
+  EXPECT_TRUE(room->warnings.empty()) << room->warnings[0];
+}
+
 TEST(SceneMesh, GltfLightsMapIntensityAndCones) {
   auto g = assets::loadGltf(sourcePath("assets/meshes/room.glb"));
   ASSERT_TRUE(g.ok()) << g.error().message;
