@@ -117,6 +117,14 @@ if(EXISTS /usr/bin/python3)
   set_tests_properties(Layers.IncludesFollowTheLayers PROPERTIES LABELS unit)
 endif()
 
+# Every scene in the repository against docs/scene.schema.json (Debian's
+# python3-jsonschema), and unknown keys refused by the schema as by the loader.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME SceneSchema.EveryRepositorySceneValidates
+           COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/schema/validate_scenes.py ${CMAKE_SOURCE_DIR})
+  set_tests_properties(SceneSchema.EveryRepositorySceneValidates PROPERTIES LABELS unit)
+endif()
+
 # The chart script on a committed sample CSV (from `lucent bench --quick` on
 # the demo at 400x240); it exits non-zero on any failure.
 if(NOT CMAKE_CROSSCOMPILING AND EXISTS /usr/bin/python3)

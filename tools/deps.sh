@@ -9,7 +9,7 @@ set -euo pipefail
 native=(build-essential cmake pkg-config git
         libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
         libglm-dev nlohmann-json3-dev libpng-dev libcli11-dev
-        libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib
+        libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib python3-jsonschema
         libdraco-dev draco libtinygltf-dev libstb-dev clang libclang-rt-dev apitrace
         libx11-dev libwayland-dev libwayland-bin wayland-protocols libgbm-dev libdrm-dev
         xvfb weston qemu-system-x86 busybox-static cpio kmod)
