@@ -1,5 +1,5 @@
 #pragma once
-// Scene files, version 1 (README, "Using it" and "Conventions"). The parser is strict: unknown
+// Scene files, version 1 (docs/scene-format.md). The parser is strict: unknown
 // keys, wrong types or lengths, non-finite numbers and physically meaningless
 // values are errors of the form "FILE: JSON.PATH: problem" (exit 3).
 #include <string>

@@ -21,4 +21,11 @@ struct ImageError {
 // `covered` has one byte per pixel (nonzero = covered), or is empty for all.
 ImageError compareImages(const Image& got, const Image& want, const std::vector<std::uint8_t>& covered);
 
+// A heat map of got against want, for eyes (render --diff): each pixel's
+// worst channel difference d: black at 0, then dark blue (1 level), violet
+// (4), red (16), orange (64) and white (256), on a log scale so that 1, 3,
+// 10 and 50 levels read apart. Pixels `covered` leaves out are dark grey.
+// Same size as both; empty if their sizes differ.
+Image differenceHeatMap(const Image& got, const Image& want, const std::vector<std::uint8_t>& covered);
+
 }  // namespace lucent::render

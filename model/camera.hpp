@@ -1,5 +1,5 @@
 #pragma once
-// Camera and pixel conventions (README, "Conventions"; the GPU origin:
+// Camera and pixel conventions (docs/conventions.md; the GPU origin:
 // docs/architecture.md, "Light-map math"), pure math over GLM.
 #include <glm/glm.hpp>
 

@@ -151,7 +151,7 @@ inline glm::dvec2 paramsOf(const Quad& q, const QuadParams& qp, const glm::dvec3
 // The quad's point nearest p, for p in its plane (and for rectangles, any p).
 glm::dvec3 nearestPointOnQuad(const Quad& q, const glm::dvec3& p);
 
-// Position of `light` at frame f (README, "Conventions": an orbit).
+// Position of `light` at frame f (docs/scene-format.md, "Orbits").
 glm::dvec3 lightPositionAt(const Light& light, int frame);
 
 }  // namespace lucent::render

@@ -1,6 +1,6 @@
 #pragma once
 // The LUCENT_* variables that change what lucent does at run time (the
-// switches of docs/testing.md, "Switches"), checked: a value lucent cannot
+// switches of docs/command-line.md, "Environment switches"), checked: a value lucent cannot
 // use would otherwise do nothing, or something else, without a word.
 #include <string>
 #include <vector>

@@ -136,7 +136,7 @@ endif()
 
 # Benchmarks (Google Benchmark; native builds, where Debian's package is).
 # ctest runs each once, briefly, so they keep building and running; the
-# figures come from running them by hand (see the README).
+# figures come from running them by hand (see docs/methods.md).
 find_package(benchmark QUIET)
 # Not under the sanitizers: the driver's allocations at exit are not suppressed there.
 if(benchmark_FOUND AND NOT CMAKE_CROSSCOMPILING AND NOT LUCENT_SANITIZE)

@@ -12,7 +12,7 @@
 #
 # `bash tools/test.sh quick`: the release build's whole suite and its GL
 # suite again as a GLES2-minimum device, nothing else (minutes, not the
-# full run's three quarters of an hour: README, "Testing").
+# full run's three quarters of an hour: README, "Two commands", and docs/testing.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tier=${1:-full}

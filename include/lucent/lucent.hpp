@@ -13,7 +13,7 @@
 // window: make the context current, create the view, and each frame call
 // render(), then present() into the app's framebuffer and swap as the app
 // always does. With x11, wayland or kms lucent makes the window and swap()
-// shows it. See examples/ and the README's "App API".
+// shows it. See examples/ and docs/app-api.md.
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -78,7 +78,7 @@ std::vector<std::string> methodNames();
 
 class View {
  public:
-  // Loads `scene_path` (lucent's JSON scene: README, "Using it") and builds
+  // Loads `scene_path` (lucent's JSON scene: docs/scene-format.md) and builds
   // everything on the GPU. Errors: usage (2), input (3: the file), platform (4).
   static Result<std::unique_ptr<View>> create(const std::string& scene_path, const ViewDesc& desc = {});
   ~View();

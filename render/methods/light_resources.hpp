@@ -1,6 +1,6 @@
 #pragma once
 // The light maps and light shapes that modulate, accumulate and the planned
-// methods share (docs/architecture.md, "Light maps"): the caches, which maps
+// methods share (docs/architecture.md, "Light-map math"): the caches, which maps
 // the scene will use, and which (surface, light) pairs they can draw.
 #include <cstdint>
 #include <optional>

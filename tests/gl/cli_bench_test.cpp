@@ -86,7 +86,7 @@ TEST(CliBench, QuickSweepWritesEveryMethodAgainstTheReference) {
   const std::vector<std::string> header = csvLine(line);
   std::map<std::string, size_t> col;
   for (size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
-  // The CSV's columns (README, "Speed against accuracy"), its ratios and counts.
+  // The CSV's columns (docs/methods.md, "Speed against accuracy"), its ratios and counts.
   for (const char* c : {"scene", "method", "map_size", "budget", "frame_ms", "max_err", "p999_err", "psnr",
                         "passes", "fragments_shaded", "texel_fetches", "texture_bytes", "map_format", "lights_per_pass", "lights",
                         "unlit_ms", "reference_ms", "ratio_unlit", "ratio_reference", "rmse", "draw_calls",

@@ -182,3 +182,37 @@ TEST(CliInput, KioskWarnsOfOtherPlatformsOptions) {
 }
 
 }  // namespace
+
+namespace {
+
+// render --compare: the reference at the same frame, its figures on one
+// line; --diff's heat map; --fail-above as a check (exit 1 past it).
+TEST(CliInput, RenderComparesWithTheReference) {
+  const std::string dir = tempDir();
+  auto same = runLucent({"render", kScene, "-o", dir + "/r.png", "--size", "32x16", "--method", "reference", "--compare"});
+  ASSERT_EQ(same.exit_code, 0) << same.err;
+  EXPECT_NE(same.err.find("lucent: against reference: max 0, p99.9 0, RMSE 0.000, PSNR inf (identical) over "),
+            std::string::npos) << same.err;
+
+  auto off = runLucent({"render", kScene, "-o", dir + "/u.png", "--size", "32x16", "--method", "unlit", "--diff",
+                        dir + "/d.png", "--fail-above", "3"});
+  EXPECT_EQ(off.exit_code, 1) << off.err;
+  EXPECT_NE(off.err.find("is above --fail-above 3\n"), std::string::npos) << off.err;
+  EXPECT_NE(off.err.find("; difference: " + dir + "/d.png"), std::string::npos) << off.err;
+  // Both images are written either way: the check is the exit code.
+  auto img = assets::readPng(dir + "/u.png");
+  auto heat = assets::readPng(dir + "/d.png");
+  ASSERT_TRUE(img.ok() && heat.ok());
+  EXPECT_EQ(heat->width, 32);
+  EXPECT_EQ(heat->height, 16);
+  // unlit misses the light by far more than a level somewhere: that pixel is not black.
+  bool lit = false;
+  for (size_t i = 0; i < heat->rgba.size(); i += 4) lit = lit || heat->rgba[i] + heat->rgba[i + 1] + heat->rgba[i + 2] > 200;
+  EXPECT_TRUE(lit);
+
+  auto held = runLucent({"render", kScene, "-o", dir + "/m.png", "--size", "32x16", "--method", "multi", "--fail-above", "255"});
+  EXPECT_EQ(held.exit_code, 0) << held.err;
+  EXPECT_NE(held.err.find("lucent: against reference: "), std::string::npos) << held.err;
+}
+
+}  // namespace

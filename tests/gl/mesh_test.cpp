@@ -277,7 +277,7 @@ TEST(CliMeshes, TheGltfRoomRendersAndCountsItsSurfaces) {
 
 namespace {
 
-// The README's workflow: a glTF export compressed with Debian's
+// docs/assets.md's workflow: a glTF export compressed with Debian's
 // draco_transcoder (11-bit positions by default) renders as the original.
 TEST(CliMeshes, DracoTranscoderOutputRendersAsTheOriginal) {
   const char* tool = "/usr/bin/draco_transcoder";

@@ -1,4 +1,4 @@
-// Camera, pixel and orbit conventions (README, "Conventions").
+// Camera, pixel and orbit conventions (docs/conventions.md).
 #include <array>
 #include <cmath>
 #include <utility>

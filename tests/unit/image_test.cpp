@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "assets/png.hpp"
+#include "lighting/image_metrics.hpp"
 #include "model/image.hpp"
 #include "support/run_command.hpp"
 
@@ -65,3 +66,41 @@ TEST(Png, FailedWriteLeavesNoFile) {
 }
 
 }  // namespace
+
+namespace {
+
+// render --diff's heat map: black where equal, the documented stops at 1,
+// 4, 16, 64 levels, near white at 255, grey where the scene covers
+// nothing, and brighter the further off.
+TEST(HeatMap, ColoursFollowTheDifference) {
+  using lucent::render::Image;
+  const int diffs[] = {0, 1, 4, 16, 64, 255, 3, 9};
+  Image want(8, 1), got(8, 1);
+  for (int x = 0; x < 8; ++x) {
+    for (int c = 0; c < 3; ++c) want.at(x, 0)[c] = 0, got.at(x, 0)[c] = 0;
+    got.at(x, 0)[1] = std::uint8_t(diffs[x]);  // the worst channel decides
+  }
+  const Image h = lucent::render::differenceHeatMap(got, want, {});
+  ASSERT_EQ(h.width, 8);
+  const auto rgb = [&](int x) { return std::vector<int>{h.at(x, 0)[0], h.at(x, 0)[1], h.at(x, 0)[2]}; };
+  EXPECT_EQ(rgb(0), (std::vector<int>{0, 0, 0}));
+  EXPECT_EQ(rgb(1), (std::vector<int>{20, 30, 140}));
+  EXPECT_EQ(rgb(2), (std::vector<int>{150, 40, 160}));
+  EXPECT_EQ(rgb(3), (std::vector<int>{230, 50, 40}));
+  EXPECT_EQ(rgb(4), (std::vector<int>{255, 180, 0}));
+  for (int v : rgb(5)) EXPECT_GE(v, 250);
+  // Brighter (luma) the further off.
+  const auto sum = [&](int x) { return 0.3 * rgb(x)[0] + 0.59 * rgb(x)[1] + 0.11 * rgb(x)[2]; };
+  EXPECT_GT(sum(6), sum(1));  // 3 levels: past 1, short of 4
+  EXPECT_LT(sum(6), sum(2));
+  EXPECT_GT(sum(7), sum(2));  // 9: between 4 and 16
+  EXPECT_LT(sum(7), sum(3));
+  for (int x = 1; x < 5; ++x) EXPECT_LT(sum(x), sum(x + 1)) << x;
+  std::vector<std::uint8_t> covered(8, 1);
+  covered[5] = 0;
+  EXPECT_EQ(lucent::render::differenceHeatMap(got, want, covered).at(5, 0)[0], 40);
+  EXPECT_TRUE(lucent::render::differenceHeatMap(got, Image(4, 1), {}).empty());
+}
+
+}  // namespace
+

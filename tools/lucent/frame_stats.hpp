@@ -1,5 +1,5 @@
 #pragma once
-// The frame statistics JSON of `lucent render --stats` (README, "Using it").
+// The frame statistics JSON of `lucent render --stats` (docs/command-line.md).
 #include <cstdint>
 #include <string>
 #include <vector>

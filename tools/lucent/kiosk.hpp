@@ -1,5 +1,5 @@
 #pragma once
-// `lucent kiosk`: a scene animated on a display until stopped (README,
+// `lucent kiosk`: a scene animated on a display until stopped (docs/deployment.md,
 // "Displays and `lucent kiosk`", has the options and the stats).
 #include <string>
 

@@ -1,7 +1,8 @@
-// The lucent command: render, plan, bench, calibrate, kiosk and info (README, "Using it"). Exit codes: 0 done,
+// The lucent command: render, plan, bench, calibrate, kiosk and info (docs/command-line.md). Exit codes: 0 done, 1 render --fail-above past its bound,
 // 2 bad usage, 3 bad input, 4 platform or GL failure.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -19,6 +20,7 @@
 #include "platform/gl.hpp"
 #include "platform/gl_alloc.hpp"
 #include "tools/lucent/frame_stats.hpp"
+#include "lighting/image_metrics.hpp"
 #include "lighting/method.hpp"
 #include "render/renderer.hpp"
 #include "tools/lucent/bench.hpp"
@@ -59,6 +61,9 @@ struct RenderOptions {
   bool no_volumes = false;
   bool no_batches = false;
   std::string profile;  // a cost profile (lucent calibrate); empty: llvmpipe's built in
+  bool compare = false;  // the last frame against the reference
+  std::string diff;      // its heat map (PNG); implies compare
+  int fail_above = -1;   // exit 1 where p99.9 is above this; implies compare
 };
 
 struct PlanOptions {
@@ -149,6 +154,8 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   if (!size) return fail(size.error());
   // Before any work: an output that cannot be written is bad usage.
   if (Status s = assets::checkOutputPath(opt.output); !s) return fail(s.error());
+  if (!opt.diff.empty())
+    if (Status s = assets::checkOutputPath(opt.diff); !s) return fail(s.error());
   if (!opt.stats.empty())
     if (Status s = tools::checkTextOutput(opt.stats); !s) return fail(s.error());
 
@@ -266,17 +273,48 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   render::Image image = r.readback();
   st.fragments_shaded = r.countFragments();
   st.texel_fetches = r.texelFetches();
+  // --compare: the reference at the same frame, on the same renderer, over
+  // the pixels the scene covers (as lucent bench measures).
+  const bool compare = opt.compare || !opt.diff.empty() || opt.fail_above >= 0;
+  render::ImageError err;
+  render::Image heat;
+  if (compare) {
+    if (Status s = r.render(render::Method::reference, opt.frames - 1); !s) return fail(s.error());
+    const render::Image want = r.readback();
+    std::vector<std::uint8_t> covered;
+    r.countFragments(&covered);
+    err = render::compareImages(image, want, covered);
+    if (!opt.diff.empty()) heat = render::differenceHeatMap(image, want, covered);
+  }
   if (GLenum e = glGetError(); e != GL_NO_ERROR)
     return fail(platformError(glErrorString(e) + " after rendering"));
 
   progress.done();
   if (Status s = assets::writePng(opt.output, image); !s) return fail(s.error());
+  if (!opt.diff.empty())
+    if (Status s = assets::writePng(opt.diff, heat); !s) return fail(s.error());
   if (!opt.stats.empty())
     if (Status s = tools::writeTextOutput(opt.stats, render::toJson(st)); !s) return fail(s.error());
   // What ran, on one line (stderr: stdout may be the stats).
   std::fprintf(stderr, "lucent: %s, %dx%d, %d frame%s, %.2f ms a frame (median), %llu passes: %s\n",
                st.rendered_method.c_str(), st.width, st.height, st.frames, st.frames == 1 ? "" : "s",
                st.frame_ms.median, static_cast<unsigned long long>(st.passes), opt.output.c_str());
+  if (compare) {
+    char psnr[32];
+    if (std::isfinite(err.psnr))
+      std::snprintf(psnr, sizeof psnr, "%.1f dB", err.psnr);
+    else
+      std::snprintf(psnr, sizeof psnr, "inf (identical)");
+    std::fprintf(stderr, "lucent: against reference: max %d, p99.9 %d, RMSE %.3f, PSNR %s over %llu pixels%s%s\n",
+                 err.max, err.p999, err.rmse, psnr, static_cast<unsigned long long>(err.pixels),
+                 opt.diff.empty() ? "" : "; difference: ", opt.diff.c_str());
+    if (!r.referenceHighp())
+      std::fprintf(stderr, "lucent: warning: the reference ran in mediump (no fragment highp): the comparison is coarser\n");
+    if (opt.fail_above >= 0 && err.p999 > opt.fail_above) {
+      std::fprintf(stderr, "lucent: p99.9 %d is above --fail-above %d\n", err.p999, opt.fail_above);
+      return 1;
+    }
+  }
   return 0;
 }
 
@@ -424,6 +462,13 @@ CLI::App* addRender(CLI::App& app, RenderOptions& ro) {
   render->add_flag("--no-batches", ro.no_batches,
                    "auto draws dense surfaces in tiles, never batched into the half-float light buffer");
   render->add_option("--profile", ro.profile, kProfileHelp);
+  render->add_flag("--compare", ro.compare,
+                   "Render the reference at the last frame too and print max, p99.9, RMSE and PSNR against it");
+  render->add_option("--diff", ro.diff, "With --compare: a heat map of the difference, PNG (black: none, white: 255)")
+      ->check(tools::pngPath());
+  render->add_option("--fail-above", ro.fail_above,
+                     "With --compare: exit 1 where p99.9 is above L levels (a check for CI)")
+      ->check(tools::wholeIn(0, 255));
 
   return render;
 }
