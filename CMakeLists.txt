@@ -127,7 +127,7 @@ add_library(lucent_platform OBJECT
   platform/caps.cpp platform/display.cpp platform/egl_display.cpp platform/egl_surfaceless.cpp
   ${LUCENT_BACKEND_SOURCES}
   platform/gl_context.cpp platform/gl_alloc.cpp platform/gl_debug.cpp platform/gl_ext.cpp
-  platform/environment.cpp)
+  platform/environment.cpp platform/gl_label.cpp)
 target_link_libraries(lucent_platform PRIVATE lucent_layer PkgConfig::EGL PkgConfig::GLESV2 ${LUCENT_BACKEND_LIBS})
 target_compile_definitions(lucent_platform PRIVATE ${LUCENT_BACKEND_DEFS})
 target_include_directories(lucent_platform PRIVATE ${CMAKE_BINARY_DIR}/generated)  # wayland protocols

@@ -55,7 +55,7 @@ bool writePpm(const char* path, int w, int h, const std::vector<unsigned char>& 
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: lucent_example SCENE OUT.png [--own-context]\n");
+    std::fprintf(stderr, "usage: lucent_example SCENE OUT.png  or  lucent_example SCENE OUT.ppm --own-context\n");
     return 2;
   }
   const bool own = argc > 3 && std::strcmp(argv[3], "--own-context") == 0;

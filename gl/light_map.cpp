@@ -7,6 +7,7 @@
 #include <glm/gtc/packing.hpp>
 
 #include "platform/gl_alloc.hpp"
+#include "platform/gl_label.hpp"
 #include "model/image.hpp"
 
 namespace lucent::render {
@@ -228,6 +229,10 @@ Status LightMapCache::build(StateCache& cache) {
       const int side = quadrantSide(n);
       e.texture = genTexture();
       cache.bindNewTexture(0, e.texture.id());
+      if (glLabelsOn())
+        labelGlObject(GlObject::texture, e.texture.id(),
+                      "light map " + std::to_string(n) + "x" + std::to_string(n) + " " + mapFormatName(e.format) + ", lattice (" +
+                          std::to_string(p.i) + ", " + std::to_string(p.j) + "), extent " + std::to_string(e.u));
       setTextureSampling(GL_LINEAR, GL_CLAMP_TO_EDGE);
       glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
       if (e.format == MapFormat::f16) {

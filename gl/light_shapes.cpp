@@ -6,6 +6,7 @@
 #include <glm/gtc/packing.hpp>
 
 #include "platform/gl_alloc.hpp"
+#include "platform/gl_label.hpp"
 
 namespace lucent::render {
 
@@ -29,6 +30,10 @@ LightShapeCache::Shape* LightShapeCache::upload(std::map<Key, Shape>& into, cons
     cache.bindNewTexture3D(0, shape.texture.id());
   else
     cache.bindNewTexture(0, shape.texture.id());
+  if (glLabelsOn())
+    labelGlObject(GlObject::texture, shape.texture.id(),
+                  std::string(d > 0 ? "falloff volume " : h > 1 ? "spot cookie " : "radial table ") + std::to_string(w) + "x" +
+                      std::to_string(h) + (d > 0 ? "x" + std::to_string(d) : ""));
   glTexParameteri(target, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTexParameteri(target, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(target, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "platform/gl_alloc.hpp"
+#include "platform/gl_label.hpp"
 
 namespace lucent::render {
 
@@ -23,12 +24,14 @@ Result<RenderTarget> RenderTarget::create(Display& display, int width, int heigh
   if (!(force && *force && std::strcmp(force, "0") != 0)) {
     t.color_ = genTexture();
     glBindTexture(GL_TEXTURE_2D, t.color_.id());
+    labelGlObject(GlObject::texture, t.color_.id(), "frame colour");
     // NPOT is fine here: no mipmaps and CLAMP_TO_EDGE (GLES 2.0 section 3.8.2).
     setTextureSampling(GL_NEAREST, GL_CLAMP_TO_EDGE);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
     glBindTexture(GL_TEXTURE_2D, 0);
     t.depth_ = genRenderbuffer();
     glBindRenderbuffer(GL_RENDERBUFFER, t.depth_.id());
+    labelGlObject(GlObject::renderbuffer, t.depth_.id(), "frame depth");
     // 24-bit depth where OES_depth24 allows: walls meeting a floor z-fight at 16.
     t.depth_bits_ = display.caps().oes_depth24 ? 24 : 16;
     glRenderbufferStorage(GL_RENDERBUFFER,
@@ -37,6 +40,7 @@ Result<RenderTarget> RenderTarget::create(Display& display, int width, int heigh
     glBindRenderbuffer(GL_RENDERBUFFER, 0);
     t.fbo_ = genFramebuffer();
     glBindFramebuffer(GL_FRAMEBUFFER, t.fbo_.id());
+    labelGlObject(GlObject::framebuffer, t.fbo_.id(), "frame");
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, t.color_.id(), 0);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.depth_.id());
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "gl/shader_sources.hpp"
+#include "platform/gl_label.hpp"
 
 namespace lucent::render {
 
@@ -140,6 +141,7 @@ Result<ProgramObject> buildProgram(const ProgramDesc& desc) {
   if (!ok)
     return platformError(std::string("program ") + desc.vertex + " + " + desc.fragment + " [" +
                          variantName(desc) + "] failed to link: " + infoLog(program.id(), true));
+  labelGlObject(GlObject::program, program.id(), std::string(desc.vertex) + " + " + desc.fragment + " [" + variantName(desc) + "]");
   const struct {
     const char* file;
     int limit;

@@ -1,5 +1,9 @@
 #include "gl/state_cache.hpp"
 
+#include <string>
+
+#include "platform/gl_label.hpp"
+
 namespace lucent::render {
 
 void StateCache::reset() {
@@ -144,9 +148,18 @@ void StateCache::setScissor(const ScissorState& s) {
 }
 
 void StateCache::drawArrays(GLenum mode, GLint first, GLsizei count, GLsizei piece) {
-  glDrawArrays(mode, first, count);
+  const bool pass = framebuffer_ == frame_target_ || framebuffer_ == light_target_ || framebuffer_ == group_target_;
+  // Each pass in a debug group of its own, named by its number and program
+  // (docs/architecture.md, "Debug names"); no GL call where groups are off.
+  if (pass && glGroupsOn()) {
+    const auto it = names_.find(program_);
+    const GlGroup group("pass " + std::to_string(counters_.passes + 1) + ": " + (it == names_.end() ? std::string("program ") + std::to_string(program_) : it->second));
+    glDrawArrays(mode, first, count);
+  } else {
+    glDrawArrays(mode, first, count);
+  }
   ++counters_.draw_calls;
-  if (framebuffer_ == frame_target_ || framebuffer_ == light_target_ || framebuffer_ == group_target_) ++counters_.passes;
+  if (pass) ++counters_.passes;
   if (recording_) {
     const auto it = fetches_.find(program_);
     recorded_.push_back({array_buffer_, mode, first, count, it == fetches_.end() ? 0 : it->second, scissor_, piece});

@@ -4,6 +4,7 @@
 // redundant GL calls are skipped and the costs of a frame are counted.
 #include <array>
 #include <cstdint>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -100,6 +101,9 @@ class StateCache {
 
   // Texture lookups per fragment of a program, for the recorded draws.
   void setProgramFetches(GLuint program, int fetches) { fetches_[program] = fetches; }
+  // A program's name, for the debug group of each pass drawn with it
+  // (platform/gl_label.hpp; kept only where groups are on).
+  void setProgramName(GLuint program, std::string name) { names_[program] = std::move(name); }
 
   GLuint program() const { return program_; }
   GLuint arrayBuffer() const { return array_buffer_; }
@@ -125,6 +129,7 @@ class StateCache {
   bool recording_ = false;
   std::vector<RecordedDraw> recorded_;
   std::unordered_map<GLuint, int> fetches_;
+  std::unordered_map<GLuint, std::string> names_;
 };
 
 }  // namespace lucent::render

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "platform/gl_context.hpp"
+#include "platform/gl_label.hpp"
 
 namespace lucent {
 
@@ -152,6 +153,7 @@ Status EglDisplay::createContext() {
 void EglDisplay::probe() {
   caps_ = probeCaps();
   ext_ = loadGlExt(caps_);
+  setGlLabels(ext_);  // this context's debug names, or none
 }
 
 Status EglDisplay::recreateContext() {
@@ -234,6 +236,7 @@ class ExternalDisplay final : public Display {
     egl_.platform = "external";
     caps_ = probeCaps();
     ext_ = loadGlExt(caps_);
+    setGlLabels(ext_);
   }
   EGLDisplay dpy_ = EGL_NO_DISPLAY;
   EGLContext context_ = EGL_NO_CONTEXT;

@@ -19,6 +19,14 @@ GlExt loadGlExt(const Caps& caps) {
     ext.debugMessageCallback = load<PFNGLDEBUGMESSAGECALLBACKKHRPROC>("glDebugMessageCallbackKHR");
     ext.debugMessageControl = load<PFNGLDEBUGMESSAGECONTROLKHRPROC>("glDebugMessageControlKHR");
     ext.getDebugMessageLog = load<PFNGLGETDEBUGMESSAGELOGKHRPROC>("glGetDebugMessageLogKHR");
+    ext.objectLabel = load<PFNGLOBJECTLABELKHRPROC>("glObjectLabelKHR");
+    ext.pushDebugGroup = load<PFNGLPUSHDEBUGGROUPKHRPROC>("glPushDebugGroupKHR");
+    ext.popDebugGroup = load<PFNGLPOPDEBUGGROUPKHRPROC>("glPopDebugGroupKHR");
+  }
+  if (caps.hasExtension("GL_EXT_debug_label")) ext.labelObject = load<PFNGLLABELOBJECTEXTPROC>("glLabelObjectEXT");
+  if (caps.hasExtension("GL_EXT_debug_marker")) {
+    ext.pushGroupMarker = load<PFNGLPUSHGROUPMARKEREXTPROC>("glPushGroupMarkerEXT");
+    ext.popGroupMarker = load<PFNGLPOPGROUPMARKEREXTPROC>("glPopGroupMarkerEXT");
   }
   if (caps.hasExtension("GL_EXT_discard_framebuffer")) {
     ext.discardFramebuffer = load<PFNGLDISCARDFRAMEBUFFEREXTPROC>("glDiscardFramebufferEXT");

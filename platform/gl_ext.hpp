@@ -13,6 +13,14 @@ struct GlExt {
   PFNGLDEBUGMESSAGECALLBACKKHRPROC debugMessageCallback = nullptr;
   PFNGLDEBUGMESSAGECONTROLKHRPROC debugMessageControl = nullptr;
   PFNGLGETDEBUGMESSAGELOGKHRPROC getDebugMessageLog = nullptr;
+  // KHR_debug's names and groups; EXT_debug_label and EXT_debug_marker where
+  // it is missing (platform/gl_label.hpp).
+  PFNGLOBJECTLABELKHRPROC objectLabel = nullptr;
+  PFNGLPUSHDEBUGGROUPKHRPROC pushDebugGroup = nullptr;
+  PFNGLPOPDEBUGGROUPKHRPROC popDebugGroup = nullptr;
+  PFNGLLABELOBJECTEXTPROC labelObject = nullptr;
+  PFNGLPUSHGROUPMARKEREXTPROC pushGroupMarker = nullptr;
+  PFNGLPOPGROUPMARKEREXTPROC popGroupMarker = nullptr;
   // EXT_discard_framebuffer: lets tilers skip storing depth after a frame.
   PFNGLDISCARDFRAMEBUFFEREXTPROC discardFramebuffer = nullptr;
   // KHR_robustness (glGetGraphicsResetStatusKHR) or EXT_robustness (...EXT):

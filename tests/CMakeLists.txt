@@ -47,6 +47,7 @@ target_link_libraries(unit_tests PRIVATE lucent_corpus)
 
 lucent_test(gl_tests gl
   gl/caps_test.cpp
+  gl/debug_names_test.cpp
   gl/state_cache_test.cpp
   gl/shader_test.cpp
   gl/render_target_test.cpp

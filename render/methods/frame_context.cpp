@@ -7,6 +7,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "platform/gl_alloc.hpp"
+#include "platform/gl_label.hpp"
 #include "model/surface_geometry.hpp"
 #include "gl/shader.hpp"
 
@@ -68,6 +69,9 @@ Result<SurfaceProgram> FrameContext::makeProgram(const ProgramKey& key) {
   p.program = std::move(prog.value());
   const GLuint id = p.program.id();
   cache.setProgramFetches(id, fetchesPerFragment(key, highp));
+  if (glGroupsOn())
+    cache.setProgramName(id, std::string(row.vertex) + " + " + row.fragment + ", " + std::to_string(key.lights) + " lights" +
+                                 (key.spots ? ", " + std::to_string(key.spots) + " spots" : ""));
   for (const UniformSlot& u : uniformSlots())
     if (u.group & row.uniforms) p.*u.location = glGetUniformLocation(id, u.name);
   p.light_count = key.lights;
@@ -106,8 +110,8 @@ void FrameContext::initGeometry() {
     triangles_.count.push_back(int(v.size() / kFloatsPerVertex) - triangles_.first.back());
     appendQuadVertices(quads, s, camera.origin, {0, 0}, {1, 1});
   }
-  triangles_.buffer = uploadVertices(cache, v);
-  quads_ = uploadVertices(cache, quads);
+  triangles_.buffer = uploadVertices(cache, v, "surfaces' triangles");
+  quads_ = uploadVertices(cache, quads, "surfaces' quads");
   geometry_bytes_ = (v.size() + quads.size()) * sizeof(float);
   draw_order_.resize(scene.surfaces.size());
   std::iota(draw_order_.begin(), draw_order_.end(), 0);
@@ -125,6 +129,7 @@ Result<Texture> FrameContext::uploadTexture(const Image& first, Wrap ws, Wrap wt
   for (;;) {
     Texture t = genTexture();
     cache.bindNewTexture(0, t.id());
+    if (glLabelsOn()) labelGlObject(GlObject::texture, t.id(), what);
     setTextureSampling(GL_LINEAR, GL_REPEAT);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, glWrap(ws));
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, glWrap(wt));
@@ -341,10 +346,12 @@ const LightBuffer* FrameContext::lightBuffer(LightBufferUse use, const char* who
   if (!mayUseLightBuffer()) return nullptr;
   b.texture = genTexture();
   cache.bindNewTexture(0, b.texture.id());
+  labelGlObject(GlObject::texture, b.texture.id(), "light buffer");
   setTextureSampling(GL_NEAREST, GL_CLAMP_TO_EDGE);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, target.width(), target.height(), 0, GL_RGBA, GL_HALF_FLOAT_OES, nullptr);
   b.fbo = genFramebuffer();
   cache.bindNewFramebuffer(b.fbo.id());
+  labelGlObject(GlObject::framebuffer, b.fbo.id(), "light buffer");
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, b.texture.id(), 0);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, target.depthRenderbuffer());
   const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
@@ -369,6 +376,7 @@ Status FrameContext::drawScreenTexture(GLuint texture, bool pass) {
     for (const glm::vec2& c : corner) appendVertex(v, glm::vec3(c * 2.f - 1.f, 0.f), glm::vec3(0, 0, 1), c, c);
     screen_quad_ = genBuffer();
     cache.bindArrayBuffer(screen_quad_.id());
+    labelGlObject(GlObject::buffer, screen_quad_.id(), "screen quad");
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(float)), v.data(), GL_STATIC_DRAW);
     geometry_bytes_ += v.size() * sizeof(float);
   }
@@ -412,9 +420,10 @@ Status copyLightBuffer(FrameContext& ctx, const LightBuffer& from, bool add) {
   return {};
 }
 
-Buffer uploadVertices(StateCache& cache, const std::vector<float>& data) {
+Buffer uploadVertices(StateCache& cache, const std::vector<float>& data, const char* name) {
   Buffer b = genBuffer();
   cache.bindArrayBuffer(b.id());
+  labelGlObject(GlObject::buffer, b.id(), name);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.empty() ? nullptr : data.data(),
                GL_STATIC_DRAW);
   return b;

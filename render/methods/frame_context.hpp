@@ -37,7 +37,7 @@ struct SurfaceBuffer {
 };
 
 // A static vertex buffer of `data` (kFloatsPerVertex floats a vertex).
-Buffer uploadVertices(StateCache& cache, const std::vector<float>& data);
+Buffer uploadVertices(StateCache& cache, const std::vector<float>& data, const char* name);  // name: its debug label
 
 // Counts of the frame being drawn, zeroed when it begins.
 struct FrameStats {

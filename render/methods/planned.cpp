@@ -13,6 +13,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "platform/gl_alloc.hpp"
+#include "platform/gl_label.hpp"
 #include "lighting/planner.hpp"
 #include "model/surface_geometry.hpp"
 #include "render/methods/frame_context.hpp"
@@ -178,10 +179,12 @@ Status Planned::ensureMergeScratch(int width, int height) {
   t = {};
   t.texture = genTexture();
   ctx_.cache.bindNewTexture(0, t.texture.id());
+  labelGlObject(GlObject::texture, t.texture.id(), "merge scratch");
   setTextureSampling(GL_NEAREST, GL_CLAMP_TO_EDGE);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
   t.fbo = genFramebuffer();
   ctx_.cache.bindNewFramebuffer(t.fbo.id());
+  labelGlObject(GlObject::framebuffer, t.fbo.id(), "merge scratch");
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, t.texture.id(), 0);
   const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
   ctx_.cache.bindFramebuffer(ctx_.target.framebuffer());
@@ -218,6 +221,7 @@ Status Planned::mergeSurface(int s, const Plan& plan, const PlannedPass& pass) {
     m.albedo = sp.merged_albedo;
     m.half = half;
     ctx_.cache.bindNewTexture(0, m.texture.id());
+    if (glLabelsOn()) labelGlObject(GlObject::texture, m.texture.id(), "merged surface " + std::to_string(s));
     setTextureSampling(GL_LINEAR, GL_CLAMP_TO_EDGE);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, m.width, m.height, 0, GL_RGBA,
                  half ? GLenum(GL_HALF_FLOAT_OES) : GLenum(GL_UNSIGNED_BYTE), nullptr);
@@ -225,6 +229,7 @@ Status Planned::mergeSurface(int s, const Plan& plan, const PlannedPass& pass) {
       // Copying out of a float framebuffer is not GLES2 core: render in place.
       m.fbo = genFramebuffer();
       ctx_.cache.bindNewFramebuffer(m.fbo.id());
+      if (glLabelsOn()) labelGlObject(GlObject::framebuffer, m.fbo.id(), "merged surface " + std::to_string(s));
       glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m.texture.id(), 0);
     }
     const bool complete = !half || glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
@@ -739,8 +744,10 @@ void Planned::prepareBatches(const Plan& plan) {
     }
   }
   if (batch_runs_.empty()) return;
-  if (!batch_vertices_) batch_vertices_ = genBuffer();
+  const bool first_batch = !batch_vertices_;
+  if (first_batch) batch_vertices_ = genBuffer();
   ctx_.cache.bindArrayBuffer(batch_vertices_.id());
+  if (first_batch) labelGlObject(GlObject::buffer, batch_vertices_.id(), "batch quads");
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(batch_data_.size() * sizeof(float)), batch_data_.data(), GL_STREAM_DRAW);
   batch_bytes_ = batch_data_.size() * sizeof(float);
 }

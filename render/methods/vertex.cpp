@@ -51,7 +51,7 @@ class Vertex final : public MethodUnit {
       }
       tessellated_.count.push_back(int(v.size() / kFloatsPerVertex) - tessellated_.first.back());
     }
-    tessellated_.buffer = uploadVertices(ctx_.cache, v);
+    tessellated_.buffer = uploadVertices(ctx_.cache, v, "vertex: tessellated quads");
     tessellated_bytes_ = v.size() * sizeof(float);
   }
 

@@ -17,6 +17,7 @@
 #include "gl/shader.hpp"
 #include "support/hand_draw.hpp"
 #include "support/method_compare.hpp"
+#include "support/run_command.hpp"
 #include "support/quadrant.hpp"
 #include "support/scoped_env.hpp"
 
@@ -72,6 +73,8 @@ TEST_F(LightModels, ProjectiveSpotsOnAFloorAndAWall) {
 }
 
 TEST_F(LightModels, CurvedMeshesUnderThreePointLights) {
+  if (!lucent::test::haveSharedData()) GTEST_SKIP() << lucent::test::kNoSharedData;
+
   for (const char* file : {"tests/scenes/duck_points.json", "tests/scenes/bunny_points.json"}) {
     const Scene s = load(file);
     for (Method m : {Method::radial, Method::volume}) {
@@ -98,6 +101,8 @@ TEST_F(LightModels, CurvedMeshesUnderThreePointLights) {
 }
 
 TEST_F(LightModels, GltfRoomWithTwoSpotsUnderAuto) {
+  if (!lucent::test::haveSharedData()) GTEST_SKIP() << lucent::test::kNoSharedData;
+
   // The Duck's curved piece goes per pixel on llvmpipe's own profile (its
   // lights cost less so than from tables there: docs/planner.md, "Curved
   // pieces"), and from tables or volumes where those are priced lower.
@@ -290,6 +295,8 @@ TEST_F(LightModels, ASpotWhoseConeMissesEverySurfaceCostsNoPass) {
 }
 
 TEST_F(LightModels, WithoutOesTexture3DCurvedMeshesUseRadial) {
+  if (!lucent::test::haveSharedData()) GTEST_SKIP() << lucent::test::kNoSharedData;
+
   auto other = [] {
     test::ScopedEnv off("LUCENT_DISABLE_EXTENSIONS", "GL_OES_texture_3D");
     return Display::create();

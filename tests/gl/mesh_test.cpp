@@ -60,6 +60,8 @@ class Meshes : public test::MethodTest {
 };
 
 TEST_F(Meshes, DracoBunnyAndTexturedDuckAgreeWithTheEvaluator) {
+  if (!lucent::test::haveSharedData()) GTEST_SKIP() << lucent::test::kNoSharedData;
+
   const std::string dir = test::tempDir();
   // The bunny (curved, one surface) on a floor, and the Duck (textured
   // through its own uv, REPEAT) beside it.
@@ -80,6 +82,8 @@ TEST_F(Meshes, DracoBunnyAndTexturedDuckAgreeWithTheEvaluator) {
 }
 
 TEST_F(Meshes, DracoAndPlainBoxesRenderAlike) {
+  if (!lucent::test::haveSharedData()) GTEST_SKIP() << lucent::test::kNoSharedData;
+
   const std::string dir = test::tempDir();
   const Scene plain = loadFile(writeScene(dir, "{\"gltf\": \"" + shared("Box.glb") + "\"}"));
   const std::string dir2 = test::tempDir();
@@ -213,6 +217,7 @@ class CliBadAssets : public ::testing::TestWithParam<BadAsset> {};
 TEST_P(CliBadAssets, ExitThreeOneLineAndNoOutput) {
   const std::string dir = test::tempDir();
   std::string surface = GetParam().surface;
+  if (surface.find("@shared/") != std::string::npos && !test::haveSharedData()) GTEST_SKIP() << test::kNoSharedData;
   for (const char* key : {"@shared/", "@data/"}) {
     const std::string with = std::string(key) == "@shared/" ? shared("") : sourcePath("tests/data/");
     for (std::size_t at; (at = surface.find(key)) != std::string::npos;) surface.replace(at, std::strlen(key), with);

@@ -8,6 +8,7 @@
 
 #include "platform/gl_alloc.hpp"
 #include "support/method_compare.hpp"
+#include "support/run_command.hpp"
 #include "support/scoped_env.hpp"
 
 namespace {
@@ -92,6 +93,8 @@ TEST_F(OutOfMemory, LightMapsShrinkThenGoPerPixel) {
 }
 
 TEST_F(OutOfMemory, CookiesAndTablesThatCannotBeMadeSendTheirLightsPerPixel) {
+  if (!lucent::test::haveSharedData()) GTEST_SKIP() << lucent::test::kNoSharedData;
+
   // The glTF room with two spots: every light-map allocation fails, cookies
   // and radial tables among them (they share the kind), so the spots and
   // the Duck's curved piece are drawn per pixel, with a warning.

@@ -73,6 +73,8 @@ CommandResult runLucent(const std::vector<std::string>& args,
   return runCommand(argv, extra_env);
 }
 
+bool haveSharedData() { return std::filesystem::is_directory(sourcePath("../shared/data/draco")); }
+
 CommandResult runLucentOnTerminal(const std::vector<std::string>& args) {
   std::string cmd;
   std::stringstream emu(LUCENT_EMULATOR);

@@ -25,6 +25,13 @@ CommandResult runCommand(std::vector<std::string> argv, const std::map<std::stri
 std::vector<std::string> environmentWith(const std::map<std::string, std::string>& overrides);
 
 std::string sourcePath(const std::string& relative);
+// ../shared/data/draco beside the checkout: real Draco and glTF sample files
+// (the Stanford bunny, Khronos' Box and Duck, Draco's own test meshes) that a
+// bare clone lacks. Tests that read them skip without it, saying so:
+//   if (!haveSharedData()) GTEST_SKIP() << kNoSharedData;
+bool haveSharedData();
+inline constexpr const char* kNoSharedData =
+    "needs ../shared/data/draco (real Draco and glTF samples beside the checkout), which this clone lacks";
 // A fresh empty folder for one test's files, removed with all it holds
 // when the test process exits.
 std::string tempDir();

@@ -87,6 +87,8 @@ struct GroundTruth {
 class DracoMatchesObj : public ::testing::TestWithParam<GroundTruth> {};
 
 TEST_P(DracoMatchesObj, WithinTheQuantizationStep) {
+  if (!test::haveSharedData()) GTEST_SKIP() << test::kNoSharedData;
+
   auto m = assets::loadDrc(draco(GetParam().drc));
   ASSERT_TRUE(m.ok()) << m.error().message;
   const Obj obj = readObj(draco(GetParam().obj));
@@ -124,6 +126,8 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) { return test::testName(info.param.drc); });
 
 TEST(Draco, MeshesWithoutGroundTruthDecode) {
+  if (!test::haveSharedData()) GTEST_SKIP() << test::kNoSharedData;
+
   for (const char* f : {"bunny_gltf.drc", "car.drc"}) {
     auto m = assets::loadDrc(draco(f));
     ASSERT_TRUE(m.ok()) << m.error().message;
@@ -133,6 +137,8 @@ TEST(Draco, MeshesWithoutGroundTruthDecode) {
 }
 
 TEST(Draco, PointCloudsAreRefused) {
+  if (!test::haveSharedData()) GTEST_SKIP() << test::kNoSharedData;
+
   for (const char* f : {"cube_pc.drc", "pc_color.drc", "point_cloud_no_qp.drc"}) {
     auto m = assets::loadDrc(draco(f));
     ASSERT_FALSE(m.ok()) << f;
@@ -157,6 +163,8 @@ TEST(Draco, NormalsAreComputedAreaWeightedWhenAbsent) {
 }
 
 TEST(Draco, TruncatedAndBitFlippedFilesNeverCrash) {
+  if (!test::haveSharedData()) GTEST_SKIP() << test::kNoSharedData;
+
   auto bytes = assets::readFileBytes(draco("test_nm.obj.edgebreaker.cl10.2.2.drc"), 1 << 20);
   ASSERT_TRUE(bytes.ok());
   const std::string& b = bytes.value();
@@ -193,15 +201,16 @@ TEST(Draco, RandomBytesHugeCountsAndNanAreRefused) {
   auto h = assets::loadDrc(sourcePath("tests/data/draco/huge_count.drc"));
   ASSERT_FALSE(h.ok());
   EXPECT_EQ(h.error().kind, ErrorKind::input);
+  auto n = assets::loadDrc(sourcePath("tests/data/draco/nan.drc"));
+  ASSERT_FALSE(n.ok());
+  EXPECT_NE(n.error().message.find("not a finite number"), std::string::npos) << n.error().message;
   // Our own limits, smaller than the file's counts, refuse a real mesh too.
+  if (!test::haveSharedData()) GTEST_SKIP() << test::kNoSharedData;
   assets::DecodeLimits tight;
   tight.max_vertices = 10;
   auto t = assets::loadDrc(draco("test_nm.obj.edgebreaker.cl10.2.2.drc"), tight);
   ASSERT_FALSE(t.ok());
   EXPECT_NE(t.error().message.find("limits"), std::string::npos);
-  auto n = assets::loadDrc(sourcePath("tests/data/draco/nan.drc"));
-  ASSERT_FALSE(n.ok());
-  EXPECT_NE(n.error().message.find("not a finite number"), std::string::npos) << n.error().message;
 }
 
 TEST(Draco, MissingFileAndDirectory) {
@@ -247,6 +256,8 @@ TEST(Gltf, NonIndexedQuadWithAMatrixGetsComputedNormals) {
 }
 
 TEST(Gltf, DracoAndPlainBoxesMatchWithinQuantization) {
+  if (!test::haveSharedData()) GTEST_SKIP() << test::kNoSharedData;
+
   auto plain = assets::loadGltf(draco("Box.glb"));
   auto packed = assets::loadGltf(draco("Box_Draco.glb"));
   ASSERT_TRUE(plain.ok()) << plain.error().message;
@@ -265,6 +276,8 @@ TEST(Gltf, DracoAndPlainBoxesMatchWithinQuantization) {
 }
 
 TEST(Gltf, DuckLoadsWithItsTextureAndCoordinates) {
+  if (!test::haveSharedData()) GTEST_SKIP() << test::kNoSharedData;
+
   auto g = assets::loadGltf(draco("Duck.glb"));
   ASSERT_TRUE(g.ok()) << g.error().message;
   ASSERT_EQ(g->materials.size(), 1u);
@@ -360,6 +373,8 @@ INSTANTIATE_TEST_SUITE_P(
 // --- planar detection and the scene file -----------------------------------
 
 TEST(Planar, ABoxIsSixFacesAndABunnyIsCurved) {
+  if (!test::haveSharedData()) GTEST_SKIP() << test::kNoSharedData;
+
   auto box = assets::loadGltf(draco("Box.glb"));
   ASSERT_TRUE(box.ok());
   assets::SplitStats st;
@@ -435,6 +450,8 @@ TEST(SceneMesh, TransformOrderIsScaleRotateXYZThenTranslate) {
 }
 
 TEST(SceneMesh, MeshAndGltfEntriesExpandIntoSurfaces) {
+  if (!test::haveSharedData()) GTEST_SKIP() << test::kNoSharedData;
+
   const std::string dir = sourcePath("tests/scenes");
   const std::string text = R"({"version": 1, "materials": {"m": {"base_color": [0.5, 0.5, 0.5]}},
     "surfaces": [{"mesh": "../../../shared/data/draco/bunny_gltf.drc", "material": "m",
@@ -487,6 +504,8 @@ TEST(SceneMesh, GltfLightsMapIntensityAndCones) {
 }
 
 TEST(SceneMesh, BadMeshEntriesAreOneLine) {
+  if (!test::haveSharedData()) GTEST_SKIP() << test::kNoSharedData;
+
   const std::string dir = sourcePath("tests/scenes") + "/x.json";
   auto expectError = [&](const std::string& surface, const std::string& says) {
     auto s = assets::parseScene(R"({"version": 1, "surfaces": [)" + surface + "]}", dir);

@@ -444,6 +444,8 @@ TEST(Planner, AMovingLightMergesWhereRedoingTheMergeCostsLessThanItsPasses) {
 }
 
 TEST(Planner, ACurvedPieceGoesPerPixelWhereThatCostsLessThanItsTables) {
+  if (!lucent::test::haveSharedData()) GTEST_SKIP() << lucent::test::kNoSharedData;
+
   // tests/scenes/duck_points.json: three point lights over the duck's
   // curved piece. auto draws them from radial tables, or all per pixel
   // where the profile prices a table light over a per-pixel one
