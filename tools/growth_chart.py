@@ -30,7 +30,7 @@ def main(argv):
     if not rows:
         sys.stderr.write(f"growth_chart.py: {argv[1]}: no lights-sweep rows with footprints\n")
         return 3
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8))
+    fig, axes = plt.subplots(1, 3, figsize=(16.5, 4.8))
     panels = (("fragments_shaded", "fragments shaded"), ("texel_fetches", "texel fetches"),
               ("ratio_unlit", "frame time / unlit"))
     for ax, (key, label) in zip(axes, panels):
@@ -52,11 +52,13 @@ def main(argv):
         ax.set_xlabel("pixels the lights' footprints cover (summed)")
         ax.set_ylabel(label)
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(loc="upper left", fontsize=8)
+    # Outside the panels, so that it covers no data.
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="center left", bbox_to_anchor=(0.905, 0.5), fontsize=8, frameon=False)
     first = rows[0]
     fig.suptitle(f"{os.path.basename(first['scene'])}: lights sweep (auto's points labelled by light count); "
                  f"{first['gl_renderer']}, {first['width']}x{first['height']}", fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 0.9, 1))
     fig.savefig(argv[2], dpi=100)
     fig.savefig(os.path.splitext(argv[2])[0] + ".svg")
     return 0
