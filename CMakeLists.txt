@@ -201,7 +201,7 @@ target_link_libraries(lucent_corpus PUBLIC lucent PRIVATE nlohmann_json::nlohman
 
 add_executable(lucent_cli tools/lucent/main.cpp tools/lucent/bench.cpp tools/lucent/calibrate.cpp tools/lucent/kiosk.cpp
                tools/lucent/stability.cpp tools/lucent/corpus_sweep.cpp tools/lucent/frame_stats.cpp
-               tools/lucent/usage.cpp)
+               tools/lucent/usage.cpp tools/lucent/view.cpp)
 set_target_properties(lucent_cli PROPERTIES OUTPUT_NAME lucent)
 target_compile_definitions(lucent_cli PRIVATE LUCENT_CHART_SCRIPT="${CMAKE_SOURCE_DIR}/tools/chart.py")
 target_link_libraries(lucent_cli PRIVATE lucent lucent_corpus CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "platform/caps.hpp"
 #include "platform/frame_size.hpp"
@@ -63,6 +65,18 @@ struct EglInfo {
   std::string platform;
 };
 
+// Pointer and keys in a window (`lucent view`), in window pixels from the
+// top left. Only windows report them.
+struct InputEvent {
+  enum class Kind { press, release, motion, scroll, key };
+  Kind kind = Kind::motion;
+  int x = 0, y = 0;  // the pointer
+  int button = 0;    // press, release: 1 left, 2 middle, 3 right
+  int scroll = 0;    // scroll: +1 a notch up (away from the user), -1 down
+  char key = 0;      // key: its character ('a', 'M', '1', '+'), or kEscapeKey
+};
+inline constexpr char kEscapeKey = 27;
+
 class Display {
  public:
   virtual ~Display() = default;
@@ -118,6 +132,11 @@ class Display {
   // The window system asked the window to close (xdg_toplevel.close,
   // WM_DELETE_WINDOW).
   virtual bool closeRequested() const { return false; }
+  // The pointer and key events pollEvents() has gathered since the last
+  // call, oldest first (x11; none elsewhere yet).
+  std::vector<InputEvent> takeInput() { return std::exchange(input_, {}); }
+  // The window's title, where there is one.
+  virtual void setTitle(const std::string& /*title*/) {}
   // The output's refresh rate where the backend knows it (kms), else 0.
   virtual double refreshHz() const { return 0; }
   // What is shown where: "Virtual-1 1280x800@60 on /dev/dri/card0".
@@ -133,6 +152,7 @@ class Display {
   GlExt ext_;
   EglInfo egl_;
   ContextReset reset_ = ContextReset::none;  // seen (or injected), until a new context
+  std::vector<InputEvent> input_;             // pollEvents' gathered input (takeInput)
 };
 
 }  // namespace lucent

@@ -11,6 +11,7 @@
 #include <X11/Xatom.h>
 #include <X11/Xlib.h>
 #include <X11/Xutil.h>
+#include <X11/keysym.h>
 #undef Status
 
 namespace lucent {
@@ -55,7 +56,9 @@ class X11Display final : public EglWindowDisplay {
     wa.colormap = colormap_;
     wa.background_pixel = 0;
     wa.border_pixel = 0;
-    wa.event_mask = StructureNotifyMask | ExposureMask;
+    // Pointer and keys for lucent view; a kiosk reads none of them.
+    wa.event_mask = StructureNotifyMask | ExposureMask | ButtonPressMask | ButtonReleaseMask | PointerMotionMask |
+                    KeyPressMask;
     window_ = XCreateWindow(x_, root, 0, 0, static_cast<unsigned>(width_), static_cast<unsigned>(height_), 0,
                             vi->depth, InputOutput, vi->visual, CWColormap | CWBackPixel | CWBorderPixel | CWEventMask,
                             &wa);
@@ -96,8 +99,38 @@ class X11Display final : public EglWindowDisplay {
       XNextEvent(x_, &e);
       if (e.type == ClientMessage && static_cast<Atom>(e.xclient.data.l[0]) == delete_) close_requested_ = true;
       if (e.type == DestroyNotify) close_requested_ = true;
+      InputEvent in;
+      if (e.type == ButtonPress || e.type == ButtonRelease) {
+        in.x = e.xbutton.x, in.y = e.xbutton.y;
+        if (e.xbutton.button == Button4 || e.xbutton.button == Button5) {
+          if (e.type == ButtonRelease) continue;  // a wheel notch is a press and a release
+          in.kind = InputEvent::Kind::scroll;
+          in.scroll = e.xbutton.button == Button4 ? 1 : -1;
+        } else {
+          in.kind = e.type == ButtonPress ? InputEvent::Kind::press : InputEvent::Kind::release;
+          in.button = int(e.xbutton.button);
+        }
+        input_.push_back(in);
+      } else if (e.type == MotionNotify) {
+        in.kind = InputEvent::Kind::motion;
+        in.x = e.xmotion.x, in.y = e.xmotion.y;
+        input_.push_back(in);
+      } else if (e.type == KeyPress) {
+        char text[8] = {};
+        KeySym sym = 0;
+        const int n = XLookupString(&e.xkey, text, sizeof text, &sym, nullptr);
+        in.kind = InputEvent::Kind::key;
+        in.x = e.xkey.x, in.y = e.xkey.y;
+        in.key = sym == XK_Escape ? kEscapeKey : n == 1 ? text[0] : 0;
+        if (in.key) input_.push_back(in);
+      }
     }
     return {};
+  }
+
+  void setTitle(const std::string& title) override {
+    XStoreName(x_, window_, title.c_str());
+    XFlush(x_);
   }
 
   std::string outputName() const override {

@@ -12,7 +12,7 @@ native=(build-essential cmake pkg-config git
         libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib python3-jsonschema
         libdraco-dev draco libtinygltf-dev libstb-dev clang libclang-rt-dev apitrace
         libx11-dev libwayland-dev libwayland-bin wayland-protocols libgbm-dev libdrm-dev
-        xvfb weston qemu-system-x86 busybox-static cpio kmod)
+        xvfb xdotool weston qemu-system-x86 busybox-static cpio kmod)
 cross=(qemu-user-static)
 for arch in arm64 armhf; do
   cross+=(crossbuild-essential-$arch

@@ -440,3 +440,60 @@ TEST(Install, TheExampleBuildsAgainstThePackageBothWaysAndRenders) {
 
 }  // namespace
 }  // namespace lucent
+
+namespace lucent {
+namespace {
+
+// lucent view under Xvfb, driven by xdotool (XTest): a drag moves the
+// camera and the frame the X server holds, a key switches the method, a bad
+// edit of the scene file is one line and no crash, a good one reloads, q quits.
+TEST_F(X11, ViewOrbitsSwitchesMethodsAndReloadsItsScene) {
+  if (!backendBuilt(Backend::x11)) GTEST_SKIP() << "built without X11";
+  const char* xdotool = "/usr/bin/xdotool";
+  if (!test::fileExists(xdotool)) GTEST_SKIP() << "xdotool missing (Debian package xdotool, tools/deps.sh)";
+  test::Xvfb x = test::startXvfb(640, 480, dir_);
+  ASSERT_FALSE(x.display.empty()) << test::readFile(dir_ + "/xvfb.log");
+  const std::string scene = dir_ + "/scene.json";
+  const std::string text = test::readFile(test::sourcePath("tests/stability/h_1.json"));
+  test::writeFile(scene, text);
+  std::map<std::string, std::string> env = {{"DISPLAY", x.display}, {"ASAN_OPTIONS", "detect_leaks=0"}};
+  test::BackgroundProcess v({LUCENT_BINARY, "view", scene, "--size", "160x100", "--method", "multi", "--seconds", "120"},
+                            dir_ + "/view.log", env);
+  const auto logHas = [&](const std::string& what) { return contains(v.log(), what); };
+  ASSERT_TRUE(test::waitFor(60, [&] { return logHas("view: showing") || !v.running(); })) << test::readFile(v.log());
+  const test::CommandResult found = test::runCommand({xdotool, "search", "--sync", "--name", "lucent view"}, env);
+  ASSERT_EQ(found.exit_code, 0) << found.err;
+  const std::string window = found.out.substr(0, found.out.find('\n'));
+  const auto run = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), xdotool);
+    const test::CommandResult r = test::runCommand(args, env);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+  };
+  // The frame before: what the X server holds once the title shows a frame time.
+  Image before;
+  ASSERT_TRUE(test::waitFor(30, [&] {
+    before = test::captureTopWindow(x.display);
+    return !before.empty();
+  }));
+  run({"mousemove", "--window", window, "40", "40", "mousedown", "1", "mousemove", "--window", window, "100", "60",
+       "mouseup", "1"});
+  EXPECT_TRUE(test::waitFor(20, [&] { return logHas("view: camera position"); })) << test::readFile(v.log());
+  EXPECT_TRUE(test::waitFor(20, [&] {
+    const Image after = test::captureTopWindow(x.display);
+    return !after.empty() && diff(after, before).max > 0;
+  })) << "the frame did not move with the drag";
+  run({"key", "--window", window, "m"});
+  EXPECT_TRUE(test::waitFor(20, [&] { return logHas("view: method merged"); })) << test::readFile(v.log());
+  // A bad edit: its one line, and the view goes on.
+  test::writeFile(scene, R"({"version": 1, "colour": 1})");
+  EXPECT_TRUE(test::waitFor(20, [&] { return logHas("colour: unknown key"); })) << test::readFile(v.log());
+  EXPECT_TRUE(v.running());
+  test::writeFile(scene, text);
+  EXPECT_TRUE(test::waitFor(20, [&] { return logHas("view: reloaded"); })) << test::readFile(v.log());
+  // The window goes on the key's press, so xdotool's release finds none: its status is not ours.
+  (void)test::runCommand({xdotool, "key", "--window", window, "q"}, env);
+  EXPECT_EQ(v.wait(30), 0) << test::readFile(v.log());
+}
+
+}  // namespace
+}  // namespace lucent

@@ -31,7 +31,7 @@ int lineCount(const std::string& s) { return int(std::count(s.begin(), s.end(), 
 TEST(CliUsage, NoSubcommandIsUsage) {
   auto r = runLucent({});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "lucent: a command is required: render, info, plan, kiosk, bench, calibrate (see `lucent --help`)\n");
+  EXPECT_EQ(r.err, "lucent: a command is required: render, info, plan, kiosk, bench, calibrate, view (see `lucent --help`)\n");
 }
 
 TEST(CliUsage, UnknownMethodIsOneLineWithTheNearestName) {

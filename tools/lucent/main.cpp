@@ -29,6 +29,7 @@
 #include "tools/lucent/kiosk.hpp"
 #include "tools/lucent/stability.hpp"
 #include "tools/lucent/usage.hpp"
+#include "tools/lucent/view.hpp"
 #include "tools/lucent/corpus_sweep.hpp"
 
 namespace {
@@ -534,6 +535,28 @@ CLI::App* addKiosk(CLI::App& app, tools::KioskOptions& ko) {
   return kiosk;
 }
 
+// `lucent view`'s options.
+CLI::App* addView(CLI::App& app, tools::ViewOptions& vo) {
+  CLI::App* view = app.add_subcommand("view", "Look at a scene in a window: orbit, pan and zoom, methods on keys, reloaded on edit");
+  view->add_option("SCENE", vo.scene, "Scene file (JSON, version 1)")->required();
+  view->add_option("--platform", vo.platform, "x11 (wayland's input is not read yet)")
+      ->check(tools::oneOf({"x11", "wayland"}))
+      ->capture_default_str();
+  view->add_option("--method", vo.method, std::string("The first method (m, M switch): ") + kMethods)
+      ->check(tools::oneOf(tools::methodWords()))
+      ->capture_default_str();
+  view->add_option("--size", vo.size, "Window size WxH")->capture_default_str();
+  view->add_option("--frames", vo.frames, "Stop after N frames (default: until closed or q)")->check(tools::wholeIn(1, 2000000000));
+  view->add_option("--seconds", vo.seconds, "Stop after S seconds")->check(tools::numberIn(0.001, 1e9));
+  view->add_option("--screenshot", vo.screenshot, "The last frame as shown, PNG")->check(tools::pngPath());
+  view->add_option("--profile", vo.profile, kProfileHelp);
+  view->footer(
+      "Mouse: left drag orbits, right or middle drag pans, the wheel zooms. Keys: m / M next / previous method, "
+      "b / B budget down / up, e / E error target down / up, c p99.9 against the reference, + / - zoom, r reload, "
+      "q or Escape quit. The scene file is read again when it changes.");
+  return view;
+}
+
 // `lucent bench`'s options.
 CLI::App* addBench(CLI::App& app, tools::BenchOptions& bo, tools::CorpusOptions& co, bool& stability) {
   CLI::App* bench = app.add_subcommand("bench", "Sweep every method and setting: speed against accuracy, as CSV");
@@ -603,6 +626,8 @@ int main(int argc, char** argv) {
   CLI::App* bench = addBench(app, bo, co, stability);
   tools::CalibrateOptions cal;
   CLI::App* calibrate = addCalibrate(app, cal);
+  tools::ViewOptions vo;
+  CLI::App* view = addView(app, vo);
 
   try {
     app.parse(argc, argv);
@@ -618,6 +643,7 @@ int main(int argc, char** argv) {
                       : bench->parsed() ? bench
                       : kiosk->parsed() ? kiosk
                       : calibrate->parsed() ? calibrate
+                      : view->parsed()      ? view
                                         : &app;
     const std::vector<std::string> args(argv + 1, argv + argc);
     std::fprintf(stderr, "lucent: %s\n", tools::usageLine(e, app, where == &app ? nullptr : where, args).c_str());
@@ -637,6 +663,10 @@ int main(int argc, char** argv) {
     if (kiosk->get_option("--help")->count() > 0) return 0;
     warnUnusedKiosk(*kiosk, ko);
     return tools::runKiosk(ko);
+  }
+  if (view->parsed()) {
+    if (view->get_option("--help")->count() > 0) return 0;
+    return tools::runView(vo);
   }
   if (plan->parsed()) {
     if (plan->get_option("--help")->count() > 0) return 0;
