@@ -6,15 +6,8 @@ namespace lucent {
 
 namespace {
 
-struct Labels {
-  PFNGLOBJECTLABELKHRPROC objectLabel = nullptr;
-  PFNGLPUSHDEBUGGROUPKHRPROC pushDebugGroup = nullptr;
-  PFNGLPOPDEBUGGROUPKHRPROC popDebugGroup = nullptr;
-  PFNGLLABELOBJECTEXTPROC labelObject = nullptr;
-  PFNGLPUSHGROUPMARKEREXTPROC pushGroupMarker = nullptr;
-  PFNGLPOPGROUPMARKEREXTPROC popGroupMarker = nullptr;
-};
-Labels gLabels;
+// The entry points of the last context made current (their pointers only).
+GlExt gLabels;
 
 // KHR_debug's identifiers, then EXT_debug_label's, per kind.
 GLenum khrKind(GlObject k) {
@@ -40,10 +33,7 @@ GLenum extKind(GlObject k) {
 
 }  // namespace
 
-void setGlLabels(const GlExt& ext) {
-  gLabels = {ext.objectLabel, ext.pushDebugGroup, ext.popDebugGroup, ext.labelObject, ext.pushGroupMarker,
-             ext.popGroupMarker};
-}
+void setGlLabels(const GlExt& ext) { gLabels = ext; }
 
 bool glLabelsOn() { return gLabels.objectLabel || gLabels.labelObject; }
 bool glGroupsOn() {

@@ -40,19 +40,6 @@ double percentile(std::vector<double> v, double p) {
   return v[i];
 }
 
-// Framebuffer 0 (the window's back buffer, before its swap), top row first.
-render::Image readWindow(int w, int h) {
-  render::Image img(w, h);
-  std::vector<std::uint8_t> rows(img.rgba.size());
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
-  const size_t stride = size_t(w) * 4;
-  for (int y = 0; y < h; ++y) std::memcpy(&img.rgba[y * stride], &rows[(h - 1 - y) * stride], stride);
-  // A window without alpha reads back whatever; the frame is opaque.
-  for (size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
-  return img;
-}
 
 struct Window {  // per-second report
   Clock::time_point start;
@@ -196,6 +183,20 @@ std::string statsJson(const KioskOptions& opt, Backend backend, Display& d, cons
 }
 
 }  // namespace
+
+// Framebuffer 0 (the window's back buffer, before its swap), top row first.
+render::Image readWindow(int w, int h) {
+  render::Image img(w, h);
+  std::vector<std::uint8_t> rows(img.rgba.size());
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+  const size_t stride = size_t(w) * 4;
+  for (int y = 0; y < h; ++y) std::memcpy(&img.rgba[y * stride], &rows[(h - 1 - y) * stride], stride);
+  // A window without alpha reads back whatever; the frame is opaque.
+  for (size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
+  return img;
+}
 
 int runKiosk(const KioskOptions& opt) {
   Backend backend{};

@@ -3,6 +3,8 @@
 // "Displays and `lucent kiosk`", has the options and the stats).
 #include <string>
 
+#include "model/image.hpp"
+
 namespace lucent::tools {
 
 struct KioskOptions {
@@ -24,5 +26,9 @@ struct KioskOptions {
 };
 
 int runKiosk(const KioskOptions& opt);
+
+// Framebuffer 0 (a window's back buffer, before its swap), top row first,
+// opaque: what kiosk's and view's --screenshot save.
+render::Image readWindow(int w, int h);
 
 }  // namespace lucent::tools

@@ -19,6 +19,7 @@
 #include "platform/gl.hpp"
 #include "render/renderer.hpp"
 #include "tools/lucent/common.hpp"
+#include "tools/lucent/kiosk.hpp"
 #include "tools/lucent/usage.hpp"
 
 namespace lucent::tools {
@@ -57,18 +58,6 @@ double modifiedAt(const std::string& path) {
   return double(st.st_mtim.tv_sec) + 1e-9 * double(st.st_mtim.tv_nsec);
 }
 
-// Framebuffer 0 (the window's back buffer, before its swap), top row first.
-render::Image readWindow(int w, int h) {
-  render::Image img(w, h);
-  std::vector<std::uint8_t> rows(img.rgba.size());
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
-  const size_t stride = size_t(w) * 4;
-  for (int y = 0; y < h; ++y) std::memcpy(&img.rgba[size_t(y) * stride], &rows[size_t(h - 1 - y) * stride], stride);
-  for (size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
-  return img;
-}
 
 // What a line on stdout says of each change, for scripts and the tests.
 void say(const std::string& line) {
