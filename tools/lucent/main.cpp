@@ -1,5 +1,6 @@
-// The lucent command: render, plan, bench, calibrate, kiosk and info (docs/command-line.md). Exit codes: 0 done, 1 render --fail-above past its bound,
-// 2 bad usage, 3 bad input, 4 platform or GL failure.
+// The lucent command: render, view, plan, bench, calibrate, kiosk and info (docs/command-line.md).
+// Exit codes: 0 done, 1 render --fail-above past its bound, 2 bad usage, 3 bad input, 4 platform
+// or GL failure.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
