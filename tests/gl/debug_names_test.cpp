@@ -3,7 +3,6 @@
 // renderbuffer lucent makes is labelled, every pass is in a debug group,
 // and where the extensions are hidden no such call is made.
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -30,11 +29,22 @@ std::string traceDump(const std::string& dir, const std::vector<std::string>& ar
   return d.out;
 }
 
-std::set<std::string> matches(const std::string& text, const std::string& pattern) {
+// The numbers that follow each `prefix` in the dump (std::regex is left
+// out: GCC 12 warns inside it under ASan, and warnings are errors). With
+// `labelled`, only those whose call goes on to a non-empty label.
+std::set<std::string> numbersAfter(const std::string& text, const std::string& prefix, bool labelled = false) {
   std::set<std::string> out;
-  const std::regex re(pattern);
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it)
-    out.insert((*it)[1].str());
+  for (size_t at = text.find(prefix); at != std::string::npos; at = text.find(prefix, at + 1)) {
+    size_t end = at + prefix.size();
+    while (end < text.size() && text[end] >= '0' && text[end] <= '9') ++end;
+    if (end == at + prefix.size()) continue;
+    if (labelled) {
+      const size_t line_end = text.find('\n', end);
+      const size_t label = text.find("label = \"", end);
+      if (label == std::string::npos || label > line_end || text[label + 9] == '"') continue;
+    }
+    out.insert(text.substr(at + prefix.size(), end - at - prefix.size()));
+  }
   return out;
 }
 
@@ -63,17 +73,17 @@ TEST_F(DebugNames, EveryObjectIsLabelledAndEveryPassGrouped) {
   if (dump.find("glObjectLabelKHR") == std::string::npos && dump.find("GL_KHR_debug") == std::string::npos)
     GTEST_SKIP() << "this driver has no GL_KHR_debug";
   struct Kind {
-    const char* gen;    // the glGen* call's out-parameter
+    const char* gen;    // the call that makes a name, up to the name
     const char* label;  // glObjectLabelKHR's identifier
   };
-  for (const Kind& k : {Kind{"glGenTextures\\(n = 1, textures = &(\\d+)\\)", "GL_TEXTURE"},
-                        Kind{"glGenBuffers\\(n = 1, buffers = &(\\d+)\\)", "GL_BUFFER"},
-                        Kind{"glGenFramebuffers\\(n = 1, framebuffers = &(\\d+)\\)", "GL_FRAMEBUFFER"},
-                        Kind{"glGenRenderbuffers\\(n = 1, renderbuffers = &(\\d+)\\)", "GL_RENDERBUFFER"},
-                        Kind{"glCreateProgram\\(\\) = (\\d+)", "GL_PROGRAM"}}) {
-    const std::set<std::string> made = matches(dump, k.gen);
+  for (const Kind& k : {Kind{"glGenTextures(n = 1, textures = &", "GL_TEXTURE"},
+                        Kind{"glGenBuffers(n = 1, buffers = &", "GL_BUFFER"},
+                        Kind{"glGenFramebuffers(n = 1, framebuffers = &", "GL_FRAMEBUFFER"},
+                        Kind{"glGenRenderbuffers(n = 1, renderbuffers = &", "GL_RENDERBUFFER"},
+                        Kind{"glCreateProgram() = ", "GL_PROGRAM"}}) {
+    const std::set<std::string> made = numbersAfter(dump, k.gen);
     const std::set<std::string> named =
-        matches(dump, std::string("glObjectLabelKHR\\(identifier = ") + k.label + ", name = (\\d+), length = \\d+, label = \"[^\"]+\"\\)");
+        numbersAfter(dump, std::string("glObjectLabelKHR(identifier = ") + k.label + ", name = ", true);
     EXPECT_FALSE(made.empty()) << k.label;
     EXPECT_EQ(made, named) << k.label << ": every name made is labelled, and only those";
   }
