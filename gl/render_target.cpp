@@ -1,10 +1,10 @@
 #include "gl/render_target.hpp"
 
 #include <algorithm>
-#include <cstdlib>
 #include <cstring>
 #include <string>
 
+#include "platform/environment.hpp"
 #include "platform/gl_alloc.hpp"
 #include "platform/gl_label.hpp"
 
@@ -20,8 +20,7 @@ Result<RenderTarget> RenderTarget::create(Display& display, int width, int heigh
   RenderTarget t;
   t.width_ = width;
   t.height_ = height;
-  const char* force = std::getenv("LUCENT_FORCE_PBUFFER");
-  if (!(force && *force && std::strcmp(force, "0") != 0)) {
+  if (!switchOn("LUCENT_FORCE_PBUFFER")) {
     t.color_ = genTexture();
     glBindTexture(GL_TEXTURE_2D, t.color_.id());
     labelGlObject(GlObject::texture, t.color_.id(), "frame colour");

@@ -1,5 +1,6 @@
 #include "gl/state_cache.hpp"
 
+#include <optional>
 #include <string>
 
 #include "platform/gl_label.hpp"
@@ -151,13 +152,19 @@ void StateCache::drawArrays(GLenum mode, GLint first, GLsizei count, GLsizei pie
   const bool pass = framebuffer_ == frame_target_ || framebuffer_ == light_target_ || framebuffer_ == group_target_;
   // Each pass in a debug group of its own, named by its number and program
   // (docs/architecture.md, "Debug names"); no GL call where groups are off.
+  // The name is built in a buffer kept from draw to draw.
+  std::optional<GlGroup> group;
   if (pass && glGroupsOn()) {
     const auto it = names_.find(program_);
-    const GlGroup group("pass " + std::to_string(counters_.passes + 1) + ": " + (it == names_.end() ? std::string("program ") + std::to_string(program_) : it->second));
-    glDrawArrays(mode, first, count);
-  } else {
-    glDrawArrays(mode, first, count);
+    group_name_.assign("pass ").append(std::to_string(counters_.passes + 1)).append(": ");
+    if (it != names_.end())
+      group_name_.append(it->second);
+    else
+      group_name_.append("program ").append(std::to_string(program_));
+    group.emplace(group_name_);
   }
+  glDrawArrays(mode, first, count);
+  group.reset();
   ++counters_.draw_calls;
   if (pass) ++counters_.passes;
   if (recording_) {

@@ -130,6 +130,7 @@ class StateCache {
   std::vector<RecordedDraw> recorded_;
   std::unordered_map<GLuint, int> fetches_;
   std::unordered_map<GLuint, std::string> names_;
+  std::string group_name_;  // drawArrays' debug group, built in place
 };
 
 }  // namespace lucent::render

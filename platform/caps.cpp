@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "platform/gl.hpp"
+#include "platform/environment.hpp"
 
 namespace lucent {
 
@@ -40,6 +41,15 @@ bool Caps::hasExtension(const std::string& name) const {
   return std::find(extensions.begin(), extensions.end(), name) != extensions.end();
 }
 
+std::vector<std::string> disabledExtensionWarnings() {
+  std::vector<std::string> out;
+  const char* env = std::getenv("LUCENT_DISABLE_EXTENSIONS");
+  for (const std::string& e : splitNames(env ? env : ""))
+    if (e != "all" && e.rfind("GL_", 0) != 0 && e.rfind("EGL_", 0) != 0)
+      out.push_back("LUCENT_DISABLE_EXTENSIONS: '" + e + "' is not an extension name (GL_..., EGL_... or all); it disables nothing");
+  return out;
+}
+
 Caps probeCaps() {
   Caps caps;
   caps.gl_vendor = glString(GL_VENDOR);
@@ -67,7 +77,7 @@ Caps probeCaps() {
   l.max_vertex_uniform_vectors = glInt(GL_MAX_VERTEX_UNIFORM_VECTORS);
   l.max_fragment_uniform_vectors = glInt(GL_MAX_FRAGMENT_UNIFORM_VECTORS);
   glGetIntegerv(GL_MAX_VIEWPORT_DIMS, l.max_viewport_dims);
-  if (const char* env = std::getenv("LUCENT_GLES2_MINIMUMS"); env && *env && std::string(env) != "0") {
+  if (switchOn("LUCENT_GLES2_MINIMUMS")) {
     const Limits& m = kMinimumDevice;
     caps.minimums = true;
     l.max_texture_size = std::min(l.max_texture_size, m.max_texture_size);
@@ -88,7 +98,7 @@ Caps probeCaps() {
   glGetShaderPrecisionFormat(GL_FRAGMENT_SHADER, GL_HIGH_FLOAT, range, &precision);
   caps.fragment_highp = precision > 0;
   caps.fragment_highp_bits = precision;
-  if (const char* env = std::getenv("LUCENT_DISABLE_FRAGMENT_HIGHP"); env && *env && std::string(env) != "0") {
+  if (switchOn("LUCENT_DISABLE_FRAGMENT_HIGHP")) {
     caps.fragment_highp = false;
     caps.fragment_highp_bits = 0;
   }

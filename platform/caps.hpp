@@ -57,5 +57,8 @@ struct Caps {
 // capable driver; LUCENT_GLES2_MINIMUMS=1 clamps the limits to
 // kMinimumDevice (and LUCENT_DISABLE_FRAGMENT_HIGHP hides fragment highp).
 Caps probeCaps();
+// LUCENT_DISABLE_EXTENSIONS' items that are no extension name (nor "all"),
+// read as probeCaps reads them: a line each (platform/environment.hpp).
+std::vector<std::string> disabledExtensionWarnings();
 
 }  // namespace lucent

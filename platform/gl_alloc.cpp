@@ -32,6 +32,30 @@ bool injected(const char* kind) {
 }
 }  // namespace
 
+std::vector<std::string> injectionWarnings() {
+  std::vector<std::string> out;
+  const char* env = std::getenv("LUCENT_INJECT_OOM");
+  std::stringstream list(env ? env : "");
+  constexpr GlAlloc kKinds[] = {GlAlloc::light_map, GlAlloc::merged, GlAlloc::light_buffer, GlAlloc::texture,
+                                GlAlloc::frame};
+  std::string kinds = "all";
+  for (GlAlloc k : kKinds) kinds += std::string(", ") + glAllocName(k);
+  for (std::string item; std::getline(list, item, ',');) {
+    if (item.empty()) continue;
+    const size_t colon = item.find(':');
+    const std::string name = item.substr(0, colon);
+    bool known = name == "all";
+    for (GlAlloc k : kKinds) known = known || name == glAllocName(k);
+    const std::string count = colon == std::string::npos ? "" : item.substr(colon + 1);
+    if (!known)
+      out.push_back("LUCENT_INJECT_OOM: '" + name + "' is not an allocation (" + kinds + "); it fails nothing");
+    else if (colon != std::string::npos &&
+             (count.empty() || count.size() > 9 || count.find_first_not_of("0123456789") != std::string::npos))
+      out.push_back("LUCENT_INJECT_OOM: '" + item + "': the count after ':' is not a whole number");
+  }
+  return out;
+}
+
 void resetAllocationInjection() {
   std::lock_guard<std::mutex> lock(gMutex);
   gSeen.clear();

@@ -12,6 +12,7 @@
 //   frame         the frame renders into a pbuffer instead of an FBO
 // each with a warning (Renderer::warnings()).
 #include <string>
+#include <vector>
 
 #include "platform/gl.hpp"
 
@@ -25,6 +26,9 @@ std::string glErrorString(GLenum e);
 // glGetError() after an allocation of `kind` (drained either way), or
 // GL_OUT_OF_MEMORY when LUCENT_INJECT_OOM says this one fails.
 GLenum allocationError(GlAlloc kind);
+// LUCENT_INJECT_OOM's items that name no kind, or whose count is no whole
+// number, read as injection reads them: a line each (platform/environment.hpp).
+std::vector<std::string> injectionWarnings();
 // Starts the ":count" injections over (tests that set the same value again).
 void resetAllocationInjection();
 

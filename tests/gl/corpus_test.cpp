@@ -76,8 +76,7 @@ const std::map<std::pair<int, std::string>, Known>& knownFailures() {
 
 // Seeds whose scene names a file of ../shared/data, where a clone lacks it.
 bool sharedDataMissing(const std::string& text) {
-  return text.find("/../shared/data/") != std::string::npos &&
-         !std::filesystem::exists(test::sourcePath("../shared/data/draco"));
+  return text.find("/../shared/data/") != std::string::npos && !test::haveSharedData();
 }
 
 void checkSeed(Display& display, std::uint64_t seed, const std::vector<Method>& methods, bool against_cpu) {

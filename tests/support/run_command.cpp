@@ -61,29 +61,33 @@ void writeFile(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-CommandResult runLucent(const std::vector<std::string>& args,
-                        const std::map<std::string, std::string>& extra_env) {
+namespace {
+
+// The lucent binary with `args`, behind the emulator where cross-built
+// (LUCENT_EMULATOR is CMake's ;-list, e.g. "/usr/bin/qemu-aarch64-static").
+std::vector<std::string> lucentArgv(const std::vector<std::string>& args) {
   std::vector<std::string> argv;
-  // LUCENT_EMULATOR is CMake's ;-list, e.g. "/usr/bin/qemu-aarch64-static".
   std::stringstream emu(LUCENT_EMULATOR);
   for (std::string part; std::getline(emu, part, ';');)
     if (!part.empty()) argv.push_back(part);
   argv.push_back(LUCENT_BINARY);
   argv.insert(argv.end(), args.begin(), args.end());
-  return runCommand(argv, extra_env);
+  return argv;
+}
+
+}  // namespace
+
+CommandResult runLucent(const std::vector<std::string>& args,
+                        const std::map<std::string, std::string>& extra_env) {
+  return runCommand(lucentArgv(args), extra_env);
 }
 
 bool haveSharedData() { return std::filesystem::is_directory(sourcePath("../shared/data/draco")); }
 
 CommandResult runLucentOnTerminal(const std::vector<std::string>& args) {
+  // One shell word an argument, single-quoted.
   std::string cmd;
-  std::stringstream emu(LUCENT_EMULATOR);
-  std::vector<std::string> argv;
-  for (std::string part; std::getline(emu, part, ';');)
-    if (!part.empty()) argv.push_back(part);
-  argv.push_back(LUCENT_BINARY);
-  argv.insert(argv.end(), args.begin(), args.end());
-  for (const std::string& a : argv) {
+  for (const std::string& a : lucentArgv(args)) {
     std::string q = "'";
     for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
     cmd += (cmd.empty() ? "" : " ") + q + "'";

@@ -4,7 +4,6 @@
 // generator's own bookkeeping).
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <limits>
 #include <set>
 
@@ -26,8 +25,6 @@ corpus::CorpusDesc desc(corpus::Tier tier = corpus::Tier::lights) {
   return d;
 }
 
-bool haveSharedData() { return std::filesystem::exists(test::sourcePath("../shared/data/draco")); }
-
 TEST(CorpusGenerator, ASeedNamesOneScene) {
   EXPECT_EQ(corpus::generateScene(7, desc()), corpus::generateScene(7, desc()));
   EXPECT_NE(corpus::generateScene(7, desc()), corpus::generateScene(8, desc()));
@@ -47,7 +44,7 @@ TEST(CorpusGenerator, CoversTheSceneSpace) {
   } seen;
   for (std::uint64_t seed = 1; seed <= 400; ++seed) {
     const std::string text = corpus::generateScene(seed, desc());
-    if (!haveSharedData() && text.find("/../shared/data/") != std::string::npos) continue;
+    if (!test::haveSharedData() && text.find("/../shared/data/") != std::string::npos) continue;
     auto scene = assets::parseScene(text, test::sourcePath("corpus.json"));
     ASSERT_TRUE(scene.ok()) << "seed " << seed << ": " << scene.error().message;
     ++seen.scenes;
@@ -98,7 +95,7 @@ TEST(CorpusGenerator, CoversTheSceneSpace) {
   EXPECT_GT(seen.orbits, 100);
   EXPECT_GT(seen.statics, 100);
   EXPECT_GT(seen.textured, 20);
-  if (haveSharedData()) {
+  if (test::haveSharedData()) {
     EXPECT_GT(seen.meshes, 20);
   }
   EXPECT_TRUE(seen.cutoff_90 && seen.cutoff_small && seen.exponent_0 && seen.exponent_128);
@@ -112,7 +109,7 @@ TEST(CorpusGenerator, ManyLightsTier) {
   int lo = 1 << 30, hi = 0;
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     const std::string text = corpus::generateScene(seed, desc(corpus::Tier::many));
-    if (!haveSharedData() && text.find("/../shared/data/") != std::string::npos) continue;
+    if (!test::haveSharedData() && text.find("/../shared/data/") != std::string::npos) continue;
     auto scene = assets::parseScene(text, test::sourcePath("corpus.json"));
     ASSERT_TRUE(scene.ok()) << "seed " << seed << ": " << scene.error().message;
     lo = std::min(lo, int(scene->lights.size()));

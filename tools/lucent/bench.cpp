@@ -271,13 +271,11 @@ int runBench(const BenchOptions& opt) {
       for (int f = 0; f < settled; ++f)
         if (Status st = rr.render(set.method, f); !st) return fail(st.error());
       // Error at that frame: the method against the reference, over covered pixels.
-      if (Status st = rr.render(Method::reference, settled); !st) return fail(st.error());
-      const render::Image want = rr.readback();
-      std::vector<std::uint8_t> covered;
-      rr.countFragments(&covered);
+      auto want = renderReference(rr, settled);
+      if (!want) return fail(want.error());
       if (Status st = rr.render(set.method, settled); !st) return fail(st.error());
       const render::Image got = rr.readback();
-      const render::ImageError err = render::compareImages(got, want, covered);
+      const render::ImageError err = render::compareImages(got, want->image, want->covered);
       const render::DrawCounters counters = rr.frameCounters();
       const std::uint64_t fragments = rr.countFragments();
       const std::uint64_t fetches = rr.texelFetches();

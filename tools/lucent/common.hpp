@@ -18,6 +18,7 @@
 #include "lighting/method.hpp"
 #include "platform/display.hpp"
 #include "platform/result.hpp"
+#include "render/renderer.hpp"
 
 namespace lucent::tools {
 
@@ -32,6 +33,20 @@ inline std::vector<std::string> methodWords() {
   std::vector<std::string> out;
   for (const render::MethodInfo& m : render::methods()) out.push_back(m.name);
   return out;
+}
+
+// The reference at `frame` on the same renderer, with the pixels its draws
+// cover: what a method's image is measured against (bench, render
+// --compare, view's c).
+struct ReferenceImage {
+  render::Image image;
+  std::vector<std::uint8_t> covered;
+};
+inline Result<ReferenceImage> renderReference(render::Renderer& r, int frame) {
+  if (Status s = r.render(render::Method::reference, frame); !s) return s.error();
+  ReferenceImage ref{r.readback(), {}};
+  r.countFragments(&ref.covered);
+  return ref;
 }
 
 inline int fail(const Error& e) {

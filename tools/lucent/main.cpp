@@ -9,8 +9,6 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
 #include <CLI/CLI.hpp>
 
 #include "assets/png.hpp"
@@ -281,12 +279,10 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   render::ImageError err;
   render::Image heat;
   if (compare) {
-    if (Status s = r.render(render::Method::reference, opt.frames - 1); !s) return fail(s.error());
-    const render::Image want = r.readback();
-    std::vector<std::uint8_t> covered;
-    r.countFragments(&covered);
-    err = render::compareImages(image, want, covered);
-    if (!opt.diff.empty()) heat = render::differenceHeatMap(image, want, covered);
+    auto want = tools::renderReference(r, opt.frames - 1);
+    if (!want) return fail(want.error());
+    err = render::compareImages(image, want->image, want->covered);
+    if (!opt.diff.empty()) heat = render::differenceHeatMap(image, want->image, want->covered);
   }
   if (GLenum e = glGetError(); e != GL_NO_ERROR)
     return fail(platformError(glErrorString(e) + " after rendering"));

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -121,7 +122,8 @@ int runView(const ViewOptions& opt) {
   const Clock::time_point start = Clock::now();
   // The pointer: which button is down, and where it was.
   int dragging = 0, last_x = 0, last_y = 0;
-  render::Image shot;
+  std::string title_state;  // the title as last sent, its frame time left out
+  Clock::time_point title_at{};
   double frame_ms = 0;
   int frame = 0;
   say("showing " + opt.scene + " with " + names[size_t(method_index)] + ", " + std::to_string(w) + "x" +
@@ -218,33 +220,44 @@ int runView(const ViewOptions& opt) {
       rebuild = false;
     }
     const render::Method method = *render::parseMethod(names[size_t(method_index)]);
+    // Where asked, the reference at this frame first; the method's frame,
+    // shown, is compared with it after.
+    std::optional<ReferenceImage> want;
     if (compare && p999 < 0) {
-      // The reference at this frame, then the method's, read back and compared.
-      if (Status s = renderer->render(render::Method::reference, frame); !s) return fail(s.error());
-      const render::Image want = renderer->readback();
-      std::vector<std::uint8_t> covered;
-      renderer->countFragments(&covered);
-      if (Status s = renderer->render(method, frame); !s) return fail(s.error());
-      p999 = render::compareImages(renderer->readback(), want, covered).p999;
-      say("p99.9 " + std::to_string(p999) + " against the reference");
+      auto ref = renderReference(*renderer, frame);
+      if (!ref) return fail(ref.error());
+      want = std::move(*ref);
     }
     const Clock::time_point t0 = Clock::now();
     if (Status s = renderer->render(method, frame); !s) return fail(s.error());
     if (Status s = renderer->present(w, h); !s) return fail(s.error());
     glFinish();
     frame_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    if (!opt.screenshot.empty()) shot = readWindow(w, h);
+    if (want) {
+      p999 = render::compareImages(renderer->readback(), want->image, want->covered).p999;
+      say("p99.9 " + std::to_string(p999) + " against the reference");
+    }
     if (Status s = d.swapBuffers(); !s) return fail(s.error());
-    // The heads-up line, in the title.
-    char hud[256];
-    std::snprintf(hud, sizeof hud, "lucent view: %s | %s, %.1f ms, %llu passes | budget %d, target %.1f%s", opt.scene.c_str(),
-                  names[size_t(method_index)].c_str(), frame_ms,
+    // The heads-up line, in the title: sent to the X server when it says
+    // something new, and for the frame time alone at most 4 times a second.
+    const std::string head = "lucent view: " + opt.scene + " | " + names[size_t(method_index)] + ", ";
+    char tail[160];
+    std::snprintf(tail, sizeof tail, ", %llu passes | budget %d, target %.1f%s",
                   static_cast<unsigned long long>(renderer->frameCounters().passes), rdesc.budget, rdesc.error_target,
                   compare && p999 >= 0 ? (" | p99.9 " + std::to_string(p999)).c_str() : "");
-    d.setTitle(error_line.empty() ? std::string(hud) : "lucent view: " + error_line);
+    const std::string state = error_line.empty() ? head + tail : "lucent view: " + error_line;
+    if (state != title_state || Clock::now() - title_at > std::chrono::milliseconds(250)) {
+      char ms[32];
+      std::snprintf(ms, sizeof ms, "%.1f ms", frame_ms);
+      d.setTitle(error_line.empty() ? head + ms + tail : state);
+      title_state = state, title_at = Clock::now();
+    }
   }
-  if (!opt.screenshot.empty() && !shot.rgba.empty())
-    if (Status s = assets::writePng(opt.screenshot, shot); !s) return fail(s.error());
+  // The last frame as shown: the renderer's target holds it still.
+  if (!opt.screenshot.empty() && renderer) {
+    if (Status s = renderer->present(w, h); !s) return fail(s.error());
+    if (Status s = assets::writePng(opt.screenshot, readWindow(w, h)); !s) return fail(s.error());
+  }
   return 0;
 }
 
