@@ -1,6 +1,9 @@
 #include "platform/wayland_display.hpp"
 
+#include <linux/input-event-codes.h>
 #include <poll.h>
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -11,6 +14,7 @@
 
 #include <wayland-client.h>
 #include <wayland-egl.h>
+#include <xkbcommon/xkbcommon.h>
 
 #include "platform/egl_display.hpp"
 #include "xdg-shell-client-protocol.h"
@@ -32,6 +36,9 @@ class WaylandDisplay final : public EglWindowDisplay {
   ~WaylandDisplay() override {
     destroySurface();  // before the wl_egl_window it was made on
     for (wl_callback* cb : frames_) wl_callback_destroy(cb);
+    releaseInput(true, true);
+    if (seat_) wl_seat_destroy(seat_);
+    if (xkb_) xkb_context_unref(xkb_);
     if (egl_window_) wl_egl_window_destroy(egl_window_);
     if (toplevel_) xdg_toplevel_destroy(toplevel_);
     if (xdg_surface_) xdg_surface_destroy(xdg_surface_);
@@ -119,6 +126,7 @@ class WaylandDisplay final : public EglWindowDisplay {
     return {};
   }
 
+  void setTitle(const std::string& title) override { xdg_toplevel_set_title(toplevel_, title.c_str()); }
   double refreshHz() const override { return refresh_mhz_ / 1000.0; }
   static constexpr int kFrameTimeoutMs = 3000;
   std::string outputName() const override {
@@ -170,7 +178,11 @@ class WaylandDisplay final : public EglWindowDisplay {
           wl_registry_bind(reg, name, &wl_compositor_interface, std::min(version, 4u)));
     else if (std::strcmp(iface, xdg_wm_base_interface.name) == 0 && !self->wm_base_)
       self->wm_base_ = static_cast<xdg_wm_base*>(wl_registry_bind(reg, name, &xdg_wm_base_interface, 1));
-    else if (std::strcmp(iface, wl_output_interface.name) == 0 && !self->output_) {
+    else if (std::strcmp(iface, wl_seat_interface.name) == 0 && !self->seat_) {
+      // Version 5: pointer frames and discrete axes are listed, value120 (8) is not.
+      self->seat_ = static_cast<wl_seat*>(wl_registry_bind(reg, name, &wl_seat_interface, std::min(version, 5u)));
+      wl_seat_add_listener(self->seat_, &kSeatListener, self);
+    } else if (std::strcmp(iface, wl_output_interface.name) == 0 && !self->output_) {
       self->output_ = static_cast<wl_output*>(wl_registry_bind(reg, name, &wl_output_interface, 1));
       wl_output_add_listener(self->output_, &kOutputListener, self);
     }
@@ -207,6 +219,110 @@ class WaylandDisplay final : public EglWindowDisplay {
   static void outputDone(void*, wl_output*) {}
   static void outputScale(void*, wl_output*, int32_t) {}
   static void outputText(void*, wl_output*, const char*) {}
+  // Input (`lucent view`): the seat's pointer and keyboard, as InputEvents
+  // in surface pixels from the top left (what X11's are). Keys go through
+  // the keymap the compositor sends (xkbcommon), so a layout and Shift give
+  // the characters they show.
+  void releaseInput(bool pointer, bool keyboard) {
+    if (pointer && pointer_) wl_pointer_destroy(pointer_), pointer_ = nullptr;
+    if (keyboard && keyboard_) {
+      wl_keyboard_destroy(keyboard_), keyboard_ = nullptr;
+      if (xkb_state_) xkb_state_unref(xkb_state_), xkb_state_ = nullptr;
+      if (keymap_) xkb_keymap_unref(keymap_), keymap_ = nullptr;
+    }
+  }
+  static void seatCapabilities(void* data, wl_seat* seat, uint32_t caps) {
+    auto* self = static_cast<WaylandDisplay*>(data);
+    const bool pointer = caps & WL_SEAT_CAPABILITY_POINTER, keyboard = caps & WL_SEAT_CAPABILITY_KEYBOARD;
+    self->releaseInput(!pointer, !keyboard);
+    if (pointer && !self->pointer_) {
+      self->pointer_ = wl_seat_get_pointer(seat);
+      wl_pointer_add_listener(self->pointer_, &kPointerListener, self);
+    }
+    if (keyboard && !self->keyboard_) {
+      self->keyboard_ = wl_seat_get_keyboard(seat);
+      wl_keyboard_add_listener(self->keyboard_, &kKeyboardListener, self);
+    }
+  }
+  static void seatName(void*, wl_seat*, const char*) {}
+  void pushPointer(InputEvent::Kind kind, int button = 0, int scroll = 0) {
+    InputEvent in;
+    in.kind = kind, in.x = pointer_x_, in.y = pointer_y_, in.button = button, in.scroll = scroll;
+    input_.push_back(in);
+  }
+  static void pointerEnter(void* data, wl_pointer*, uint32_t, wl_surface*, wl_fixed_t x, wl_fixed_t y) {
+    auto* self = static_cast<WaylandDisplay*>(data);
+    self->pointer_x_ = wl_fixed_to_int(x), self->pointer_y_ = wl_fixed_to_int(y);
+  }
+  static void pointerLeave(void*, wl_pointer*, uint32_t, wl_surface*) {}
+  static void pointerMotion(void* data, wl_pointer*, uint32_t, wl_fixed_t x, wl_fixed_t y) {
+    auto* self = static_cast<WaylandDisplay*>(data);
+    self->pointer_x_ = wl_fixed_to_int(x), self->pointer_y_ = wl_fixed_to_int(y);
+    self->pushPointer(InputEvent::Kind::motion);
+  }
+  static void pointerButton(void* data, wl_pointer*, uint32_t, uint32_t, uint32_t button, uint32_t state) {
+    // evdev's codes, numbered as X11's buttons.
+    const int b = button == BTN_LEFT ? 1 : button == BTN_MIDDLE ? 2 : button == BTN_RIGHT ? 3 : 0;
+    if (b == 0) return;
+    static_cast<WaylandDisplay*>(data)->pushPointer(
+        state == WL_POINTER_BUTTON_STATE_PRESSED ? InputEvent::Kind::press : InputEvent::Kind::release, b);
+  }
+  static void pointerAxis(void* data, wl_pointer*, uint32_t, uint32_t axis, wl_fixed_t value) {
+    // Positive is down (towards the user); a notch is one event.
+    if (axis != WL_POINTER_AXIS_VERTICAL_SCROLL || value == 0) return;
+    static_cast<WaylandDisplay*>(data)->pushPointer(InputEvent::Kind::scroll, 0, value < 0 ? 1 : -1);
+  }
+  static void pointerFrame(void*, wl_pointer*) {}
+  static void pointerAxisSource(void*, wl_pointer*, uint32_t) {}
+  static void pointerAxisStop(void*, wl_pointer*, uint32_t, uint32_t) {}
+  static void pointerAxisDiscrete(void*, wl_pointer*, uint32_t, int32_t) {}
+  static void pointerAxisValue120(void*, wl_pointer*, uint32_t, int32_t) {}
+  static void keyboardKeymap(void* data, wl_keyboard*, uint32_t format, int32_t fd, uint32_t size) {
+    auto* self = static_cast<WaylandDisplay*>(data);
+    // A keymap that cannot be read leaves the keys unread, not the window.
+    if (format == WL_KEYBOARD_KEYMAP_FORMAT_XKB_V1) {
+      void* text = mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+      if (text != MAP_FAILED) {
+        if (!self->xkb_) self->xkb_ = xkb_context_new(XKB_CONTEXT_NO_FLAGS);
+        xkb_keymap* keymap = self->xkb_ ? xkb_keymap_new_from_buffer(self->xkb_, static_cast<const char*>(text),
+                                                                     strnlen(static_cast<const char*>(text), size),
+                                                                     XKB_KEYMAP_FORMAT_TEXT_V1,
+                                                                     XKB_KEYMAP_COMPILE_NO_FLAGS)
+                                        : nullptr;
+        munmap(text, size);
+        if (keymap) {
+          if (self->xkb_state_) xkb_state_unref(self->xkb_state_);
+          if (self->keymap_) xkb_keymap_unref(self->keymap_);
+          self->keymap_ = keymap;
+          self->xkb_state_ = xkb_state_new(keymap);
+        }
+      }
+    }
+    close(fd);
+  }
+  static void keyboardEnter(void*, wl_keyboard*, uint32_t, wl_surface*, wl_array*) {}
+  static void keyboardLeave(void*, wl_keyboard*, uint32_t, wl_surface*) {}
+  static void keyboardKey(void* data, wl_keyboard*, uint32_t, uint32_t, uint32_t key, uint32_t state) {
+    auto* self = static_cast<WaylandDisplay*>(data);
+    if (state != WL_KEYBOARD_KEY_STATE_PRESSED || !self->xkb_state_) return;
+    const xkb_keycode_t code = key + 8;  // evdev's code, as xkb numbers keys
+    InputEvent in;
+    in.kind = InputEvent::Kind::key;
+    in.x = self->pointer_x_, in.y = self->pointer_y_;
+    char text[8] = {};
+    if (xkb_state_key_get_one_sym(self->xkb_state_, code) == XKB_KEY_Escape)
+      in.key = kEscapeKey;
+    else if (xkb_state_key_get_utf8(self->xkb_state_, code, text, sizeof text) == 1)
+      in.key = text[0];
+    if (in.key) self->input_.push_back(in);
+  }
+  static void keyboardModifiers(void* data, wl_keyboard*, uint32_t, uint32_t depressed, uint32_t latched,
+                                uint32_t locked, uint32_t group) {
+    auto* self = static_cast<WaylandDisplay*>(data);
+    if (self->xkb_state_) xkb_state_update_mask(self->xkb_state_, depressed, latched, locked, 0, 0, group);
+  }
+  static void keyboardRepeatInfo(void*, wl_keyboard*, int32_t, int32_t) {}
+
   // Events of later versions than bound: never sent, listed for the struct.
   static void toplevelBounds(void*, xdg_toplevel*, int32_t, int32_t) {}
   static void toplevelCapabilities(void*, xdg_toplevel*, wl_array*) {}
@@ -217,6 +333,12 @@ class WaylandDisplay final : public EglWindowDisplay {
   static constexpr xdg_toplevel_listener kToplevelListener = {toplevelConfigure, toplevelClose, toplevelBounds,
                                                                     toplevelCapabilities};
   static constexpr wl_callback_listener kFrameListener = {frameDone};
+  static constexpr wl_seat_listener kSeatListener = {seatCapabilities, seatName};
+  static constexpr wl_pointer_listener kPointerListener = {
+      pointerEnter, pointerLeave, pointerMotion, pointerButton, pointerAxis,
+      pointerFrame, pointerAxisSource, pointerAxisStop, pointerAxisDiscrete, pointerAxisValue120};
+  static constexpr wl_keyboard_listener kKeyboardListener = {keyboardKeymap, keyboardEnter, keyboardLeave,
+                                                             keyboardKey, keyboardModifiers, keyboardRepeatInfo};
   static constexpr wl_output_listener kOutputListener = {outputGeometry, outputMode, outputDone, outputScale,
                                                                outputText, outputText};
 
@@ -225,6 +347,13 @@ class WaylandDisplay final : public EglWindowDisplay {
   wl_compositor* compositor_ = nullptr;
   xdg_wm_base* wm_base_ = nullptr;
   wl_output* output_ = nullptr;
+  wl_seat* seat_ = nullptr;
+  wl_pointer* pointer_ = nullptr;
+  wl_keyboard* keyboard_ = nullptr;
+  xkb_context* xkb_ = nullptr;
+  xkb_keymap* keymap_ = nullptr;
+  xkb_state* xkb_state_ = nullptr;
+  int pointer_x_ = 0, pointer_y_ = 0;
   wl_surface* surface_wl_ = nullptr;
   xdg_surface* xdg_surface_ = nullptr;
   xdg_toplevel* toplevel_ = nullptr;

@@ -11,7 +11,7 @@ native=(build-essential cmake pkg-config git
         libglm-dev nlohmann-json3-dev libpng-dev libcli11-dev
         libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib python3-jsonschema
         libdraco-dev draco libtinygltf-dev libstb-dev clang libclang-rt-dev apitrace
-        libx11-dev libwayland-dev libwayland-bin wayland-protocols libgbm-dev libdrm-dev
+        libx11-dev libwayland-dev libwayland-bin wayland-protocols libxkbcommon-dev libgbm-dev libdrm-dev
         xvfb xdotool weston qemu-system-x86 busybox-static cpio kmod)
 cross=(qemu-user-static)
 for arch in arm64 armhf; do
@@ -19,7 +19,7 @@ for arch in arm64 armhf; do
           libegl-dev:$arch libgles-dev:$arch libegl-mesa0:$arch libgl1-mesa-dri:$arch
           libpng-dev:$arch libgtest-dev:$arch
           libdraco-dev:$arch libtinygltf-dev:$arch libstb-dev:$arch
-          libx11-dev:$arch libwayland-dev:$arch libgbm-dev:$arch libdrm-dev:$arch)
+          libx11-dev:$arch libwayland-dev:$arch libxkbcommon-dev:$arch libgbm-dev:$arch libdrm-dev:$arch)
 done
 
 want=("${native[@]}")

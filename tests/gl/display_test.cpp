@@ -7,6 +7,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -444,46 +445,66 @@ TEST(Install, TheExampleBuildsAgainstThePackageBothWaysAndRenders) {
 namespace lucent {
 namespace {
 
-// lucent view under Xvfb, driven by xdotool (XTest): a drag moves the
-// camera and the frame the X server holds, a key switches the method, a bad
-// edit of the scene file is one line and no crash, a good one reloads, q quits.
-TEST_F(X11, ViewOrbitsSwitchesMethodsAndReloadsItsScene) {
-  if (!backendBuilt(Backend::x11)) GTEST_SKIP() << "built without X11";
+// lucent view driven by xdotool (XTest) on an Xvfb: a drag moves the camera
+// and the frame the X server holds, a key switches the method, a bad edit of
+// the scene file is one line and no crash, a good one reloads, q quits. On
+// X11 the input goes to the view's window (`window`: xdotool's --window and
+// its id); on Wayland to weston's output window, which the view fills (its
+// kiosk shell), and weston hands it to the view as its seat's.
+void viewOrbitsSwitchesMethodsAndReloadsItsScene(const std::string& dir, const std::string& platform,
+                                                 const std::string& x_display,
+                                                 std::map<std::string, std::string> view_env) {
   const char* xdotool = "/usr/bin/xdotool";
-  if (!test::fileExists(xdotool)) GTEST_SKIP() << "xdotool missing (Debian package xdotool, tools/deps.sh)";
-  test::Xvfb x = test::startXvfb(640, 480, dir_);
-  ASSERT_FALSE(x.display.empty()) << test::readFile(dir_ + "/xvfb.log");
-  const std::string scene = dir_ + "/scene.json";
+  const std::string scene = dir + "/scene.json";
   const std::string text = test::readFile(test::sourcePath("tests/stability/h_1.json"));
   test::writeFile(scene, text);
-  std::map<std::string, std::string> env = {{"DISPLAY", x.display}, {"ASAN_OPTIONS", "detect_leaks=0"}};
-  test::BackgroundProcess v({LUCENT_BINARY, "view", scene, "--size", "160x100", "--method", "multi", "--seconds", "120"},
-                            dir_ + "/view.log", env);
+  const std::map<std::string, std::string> x_env = {{"DISPLAY", x_display}};
+  view_env["ASAN_OPTIONS"] = "detect_leaks=0";
+  test::BackgroundProcess v({LUCENT_BINARY, "view", scene, "--platform", platform, "--size", "160x100", "--method",
+                             "multi", "--seconds", "120"},
+                            dir + "/view.log", view_env);
   const auto logHas = [&](const std::string& what) { return contains(v.log(), what); };
   ASSERT_TRUE(test::waitFor(60, [&] { return logHas("view: showing") || !v.running(); })) << test::readFile(v.log());
-  const test::CommandResult found = test::runCommand({xdotool, "search", "--sync", "--name", "lucent view"}, env);
-  ASSERT_EQ(found.exit_code, 0) << found.err;
-  const std::string window = found.out.substr(0, found.out.find('\n'));
-  const auto run = [&](std::vector<std::string> args) {
+  std::vector<std::string> window;
+  if (platform == "x11") {
+    const test::CommandResult found = test::runCommand({xdotool, "search", "--sync", "--name", "lucent view"}, x_env);
+    ASSERT_EQ(found.exit_code, 0) << found.err;
+    window = {"--window", found.out.substr(0, found.out.find('\n'))};
+  }
+  // xdotool COMMAND [--window ID] ARGS... (buttons through XTest alone, at the pointer).
+  const auto command = [&](const std::string& what, std::vector<std::string> args) {
+    if (what == "mousemove" || what == "key") args.insert(args.begin(), window.begin(), window.end());
+    args.insert(args.begin(), what);
     args.insert(args.begin(), xdotool);
-    const test::CommandResult r = test::runCommand(args, env);
+    return args;
+  };
+  const auto run = [&](const std::string& what, const std::vector<std::string>& args) {
+    const test::CommandResult r = test::runCommand(command(what, args), x_env);
     EXPECT_EQ(r.exit_code, 0) << r.err;
   };
-  // The frame before: what the X server holds once the title shows a frame time.
+  // The frame before: what the X server holds once the view shows one (a
+  // lit floor, not one colour: weston's output is black until the view's
+  // toplevel is mapped, and input before that reaches no client).
   Image before;
   ASSERT_TRUE(test::waitFor(30, [&] {
-    before = test::captureTopWindow(x.display);
-    return !before.empty();
-  }));
-  run({"mousemove", "--window", window, "40", "40", "mousedown", "1", "mousemove", "--window", window, "100", "60",
-       "mouseup", "1"});
+    before = test::captureTopWindow(x_display);
+    return !before.empty() && std::any_of(before.rgba.begin(), before.rgba.end(),
+                                          [&](unsigned char c) { return c != before.rgba[0] && c != 255; });
+  })) << "no frame of the view's shown";
+  run("mousemove", {"40", "40"});
+  run("mousedown", {"1"});
+  run("mousemove", {"100", "60"});
+  run("mouseup", {"1"});
   EXPECT_TRUE(test::waitFor(20, [&] { return logHas("view: camera position"); })) << test::readFile(v.log());
   EXPECT_TRUE(test::waitFor(20, [&] {
-    const Image after = test::captureTopWindow(x.display);
+    const Image after = test::captureTopWindow(x_display);
     return !after.empty() && diff(after, before).max > 0;
   })) << "the frame did not move with the drag";
-  run({"key", "--window", window, "m"});
+  run("key", {"m"});
   EXPECT_TRUE(test::waitFor(20, [&] { return logHas("view: method merged"); })) << test::readFile(v.log());
+  // Shift through the keymap: M is the previous method.
+  run("key", {"M"});
+  EXPECT_TRUE(test::waitFor(20, [&] { return logHas("view: method multi"); })) << test::readFile(v.log());
   // A bad edit: its one line, and the view goes on.
   test::writeFile(scene, R"({"version": 1, "colour": 1})");
   EXPECT_TRUE(test::waitFor(20, [&] { return logHas("colour: unknown key"); })) << test::readFile(v.log());
@@ -491,8 +512,26 @@ TEST_F(X11, ViewOrbitsSwitchesMethodsAndReloadsItsScene) {
   test::writeFile(scene, text);
   EXPECT_TRUE(test::waitFor(20, [&] { return logHas("view: reloaded"); })) << test::readFile(v.log());
   // The window goes on the key's press, so xdotool's release finds none: its status is not ours.
-  (void)test::runCommand({xdotool, "key", "--window", window, "q"}, env);
+  (void)test::runCommand(command("key", {"q"}), x_env);
   EXPECT_EQ(v.wait(30), 0) << test::readFile(v.log());
+}
+
+TEST_F(X11, ViewOrbitsSwitchesMethodsAndReloadsItsScene) {
+  if (!backendBuilt(Backend::x11)) GTEST_SKIP() << "built without X11";
+  if (!test::fileExists("/usr/bin/xdotool")) GTEST_SKIP() << "xdotool missing (Debian package xdotool, tools/deps.sh)";
+  test::Xvfb x = test::startXvfb(640, 480, dir_);
+  ASSERT_FALSE(x.display.empty()) << test::readFile(dir_ + "/xvfb.log");
+  viewOrbitsSwitchesMethodsAndReloadsItsScene(dir_, "x11", x.display, {{"DISPLAY", x.display}});
+}
+
+TEST_F(Wayland, ViewOrbitsSwitchesMethodsAndReloadsItsScene) {
+  if (!backendBuilt(Backend::wayland)) GTEST_SKIP() << "built without Wayland";
+  if (!test::fileExists("/usr/bin/xdotool")) GTEST_SKIP() << "xdotool missing (Debian package xdotool, tools/deps.sh)";
+  test::Xvfb x = test::startXvfb(640, 480, dir_);
+  ASSERT_FALSE(x.display.empty()) << test::readFile(dir_ + "/xvfb.log");
+  test::Weston w = test::startWestonOnX(320, 200, x.display, dir_);
+  ASSERT_FALSE(w.socket.empty()) << "weston did not start: " << test::readFile(dir_ + "/weston.log");
+  viewOrbitsSwitchesMethodsAndReloadsItsScene(dir_, "wayland", x.display, w.env());
 }
 
 }  // namespace

@@ -107,22 +107,40 @@ Xvfb startXvfb(int width, int height, const std::string& log_dir) {
   return x;
 }
 
-Weston startWeston(int width, int height, const std::string& log_dir) {
+namespace {
+
+Weston startWestonWith(std::vector<std::string> args, std::map<std::string, std::string> env,
+                       const std::string& log_dir) {
   Weston w;
   if (access("/usr/bin/weston", X_OK) != 0) return w;
   w.runtime_dir = log_dir + "/xdg";
   std::filesystem::create_directories(w.runtime_dir);
   chmod(w.runtime_dir.c_str(), 0700);
   w.socket = "lucent-test-" + std::to_string(getpid());
-  w.process = BackgroundProcess({"/usr/bin/weston", "--backend=headless-backend.so", "--use-pixman",
-                                 "--socket=" + w.socket, "--width=" + std::to_string(width),
-                                 "--height=" + std::to_string(height), "--idle-time=0"},
-                                log_dir + "/weston.log", {{"XDG_RUNTIME_DIR", w.runtime_dir}});
+  args.insert(args.begin(), "/usr/bin/weston");
+  args.push_back("--socket=" + w.socket);
+  args.push_back("--idle-time=0");
+  env["XDG_RUNTIME_DIR"] = w.runtime_dir;
+  w.process = BackgroundProcess(args, log_dir + "/weston.log", env);
   const std::string sock = w.runtime_dir + "/" + w.socket;
   if (!waitFor(15, [&] { return access(sock.c_str(), F_OK) == 0 || !w.process.running(); }) ||
       !w.process.running())
     w.socket.clear();
   return w;
+}
+
+}  // namespace
+
+Weston startWeston(int width, int height, const std::string& log_dir) {
+  return startWestonWith({"--backend=headless-backend.so", "--use-pixman", "--width=" + std::to_string(width),
+                          "--height=" + std::to_string(height)},
+                         {}, log_dir);
+}
+
+Weston startWestonOnX(int width, int height, const std::string& x_display, const std::string& log_dir) {
+  return startWestonWith({"--backend=x11-backend.so", "--use-pixman", "--shell=kiosk-shell.so",
+                          "--width=" + std::to_string(width), "--height=" + std::to_string(height)},
+                         {{"DISPLAY", x_display}}, log_dir);
 }
 
 }  // namespace lucent::test

@@ -71,5 +71,10 @@ struct Weston {
   }
 };
 Weston startWeston(int width, int height, const std::string& log_dir);
+// A weston whose output is a window on the X server `x_display` (its X11
+// backend, pixman, kiosk shell: a client's toplevel fills the output at the
+// window's top left), so that X input (xdotool's XTest) reaches its Wayland
+// clients as a seat's pointer and keyboard.
+Weston startWestonOnX(int width, int height, const std::string& x_display, const std::string& log_dir);
 
 }  // namespace lucent::test

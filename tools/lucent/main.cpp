@@ -536,7 +536,7 @@ CLI::App* addKiosk(CLI::App& app, tools::KioskOptions& ko) {
 CLI::App* addView(CLI::App& app, tools::ViewOptions& vo) {
   CLI::App* view = app.add_subcommand("view", "Look at a scene in a window: orbit, pan and zoom, methods on keys, reloaded on edit");
   view->add_option("SCENE", vo.scene, "Scene file (JSON, version 1)")->required();
-  view->add_option("--platform", vo.platform, "x11 (wayland's input is not read yet)")
+  view->add_option("--platform", vo.platform, "x11 or wayland (a window; the pointer and keys)")
       ->check(tools::oneOf({"x11", "wayland"}))
       ->capture_default_str();
   view->add_option("--method", vo.method, std::string("The first method (m, M switch): ") + kMethods)

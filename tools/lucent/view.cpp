@@ -75,9 +75,9 @@ std::string vec(const glm::dvec3& v) {
 }  // namespace
 
 int runView(const ViewOptions& opt) {
-  if (opt.platform != "x11")
-    return fail(usageError("--platform: lucent view runs on x11 only in this build (wayland's input is not read yet)" +
-                           seeHelp("view")));
+  Backend backend = Backend::x11;
+  if (!parseBackend(opt.platform, &backend) || (backend != Backend::x11 && backend != Backend::wayland))
+    return fail(usageError("--platform: expected x11 or wayland, got '" + opt.platform + "'" + seeHelp("view")));
   auto method0 = render::parseMethod(opt.method);
   if (!method0) return fail(usageError("--method: " + unknownWord("method", opt.method, methodWords()) + seeHelp("view")));
   auto size = parseSize(opt.size);
@@ -92,7 +92,7 @@ int runView(const ViewOptions& opt) {
   render::Scene scene = std::move(*loaded);
 
   DisplayDesc dd;
-  dd.backend = Backend::x11;
+  dd.backend = backend;
   dd.width = size->first;
   dd.height = size->second;
   dd.title = "lucent view";
