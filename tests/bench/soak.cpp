@@ -2,7 +2,8 @@
 // orbiting lights under `auto`, checking as it goes that resident memory and
 // lucent's GL object count stay flat and no GL error is raised, and at the
 // end that the last frame matches `reference` within the goal bounds
-// (p99.9 <= 3, max <= 6). Prints one line per tenth and a summary; exits 1
+// (p99.9 <= 3, max <= 6). Prints one line per tenth and a summary (and, on
+// a terminal, the frame it is at between them); exits 1
 // when a check fails. ctest runs it briefly; the figures come from
 //   build/bin/soak [--frames N] [--size WxH] [--method M] [SCENE]
 #include <chrono>
@@ -18,6 +19,7 @@
 #include "platform/gl.hpp"
 #include "gl/gl_object.hpp"
 #include "lighting/image_metrics.hpp"
+#include "tools/lucent/progress.hpp"
 #include "render/renderer.hpp"
 
 namespace {
@@ -64,8 +66,8 @@ int main(int argc, char** argv) {
     }
     else file = argv[i];
   }
-  if (frames < 10 || width < 1 || height < 1) {
-    std::fprintf(stderr, "soak: usage: soak [--frames N >= 10] [--size WxH] [--method M] [SCENE]\n");
+  if (frames < 10 || frames > 2000000000 || width < 1 || height < 1) {
+    std::fprintf(stderr, "soak: usage: soak [--frames N, 10 to 2000000000] [--size WxH] [--method M] [SCENE]\n");
     return 2;
   }
   auto scene = assets::loadScene(file);
@@ -98,7 +100,10 @@ int main(int argc, char** argv) {
   std::int64_t names_start = 0;
   bool ok = true;
   const auto t0 = std::chrono::steady_clock::now();
+  // "soak: frame N of M" on a terminal between the tenths' lines.
+  lucent::tools::Progress progress("soak: frame", int(frames));
   for (long f = 0; f < frames; ++f) {
+    progress.at(int(f));
     if (Status s = (*r)->render(method, int(f)); !s) {
       std::fprintf(stderr, "soak: frame %ld: %s\n", f, s.error().message.c_str());
       return 1;
@@ -108,6 +113,7 @@ int main(int argc, char** argv) {
       ok = false;
     }
     if ((f + 1) % warm == 0) {
+      progress.done();
       glFinish();
       const long rss = residentKiB();
       const std::int64_t names = gLiveGlNames.load();

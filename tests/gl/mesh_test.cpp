@@ -81,6 +81,27 @@ TEST_F(Meshes, DracoBunnyAndTexturedDuckAgreeWithTheEvaluator) {
   EXPECT_EQ(d.background_wrong, 0u);
 }
 
+// The same on every clone: the repository's own Draco sphere (edgebreaker)
+// and torus (tools/make_draco_meshes.py, Debian's draco_encoder), curved
+// surfaces with their own normals, beside each other on a floor.
+TEST_F(Meshes, OwnDracoMeshesAgreeWithTheEvaluator) {
+  const std::string dir = test::tempDir();
+  const std::string own = sourcePath("tests/data/draco/own/");
+  const Scene scene = loadFile(writeScene(dir,
+      "{\"mesh\": \"" + own + "sphere.edgebreaker.cl10.drc\", \"transform\": {\"translate\": [-0.6, 0.5, 0], \"scale\": 0.5}},"
+      "{\"mesh\": \"" + own + "torus.cl7.drc\", \"transform\": {\"translate\": [0.8, 0.2, 0], \"scale\": 0.5}},"
+      R"({"quad": {"origin": [-3, 0, 3], "u": [6, 0, 0], "v": [0, 0, -6]}})"));
+  ASSERT_GE(scene.surfaces.size(), 3u);
+  const test::PixelDiff d = againstEvaluator(scene, 400, 240, 3);
+  std::printf("reference own meshes vs evaluator: %zu pixels, max %d, p99.9 %d, >1: %zu\n", d.compared, d.max, d.p999,
+              d.over(1));
+  EXPECT_GE(d.compared, 2000u);
+  // As for the bunny and the Duck.
+  EXPECT_LE(d.p999, 1) << d.worst;
+  EXPECT_LE(d.max, 2) << d.worst;
+  EXPECT_EQ(d.background_wrong, 0u);
+}
+
 TEST_F(Meshes, DracoAndPlainBoxesRenderAlike) {
   if (!lucent::test::haveSharedData()) GTEST_SKIP() << lucent::test::kNoSharedData;
 
@@ -238,7 +259,7 @@ TEST_P(CliBadAssets, ExitThreeOneLineAndNoOutput) {
 
 INSTANTIATE_TEST_SUITE_P(
     Files, CliBadAssets,
-    ::testing::Values(BadAsset{R"({"mesh": "@shared/cube_pc.drc"})", "point cloud"},
+    ::testing::Values(BadAsset{R"({"mesh": "@data/draco/own/sphere_points.drc"})", "point cloud"},
                       BadAsset{R"({"mesh": "@data/gltf/random.glb"})", "not Draco data"},
                       BadAsset{R"({"gltf": "@data/gltf/random.glb"})", "random.glb"},
                       BadAsset{R"({"gltf": "@data/gltf/truncated.glb"})", "truncated.glb"},

@@ -24,6 +24,8 @@ using assets::TriangleMesh;
 using test::sourcePath;
 
 std::string draco(const std::string& f) { return sourcePath("../shared/data/draco/" + f); }
+// The repository's own, made by tools/make_draco_meshes.py with Debian's draco_encoder.
+std::string ownDraco(const std::string& f) { return sourcePath("tests/data/draco/own/" + f); }
 std::string gltfData(const std::string& f) { return sourcePath("tests/data/gltf/" + f); }
 
 // OBJ vertices and triangle count (faces fanned), the ground truth beside
@@ -82,16 +84,18 @@ double extent(const std::vector<glm::dvec3>& v) {
 struct GroundTruth {
   const char* drc;
   const char* obj;
+  bool own = false;  // tests/data/draco/own, else ../shared
 };
 
 class DracoMatchesObj : public ::testing::TestWithParam<GroundTruth> {};
 
 TEST_P(DracoMatchesObj, WithinTheQuantizationStep) {
-  if (!test::haveSharedData()) GTEST_SKIP() << test::kNoSharedData;
+  if (!GetParam().own && !test::haveSharedData()) GTEST_SKIP() << test::kNoSharedData;
 
-  auto m = assets::loadDrc(draco(GetParam().drc));
+  const auto path = [&](const char* f) { return GetParam().own ? ownDraco(f) : draco(f); };
+  auto m = assets::loadDrc(path(GetParam().drc));
   ASSERT_TRUE(m.ok()) << m.error().message;
-  const Obj obj = readObj(draco(GetParam().obj));
+  const Obj obj = readObj(path(GetParam().obj));
   ASSERT_FALSE(obj.positions.empty());
   EXPECT_EQ(m->indices.size() / 3, obj.triangles);
   EXPECT_EQ(m->normals.size(), m->positions.size());
@@ -125,6 +129,16 @@ INSTANTIATE_TEST_SUITE_P(
                       GroundTruth{"octagon_preserved.drc", "octagon_preserved.obj"}),
     [](const auto& info) { return test::testName(info.param.drc); });
 
+// Encoded here by Debian's draco_encoder from OBJs written beside them: edgebreaker at
+// the highest level, sequential with finer positions, a torus and a flat fan.
+INSTANTIATE_TEST_SUITE_P(
+    OwnData, DracoMatchesObj,
+    ::testing::Values(GroundTruth{"sphere.edgebreaker.cl10.drc", "sphere.obj", true},
+                      GroundTruth{"sphere.sequential.cl0.qp14.drc", "sphere.obj", true},
+                      GroundTruth{"torus.cl7.drc", "torus.obj", true},
+                      GroundTruth{"hexagon.cl7.drc", "hexagon.obj", true}),
+    [](const auto& info) { return test::testName(info.param.drc); });
+
 TEST(Draco, MeshesWithoutGroundTruthDecode) {
   if (!test::haveSharedData()) GTEST_SKIP() << test::kNoSharedData;
 
@@ -137,10 +151,13 @@ TEST(Draco, MeshesWithoutGroundTruthDecode) {
 }
 
 TEST(Draco, PointCloudsAreRefused) {
-  if (!test::haveSharedData()) GTEST_SKIP() << test::kNoSharedData;
-
-  for (const char* f : {"cube_pc.drc", "pc_color.drc", "point_cloud_no_qp.drc"}) {
-    auto m = assets::loadDrc(draco(f));
+  // Our own always, Draco's test files where ../shared is there.
+  std::vector<std::string> files = {ownDraco("sphere_points.drc")};
+  if (test::haveSharedData())
+    for (const char* f : {"cube_pc.drc", "pc_color.drc", "point_cloud_no_qp.drc"}) files.push_back(draco(f));
+  for (const std::string& path : files) {
+    const std::string f = path.substr(path.rfind('/') + 1);
+    auto m = assets::loadDrc(path);
     ASSERT_FALSE(m.ok()) << f;
     EXPECT_EQ(m.error().kind, ErrorKind::input);
     EXPECT_NE(m.error().message.find("point cloud"), std::string::npos) << m.error().message;
@@ -163,9 +180,15 @@ TEST(Draco, NormalsAreComputedAreaWeightedWhenAbsent) {
 }
 
 TEST(Draco, TruncatedAndBitFlippedFilesNeverCrash) {
-  if (!test::haveSharedData()) GTEST_SKIP() << test::kNoSharedData;
-
-  auto bytes = assets::readFileBytes(draco("test_nm.obj.edgebreaker.cl10.2.2.drc"), 1 << 20);
+  // An edgebreaker mesh of our own always, Draco's own test file where ../shared is there.
+  // Ours has no texture coordinates: libdraco 1.5.5 takes a flipped count of their
+  // orientations as given and decodes that many bits, seconds of a bounded loop
+  // (tests/data/draco/README.md), which a flip in sphere.edgebreaker.cl10.drc hits.
+  std::vector<std::string> files = {ownDraco("sphere_no_uv.cl10.drc")};
+  if (test::haveSharedData()) files.push_back(draco("test_nm.obj.edgebreaker.cl10.2.2.drc"));
+  for (const std::string& path : files) {
+  SCOPED_TRACE(path);
+  auto bytes = assets::readFileBytes(path, 1 << 20);
   ASSERT_TRUE(bytes.ok());
   const std::string& b = bytes.value();
   int refused = 0;
@@ -188,6 +211,7 @@ TEST(Draco, TruncatedAndBitFlippedFilesNeverCrash) {
       EXPECT_TRUE(assets::validateMesh(m.value(), "flip.drc").ok());
     }
   }
+  }
 }
 
 TEST(Draco, RandomBytesHugeCountsAndNanAreRefused) {
@@ -205,10 +229,9 @@ TEST(Draco, RandomBytesHugeCountsAndNanAreRefused) {
   ASSERT_FALSE(n.ok());
   EXPECT_NE(n.error().message.find("not a finite number"), std::string::npos) << n.error().message;
   // Our own limits, smaller than the file's counts, refuse a real mesh too.
-  if (!test::haveSharedData()) GTEST_SKIP() << test::kNoSharedData;
   assets::DecodeLimits tight;
   tight.max_vertices = 10;
-  auto t = assets::loadDrc(draco("test_nm.obj.edgebreaker.cl10.2.2.drc"), tight);
+  auto t = assets::loadDrc(ownDraco("sphere.edgebreaker.cl10.drc"), tight);
   ASSERT_FALSE(t.ok());
   EXPECT_NE(t.error().message.find("limits"), std::string::npos);
 }
@@ -504,8 +527,6 @@ TEST(SceneMesh, GltfLightsMapIntensityAndCones) {
 }
 
 TEST(SceneMesh, BadMeshEntriesAreOneLine) {
-  if (!test::haveSharedData()) GTEST_SKIP() << test::kNoSharedData;
-
   const std::string dir = sourcePath("tests/scenes") + "/x.json";
   auto expectError = [&](const std::string& surface, const std::string& says) {
     auto s = assets::parseScene(R"({"version": 1, "surfaces": [)" + surface + "]}", dir);
@@ -514,14 +535,14 @@ TEST(SceneMesh, BadMeshEntriesAreOneLine) {
     EXPECT_EQ(s.error().message.find('\n'), std::string::npos);
     EXPECT_NE(s.error().message.find(says), std::string::npos) << s.error().message;
   };
-  expectError(R"({"mesh": "../../../shared/data/draco/cube_pc.drc"})", "surfaces[0].mesh: ");
-  expectError(R"({"mesh": "../../../shared/data/draco/cube_pc.drc"})", "point cloud");
+  expectError(R"({"mesh": "../data/draco/own/sphere_points.drc"})", "surfaces[0].mesh: ");
+  expectError(R"({"mesh": "../data/draco/own/sphere_points.drc"})", "point cloud");
   expectError(R"({"mesh": "nothing.drc"})", "nothing.drc: cannot open");
   expectError(R"({"gltf": "../data/gltf/missing_bin.gltf"})", "missing.bin");
-  expectError(R"({"mesh": "../../../shared/data/draco/car.drc", "uv_scale": [1, 1]})", "quads only");
+  expectError(R"({"mesh": "../data/draco/own/torus.cl7.drc", "uv_scale": [1, 1]})", "quads only");
   expectError(R"({"gltf": "../../assets/meshes/room.glb", "material": "x"})", "own materials");
-  expectError(R"({"mesh": "../../../shared/data/draco/car.drc", "transform": {"scale": 0}})", "non-zero");
-  expectError(R"({"mesh": "../../../shared/data/draco/car.drc", "transform": {"spin": 1}})", "unknown key");
+  expectError(R"({"mesh": "../data/draco/own/torus.cl7.drc", "transform": {"scale": 0}})", "non-zero");
+  expectError(R"({"mesh": "../data/draco/own/torus.cl7.drc", "transform": {"spin": 1}})", "unknown key");
 }
 
 }  // namespace
