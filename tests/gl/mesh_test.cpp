@@ -57,49 +57,45 @@ class Meshes : public test::MethodTest {
     EXPECT_TRUE((*r)->render(Method::reference, 0).ok());
     return test::compareWithEvaluator(scene, (*r)->readback(), 0, stride);
   }
+  void expectTwoMeshesAgreeWithTheEvaluator(const std::string& first, const std::string& second, const char* label);
 };
 
-TEST_F(Meshes, DracoBunnyAndTexturedDuckAgreeWithTheEvaluator) {
-  if (!lucent::test::haveSharedData()) GTEST_SKIP() << lucent::test::kNoSharedData;
-
-  const std::string dir = test::tempDir();
-  // The bunny (curved, one surface) on a floor, and the Duck (textured
-  // through its own uv, REPEAT) beside it.
-  const Scene scene = loadFile(writeScene(dir,
-      "{\"mesh\": \"" + shared("bunny_gltf.drc") + "\", \"transform\": {\"translate\": [-0.6, 0, 0], \"scale\": 6}},"
-      "{\"gltf\": \"" + shared("Duck.glb") + "\", \"transform\": {\"translate\": [0.7, 0, 0], \"scale\": 0.6}},"
-      R"({"quad": {"origin": [-3, 0, 3], "u": [6, 0, 0], "v": [0, 0, -6]}})"));
+// Two meshes beside each other on a floor, the reference against the CPU
+// evaluator. Interpolated normals travel in a mediump varying (llvmpipe:
+// fp32) and the evaluator interpolates in double: a level, as for the quads.
+void Meshes::expectTwoMeshesAgreeWithTheEvaluator(const std::string& first, const std::string& second,
+                                                   const char* label) {
+  const Scene scene = loadFile(writeScene(test::tempDir(),
+      first + "," + second + R"(, {"quad": {"origin": [-3, 0, 3], "u": [6, 0, 0], "v": [0, 0, -6]}})"));
   ASSERT_GE(scene.surfaces.size(), 3u);
   const test::PixelDiff d = againstEvaluator(scene, 400, 240, 3);
-  std::printf("reference meshes vs evaluator: %zu pixels, max %d, p99.9 %d, >1: %zu\n", d.compared, d.max, d.p999,
-              d.over(1));
+  std::printf("reference %s vs evaluator: %zu pixels, max %d, p99.9 %d, >1: %zu\n", label, d.compared, d.max,
+              d.p999, d.over(1));
   EXPECT_GE(d.compared, 2000u);
-  // Interpolated normals travel in a mediump varying (llvmpipe: fp32) and
-  // the evaluator interpolates in double: a level, as for the quads.
   EXPECT_LE(d.p999, 1) << d.worst;
   EXPECT_LE(d.max, 2) << d.worst;
   EXPECT_EQ(d.background_wrong, 0u);
 }
 
+TEST_F(Meshes, DracoBunnyAndTexturedDuckAgreeWithTheEvaluator) {
+  if (!lucent::test::haveSharedData()) GTEST_SKIP() << lucent::test::kNoSharedData;
+  // The bunny (curved, one surface), and the Duck (textured through its own
+  // uv, REPEAT) beside it.
+  expectTwoMeshesAgreeWithTheEvaluator(
+      "{\"mesh\": \"" + shared("bunny_gltf.drc") + "\", \"transform\": {\"translate\": [-0.6, 0, 0], \"scale\": 6}}",
+      "{\"gltf\": \"" + shared("Duck.glb") + "\", \"transform\": {\"translate\": [0.7, 0, 0], \"scale\": 0.6}}",
+      "bunny and Duck");
+}
+
 // The same on every clone: the repository's own Draco sphere (edgebreaker)
 // and torus (tools/make_draco_meshes.py, Debian's draco_encoder), curved
-// surfaces with their own normals, beside each other on a floor.
+// surfaces with their own normals.
 TEST_F(Meshes, OwnDracoMeshesAgreeWithTheEvaluator) {
-  const std::string dir = test::tempDir();
   const std::string own = sourcePath("tests/data/draco/own/");
-  const Scene scene = loadFile(writeScene(dir,
-      "{\"mesh\": \"" + own + "sphere.edgebreaker.cl10.drc\", \"transform\": {\"translate\": [-0.6, 0.5, 0], \"scale\": 0.5}},"
-      "{\"mesh\": \"" + own + "torus.cl7.drc\", \"transform\": {\"translate\": [0.8, 0.2, 0], \"scale\": 0.5}},"
-      R"({"quad": {"origin": [-3, 0, 3], "u": [6, 0, 0], "v": [0, 0, -6]}})"));
-  ASSERT_GE(scene.surfaces.size(), 3u);
-  const test::PixelDiff d = againstEvaluator(scene, 400, 240, 3);
-  std::printf("reference own meshes vs evaluator: %zu pixels, max %d, p99.9 %d, >1: %zu\n", d.compared, d.max, d.p999,
-              d.over(1));
-  EXPECT_GE(d.compared, 2000u);
-  // As for the bunny and the Duck.
-  EXPECT_LE(d.p999, 1) << d.worst;
-  EXPECT_LE(d.max, 2) << d.worst;
-  EXPECT_EQ(d.background_wrong, 0u);
+  expectTwoMeshesAgreeWithTheEvaluator(
+      "{\"mesh\": \"" + own + "sphere.edgebreaker.cl10.drc\", \"transform\": {\"translate\": [-0.6, 0.5, 0], \"scale\": 0.5}}",
+      "{\"mesh\": \"" + own + "torus.cl7.drc\", \"transform\": {\"translate\": [0.8, 0.2, 0], \"scale\": 0.5}}",
+      "own sphere and torus");
 }
 
 TEST_F(Meshes, DracoAndPlainBoxesRenderAlike) {
