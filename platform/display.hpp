@@ -4,6 +4,7 @@
 // EGLDisplay and which surface they make current; the window backends also
 // show framebuffer 0 with swapBuffers(). The platform layer renders nothing
 // itself.
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -77,6 +78,25 @@ struct InputEvent {
 };
 inline constexpr char kEscapeKey = 27;
 
+// The input a window gathers until the app takes it. Only `lucent view`
+// takes it; a kiosk never does, so it keeps the newest kMax events and
+// drops the oldest (a pointer moved over a kiosk for days must not grow
+// its memory).
+class InputQueue {
+ public:
+  static constexpr std::size_t kMax = 1024;
+  void push(const InputEvent& e) {
+    if (events_.size() == kMax) events_.erase(events_.begin(), events_.begin() + kMax / 2);
+    events_.push_back(e);
+  }
+  // Oldest first, and the queue emptied.
+  std::vector<InputEvent> take() { return std::exchange(events_, {}); }
+  std::size_t size() const { return events_.size(); }
+
+ private:
+  std::vector<InputEvent> events_;
+};
+
 class Display {
  public:
   virtual ~Display() = default;
@@ -133,8 +153,9 @@ class Display {
   // WM_DELETE_WINDOW).
   virtual bool closeRequested() const { return false; }
   // The pointer and key events pollEvents() has gathered since the last
-  // call, oldest first (x11; none elsewhere yet).
-  std::vector<InputEvent> takeInput() { return std::exchange(input_, {}); }
+  // call, oldest first, at most InputQueue::kMax (x11 and wayland; none
+  // elsewhere).
+  std::vector<InputEvent> takeInput() { return input_.take(); }
   // The window's title, where there is one.
   virtual void setTitle(const std::string& /*title*/) {}
   // The output's refresh rate where the backend knows it (kms), else 0.
@@ -152,7 +173,7 @@ class Display {
   GlExt ext_;
   EglInfo egl_;
   ContextReset reset_ = ContextReset::none;  // seen (or injected), until a new context
-  std::vector<InputEvent> input_;             // pollEvents' gathered input (takeInput)
+  InputQueue input_;                          // pollEvents' gathered input (takeInput)
 };
 
 }  // namespace lucent

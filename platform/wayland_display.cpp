@@ -248,7 +248,7 @@ class WaylandDisplay final : public EglWindowDisplay {
   void pushPointer(InputEvent::Kind kind, int button = 0, int scroll = 0) {
     InputEvent in;
     in.kind = kind, in.x = pointer_x_, in.y = pointer_y_, in.button = button, in.scroll = scroll;
-    input_.push_back(in);
+    input_.push(in);
   }
   static void pointerEnter(void* data, wl_pointer*, uint32_t, wl_surface*, wl_fixed_t x, wl_fixed_t y) {
     auto* self = static_cast<WaylandDisplay*>(data);
@@ -314,7 +314,7 @@ class WaylandDisplay final : public EglWindowDisplay {
       in.key = kEscapeKey;
     else if (xkb_state_key_get_utf8(self->xkb_state_, code, text, sizeof text) == 1)
       in.key = text[0];
-    if (in.key) self->input_.push_back(in);
+    if (in.key) self->input_.push(in);
   }
   static void keyboardModifiers(void* data, wl_keyboard*, uint32_t, uint32_t depressed, uint32_t latched,
                                 uint32_t locked, uint32_t group) {

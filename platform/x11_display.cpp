@@ -110,11 +110,11 @@ class X11Display final : public EglWindowDisplay {
           in.kind = e.type == ButtonPress ? InputEvent::Kind::press : InputEvent::Kind::release;
           in.button = int(e.xbutton.button);
         }
-        input_.push_back(in);
+        input_.push(in);
       } else if (e.type == MotionNotify) {
         in.kind = InputEvent::Kind::motion;
         in.x = e.xmotion.x, in.y = e.xmotion.y;
-        input_.push_back(in);
+        input_.push(in);
       } else if (e.type == KeyPress) {
         char text[8] = {};
         KeySym sym = 0;
@@ -122,7 +122,7 @@ class X11Display final : public EglWindowDisplay {
         in.kind = InputEvent::Kind::key;
         in.x = e.xkey.x, in.y = e.xkey.y;
         in.key = sym == XK_Escape ? kEscapeKey : n == 1 ? text[0] : 0;
-        if (in.key) input_.push_back(in);
+        if (in.key) input_.push(in);
       }
     }
     return {};

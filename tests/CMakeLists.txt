@@ -42,7 +42,8 @@ lucent_test(unit_tests unit
   unit/light_shapes_test.cpp
   unit/assets_test.cpp
   unit/corpus_generator_test.cpp
-  unit/method_test.cpp)
+  unit/method_test.cpp
+  unit/input_queue_test.cpp)
 target_link_libraries(unit_tests PRIVATE lucent_corpus)
 
 lucent_test(gl_tests gl
