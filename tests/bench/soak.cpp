@@ -100,8 +100,8 @@ int main(int argc, char** argv) {
   std::int64_t names_start = 0;
   bool ok = true;
   const auto t0 = std::chrono::steady_clock::now();
-  // "soak: frame N of M" on a terminal between the tenths' lines.
-  lucent::tools::Progress progress("soak: frame", int(frames));
+  // "soak frames: N of M" on a terminal between the tenths' lines.
+  lucent::tools::Progress progress("soak frames", int(frames));
   for (long f = 0; f < frames; ++f) {
     progress.at(int(f));
     if (Status s = (*r)->render(method, int(f)); !s) {
