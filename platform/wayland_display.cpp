@@ -227,9 +227,27 @@ class WaylandDisplay final : public EglWindowDisplay {
     if (pointer && pointer_) wl_pointer_destroy(pointer_), pointer_ = nullptr;
     if (keyboard && keyboard_) {
       wl_keyboard_destroy(keyboard_), keyboard_ = nullptr;
-      if (xkb_state_) xkb_state_unref(xkb_state_), xkb_state_ = nullptr;
-      if (keymap_) xkb_keymap_unref(keymap_), keymap_ = nullptr;
+      setKeymap(nullptr);
     }
+  }
+  // The keymap keys are read through (owned), and a fresh state of it.
+  void setKeymap(xkb_keymap* keymap) {
+    if (xkb_state_) xkb_state_unref(xkb_state_);
+    if (keymap_) xkb_keymap_unref(keymap_);
+    keymap_ = keymap;
+    xkb_state_ = keymap ? xkb_state_new(keymap) : nullptr;
+  }
+  // The compositor's keymap (XKB text in a shared fd), or null.
+  xkb_keymap* readKeymap(uint32_t format, int32_t fd, uint32_t size) {
+    if (format != WL_KEYBOARD_KEYMAP_FORMAT_XKB_V1) return nullptr;
+    if (!xkb_ && !(xkb_ = xkb_context_new(XKB_CONTEXT_NO_FLAGS))) return nullptr;
+    void* text = mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+    if (text == MAP_FAILED) return nullptr;
+    const char* chars = static_cast<const char*>(text);
+    xkb_keymap* keymap = xkb_keymap_new_from_buffer(xkb_, chars, strnlen(chars, size), XKB_KEYMAP_FORMAT_TEXT_V1,
+                                                    XKB_KEYMAP_COMPILE_NO_FLAGS);
+    munmap(text, size);
+    return keymap;
   }
   static void seatCapabilities(void* data, wl_seat* seat, uint32_t caps) {
     auto* self = static_cast<WaylandDisplay*>(data);
@@ -279,25 +297,8 @@ class WaylandDisplay final : public EglWindowDisplay {
   static void pointerAxisValue120(void*, wl_pointer*, uint32_t, int32_t) {}
   static void keyboardKeymap(void* data, wl_keyboard*, uint32_t format, int32_t fd, uint32_t size) {
     auto* self = static_cast<WaylandDisplay*>(data);
-    // A keymap that cannot be read leaves the keys unread, not the window.
-    if (format == WL_KEYBOARD_KEYMAP_FORMAT_XKB_V1) {
-      void* text = mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
-      if (text != MAP_FAILED) {
-        if (!self->xkb_) self->xkb_ = xkb_context_new(XKB_CONTEXT_NO_FLAGS);
-        xkb_keymap* keymap = self->xkb_ ? xkb_keymap_new_from_buffer(self->xkb_, static_cast<const char*>(text),
-                                                                     strnlen(static_cast<const char*>(text), size),
-                                                                     XKB_KEYMAP_FORMAT_TEXT_V1,
-                                                                     XKB_KEYMAP_COMPILE_NO_FLAGS)
-                                        : nullptr;
-        munmap(text, size);
-        if (keymap) {
-          if (self->xkb_state_) xkb_state_unref(self->xkb_state_);
-          if (self->keymap_) xkb_keymap_unref(self->keymap_);
-          self->keymap_ = keymap;
-          self->xkb_state_ = xkb_state_new(keymap);
-        }
-      }
-    }
+    // A keymap that cannot be read keeps the last one (none: keys unread), not the window.
+    if (xkb_keymap* keymap = self->readKeymap(format, fd, size)) self->setKeymap(keymap);
     close(fd);
   }
   static void keyboardEnter(void*, wl_keyboard*, uint32_t, wl_surface*, wl_array*) {}

@@ -451,10 +451,13 @@ namespace {
 // X11 the input goes to the view's window (`window`: xdotool's --window and
 // its id); on Wayland to weston's output window, which the view fills (its
 // kiosk shell), and weston hands it to the view as its seat's.
+constexpr const char* kXdotool = "/usr/bin/xdotool";
+constexpr const char* kNoXdotool = "xdotool missing (Debian package xdotool, tools/deps.sh)";
+
 void viewOrbitsSwitchesMethodsAndReloadsItsScene(const std::string& dir, const std::string& platform,
                                                  const std::string& x_display,
                                                  std::map<std::string, std::string> view_env) {
-  const char* xdotool = "/usr/bin/xdotool";
+  const char* xdotool = kXdotool;
   const std::string scene = dir + "/scene.json";
   const std::string text = test::readFile(test::sourcePath("tests/stability/h_1.json"));
   test::writeFile(scene, text);
@@ -518,7 +521,7 @@ void viewOrbitsSwitchesMethodsAndReloadsItsScene(const std::string& dir, const s
 
 TEST_F(X11, ViewOrbitsSwitchesMethodsAndReloadsItsScene) {
   if (!backendBuilt(Backend::x11)) GTEST_SKIP() << "built without X11";
-  if (!test::fileExists("/usr/bin/xdotool")) GTEST_SKIP() << "xdotool missing (Debian package xdotool, tools/deps.sh)";
+  if (!test::fileExists(kXdotool)) GTEST_SKIP() << kNoXdotool;
   test::Xvfb x = test::startXvfb(640, 480, dir_);
   ASSERT_FALSE(x.display.empty()) << test::readFile(dir_ + "/xvfb.log");
   viewOrbitsSwitchesMethodsAndReloadsItsScene(dir_, "x11", x.display, {{"DISPLAY", x.display}});
@@ -526,7 +529,7 @@ TEST_F(X11, ViewOrbitsSwitchesMethodsAndReloadsItsScene) {
 
 TEST_F(Wayland, ViewOrbitsSwitchesMethodsAndReloadsItsScene) {
   if (!backendBuilt(Backend::wayland)) GTEST_SKIP() << "built without Wayland";
-  if (!test::fileExists("/usr/bin/xdotool")) GTEST_SKIP() << "xdotool missing (Debian package xdotool, tools/deps.sh)";
+  if (!test::fileExists(kXdotool)) GTEST_SKIP() << kNoXdotool;
   test::Xvfb x = test::startXvfb(640, 480, dir_);
   ASSERT_FALSE(x.display.empty()) << test::readFile(dir_ + "/xvfb.log");
   test::Weston w = test::startWestonOnX(320, 200, x.display, dir_);

@@ -27,6 +27,13 @@ std::string draco(const std::string& f) { return sourcePath("../shared/data/drac
 // The repository's own, made by tools/make_draco_meshes.py with Debian's draco_encoder.
 std::string ownDraco(const std::string& f) { return sourcePath("tests/data/draco/own/" + f); }
 std::string gltfData(const std::string& f) { return sourcePath("tests/data/gltf/" + f); }
+// Our own file always, and Draco's where ../shared is there.
+std::vector<std::string> ownThenShared(const std::string& own, std::initializer_list<const char*> shared) {
+  std::vector<std::string> files = {ownDraco(own)};
+  if (test::haveSharedData())
+    for (const char* f : shared) files.push_back(draco(f));
+  return files;
+}
 
 // OBJ vertices and triangle count (faces fanned), the ground truth beside
 // the Draco files.
@@ -151,11 +158,8 @@ TEST(Draco, MeshesWithoutGroundTruthDecode) {
 }
 
 TEST(Draco, PointCloudsAreRefused) {
-  // Our own always, Draco's test files where ../shared is there.
-  std::vector<std::string> files = {ownDraco("sphere_points.drc")};
-  if (test::haveSharedData())
-    for (const char* f : {"cube_pc.drc", "pc_color.drc", "point_cloud_no_qp.drc"}) files.push_back(draco(f));
-  for (const std::string& path : files) {
+  for (const std::string& path :
+       ownThenShared("sphere_points.drc", {"cube_pc.drc", "pc_color.drc", "point_cloud_no_qp.drc"})) {
     const std::string f = path.substr(path.rfind('/') + 1);
     auto m = assets::loadDrc(path);
     ASSERT_FALSE(m.ok()) << f;
@@ -179,14 +183,9 @@ TEST(Draco, NormalsAreComputedAreaWeightedWhenAbsent) {
   EXPECT_EQ(m.normals[1], glm::dvec3(0, 0, 1));
 }
 
-TEST(Draco, TruncatedAndBitFlippedFilesNeverCrash) {
-  // An edgebreaker mesh of our own always, Draco's own test file where ../shared is there.
-  // Ours has no texture coordinates: libdraco 1.5.5 takes a flipped count of their
-  // orientations as given and decodes that many bits, seconds of a bounded loop
-  // (tests/data/draco/README.md), which a flip in sphere.edgebreaker.cl10.drc hits.
-  std::vector<std::string> files = {ownDraco("sphere_no_uv.cl10.drc")};
-  if (test::haveSharedData()) files.push_back(draco("test_nm.obj.edgebreaker.cl10.2.2.drc"));
-  for (const std::string& path : files) {
+// Every cut of the file's bytes, and 400 single-bit flips: refused with an
+// input error naming it, or decoded into a valid mesh.
+void expectCutsAndFlipsRefusedOrValid(const std::string& path) {
   SCOPED_TRACE(path);
   auto bytes = assets::readFileBytes(path, 1 << 20);
   ASSERT_TRUE(bytes.ok());
@@ -211,7 +210,14 @@ TEST(Draco, TruncatedAndBitFlippedFilesNeverCrash) {
       EXPECT_TRUE(assets::validateMesh(m.value(), "flip.drc").ok());
     }
   }
-  }
+}
+
+TEST(Draco, TruncatedAndBitFlippedFilesNeverCrash) {
+  // Ours has no texture coordinates: libdraco 1.5.5 takes a flipped count of their
+  // orientations as given and decodes that many bits, seconds of a bounded loop
+  // (tests/data/draco/README.md), which a flip in sphere.edgebreaker.cl10.drc hits.
+  for (const std::string& path : ownThenShared("sphere_no_uv.cl10.drc", {"test_nm.obj.edgebreaker.cl10.2.2.drc"}))
+    expectCutsAndFlipsRefusedOrValid(path);
 }
 
 TEST(Draco, RandomBytesHugeCountsAndNanAreRefused) {

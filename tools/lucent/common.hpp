@@ -1,7 +1,6 @@
 #pragma once
 // What the command's subcommands share: the one-line error and its exit
 // code (docs/architecture.md, "Errors and exit codes"), and --size.
-#include <chrono>
 #include <cstdio>
 #include <string>
 #include <utility>
@@ -11,15 +10,13 @@
 #include <memory>
 #include <optional>
 
-#include <unistd.h>
-
 #include "assets/png.hpp"
 #include "assets/profile_file.hpp"
 #include "lighting/method.hpp"
 #include "platform/display.hpp"
-#include "tools/lucent/progress.hpp"
 #include "platform/result.hpp"
 #include "render/renderer.hpp"
+#include "tools/lucent/progress.hpp"
 
 namespace lucent::tools {
 
