@@ -63,6 +63,11 @@ constexpr int kMaxTailLights = 256;
 // A surface's kept lights saturate it only where their least albedo x E
 // reaches this (dropPastSaturation): a third of it to spare.
 constexpr double kSaturationMargin = 1.5;
+// A surface that no few lights saturate whole is tested in parts of its
+// window box (saturatedInParts): quarters, this many times at most, while
+// the parts' tests cost at most this many candidates' in all.
+constexpr int kSaturationDepth = 3;
+constexpr std::size_t kSaturationWork = 16384;
 
 // What bilinear filtering of a merge with texels `texel` apart misses of a
 // light at height h: E is point-sampled at texel centres, so a cell's
@@ -999,12 +1004,67 @@ void Planner::dropPastSaturation(SurfaceWork& w) {
   // The quad, or the part of its plane that its window box sees.
   const Quad& q = scene_.surfaces[w.s].quad;
   glm::dvec3 corners[4] = {q.origin, q.origin + q.u, q.origin + q.v, q.origin + q.u + q.v};
-  if (!saturatingLights(w.s, corners)) {
-    if (!w.in_front || !seenCorners(w.window, w.s, corners)) return;
-    if (!saturatingLights(w.s, corners)) return;
-  }
+  if (!saturatingLights(w.s, corners) && !(w.in_front && seenCorners(w.window, w.s, corners) && saturatingLights(w.s, corners)) &&
+      !saturatedInParts(w))
+    return;
   sp.saturated = dropUnkept(nullptr, nullptr);
   w.past_saturation = true;
+  w.saturation_slack = saturation_slack_;
+}
+
+bool Planner::saturatedInParts(const SurfaceWork& w) {
+  // The quad in quarters of (a, b), and those in quarters, while a part's
+  // lights fall short of the margin over it: each part's own fewest lights
+  // saturate it, so their union saturates every part (every light adds to
+  // E). A part outside the view volume shows no pixel and needs none.
+  // Where lights are far apart (a bright spot on each half of a wall) no
+  // few of them saturate the whole, and the surface drew every light
+  // (corpus seed 6003: 19 lights per pixel over a wall seen white). The
+  // parts' tests cost kSaturationWork candidates' at most: 20 000 faint
+  // lights over a floor take none.
+  const std::size_t n = candidates_.size();
+  int depth = 0;
+  while (depth < kSaturationDepth && (std::size_t(1) << (2 * (depth + 1))) * n <= kSaturationWork) ++depth;
+  if (depth == 0) return false;
+  const Quad& q = scene_.surfaces[w.s].quad;
+  union_keep_.assign(n, 0);
+  double slack = std::numeric_limits<double>::infinity();
+  parts_.clear();
+  parts_.push_back({glm::dvec2(0), glm::dvec2(1), 0});
+  while (!parts_.empty()) {
+    const Part part = parts_.back();
+    parts_.pop_back();
+    const Quad piece{q.origin + part.lo.x * q.u + part.lo.y * q.v, (part.hi.x - part.lo.x) * q.u,
+                     (part.hi.y - part.lo.y) * q.v};
+    if (part.depth > 0) {
+      if (quadOutsideView(camera_, piece)) continue;
+      const glm::dvec3 corners[4] = {piece.origin, piece.origin + piece.u, piece.origin + piece.v,
+                                     piece.origin + piece.u + piece.v};
+      if (saturatingLights(w.s, corners)) {
+        for (std::size_t i = 0; i < n; ++i) union_keep_[i] |= keep_[i];
+        slack = std::min(slack, saturation_slack_);  // more lights there only add to it
+        continue;
+      }
+    }
+    if (part.depth >= depth) return false;
+    const glm::dvec2 mid = 0.5 * (part.lo + part.hi);
+    parts_.push_back({part.lo, mid, part.depth + 1});
+    parts_.push_back({{mid.x, part.lo.y}, {part.hi.x, mid.y}, part.depth + 1});
+    parts_.push_back({{part.lo.x, mid.y}, {mid.x, part.hi.y}, part.depth + 1});
+    parts_.push_back({mid, part.hi, part.depth + 1});
+  }
+  // All of the union drawn: it fits the budget even with every one of them
+  // per pixel, beside a merge, so none of them can fade.
+  Counts kept;
+  int count = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (union_keep_[i]) kept.add(candidates_[i], 1), ++count;
+  if (count == int(n) || passesFor(kept, false) > desc_.budget - 1 ||
+      (count + desc_.reference_lights_per_pass - 1) / desc_.reference_lights_per_pass > desc_.budget - 1)
+    return false;
+  keep_.swap(union_keep_);
+  saturation_slack_ = slack;
+  return true;
 }
 
 int Planner::dropUnkept(std::vector<int>* alongside, std::vector<int>* dropped) {
@@ -1026,10 +1086,10 @@ int Planner::dropUnkept(std::vector<int>* alongside, std::vector<int>* dropped) 
 namespace {
 
 // Whether every channel the surface has (a base colour above 0: a channel
-// of 0 stays 0) is past the saturation margin.
-bool pastMargin(const glm::dvec3& albedo_e, const glm::dvec3& base) {
+// of 0 stays 0) is at `margin` or past it.
+bool pastMargin(const glm::dvec3& albedo_e, const glm::dvec3& base, double margin) {
   for (int ch = 0; ch < 3; ++ch)
-    if (base[ch] > 0 && !(albedo_e[ch] >= kSaturationMargin)) return false;
+    if (base[ch] > 0 && !(albedo_e[ch] >= margin)) return false;
   return true;
 }
 
@@ -1048,7 +1108,7 @@ bool Planner::maySaturate(int s, std::size_t count, double peaks) const {
   if (count < 2) return false;
   const Surface& surface = scene_.surfaces[s];
   return pastMargin(least_albedo_[size_t(surface.material)] * (scene_.ambient + peaks),
-                    scene_.materials[surface.material].base_color);
+                    scene_.materials[surface.material].base_color, 1.0);
 }
 
 bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
@@ -1073,6 +1133,10 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
   const glm::dvec3& base = scene_.materials[surface.material].base_color;
   glm::dvec3 sum = albedo * scene_.ambient;
   saturating_.clear();
+  // The kept lights' sum, as counted, must reach 1 plus half a level for
+  // each pass the surface may draw (8-bit blending rounds each).
+  const double level = 1 + 0.5 * (desc_.budget + 1) / 255.0;
+  const bool merges = merge_ok_[size_t(s)] && desc_.method != Method::multi;
   // A bound first, with no corner's distance: every light's farthest corner
   // is at least half the corners' widest span away, and its g falls with
   // distance (attenuation terms >= 0; a spot's lobe <= 1). Where all of
@@ -1092,7 +1156,7 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
                            : std::numeric_limits<double>::infinity();
       bound += albedo * scene_.lights[size_t(c.light)].color * g;
     }
-    if (!pastMargin(bound * (1 + 1e-9), base)) return false;
+    if (!pastMargin(bound * (1 + 1e-9), base, level)) return false;
   }
   for (size_t i = 0; i < candidates_.size(); ++i) {
     const Candidate& c = candidates_[i];
@@ -1118,32 +1182,59 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
       lobe = light.exponent == 0 ? 1.0 : std::pow(lobe, light.exponent);
     }
     const double g = lobe * (c.h / std::max(far, c.h)) / std::max(attenuationAt(atten_[c.light], far), 1e-300);
-    const glm::dvec3 least = albedo * light.color * g;
+    // What it counts for: its least albedo x E, less what drawing it may
+    // miss. From a map, table or merge a third of it is counted off (so
+    // those would have to fall short of the contract by a third before a
+    // dropped light could show). A point light drawn per pixel in highp is
+    // the contract as the reference draws it: less its cut-off (its pass
+    // is clipped to its reach) and, where the surface may merge it, the
+    // merge's misses (kMergedTexelLevels, or a split's far field, and a
+    // level of the merge's rounding). Counted a third off, a wall that
+    // every light saturated drew 19 lights per pixel (corpus seed 6003).
+    const glm::dvec3 exact = albedo * light.color * g;
+    glm::dvec3 least = exact * (level / kSaturationMargin);
+    const bool pixel_drawn = c.pass == PassKind::pixel && !spot && desc_.per_pixel_highp;
+    if (pixel_drawn) {
+      const double off = cutoff() * maxChannel(albedo) + (merges ? (1 + kMergedTexelLevels) / 255.0 : 0.0);
+      least = glm::max(glm::max(exact * (1 - 1e-6) - off, 0.0), least);
+    }
     // Ranked by its least channel of those the surface has.
     double share = std::numeric_limits<double>::infinity();
     for (int ch = 0; ch < 3; ++ch)
       if (base[ch] > 0) share = std::min(share, least[ch]);
-    if (share > 0 && std::isfinite(share)) saturating_.push_back({share, int(i), least});
+    if (share > 0 && std::isfinite(share)) saturating_.push_back({share, int(i), least, pixel_drawn ? glm::dvec3(0) : exact - least});
   }
   // All of them together short of the margin: no few of them pass it (and
   // no sort). Tiles of many faint lights end here.
   glm::dvec3 all = sum;
   for (const Saturating& x : saturating_) all += x.least;
-  if (!pastMargin(all, base)) return false;
+  if (!pastMargin(all, base, level)) return false;
   std::sort(saturating_.begin(), saturating_.end(),
             [](const Saturating& a, const Saturating& b) { return a.share > b.share || (a.share == b.share && a.index < b.index); });
   std::size_t kept = 0;
   int map_slots = 0, pixel = 0;
-  while (!pastMargin(sum, base) && kept < saturating_.size()) {
+  while (!pastMargin(sum, base, level) && kept < saturating_.size()) {
     const Candidate& c = candidates_[size_t(saturating_[kept].index)];
     (c.pass == PassKind::pixel ? pixel : map_slots) += c.pass == PassKind::pixel ? 1 : c.slots();
     sum += saturating_[kept++].least;
   }
-  if (!pastMargin(sum, base) || kept == candidates_.size()) return false;
+  if (!pastMargin(sum, base, level) || kept == candidates_.size()) return false;
   const int passes = (map_slots > 0 ? 1 : 0) + (pixel > 0 ? 1 : 0);
   if (map_slots > desc_.lights_per_pass || pixel > desc_.reference_lights_per_pass || passes > desc_.budget) return false;
   keep_.assign(candidates_.size(), 0);
-  for (std::size_t k = 0; k < kept; ++k) keep_[size_t(saturating_[k].index)] = 1;
+  // How far what draws the kept lights may fall short (the estimate's
+  // misses, in levels): the sum past 1 as counted, and what was counted
+  // off maps', tables' and merges' lights (not per-pixel ones': theirs is
+  // the merge's, counted apart).
+  glm::dvec3 spare = sum - level;
+  for (std::size_t k = 0; k < kept; ++k) {
+    keep_[size_t(saturating_[k].index)] = 1;
+    spare += saturating_[k].spare;
+  }
+  double slack = std::numeric_limits<double>::infinity();
+  for (int ch = 0; ch < 3; ++ch)
+    if (base[ch] > 0) slack = std::min(slack, 255.0 * spare[ch]);
+  saturation_slack_ = slack;
   return true;
 }
 
@@ -1594,9 +1685,8 @@ void Planner::estimate(SurfaceWork& w) {
   maps_per_pixel = all_per_pixel;
   // Past saturation (dropPastSaturation) every pixel is clamp(albedo x E)
   // = 1 in each channel it has, drawn or exact, while what the passes miss
-  // of the kept lights stays within the margin: nothing to see but the one
-  // level any difference may flip.
-  const double margin_levels = 255.0 * (kSaturationMargin - 1);
+  // of the kept lights stays within their slack (saturation_slack): nothing
+  // to see but the one level any difference may flip.
   // What the merge misses stays where a tile's lights all go per pixel
   // beside the surface's merge (counted for nothing there, seed 2000084's
   // floor estimated 1, measured p99.9 8).
@@ -1629,7 +1719,7 @@ void Planner::estimate(SurfaceWork& w) {
     // texel cell of a peak, and added here it sent the demo's floor per
     // pixel (2 levels predicted, p99.9 2 measured with maps).
     const double short_levels = 255.0 * (albedo * (lattice + shapes) + cookies) + merge;
-    sp.estimated_error = wholeLevels(w.past_saturation && short_levels <= margin_levels
+    sp.estimated_error = wholeLevels(w.past_saturation && short_levels <= w.saturation_slack
                                          ? 0.0
                                          : short_levels + rounding(passes) + tail_levels);
     // Per pixel: the map lights first; then the tables' and volumes' too,
@@ -2193,6 +2283,7 @@ void Planner::planTiles(SurfaceWork& w) {
       if (saturatingLights(w.s, corners)) {
         dropUnkept(&leaf.lights, &saturated_lights_);
         t.past_saturation = true;
+        t.saturation_slack = saturation_slack_;
       }
     }
     tilePolicy(t, leaf);

@@ -334,6 +334,7 @@ class Planner {
     int budget = 0;                    // passes left after the merge (a tile's own)
     bool tiling = false;               // tilesWanted: its tiles choose per pixel, not choose()
     bool past_saturation = false;      // the lights kept take every pixel past saturation's margin
+    double saturation_slack = 0;       // and how far past it, in levels, what draws them may fall short
     PixelBox window;                   // its window box (tiles cut it)
     bool in_front = false;             // every corner in front of the eye (window holds)
     double fragments = 0;              // the window box's pixels, or the window's (auto's costs)
@@ -448,6 +449,16 @@ class Planner {
   // past kSaturationMargin all over the surface are kept; the others are
   // dropped (they cannot change a pixel of it).
   void dropPastSaturation(SurfaceWork& w);
+  // Where no few of them saturate the whole: whether the union of each
+  // part's fewest saturates every part of the quad in view (then keep_ marks it).
+  bool saturatedInParts(const SurfaceWork& w);
+  std::vector<std::uint8_t> union_keep_;
+  double saturation_slack_ = 0;  // saturatingLights' last kept set: see SurfaceWork::saturation_slack
+  struct Part {
+    glm::dvec2 lo, hi;  // in (a, b)
+    int depth;
+  };
+  std::vector<Part> parts_;
   // Removes the candidates keep_ does not mark (and the same entries of
   // `alongside`), adding their lights to `dropped`; how many it removed.
   int dropUnkept(std::vector<int>* alongside, std::vector<int>* dropped);
@@ -591,7 +602,8 @@ class Planner {
   struct Saturating {
     double share = 0;  // its least channel of albedo x E on the surface
     int index = 0;     // in candidates_
-    glm::dvec3 least{0};
+    glm::dvec3 least{0};  // what it counts for (saturatingLights)
+    glm::dvec3 spare{0};  // what was counted off it for its maps, tables or merge
   };
   std::vector<Saturating> saturating_;  // dropPastSaturation's
   std::vector<std::uint8_t> keep_;

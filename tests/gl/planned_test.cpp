@@ -549,15 +549,35 @@ TEST_F(Planned, ASaturatedSurfaceDrawsOnlyTheLightsThatSaturateIt) {
   // docs/planner.md, "Saturated surfaces": the floor under one bright light
   // draws only that light, and matches the reference's image of all 21
   // (the others cannot change a clamped pixel); below saturation all are
-  // drawn, in more passes.
+  // drawn, in more passes. At 4 the far corners are at 1.25: short of what
+  // a map light needs, past what a light drawn per pixel does (with 8-bit
+  // maps, on a GLES2-minimum device, it is drawn so, and counted nearly
+  // whole): the same image as the reference either way.
   for (const Method m : {Method::automatic, Method::multi}) {
     const test::MethodRun bright = run(test::saturatedFloor(50), m);
-    const test::MethodRun dim = run(test::saturatedFloor(4), m);
+    const test::MethodRun edge = run(test::saturatedFloor(4), m);
+    const test::MethodRun dim = run(test::saturatedFloor(2), m);
     test::printRun(methodName(m), bright);
+    test::printRun(methodName(m), edge);
     EXPECT_GT(bright.err.pixels, 50000u);  // the floor covers a quarter of the frame
     EXPECT_EQ(bright.err.max, 0) << methodName(m);
     EXPECT_LT(bright.passes, dim.passes) << methodName(m);
+    EXPECT_LE(edge.err.p999, 3 + test::kCrossArchLevels + test::referenceRoundingP999(edge)) << methodName(m);
     EXPECT_LE(dim.err.p999, 3 + test::kCrossArchLevels + test::referenceRoundingP999(dim)) << methodName(m);
+  }
+}
+
+TEST_F(Planned, ASurfaceSaturatedInPartsMatchesTheReference) {
+  // docs/planner.md, "Saturated surfaces": each half of the floor under its
+  // own bright light draws those two lights alone, in fewer passes than
+  // all 22, and matches the reference's image of all of them.
+  for (const Method m : {Method::automatic, Method::multi}) {
+    const test::MethodRun halves = run(test::saturatedHalves(600), m);
+    const test::MethodRun dim = run(test::saturatedHalves(100), m);
+    test::printRun(methodName(m), halves);
+    EXPECT_GT(halves.err.pixels, 50000u);
+    EXPECT_EQ(halves.err.max, 0) << methodName(m);
+    EXPECT_LT(halves.passes, dim.passes) << methodName(m);
   }
 }
 

@@ -116,4 +116,19 @@ inline render::Scene saturatedFloor(double bright) {
   return s;
 }
 
+// saturatedFloor's floor under two bright lights, one over each half
+// (inverse-square, `bright` each, at 1 over x = -3 and x = 3), and the same
+// 20 faint ones. Each light takes its own half far past 1 (0.8 x bright /
+// 205 at least), neither the other's (0.8 x bright / 855 at its far
+// corners): the floor saturates in parts, not whole.
+inline render::Scene saturatedHalves(double bright) {
+  render::Scene s = saturatedFloor(bright);
+  s.lights[0].position = {-3, 1, 0};
+  s.lights[0].attenuation = {0, 0, 1};
+  render::Light right = s.lights[0];
+  right.position = {3, 1, 0};
+  s.lights.insert(s.lights.begin() + 1, right);
+  return s;
+}
+
 }  // namespace lucent::test

@@ -662,6 +662,69 @@ TEST(Planner, PastSaturationTheEstimateIsTheFlipLevelAlone) {
   EXPECT_EQ(p.surfaces[0].estimated_error, 1);
 }
 
+TEST(Planner, ASurfaceSaturatedInPartsKeepsEachPartsLights) {
+  // docs/planner.md, "Saturated surfaces": each light saturates its own
+  // half of the floor, neither the whole. In quarters of the quad each
+  // quarter's own light takes it past the margin, so the two are kept and
+  // the 20 faint lights dropped.
+  for (const Method m : {Method::automatic, Method::multi}) {
+    PlanDesc d;
+    d.method = m;
+    const Scene s = lucent::test::saturatedHalves(600);
+    Planner planner(s, d);
+    const Plan& p = planner.update(0);
+    EXPECT_EQ(p.surfaces[0].reaching, 22) << methodName(m);
+    EXPECT_EQ(p.surfaces[0].saturated, 20) << methodName(m);
+    EXPECT_EQ(p.surfaces[0].faded_count, 0) << methodName(m);
+    EXPECT_EQ(lightsOf(p, 0), (std::vector<int>{0, 1})) << methodName(m);
+    EXPECT_EQ(p.surfaces[0].estimated_error, 1) << methodName(m);
+  }
+  // One of them alone leaves the other half short: every light is drawn.
+  {
+    Scene s = lucent::test::saturatedHalves(600);
+    s.lights.erase(s.lights.begin() + 1);
+    Planner planner(s, PlanDesc{});
+    const Plan& p = planner.update(0);
+    EXPECT_EQ(p.surfaces[0].saturated, 0);
+    EXPECT_EQ(p.surfaces[0].reaching, int(lightsOf(p, 0).size()) + p.surfaces[0].faded_count);
+  }
+  // Too dim to take a quarter past the margin (0.8 x 200 / 205 as a map
+  // light counts for less than 1): nothing is dropped.
+  {
+    const Scene s = lucent::test::saturatedHalves(200);
+    Planner planner(s, PlanDesc{});
+    EXPECT_EQ(planner.update(0).surfaces[0].saturated, 0);
+  }
+}
+
+TEST(Planner, ALightDrawnPerPixelCountsNearlyWholeForSaturation) {
+  // saturatedFloor(4) takes the far corners to 0.8 x 0.39 x 4 = 1.25: short
+  // of the margin a map light needs (1.5), but past 1 with room for the
+  // passes' rounding. With 8-bit maps the light (b = 4 on albedo 0.8) is
+  // drawn per pixel, the contract itself, so it is counted nearly whole
+  // and the 20 others are dropped; in mediump it is not.
+  const Scene s = lucent::test::saturatedFloor(4);
+  PlanDesc d;
+  d.l8_maps = true;
+  {
+    Planner planner(s, d);
+    const Plan& p = planner.update(0);
+    EXPECT_EQ(p.surfaces[0].saturated, 20);
+    EXPECT_EQ(lightsOf(p, 0), std::vector<int>{0});
+    EXPECT_EQ(p.passes[p.surfaces[0].first_pass].kind, PassKind::pixel);
+  }
+  d.per_pixel_highp = false;
+  {
+    Planner planner(s, d);
+    EXPECT_EQ(planner.update(0).surfaces[0].saturated, 0);
+  }
+  // With float maps it is a map light: counted a third off, short of 1.
+  {
+    Planner planner(s, PlanDesc{});
+    EXPECT_EQ(planner.update(0).surfaces[0].saturated, 0);
+  }
+}
+
 TEST(Planner, LightsASaturatedSurfaceCannotShowAreLeftOut) {
   // docs/planner.md, "Saturated surfaces": where the ambient and a few
   // lights take clamp(albedo x E) to 1 all over a surface, the other lights
