@@ -64,8 +64,8 @@ constexpr int kMaxTailLights = 256;
 // reaches this (dropPastSaturation): a third of it to spare.
 constexpr double kSaturationMargin = 1.5;
 // A surface that no few lights saturate whole is tested in parts of its
-// window box (saturatedInParts): quarters, this many times at most, while
-// the parts' tests cost at most this many candidates' in all.
+// quad (saturatedInParts): quarters, this many times at most, while the
+// parts' tests cost at most this many candidates' in all.
 constexpr int kSaturationDepth = 3;
 constexpr std::size_t kSaturationWork = 16384;
 
@@ -1004,9 +1004,9 @@ void Planner::dropPastSaturation(SurfaceWork& w) {
   // The quad, or the part of its plane that its window box sees.
   const Quad& q = scene_.surfaces[w.s].quad;
   glm::dvec3 corners[4] = {q.origin, q.origin + q.u, q.origin + q.v, q.origin + q.u + q.v};
-  if (!saturatingLights(w.s, corners) && !(w.in_front && seenCorners(w.window, w.s, corners) && saturatingLights(w.s, corners)) &&
-      !saturatedInParts(w))
-    return;
+  const bool whole = saturatingLights(w.s, corners);
+  const bool seen = !whole && w.in_front && seenCorners(w.window, w.s, corners) && saturatingLights(w.s, corners);
+  if (!whole && !seen && !saturatedInParts(w)) return;
   sp.saturated = dropUnkept(nullptr, nullptr);
   w.past_saturation = true;
   w.saturation_slack = saturation_slack_;
@@ -1017,11 +1017,10 @@ bool Planner::saturatedInParts(const SurfaceWork& w) {
   // lights fall short of the margin over it: each part's own fewest lights
   // saturate it, so their union saturates every part (every light adds to
   // E). A part outside the view volume shows no pixel and needs none.
-  // Where lights are far apart (a bright spot on each half of a wall) no
-  // few of them saturate the whole, and the surface drew every light
-  // (corpus seed 6003: 19 lights per pixel over a wall seen white). The
-  // parts' tests cost kSaturationWork candidates' at most: 20 000 faint
-  // lights over a floor take none.
+  // Where lights are far apart (a bright light over each half of a floor)
+  // no few of them saturate the whole, and the surface drew every light.
+  // The parts' tests cost kSaturationWork candidates' at most: 20 000
+  // faint lights over a floor take none.
   const std::size_t n = candidates_.size();
   int depth = 0;
   while (depth < kSaturationDepth && (std::size_t(1) << (2 * (depth + 1))) * n <= kSaturationWork) ++depth;
@@ -1189,8 +1188,9 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
     // the contract as the reference draws it: less its cut-off (its pass
     // is clipped to its reach) and, where the surface may merge it, the
     // merge's misses (kMergedTexelLevels, or a split's far field, and a
-    // level of the merge's rounding). Counted a third off, a wall that
-    // every light saturated drew 19 lights per pixel (corpus seed 6003).
+    // level of the merge's rounding). Counted a third off, a floor whose
+    // one light, per pixel with 8-bit maps, took its far corners to 1.25
+    // drew 20 more lights that could not show.
     const glm::dvec3 exact = albedo * light.color * g;
     glm::dvec3 least = exact * (level / kSaturationMargin);
     const bool pixel_drawn = c.pass == PassKind::pixel && !spot && desc_.per_pixel_highp;
@@ -1223,9 +1223,9 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
   if (map_slots > desc_.lights_per_pass || pixel > desc_.reference_lights_per_pass || passes > desc_.budget) return false;
   keep_.assign(candidates_.size(), 0);
   // How far what draws the kept lights may fall short (the estimate's
-  // misses, in levels): the sum past 1 as counted, and what was counted
-  // off maps', tables' and merges' lights (not per-pixel ones': theirs is
-  // the merge's, counted apart).
+  // misses, in levels): their sum past `level` as counted, and what was
+  // counted off their maps', tables' and merges' share (not off per-pixel
+  // ones': theirs was the merge's, which the estimate counts apart).
   glm::dvec3 spare = sum - level;
   for (std::size_t k = 0; k < kept; ++k) {
     keep_[size_t(saturating_[k].index)] = 1;
