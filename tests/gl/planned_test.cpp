@@ -551,8 +551,8 @@ TEST_F(Planned, ASaturatedSurfaceDrawsOnlyTheLightsThatSaturateIt) {
   // (the others cannot change a clamped pixel); below saturation all are
   // drawn, in more passes. At 4 the far corners are at 1.25: short of what
   // a map light needs, past what a light drawn per pixel does (with 8-bit
-  // maps, on a GLES2-minimum device, it is drawn so, and counted nearly
-  // whole): the same image as the reference either way.
+  // maps, on a GLES2-minimum device, it is drawn so, counted nearly whole,
+  // and the rest dropped): within the unsaturated floor's bound either way.
   for (const Method m : {Method::automatic, Method::multi}) {
     const test::MethodRun bright = run(test::saturatedFloor(50), m);
     const test::MethodRun edge = run(test::saturatedFloor(4), m);
@@ -569,8 +569,8 @@ TEST_F(Planned, ASaturatedSurfaceDrawsOnlyTheLightsThatSaturateIt) {
 
 TEST_F(Planned, ASurfaceSaturatedInPartsMatchesTheReference) {
   // docs/planner.md, "Saturated surfaces": each half of the floor under its
-  // own bright light draws those two lights alone, in fewer passes than
-  // all 22, and matches the reference's image of all of them.
+  // own bright light draws those two lights alone, in fewer passes than the
+  // dimmer floor's 22 lights, and matches the reference's image of all 22.
   for (const Method m : {Method::automatic, Method::multi}) {
     const test::MethodRun halves = run(test::saturatedHalves(600), m);
     const test::MethodRun dim = run(test::saturatedHalves(100), m);
