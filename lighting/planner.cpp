@@ -1058,9 +1058,7 @@ bool Planner::saturatedInParts(const SurfaceWork& w) {
   int count = 0;
   for (std::size_t i = 0; i < n; ++i)
     if (union_keep_[i]) kept.add(candidates_[i], 1), ++count;
-  if (count == int(n) || passesFor(kept, false) > desc_.budget - 1 ||
-      (count + desc_.reference_lights_per_pass - 1) / desc_.reference_lights_per_pass > desc_.budget - 1)
-    return false;
+  if (count == int(n) || std::max(passesFor(kept, false), passesFor(kept, true)) > desc_.budget - 1) return false;
   keep_.swap(union_keep_);
   saturation_slack_ = slack;
   return true;
