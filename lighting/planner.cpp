@@ -68,6 +68,11 @@ constexpr double kSaturationMargin = 1.5;
 // parts' tests cost at most this many candidates' in all.
 constexpr int kSaturationDepth = 3;
 constexpr std::size_t kSaturationWork = 16384;
+// A region is white (SurfacePlan::white) where the ambient and all its
+// lights, each at its exact least, take its least albedo x E here: 4 levels
+// past 1, so that a reference drawn in mediump (its sums a few levels off)
+// still clamps it to 1.
+constexpr double kWhiteLevel = 1 + 4 / 255.0;
 
 // What bilinear filtering of a merge with texels `texel` apart misses of a
 // light at height h: E is point-sampled at texel centres, so a cell's
@@ -517,6 +522,8 @@ const Plan& Planner::finish() {
     plan_.totals.faded += sp.faded_count;
     plan_.totals.saturated += sp.saturated;
     plan_.totals.tiles += sp.tile_count;
+    plan_.totals.white += sp.white;
+    for (int t = sp.first_tile; t < sp.first_tile + sp.tile_count; ++t) plan_.totals.white += plan_.tiles[t].white;
     for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i)
       if (plan_.passes[i].kind == PassKind::batch) plan_.totals.batched += plan_.passes[i].count;
     plan_.totals.max_error_bound = std::max(plan_.totals.max_error_bound, sp.error_bound);
@@ -773,6 +780,7 @@ Planner::SurfaceWork Planner::beginSurface(int s) {
   sp.first_faded = int(plan_.faded.size());
   sp.first_tile = int(plan_.tiles.size());
   sp.pass_count = sp.faded_count = sp.reaching = sp.tile_count = sp.saturated = 0;
+  sp.white = false;
   // radial and volume light planar surfaces as they do curved ones.
   w.curved = !surface.planar || desc_.method == Method::radial || desc_.method == Method::volume;
   // Its pixels at most (auto's costs): its window box, or the window.
@@ -1004,8 +1012,13 @@ void Planner::dropPastSaturation(SurfaceWork& w) {
   // The quad, or the part of its plane that its window box sees.
   const Quad& q = scene_.surfaces[w.s].quad;
   glm::dvec3 corners[4] = {q.origin, q.origin + q.u, q.origin + q.v, q.origin + q.u + q.v};
-  const bool whole = saturatingLights(w.s, corners);
-  const bool seen = !whole && w.in_front && seenCorners(w.window, w.s, corners) && saturatingLights(w.s, corners);
+  const bool white_ok = desc_.white && desc_.method == Method::automatic;
+  const bool whole = saturatingLights(w.s, corners, white_ok);
+  const bool seen =
+      !whole && w.in_front && seenCorners(w.window, w.s, corners) && saturatingLights(w.s, corners, white_ok);
+  // (Every pixel drawn of the surface is inside its window box: white where
+  // the part of the plane it sees is.)
+  sp.white = (whole || seen) && saturation_white_;
   if (!whole && !seen && !saturatedInParts(w)) return;
   sp.saturated = dropUnkept(nullptr, nullptr);
   w.past_saturation = true;
@@ -1039,7 +1052,8 @@ bool Planner::saturatedInParts(const SurfaceWork& w) {
       if (quadOutsideView(camera_, piece)) continue;
       const glm::dvec3 corners[4] = {piece.origin, piece.origin + piece.u, piece.origin + piece.v,
                                      piece.origin + piece.u + piece.v};
-      if (saturatingLights(w.s, corners)) {
+      // Not white: a part that keeps none needs every light the union drops.
+      if (saturatingLights(w.s, corners, false)) {
         for (std::size_t i = 0; i < n; ++i) union_keep_[i] |= keep_[i];
         slack = std::min(slack, saturation_slack_);  // more lights there only add to it
         continue;
@@ -1101,14 +1115,15 @@ bool Planner::maySaturate(int s) const {
 bool Planner::maySaturate(int s, std::size_t count, double peaks) const {
   // The cheap test that most surfaces fail, before any region is found: no
   // channel can pass the margin with every light at its peak (its largest
-  // channel's most on the surface).
-  if (count < 2) return false;
+  // channel's most on the surface). Keeping one light of one gains nothing;
+  // under auto one light may take it white.
+  if (count < (desc_.method == Method::automatic ? 1u : 2u)) return false;
   const Surface& surface = scene_.surfaces[s];
   return pastMargin(least_albedo_[size_t(surface.material)] * (scene_.ambient + peaks),
                     scene_.materials[surface.material].base_color, 1.0);
 }
 
-bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
+bool Planner::saturatingLights(int s, const glm::dvec3* corners, bool white_ok) {
   // The output is clamp(albedo x E) per channel, and every light adds to E:
   // where the ambient and some lights take albedo x E to 1 or more at every
   // point of a region of the plane, the other lights change no pixel there.
@@ -1130,9 +1145,16 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
   const glm::dvec3& base = scene_.materials[surface.material].base_color;
   glm::dvec3 sum = albedo * scene_.ambient;
   saturating_.clear();
+  saturation_white_ = false;
   // The kept lights' sum, as counted, must reach 1 plus half a level for
   // each pass the surface may draw (8-bit blending rounds each).
   const double level = 1 + 0.5 * (desc_.budget + 1) / 255.0;
+  // White: nothing drawn but the base pass, at kWhiteAmbient. Each channel
+  // the surface has needs its least albedo to clamp there.
+  if (white_ok)
+    for (int ch = 0; ch < 3; ++ch)
+      if (base[ch] > 0 && !(albedo[ch] * kWhiteAmbient >= 2)) white_ok = false;
+  const double least_level = white_ok ? std::min(level, kWhiteLevel) : level;
   const bool merges = merge_ok_[size_t(s)] && desc_.method != Method::multi;
   // A bound first, with no corner's distance: every light's farthest corner
   // is at least half the corners' widest span away, and its g falls with
@@ -1153,8 +1175,11 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
                            : std::numeric_limits<double>::infinity();
       bound += albedo * scene_.lights[size_t(c.light)].color * g;
     }
-    if (!pastMargin(bound * (1 + 1e-9), base, level)) return false;
+    if (!pastMargin(bound * (1 + 1e-9), base, least_level)) return false;
   }
+  // Every light at its exact least, less its cut-off (the reference's own
+  // sums stop at each light's reach): the contract's least E over the region.
+  glm::dvec3 white = sum;
   for (size_t i = 0; i < candidates_.size(); ++i) {
     const Candidate& c = candidates_[i];
     if (!(c.h > 0)) continue;
@@ -1190,6 +1215,7 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
     // one light, per pixel with 8-bit maps, took its far corners to 1.25
     // drew 20 more lights that could not show.
     const glm::dvec3 exact = albedo * light.color * g;
+    white += glm::max(exact * (1 - 1e-6) - cutoff() * maxChannel(albedo), 0.0);
     glm::dvec3 least = exact * (level / kSaturationMargin);
     const bool pixel_drawn = c.pass == PassKind::pixel && !spot && desc_.per_pixel_highp;
     if (pixel_drawn) {
@@ -1201,6 +1227,15 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners) {
     for (int ch = 0; ch < 3; ++ch)
       if (base[ch] > 0) share = std::min(share, least[ch]);
     if (share > 0 && std::isfinite(share)) saturating_.push_back({share, int(i), least, pixel_drawn ? glm::dvec3(0) : exact - least});
+  }
+  // White: no light need be drawn, and none is kept (auto: a white floor
+  // lit by 19 lights drew 13 passes where `vertex`, clamping at its
+  // vertices, drew it white in one; corpus seed 6003).
+  if (white_ok && pastMargin(white, base, kWhiteLevel)) {
+    keep_.assign(candidates_.size(), 0);
+    saturation_slack_ = std::numeric_limits<double>::infinity();
+    saturation_white_ = true;
+    return true;
   }
   // All of them together short of the margin: no few of them pass it (and
   // no sort). Tiles of many faint lights end here.
@@ -2275,10 +2310,12 @@ void Planner::planTiles(SurfaceWork& w) {
     glm::dvec3 corners[4];
     SurfaceWork t = w;
     double peaks = 0;
+    bool tile_white = false;
     for (int i : leaf.lights) peaks += peak_of_[size_t(i)];
     if (maySaturate(w.s, leaf.lights.size(), peaks) && seenCorners(leaf.box, w.s, corners)) {
       for (int i : leaf.lights) candidates_.push_back(all[size_t(i)]);
-      if (saturatingLights(w.s, corners)) {
+      if (saturatingLights(w.s, corners, desc_.white && desc_.method == Method::automatic)) {
+        tile_white = saturation_white_;
         dropUnkept(&leaf.lights, &saturated_lights_);
         t.past_saturation = true;
         t.saturation_slack = saturation_slack_;
@@ -2317,6 +2354,7 @@ void Planner::planTiles(SurfaceWork& w) {
     pt.lights = int(leaf.lights.size());
     pt.faded = int(plan_.faded.size()) - first_faded;
     pt.estimated_error = sp.estimated_error;
+    pt.white = tile_white;
     for (int i = first_pass; i < first_pass + pt.pass_count; ++i) plan_.passes[i].tile = int(plan_.tiles.size());
     plan_.tiles.push_back(pt);
   }

@@ -115,6 +115,11 @@ struct PlanDesc {
   // Per-pixel passes evaluate the contract in highp (false on a device
   // without fragment highp, where they are mediump and miss more).
   bool per_pixel_highp = true;
+  // auto: a surface (or tile) that the ambient and its lights take past 1
+  // in every channel it has is drawn white, its base pass alone
+  // (docs/planner.md, "White surfaces"); false: it draws the few lights
+  // that saturate it.
+  bool white = true;
   CostProfile costs;
 };
 
@@ -134,6 +139,10 @@ inline bool tooBrightForL8Map(double brightness, double albedo) { return brightn
 // maps (times cookies for spots), radial tables, falloff volumes, or the
 // lighting contract per pixel.
 enum class PassKind { merged, map, radial, volume, pixel, batch };
+// The ambient a white surface's (or tile's) base pass is drawn with: albedo
+// x this clamps to 1 wherever the albedo is 1 / 4096 or more (the planner
+// draws nothing white below that), within mediump's range (2^14).
+constexpr double kWhiteAmbient = 8192;
 // "merged", "map", "radial", "volume", "pixel", "batch": as `lucent plan`
 // prints them. A batch pass holds all of a surface's map lights, drawn as
 // footprint quads into the light buffer (PlanDesc::batches).
@@ -174,6 +183,7 @@ struct PlannedTile {
   int lights = 0;                      // lights whose footprints meet it
   int faded = 0;                       // of them, faded by its budget
   double estimated_error = 0;          // as SurfacePlan::estimated_error, for the tile
+  bool white = false;                  // as SurfacePlan::white, over the tile's box
 };
 
 struct SurfacePlan {
@@ -185,6 +195,11 @@ struct SurfacePlan {
   // Of those, the lights not drawn because the others saturate the whole
   // surface in every channel (Planner::dropPastSaturation): exact, not faded.
   int saturated = 0;
+  // auto: every pixel of it is 1 in each channel its base colour has, from
+  // the ambient and its lights at their exact least (docs/planner.md,
+  // "White surfaces"). No light pass: its base pass is drawn with the
+  // ambient raised to kWhiteAmbient, so that it clamps to 1.
+  bool white = false;
   double error_bound = 0;      // 8-bit levels the plan may leave out, at most
   // auto's estimate, in whole levels, of the surface's p99.9 against the
   // reference: light-map fit left-overs, 8-bit rounding per pass and the
@@ -212,6 +227,7 @@ struct PlanTotals {
   int lights_planned = 0;  // (surface, light) pairs drawn
   int faded = 0;           // (surface, light) pairs faded out, partly or wholly (in any of its tiles)
   int saturated = 0;       // (surface, light) pairs left out where the others saturate the surface
+  int white = 0;           // surfaces and tiles drawn white (SurfacePlan::white)
   int tiles = 0;           // tiles of tiled surfaces
   int batched = 0;         // (surface, light) pairs drawn in batch passes
   int merged_surfaces = 0;
@@ -465,7 +481,11 @@ class Planner {
   // Whether the fewest of candidates_ that saturate the convex region of
   // surface s's plane with these 4 corners are fewer than all and fit the
   // budget: then keep_ marks them.
-  bool saturatingLights(int s, const glm::dvec3* corners);
+  // white_ok (auto, and not for a part of a union): where the ambient and
+  // all of them, each at its exact least, take the region past kWhiteLevel,
+  // none is kept (keep_ all 0) and saturation_white_ says so.
+  bool saturatingLights(int s, const glm::dvec3* corners, bool white_ok);
+  bool saturation_white_ = false;  // saturatingLights' last answer: white, every light left out
   // Whether candidates_ could saturate surface s at all (each at its peak):
   // the cheap test before any region's corners are found. The second form
   // takes their count and summed peaks (planTiles: before a tile's copy).

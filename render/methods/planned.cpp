@@ -69,6 +69,9 @@ class Planned final : public MethodUnit {
   Status setupPass(int surface, const Plan& plan, const PlannedPass& pass, bool with_ambient);
   // A tiled surface's base passes, one a tile (see draw).
   Status drawTiledBase(int surface, const Plan& plan, const SurfaceProgram& ambient);
+  // A white surface or tile (SurfacePlan::white): its base pass, with the
+  // ambient program bound and its material set.
+  void drawWhite(int surface, const SurfaceProgram& ambient);
   Status setupPixelPass(int s, const Plan& plan, const PlannedPass& pass, bool with_ambient);
   // A map pass (program, maps, texgen, colours) for surface s, its lights
   // as preparePlanned placed them (planned_placed_).
@@ -457,6 +460,7 @@ Planner& Planned::plannerFor(Method method) {
     d.volume_size = ctx_.lights.shapes().desc().volume_size;
     d.batches = ctx_.desc.batches && !batches_forbidden_ && ctx_.mayUseLightBuffer();
     d.per_pixel_highp = ctx_.highp;
+    d.white = ctx_.desc.white;
     planner.emplace(ctx_.scene, d);
     for (size_t s = 0; s < merge_forbidden_.size(); ++s)
       if (merge_forbidden_[s]) planner->forbidMerge(int(s));
@@ -639,7 +643,11 @@ Status Planned::drawBase(const Plan& plan) {
         glUniform4f(p.ab_map, (w - 2) / w, (h - 2) / h, 1 / w, 1 / h);
       }
       if (kind != Base::baked) ctx_.bindMaterial(p, ctx_.scene.surfaces[s].material);
-      ctx_.drawSurface(s);
+      if (sp.white) {
+        drawWhite(s, p);
+      } else {
+        ctx_.drawSurface(s);
+      }
     }
     if (folded) {
       if (Status st = setupPass(s, plan, plan.passes[sp.first_pass], true); !st) return st;
@@ -647,6 +655,14 @@ Status Planned::drawBase(const Plan& plan) {
     }
   }
   return {};
+}
+
+void Planned::drawWhite(int s, const SurfaceProgram& ambient) {
+  // albedo x kWhiteAmbient: 1 in each channel the albedo has (the planner
+  // found the ambient and the lights past 1 there), 0 where it has none.
+  glUniform3f(ambient.ambient, float(kWhiteAmbient), float(kWhiteAmbient), float(kWhiteAmbient));
+  ctx_.drawSurface(s);
+  glUniform3fv(ambient.ambient, 1, glm::value_ptr(glm::vec3(ctx_.scene.ambient)));
 }
 
 Status Planned::drawTiledBase(int s, const Plan& plan, const SurfaceProgram& ambient) {
@@ -661,6 +677,10 @@ Status Planned::drawTiledBase(int s, const Plan& plan, const SurfaceProgram& amb
     } else {
       ctx_.cache.useProgram(ambient.program.id());
       ctx_.bindMaterial(ambient, ctx_.scene.surfaces[s].material);
+      if (tile.white) {
+        drawWhite(s, ambient);
+        continue;
+      }
     }
     ctx_.drawSurface(s);
   }

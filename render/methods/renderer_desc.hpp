@@ -28,6 +28,10 @@ struct RendererDesc {
   // auto may batch a dense surface's map lights into that light buffer
   // (docs/planner.md, "Batches"); false: tiles, as without a light buffer.
   bool batches = true;
+  // auto may draw a surface (or tile) that its lights saturate white, its
+  // base pass alone (docs/planner.md, "White surfaces"); false: it draws the
+  // few lights that saturate it.
+  bool white = true;
   // multi, merged and auto (the planner): light passes per surface (0:
   // kDefaultBudget), lights per multi pass (0: kMaxMultiLights), merged
   // textures' memory (0: kDefaultMergeBudgetBytes), footprint clipping.

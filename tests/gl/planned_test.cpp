@@ -581,4 +581,79 @@ TEST_F(Planned, ASurfaceSaturatedInPartsMatchesTheReference) {
   }
 }
 
+TEST_F(Planned, AWhiteSurfaceIsItsBasePassAlone) {
+  // docs/planner.md, "White surfaces": under auto a floor that its lights
+  // take past 1 everywhere is drawn by its base pass alone (the ambient at
+  // kWhiteAmbient) and matches the reference's image of all 21 lights:
+  // white in each channel its base colour has, 0 in one it has not, over
+  // any texels. Drawing its lights instead (white off) takes as many
+  // passes or more (with 8-bit maps the bright light is drawn per pixel,
+  // folded into the base pass: one either way).
+  Scene magenta = test::saturatedFloor(4);
+  magenta.materials[0].base_color = {0.8, 0, 0.8};
+  Scene textured = test::saturatedFloor(8);  // its texels at 0.5 or more: 1.25 at the far corners
+  auto image = std::make_shared<Image>(2, 2);
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 2; ++x)
+      for (int c = 0; c < 3; ++c) image->at(x, y)[c] = std::uint8_t(128 + 40 * x + 30 * y + 10 * c);
+  textured.materials[0].texture = image;
+  const std::pair<const char*, Scene> cases[] = {{"floor", test::saturatedFloor(4)}, {"magenta", magenta}, {"textured", textured}};
+  for (const auto& [name, s] : cases) {
+    auto rr = Renderer::create(display(), s, test::sized(800, 480));
+    ASSERT_TRUE(rr.ok());
+    ASSERT_TRUE((*rr)->render(Method::automatic, 0).ok());
+    EXPECT_TRUE((*rr)->lastPlan()->surfaces[0].white) << name;
+    EXPECT_EQ((*rr)->lastPlan()->totals.passes, 0) << name;
+    const test::MethodRun white = run(s, Method::automatic);
+    RendererDesc off = test::sized(800, 480);
+    off.white = false;
+    const test::MethodRun lit = run(s, Method::automatic, off);
+    test::printRun(name, white);
+    EXPECT_GT(white.err.pixels, 50000u) << name;  // the floor covers a quarter of the frame
+    EXPECT_EQ(white.err.max, 0) << name;
+    EXPECT_LE(white.passes, lit.passes) << name;
+  }
+}
+
+TEST_F(Planned, WhiteTilesAreTheirBasePassAlone) {
+  // A tiled floor (2000 faint lights) under a bright light 4 over its
+  // centre, which takes the floor within about 10 of it past 1: the tiles
+  // there are white, their base pass alone. The image is as close to the
+  // reference as the floor whose tiles draw their lights (white off), in
+  // as many passes or fewer (fewer with float maps: with 8-bit ones the
+  // bright light is per pixel, folded into each tile's base pass).
+  Scene s = test::manyLightFloor(2000, 0.004);
+  Light bright;
+  bright.position = {0, 4, 0};
+  bright.color = glm::dvec3(400);
+  bright.attenuation = {0, 0, 1};
+  s.lights.push_back(bright);
+  RendererDesc d = test::sized(400, 240);
+  d.batches = false;
+  auto rr = Renderer::create(display(), s, d);
+  ASSERT_TRUE(rr.ok());
+  ASSERT_TRUE((*rr)->render(Method::automatic, 0).ok());
+  const Plan& p = *(*rr)->lastPlan();
+  ASSERT_GT(p.surfaces[0].tile_count, 0);
+  int white = 0;
+  for (int t = p.surfaces[0].first_tile; t < p.surfaces[0].first_tile + p.surfaces[0].tile_count; ++t) {
+    white += p.tiles[t].white;
+    if (p.tiles[t].white) {
+      EXPECT_EQ(p.tiles[t].pass_count, 0);
+    }
+  }
+  EXPECT_GT(white, 0);
+  EXPECT_LT(white, p.surfaces[0].tile_count);
+  EXPECT_EQ(p.totals.white, white);
+  const test::MethodRun tiles = run(s, Method::automatic, d);
+  RendererDesc off = d;
+  off.white = false;
+  const test::MethodRun lit = run(s, Method::automatic, off);
+  test::printRun("white tiles", tiles);
+  test::printRun("lit tiles", lit);
+  EXPECT_LE(tiles.err.p999, lit.err.p999);
+  EXPECT_LE(tiles.err.max, lit.err.max);
+  EXPECT_LE(tiles.passes, lit.passes);
+}
+
 }  // namespace

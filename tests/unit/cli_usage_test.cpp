@@ -152,8 +152,9 @@ TEST(CliUsage, PlanNamesEachPassByItsKind) {
     const nlohmann::json j = nlohmann::json::parse(r.out);
     int passes = 0;
     for (const auto& s : j["surfaces"]) {
+      // auto may draw a surface white: its base pass alone (SurfacePlan::white).
       const std::string drawn = s["drawn"];
-      EXPECT_TRUE(kinds.count(drawn)) << drawn;
+      EXPECT_TRUE(kinds.count(drawn) || (drawn == "white" && std::string(method) == "auto")) << drawn;
       for (const auto& pass : s["passes"]) {
         const std::string kind = pass["kind"];
         EXPECT_TRUE(kinds.count(kind)) << kind;

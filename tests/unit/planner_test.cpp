@@ -203,8 +203,11 @@ TEST(Planner, PassesArePricedOverTheirOwnLightsFootprints) {
   // wall); the other two are map lights over all of it. Priced over the
   // mean footprint of all three (0.69 of the wall) its pass cost more than
   // a per-pixel pass of all three; over its own, auto keeps the maps.
+  // (The part of the wall in view is white: drawn so, no light is drawn.)
   const Scene s = seed6022Wall();
-  Planner p(s, PlanDesc{});
+  PlanDesc d;
+  d.white = false;
+  Planner p(s, d);
   const Plan& plan = p.update(0);
   const SurfacePlan& sp = plan.surfaces[0];
   std::map<PassKind, std::vector<int>> by_kind;
@@ -666,10 +669,12 @@ TEST(Planner, ASurfaceSaturatedInPartsKeepsEachPartsLights) {
   // docs/planner.md, "Saturated surfaces": each light saturates its own
   // half of the floor, neither the whole. In quarters of the quad each
   // quarter's own light takes it past the margin, so the two are kept and
-  // the 20 faint lights dropped.
+  // the 20 faint lights dropped. (auto draws that floor white: counted
+  // exact, the two take even their far corners past 1. Not here.)
   for (const Method m : {Method::automatic, Method::multi}) {
     PlanDesc d;
     d.method = m;
+    d.white = false;
     const Scene s = lucent::test::saturatedHalves(600);
     Planner planner(s, d);
     const Plan& p = planner.update(0);
@@ -684,6 +689,7 @@ TEST(Planner, ASurfaceSaturatedInPartsKeepsEachPartsLights) {
     Scene s = lucent::test::saturatedHalves(600);
     s.lights.erase(s.lights.begin() + 1);
     Planner planner(s, PlanDesc{});
+    EXPECT_FALSE(planner.update(0).surfaces[0].white);
     const Plan& p = planner.update(0);
     EXPECT_EQ(p.surfaces[0].saturated, 0);
     EXPECT_EQ(p.surfaces[0].reaching, int(lightsOf(p, 0).size()) + p.surfaces[0].faded_count);
@@ -703,9 +709,11 @@ TEST(Planner, ALightDrawnPerPixelCountsNearlyWholeForSaturation) {
   // passes' rounding. With 8-bit maps the light (b = 4 on albedo 0.8) is
   // drawn per pixel, the contract itself, so it is counted nearly whole
   // and the 20 others are dropped; in mediump it is not.
+  // (auto would draw it white: counted exact, 1.25 is past 1.)
   const Scene s = lucent::test::saturatedFloor(4);
   PlanDesc d;
   d.l8_maps = true;
+  d.white = false;
   {
     Planner planner(s, d);
     const Plan& p = planner.update(0);
@@ -720,7 +728,9 @@ TEST(Planner, ALightDrawnPerPixelCountsNearlyWholeForSaturation) {
   }
   // With float maps it is a map light: counted a third off, short of 1.
   {
-    Planner planner(s, PlanDesc{});
+    PlanDesc f;
+    f.white = false;
+    Planner planner(s, f);
     EXPECT_EQ(planner.update(0).surfaces[0].saturated, 0);
   }
 }
@@ -729,13 +739,17 @@ TEST(Planner, LightsASaturatedSurfaceCannotShowAreLeftOut) {
   // docs/planner.md, "Saturated surfaces": where the ambient and a few
   // lights take clamp(albedo x E) to 1 all over a surface, the other lights
   // change none of its pixels; they are not drawn, and not faded.
+  // (Not white here: Planner.AWhiteSurfaceDrawsNoLight.)
+  PlanDesc kept;
+  kept.white = false;
   for (const Method m : {Method::automatic, Method::multi}) {
-    PlanDesc d;
+    PlanDesc d = kept;
     d.method = m;
     const Scene s = lucent::test::saturatedFloor(50);
     Planner planner(s, d);
     const Plan& p = planner.update(0);
     const SurfacePlan& sp = p.surfaces[0];
+    EXPECT_FALSE(sp.white) << methodName(m);
     EXPECT_EQ(sp.reaching, 21) << methodName(m);
     EXPECT_EQ(sp.saturated, 20) << methodName(m);
     EXPECT_EQ(p.totals.saturated, 20) << methodName(m);
@@ -746,7 +760,7 @@ TEST(Planner, LightsASaturatedSurfaceCannotShowAreLeftOut) {
   // 0.39 x 4 = 1.25 < 1.5), every light is drawn.
   {
     const Scene s = lucent::test::saturatedFloor(4);
-    Planner planner(s, PlanDesc{});
+    Planner planner(s, kept);
     const Plan& p = planner.update(0);
     EXPECT_EQ(p.surfaces[0].saturated, 0);
     EXPECT_EQ(p.surfaces[0].reaching, int(lightsOf(p, 0).size()) + p.surfaces[0].faded_count);
@@ -758,7 +772,7 @@ TEST(Planner, LightsASaturatedSurfaceCannotShowAreLeftOut) {
     s.lights[0].type = LightType::spot;
     s.lights[0].direction = {0, -1, 0};
     s.lights[0].cutoff_deg = cutoff;
-    Planner planner(s, PlanDesc{});
+    Planner planner(s, kept);
     EXPECT_EQ(planner.update(0).surfaces[0].saturated, cutoff == 80.0 ? 20 : 0) << cutoff;
   }
   // A texture's darkest texel bounds the albedo: one black texel, no drop.
@@ -768,15 +782,93 @@ TEST(Planner, LightsASaturatedSurfaceCannotShowAreLeftOut) {
     std::fill(image->rgba.begin(), image->rgba.end(), std::uint8_t(255));
     image->at(1, 1)[0] = 0;
     s.materials[0].texture = image;
-    Planner planner(s, PlanDesc{});
+    Planner planner(s, kept);
     EXPECT_EQ(planner.update(0).surfaces[0].saturated, 0);
   }
   // A base colour of 0 in a channel keeps that channel 0: it needs nothing.
   {
     Scene s = lucent::test::saturatedFloor(50);
     s.materials[0].base_color = {0.8, 0, 0.8};
-    Planner planner(s, PlanDesc{});
+    Planner planner(s, kept);
     EXPECT_EQ(planner.update(0).surfaces[0].saturated, 20);
+  }
+}
+
+TEST(Planner, AWhiteSurfaceDrawsNoLight) {
+  // docs/planner.md, "White surfaces": under auto, where the ambient and
+  // every light at its exact least take albedo x E past 1 + 4/255 in each
+  // channel the surface has, no light pass is drawn (its base pass draws
+  // it white) and every light counts as saturated. saturatedFloor(4): the
+  // far corners at 0.8 x 0.39 x 4 = 1.25.
+  {
+    const Scene s = lucent::test::saturatedFloor(4);
+    Planner planner(s, PlanDesc{});
+    const Plan& p = planner.update(0);
+    const SurfacePlan& sp = p.surfaces[0];
+    EXPECT_TRUE(sp.white);
+    EXPECT_EQ(sp.pass_count, 0);
+    EXPECT_EQ(sp.saturated, 21);
+    EXPECT_EQ(sp.faded_count, 0);
+    EXPECT_EQ(sp.estimated_error, 1);
+    EXPECT_EQ(p.totals.white, 1);
+    EXPECT_EQ(p.totals.passes, 0);
+  }
+  // multi, and auto with the switch off, draw lights (all of them here:
+  // counted a third off, 1.25 is short of what map lights need).
+  {
+    PlanDesc multi;
+    multi.method = Method::multi;
+    PlanDesc off;
+    off.white = false;
+    for (const PlanDesc& d : {multi, off}) {
+      const Scene s = lucent::test::saturatedFloor(4);
+      Planner planner(s, d);
+      const Plan& p = planner.update(0);
+      EXPECT_FALSE(p.surfaces[0].white) << methodName(d.method);
+      EXPECT_GT(p.surfaces[0].pass_count, 0) << methodName(d.method);
+      EXPECT_EQ(p.totals.white, 0) << methodName(d.method);
+    }
+  }
+  // Past 1 (0.8 x 0.39 x 3.2 = 0.9998, and the faint lights' few
+  // thousandths) but short of 4 levels past it: lights are drawn.
+  {
+    const Scene s = lucent::test::saturatedFloor(3.2);
+    Planner planner(s, PlanDesc{});
+    EXPECT_FALSE(planner.update(0).surfaces[0].white);
+  }
+  // One light alone whitens it too.
+  {
+    Scene s = lucent::test::saturatedFloor(4);
+    s.lights.resize(1);
+    Planner planner(s, PlanDesc{});
+    const Plan& p = planner.update(0);
+    EXPECT_TRUE(p.surfaces[0].white);
+    EXPECT_EQ(p.surfaces[0].saturated, 1);
+  }
+  // A base colour of 0 in a channel keeps it 0: the others decide.
+  {
+    Scene s = lucent::test::saturatedFloor(4);
+    s.materials[0].base_color = {0.8, 0, 0.8};
+    Planner planner(s, PlanDesc{});
+    EXPECT_TRUE(planner.update(0).surfaces[0].white);
+  }
+  // A texture's darkest texel bounds the albedo: one texel black in red.
+  {
+    Scene s = lucent::test::saturatedFloor(50);
+    auto image = std::make_shared<Image>(2, 2);
+    std::fill(image->rgba.begin(), image->rgba.end(), std::uint8_t(255));
+    image->at(1, 1)[0] = 0;
+    s.materials[0].texture = image;
+    Planner planner(s, PlanDesc{});
+    EXPECT_FALSE(planner.update(0).surfaces[0].white);
+  }
+  // An albedo too dark for the base pass's kWhiteAmbient to clamp to 1
+  // (1e-4 x 8192 < 2), however bright its lights: not white.
+  {
+    Scene s = lucent::test::saturatedFloor(1e6);
+    s.materials[0].base_color = glm::dvec3(1e-4);
+    Planner planner(s, PlanDesc{});
+    EXPECT_FALSE(planner.update(0).surfaces[0].white);
   }
 }
 

@@ -96,7 +96,8 @@ std::string planToJson(const Plan& plan, const Scene* scene) {
     const SurfacePlan& sp = plan.surfaces[s];
     nlohmann::ordered_json js;
     js["index"] = s;
-    js["drawn"] = passKindName(sp.kind);  // merged, or its first pass's kind
+    // merged, or its first pass's kind; "white": no light pass (SurfacePlan::white)
+    js["drawn"] = sp.white ? "white" : passKindName(sp.kind);
     if (scene && s < scene->surfaces.size()) {
       js["kind"] = surfaceKind(scene->surfaces[s]);
       if (!scene->surfaces[s].source.empty()) js["source"] = scene->surfaces[s].source;
@@ -139,6 +140,7 @@ std::string planToJson(const Plan& plan, const Scene* scene) {
                          {"lights", t.lights},
                          {"faded", t.faded},
                          {"estimated_error", t.estimated_error}});
+        if (t.white) tiles.back()["white"] = true;
       }
       js["tiles"] = tiles;
     }
@@ -158,6 +160,7 @@ std::string planToJson(const Plan& plan, const Scene* scene) {
                  {"faded", t.faded},
                  {"batched", t.batched},
                  {"saturated", t.saturated},
+                 {"white", t.white},
                  {"merged_surfaces", t.merged_surfaces},
                  {"merged_bytes", t.merged_bytes},
                  {"max_error_bound", t.max_error_bound}};

@@ -60,6 +60,7 @@ struct RenderOptions {
   int cookie_size = 0, table_size = 0, volume_size = 0;  // 0: ShapeDesc's defaults
   bool no_volumes = false;
   bool no_batches = false;
+  bool no_white = false;
   std::string profile;  // a cost profile (lucent calibrate); empty: llvmpipe's built in
   bool compare = false;  // the last frame against the reference
   std::string diff;      // its heat map (PNG); implies compare
@@ -109,6 +110,7 @@ void warnUnused(const CLI::App& sub, render::Method m, const render::Scene& scen
       {"--merge-budget", in({Method::merged, Method::automatic}), "merged and auto"},
       {"--error-target", m == Method::automatic, "auto"},
       {"--no-batches", m == Method::automatic, "auto"},
+      {"--no-white", m == Method::automatic, "auto"},
       {"--no-clip", maps || planned, "modulate, accumulate and the planned methods"},
   };
   for (const Rule& r : rules)
@@ -188,6 +190,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   rdesc.shapes.volume_size = opt.volume_size;
   rdesc.volumes = !opt.no_volumes;
   rdesc.batches = !opt.no_batches;
+  rdesc.white = !opt.no_white;
   rdesc.costs = *costs;
   auto renderer = render::Renderer::create(**display, *scene, rdesc);
   if (!renderer) return fail(renderer.error());
@@ -459,6 +462,8 @@ CLI::App* addRender(CLI::App& app, RenderOptions& ro) {
                    "Planned methods light curved pieces with radial tables even where OES_texture_3D exists");
   render->add_flag("--no-batches", ro.no_batches,
                    "auto draws dense surfaces in tiles, never batched into the half-float light buffer");
+  render->add_flag("--no-white", ro.no_white,
+                   "auto draws the lights that saturate a surface, never the surface white alone");
   render->add_option("--profile", ro.profile, kProfileHelp);
   render->add_flag("--compare", ro.compare,
                    "Render the reference at the last frame too and print max, p99.9, RMSE and PSNR against it");
