@@ -69,10 +69,11 @@ constexpr double kSaturationMargin = 1.5;
 constexpr int kSaturationDepth = 3;
 constexpr std::size_t kSaturationWork = 16384;
 // A region is white (SurfacePlan::white) where the ambient and all its
-// lights, each at its exact least, take its least albedo x E here: 4 levels
-// past 1, so that a reference drawn in mediump (its sums a few levels off)
-// still clamps it to 1.
-constexpr double kWhiteLevel = 1 + 4 / 255.0;
+// lights, each at its exact least, take its least albedo x E a level past 1
+// (highp: the reference's float sums are a millionth off), or 4 where the
+// reference is drawn in mediump (its sums a few levels off), so that the
+// reference clamps it to 1 as well.
+constexpr double kWhiteLevelHighp = 1 + 1 / 255.0, kWhiteLevelMediump = 1 + 4 / 255.0;
 
 // What bilinear filtering of a merge with texels `texel` apart misses of a
 // light at height h: E is point-sampled at texel centres, so a cell's
@@ -1154,7 +1155,8 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners, bool white_ok) 
   if (white_ok)
     for (int ch = 0; ch < 3; ++ch)
       if (base[ch] > 0 && !(albedo[ch] * kWhiteAmbient >= 2)) white_ok = false;
-  const double least_level = white_ok ? std::min(level, kWhiteLevel) : level;
+  const double white_level = desc_.per_pixel_highp ? kWhiteLevelHighp : kWhiteLevelMediump;
+  const double least_level = white_ok ? std::min(level, white_level) : level;
   const bool merges = merge_ok_[size_t(s)] && desc_.method != Method::multi;
   // A bound first, with no corner's distance: every light's farthest corner
   // is at least half the corners' widest span away, and its g falls with
@@ -1177,8 +1179,9 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners, bool white_ok) 
     }
     if (!pastMargin(bound * (1 + 1e-9), base, least_level)) return false;
   }
-  // Every light at its exact least, less its cut-off (the reference's own
-  // sums stop at each light's reach): the contract's least E over the region.
+  // Every light at its exact least: the contract's least E over the region
+  // (the reference sums every light whole, past its reach too; those past
+  // it, not candidates, only add).
   glm::dvec3 white = sum;
   for (size_t i = 0; i < candidates_.size(); ++i) {
     const Candidate& c = candidates_[i];
@@ -1215,7 +1218,7 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners, bool white_ok) 
     // one light, per pixel with 8-bit maps, took its far corners to 1.25
     // drew 20 more lights that could not show.
     const glm::dvec3 exact = albedo * light.color * g;
-    white += glm::max(exact * (1 - 1e-6) - cutoff() * maxChannel(albedo), 0.0);
+    white += exact * (1 - 1e-6);
     glm::dvec3 least = exact * (level / kSaturationMargin);
     const bool pixel_drawn = c.pass == PassKind::pixel && !spot && desc_.per_pixel_highp;
     if (pixel_drawn) {
@@ -1231,7 +1234,7 @@ bool Planner::saturatingLights(int s, const glm::dvec3* corners, bool white_ok) 
   // White: no light need be drawn, and none is kept (auto: a white floor
   // lit by 19 lights drew 13 passes where `vertex`, clamping at its
   // vertices, drew it white in one; corpus seed 6003).
-  if (white_ok && pastMargin(white, base, kWhiteLevel)) {
+  if (white_ok && pastMargin(white, base, white_level)) {
     keep_.assign(candidates_.size(), 0);
     saturation_slack_ = std::numeric_limits<double>::infinity();
     saturation_white_ = true;
@@ -2314,7 +2317,9 @@ void Planner::planTiles(SurfaceWork& w) {
     for (int i : leaf.lights) peaks += peak_of_[size_t(i)];
     if (maySaturate(w.s, leaf.lights.size(), peaks) && seenCorners(leaf.box, w.s, corners)) {
       for (int i : leaf.lights) candidates_.push_back(all[size_t(i)]);
-      if (saturatingLights(w.s, corners, desc_.white && desc_.method == Method::automatic)) {
+      // White only beside no merge: a merged surface's base pass is its
+      // merge, drawn whole, and a white tile draws nothing else.
+      if (saturatingLights(w.s, corners, desc_.white && desc_.method == Method::automatic && w.merged == 0)) {
         tile_white = saturation_white_;
         dropUnkept(&leaf.lights, &saturated_lights_);
         t.past_saturation = true;

@@ -482,7 +482,7 @@ class Planner {
   // surface s's plane with these 4 corners are fewer than all and fit the
   // budget: then keep_ marks them.
   // white_ok (auto, and not for a part of a union): where the ambient and
-  // all of them, each at its exact least, take the region past kWhiteLevel,
+  // all of them, each at its exact least, take the region past its white level,
   // none is kept (keep_ all 0) and saturation_white_ says so.
   bool saturatingLights(int s, const glm::dvec3* corners, bool white_ok);
   bool saturation_white_ = false;  // saturatingLights' last answer: white, every light left out

@@ -654,6 +654,20 @@ TEST_F(Planned, WhiteTilesAreTheirBasePassAlone) {
   EXPECT_LE(tiles.err.p999, lit.err.p999);
   EXPECT_LE(tiles.err.max, lit.err.max);
   EXPECT_LE(tiles.passes, lit.passes);
+  // With a merge under its tiles (a few of the faint lights static) no tile
+  // is white: the merge is the base pass, drawn whole, and a white tile
+  // would draw nothing over it (corpus seed 48: p99.9 246 where it was).
+  for (int i = 0; i < 40; ++i) s.lights[size_t(i)].is_static = true;
+  auto mr = Renderer::create(display(), s, d);
+  ASSERT_TRUE(mr.ok());
+  ASSERT_TRUE((*mr)->render(Method::automatic, 0).ok());
+  const Plan& mp = *(*mr)->lastPlan();
+  ASSERT_EQ(mp.surfaces[0].kind, PassKind::merged);
+  ASSERT_GT(mp.surfaces[0].tile_count, 0);
+  EXPECT_EQ(mp.totals.white, 0);
+  const test::MethodRun merged = run(s, Method::automatic, d);
+  test::printRun("merged tiles", merged);
+  EXPECT_LE(merged.err.p999, 3 + test::kCrossArchLevels + test::referenceRoundingP999(merged));
 }
 
 }  // namespace

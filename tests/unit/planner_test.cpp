@@ -796,7 +796,7 @@ TEST(Planner, LightsASaturatedSurfaceCannotShowAreLeftOut) {
 
 TEST(Planner, AWhiteSurfaceDrawsNoLight) {
   // docs/planner.md, "White surfaces": under auto, where the ambient and
-  // every light at its exact least take albedo x E past 1 + 4/255 in each
+  // every light at its exact least take albedo x E a level past 1 in each
   // channel the surface has, no light pass is drawn (its base pass draws
   // it white) and every light counts as saturated. saturatedFloor(4): the
   // far corners at 0.8 x 0.39 x 4 = 1.25.
@@ -829,13 +829,19 @@ TEST(Planner, AWhiteSurfaceDrawsNoLight) {
       EXPECT_EQ(p.totals.white, 0) << methodName(d.method);
     }
   }
-  // Past 1 (0.8 x 0.39 x 3.2 = 0.9998, and the faint lights' few
-  // thousandths) but short of 4 levels past it: lights are drawn.
-  {
-    const Scene s = lucent::test::saturatedFloor(3.2);
-    Planner planner(s, PlanDesc{});
-    EXPECT_FALSE(planner.update(0).surfaces[0].white);
-  }
+  // A level past 1, or 4 where per-pixel passes are mediump (the reference
+  // drawn so must clamp it too). With the whole floor in view the quad
+  // decides: its far corners at 0.8 x 0.39 x b, and the faint lights' few
+  // thousandths. At 3.22 that is 1.009: white in highp only. At 3, 0.94.
+  for (const double b : {3.0, 3.22})
+    for (const bool highp : {true, false}) {
+      Scene s = lucent::test::saturatedFloor(b);
+      s.camera.position = {0, 40, 1};
+      PlanDesc d;
+      d.per_pixel_highp = highp;
+      Planner planner(s, d);
+      EXPECT_EQ(planner.update(0).surfaces[0].white, b > 3.1 && highp) << b << (highp ? " highp" : " mediump");
+    }
   // One light alone whitens it too.
   {
     Scene s = lucent::test::saturatedFloor(4);
