@@ -2317,9 +2317,9 @@ void Planner::planTiles(SurfaceWork& w) {
     for (int i : leaf.lights) peaks += peak_of_[size_t(i)];
     if (maySaturate(w.s, leaf.lights.size(), peaks) && seenCorners(leaf.box, w.s, corners)) {
       for (int i : leaf.lights) candidates_.push_back(all[size_t(i)]);
-      // White only beside no merge: a merged surface's base pass is its
-      // merge, drawn whole, and a white tile draws nothing else.
-      if (saturatingLights(w.s, corners, desc_.white && desc_.method == Method::automatic && w.merged == 0)) {
+      // (Beside a merge too: the merge is the surface's base pass, and a
+      // white tile is added over it, Planned::drawLights.)
+      if (saturatingLights(w.s, corners, desc_.white && desc_.method == Method::automatic)) {
         tile_white = saturation_white_;
         dropUnkept(&leaf.lights, &saturated_lights_);
         t.past_saturation = true;

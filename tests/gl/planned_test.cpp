@@ -654,9 +654,10 @@ TEST_F(Planned, WhiteTilesAreTheirBasePassAlone) {
   EXPECT_LE(tiles.err.p999, lit.err.p999);
   EXPECT_LE(tiles.err.max, lit.err.max);
   EXPECT_LE(tiles.passes, lit.passes);
-  // With a merge under its tiles (a few of the faint lights static) no tile
-  // is white: the merge is the base pass, drawn whole, and a white tile
-  // would draw nothing over it (corpus seed 48: p99.9 246 where it was).
+  // With a merge under its tiles (a few of the faint lights static) the
+  // merge is the base pass, drawn whole, and each white tile is added over
+  // it (a white tile that drew nothing there left it dark: corpus seed 48,
+  // p99.9 246).
   for (int i = 0; i < 40; ++i) s.lights[size_t(i)].is_static = true;
   auto mr = Renderer::create(display(), s, d);
   ASSERT_TRUE(mr.ok());
@@ -664,10 +665,13 @@ TEST_F(Planned, WhiteTilesAreTheirBasePassAlone) {
   const Plan& mp = *(*mr)->lastPlan();
   ASSERT_EQ(mp.surfaces[0].kind, PassKind::merged);
   ASSERT_GT(mp.surfaces[0].tile_count, 0);
-  EXPECT_EQ(mp.totals.white, 0);
+  EXPECT_GT(mp.totals.white, 0);
   const test::MethodRun merged = run(s, Method::automatic, d);
-  test::printRun("merged tiles", merged);
-  EXPECT_LE(merged.err.p999, 3 + test::kCrossArchLevels + test::referenceRoundingP999(merged));
+  const test::MethodRun merged_lit = run(s, Method::automatic, off);
+  test::printRun("merged white tiles", merged);
+  test::printRun("merged lit tiles", merged_lit);
+  EXPECT_LE(merged.err.p999, merged_lit.err.p999);
+  EXPECT_LE(merged.err.max, merged_lit.err.max);
 }
 
 }  // namespace
