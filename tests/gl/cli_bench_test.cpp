@@ -120,9 +120,10 @@ TEST(CliBench, CalibrateWritesAProfileThatRenderAndBenchTake) {
   // lucent calibrate measures this driver's costs (docs/planner.md,
   // "Costs"); --profile gives them to auto, and the stats name them.
   const std::string dir = tempDir();
-  // (At 320x192, the median of 5: smaller, a fragment's cost drowned in the noise of a
-  // busy machine, measured 0.)
-  auto c = runLucent({"calibrate", "-o", dir + "/p.json", "--size", "320x192", "--frames", "5"});
+  // (At 320x192, the median of 9: smaller, a fragment's cost drowned in the noise of a
+  // busy machine, measured 0; of 5, a busy CI run once measured fetch_ns 0 under the
+  // GLES2 minimums.)
+  auto c = runLucent({"calibrate", "-o", dir + "/p.json", "--size", "320x192", "--frames", "9"});
   ASSERT_EQ(c.exit_code, 0) << c.err;
   EXPECT_NE(c.out.find("calibrate: "), std::string::npos) << c.out;
   const nlohmann::json p = nlohmann::json::parse(readFile(dir + "/p.json"));
