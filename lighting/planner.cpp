@@ -1013,7 +1013,7 @@ void Planner::dropPastSaturation(SurfaceWork& w) {
   // The quad, or the part of its plane that its window box sees.
   const Quad& q = scene_.surfaces[w.s].quad;
   glm::dvec3 corners[4] = {q.origin, q.origin + q.u, q.origin + q.v, q.origin + q.u + q.v};
-  const bool white_ok = desc_.white && desc_.method == Method::automatic;
+  const bool white_ok = whiteAllowed();
   const bool whole = saturatingLights(w.s, corners, white_ok);
   const bool seen =
       !whole && w.in_front && seenCorners(w.window, w.s, corners) && saturatingLights(w.s, corners, white_ok);
@@ -1117,8 +1117,8 @@ bool Planner::maySaturate(int s, std::size_t count, double peaks) const {
   // The cheap test that most surfaces fail, before any region is found: no
   // channel can pass the margin with every light at its peak (its largest
   // channel's most on the surface). Keeping one light of one gains nothing;
-  // under auto one light may take it white.
-  if (count < (desc_.method == Method::automatic ? 1u : 2u)) return false;
+  // one light may take it white.
+  if (count < (whiteAllowed() ? 1u : 2u)) return false;
   const Surface& surface = scene_.surfaces[s];
   return pastMargin(least_albedo_[size_t(surface.material)] * (scene_.ambient + peaks),
                     scene_.materials[surface.material].base_color, 1.0);
@@ -2319,7 +2319,7 @@ void Planner::planTiles(SurfaceWork& w) {
       for (int i : leaf.lights) candidates_.push_back(all[size_t(i)]);
       // (Beside a merge too: the merge is the surface's base pass, and a
       // white tile is added over it, Planned::drawLights.)
-      if (saturatingLights(w.s, corners, desc_.white && desc_.method == Method::automatic)) {
+      if (saturatingLights(w.s, corners, whiteAllowed())) {
         tile_white = saturation_white_;
         dropUnkept(&leaf.lights, &saturated_lights_);
         t.past_saturation = true;

@@ -486,6 +486,7 @@ class Planner {
   // none is kept (keep_ all 0) and saturation_white_ says so.
   bool saturatingLights(int s, const glm::dvec3* corners, bool white_ok);
   bool saturation_white_ = false;  // saturatingLights' last answer: white, every light left out
+  bool whiteAllowed() const { return desc_.white && desc_.method == Method::automatic; }  // PlanDesc::white
   // Whether candidates_ could saturate surface s at all (each at its peak):
   // the cheap test before any region's corners are found. The second form
   // takes their count and summed peaks (planTiles: before a tile's copy).

@@ -707,18 +707,23 @@ Status Planned::drawLights(const Plan& plan) {
     }
     // A merged surface's white tiles: its merge is drawn whole as its base,
     // so albedo x kWhiteAmbient is added over each (clamped to 1 there).
+    // The ambient program is set up once a surface, then each tile's box.
     if (sp.kind != PassKind::merged) continue;
+    const SurfaceProgram* ambient = nullptr;
     for (int t = sp.first_tile; t < sp.first_tile + sp.tile_count; ++t) {
       const PlannedTile& tile = plan.tiles[t];
       if (!tile.white) continue;
-      auto ambient = ctx_.program({ProgramKind::multi});
-      if (!ambient) return ambient.error();
-      ctx_.cache.useProgram((*ambient)->program.id());
-      ctx_.setViewProj((*ambient)->view_proj);
-      ctx_.bindMaterial(**ambient, ctx_.scene.surfaces[s].material);
-      ctx_.cache.setDepth({true, GL_EQUAL, false});
+      if (!ambient) {
+        auto p = ctx_.program({ProgramKind::multi});
+        if (!p) return p.error();
+        ambient = &**p;
+        ctx_.cache.useProgram(ambient->program.id());
+        ctx_.setViewProj(ambient->view_proj);
+        ctx_.bindMaterial(*ambient, ctx_.scene.surfaces[s].material);
+        ctx_.cache.setDepth({true, GL_EQUAL, false});
+      }
       ctx_.cache.setScissor({true, tile.box.x0, tile.box.y0, tile.box.x1 - tile.box.x0, tile.box.y1 - tile.box.y0});
-      drawWhite(s, **ambient);
+      drawWhite(s, *ambient);
     }
   }
   ctx_.cache.setScissor({});
