@@ -1727,6 +1727,7 @@ void Planner::estimate(SurfaceWork& w) {
   // beside the surface's merge (counted for nothing there, seed 2000084's
   // floor estimated 1, measured p99.9 8).
   const double merge = mergeMisses(w);
+  w.levels_but_rounding = std::numeric_limits<double>::infinity();
   if (all_per_pixel) {
     const int passes = passesFor(taken, true) + (merged > 0 ? 1 : 0);
     sp.estimated_error = wholeLevels(w.past_saturation ? 0.0 : rounding(passes) + merge + tail_levels);
@@ -1755,9 +1756,9 @@ void Planner::estimate(SurfaceWork& w) {
     // texel cell of a peak, and added here it sent the demo's floor per
     // pixel (2 levels predicted, p99.9 2 measured with maps).
     const double short_levels = 255.0 * (albedo * (lattice + shapes) + cookies) + merge;
-    sp.estimated_error = wholeLevels(w.past_saturation && short_levels <= w.saturation_slack
-                                         ? 0.0
-                                         : short_levels + rounding(passes) + tail_levels);
+    const bool saturated = w.past_saturation && short_levels <= w.saturation_slack;
+    sp.estimated_error = wholeLevels(saturated ? 0.0 : short_levels + rounding(passes) + tail_levels);
+    w.levels_but_rounding = saturated ? -1.0 : short_levels + tail_levels;
     // Per pixel: the map lights first; then the tables' and volumes' too,
     // where the maps' alone leave the surface past the target (the tables
     // of 43 lights over a curved piece summed 9 levels, seed 1000902).
@@ -1780,13 +1781,14 @@ void Planner::estimate(SurfaceWork& w) {
     };
     if (desc_.method == Method::automatic && sp.estimated_error > desc_.error_target) {
       maps_per_pixel = tryPerPixel(false);
+      if (maps_per_pixel) w.levels_but_rounding = std::numeric_limits<double>::infinity();
       if (sp.estimated_error > desc_.error_target && shapes > 0 && tryPerPixel(true))
         curved_per_pixel = maps_per_pixel = true;
     }
   }
 }
 
-void Planner::pack(SurfaceWork& w) {
+void Planner::pack(SurfaceWork& w, const PixelBox* region) {
   SurfacePlan& sp = plan_.surfaces[w.s];
   const bool curved = w.curved;
   const bool all_per_pixel = w.all_per_pixel, maps_per_pixel = w.maps_per_pixel,
@@ -1801,6 +1803,38 @@ void Planner::pack(SurfaceWork& w) {
     return all_per_pixel || (maps_per_pixel && c.pass == PassKind::map) || (curved_per_pixel && c.pass != PassKind::map)
                ? PassKind::pixel
                : c.pass;
+  };
+  // Split passes (auto; docs/planner.md, "Split passes"): a map pass of k
+  // lights covers its lights' box and fetches k maps on each of its
+  // fragments. Where lights lie apart (Morton neighbours whose footprints
+  // barely meet), one pass each fetches one map a fragment over its own
+  // footprint: 32 lights over a floor took 2.0 unlit frames drawn one a
+  // pass, 2.7 seven a pass. A light starts a pass of its own where that
+  // costs less by the profile than adding it to the pass before, within the
+  // passes the budget leaves and the rounding the estimate allows.
+  const Surface& surface = scene_.surfaces[w.s];
+  int splits = 0;  // map passes past the packed count that splits may add
+  const PixelBox clip = region ? *region : w.window;
+  const QuadPixelBoxes boxOf(camera_, desc_.width, desc_.height, surface.quad);
+  if (desc_.method == Method::automatic && desc_.clip && !curved && !all_per_pixel && !maps_per_pixel &&
+      !surface.mesh && surface.planar && w.in_front && !clip.empty() && std::isfinite(w.levels_but_rounding)) {
+    const int planned = passesFor(w.taken, false), merge = w.merged > 0 ? 1 : 0;
+    splits = std::max(0, w.budget - planned);
+    const double allowed = std::max(desc_.error_target, sp.estimated_error);
+    while (splits > 0 && w.levels_but_rounding >= 0 &&
+           wholeLevels(w.levels_but_rounding + 0.5 * std::sqrt(double(planned + splits + merge))) > allowed)
+      --splits;
+  }
+  const CostProfile& costs = desc_.costs;
+  const auto cheaperApart = [&](const PlannedPass& p, const PixelBox& p_box, const Candidate& c, bool spot) {
+    PixelBox both, own;
+    if (!boxOf(glm::min(p.lo, c.lo), glm::max(p.hi, c.hi), both) || !boxOf(c.lo, c.hi, own)) return false;
+    both = intersect(both, clip), own = intersect(own, clip);
+    const double fetches = p.count + p.spots, its = spot ? 2.0 : 1.0;
+    const double together = both.area() * (costs.blend_ns + (fetches + its) * costs.fetch_ns);
+    const double apart = intersect(p_box, clip).area() * (costs.blend_ns + fetches * costs.fetch_ns) +
+                         (costs.pass_us + costs.draw_us) * 1e3 + own.area() * (costs.blend_ns + its * costs.fetch_ns);
+    return apart < together;
   };
   for (const PassKind m : {PassKind::map, PassKind::radial, PassKind::volume, PassKind::pixel}) {
     std::vector<int>& idx = group_;
@@ -1819,8 +1853,14 @@ void Planner::pack(SurfaceWork& w) {
     for (std::size_t k = 0; k < pack_keys_.size(); ++k) idx[k] = pack_keys_[k].index;
     const int n = int(mid - idx.begin());
     const int slots = pixel ? R : m == PassKind::map ? K : radial_slots;
+    // Split only while the passes made, the one split off and those the
+    // lights after it need stay within the packed count and `splits`.
+    int left_spots = 0, made = 0;
+    for (int i = 0; i < n; ++i) left_spots += spotOf(idx[i]);
+    const int most = packedPasses(left_spots, n - left_spots, slots) + splits;
     const int per_spots = std::min(slots / 2, kMaxSpotsPerPass);
     PlannedPass pass;
+    PixelBox pass_box;
     int used = 0;
     const auto flush = [&] {
       if (pass.count == 0) return;
@@ -1831,7 +1871,12 @@ void Planner::pack(SurfaceWork& w) {
     for (int i = 0; i < n; ++i) {
       const Candidate& c = candidates_[idx[i]];
       const int need = pixel ? 1 : c.slots();
-      if (pass.count > 0 && (used + need > slots || (spotOf(idx[i]) && pass.spots == per_spots))) flush();
+      if (pass.count > 0 && (used + need > slots || (spotOf(idx[i]) && pass.spots == per_spots))) flush(), ++made;
+      if (pass.count > 0 && splits > 0 && m == PassKind::map &&
+          made + 1 + packedPasses(left_spots, n - i - left_spots, slots) <= most &&
+          cheaperApart(pass, pass_box, c, spotOf(idx[i])))
+        flush(), ++made;
+      left_spots -= spotOf(idx[i]);
       if (pass.count == 0) {
         pass = {};
         pass.kind = m;
@@ -1842,6 +1887,7 @@ void Planner::pack(SurfaceWork& w) {
       out.push_back({c.light, w.weightOf(c.peak), c.window > 0 ? float(-c.window) : 0.f});
       pass.lo = glm::min(pass.lo, c.lo);
       pass.hi = glm::max(pass.hi, c.hi);
+      if (splits > 0 && !boxOf(pass.lo, pass.hi, pass_box)) splits = 0;
       ++pass.count;
       pass.spots += spotOf(idx[i]);
       used += need;
@@ -1882,14 +1928,23 @@ bool Planner::tilesWanted(const SurfaceWork& w) const {
 // size, so a pass covers about (sqrt(A k / n) + sqrt(F / n))^2 of the
 // tile's A pixels (F: the footprints' pixels in all), at most A. Each pass
 // costs a draw, a blended fragment per pixel and its k lights on each.
-double Planner::tileCost(const PixelBox& box, double footprints, int slots) const {
+double Planner::tileCost(const PixelBox& box, double footprints, int slots, int budget) const {
   if (slots == 0) return 0;
   const int passes = (slots + desc_.lights_per_pass - 1) / desc_.lights_per_pass;
   const double area = box.area(), k = double(slots) / passes;
   const double side = std::sqrt(area * k / slots) + std::sqrt(footprints / slots);
   const double fragments = std::min(area, side * side);
   const CostProfile& c = desc_.costs;
-  return passes * ((c.pass_us + c.draw_us) * 1e3 + fragments * (c.blend_ns + k * c.fetch_ns));
+  const double packed = passes * ((c.pass_us + c.draw_us) * 1e3 + fragments * (c.blend_ns + k * c.fetch_ns));
+  // auto splits passes (pack): at best, within the budget, each light a
+  // pass over its own footprint.
+  if (desc_.method != Method::automatic || slots > budget) return packed;
+  return std::min(packed, tileSplitCost(box, footprints, slots));
+}
+
+double Planner::tileSplitCost(const PixelBox& box, double footprints, int slots) const {
+  const CostProfile& c = desc_.costs;
+  return slots * (c.pass_us + c.draw_us) * 1e3 + std::min(footprints, slots * box.area()) * (c.blend_ns + c.fetch_ns);
 }
 
 // Tile: the surface's window box, halved (both sides, or the long one)
@@ -1951,7 +2006,9 @@ void Planner::tile(SurfaceWork& w) {
     double cost = 0;  // tileCost of its box and lights
     int slots = 0;    // its lights' slots
   };
-  const auto costOf = [&](const Node& n) { return tileCost(n.box, double(box_sums_.pixelsCovered(n.cell)), n.slots); };
+  const auto costOf = [&](const Node& n) {
+    return tileCost(n.box, double(box_sums_.pixelsCovered(n.cell)), n.slots, w.budget);
+  };
   std::vector<Node> open;
   std::vector<Node> leaf_nodes;
   Node root{all, {0, nx - 1, 0, ny - 1}, 0, 0, root_slots};
@@ -1993,7 +2050,14 @@ void Planner::tile(SurfaceWork& w) {
     // Cut where it pays, or where the tile's lights pass its budget and each
     // half holds a tenth fewer (lights that all cover all of it fade either
     // way; in perspective most of a tile's lights may crowd into one half).
-    const bool over_budget = (slots + desc_.lights_per_pass - 1) / desc_.lights_per_pass > w.budget;
+    // Under auto, also where its lights would cost less a pass each (pack's
+    // split passes) than packed, but pass the budget so: the cuts bring
+    // them within it (32 lights over a floor drawn so took 2.0 unlit
+    // frames, packed 2.7).
+    const bool over_budget =
+        (slots + desc_.lights_per_pass - 1) / desc_.lights_per_pass > w.budget ||
+        (desc_.method == Method::automatic && slots > w.budget &&
+         tileSplitCost(b, double(box_sums_.pixelsCovered(node.cell)), slots) < node.cost);
     if (!(split < node.cost) && !(over_budget && 10 * most <= 9 * slots)) {
       leaf_nodes.push_back(node);
       continue;
@@ -2348,7 +2412,7 @@ void Planner::planTiles(SurfaceWork& w) {
       t.left_out += peak_of_[i];
     }
     estimate(t);
-    pack(t);
+    pack(t, &leaf.box);
     estimated = std::max(estimated, sp.estimated_error);
     left_out = std::max(left_out, t.left_out);
     if (!split) continue;

@@ -354,6 +354,10 @@ class Planner {
     PixelBox window;                   // its window box (tiles cut it)
     bool in_front = false;             // every corner in front of the eye (window holds)
     double fragments = 0;              // the window box's pixels, or the window's (auto's costs)
+    // estimate: its levels besides the passes' rounding, which bound pack's
+    // split passes (< 0: the passes' count does not enter it; infinite until
+    // estimated: no split).
+    double levels_but_rounding = std::numeric_limits<double>::infinity();
     // Fade: weight 0 at the threshold, 1 from (1 + band) x threshold.
     float weightOf(double peak) const;
   };
@@ -365,7 +369,10 @@ class Planner {
   void choose(SurfaceWork& w);
   void fade(SurfaceWork& w);
   void estimate(SurfaceWork& w);
-  void pack(SurfaceWork& w);
+  // Packs the kept lights into passes; under auto, a planar surface's map
+  // pass is split where two passes, each clipped to its lights within
+  // `region` (the window box, or the tile's), cost less than one.
+  void pack(SurfaceWork& w, const PixelBox* region = nullptr);
   // Tiles (docs/planner.md, "Tiles"): where the lights a surface draws in
   // passes (after its merge) need more than one pass, tile() cuts its
   // window box into tiles, halving them while that saves more fragment
@@ -413,7 +420,9 @@ class Planner {
   bool windowBox(const Quad& quad, glm::dvec2 lo, glm::dvec2 hi, PixelBox& box) const {
     return pixelBoxOf(camera_, desc_.width, desc_.height, quad, lo, hi, box);
   }
-  double tileCost(const PixelBox& box, double footprints, int slots) const;  // the lights' summed box areas, slots
+  double tileCost(const PixelBox& box, double footprints, int slots, int budget) const;
+  // Each light a pass of its own over its footprint (auto's split passes).
+  double tileSplitCost(const PixelBox& box, double footprints, int slots) const;  // the lights' summed box areas, slots
   // The tile's corners on the surface's plane, in its frame (inPlane); false
   // where a corner's view ray misses the plane in front of the eye.
   template <class InPlane>

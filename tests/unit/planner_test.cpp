@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 
 #include <gtest/gtest.h>
 
@@ -220,6 +221,61 @@ TEST(Planner, PassesArePricedOverTheirOwnLightsFootprints) {
     if (plan.passes[i].kind != PassKind::pixel) continue;
     EXPECT_LT((plan.passes[i].hi.x - plan.passes[i].lo.x) * (plan.passes[i].hi.y - plan.passes[i].lo.y), 0.2);
   }
+}
+
+// Six small lights far apart over a 10 x 10 floor, and six together at
+// its centre.
+Scene sixLightsFloor(bool apart) {
+  Scene s;
+  s.camera.position = {0, 12, 9};
+  s.camera.target = {0, 0, 0};
+  s.ambient = glm::dvec3(0.05);
+  s.materials.push_back(Material{});
+  Surface floor;
+  floor.quad = {{-5, 0, 5}, {10, 0, 0}, {0, 0, -10}};
+  s.surfaces.push_back(floor);
+  for (int i = 0; i < 6; ++i) {
+    Light l;
+    l.position = apart ? glm::dvec3(-4 + 3.2 * (i % 3) + 0.4 * (i / 3), 0.3, -3 + 6 * (i / 3)) : glm::dvec3(0.01 * i, 0.3, 0);
+    l.color = glm::dvec3(0.05);
+    l.attenuation = {1, 0, 40};
+    s.lights.push_back(l);
+  }
+  return s;
+}
+
+TEST(Planner, AutoSplitsAPassWhereItsLightsLieApart) {
+  // Apart, each light's pass covers its own footprint and fetches one map
+  // a fragment: cheaper than one pass of six over their union box. Together
+  // the six share one pass. multi packs kMaxMultiLights a pass either way.
+  const auto passCounts = [](const Plan& plan) {
+    std::vector<int> counts;
+    const SurfacePlan& sp = plan.surfaces[0];
+    for (int i = sp.first_pass; i < sp.first_pass + sp.pass_count; ++i) counts.push_back(plan.passes[i].count);
+    return counts;
+  };
+  const Scene apart = sixLightsFloor(true), together = sixLightsFloor(false);
+  Planner split(apart, PlanDesc{});
+  EXPECT_EQ(passCounts(split.update(0)), std::vector<int>(6, 1));
+  EXPECT_LE(split.plan().surfaces[0].estimated_error, 3);
+  PlanDesc m;
+  m.method = Method::multi;
+  Planner packed(apart, m);
+  EXPECT_EQ(passCounts(packed.update(0)), std::vector<int>{6});
+  Planner shared(together, PlanDesc{});
+  EXPECT_EQ(passCounts(shared.update(0)), std::vector<int>{6});
+  // Within the budget: three passes at most.
+  PlanDesc three;
+  three.budget = 3;
+  Planner tight(apart, three);
+  const std::vector<int> counts = passCounts(tight.update(0));
+  EXPECT_EQ(counts.size(), 3u);
+  EXPECT_EQ(std::accumulate(counts.begin(), counts.end(), 0), 6);
+  // A pass costs so much that no split pays: one pass.
+  PlanDesc dear;
+  dear.costs.pass_us = 1e6;
+  Planner costly(apart, dear);
+  EXPECT_EQ(passCounts(costly.update(0)), std::vector<int>{6});
 }
 
 TEST(Planner, NoLightNoPassAndUnreachedLightsCostNothing) {

@@ -243,10 +243,17 @@ TEST(Batches, OnlyAutoOnlyMapPointLightsAndOnlyWhereTheyPay) {
   free_fragments.costs.fetch_ns = free_fragments.costs.blend_ns = free_fragments.costs.fragment_ns = 0;
   Planner few_planner(few, free_fragments);
   EXPECT_NE(few_planner.update(0).surfaces[0].kind, PassKind::batch);
-  // The same lights with the built-in profile do batch (the adding pass
-  // over their union box against their passes' union rectangles).
+  // With the built-in profile, these few small lights far apart cost less
+  // a pass each (auto's split passes, over their own footprints) than the
+  // batch's adding pass over their union box.
   Planner priced(few, batching());
-  EXPECT_EQ(priced.update(0).surfaces[0].kind, PassKind::batch);
+  const Plan& few_plan = priced.update(0);
+  EXPECT_NE(few_plan.surfaces[0].kind, PassKind::batch);
+  const SurfacePlan& few_floor = few_plan.surfaces[0];
+  EXPECT_GT(few_floor.pass_count, (few_floor.reaching + kMaxMultiLights - 1) / kMaxMultiLights);
+  // 2000 of them do batch: passes within the budget cannot hold them.
+  Planner dense_planner(dense, batching());
+  EXPECT_EQ(dense_planner.update(0).surfaces[0].kind, PassKind::batch);
 }
 
 }  // namespace
