@@ -1816,7 +1816,7 @@ void Planner::pack(SurfaceWork& w, const PixelBox* region) {
   int splits = 0;  // map passes past the packed count that splits may add
   const PixelBox clip = region ? *region : w.window;
   const QuadPixelBoxes boxOf(camera_, desc_.width, desc_.height, surface.quad);
-  if (desc_.method == Method::automatic && desc_.clip && !curved && !all_per_pixel && !maps_per_pixel &&
+  if (splitAllowed() && desc_.clip && !curved && !all_per_pixel && !maps_per_pixel &&
       !surface.mesh && surface.planar && w.in_front && !clip.empty() && std::isfinite(w.levels_but_rounding)) {
     const int planned = passesFor(w.taken, false), merge = w.merged > 0 ? 1 : 0;
     splits = std::max(0, w.budget - planned);
@@ -1826,15 +1826,29 @@ void Planner::pack(SurfaceWork& w, const PixelBox* region) {
       --splits;
   }
   const CostProfile& costs = desc_.costs;
-  const auto cheaperApart = [&](const PlannedPass& p, const PixelBox& p_box, const Candidate& c, bool spot) {
+  // A pass priced as plannedCost prices it: the first folds into the base
+  // pass where it covers kFoldArea (its maps' fetches over the whole
+  // region, no pass or blend of its own). A split must save a tenth of the
+  // pass's cost: seed 5005's floor, split where the profile saw 8% saved
+  // (a folded pass's fetches traded for a blended pass, which the profile
+  // prices low), took 0.5 ms more on llvmpipe, its fragments from 0.41 to
+  // 0.76 M.
+  const auto passCost = [&](const PixelBox& box, glm::dvec2 lo, glm::dvec2 hi, double fetches, bool first) {
+    const glm::dvec2 extent = hi - lo;
+    const bool folds = first && w.merged == 0 &&
+                       (region ? box.area() >= kFoldArea * clip.area() : extent.x * extent.y >= kFoldArea);
+    if (folds) return clip.area() * fetches * costs.fetch_ns;
+    return (costs.pass_us + costs.draw_us) * 1e3 + box.area() * (costs.blend_ns + fetches * costs.fetch_ns);
+  };
+  const auto cheaperApart = [&](const PlannedPass& p, const PixelBox& p_box, const Candidate& c, bool spot, bool first) {
     PixelBox both, own;
-    if (!boxOf(glm::min(p.lo, c.lo), glm::max(p.hi, c.hi), both) || !boxOf(c.lo, c.hi, own)) return false;
-    both = intersect(both, clip), own = intersect(own, clip);
+    const glm::dvec2 lo = glm::min(p.lo, c.lo), hi = glm::max(p.hi, c.hi);
+    if (!boxOf(lo, hi, both) || !boxOf(c.lo, c.hi, own)) return false;
     const double fetches = p.count + p.spots, its = spot ? 2.0 : 1.0;
-    const double together = both.area() * (costs.blend_ns + (fetches + its) * costs.fetch_ns);
-    const double apart = intersect(p_box, clip).area() * (costs.blend_ns + fetches * costs.fetch_ns) +
-                         (costs.pass_us + costs.draw_us) * 1e3 + own.area() * (costs.blend_ns + its * costs.fetch_ns);
-    return apart < together;
+    const double together = passCost(intersect(both, clip), lo, hi, fetches + its, first);
+    const double apart = passCost(intersect(p_box, clip), p.lo, p.hi, fetches, first) +
+                         passCost(intersect(own, clip), c.lo, c.hi, its, false);
+    return apart < (1 - kSplitSaving) * together;
   };
   for (const PassKind m : {PassKind::map, PassKind::radial, PassKind::volume, PassKind::pixel}) {
     std::vector<int>& idx = group_;
@@ -1874,7 +1888,7 @@ void Planner::pack(SurfaceWork& w, const PixelBox* region) {
       if (pass.count > 0 && (used + need > slots || (spotOf(idx[i]) && pass.spots == per_spots))) flush(), ++made;
       if (pass.count > 0 && splits > 0 && m == PassKind::map &&
           made + 1 + packedPasses(left_spots, n - i - left_spots, slots) <= most &&
-          cheaperApart(pass, pass_box, c, spotOf(idx[i])))
+          cheaperApart(pass, pass_box, c, spotOf(idx[i]), made == 0))
         flush(), ++made;
       left_spots -= spotOf(idx[i]);
       if (pass.count == 0) {
@@ -1938,7 +1952,7 @@ double Planner::tileCost(const PixelBox& box, double footprints, int slots, int 
   const double packed = passes * ((c.pass_us + c.draw_us) * 1e3 + fragments * (c.blend_ns + k * c.fetch_ns));
   // auto splits passes (pack): at best, within the budget, each light a
   // pass over its own footprint.
-  if (desc_.method != Method::automatic || slots > budget) return packed;
+  if (!splitAllowed() || slots > budget) return packed;
   return std::min(packed, tileSplitCost(box, footprints, slots));
 }
 
@@ -2056,7 +2070,7 @@ void Planner::tile(SurfaceWork& w) {
     // frames, packed 2.7).
     const bool over_budget =
         (slots + desc_.lights_per_pass - 1) / desc_.lights_per_pass > w.budget ||
-        (desc_.method == Method::automatic && slots > w.budget &&
+        (splitAllowed() && slots > w.budget &&
          tileSplitCost(b, double(box_sums_.pixelsCovered(node.cell)), slots) < node.cost);
     if (!(split < node.cost) && !(over_budget && 10 * most <= 9 * slots)) {
       leaf_nodes.push_back(node);

@@ -48,6 +48,9 @@ int packedPasses(int spots, int points, int slots);
 // A surface's first light pass is drawn as its base pass (with ambient)
 // when its footprint covers at least this share of the surface.
 inline constexpr double kFoldArea = 0.5;
+// auto splits a pass (Planner::pack) where that saves this share of its
+// cost by the profile (docs/planner.md, "Split passes").
+inline constexpr double kSplitSaving = 0.1;
 
 // Light passes per surface: 8 held the goal scenes' auto within its target
 // at the lowest frame time measured (docs/accuracy.md has the sweep).
@@ -120,6 +123,10 @@ struct PlanDesc {
   // (docs/planner.md, "White surfaces"); false: it draws the few lights
   // that saturate it.
   bool white = true;
+  // auto: a map pass is split where its lights lie apart and passes of
+  // their own cost less (docs/planner.md, "Split passes"); false: K lights
+  // a pass, as multi packs them.
+  bool split = true;
   CostProfile costs;
 };
 
@@ -496,6 +503,7 @@ class Planner {
   bool saturatingLights(int s, const glm::dvec3* corners, bool white_ok);
   bool saturation_white_ = false;  // saturatingLights' last answer: white, every light left out
   bool whiteAllowed() const { return desc_.white && desc_.method == Method::automatic; }  // PlanDesc::white
+  bool splitAllowed() const { return desc_.split && desc_.method == Method::automatic; }  // PlanDesc::split
   // Whether candidates_ could saturate surface s at all (each at its peak):
   // the cheap test before any region's corners are found. The second form
   // takes their count and summed peaks (planTiles: before a tile's copy).

@@ -461,6 +461,7 @@ Planner& Planned::plannerFor(Method method) {
     d.batches = ctx_.desc.batches && !batches_forbidden_ && ctx_.mayUseLightBuffer();
     d.per_pixel_highp = ctx_.highp;
     d.white = ctx_.desc.white;
+    d.split = ctx_.desc.split;
     planner.emplace(ctx_.scene, d);
     for (size_t s = 0; s < merge_forbidden_.size(); ++s)
       if (merge_forbidden_[s]) planner->forbidMerge(int(s));

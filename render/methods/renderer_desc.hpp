@@ -32,6 +32,9 @@ struct RendererDesc {
   // base pass alone (docs/planner.md, "White surfaces"); false: it draws the
   // few lights that saturate it.
   bool white = true;
+  // auto may split a pass whose lights lie apart (docs/planner.md, "Split
+  // passes"); false: K lights a pass, as multi.
+  bool split = true;
   // multi, merged and auto (the planner): light passes per surface (0:
   // kDefaultBudget), lights per multi pass (0: kMaxMultiLights), merged
   // textures' memory (0: kDefaultMergeBudgetBytes), footprint clipping.

@@ -61,6 +61,7 @@ struct RenderOptions {
   bool no_volumes = false;
   bool no_batches = false;
   bool no_white = false;
+  bool no_split = false;
   std::string profile;  // a cost profile (lucent calibrate); empty: llvmpipe's built in
   bool compare = false;  // the last frame against the reference
   std::string diff;      // its heat map (PNG); implies compare
@@ -77,6 +78,7 @@ struct PlanOptions {
   int frame = 0;
   bool volumes = false;
   bool batches = false;
+  bool no_split = false;
   std::string profile;
   std::string output = "-";  // the plan's JSON; -: standard output
 };
@@ -111,6 +113,7 @@ void warnUnused(const CLI::App& sub, render::Method m, const render::Scene& scen
       {"--error-target", m == Method::automatic, "auto"},
       {"--no-batches", m == Method::automatic, "auto"},
       {"--no-white", m == Method::automatic, "auto"},
+      {"--no-split", m == Method::automatic, "auto"},
       {"--no-clip", maps || planned, "modulate, accumulate and the planned methods"},
   };
   for (const Rule& r : rules)
@@ -191,6 +194,7 @@ int runRender(const RenderOptions& opt, CLI::App& sub) {
   rdesc.volumes = !opt.no_volumes;
   rdesc.batches = !opt.no_batches;
   rdesc.white = !opt.no_white;
+  rdesc.split = !opt.no_split;
   rdesc.costs = *costs;
   auto renderer = render::Renderer::create(**display, *scene, rdesc);
   if (!renderer) return fail(renderer.error());
@@ -345,6 +349,7 @@ int runPlan(const PlanOptions& opt) {
   d.error_target = opt.error_target;
   d.volumes = opt.volumes;
   d.batches = opt.batches;
+  d.split = !opt.no_split;
   auto costs = tools::profileOrDefault(opt.profile);
   if (!costs) return fail(costs.error());
   d.costs = *costs;
@@ -464,6 +469,7 @@ CLI::App* addRender(CLI::App& app, RenderOptions& ro) {
                    "auto draws dense surfaces in tiles, never batched into the half-float light buffer");
   render->add_flag("--no-white", ro.no_white,
                    "auto draws the lights that saturate a surface, never the surface white alone");
+  render->add_flag("--no-split", ro.no_split, "auto packs K lights a pass, as multi, never splitting a pass whose lights lie apart");
   render->add_option("--profile", ro.profile, kProfileHelp);
   render->add_flag("--compare", ro.compare,
                    "Render the reference at the last frame too and print max, p99.9, RMSE and PSNR against it");
@@ -486,6 +492,7 @@ CLI::App* addPlan(CLI::App& app, PlanOptions& po) {
                  "Plan for a device with OES_texture_3D (curved pieces may take falloff volumes)");
   plan->add_flag("--batches", po.batches,
                  "Plan for a device with a half-float light buffer (auto may batch dense surfaces' lights)");
+  plan->add_flag("--no-split", po.no_split, "auto packs K lights a pass, as multi (docs/planner.md, \"Split passes\")");
   plan->add_option("--budget", po.budget, "Light passes per surface")
       ->check(tools::wholeIn(1, 1024))
       ->capture_default_str();
