@@ -171,6 +171,34 @@ TEST(CliUsage, PlanNamesEachPassByItsKind) {
   }
 }
 
+TEST(CliUsage, PlanNoSplitPacksSevenLightsAPass) {
+  // goal_floor_32 at frame 20: 32 lights apart over one floor. auto splits
+  // its passes (docs/planner.md, "Split passes"); --no-split packs them as
+  // multi does, at most kMaxMultiLights (7) a pass and fewer passes.
+  const std::string scene = sourcePath("tests/scenes/goal_floor_32.json");
+  const auto passes = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {"plan", scene, "--frame", "20"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    auto r = runLucent(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json plan = nlohmann::json::parse(r.out);
+    std::vector<std::size_t> counts;
+    for (const auto& s : plan["surfaces"])
+      for (const auto& pass : s["passes"]) counts.push_back(pass["lights"].size());
+    return counts;
+  };
+  const std::vector<std::size_t> split = passes({}), packed = passes({"--no-split"}), multi = passes({"--method", "multi"});
+  EXPECT_EQ(packed, multi);
+  EXPECT_GT(split.size(), packed.size());
+  ASSERT_FALSE(packed.empty());
+  EXPECT_LE(*std::max_element(packed.begin(), packed.end()), 7u);
+  // Split, no pass holds more than 3 of them (tiles of a few lights, each
+  // pass over one to three neighbours).
+  ASSERT_FALSE(split.empty());
+  EXPECT_LE(*std::max_element(split.begin(), split.end()), 3u);
+  EXPECT_GT(std::count(split.begin(), split.end(), 1u), 0);
+}
+
 TEST(CliUsage, BadSceneIsExitThreeWithOneLine) {
   const std::string dir = tempDir();
   writeFile(dir + "/bad.json", R"({"version": 1, "lights": [{"type": "point", "position": [0, 1]}]})");
