@@ -22,6 +22,17 @@ namespace {
 // off on 24 of 1471 corpus surfaces: so never less than 1.
 double wholeLevels(double delta) { return std::floor(std::max(delta, 0.0)) + 1; }
 
+// Half a level of 8-bit rounding per additive pass, growing like the root
+// of the passes (estimate; docs/accuracy.md, "The estimate").
+double roundingLevels(int passes) { return 0.5 * std::sqrt(double(passes)); }
+
+// Whether a first light pass folds into the base pass (Planned::draw): in a
+// tile, where its clip box covers kFoldArea of the tile's; untiled, where
+// its (a, b) extent covers kFoldArea of the quad.
+bool foldsIntoBase(bool tiled, const PixelBox& box, const PixelBox& tile, glm::dvec2 extent) {
+  return tiled ? box.area() >= kFoldArea * tile.area() : extent.x * extent.y >= kFoldArea;
+}
+
 // A merge evaluates every merged light per texel once; past this many a
 // surface's lights are ranked with its moving ones instead.
 constexpr int kMaxMergedLights = 256;
@@ -1714,7 +1725,7 @@ void Planner::estimate(SurfaceWork& w) {
   // and, as whole levels, the one level any difference may flip. auto draws
   // the map lights per pixel (reference passes) when that estimate passes
   // the target and they fit the budget so; that costs more, so only then.
-  const auto rounding = [](int passes) { return 0.5 * std::sqrt(double(passes)); };
+  const auto rounding = roundingLevels;
   const double tail_levels = 255.0 * albedo * tails;
   bool& maps_per_pixel = w.maps_per_pixel;
   bool& curved_per_pixel = w.curved_per_pixel;
@@ -1822,7 +1833,7 @@ void Planner::pack(SurfaceWork& w, const PixelBox* region) {
     splits = std::max(0, w.budget - planned);
     const double allowed = std::max(desc_.error_target, sp.estimated_error);
     while (splits > 0 && w.levels_but_rounding >= 0 &&
-           wholeLevels(w.levels_but_rounding + 0.5 * std::sqrt(double(planned + splits + merge))) > allowed)
+           wholeLevels(w.levels_but_rounding + roundingLevels(planned + splits + merge)) > allowed)
       --splits;
   }
   const CostProfile& costs = desc_.costs;
@@ -1834,9 +1845,7 @@ void Planner::pack(SurfaceWork& w, const PixelBox* region) {
   // prices low), took 0.5 ms more on llvmpipe, its fragments from 0.41 to
   // 0.76 M.
   const auto passCost = [&](const PixelBox& box, glm::dvec2 lo, glm::dvec2 hi, double fetches, bool first) {
-    const glm::dvec2 extent = hi - lo;
-    const bool folds = first && w.merged == 0 &&
-                       (region ? box.area() >= kFoldArea * clip.area() : extent.x * extent.y >= kFoldArea);
+    const bool folds = first && w.merged == 0 && foldsIntoBase(region != nullptr, box, clip, hi - lo);
     if (folds) return clip.area() * fetches * costs.fetch_ns;
     return (costs.pass_us + costs.draw_us) * 1e3 + box.area() * (costs.blend_ns + fetches * costs.fetch_ns);
   };
@@ -2215,11 +2224,9 @@ double Planner::plannedCost(const SurfaceWork& w, int first) const {
                                                           : (p.count + p.spots) * c.fetch_ns;
     // Untiled (one leaf), the surface's first pass folds where its (a, b)
     // extent covers kFoldArea of the quad, over the surface's window box.
-    const glm::dvec2 extent = p.hi - p.lo;
-    if (tile && !merged && tile->first_pass == int(i) && b.area() >= kFoldArea * tile->box.area())
-      cost += tile->box.area() * per_fragment;
-    else if (!tile && !merged && int(i) == sp.first_pass && extent.x * extent.y >= kFoldArea)
-      cost += w.window.area() * per_fragment;
+    const bool first = tile ? tile->first_pass == int(i) : int(i) == sp.first_pass;
+    if (first && !merged && foldsIntoBase(tile != nullptr, b, tile ? tile->box : w.window, p.hi - p.lo))
+      cost += (tile ? tile->box : w.window).area() * per_fragment;
     else
       cost += (c.pass_us + c.draw_us) * 1e3 + b.area() * (c.blend_ns + per_fragment);
   }

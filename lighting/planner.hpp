@@ -427,9 +427,10 @@ class Planner {
   bool windowBox(const Quad& quad, glm::dvec2 lo, glm::dvec2 hi, PixelBox& box) const {
     return pixelBoxOf(camera_, desc_.width, desc_.height, quad, lo, hi, box);
   }
+  // footprints: the lights' summed box areas; slots: theirs.
   double tileCost(const PixelBox& box, double footprints, int slots, int budget) const;
   // Each light a pass of its own over its footprint (auto's split passes).
-  double tileSplitCost(const PixelBox& box, double footprints, int slots) const;  // the lights' summed box areas, slots
+  double tileSplitCost(const PixelBox& box, double footprints, int slots) const;
   // The tile's corners on the surface's plane, in its frame (inPlane); false
   // where a corner's view ray misses the plane in front of the eye.
   template <class InPlane>
