@@ -38,8 +38,7 @@ void BoxSums::reset(const std::vector<int>& cuts_x, const std::vector<int>& cuts
   nx_ = int(cuts_x.size()), ny_ = int(cuts_y.size());
   placeCuts(cuts_x_, at_or_below_x_, at_or_above_x_);
   placeCuts(cuts_y_, at_or_below_y_, at_or_above_y_);
-  plane_ = std::size_t(nx_) * std::size_t(ny_);
-  sums_.assign(plane_ * kTables, 0);
+  sums_.assign(std::size_t(nx_) * std::size_t(ny_) * kTables, 0);
 }
 
 void BoxSums::add(const PixelBox& b, int weight) {
@@ -53,32 +52,31 @@ void BoxSums::add(const PixelBox& b, int weight) {
   at(kT4, jx1, jy1) += weight;
   // A corner is below cut j from j = below(p) + 1 on (never where that is
   // past the last cut).
-  const int px[2] = {b.x0, b.x1}, py[2] = {b.y0, b.y1};
+  const int js[2] = {jx0, cutAtOrBelowX(b.x1) + 1}, ls[2] = {jy0, cutAtOrBelowY(b.y1) + 1};
+  const std::int64_t px[2] = {b.x0, b.x1}, py[2] = {b.y0, b.y1};
   for (int u = 0; u < 2; ++u) {
-    const int j = cutAtOrBelowX(px[u]) + 1;
-    if (j >= nx_) continue;
+    if (js[u] >= nx_) continue;
     for (int v = 0; v < 2; ++v) {
-      const int l = cutAtOrBelowY(py[v]) + 1;
-      if (l >= ny_) continue;
+      if (ls[v] >= ny_) continue;
       const std::int64_t sign = u == v ? 1 : -1, p = px[u], q = py[v];
-      at(kS, j, l) += sign;
-      at(kSp, j, l) += sign * p;
-      at(kSq, j, l) += sign * q;
-      at(kSpq, j, l) += sign * p * q;
+      std::int64_t* sums = cell(js[u], ls[v]);
+      sums[kS] += sign;
+      sums[kSp] += sign * p;
+      sums[kSq] += sign * q;
+      sums[kSpq] += sign * p * q;
     }
   }
 }
 
 void BoxSums::finish() {
-  for (int t = 0; t < kTables; ++t)
-    for (int j = 0; j < nx_; ++j)
-      for (int l = 0; l < ny_; ++l) {
-        std::int64_t v = at(t, j, l);
-        if (j > 0) v += at(t, j - 1, l);
-        if (l > 0) v += at(t, j, l - 1);
-        if (j > 0 && l > 0) v -= at(t, j - 1, l - 1);
-        at(t, j, l) = v;
-      }
+  for (int j = 0; j < nx_; ++j)
+    for (int l = 0; l < ny_; ++l) {
+      std::int64_t* v = cell(j, l);
+      const std::int64_t* left = j > 0 ? cell(j - 1, l) : nullptr;
+      const std::int64_t* down = l > 0 ? cell(j, l - 1) : nullptr;
+      const std::int64_t* both = j > 0 && l > 0 ? cell(j - 1, l - 1) : nullptr;
+      for (int t = 0; t < kTables; ++t) v[t] += (left ? left[t] : 0) + (down ? down[t] : 0) - (both ? both[t] : 0);
+    }
 }
 
 std::int64_t BoxSums::weightMeeting(const Cell& c) const {

@@ -36,16 +36,17 @@ class BoxSums {
   int cutsY() const { return ny_; }
 
  private:
-  // [table][j][l]: the sum of what was added at (j', l') <= (j, l).
+  // [j][l][table]: the sum of what was added at (j', l') <= (j, l). The
+  // tables of one cell side by side: a box's corner adds to four of them.
   enum Table { kT1, kT2, kT3, kT4, kS, kSp, kSq, kSpq, kTables };
-  std::int64_t& at(int table, int j, int l) { return sums_[std::size_t(table) * plane_ + std::size_t(j) * ny_ + l]; }
-  std::int64_t at(int table, int j, int l) const { return sums_[std::size_t(table) * plane_ + std::size_t(j) * ny_ + l]; }
+  std::int64_t* cell(int j, int l) { return &sums_[(std::size_t(j) * ny_ + l) * kTables]; }
+  std::int64_t& at(int table, int j, int l) { return cell(j, l)[table]; }
+  std::int64_t at(int table, int j, int l) const { return sums_[(std::size_t(j) * ny_ + l) * kTables + table]; }
   std::int64_t coveredBelow(int j, int l) const;
   std::vector<int> cuts_x_, cuts_y_;
   std::vector<int> at_or_below_x_, at_or_above_x_, at_or_below_y_, at_or_above_y_;
   std::vector<std::int64_t> sums_;
   int x0_ = 0, y0_ = 0, nx_ = 0, ny_ = 0;
-  std::size_t plane_ = 0;
 };
 
 }  // namespace lucent::render

@@ -111,13 +111,25 @@ double eighthOctaveCeil(double u) {
     for (int k = 0; k <= 8; ++k) a[size_t(k)] = std::exp2(k / 8.0);
     return a;
   }();
+  // The first step at or above m in [1, 2): the count of those below it
+  // (no branches to mispredict).
+  const auto step = [](double m) {
+    std::size_t k = 0;
+    for (std::size_t j = 0; j < 8; ++j) k += kSteps[j] < m ? 1 : 0;
+    return kSteps[k];
+  };
+  // A positive normal u = m 2^E from its bits (frexp and ldexp were most of
+  // this, asked of every light a frame); m's step times 2^E is exact, as
+  // ldexp is. Any other u through frexp.
+  const std::uint64_t bits = std::bit_cast<std::uint64_t>(u);
+  const std::uint64_t biased = bits >> 52;  // the exponent, where the sign is 0
+  constexpr std::uint64_t kMantissa = (std::uint64_t(1) << 52) - 1;
+  if (biased >= 1 && biased <= 2046)
+    return step(std::bit_cast<double>((bits & kMantissa) | (std::uint64_t(1023) << 52))) *
+           std::bit_cast<double>(biased << 52);
   int e = 0;
   const double m = 2 * std::frexp(u, &e);  // u = m 2^(e-1), m in [1, 2)
-  // The first step at or above m: the count of those below it (no
-  // branches to mispredict).
-  std::size_t k = 0;
-  for (std::size_t j = 0; j < 8; ++j) k += kSteps[j] < m ? 1 : 0;
-  return std::ldexp(kSteps[k], e - 1);
+  return std::ldexp(step(m), e - 1);
 }
 
 std::uint32_t spread16(std::uint32_t x) {
@@ -139,7 +151,8 @@ std::uint32_t mortonKey(glm::dvec2 ab) {
 // the peaks' bits, 8 at a time (a double's bits, sign folded, order as the
 // double does), skipping the digits that every key shares.
 template <class Key>
-void sortByPeakDescending(std::vector<Key>& v, std::vector<Key>& scratch) {
+void sortByPeakDescending(std::vector<Key>& v, std::vector<std::pair<std::uint64_t, Key>>& sorted,
+                          std::vector<std::pair<std::uint64_t, Key>>& sorted_scratch) {
   const std::size_t n = v.size();
   const auto descending = [](double peak) {
     std::uint64_t u;
@@ -147,20 +160,24 @@ void sortByPeakDescending(std::vector<Key>& v, std::vector<Key>& scratch) {
     constexpr std::uint64_t sign = std::uint64_t(1) << 63;
     return ~((u & sign) ? ~u : u ^ sign);
   };
+  // Each key's digits made once, and sorted with it.
+  sorted.resize(n);
   std::array<std::array<std::uint32_t, 256>, 8> counts{};
-  for (const Key& k : v) {
-    const std::uint64_t d = descending(k.peak);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint64_t d = descending(v[i].peak);
+    sorted[i] = {d, v[i]};
     for (int p = 0; p < 8; ++p) ++counts[size_t(p)][(d >> (8 * p)) & 255];
   }
-  scratch.resize(n);
+  sorted_scratch.resize(n);
   for (int p = 0; p < 8; ++p) {
     std::array<std::uint32_t, 256>& c = counts[size_t(p)];
     if (std::any_of(c.begin(), c.end(), [n](std::uint32_t x) { return x == n; })) continue;
     std::uint32_t at = 0;
     for (std::uint32_t& x : c) at += std::exchange(x, at);
-    for (const Key& k : v) scratch[c[(descending(k.peak) >> (8 * p)) & 255]++] = k;
-    v.swap(scratch);
+    for (const auto& k : sorted) sorted_scratch[c[(k.first >> (8 * p)) & 255]++] = k;
+    sorted.swap(sorted_scratch);
   }
+  for (std::size_t i = 0; i < n; ++i) v[i] = sorted[i].second;
 }
 
 int pow2Ceil(double v) {
@@ -639,11 +656,20 @@ Planner::AtHeight& Planner::atHeight(int l, double h) {
 }
 
 bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit_error) {
-  const std::vector<MapCheck>& last = map_checks_[size_t(s)];
-  while (map_check_at_ < last.size() && last[map_check_at_].light < l) ++map_check_at_;
-  // Copied in place from last frame's, else made fresh (not made, then
-  // overwritten: that was a tenth of this function over 20 000 lights).
-  MapCheck& m = map_check_at_ < last.size() && last[map_check_at_].light == l
+  std::vector<MapCheck>& last = map_checks_[size_t(s)];
+  // While the lights asked are last time's, one by one, each check is
+  // updated where it is. At the first that is not, those asked so far go
+  // to map_checks_next_, and so does every check after them: copied in
+  // place from last frame's, else made fresh (not made, then overwritten:
+  // that was a tenth of this function over 20 000 lights).
+  if (map_checks_in_place_ && !(map_check_at_ < last.size() && last[map_check_at_].light == l)) {
+    map_checks_in_place_ = false;
+    map_checks_next_.assign(last.begin(), last.begin() + std::ptrdiff_t(map_check_at_));
+  }
+  if (!map_checks_in_place_)
+    while (map_check_at_ < last.size() && last[map_check_at_].light < l) ++map_check_at_;
+  MapCheck& m = map_checks_in_place_ ? last[map_check_at_++]
+                : map_check_at_ < last.size() && last[map_check_at_].light == l
                     ? map_checks_next_.emplace_back(last[map_check_at_])
                     : map_checks_next_.emplace_back();
   m.light = l;
@@ -869,6 +895,7 @@ void Planner::gather(SurfaceWork& w, bool drop_saturated) {
   map_checks_.resize(scene_.surfaces.size());
   map_checks_next_.clear();
   map_check_at_ = 0;
+  map_checks_in_place_ = true;
   for (size_t l = 0; l < nL; ++l) {
     if (!near_[l]) continue;
     // A spot whose cone misses the surface's bounds lights none of it: no
@@ -881,7 +908,10 @@ void Planner::gather(SurfaceWork& w, bool drop_saturated) {
     else
       gatherPlanar(l, w);
   }
-  std::swap(map_checks_[size_t(s)], map_checks_next_);
+  if (map_checks_in_place_)
+    map_checks_[size_t(s)].resize(map_check_at_);  // past the last light asked: those not asked now
+  else
+    std::swap(map_checks_[size_t(s)], map_checks_next_);
   if (drop_saturated) dropPastSaturation(w);
   cutTails(w);
   // One kind of pass a curved piece: volumes only where all of its lights
@@ -1462,7 +1492,7 @@ void Planner::rank(SurfaceWork& w) {
       // same order, in linear time (a comparison sort of 20 000 was a
       // sixteenth of the tile planning).
       if (light_order && rank_keys_.size() >= 256)
-        sortByPeakDescending(rank_keys_, rank_scratch_);
+        sortByPeakDescending(rank_keys_, rank_sorted_, rank_sorted_scratch_);
       else
         std::sort(rank_keys_.begin(), rank_keys_.end(), [](const RankKey& a, const RankKey& b) {
           return a.peak != b.peak ? a.peak > b.peak : a.light < b.light;

@@ -461,7 +461,8 @@ class Planner {
     double peak;
     int light, index;
   };
-  std::vector<RankKey> rank_keys_, rank_scratch_;  // rank's sort
+  std::vector<RankKey> rank_keys_;  // rank's sort
+  std::vector<std::pair<std::uint64_t, RankKey>> rank_sorted_, rank_sorted_scratch_;  // its radix sort's digits
   std::vector<Candidate> ranked_;
   // v[first..] without repeats, ascending; their count.
   int uniqueLights(std::vector<int>& v, std::size_t first);
@@ -550,7 +551,9 @@ class Planner {
   // colour and attenuation stay (static lights: computed once). Per
   // surface, the last gather's checks in light order: gather asks in light
   // order too, so a cursor finds each without hashing (map_check_at_), and
-  // the checks asked this time (map_checks_next_) replace them.
+  // the checks asked this time replace them: updated in place while they
+  // are last time's lights in order (map_checks_in_place_), else gathered
+  // in map_checks_next_.
   struct MapCheck {
     int light = -1;
     glm::dvec3 position{std::numeric_limits<double>::quiet_NaN()}, color{0}, k{0};
@@ -567,6 +570,7 @@ class Planner {
   std::vector<std::vector<MapCheck>> map_checks_;
   std::vector<MapCheck> map_checks_next_;
   std::size_t map_check_at_ = 0;
+  bool map_checks_in_place_ = true;
   // mapCanDraw by its inputs, whichever surface asks: a light over many
   // coplanar surfaces (a tiled floor) has the same height and, away from
   // its foot, the same extent over each, frame after frame while its height

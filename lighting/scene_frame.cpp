@@ -16,9 +16,21 @@ SceneFrame::SceneFrame(const Scene& scene) : scene_(scene), eps_(negligibleFor(s
 void SceneFrame::update(int frame) {
   frame_ = frame;
   lights_.resize(scene_.lights.size());
+  kept_.resize(scene_.lights.size());
   for (std::size_t l = 0; l < lights_.size(); ++l) {
     const Light& light = scene_.lights[l];
-    lights_[l] = {lightPositionAt(light, frame), influenceRadius(light, eps_), maxChannel(light.color)};
+    LightKept& kept = kept_[l];
+    if (!(kept.has_reach && kept.color == light.color && kept.attenuation == light.attenuation)) {
+      kept.has_reach = true, kept.color = light.color, kept.attenuation = light.attenuation;
+      kept.reach = influenceRadius(light, eps_);
+    }
+    glm::dvec3 position = light.position;
+    if (light.orbit.enabled) {
+      if (!(kept.has_basis && kept.axis == light.orbit.axis))
+        kept.has_basis = true, kept.axis = light.orbit.axis, kept.basis = orbitBasis(light.orbit.axis);
+      position = orbitPositionAt(light.orbit, kept.basis, frame);
+    }
+    lights_[l] = {position, kept.reach, maxChannel(light.color)};
   }
 }
 

@@ -44,10 +44,21 @@ class SceneFrame {
     double reach = 0;
     double brightest = 0;
   };
+  // What update keeps of a light from frame to frame, with what it was
+  // made from: an orbit's basis and the light's reach change only when the
+  // light is edited (20 000 orbiting lights: a third of update's time).
+  struct LightKept {
+    bool has_basis = false, has_reach = false;
+    glm::dvec3 axis{0};
+    OrbitBasis basis;
+    glm::dvec3 color{0}, attenuation{0};
+    double reach = 0;
+  };
   const Scene& scene_;
   int frame_ = -1;
   double eps_ = 0;
   std::vector<LightNow> lights_;
+  std::vector<LightKept> kept_;
   std::vector<SurfaceFrame> frames_;
   std::vector<std::pair<glm::dvec3, double>> bounds_;
 };

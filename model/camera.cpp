@@ -55,11 +55,19 @@ bool QuadPixelBoxes::operator()(glm::dvec2 lo, glm::dvec2 hi, PixelBox& box) con
     const glm::dvec2 px((c.x / c.w * 0.5 + 0.5) * w, (c.y / c.w * 0.5 + 0.5) * h);
     box_lo = glm::min(box_lo, px), box_hi = glm::max(box_hi, px);
   }
-  // A pixel is drawn where its centre is inside: a pixel's margin for rounding.
-  box.x0 = int(std::clamp(std::floor(box_lo.x) - 1, 0.0, w));
-  box.y0 = int(std::clamp(std::floor(box_lo.y) - 1, 0.0, h));
-  box.x1 = int(std::clamp(std::ceil(box_hi.x) + 1, 0.0, w));
-  box.y1 = int(std::clamp(std::ceil(box_hi.y) + 1, 0.0, h));
+  // A pixel is drawn where its centre is inside: a pixel's margin for
+  // rounding. floor(p) - 1 and ceil(p) + 1 within [0, size], clamped first
+  // so that a conversion rounds them (w and h are whole; p is never NaN:
+  // min and max keep the bounds where it would be). Tiling asks it of
+  // every light a frame, and floor and ceil were a third of it.
+  const auto floorLess1 = [](double p, double size) { return int(std::clamp(p, 1.0, size + 1)) - 1; };
+  const auto ceilPlus1 = [](double p, double size) {
+    const double c = std::clamp(p, -1.0, size - 1);
+    const int t = int(c);  // towards 0
+    return t + (c > t ? 1 : 0) + 1;
+  };
+  box.x0 = floorLess1(box_lo.x, w), box.y0 = floorLess1(box_lo.y, h);
+  box.x1 = ceilPlus1(box_hi.x, w), box.y1 = ceilPlus1(box_hi.y, h);
   return true;
 }
 

@@ -79,17 +79,23 @@ glm::dvec3 nearestPointOnQuad(const Quad& q, const glm::dvec3& p) {
   return q.origin + ab.x * q.u + ab.y * q.v;
 }
 
-glm::dvec3 lightPositionAt(const Light& light, int frame) {
-  if (!light.orbit.enabled) return light.position;
-  const Orbit& o = light.orbit;
-  const glm::dvec3 k = glm::normalize(o.axis);
+OrbitBasis orbitBasis(const glm::dvec3& axis) {
+  const glm::dvec3 k = glm::normalize(axis);
   // e1 = normalize(cross(k, z)), or cross(k, x) when k is parallel to z.
   glm::dvec3 c = glm::cross(k, glm::dvec3(0, 0, 1));
   if (glm::length(c) < 1e-12) c = glm::cross(k, glm::dvec3(1, 0, 0));
   const glm::dvec3 e1 = glm::normalize(c);
-  const glm::dvec3 e2 = glm::cross(k, e1);
+  return {e1, glm::cross(k, e1)};
+}
+
+glm::dvec3 orbitPositionAt(const Orbit& o, const OrbitBasis& basis, int frame) {
   const double a = 2.0 * std::numbers::pi * frame / o.period_frames;
-  return o.center + o.radius * (std::cos(a) * e1 + std::sin(a) * e2);
+  return o.center + o.radius * (std::cos(a) * basis.e1 + std::sin(a) * basis.e2);
+}
+
+glm::dvec3 lightPositionAt(const Light& light, int frame) {
+  if (!light.orbit.enabled) return light.position;
+  return orbitPositionAt(light.orbit, orbitBasis(light.orbit.axis), frame);
 }
 
 }  // namespace lucent::render

@@ -153,5 +153,13 @@ glm::dvec3 nearestPointOnQuad(const Quad& q, const glm::dvec3& p);
 
 // Position of `light` at frame f (docs/scene-format.md, "Orbits").
 glm::dvec3 lightPositionAt(const Light& light, int frame);
+// An orbit's plane, from its axis: e1, e2 (unit, perpendicular to it).
+// lightPositionAt's, for callers that place an orbit over many frames.
+struct OrbitBasis {
+  glm::dvec3 e1{1, 0, 0}, e2{0, 1, 0};
+};
+OrbitBasis orbitBasis(const glm::dvec3& axis);
+// The same as lightPositionAt, bit for bit, with the orbit's basis given.
+glm::dvec3 orbitPositionAt(const Orbit& orbit, const OrbitBasis& basis, int frame);
 
 }  // namespace lucent::render

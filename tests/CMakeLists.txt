@@ -38,6 +38,7 @@ lucent_test(unit_tests unit
   unit/planner_test.cpp
   unit/tile_test.cpp
   unit/box_sums_test.cpp
+  unit/quad_edges_test.cpp
   unit/profile_test.cpp
   unit/light_shapes_test.cpp
   unit/assets_test.cpp

@@ -1,4 +1,5 @@
 // Camera, pixel and orbit conventions (docs/conventions.md).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <utility>
@@ -106,6 +107,51 @@ TEST(Camera, OutsideViewCullsOnlyWhatNoPixelCanShow) {
   EXPECT_FALSE(sphereOutsideView(m, {0, 2, 1}, 5));
 }
 
+// QuadPixelBoxes rounds each corner's box outwards by a pixel within the
+// window; the same as floor(p) - 1 and ceil(p) + 1 clamped, at whole
+// coordinates, just off them and far outside.
+TEST(Camera, PixelBoxesRoundOutwardsByAPixelWithinTheWindow) {
+  Camera cam;
+  cam.position = {0, 10, 10};
+  cam.target = {0, 0, 0};
+  const CameraMatrices m = cameraMatrices(cam, 800, 480);
+  const Quad floor{{-10, 0, 10}, {20, 0, 0}, {0, 0, -20}};
+  const QuadPixelBoxes boxOf(m, 800, 480, floor);
+  const glm::dvec4 o = m.view_proj * glm::dvec4(floor.origin, 1.0), u = m.view_proj * glm::dvec4(floor.u, 0.0),
+                   v = m.view_proj * glm::dvec4(floor.v, 0.0);
+  int checked = 0;
+  for (int i = -40; i <= 80; ++i)
+    for (int j = -40; j <= 80; ++j) {
+      const glm::dvec2 lo(i / 40.0, j / 40.0), hi(lo.x + 0.0625 * (1 + i % 3), lo.y + 0.0625 * (1 + j % 5));
+      PixelBox box;
+      if (!boxOf(lo, hi, box)) continue;
+      double x_lo = 800, y_lo = 480, x_hi = 0, y_hi = 0;
+      for (const glm::dvec2 ab : {lo, glm::dvec2(hi.x, lo.y), glm::dvec2(lo.x, hi.y), hi}) {
+        const glm::dvec4 c = o + ab.x * u + ab.y * v;
+        const double x = (c.x / c.w * 0.5 + 0.5) * 800, y = (c.y / c.w * 0.5 + 0.5) * 480;
+        x_lo = std::min(x_lo, x), y_lo = std::min(y_lo, y), x_hi = std::max(x_hi, x), y_hi = std::max(y_hi, y);
+      }
+      EXPECT_EQ(box.x0, int(std::clamp(std::floor(x_lo) - 1, 0.0, 800.0)));
+      EXPECT_EQ(box.y0, int(std::clamp(std::floor(y_lo) - 1, 0.0, 480.0)));
+      EXPECT_EQ(box.x1, int(std::clamp(std::ceil(x_hi) + 1, 0.0, 800.0)));
+      EXPECT_EQ(box.y1, int(std::clamp(std::ceil(y_hi) + 1, 0.0, 480.0)));
+      ++checked;
+    }
+  EXPECT_GT(checked, 10000);
+  // Corners on whole pixels: floor and ceil leave them, the margin does not.
+  const QuadPixelBoxes screen(CameraMatrices{}, 800, 480, Quad{{-1, -1, 0}, {2, 0, 0}, {0, 2, 0}});
+  PixelBox box;
+  ASSERT_TRUE(screen({0.25, 0.5}, {0.5, 0.75}, box));  // x 200..400, y 240..360
+  EXPECT_EQ(box.x0, 199);
+  EXPECT_EQ(box.y0, 239);
+  EXPECT_EQ(box.x1, 401);
+  EXPECT_EQ(box.y1, 361);
+  ASSERT_TRUE(screen({-1, 0}, {0, 2}, box));  // past the window's left and top
+  EXPECT_EQ(box.x0, 0);
+  EXPECT_EQ(box.x1, 1);
+  EXPECT_EQ(box.y1, 480);
+}
+
 TEST(Orbit, FollowsTheDesignFormula) {
   Light l;
   l.orbit.enabled = true;
@@ -121,6 +167,12 @@ TEST(Orbit, FollowsTheDesignFormula) {
   // k parallel to z: e1 = normalize(cross(z, x)) = y.
   l.orbit.axis = {0, 0, 1};
   EXPECT_TRUE(near(lightPositionAt(l, 0), {1, 4, 3}));
+  // With its basis made once (SceneFrame keeps it), the same bit for bit.
+  for (const glm::dvec3 axis : {glm::dvec3(0, 0, 1), glm::dvec3(1, 2, 3), glm::dvec3(0, -1, 0)}) {
+    l.orbit.axis = axis;
+    const OrbitBasis basis = orbitBasis(axis);
+    for (int f = 0; f < 20; ++f) EXPECT_EQ(orbitPositionAt(l.orbit, basis, f), lightPositionAt(l, f));
+  }
   l.orbit.enabled = false;
   l.position = {9, 9, 9};
   EXPECT_EQ(lightPositionAt(l, 5), glm::dvec3(9, 9, 9));

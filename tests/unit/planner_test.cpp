@@ -69,6 +69,19 @@ TEST(SceneFrame, FollowsOrbitsAndEditsAtEachUpdate) {
   EXPECT_DOUBLE_EQ(now.reach(0), 2 * reach) << "inverse-square: 4x the colour, 2x the reach";
   EXPECT_EQ(now.surfaceFrame(1).n, glm::dvec3(0, 0, 1));
   EXPECT_DOUBLE_EQ(now.bounds(0).second, std::sqrt(50.0));
+  // What it keeps from frame to frame (an orbit's plane, a light's reach)
+  // follows edits too: the axis, the attenuation, and the colour back.
+  s.lights[1].orbit.axis = {1, 0, 0};
+  s.lights[0].attenuation = {0, 0, 4};
+  s.lights[0].color = {1, 1, 1};
+  now.update(3);
+  EXPECT_EQ(now.position(1), lightPositionAt(s.lights[1], 3));
+  EXPECT_DOUBLE_EQ(now.reach(0), influenceRadius(s.lights[0], now.cutoff()));
+  EXPECT_DOUBLE_EQ(now.reach(0), reach / 2) << "4x the quadratic term, half the reach";
+  // An orbit turned off stands at the light's position.
+  s.lights[1].orbit.enabled = false;
+  now.update(4);
+  EXPECT_EQ(now.position(1), s.lights[1].position);
 }
 
 TEST(Planner, ALightBehindAWallGetsNoPassOnIt) {
