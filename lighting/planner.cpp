@@ -151,8 +151,7 @@ std::uint32_t mortonKey(glm::dvec2 ab) {
 // the peaks' bits, 8 at a time (a double's bits, sign folded, order as the
 // double does), skipping the digits that every key shares.
 template <class Key>
-void sortByPeakDescending(std::vector<Key>& v, std::vector<std::pair<std::uint64_t, Key>>& sorted,
-                          std::vector<std::pair<std::uint64_t, Key>>& sorted_scratch) {
+void sortByPeakDescending(std::vector<Key>& v, std::vector<Key>& scratch) {
   const std::size_t n = v.size();
   const auto descending = [](double peak) {
     std::uint64_t u;
@@ -160,24 +159,20 @@ void sortByPeakDescending(std::vector<Key>& v, std::vector<std::pair<std::uint64
     constexpr std::uint64_t sign = std::uint64_t(1) << 63;
     return ~((u & sign) ? ~u : u ^ sign);
   };
-  // Each key's digits made once, and sorted with it.
-  sorted.resize(n);
   std::array<std::array<std::uint32_t, 256>, 8> counts{};
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint64_t d = descending(v[i].peak);
-    sorted[i] = {d, v[i]};
+  for (const Key& k : v) {
+    const std::uint64_t d = descending(k.peak);
     for (int p = 0; p < 8; ++p) ++counts[size_t(p)][(d >> (8 * p)) & 255];
   }
-  sorted_scratch.resize(n);
+  scratch.resize(n);
   for (int p = 0; p < 8; ++p) {
     std::array<std::uint32_t, 256>& c = counts[size_t(p)];
     if (std::any_of(c.begin(), c.end(), [n](std::uint32_t x) { return x == n; })) continue;
     std::uint32_t at = 0;
     for (std::uint32_t& x : c) at += std::exchange(x, at);
-    for (const auto& k : sorted) sorted_scratch[c[(k.first >> (8 * p)) & 255]++] = k;
-    sorted.swap(sorted_scratch);
+    for (const Key& k : v) scratch[c[(descending(k.peak) >> (8 * p)) & 255]++] = k;
+    v.swap(scratch);
   }
-  for (std::size_t i = 0; i < n; ++i) v[i] = sorted[i].second;
 }
 
 int pow2Ceil(double v) {
@@ -1492,7 +1487,7 @@ void Planner::rank(SurfaceWork& w) {
       // same order, in linear time (a comparison sort of 20 000 was a
       // sixteenth of the tile planning).
       if (light_order && rank_keys_.size() >= 256)
-        sortByPeakDescending(rank_keys_, rank_sorted_, rank_sorted_scratch_);
+        sortByPeakDescending(rank_keys_, rank_scratch_);
       else
         std::sort(rank_keys_.begin(), rank_keys_.end(), [](const RankKey& a, const RankKey& b) {
           return a.peak != b.peak ? a.peak > b.peak : a.light < b.light;

@@ -461,8 +461,7 @@ class Planner {
     double peak;
     int light, index;
   };
-  std::vector<RankKey> rank_keys_;  // rank's sort
-  std::vector<std::pair<std::uint64_t, RankKey>> rank_sorted_, rank_sorted_scratch_;  // its radix sort's digits
+  std::vector<RankKey> rank_keys_, rank_scratch_;  // rank's sort
   std::vector<Candidate> ranked_;
   // v[first..] without repeats, ascending; their count.
   int uniqueLights(std::vector<int>& v, std::size_t first);
