@@ -46,7 +46,7 @@ class SceneFrame {
   };
   // What update keeps of a light from frame to frame, with what it was
   // made from: an orbit's basis and the light's reach change only when the
-  // light is edited (20 000 orbiting lights: a third of update's time).
+  // light is edited (20 000 orbiting lights: an eighth of update's instructions).
   struct LightKept {
     bool has_basis = false, has_reach = false;
     glm::dvec3 axis{0};

@@ -59,7 +59,7 @@ bool QuadPixelBoxes::operator()(glm::dvec2 lo, glm::dvec2 hi, PixelBox& box) con
   // rounding. floor(p) - 1 and ceil(p) + 1 within [0, size], clamped first
   // so that a conversion rounds them (w and h are whole; p is never NaN:
   // min and max keep the bounds where it would be). Tiling asks it of
-  // every light a frame, and floor and ceil were a third of it.
+  // every light a frame, and floor and ceil were a fifth of it.
   const auto floorLess1 = [](double p, double size) { return int(std::clamp(p, 1.0, size + 1)) - 1; };
   const auto ceilPlus1 = [](double p, double size) {
     const double c = std::clamp(p, -1.0, size - 1);
