@@ -69,14 +69,15 @@ void BoxSums::add(const PixelBox& b, int weight) {
 }
 
 void BoxSums::finish() {
-  for (int j = 0; j < nx_; ++j)
-    for (int l = 0; l < ny_; ++l) {
-      std::int64_t* v = cell(j, l);
-      const std::int64_t* left = j > 0 ? cell(j - 1, l) : nullptr;
-      const std::int64_t* down = l > 0 ? cell(j, l - 1) : nullptr;
-      const std::int64_t* both = j > 0 && l > 0 ? cell(j - 1, l - 1) : nullptr;
-      for (int t = 0; t < kTables; ++t) v[t] += (left ? left[t] : 0) + (down ? down[t] : 0) - (both ? both[t] : 0);
-    }
+  for (int t = 0; t < kTables; ++t)
+    for (int j = 0; j < nx_; ++j)
+      for (int l = 0; l < ny_; ++l) {
+        std::int64_t v = at(t, j, l);
+        if (j > 0) v += at(t, j - 1, l);
+        if (l > 0) v += at(t, j, l - 1);
+        if (j > 0 && l > 0) v -= at(t, j - 1, l - 1);
+        at(t, j, l) = v;
+      }
 }
 
 std::int64_t BoxSums::weightMeeting(const Cell& c) const {

@@ -1750,7 +1750,6 @@ void Planner::estimate(SurfaceWork& w) {
   // and, as whole levels, the one level any difference may flip. auto draws
   // the map lights per pixel (reference passes) when that estimate passes
   // the target and they fit the budget so; that costs more, so only then.
-  const auto rounding = roundingLevels;
   const double tail_levels = 255.0 * albedo * tails;
   bool& maps_per_pixel = w.maps_per_pixel;
   bool& curved_per_pixel = w.curved_per_pixel;
@@ -1766,7 +1765,7 @@ void Planner::estimate(SurfaceWork& w) {
   w.levels_but_rounding = std::numeric_limits<double>::infinity();
   if (all_per_pixel) {
     const int passes = passesFor(taken, true) + (merged > 0 ? 1 : 0);
-    sp.estimated_error = wholeLevels(w.past_saturation ? 0.0 : rounding(passes) + merge + tail_levels);
+    sp.estimated_error = wholeLevels(w.past_saturation ? 0.0 : roundingLevels(passes) + merge + tail_levels);
   } else {
     // Cookies' left-overs sit at their lobes' peaks, which seldom meet:
     // the largest of them, not their sum.
@@ -1793,7 +1792,7 @@ void Planner::estimate(SurfaceWork& w) {
     // pixel (2 levels predicted, p99.9 2 measured with maps).
     const double short_levels = 255.0 * (albedo * (lattice + shapes) + cookies) + merge;
     const bool saturated = w.past_saturation && short_levels <= w.saturation_slack;
-    sp.estimated_error = wholeLevels(saturated ? 0.0 : short_levels + rounding(passes) + tail_levels);
+    sp.estimated_error = wholeLevels(saturated ? 0.0 : short_levels + roundingLevels(passes) + tail_levels);
     w.levels_but_rounding = saturated ? -1.0 : short_levels + tail_levels;
     // Per pixel: the map lights first; then the tables' and volumes' too,
     // where the maps' alone leave the surface past the target (the tables
@@ -1807,7 +1806,7 @@ void Planner::estimate(SurfaceWork& w) {
         pixel.pixel += pixel.spots[m] + pixel.points[m], pixel.spots[m] = pixel.points[m] = 0;
       if (pixel.pixel == taken.pixel) return false;
       const double pixel_error = wholeLevels(255.0 * albedo * (curved_too ? 0.0 : shapes) +
-                                             rounding(passesFor(pixel, false) + (merged > 0 ? 1 : 0)) + merge +
+                                             roundingLevels(passesFor(pixel, false) + (merged > 0 ? 1 : 0)) + merge +
                                              tail_levels);
       if (passesFor(pixel, false) > budget ||
           !(pixel_error <= desc_.error_target || sp.estimated_error - pixel_error > desc_.error_target))
@@ -2250,8 +2249,9 @@ double Planner::plannedCost(const SurfaceWork& w, int first) const {
     // Untiled (one leaf), the surface's first pass folds where its (a, b)
     // extent covers kFoldArea of the quad, over the surface's window box.
     const bool first = tile ? tile->first_pass == int(i) : int(i) == sp.first_pass;
-    if (first && !merged && foldsIntoBase(tile != nullptr, b, tile ? tile->box : w.window, p.hi - p.lo))
-      cost += (tile ? tile->box : w.window).area() * per_fragment;
+    const PixelBox& region = tile ? tile->box : w.window;
+    if (first && !merged && foldsIntoBase(tile != nullptr, b, region, p.hi - p.lo))
+      cost += region.area() * per_fragment;
     else
       cost += (c.pass_us + c.draw_us) * 1e3 + b.area() * (c.blend_ns + per_fragment);
   }
