@@ -113,6 +113,17 @@ LightMapCache::Use LightMapCache::useOf(const Mix& mix, double needed_u, const g
     while (hi >= use.lo && hi + 1 < classes_ && extentOf(hi + 1) > extentOf(hi) && fine(hi + 1)) ++hi;
     use.hi[t] = hi;
   }
+  // Where only the full size serves it, its spare: the half size at class
+  // lo, if its filtering model there (at mapCanDraw's extent bound) stays
+  // within kSpareLevels: a map for where the budget holds no full-size one
+  // (docs/map_sizes.md, "Spare maps").
+  const int half = tierSize(1);
+  if (!desc_.no_spares && !fine_only && use.hi[1] < use.lo && use.hi[2] < use.lo && half >= kMinSize) {
+    const double U = std::max(a * needed_u, LightMapDesc::kMinExtent) * kMapExtentRatio * half / (half - 4);
+    if (mapFilterLevels(lattice, std::max(U, extentOf(use.lo) * half / (half - 4)), half, a * needed_u, brightness,
+                        dim) <= kSpareLevels)
+      use.spare = 1;
+  }
   uses_.emplace(key, use);
   return use;
 }
@@ -122,7 +133,7 @@ int LightMapCache::entryFor(const Use& u) const {
   for (int t = kTiers - 1; t >= 0; --t)
     for (int k = u.lo; k <= u.hi[t]; ++k)
       if (int e = entry_of_[slotOf(u.point, k, t)]; e >= 0) return e;
-  return -1;
+  return u.spare >= 0 ? entry_of_[spareSlot(u)] : -1;
 }
 
 void LightMapCache::require(const Mix& mix, double needed_u, const glm::dvec3& brightness, double dim) {
@@ -136,6 +147,13 @@ bool LightMapCache::served(const Use& u) const {
       if (needed_[slot] || entry_of_[slot] >= 0) return true;
     }
   return false;
+}
+
+bool LightMapCache::servedOrSpared(const Use& u) const {
+  if (served(u)) return true;
+  if (u.spare < 0) return false;
+  const std::size_t slot = spareSlot(u);
+  return needed_[slot] || entry_of_[slot] >= 0;
 }
 
 std::size_t LightMapCache::slotFor(const Use& u) const {
@@ -171,23 +189,94 @@ void LightMapCache::choose() {
     chosen_bytes_ += slotBytes(slot);
     fresh.push_back(slot);
   }
-  // Over the budget: drop the fresh maps that serve fewest uses per byte.
+  // Over the budget: first a full-size map whose uses all have spares (or
+  // another map) gives way to those spares, fewest uses per byte first: a
+  // quarter of its bytes each, and the same uses drawn from maps. Then, if
+  // still over, the maps that serve fewest uses per byte are dropped.
   if (chosen_bytes_ > desc_.budget) {
-    std::unordered_map<std::size_t, int> users;
-    for (const Use& u : pending_)
+    const auto usersOf = [&] {
+      std::unordered_map<std::size_t, std::vector<int>> users;
+      for (int i = 0; i < int(pending_.size()); ++i) {
+        const Use& u = pending_[i];
+        for (int t = 0; t < kTiers; ++t)
+          for (int k = u.lo; k <= u.hi[t]; ++k)
+            if (const std::size_t slot = slotOf(u.point, k, t); needed_[slot] && entry_of_[slot] < 0)
+              users[slot].push_back(i);
+        if (u.spare >= 0 && needed_[spareSlot(u)] && entry_of_[spareSlot(u)] < 0) users[spareSlot(u)].push_back(i);
+      }
+      return users;
+    };
+    auto users = usersOf();
+    const auto fewestFirst = [&](std::vector<std::size_t>& slots) {
+      std::sort(slots.begin(), slots.end(), [&](std::size_t a, std::size_t b) {
+        const double ra = double(users[a].size()) / double(slotBytes(a)),
+                     rb = double(users[b].size()) / double(slotBytes(b));
+        return ra != rb ? ra < rb : a < b;
+      });
+    };
+    const auto servedBut = [&](const Use& u, std::size_t but) {
       for (int t = 0; t < kTiers; ++t)
         for (int k = u.lo; k <= u.hi[t]; ++k)
-          if (const std::size_t slot = slotOf(u.point, k, t); needed_[slot] && entry_of_[slot] < 0) ++users[slot];
-    std::sort(fresh.begin(), fresh.end(), [&](std::size_t a, std::size_t b) {
-      const double ra = double(users[a]) / double(slotBytes(a)), rb = double(users[b]) / double(slotBytes(b));
-      return ra != rb ? ra < rb : a < b;
-    });
-    for (std::size_t i = 0; i < fresh.size() && chosen_bytes_ > desc_.budget; ++i) {
-      needed_[fresh[i]] = 0;
-      chosen_bytes_ -= slotBytes(fresh[i]);
+          if (const std::size_t slot = slotOf(u.point, k, t); slot != but && (needed_[slot] || entry_of_[slot] >= 0))
+            return true;
+      return false;
+    };
+    fewestFirst(fresh);
+    std::vector<std::size_t> spares;  // slots taken as spares now
+    for (std::size_t slot : fresh) {
+      if (chosen_bytes_ <= desc_.budget) break;
+      if (slot % kTiers != 0) continue;
+      std::vector<std::size_t> instead;
+      bool all = true;
+      for (int i : users[slot]) {
+        const Use& u = pending_[i];
+        if (servedBut(u, slot)) continue;
+        if (u.spare < 0) {
+          all = false;
+          break;
+        }
+        const std::size_t spare = spareSlot(u);
+        if (!needed_[spare] && entry_of_[spare] < 0 && std::find(instead.begin(), instead.end(), spare) == instead.end())
+          instead.push_back(spare);
+      }
+      std::size_t bytes = 0;
+      for (std::size_t spare : instead) bytes += slotBytes(spare);
+      if (!all || bytes >= slotBytes(slot)) continue;
+      needed_[slot] = 0;
+      chosen_bytes_ -= slotBytes(slot);
+      for (std::size_t spare : instead) needed_[spare] = 1, spares.push_back(spare);
+      chosen_bytes_ += bytes;
+    }
+    if (chosen_bytes_ > desc_.budget) {
+      std::vector<std::size_t> left;
+      for (std::size_t slot : fresh) if (needed_[slot]) left.push_back(slot);
+      left.insert(left.end(), spares.begin(), spares.end());
+      users = usersOf();
+      fewestFirst(left);
+      for (std::size_t i = 0; i < left.size() && chosen_bytes_ > desc_.budget; ++i) {
+        needed_[left[i]] = 0;
+        chosen_bytes_ -= slotBytes(left[i]);
+      }
     }
   }
-  for (const Use& u : pending_) refused_ += !served(u);
+  // The uses still without a map read their spares, where the budget holds
+  // them, those that serve the most uses first.
+  std::unordered_map<std::size_t, int> spare_users;
+  for (const Use& u : pending_)
+    if (!served(u) && u.spare >= 0 && !servedOrSpared(u)) ++spare_users[spareSlot(u)];
+  std::vector<std::pair<int, std::size_t>> left_over;
+  for (const auto& [slot, n] : spare_users) left_over.emplace_back(-n, slot);
+  std::sort(left_over.begin(), left_over.end());
+  for (const auto& [n, slot] : left_over)
+    if (chosen_bytes_ + slotBytes(slot) <= desc_.budget) {
+      needed_[slot] = 1;
+      chosen_bytes_ += slotBytes(slot);
+    }
+  for (const Use& u : pending_) {
+    if (served(u)) continue;
+    if (servedOrSpared(u)) ++spared_;
+    else ++refused_;
+  }
   pending_.clear();
 }
 
@@ -197,13 +286,25 @@ bool LightMapCache::admit(const Mix& mix, double needed_u, const glm::dvec3& bri
   if (served(u)) return true;
   const std::size_t slot = slotFor(u);
   std::size_t& charged = isFine(slot) ? fine_bytes_ : chosen_bytes_;
-  if (charged + slotBytes(slot) > (isFine(slot) ? desc_.fine_budget : desc_.budget)) {
-    ++refused_;
-    return false;
+  if (charged + slotBytes(slot) <= (isFine(slot) ? desc_.fine_budget : desc_.budget)) {
+    needed_[slot] = 1;
+    charged += slotBytes(slot);
+    return true;
   }
-  needed_[slot] = 1;
-  charged += slotBytes(slot);
-  return true;
+  if (u.spare >= 0) {
+    const std::size_t spare = spareSlot(u);
+    const bool fits = chosen_bytes_ + slotBytes(spare) <= desc_.budget;
+    if (needed_[spare] || entry_of_[spare] >= 0 || fits) {
+      if (!needed_[spare] && entry_of_[spare] < 0) {
+        needed_[spare] = 1;
+        chosen_bytes_ += slotBytes(spare);
+      }
+      ++spared_;
+      return true;
+    }
+  }
+  ++refused_;
+  return false;
 }
 
 Status LightMapCache::build(StateCache& cache) {

@@ -42,6 +42,9 @@ struct LightMapDesc {
   // cannot crowd out the maps of many lights: in `budget`, seed 5013 of
   // the corpus took 7% longer. 0: kDefaultFineBudget, one f16 map.
   std::size_t fine_budget = 0;
+  // Off: a use past the budget is lit per pixel, never drawn from a
+  // half-size spare map (docs/map_sizes.md, "Spare maps").
+  bool no_spares = false;
   static constexpr std::size_t kDefaultFineBudget = 32 * 1024;
   // Eight full-size f16 quadrants (the 256 KiB of eight whole maps before
   // maps were stored as quadrants: the same maps, a quarter of the bytes).
@@ -107,6 +110,9 @@ class LightMapCache {
     int point = 0;  // dense lattice index
     int lo = 0;
     int hi[kTiers] = {0, -1, -1, -1};  // per tier; below lo: that tier cannot serve it
+    // Where the budget holds no map of those: the half-size tier at class
+    // lo, if its filtering model stays within kSpareLevels there, else -1.
+    int spare = -1;
   };
   Use useOf(const Mix& mix, double needed_u, const glm::dvec3& brightness, double dim = 1) const;
   // A larger class than needed must keep its filtering error (see
@@ -115,12 +121,20 @@ class LightMapCache {
   // A use may read a coarser lattice point's map where that map's shape
   // misses its light by at most this (levels at its peak brightness).
   static constexpr double kShareLevels = 0.5;
+  // A spare's filtering model (mapFilterLevels, the peak's worst texel
+  // cell) at most this. At mapCanDraw's own 16 (kMapFilterPixelLevels)
+  // spares took the corpus' seed 15 from p99.9 1 to 6 on llvmpipe; at 4
+  // no scene of the 400 of docs/map_sizes.md, "Spare maps", went past
+  // its bound, and goal_room_orbit's uses all fit the default budget.
+  static constexpr double kSpareLevels = 4.0;
 
   const std::vector<Entry>& entries() const { return entries_; }
   std::size_t bytes() const { return bytes_; }
   std::size_t budget() const { return desc_.budget; }
   // Uses choose() or admit() refused for the budget (each time asked).
   std::uint64_t refused() const { return refused_; }
+  // Uses the budget held only in a spare (half-size) map (each time asked).
+  std::uint64_t spared() const { return spared_; }
   int count() const { return static_cast<int>(entries_.size()); }
   int size() const { return desc_.size; }
   // The finer tier's size (twice size()), or 0 where the device's
@@ -164,6 +178,9 @@ class LightMapCache {
   // serves it, at that tier's largest class; and whether one already does.
   std::size_t slotFor(const Use& u) const;
   bool served(const Use& u) const;
+  // served(), or its spare slot is needed or made.
+  bool servedOrSpared(const Use& u) const;
+  std::size_t spareSlot(const Use& u) const { return slotOf(u.point, u.lo, u.spare); }
   std::size_t slotBytes(std::size_t slot) const;
   bool isFine(std::size_t slot) const { return int(slot % kTiers) == kFineTier; }
   std::vector<Entry> entries_;
@@ -171,6 +188,7 @@ class LightMapCache {
   std::size_t chosen_bytes_ = 0;  // of the slots needed or made
   std::size_t fine_bytes_ = 0;    // the same, of the finer tier's
   std::uint64_t refused_ = 0;
+  std::uint64_t spared_ = 0;
   std::vector<std::string> notes_;
 };
 

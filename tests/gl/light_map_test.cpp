@@ -11,6 +11,7 @@
 #include "assets/scene_file.hpp"
 #include "lighting/evaluator.hpp"
 #include "lighting/light_math.hpp"
+#include "lighting/scene_frame.hpp"
 #include "lighting/texgen.hpp"
 #include "support/gl_fixture.hpp"
 #include "support/scoped_env.hpp"
@@ -136,6 +137,81 @@ TEST_F(LightMaps, MemoryBudgetHoldsAndTheUsesPastItGoPerPixel) {
     EXPECT_LE(r.err.p999, std::max(unbounded.err.p999, 2)) << methodName(m);
     EXPECT_LE(r.err.max, std::max(unbounded.err.max, 4)) << methodName(m);
   }
+}
+
+TEST_F(LightMaps, PastTheBudgetUsesReadHalfSizeSparesNotPerPixelPasses) {
+  // docs/map_sizes.md, "Spare maps": goal_room_orbit's full-size maps over
+  // its orbits are twice the default budget. Without spares the uses past
+  // it are lit per pixel (a fifth pass over the room in most frames); with
+  // them the maps that serve fewest uses give way to half-size ones whose
+  // filtering model stays within LightMapCache::kSpareLevels, so fewer
+  // uses are refused and fewer frames draw a per-pixel pass, within the
+  // same budget and the same bound against the reference.
+  const Scene scene = load("tests/scenes/goal_room_orbit.json");
+  struct Orbit {
+    std::uint64_t refused = 0, spared = 0;
+    int pixel_passes = 0, frame0_pixel_passes = 0, halves = 0;
+    std::size_t bytes = 0, budget = 0;
+    bool f16 = false;
+  };
+  const auto orbit = [&](bool spares) {
+    RendererDesc d = test::sized(320, 192);
+    d.maps.no_spares = !spares;
+    Orbit o;
+    auto r = Renderer::create(display(), scene, d);
+    EXPECT_TRUE(r.ok()) << r.error().message;
+    if (!r.ok()) return o;
+    for (int f = 0; f < 400; f += 20) {
+      EXPECT_TRUE((*r)->render(Method::multi, f).ok());
+      for (const PlannedPass& p : (*r)->lastPlan()->passes) {
+        o.pixel_passes += p.kind == PassKind::pixel;
+        if (f == 0) o.frame0_pixel_passes += p.kind == PassKind::pixel;
+      }
+    }
+    const LightMapCache* maps = (*r)->lightMaps();
+    o.refused = maps->refused();
+    o.spared = maps->spared();
+    o.bytes = (*r)->lightMapBytes();
+    o.budget = maps->budget();
+    o.f16 = maps->format() == MapFormat::f16;
+    for (const LightMapCache::Entry& e : maps->entries()) o.halves += e.size == maps->size() / 2;
+    // Each spare serves a use that the half size filters (mapCanDraw's test).
+    SceneFrame now(scene);
+    now.update(0);
+    for (std::size_t s = 0; s < scene.surfaces.size(); ++s)
+      for (std::size_t l = 0; l < scene.lights.size(); ++l) {
+        const LightOnSurface p =
+            placeLight(scene.surfaces[s], now.surfaceFrame(s), scene.lights[l], now.position(l), now.cutoff());
+        if (!p.lit) continue;
+        const glm::dvec3 b = p.brightness * scene.materials[scene.surfaces[s].material].base_color;
+        if (maps->useOf(p.mix, p.needed_u, b, p.dim).spare >= 0) {
+          EXPECT_TRUE(mapFiltersAt(p.mix, p.needed_u, b, maps->size() / 2, maps->desc().lattice_steps, p.dim));
+        }
+      }
+    return o;
+  };
+  const Orbit with = orbit(true), without = orbit(false);
+  std::printf("goal_room_orbit, 20 frames of multi: refused %llu and %d pixel passes with spares (%llu spared), %llu and %d without\n",
+              (unsigned long long)with.refused, with.pixel_passes, (unsigned long long)with.spared,
+              (unsigned long long)without.refused, without.pixel_passes);
+  EXPECT_EQ(without.spared, 0u);
+  EXPECT_EQ(without.halves, 0);
+  EXPECT_GT(with.spared, 0u);
+  EXPECT_GT(with.halves, 0);
+  EXPECT_LT(with.refused, without.refused);
+  EXPECT_LT(with.pixel_passes, without.pixel_passes);
+  EXPECT_LE(with.bytes, with.budget);
+  // 8-bit maps (no half floats) are 256 a side, 16 KiB a full map: there
+  // the first frame still draws a per-pixel pass.
+  if (with.f16) {
+    EXPECT_GT(without.frame0_pixel_passes, 0);
+    EXPECT_EQ(with.frame0_pixel_passes, 0);
+  }
+  RendererDesc d = test::sized(320, 192);
+  const test::MethodRun run_ = run(scene, Method::multi, d);
+  test::printRun("goal_room_orbit multi, spares", run_);
+  EXPECT_LE(run_.err.p999, 3 + test::referenceRoundingP999(run_));
+  EXPECT_LE(run_.light_map_bytes, with.budget);
 }
 
 TEST_F(LightMaps, AccumulateMixedAttenuation) {
