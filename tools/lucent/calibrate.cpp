@@ -99,72 +99,84 @@ int runCalibrate(const CalibrateOptions& opt) {
   desc.width = size->first;
   desc.height = size->second;
 
-  // The median frame time (ms) of `method` on `scene`, after two warm-ups;
-  // `between` runs before each frame (an edit that forces a re-merge).
+  // Each cost is the difference of two frames that differ by it alone:
+  // (b's frame time - a's), ms, the median over frames timed in turns, a,
+  // b, a, b, ... after two warm-ups each, and the median of three such
+  // pairs of renderers. llvmpipe's frame times shift from run to run by
+  // more than the differences: timed apart, one run after another, 64
+  // small passes measured 4.0 to 4.5 us a pass in three runs of eight and
+  // 24 to 32 in the others; frames timed side by side shift together, and
+  // a pair that meets a slow state throughout is outvoted (3.3 to 3.9 us
+  // in eight runs of eight, docs/planner.md, "Costs").
   Error error{ErrorKind::platform, ""};
-  const auto time = [&](Scene& scene, Method method, const auto& between,
-                        const render::RendererDesc& rd) -> double {
-    auto r = render::Renderer::create(**display, scene, rd);
-    if (!r) {
-      error = r.error();
-      return -1;
-    }
-    std::vector<double> t;
-    for (int f = 0; f < opt.frames + 2; ++f) {
-      between(scene, f);
-      const auto t0 = std::chrono::steady_clock::now();
-      if (Status st = (*r)->render(method, f); !st) {
-        error = st.error();
-        return -1;
-      }
-      glFinish();
-      if (f >= 2) t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    }
-    return median(t);
+  struct Side {
+    Scene scene;
+    Method method = Method::unlit;
+    render::RendererDesc desc;
+    bool toggle = false;  // one light's colour toggles each frame: the merge is redone
   };
-  const auto none = [](Scene&, int) {};
-  const auto timed = [&](Scene scene, Method method) { return time(scene, method, none, desc); };
+  const auto side = [&](Scene scene, Method method) { return Side{std::move(scene), method, desc, false}; };
+  const auto pairOnce = [&](Side& a, Side& b) -> double {
+    auto x = render::Renderer::create(**display, a.scene, a.desc);
+    auto y = render::Renderer::create(**display, b.scene, b.desc);
+    if (!x || !y) {
+      error = !x ? x.error() : y.error();
+      return 0;
+    }
+    std::vector<double> d;
+    for (int f = 0; f < opt.frames + 2; ++f) {
+      double t[2] = {0, 0};
+      for (int k = 0; k < 2; ++k) {
+        Side& sd = k == 0 ? a : b;
+        if (sd.toggle) sd.scene.lights[0].color = glm::dvec3(f % 2 ? 0.05 : 0.04);
+        const auto t0 = std::chrono::steady_clock::now();
+        if (Status st = (k == 0 ? *x : *y)->render(sd.method, f); !st) {
+          error = st.error();
+          return 0;
+        }
+        glFinish();
+        t[k] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      }
+      if (f >= 2) d.push_back(t[1] - t[0]);
+    }
+    return median(d);
+  };
+  const auto difference = [&](Side a, Side b) {
+    std::vector<double> v;
+    for (int k = 0; k < 3 && error.message.empty(); ++k) v.push_back(pairOnce(a, b));
+    return median(v);
+  };
 
   const double F = double(size->first) * size->second;  // every pixel, one fragment
   constexpr int kTiny = 300;
-  Scene empty = tinyQuads(1);  // a draw of a few pixels: the frame itself
-  const double t0 = timed(empty, Method::unlit);
-  const double unlit = timed(floorScene(0, 0, false), Method::unlit);  // one base pass
-  const double m1 = timed(floorScene(1, 0, false), Method::multi);
-  const double m7 = timed(floorScene(7, 0, false), Method::multi);
-  const double m14 = timed(floorScene(14, 0, false), Method::multi);
-  const double p3 = timed(floorScene(3, 0, false), Method::multi);
-  const double s3 = timed(floorScene(0, 3, false), Method::multi);
-  const double r1 = timed(floorScene(1, 0, false), Method::reference);
-  const double r3 = timed(floorScene(3, 0, false), Method::reference);
+  const Side empty = side(tinyQuads(1), Method::unlit);  // a draw of a few pixels: the frame itself
+  const auto floor = [&](int points, int spots, Method m) { return side(floorScene(points, spots, false), m); };
+  const double unlit = difference(empty, floor(0, 0, Method::unlit));  // one base pass
+  const double fetch7 = difference(floor(1, 0, Method::multi), floor(7, 0, Method::multi));
+  const double pass7 = difference(floor(7, 0, Method::multi), floor(14, 0, Method::multi));
+  const double spots3 = difference(floor(3, 0, Method::multi), floor(0, 3, Method::multi));
+  const double r1 = difference(empty, floor(1, 0, Method::reference));
+  const double pixel3 = difference(floor(1, 0, Method::reference), floor(3, 0, Method::reference));
   // radial draws a plane as a curved piece: from tables, its passes unclipped.
-  const double t1 = timed(floorScene(1, 0, false), Method::radial);
-  const double t3 = timed(floorScene(3, 0, false), Method::radial);
+  const double t1 = difference(empty, floor(1, 0, Method::radial));
+  const double radial3 = difference(floor(1, 0, Method::radial), floor(3, 0, Method::radial));
   // accumulate adds each light in a pass of its own into the light buffer.
-  const double a1 = timed(floorScene(1, 0, false), Method::accumulate);
-  const double a7 = timed(floorScene(7, 0, false), Method::accumulate);
-  const double tiny_unlit = timed(tinyQuads(kTiny), Method::unlit);
+  const double buffer7 = difference(floor(1, 0, Method::accumulate), floor(7, 0, Method::accumulate));
+  const double draws = difference(empty, side(tinyQuads(kTiny), Method::unlit));
   // Passes of one light, scissored to a few pixels each, over the floor.
   constexpr int kSmall = 64;
-  const double ambient = timed(floorScene(0, 0, false), Method::multi);
   double small_passes = 0;
-  Scene small = smallLights(kSmall);
-  const double small_lit = [&] {
-    render::RendererDesc one = desc;
-    one.lights_per_pass = 1;
-    const double t = time(small, Method::multi, none, one);
-    auto r = render::Renderer::create(**display, small, one);
-    if (r && (*r)->render(Method::multi, 0)) small_passes = double((*r)->frameCounters().passes);
-    return t;
-  }();
+  Side small = side(smallLights(kSmall), Method::multi);
+  small.desc.lights_per_pass = 1;
+  const double small_over_ambient = difference(floor(0, 0, Method::multi), small);
+  if (auto r = render::Renderer::create(**display, small.scene, small.desc); r && (*r)->render(Method::multi, 0))
+    small_passes = double((*r)->frameCounters().passes);
   // A merge redone each frame (one light's colour toggles) against one
   // kept, over a floor merged at 1024 x 1024 (a budget that holds it).
   render::RendererDesc merging = desc;
   merging.merge_budget_bytes = std::size_t(64) << 20;
-  Scene remerged = floorScene(4, 0, true), kept = floorScene(4, 0, true);
-  const auto toggle = [](Scene& s, int f) { s.lights[0].color = glm::dvec3(f % 2 ? 0.05 : 0.04); };
-  const double remerge = time(remerged, Method::merged, toggle, merging);
-  const double merge_kept = time(kept, Method::merged, none, merging);
+  Scene kept = floorScene(4, 0, true);
+  const double remerge = difference(Side{kept, Method::merged, merging, false}, Side{kept, Method::merged, merging, true});
   if (!error.message.empty()) return fail(error);
   // The merge's texels, from the plan of a renderer like the timed one.
   double texels = 0;
@@ -177,25 +189,24 @@ int runCalibrate(const CalibrateOptions& opt) {
   }
   if (texels == 0) return fail(platformError("calibrate: the merge it times was not made"));
 
-  // Each cost from the difference of two frames that differ by it alone
-  // (model/cost_profile.hpp says what each covers).
+  // What each key covers: model/cost_profile.hpp.
   render::CostProfile p;
   p.name = (*display)->caps().gl_renderer;
   const auto ns = [&](double ms, double per) { return std::max(ms * 1e6 / per, 0.0); };
-  p.draw_us = std::max((tiny_unlit - t0) * 1e3 / (kTiny - 1), 0.0);
+  p.draw_us = std::max(draws * 1e3 / (kTiny - 1), 0.0);
   // (Its passes less the base pass; each a draw.)
-  p.pass_us = small_passes > 1 ? std::max((small_lit - ambient) * 1e3 / (small_passes - 1) - p.draw_us, 0.0) : 0.0;
-  p.fragment_ns = ns(unlit - t0, F);
-  p.fetch_ns = ns(m7 - m1, 6 * F);
+  p.pass_us = small_passes > 1 ? std::max(small_over_ambient * 1e3 / (small_passes - 1) - p.draw_us, 0.0) : 0.0;
+  p.fragment_ns = ns(unlit, F);
+  p.fetch_ns = ns(fetch7, 6 * F);
   // 14 lights: a base pass of 7, then a blended pass of 7.
-  p.blend_ns = std::max(ns(m14 - m7 - (p.pass_us + p.draw_us) * 1e-3, F) - 7 * p.fetch_ns, 0.0);
-  p.dependent_fetch_ns = ns(s3 - p3, 3 * F);
-  p.pixel_light_ns = ns(r3 - r1, 2 * F);
-  p.pixel_fragment_ns = std::max(ns(r1 - t0, F) - p.fragment_ns - p.pixel_light_ns, 0.0);
-  p.merge_texel_ns = ns(remerge - merge_kept, texels * 4);
-  p.radial_light_ns = ns(t3 - t1, 2 * F);
-  p.radial_fragment_ns = std::max(ns(t1 - t0, F) - p.fragment_ns - p.radial_light_ns, 0.0);
-  p.buffer_light_ns = ns(a7 - a1 - 6 * (p.pass_us + p.draw_us) * 1e-3, 6 * F);
+  p.blend_ns = std::max(ns(pass7 - (p.pass_us + p.draw_us) * 1e-3, F) - 7 * p.fetch_ns, 0.0);
+  p.dependent_fetch_ns = ns(spots3, 3 * F);
+  p.pixel_light_ns = ns(pixel3, 2 * F);
+  p.pixel_fragment_ns = std::max(ns(r1, F) - p.fragment_ns - p.pixel_light_ns, 0.0);
+  p.merge_texel_ns = ns(remerge, texels * 4);
+  p.radial_light_ns = ns(radial3, 2 * F);
+  p.radial_fragment_ns = std::max(ns(t1, F) - p.fragment_ns - p.radial_light_ns, 0.0);
+  p.buffer_light_ns = ns(buffer7 - 6 * (p.pass_us + p.draw_us) * 1e-3, 6 * F);
   if (Status st = assets::writeFileAtomic(opt.output, assets::profileJson(p)); !st) return fail(st.error());
   std::printf("calibrate: %s at %dx%d: pass %.1f us, draw %.1f us, fragment %.2f ns, blend %.2f ns, fetch %.2f ns, "
               "dependent fetch %.2f ns, per-pixel fragment %.2f ns, per-pixel light %.2f ns, merge texel %.2f ns, "

@@ -426,7 +426,7 @@ CLI::App* addRender(CLI::App& app, RenderOptions& ro) {
                      "Light-map texels per side, a power of two (default 128 for f16 maps, 256 for l8)")
       ->check(tools::wholeIn(8, 4096));
   render->add_option("--map-budget", ro.map_budget_kib,
-                     "Light-map memory, KiB: uses past it are lit per pixel")
+                     "Light-map memory, KiB: uses past it read half-size maps, or are lit per pixel")
       ->check(tools::numberIn(1.0, 1048576.0))
       ->capture_default_str();
   render->add_option("--map-format", ro.map_format,
