@@ -144,7 +144,7 @@ bool LightMapCache::served(const Use& u) const {
   for (int t = 0; t < kTiers; ++t)
     for (int k = u.lo; k <= u.hi[t]; ++k) {
       const std::size_t slot = slotOf(u.point, k, t);
-      if (needed_[slot] || entry_of_[slot] >= 0) return true;
+      if (taken(slot)) return true;
     }
   return false;
 }
@@ -152,8 +152,7 @@ bool LightMapCache::served(const Use& u) const {
 bool LightMapCache::servedOrSpared(const Use& u) const {
   if (served(u)) return true;
   if (u.spare < 0) return false;
-  const std::size_t slot = spareSlot(u);
-  return needed_[slot] || entry_of_[slot] >= 0;
+  return taken(spareSlot(u));
 }
 
 std::size_t LightMapCache::slotFor(const Use& u) const {
@@ -217,7 +216,7 @@ void LightMapCache::choose() {
     const auto servedBut = [&](const Use& u, std::size_t but) {
       for (int t = 0; t < kTiers; ++t)
         for (int k = u.lo; k <= u.hi[t]; ++k)
-          if (const std::size_t slot = slotOf(u.point, k, t); slot != but && (needed_[slot] || entry_of_[slot] >= 0))
+          if (const std::size_t slot = slotOf(u.point, k, t); slot != but && taken(slot))
             return true;
       return false;
     };
@@ -236,7 +235,7 @@ void LightMapCache::choose() {
           break;
         }
         const std::size_t spare = spareSlot(u);
-        if (!needed_[spare] && entry_of_[spare] < 0 && std::find(instead.begin(), instead.end(), spare) == instead.end())
+        if (!taken(spare) && std::find(instead.begin(), instead.end(), spare) == instead.end())
           instead.push_back(spare);
       }
       std::size_t bytes = 0;
@@ -293,12 +292,11 @@ bool LightMapCache::admit(const Mix& mix, double needed_u, const glm::dvec3& bri
   }
   if (u.spare >= 0) {
     const std::size_t spare = spareSlot(u);
-    const bool fits = chosen_bytes_ + slotBytes(spare) <= desc_.budget;
-    if (needed_[spare] || entry_of_[spare] >= 0 || fits) {
-      if (!needed_[spare] && entry_of_[spare] < 0) {
-        needed_[spare] = 1;
-        chosen_bytes_ += slotBytes(spare);
-      }
+    if (!taken(spare) && chosen_bytes_ + slotBytes(spare) <= desc_.budget) {
+      needed_[spare] = 1;
+      chosen_bytes_ += slotBytes(spare);
+    }
+    if (taken(spare)) {
       ++spared_;
       return true;
     }

@@ -183,6 +183,8 @@ class LightMapCache {
   std::size_t spareSlot(const Use& u) const { return slotOf(u.point, u.lo, u.spare); }
   std::size_t slotBytes(std::size_t slot) const;
   bool isFine(std::size_t slot) const { return int(slot % kTiers) == kFineTier; }
+  // A slot chosen to be made, or made.
+  bool taken(std::size_t slot) const { return needed_[slot] || entry_of_[slot] >= 0; }
   std::vector<Entry> entries_;
   std::size_t bytes_ = 0;
   std::size_t chosen_bytes_ = 0;  // of the slots needed or made

@@ -106,8 +106,8 @@ int runCalibrate(const CalibrateOptions& opt) {
   // more than the differences: timed apart, one run after another, 64
   // small passes measured 4.0 to 4.5 us a pass in three runs of eight and
   // 24 to 32 in the others; frames timed side by side shift together, and
-  // a pair that meets a slow state throughout is outvoted (3.3 to 3.9 us
-  // in eight runs of eight, docs/planner.md, "Costs").
+  // a pair that meets a slow state throughout is outvoted (3.7 to 4.2 us
+  // in eight runs of eight: docs/planner.md, "Two drivers").
   Error error{ErrorKind::platform, ""};
   struct Side {
     Scene scene;
