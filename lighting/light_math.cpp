@@ -129,26 +129,37 @@ bool mapFiltersAt(const Mix& mix, double needed_u, const glm::dvec3& b, int size
 }
 
 bool mapCanDrawAtEither(const Mix& mix, double needed_u, const glm::dvec3& b, int size, int fine_size, double max_u,
-                        double levels, int lattice_steps, double* fit_error, double dim) {
+                        double levels, int lattice_steps, double* fit_error, double dim, double* seen_error,
+                        double seen_dim) {
   // The lattice's fit is the same at either size: found once.
   if (fit_error) *fit_error = 0;
+  if (seen_error) *seen_error = 0;
   if (!(needed_u <= max_u)) return false;
   const Mix lattice = latticeMix(nearestLatticePoint(mix, lattice_steps), lattice_steps);
   const LatticeFit fit = fitLattice(mix, lattice, needed_u);
   if (fit_error) *fit_error = fit.error;
+  if (seen_error) *seen_error = seenFitError(mix, lattice, fit, needed_u, b, seen_dim);
   if (!(255.0 * maxChannel(b) * fit.error <= levels)) return false;
   return filtersAt(lattice, fit.a, needed_u, b, size, dim) ||
          (fine_size > 0 && filtersAt(lattice, fit.a, needed_u, b, fine_size, dim));
 }
 
+namespace {
+// fitLattice's samples of u over [0, u_max]: denser near the peak, where g
+// is large and bends most.
+constexpr int kFitSamples = SeenFitProfile::kSamples;
+double fitSample(int k, double u_max) {
+  const double x = double(k + 1) / kFitSamples;
+  return std::max(u_max, 1.0) * x * x;
+}
+}  // namespace
+
 LatticeFit fitLattice(const Mix& mix, const Mix& lattice, double u_max) {
   if (mix.wc == lattice.wc && mix.wl == lattice.wl && mix.wq == lattice.wq) return {};
-  // Samples denser near the peak, where g is large and bends most.
-  constexpr int kSamples = 16;
+  constexpr int kSamples = kFitSamples;
   std::array<double, kSamples> u{}, want{};
   for (int k = 0; k < kSamples; ++k) {
-    const double x = double(k + 1) / kSamples;
-    u[k] = std::max(u_max, 1.0) * x * x;
+    u[k] = fitSample(k, u_max);
     want[k] = falloffShape(mix, u[k]);
   }
   const auto worst = [&](double a) {
@@ -176,6 +187,49 @@ LatticeFit fitLattice(const Mix& mix, const Mix& lattice, double u_max) {
 }
 
 double latticeFit(const Mix& mix, const Mix& lattice, double u_max) { return fitLattice(mix, lattice, u_max).a; }
+
+SeenFitProfile seenFitProfile(const Mix& mix, const Mix& lattice, const LatticeFit& fit, double u_max,
+                              const glm::dvec3& b, double dim) {
+  SeenFitProfile out;
+  out.u_top = std::max(u_max, 1.0);
+  if (fit.error == 0) return out;
+  // At fitLattice's samples: the difference, and the smaller of the two.
+  // g falls with u, so past a sample where dim b_c min < 1 pixels show up
+  // to the next sample's difference too: the sample before it counts as
+  // shown.
+  std::array<double, kFitSamples> diff{}, low{};
+  for (int k = 0; k < kFitSamples; ++k) {
+    const double u = fitSample(k, u_max), want = falloffShape(mix, u), got = falloffShape(lattice, fit.a * u);
+    diff[k] = std::abs(got - want), low[k] = std::min(got, want);
+  }
+  for (int k = 0; k < kFitSamples; ++k)
+    for (int c = 0; c < 3; ++c)
+      if (b[c] > 0 && dim * b[c] * low[std::min(k + 1, kFitSamples - 1)] < 1) out.shown[k][c] = b[c] * diff[k];
+  return out;
+}
+
+double SeenFitProfile::within(double lo, double hi, int c) const {
+  // Between two samples the difference is taken as the larger of theirs.
+  if (!(lo <= u_top)) return 0;
+  const auto at = [&](double u) { return kFitSamples * std::sqrt(std::max(u, 0.0) / u_top) - 1; };
+  const int first = std::clamp(int(std::floor(at(lo))), 0, kFitSamples - 1);
+  const int last = std::clamp(int(std::ceil(at(std::min(hi, u_top)))), 0, kFitSamples - 1);
+  double worst = 0;
+  for (int k = first; k <= last; ++k) worst = std::max(worst, shown[k][c]);
+  return worst;
+}
+
+double seenFitError(const Mix& mix, const Mix& lattice, const LatticeFit& fit, double u_max, const glm::dvec3& b,
+                    double dim) {
+  const double top = maxChannel(b);
+  // Never past white: every sample shows (the fit's own error).
+  if (!(dim * top > 1) || fit.error == 0) return fit.error;
+  const SeenFitProfile profile = seenFitProfile(mix, lattice, fit, u_max, b, dim);
+  double seen = 0;
+  for (const glm::dvec3& k : profile.shown) seen = std::max(seen, maxChannel(k));
+  // Relative to the brightest channel's peak, as fit.error is.
+  return seen / top;
+}
 
 LatticePoint nearestLatticePoint(const Mix& m, int steps) {
   LatticePoint best;

@@ -2,6 +2,7 @@
 // Light-map math (docs/architecture.md), pure C++ over GLM (no GL): falloff
 // mixes on the simplex, the shape g(u), influence radii and map extents.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <vector>
@@ -103,8 +104,12 @@ bool mapFiltersAt(const Mix& mix, double needed_u, const glm::dvec3& brightness,
 // mapCanDraw at the light-map cache's size, or else at its finer tier's
 // (fine_size 0: none), whose maps serve only the uses the size does not
 // filter (docs/map_sizes.md, "The finer tier").
+// seen_error, where given, gets the part of fit_error that pixels can show
+// (seenFitError) where the light dims to no less than seen_dim of its
+// brightness on the surface.
 bool mapCanDrawAtEither(const Mix& mix, double needed_u, const glm::dvec3& brightness, int size, int fine_size,
-                        double max_u, double levels, int lattice_steps, double* fit_error = nullptr, double dim = 1);
+                        double max_u, double levels, int lattice_steps, double* fit_error = nullptr, double dim = 1,
+                        double* seen_error = nullptr, double seen_dim = 1);
 
 // Canonical mixes: the lattice (i, j, steps-i-j)/steps on the simplex.
 struct LatticePoint {
@@ -124,6 +129,28 @@ struct LatticeFit {
   double a = 1, error = 0;
 };
 LatticeFit fitLattice(const Mix& mix, const Mix& lattice, double u_max);
+// The part of a fit's error that pixels can show, relative to the peak as
+// fit.error is, for a light of peak brightness b (per channel, times the
+// surface's albedo) dimmed to no less than dim b: where both g and the
+// lattice's map pass white (dim b_c min(g, g_lattice) >= 1) the
+// framebuffer's clamp shows neither, and a clamp moves a sum of lights no
+// more than it moves each (docs/accuracy.md, "The estimate"). fit.error
+// itself wherever dim b stays within white.
+double seenFitError(const Mix& mix, const Mix& lattice, const LatticeFit& fit, double u_max, const glm::dvec3& b,
+                    double dim);
+// What seenFitError takes its largest of: at each of fitLattice's samples
+// of u, per channel, b_c times the difference that pixels can show (0
+// where white hides it). The planner sums lights' profiles where they fall
+// on a surface (docs/accuracy.md, "The estimate").
+struct SeenFitProfile {
+  static constexpr int kSamples = 16;  // fitLattice's
+  double u_top = 1;                    // the last sample's u
+  std::array<glm::dvec3, kSamples> shown{};
+  // The most channel c shows for u in [lo, hi] (0 past the last sample).
+  double within(double lo, double hi, int c) const;
+};
+SeenFitProfile seenFitProfile(const Mix& mix, const Mix& lattice, const LatticeFit& fit, double u_max,
+                              const glm::dvec3& b, double dim);
 Mix latticeMix(LatticePoint p, int steps);
 int latticeIndex(LatticePoint p, int steps);  // dense index, 0..(steps+1)(steps+2)/2-1
 

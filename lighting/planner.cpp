@@ -52,6 +52,9 @@ constexpr double kTexelsPerHeight = 16;
 constexpr int kMinTilePixels = 16;
 constexpr int kMaxTileDepth = 8;
 constexpr std::size_t kMaxTiles = 1024;
+// Where map lights' left-overs meet (Planner::latticeWhereTheyMeet): at
+// most this many lights, over this many cells a side of the quad.
+constexpr int kMaxMeetingLights = 16, kMeetingGrid = 32;
 // A batch's draws, guessed before its maps are known (Planner::batchCost).
 constexpr double kBatchLightsPerMap = 64, kBatchMaps = 64;
 // A light ranked past the budget has weight 0; lights above it reach full
@@ -492,6 +495,7 @@ void Planner::begin(const SceneFrame& now) {
   now_ = &now;
   ++frame_count_;
   at_height_.resize(scene_.lights.size());
+  meet_memo_.resize(scene_.surfaces.size());
   refreshLights();
   plan_.frame = now.frame();
   plan_.passes.clear();
@@ -695,9 +699,13 @@ bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit
   // (map_memo_). Whether the renderer's maps hold it is asked at its own
   // extent, every time: that is the map the renderer will look up, and
   // the answer follows what the map budget holds by then.
-  const double checked_u = p.needed_u > 0 && p.needed_u <= max_u ? std::min(eighthOctaveCeil(p.needed_u), max_u) : p.needed_u;
+  const double checked_u = checkedU(p);
   if (!(same_light && m.h == p.h && m.checked_u == checked_u && m.dim == p.dim && m.albedo == albedo)) {
-    const MapMemo& memo = mapMemo({l, p.h, checked_u, p.dim, albedo, light.color, light.attenuation}, p, size, max_u);
+    // A texture's texels dim its albedo anywhere down to 0: nothing white
+    // hides (seenFitError).
+    const bool textured = scene_.materials[scene_.surfaces[s].material].texture != nullptr;
+    const MapMemo& memo =
+        mapMemo({l, p.h, checked_u, p.dim, albedo, light.color, light.attenuation, textured}, p, size, max_u);
     m.h = p.h, m.checked_u = checked_u, m.dim = p.dim, m.albedo = albedo;
     m.memo_ok = memo.ok, m.memo_fit_error = memo.fit_error;
   }
@@ -705,6 +713,11 @@ bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit
   m.ok = m.memo_ok && (!desc_.map_admits || desc_.map_admits(p.mix, p.needed_u, p.brightness * albedo, p.dim));
   fit_error = m.fit_error;
   return m.ok;
+}
+
+double Planner::checkedU(const LightOnSurface& p) const {
+  const double max_u = desc_.map_max_u > 0 ? desc_.map_max_u : 256;
+  return p.needed_u > 0 && p.needed_u <= max_u ? std::min(eighthOctaveCeil(p.needed_u), max_u) : p.needed_u;
 }
 
 const Planner::MapMemo& Planner::mapMemo(const MapInputs& in, const LightOnSurface& p, int size, double max_u) {
@@ -731,10 +744,12 @@ const Planner::MapMemo& Planner::mapMemo(const MapInputs& in, const LightOnSurfa
   memo.used = frame_count_;
   if (!(memo.in == in)) {
     memo.in = in;
+    memo.fit_error = 0;
     memo.ok = maxChannel(p.brightness) <= kMaxMapColor &&
               mapCanDrawAtEither(p.mix, checked_u, p.brightness * albedo, size, fineSize(size), max_u,
                          mapPixelLevels(),
-                         desc_.lattice_steps > 0 ? desc_.lattice_steps : 16, &memo.fit_error, p.dim);
+                         desc_.lattice_steps > 0 ? desc_.lattice_steps : 16, nullptr, p.dim, &memo.fit_error,
+                         in.textured ? 0.0 : p.dim);
   }
   return memo;
 }
@@ -1769,7 +1784,7 @@ void Planner::estimate(SurfaceWork& w) {
   } else {
     // Cookies' left-overs sit at their lobes' peaks, which seldom meet:
     // the largest of them, not their sum.
-    double lattice = 0, shapes = 0, cookies = 0;
+    double lattice = 0, largest_lattice = 0, shapes = 0, cookies = 0;
     for (int i : group_) {
       const Candidate& c = candidates_[i];
       if (c.pass == PassKind::radial || c.pass == PassKind::volume) shapes += c.shape_error;
@@ -1785,12 +1800,23 @@ void Planner::estimate(SurfaceWork& w) {
       // kShareLevels): over 1000 corpus scenes the estimates hold the
       // measured p99.9 as often either way (docs/accuracy.md).
       lattice += mapLeftOver(c);
+      largest_lattice = std::max(largest_lattice, mapLeftOver(c));
     }
     const int passes = passesFor(taken, false) + (merged > 0 ? 1 : 0);
+    double lattice_levels = 255.0 * albedo * lattice;
+    // The sum takes every light's largest left-over at one pixel; where
+    // that passes the target, where they fall (seed 5006's floor: two
+    // lights past white 3.5 apart summed 3.0 levels, estimate 4, measured
+    // p99.9 2 with maps, and auto drew it per pixel). Not where the
+    // largest alone, which they meet at least, keeps it past.
+    const double besides = 255.0 * (albedo * shapes + cookies) + merge + roundingLevels(passes) + tail_levels;
+    if (wholeLevels(lattice_levels + besides) > desc_.error_target &&
+        !(wholeLevels(255.0 * albedo * largest_lattice + besides) > desc_.error_target))
+      lattice_levels = std::min(lattice_levels, latticeWhereTheyMeet(w));
     // Not the maps' filtering model (mapFilterLevels): it bounds the worst
     // texel cell of a peak, and added here it sent the demo's floor per
     // pixel (2 levels predicted, p99.9 2 measured with maps).
-    const double short_levels = 255.0 * (albedo * (lattice + shapes) + cookies) + merge;
+    const double short_levels = lattice_levels + 255.0 * (albedo * shapes + cookies) + merge;
     const bool saturated = w.past_saturation && short_levels <= w.saturation_slack;
     sp.estimated_error = wholeLevels(saturated ? 0.0 : short_levels + roundingLevels(passes) + tail_levels);
     w.levels_but_rounding = saturated ? -1.0 : short_levels + tail_levels;
@@ -1821,6 +1847,67 @@ void Planner::estimate(SurfaceWork& w) {
         curved_per_pixel = maps_per_pixel = true;
     }
   }
+}
+
+double Planner::latticeWhereTheyMeet(const SurfaceWork& w) {
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  if (w.curved || desc_.l8_maps) return kNone;
+  const Surface& surface = scene_.surfaces[w.s];
+  const SurfaceFrame& f = own_.surfaceFrame(size_t(w.s));
+  const bool textured = scene_.materials[surface.material].texture != nullptr;
+  const int steps = desc_.lattice_steps > 0 ? desc_.lattice_steps : 16;
+  struct Met {
+    SeenFitProfile profile;
+    glm::dvec3 foot;
+    double h;
+  };
+  // The lights whose left-overs may meet, and the key of last time's
+  // answer on this surface (static lights ask the same every frame).
+  MeetMemo& memo = meet_memo_[size_t(w.s)];
+  meet_key_.clear();
+  for (int i : group_) {
+    const Candidate& c = candidates_[i];
+    if (c.pass != PassKind::map || c.fit_error == 0) continue;
+    if (meet_key_.size() == kMaxMeetingLights) return kNone;
+    meet_key_.push_back({c.light, now_->position(size_t(c.light))});
+  }
+  if (memo.epoch == lights_epoch_ && memo.albedo == w.base_color && memo.key == meet_key_) return memo.levels;
+  std::array<Met, kMaxMeetingLights> met;
+  int count = 0;
+  for (int i : group_) {
+    const Candidate& c = candidates_[i];
+    if (c.pass != PassKind::map || c.fit_error == 0) continue;
+    // The placement and fit mapCanDrawPair's memo holds, made again for
+    // its profile (asked for a few lights, only past the target).
+    const glm::dvec3& L = now_->position(size_t(c.light));
+    AtHeight& at = atHeight(c.light, glm::dot(f.n, L - f.origin));
+    if (!at.placed) at.at = lightAtHeight(scene_.lights[size_t(c.light)], at.h, cutoff()), at.placed = true;
+    const LightOnSurface p = placeLight(surface, f, at.at, L);
+    const double u = checkedU(p);
+    const Mix lattice = latticeMix(nearestLatticePoint(p.mix, steps), steps);
+    met[size_t(count++)] = {seenFitProfile(p.mix, lattice, fitLattice(p.mix, lattice, u), u, p.brightness * w.base_color,
+                                           textured ? 0.0 : p.dim),
+                            p.q, p.h};
+  }
+  // Each cell of a kMeetingGrid square grid of (a, b), every light at the
+  // u its cell spans (its centre's distance from the foot, give or take
+  // the cell's half diagonal): the most over the cell, summed.
+  const Quad& q = surface.quad;
+  const glm::dvec3 du = q.u / double(kMeetingGrid), dv = q.v / double(kMeetingGrid);
+  const double half = 0.5 * std::max(glm::length(du + dv), glm::length(du - dv));
+  double worst = 0;
+  for (int i = 0; i < kMeetingGrid; ++i)
+    for (int j = 0; j < kMeetingGrid; ++j) {
+      const glm::dvec3 x = q.origin + (i + 0.5) * du + (j + 0.5) * dv;
+      glm::dvec3 sum(0);
+      for (int m = 0; m < count; ++m) {
+        const double r = glm::length(x - met[size_t(m)].foot), h = met[size_t(m)].h;
+        for (int ch = 0; ch < 3; ++ch) sum[ch] += met[size_t(m)].profile.within((r - half) / h, (r + half) / h, ch);
+      }
+      worst = std::max(worst, maxChannel(sum));
+    }
+  memo.epoch = lights_epoch_, memo.albedo = w.base_color, memo.key = meet_key_, memo.levels = 255.0 * worst;
+  return memo.levels;
 }
 
 void Planner::pack(SurfaceWork& w, const PixelBox* region) {

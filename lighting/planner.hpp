@@ -318,7 +318,7 @@ class Planner {
     double shape_error = 0;   // radial or volume: estimated error, irradiance
     double radial_error = 0;  // a volume candidate's error as radial (see planSurface)
     double merge_error = 0;   // levels its merge's texels miss (see mergedTexelLevels)
-    double fit_error = 0;     // its lattice map's left-over over its extent (in g)
+    double fit_error = 0;     // its lattice map's left-over over its extent that pixels show (in g; seenFitError)
     bool cut = false;         // its reach ends inside the quad
     double reach = 0;         // on this plane (planeReach): its footprint's edge, from the light
     double window = 0;        // split (splitWindow): per pixel within this distance, merged past it
@@ -521,6 +521,23 @@ class Planner {
   // A map light's left-over on its surface (estimate): its map's fit, and
   // an 8-bit map's half step, times its peak (irradiance).
   double mapLeftOver(const Candidate& c) const;
+  // The map lights' left-overs (levels, as the estimate's lattice term)
+  // where they meet on the surface: the most of their summed profiles
+  // (seenFitProfile) over a grid of the quad. Infinity where more than
+  // kMaxMeetingLights lights ask it, or with 8-bit maps.
+  double latticeWhereTheyMeet(const SurfaceWork& w);
+  // latticeWhereTheyMeet's last answer per surface, by its lights and
+  // their positions.
+  struct MeetMemo {
+    std::uint64_t epoch = ~std::uint64_t(0);
+    glm::dvec3 albedo{0};
+    std::vector<std::pair<int, glm::dvec3>> key;
+    double levels = 0;
+  };
+  std::vector<MeetMemo> meet_memo_;
+  std::vector<std::pair<int, glm::dvec3>> meet_key_;
+  // The extent mapCanDrawPair checks a placement at.
+  double checkedU(const LightOnSurface& p) const;
   // What a light's map may miss (levels) before it is lit per pixel.
   double mapPixelLevels() const;
   // A spot l's cookie left-over at albedo x peak a (irradiance x albedo).
@@ -579,6 +596,7 @@ class Planner {
     int light = -1;
     double h = 0, needed_u = 0, dim = 1;
     glm::dvec3 albedo{0}, color{0}, k{0};
+    bool textured = false;  // the surface's material
     bool operator==(const MapInputs&) const = default;
   };
   struct MapMemo {

@@ -137,6 +137,53 @@ TEST_F(Planned, LightsTheLatticeMissesGoPerPixelUnlessAutosTargetAllowsThem) {
   EXPECT_LE(r.err.p999, lp.estimated_error);
 }
 
+// Corpus seed 5006's floor and its two bright lights: each far past white
+// at its foot, 3.5 apart (one_place: three of the brighter one, at its place).
+Scene twoLightsPastWhite(bool one_place) {
+  const char* text = R"({"version": 1,
+    "camera": {"position": [2.661888, 3.113728, 2.494147], "target": [-0.7629247, 0.2371692, -0.8728244],
+               "fov_y_deg": 73.02225, "near": 0.02116366, "far": 21.16366},
+    "ambient": [0.02417522, 0.02389449, 0.02498783],
+    "materials": {"m1": {"base_color": [0.8100461, 0.5015463, 0.6308972]}},
+    "lights": [
+      {"type": "point", "color": [1037.049, 1968.83, 1186.318], "attenuation": [0.009953293, 2.675588, 19.49228],
+       "position": [1.790948, 1.424292, -0.173094], "static": true},
+      {"type": "point", "color": [94.35781, 94.35781, 94.35781], "attenuation": [0.05439738, 4.494278, 15.5844],
+       "position": [-1.734072, 0.4509139, 0.1483497], "static": true}],
+    "surfaces": [{"material": "m1", "quad": {"origin": [-3.265, 0, 3.265], "u": [6.529999, 0, 0],
+                                             "v": [0, 0, -6.529999]}}]})";
+  auto scene = assets::parseScene(text, "twoLightsPastWhite");
+  EXPECT_TRUE(scene.ok());
+  Scene s = scene.value();
+  if (one_place) s.lights = {s.lights[0], s.lights[0], s.lights[0]};
+  return s;
+}
+
+TEST_F(Planned, LeftOversOfLightsPastWhiteCountWhereTheyMeet) {
+  // docs/accuracy.md, "The estimate": summed at one pixel, the two
+  // lights' largest left-overs took the estimate to 4 and auto drew the
+  // floor per pixel; where they fall they meet within the target, and the
+  // maps measure within it.
+  const Scene s = twoLightsPastWhite(false);
+  Planner automatic(s, PlanDesc{});
+  const SurfacePlan floor = automatic.update(0).surfaces[0];
+  EXPECT_EQ(floor.kind, PassKind::map);
+  EXPECT_LE(floor.estimated_error, 3.0);
+  for (Method m : {Method::automatic, Method::multi}) {
+    const test::MethodRun r = run(s, m, test::sized(800, 480));
+    test::printRun(methodName(m), r);
+    EXPECT_LE(r.err.p999, floor.estimated_error + test::kCrossArchLevels + test::referenceRoundingP999(r)) << methodName(m);
+  }
+  // Three of the brighter light at one place: their left-overs meet at
+  // every pixel, so multi's estimate stays their sum, past the target, and
+  // auto draws them per pixel.
+  const Scene same = twoLightsPastWhite(true);
+  Planner together(same, [] { PlanDesc d; d.method = Method::multi; return d; }());
+  EXPECT_GT(together.update(0).surfaces[0].estimated_error, 3.0);
+  Planner together_auto(same, PlanDesc{});
+  EXPECT_EQ(together_auto.update(0).surfaces[0].kind, PassKind::pixel);
+}
+
 TEST_F(Planned, AutoChoosesByItsCosts) {
   // The demo's three lights (static, orbiting, spot): all of a surface's
   // lights fit one multi pass folded into its base, which costs less than

@@ -112,6 +112,47 @@ double fitError(const Mix& mix, const Mix& lattice, double a, double u_max) {
   return e;
 }
 
+TEST(LightMath, PastWhiteOnlyTheLeftOverThatPixelsShowCounts) {
+  // Corpus seed 5006's brightest light over its floor: 23 times white at
+  // its foot (green, albedo in), so where its map misses most, near the
+  // foot, the framebuffer's clamp shows nothing of it.
+  Surface floor;
+  floor.quad = {{-3.265, 0, 3.265}, {6.53, 0, 0}, {0, 0, -6.53}};
+  Light l;
+  l.color = {1037.049, 1968.83, 1186.318};
+  l.attenuation = {0.009953293, 2.675588, 19.49228};
+  l.position = {1.790948, 1.424292, -0.173094};
+  const glm::dvec3 albedo(0.8100461, 0.5015463, 0.6308972);
+  const LightOnSurface p = placeLight(floor, surfaceFrame(floor.quad), l, l.position);
+  const Mix lattice = latticeMix(nearestLatticePoint(p.mix, 16), 16);
+  const LatticeFit fit = fitLattice(p.mix, lattice, p.needed_u);
+  const glm::dvec3 b = p.brightness * albedo;
+  ASSERT_GT(maxChannel(b), 20);
+  ASSERT_GT(fit.error, 0);
+  const double seen = seenFitError(p.mix, lattice, fit, p.needed_u, b, 1);
+  EXPECT_LT(seen, 0.9 * fit.error);
+  // Densely over the extent, in each channel, what a pixel of the light
+  // alone can show: within what seen says.
+  double shown = 0;
+  for (int k = 0; k <= 4000; ++k) {
+    const double u = p.needed_u * k / 4000.0;
+    const double got = falloffShape(lattice, fit.a * u), want = falloffShape(p.mix, u);
+    for (int c = 0; c < 3; ++c) shown = std::max(shown, std::abs(std::min(b[c] * got, 1.0) - std::min(b[c] * want, 1.0)));
+  }
+  EXPECT_GT(shown, 0);
+  EXPECT_LE(shown, maxChannel(b) * seen);
+  // Within white, or on a texture (whose texels may dim it to 0: dim 0),
+  // every sample shows: the fit's own error.
+  EXPECT_EQ(seenFitError(p.mix, lattice, fit, p.needed_u, b / (2 * maxChannel(b)), 1), fit.error);
+  EXPECT_EQ(seenFitError(p.mix, lattice, fit, p.needed_u, b, 0), fit.error);
+  // Its profile's largest is seen, in b's units.
+  const SeenFitProfile profile = seenFitProfile(p.mix, lattice, fit, p.needed_u, b, 1);
+  double top = 0;
+  for (const glm::dvec3& k : profile.shown) top = std::max(top, maxChannel(k));
+  EXPECT_DOUBLE_EQ(top, maxChannel(b) * seen);
+  EXPECT_EQ(profile.within(2 * profile.u_top, 3 * profile.u_top, 0), 0.0);
+}
+
 TEST(LightMath, FilteringIsMeasuredPerChannel) {
   // Corpus seed 1000501: a constant-attenuation light 2.5 in red and 9 in
   // green and blue over a floor (albedo 0.34, 0.82, 0.98). Green and blue

@@ -130,7 +130,24 @@ is a 99.9th percentile in whole levels, the sum of:
 - each map light's lattice fit left-over over the extent it lights on that surface, times its peak
   (a table of left-overs over u to 10 at the nearest of a 64 x 64 grid of mixes counted a dim light
   7.6 from a wall at 11 levels for its 0.3; over seeds 7000 to 7999 the estimates held the measured
-  p99.9 as often either way);
+  p99.9 as often either way). Only what pixels can show of it: where both the light's falloff and
+  its map pass white (the light alone, at its dimmest lobe, past 1 in a channel), the framebuffer's
+  clamp shows neither. A clamp moves a sum of lights (none negative) no more than it moves each,
+  |min(A + B, 1) - min(A' + B', 1)| <= |min(A, 1) - min(A', 1)| + |min(B, 1) - min(B', 1)|, so
+  the sum below still bounds the whole. A textured material's texels may dim a light to nothing:
+  there white hides none;
+- where those left-overs, summed, take the estimate past the target, their sum where they fall
+  instead of the sum of their largest: each light's left-over that pixels show is a profile in u
+  (at the fit's 16 samples, between two the larger of theirs), and each cell of a 32 x 32 grid of
+  the quad takes every light's most over the u the cell spans (its centre's distance from the
+  light's foot, give or take the cell's half diagonal, over the light's height), per channel: the
+  sum takes each light's brightest channel times the albedo's brightest, which may be two
+  channels. The most of the cells' sums, for up to 16 map lights; not with 8-bit maps, whose half
+  step is everywhere. Seed 5006 of docs/planner.md's oracle: two lights over its floor, 3.5 apart
+  and each far past white at its foot, summed 3.0 levels (1.8 and 1.2 of what pixels show),
+  estimate 4, so `auto` drew the floor per pixel at 4.22 unlit frames. Per channel they are 1.1
+  and 1.2 levels, 2.1 where they fall: estimate 3, and `auto` draws the maps, as `multi` does,
+  measured p99.9 2 (test: Planned.LeftOversOfLightsPastWhiteCountWhereTheyMeet);
 - the largest of the spots' cookie left-overs: a cookie is point-sampled at texel centres d apart,
   and its lobe cos^n bends by 2n at the axis, so a cell misses n d^2 / 4 of the peak (an exponent of
   128 in a 64-degree cookie of 64 texels measured p99.9 16, max 32: seed 63 of the CI corpus);
