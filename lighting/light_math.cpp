@@ -208,14 +208,14 @@ SeenFitProfile seenFitProfile(const Mix& mix, const Mix& lattice, const LatticeF
   return out;
 }
 
-double SeenFitProfile::within(double lo, double hi, int c) const {
+glm::dvec3 SeenFitProfile::within(double lo, double hi) const {
   // Between two samples the difference is taken as the larger of theirs.
-  if (!(lo <= u_top)) return 0;
+  if (!(lo <= u_top)) return glm::dvec3(0);
   const auto at = [&](double u) { return kFitSamples * std::sqrt(std::max(u, 0.0) / u_top) - 1; };
   const int first = std::clamp(int(std::floor(at(lo))), 0, kFitSamples - 1);
   const int last = std::clamp(int(std::ceil(at(std::min(hi, u_top)))), 0, kFitSamples - 1);
-  double worst = 0;
-  for (int k = first; k <= last; ++k) worst = std::max(worst, shown[k][c]);
+  glm::dvec3 worst(0);
+  for (int k = first; k <= last; ++k) worst = glm::max(worst, shown[size_t(k)]);
   return worst;
 }
 

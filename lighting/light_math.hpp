@@ -146,8 +146,8 @@ struct SeenFitProfile {
   static constexpr int kSamples = 16;  // fitLattice's
   double u_top = 1;                    // the last sample's u
   std::array<glm::dvec3, kSamples> shown{};
-  // The most channel c shows for u in [lo, hi] (0 past the last sample).
-  double within(double lo, double hi, int c) const;
+  // The most each channel shows for u in [lo, hi] (0 past the last sample).
+  glm::dvec3 within(double lo, double hi) const;
 };
 SeenFitProfile seenFitProfile(const Mix& mix, const Mix& lattice, const LatticeFit& fit, double u_max,
                               const glm::dvec3& b, double dim);

@@ -54,7 +54,9 @@ constexpr int kMaxTileDepth = 8;
 constexpr std::size_t kMaxTiles = 1024;
 // Where map lights' left-overs meet (Planner::latticeWhereTheyMeet): at
 // most this many lights, over this many cells a side of the quad.
-constexpr int kMaxMeetingLights = 16, kMeetingGrid = 32;
+// (At most 8 x 24 x 24 profiles read: about 0.2 ms, for moving lights
+// each frame.)
+constexpr int kMaxMeetingLights = 8, kMeetingGrid = 24;
 // A batch's draws, guessed before its maps are known (Planner::batchCost).
 constexpr double kBatchLightsPerMap = 64, kBatchMaps = 64;
 // A light ranked past the budget has weight 0; lights above it reach full
@@ -1805,12 +1807,12 @@ void Planner::estimate(SurfaceWork& w) {
     const int passes = passesFor(taken, false) + (merged > 0 ? 1 : 0);
     double lattice_levels = 255.0 * albedo * lattice;
     // The sum takes every light's largest left-over at one pixel; where
-    // that passes the target, where they fall (seed 5006's floor: two
+    // that sends auto per pixel, where they fall (seed 5006's floor: two
     // lights past white 3.5 apart summed 3.0 levels, estimate 4, measured
     // p99.9 2 with maps, and auto drew it per pixel). Not where the
     // largest alone, which they meet at least, keeps it past.
     const double besides = 255.0 * (albedo * shapes + cookies) + merge + roundingLevels(passes) + tail_levels;
-    if (wholeLevels(lattice_levels + besides) > desc_.error_target &&
+    if (desc_.method == Method::automatic && wholeLevels(lattice_levels + besides) > desc_.error_target &&
         !(wholeLevels(255.0 * albedo * largest_lattice + besides) > desc_.error_target))
       lattice_levels = std::min(lattice_levels, latticeWhereTheyMeet(w));
     // Not the maps' filtering model (mapFilterLevels): it bounds the worst
@@ -1851,7 +1853,8 @@ void Planner::estimate(SurfaceWork& w) {
 
 double Planner::latticeWhereTheyMeet(const SurfaceWork& w) {
   constexpr double kNone = std::numeric_limits<double>::infinity();
-  if (w.curved || desc_.l8_maps) return kNone;
+  // Not in tiles: each would grid the whole quad, a few hundred a frame.
+  if (w.curved || w.tiling || desc_.l8_maps) return kNone;
   const Surface& surface = scene_.surfaces[w.s];
   const SurfaceFrame& f = own_.surfaceFrame(size_t(w.s));
   const bool textured = scene_.materials[surface.material].texture != nullptr;
@@ -1902,7 +1905,7 @@ double Planner::latticeWhereTheyMeet(const SurfaceWork& w) {
       glm::dvec3 sum(0);
       for (int m = 0; m < count; ++m) {
         const double r = glm::length(x - met[size_t(m)].foot), h = met[size_t(m)].h;
-        for (int ch = 0; ch < 3; ++ch) sum[ch] += met[size_t(m)].profile.within((r - half) / h, (r + half) / h, ch);
+        sum += met[size_t(m)].profile.within((r - half) / h, (r + half) / h);
       }
       worst = std::max(worst, maxChannel(sum));
     }

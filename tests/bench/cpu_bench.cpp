@@ -137,6 +137,40 @@ void BM_PlanTiles(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanTiles)->Arg(2000)->Arg(20000)->Unit(benchmark::kMillisecond);
 
+// Lights past white whose left-overs the estimate sums where they fall
+// (docs/accuracy.md, "The estimate"): corpus seed 5006's floor and its two
+// bright lights, orbiting, so that the sum is made again every frame;
+// range(0) 0 leaves them still (its memo answers).
+void BM_PlanLeftOversMeet(benchmark::State& state) {
+  Scene s;
+  s.camera.position = {2.661888, 3.113728, 2.494147};
+  s.camera.target = {-0.7629247, 0.2371692, -0.8728244};
+  s.camera.fov_y_deg = 73.02225;
+  Material m;
+  m.base_color = {0.8100461, 0.5015463, 0.6308972};
+  s.materials.push_back(m);
+  Surface floor;
+  floor.quad = {{-3.265, 0, 3.265}, {6.53, 0, 0}, {0, 0, -6.53}};
+  s.surfaces.push_back(floor);
+  Light a, b;
+  a.color = {1037.049, 1968.83, 1186.318};
+  a.attenuation = {0.009953293, 2.675588, 19.49228};
+  a.position = {1.790948, 1.424292, -0.173094};
+  b.color = {94.35781, 94.35781, 94.35781};
+  b.attenuation = {0.05439738, 4.494278, 15.5844};
+  b.position = {-1.734072, 0.4509139, 0.1483497};
+  for (Light* l : {&a, &b})
+    if (state.range(0)) l->orbit = {true, l->position, 0.2, {0, 1, 0}, 97};
+  s.lights = {a, b};
+  Planner planner(s, PlanDesc{});
+  int frame = 0;
+  state.counters["first_frame_ms"] = firstFramesMs(planner, frame);
+  for (auto _ : state) benchmark::DoNotOptimize(planner.update(frame++).totals.passes);
+  state.counters["estimate"] = planner.plan().surfaces[0].estimated_error;
+  state.counters["per_pixel"] = planner.plan().surfaces[0].kind == PassKind::pixel;
+}
+BENCHMARK(BM_PlanLeftOversMeet)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 void BM_ParseScene(benchmark::State& state) {
   const std::string file = std::string(LUCENT_SOURCE_DIR) + "/assets/scenes/demo.json";
   for (auto _ : state) {

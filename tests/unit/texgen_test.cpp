@@ -150,7 +150,8 @@ TEST(LightMath, PastWhiteOnlyTheLeftOverThatPixelsShowCounts) {
   double top = 0;
   for (const glm::dvec3& k : profile.shown) top = std::max(top, maxChannel(k));
   EXPECT_DOUBLE_EQ(top, maxChannel(b) * seen);
-  EXPECT_EQ(profile.within(2 * profile.u_top, 3 * profile.u_top, 0), 0.0);
+  EXPECT_EQ(profile.within(2 * profile.u_top, 3 * profile.u_top), glm::dvec3(0));
+  EXPECT_EQ(maxChannel(profile.within(0, profile.u_top)), top);
 }
 
 TEST(LightMath, FilteringIsMeasuredPerChannel) {

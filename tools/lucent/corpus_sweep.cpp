@@ -136,14 +136,15 @@ is a 99.9th percentile in whole levels, the sum of:
   |min(A + B, 1) - min(A' + B', 1)| <= |min(A, 1) - min(A', 1)| + |min(B, 1) - min(B', 1)|, so
   the sum below still bounds the whole. A textured material's texels may dim a light to nothing:
   there white hides none;
-- where those left-overs, summed, take the estimate past the target, their sum where they fall
-  instead of the sum of their largest: each light's left-over that pixels show is a profile in u
-  (at the fit's 16 samples, between two the larger of theirs), and each cell of a 32 x 32 grid of
-  the quad takes every light's most over the u the cell spans (its centre's distance from the
-  light's foot, give or take the cell's half diagonal, over the light's height), per channel: the
-  sum takes each light's brightest channel times the albedo's brightest, which may be two
-  channels. The most of the cells' sums, for up to 16 map lights; not with 8-bit maps, whose half
-  step is everywhere. Seed 5006 of docs/planner.md's oracle: two lights over its floor, 3.5 apart
+- under `auto`, where those left-overs, summed, would send the surface per pixel (but the largest
+  alone would not), their sum where they fall instead of the sum of their largest: each light's
+  left-over that pixels show is a profile in u (at the fit's 16 samples, between two the larger
+  of theirs), and each cell of a 24 x 24 grid of the quad takes every light's most over the u the
+  cell spans (its centre's distance from the light's foot, give or take the cell's half diagonal,
+  over the light's height), per channel: the sum takes each light's brightest channel times the
+  albedo's brightest, which may be two channels. The most of the cells' sums, for up to 8 map
+  lights (8 x 576 profiles read, about 0.2 ms where the lights move); not in tiles (each would
+  grid the whole quad), nor with 8-bit maps, whose half step is everywhere. Seed 5006 of docs/planner.md's oracle: two lights over its floor, 3.5 apart
   and each far past white at its foot, summed 3.0 levels (1.8 and 1.2 of what pixels show),
   estimate 4, so `auto` drew the floor per pixel at 4.22 unlit frames. Per channel they are 1.1
   and 1.2 levels, 2.1 where they fall: estimate 3, and `auto` draws the maps, as `multi` does,
