@@ -54,8 +54,8 @@ constexpr int kMaxTileDepth = 8;
 constexpr std::size_t kMaxTiles = 1024;
 // Where map lights' left-overs meet (Planner::latticeWhereTheyMeet): at
 // most this many lights, over this many cells a side of the quad.
-// (At most 8 x 24 x 24 profiles read: about 0.2 ms, for moving lights
-// each frame.)
+// (Seed 5006's floor, two lights orbiting: 34.5 us a frame, all of its
+// planning; cpu_bench BM_PlanLeftOversMeet.)
 constexpr int kMaxMeetingLights = 8, kMeetingGrid = 24;
 // A batch's draws, guessed before its maps are known (Planner::batchCost).
 constexpr double kBatchLightsPerMap = 64, kBatchMaps = 64;

@@ -143,7 +143,8 @@ is a 99.9th percentile in whole levels, the sum of:
   cell spans (its centre's distance from the light's foot, give or take the cell's half diagonal,
   over the light's height), per channel: the sum takes each light's brightest channel times the
   albedo's brightest, which may be two channels. The most of the cells' sums, for up to 8 map
-  lights (8 x 576 profiles read, about 0.2 ms where the lights move); not in tiles (each would
+  lights, kept per surface while its lights stand still (cpu_bench BM_PlanLeftOversMeet: the floor
+  below plans in 1.0 us a frame, 34.5 us with both lights orbiting); not in tiles (each would
   grid the whole quad), nor with 8-bit maps, whose half step is everywhere. Seed 5006 of docs/planner.md's oracle: two lights over its floor, 3.5 apart
   and each far past white at its foot, summed 3.0 levels (1.8 and 1.2 of what pixels show),
   estimate 4, so `auto` drew the floor per pixel at 4.22 unlit frames. Per channel they are 1.1
