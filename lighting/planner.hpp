@@ -524,7 +524,8 @@ class Planner {
   // The map lights' left-overs (levels, as the estimate's lattice term)
   // where they meet on the surface: the most of their summed profiles
   // (seenFitProfile) over a grid of the quad. Infinity where more than
-  // kMaxMeetingLights lights ask it, or with 8-bit maps.
+  // kMaxMeetingLights lights ask it, in tiles, on curved pieces and with
+  // 8-bit maps.
   double latticeWhereTheyMeet(const SurfaceWork& w);
   // latticeWhereTheyMeet's last answer per surface, by its lights and
   // their positions.

@@ -175,8 +175,8 @@ TEST_F(Planned, LeftOversOfLightsPastWhiteCountWhereTheyMeet) {
     EXPECT_LE(r.err.p999, floor.estimated_error + test::kCrossArchLevels + test::referenceRoundingP999(r)) << methodName(m);
   }
   // Three of the brighter light at one place: their left-overs meet at
-  // every pixel, so multi's estimate stays their sum, past the target, and
-  // auto draws them per pixel.
+  // every pixel, so where they meet they stay past the target and auto
+  // draws them per pixel (multi's estimate, their plain sum, is past it too).
   const Scene same = twoLightsPastWhite(true);
   Planner together(same, [] { PlanDesc d; d.method = Method::multi; return d; }());
   EXPECT_GT(together.update(0).surfaces[0].estimated_error, 3.0);
