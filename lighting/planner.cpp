@@ -683,13 +683,7 @@ bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit
     return m.ok;
   }
   m.position = now_->position(size_t(l)), m.color = light.color, m.k = light.attenuation;
-  // The renderer's own placement (placeLight, from the same height terms),
-  // so both decide on the same extent.
-  const SurfaceFrame& f = own_.surfaceFrame(size_t(s));
-  const glm::dvec3& L = now_->position(size_t(l));
-  AtHeight& at = atHeight(l, glm::dot(f.n, L - f.origin));
-  if (!at.placed) at.at = lightAtHeight(light, at.h, cutoff()), at.placed = true;
-  const LightOnSurface p = placeLight(scene_.surfaces[s], f, at.at, L);
+  const LightOnSurface p = placementOn(s, l);
   const int size = desc_.map_size > 0 ? desc_.map_size : 128;
   const double max_u = desc_.map_max_u > 0 ? desc_.map_max_u : 256;
   // Whether its map can draw it is checked at the extent rounded up to a
@@ -703,11 +697,8 @@ bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit
   // the answer follows what the map budget holds by then.
   const double checked_u = checkedU(p);
   if (!(same_light && m.h == p.h && m.checked_u == checked_u && m.dim == p.dim && m.albedo == albedo)) {
-    // A texture's texels dim its albedo anywhere down to 0: nothing white
-    // hides (seenFitError).
-    const bool textured = scene_.materials[scene_.surfaces[s].material].texture != nullptr;
     const MapMemo& memo =
-        mapMemo({l, p.h, checked_u, p.dim, albedo, light.color, light.attenuation, textured}, p, size, max_u);
+        mapMemo({l, p.h, checked_u, p.dim, albedo, light.color, light.attenuation, seenDim(s, 1) == 0}, p, size, max_u);
     m.h = p.h, m.checked_u = checked_u, m.dim = p.dim, m.albedo = albedo;
     m.memo_ok = memo.ok, m.memo_fit_error = memo.fit_error;
   }
@@ -715,6 +706,22 @@ bool Planner::mapCanDrawPair(int s, int l, const glm::dvec3& albedo, double& fit
   m.ok = m.memo_ok && (!desc_.map_admits || desc_.map_admits(p.mix, p.needed_u, p.brightness * albedo, p.dim));
   fit_error = m.fit_error;
   return m.ok;
+}
+
+LightOnSurface Planner::placementOn(int s, int l) {
+  // The renderer's own placement (placeLight, from the same height terms),
+  // so both decide on the same extent.
+  const SurfaceFrame& f = own_.surfaceFrame(size_t(s));
+  const glm::dvec3& L = now_->position(size_t(l));
+  AtHeight& at = atHeight(l, glm::dot(f.n, L - f.origin));
+  if (!at.placed) at.at = lightAtHeight(scene_.lights[size_t(l)], at.h, cutoff()), at.placed = true;
+  return placeLight(scene_.surfaces[size_t(s)], f, at.at, L);
+}
+
+double Planner::seenDim(int s, double dim) const {
+  // A texture's texels dim its albedo anywhere down to 0: nothing white
+  // hides (seenFitError).
+  return scene_.materials[scene_.surfaces[size_t(s)].material].texture ? 0.0 : dim;
 }
 
 double Planner::checkedU(const LightOnSurface& p) const {
@@ -750,8 +757,7 @@ const Planner::MapMemo& Planner::mapMemo(const MapInputs& in, const LightOnSurfa
     memo.ok = maxChannel(p.brightness) <= kMaxMapColor &&
               mapCanDrawAtEither(p.mix, checked_u, p.brightness * albedo, size, fineSize(size), max_u,
                          mapPixelLevels(),
-                         desc_.lattice_steps > 0 ? desc_.lattice_steps : 16, nullptr, p.dim, &memo.fit_error,
-                         in.textured ? 0.0 : p.dim);
+                         latticeSteps(), nullptr, p.dim, &memo.fit_error, in.textured ? 0.0 : p.dim);
   }
   return memo;
 }
@@ -1855,10 +1861,7 @@ double Planner::latticeWhereTheyMeet(const SurfaceWork& w) {
   constexpr double kNone = std::numeric_limits<double>::infinity();
   // Not in tiles: each would grid the whole quad, a few hundred a frame.
   if (w.curved || w.tiling || desc_.l8_maps) return kNone;
-  const Surface& surface = scene_.surfaces[w.s];
-  const SurfaceFrame& f = own_.surfaceFrame(size_t(w.s));
-  const bool textured = scene_.materials[surface.material].texture != nullptr;
-  const int steps = desc_.lattice_steps > 0 ? desc_.lattice_steps : 16;
+  const int steps = latticeSteps();
   struct Met {
     SeenFitProfile profile;
     glm::dvec3 foot;
@@ -1877,25 +1880,20 @@ double Planner::latticeWhereTheyMeet(const SurfaceWork& w) {
   if (memo.epoch == lights_epoch_ && memo.albedo == w.base_color && memo.key == meet_key_) return memo.levels;
   std::array<Met, kMaxMeetingLights> met;
   int count = 0;
-  for (int i : group_) {
-    const Candidate& c = candidates_[i];
-    if (c.pass != PassKind::map || c.fit_error == 0) continue;
+  for (const auto& [l, position] : meet_key_) {
     // The placement and fit mapCanDrawPair's memo holds, made again for
     // its profile (asked for a few lights, only past the target).
-    const glm::dvec3& L = now_->position(size_t(c.light));
-    AtHeight& at = atHeight(c.light, glm::dot(f.n, L - f.origin));
-    if (!at.placed) at.at = lightAtHeight(scene_.lights[size_t(c.light)], at.h, cutoff()), at.placed = true;
-    const LightOnSurface p = placeLight(surface, f, at.at, L);
+    const LightOnSurface p = placementOn(w.s, l);
     const double u = checkedU(p);
     const Mix lattice = latticeMix(nearestLatticePoint(p.mix, steps), steps);
     met[size_t(count++)] = {seenFitProfile(p.mix, lattice, fitLattice(p.mix, lattice, u), u, p.brightness * w.base_color,
-                                           textured ? 0.0 : p.dim),
+                                           seenDim(w.s, p.dim)),
                             p.q, p.h};
   }
   // Each cell of a kMeetingGrid square grid of (a, b), every light at the
   // u its cell spans (its centre's distance from the foot, give or take
   // the cell's half diagonal): the most over the cell, summed.
-  const Quad& q = surface.quad;
+  const Quad& q = scene_.surfaces[size_t(w.s)].quad;
   const glm::dvec3 du = q.u / double(kMeetingGrid), dv = q.v / double(kMeetingGrid);
   const double half = 0.5 * std::max(glm::length(du + dv), glm::length(du - dv));
   double worst = 0;

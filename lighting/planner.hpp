@@ -539,6 +539,12 @@ class Planner {
   std::vector<std::pair<int, glm::dvec3>> meet_key_;
   // The extent mapCanDrawPair checks a placement at.
   double checkedU(const LightOnSurface& p) const;
+  // Light l placed on surface s now, as the renderer places it.
+  LightOnSurface placementOn(int s, int l);
+  // The least share of a light that surface s may show (seenFitError's
+  // dim): a lobe's dim, or 0 on a textured material.
+  double seenDim(int s, double dim) const;
+  int latticeSteps() const { return desc_.lattice_steps > 0 ? desc_.lattice_steps : 16; }
   // What a light's map may miss (levels) before it is lit per pixel.
   double mapPixelLevels() const;
   // A spot l's cookie left-over at albedo x peak a (irradiance x albedo).
