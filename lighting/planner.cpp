@@ -519,10 +519,14 @@ void Planner::begin(const SceneFrame& now) {
     // a few tables.
     // Only tables and volumes read it (a log2 and an exp2 a light and frame
     // over 20 000 lights on a floor were a fiftieth of the planner's time).
-    if (!tables_) continue;
-    const double to_far = glm::length(position - scene_bounds_.first) + scene_bounds_.second;
-    plan_.light_extent[l] = radialExtent(std::min(now.reach(l), to_far));
+    // (auto sets it where a plane takes tables: tablesCostLess.)
+    if (tables_) plan_.light_extent[l] = tableExtent(l);
   }
+}
+
+double Planner::tableExtent(std::size_t l) const {
+  const double to_far = glm::length(now_->position(l) - scene_bounds_.first) + scene_bounds_.second;
+  return radialExtent(std::min(now_->reach(l), to_far));
 }
 
 void Planner::noteStillLights(const SceneFrame& now) {
@@ -645,6 +649,64 @@ PassKind Planner::curvedPass(int l, double d_lo, double d_hi, double albedo, dou
   error = radial_error;
   if (desc_.method == Method::automatic && error > target) return PassKind::pixel;
   return PassKind::radial;
+}
+
+PassKind Planner::planePass(int l, const Quad& quad, double d_lo, double albedo, double peak, double& error,
+                            double& radial_error) const {
+  const glm::dvec3& L = now_->position(size_t(l));
+  double far = 0;
+  for (const glm::dvec3& corner : {quad.origin, quad.origin + quad.u, quad.origin + quad.v, quad.origin + quad.u + quad.v})
+    far = std::max(far, glm::length(L - corner));
+  return curvedPass(l, d_lo, far, albedo, peak, error, radial_error);
+}
+
+double Planner::tablesCost(int slots, int lights, int spots, double fragments) const {
+  // Per slot: a spot's two are its table and its cookie. Unclipped: each
+  // pass covers the surface.
+  if (slots <= 0) return 0;
+  const CostProfile& cost = desc_.costs;
+  const double slot_ns = (cost.radial_light_ns * lights + cost.dependent_fetch_ns * spots) / slots;
+  return passesCostAt(slots, std::min(desc_.lights_per_pass, kMaxRadialSlots), cost.radial_fragment_ns, slot_ns,
+                      fragments, 1.0, true);
+}
+
+bool Planner::tablesCostLess(SurfaceWork& w, double planned) {
+  // Only beside a light the maps cannot draw (per pixel): a driver whose
+  // fragments are dear may draw its long tail from a table at half the
+  // cost of its merge redone each frame (softpipe, lm_long_tail), where
+  // llvmpipe's is cheapest merged. Every light takes a table, or none does.
+  if (!desc_.shapes || std::none_of(candidates_.begin(), candidates_.end(),
+                                    [](const Candidate& c) { return c.pass == PassKind::pixel; }))
+    return false;
+  int slots = 0, spots = 0;
+  for (const Candidate& c : candidates_) {
+    const bool spot = is_spot_[size_t(c.light)];
+    slots += spot ? 2 : 1, spots += spot;
+  }
+  const int per_pass = std::min(desc_.lights_per_pass, kMaxRadialSlots);
+  // By a margin: their keys are calibrated on one floor, and on llvmpipe
+  // lm_long_tail's table measured 17% dearer than per pixel, where they
+  // price within 2% (docs/planner.md, "Tables on a plane").
+  if ((slots + per_pass - 1) / per_pass > desc_.budget ||
+      !(tablesCost(slots, int(candidates_.size()), spots, w.fragments) < kTablesMargin * planned))
+    return false;
+  // Then whether each light's table holds it within the target (its
+  // extent, which the check reads, set for it where none was).
+  const Quad& quad = scene_.surfaces[w.s].quad;
+  set_extents_.clear();
+  for (const Candidate& c : candidates_) {
+    double& R = plan_.light_extent[size_t(c.light)];
+    if (R == 0) R = tableExtent(size_t(c.light)), set_extents_.push_back(c.light);
+    // Its nearest point's distance, as gatherPlanar measured it.
+    const glm::dvec2 near = glm::clamp(c.ab, 0.0, 1.0);
+    const double d = glm::length(now_->position(size_t(c.light)) - (quad.origin + near.x * quad.u + near.y * quad.v));
+    double error = 0, radial_error = 0;
+    if (planePass(c.light, quad, d, w.albedo, c.peak, error, radial_error) == PassKind::pixel) {
+      for (int l : set_extents_) plan_.light_extent[size_t(l)] = 0;  // as it was: no table reads it
+      return false;
+    }
+  }
+  return true;
 }
 
 Planner::AtHeight& Planner::atHeight(int l, double h) {
@@ -778,6 +840,19 @@ void Planner::planSurface(int s) {
   rank(w);
   w.tiling = tilesWanted(w);
   choose(w);
+  if (w.as_radial) {
+    // Gathered again as a curved piece, as the radial method gathers a
+    // plane; the maps' memo of its lights kept for the next frame's gather.
+    std::vector<MapCheck> kept;
+    std::swap(kept, map_checks_[size_t(s)]);
+    w = beginSurface(s);
+    w.curved = true;
+    gather(w);
+    footprints(w);
+    rank(w);
+    choose(w);
+    std::swap(kept, map_checks_[size_t(s)]);
+  }
   if (w.tiling) {
     tile(w);
     if (!batchable(w)) {
@@ -1056,11 +1131,8 @@ void Planner::gatherPlanar(std::size_t l, SurfaceWork& w) {
   if (curved) {
     // radial and volume on a planar surface: gathered and ranked as on any
     // plane (facing, reach, peak), drawn from light-relative coordinates.
-    double far = 0;
-    for (const glm::dvec3& corner : {quad.origin, quad.origin + quad.u, quad.origin + quad.v, quad.origin + quad.u + quad.v})
-      far = std::max(far, glm::length(L - corner));
     cand.curved = true;
-    cand.pass = curvedPass(int(l), d, far, surface_albedo, peak, cand.shape_error, cand.radial_error);
+    cand.pass = planePass(int(l), quad, d, surface_albedo, peak, cand.shape_error, cand.radial_error);
     cand.spot = is_spot_[l] && cand.pass != PassKind::pixel;
   }
 }
@@ -1610,6 +1682,13 @@ void Planner::choose(SurfaceWork& w) {
     const double per_pixel = passesCost(n, R, true, F, area, true);
     all_per_pixel = (n + R - 1) / R <= desc_.budget && per_pixel < planned;
     if (all_per_pixel) w.merge_moving = false;
+    // Or every light from radial tables, as the radial method draws a plane
+    // (docs/planner.md, "Tables on a plane"): planSurface gathers it again.
+    if (tablesCostLess(w, all_per_pixel ? per_pixel : planned)) {
+      w.as_radial = true;
+      all_per_pixel = w.merge_moving = w.skip_merge = false;
+      return;
+    }
   }
   // A curved piece: its tables' (and volumes', priced as tables) passes, or
   // all of its lights per pixel where that costs less (on llvmpipe the
@@ -1625,14 +1704,8 @@ void Planner::choose(SurfaceWork& w) {
       }
       shape_slots += c.slots(), spots += c.spot;
     }
-    const CostProfile& cost = desc_.costs;
     const double F = w.fragments;
-    // Per slot: a spot's two are its table and its cookie.
-    const double slot_ns =
-        shape_slots > 0 ? (cost.radial_light_ns * (n - pixel) + cost.dependent_fetch_ns * spots) / shape_slots : 0.0;
-    const double planned =
-        passesCostAt(shape_slots, std::min(K, kMaxRadialSlots), cost.radial_fragment_ns, slot_ns, F, 1.0, true) +
-        passesCost(pixel, R, true, F, 1.0, shape_slots == 0);
+    const double planned = tablesCost(shape_slots, n - pixel, spots, F) + passesCost(pixel, R, true, F, 1.0, shape_slots == 0);
     const double per_pixel = passesCost(n, R, true, F, 1.0, true);
     all_per_pixel = pixel < n && (n + R - 1) / R <= desc_.budget && per_pixel < planned;
   }

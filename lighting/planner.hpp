@@ -42,6 +42,9 @@ inline constexpr int kMinReferenceLightsPerPass = 3;
 // spot. A spot takes two slots (in multi passes too), and at most 3 spots
 // go in a pass (the shaders' cookies).
 inline constexpr int kMaxRadialSlots = 6;
+// auto takes radial tables on a plane only where they price below this
+// share of its plan (Planner::tablesCostLess).
+inline constexpr double kTablesMargin = 0.8;
 inline constexpr int kMaxSpotsPerPass = 3;
 // Passes for `spots` (two slots each) and `points` (one) in passes of `slots`.
 int packedPasses(int spots, int points, int slots);
@@ -356,6 +359,10 @@ class Planner {
     double merge_texels = 0;           // levels the merge's texels miss, summed
     int budget = 0;                    // passes left after the merge (a tile's own)
     bool tiling = false;               // tilesWanted: its tiles choose per pixel, not choose()
+    // auto, a plane: every light from radial tables costs less than the
+    // plan choose() found (docs/planner.md, "Tables on a plane"):
+    // planSurface gathers it again as a curved piece.
+    bool as_radial = false;
     bool past_saturation = false;      // the lights kept take every pixel past saturation's margin
     double saturation_slack = 0;       // and how far past it, in levels, what draws them may fall short
     PixelBox window;                   // its window box (tiles cut it)
@@ -517,6 +524,18 @@ class Planner {
   // lie between d_lo and d_hi from it; its estimated error in `error`.
   PassKind curvedPass(int l, double d_lo, double d_hi, double albedo, double peak, double& error,
                       double& radial_error) const;
+  // The same for light l over a plane's quad: d_lo its nearest point's
+  // distance, d_hi its farthest corner's.
+  PassKind planePass(int l, const Quad& quad, double d_lo, double albedo, double peak, double& error,
+                     double& radial_error) const;
+  // Radial tables' passes of `slots` (a spot's cookie one of its two) for
+  // `lights`, over `fragments`, unclipped (auto's costs).
+  double tablesCost(int slots, int lights, int spots, double fragments) const;
+  // What radial tables span for light l (Plan::light_extent).
+  double tableExtent(std::size_t l) const;
+  // auto: whether a plane's candidates all from radial tables cost less
+  // than `planned`, its extents set where so (choose).
+  bool tablesCostLess(SurfaceWork& w, double planned);
   int passesFor(const Counts& n, bool per_pixel) const;
   // A map light's left-over on its surface (estimate): its map's fit, and
   // an 8-bit map's half step, times its peak (irradiance).
@@ -696,6 +715,7 @@ class Planner {
   std::vector<double> far_tail_;    // per light: its tail at the quad's bounds; -1 where near
   std::vector<Candidate> candidates_;
   std::vector<int> group_;
+  std::vector<int> set_extents_;  // tablesCostLess: the extents it set
   struct PackKey {
     std::uint64_t key;
     int index;

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "assets/profile_file.hpp"
 #include "assets/scene_file.hpp"
 #include "support/plan_checks.hpp"
 #include "support/gl_fixture.hpp"
@@ -135,6 +136,34 @@ TEST_F(Planned, LightsTheLatticeMissesGoPerPixelUnlessAutosTargetAllowsThem) {
   test::printRun("lm_long_tail auto, target 5", r);
   EXPECT_GT(r.err.p999, 3);
   EXPECT_LE(r.err.p999, lp.estimated_error);
+}
+
+TEST_F(Planned, ALightTheMapsCannotDrawIsDrawnFromARadialTableOnSoftpipesProfile) {
+  // docs/planner.md, "Tables on a plane": on softpipe's profile at
+  // 320 x 192, auto draws lm_long_tail's floor from one radial table pass
+  // (Planner.ALightTheMapsCannotDrawTakesARadialTable...); it measures
+  // within the target. Where tables are 8-bit (no half-float textures) the
+  // light is too bright for them and auto keeps its other plan.
+  const Scene s = load("tests/scenes/lm_long_tail.json");
+  auto softpipe = assets::loadProfile(test::sourcePath("docs/profiles/softpipe.json"));
+  ASSERT_TRUE(softpipe.ok()) << softpipe.error().message;
+  RendererDesc d = test::sized(320, 192);
+  d.costs = *softpipe;
+  const bool f16 = display().caps().hasExtension("GL_OES_texture_half_float_linear");
+  for (int frame : {0, 40}) {
+    auto renderer = Renderer::create(display(), s, d);
+    ASSERT_TRUE(renderer.ok()) << renderer.error().message;
+    ASSERT_TRUE((*renderer)->render(Method::automatic, frame).ok());
+    const SurfacePlan& floor = (*renderer)->lastPlan()->surfaces[0];
+    if (f16) {
+      EXPECT_EQ(floor.kind, PassKind::radial) << frame;
+    }
+    EXPECT_LE(floor.estimated_error, 3.0) << frame;
+    const test::MethodRun r = run(s, Method::automatic, d, frame);
+    test::printRun("lm_long_tail auto, softpipe's profile", r);
+    EXPECT_LE(r.err.p999, 3) << frame;
+    EXPECT_LE(r.err.max, 6) << frame;
+  }
 }
 
 // Corpus seed 5006's floor and its two bright lights: each far past white

@@ -515,6 +515,47 @@ TEST(Planner, AMovingLightMergesWhereRedoingTheMergeCostsLessThanItsPasses) {
   }
 }
 
+TEST(Planner, ALightTheMapsCannotDrawTakesARadialTableWhereThatCostsLess) {
+  // docs/planner.md, "Tables on a plane": lm_long_tail's light, which no
+  // map holds, is merged every frame on llvmpipe's profile (its cheapest
+  // there); softpipe's prices a fragment so dear next to its tables that,
+  // at 320 x 192, one radial table pass over the floor costs about half
+  // the merge's redo and draw, so auto draws the floor as the radial
+  // method does, its table spanning the light's extent.
+  const Scene s = lucent::assets::loadScene(lucent::test::sourcePath("tests/scenes/lm_long_tail.json")).value();
+  auto softpipe = lucent::assets::loadProfile(lucent::test::sourcePath("docs/profiles/softpipe.json"));
+  ASSERT_TRUE(softpipe.ok()) << softpipe.error().message;
+  const auto planned = [&](const CostProfile& costs, int frame) {
+    PlanDesc d;
+    d.costs = costs;
+    d.width = 320, d.height = 192;
+    Planner p(s, d);
+    Plan plan;
+    for (int f = 0; f <= frame; ++f) plan = p.update(f);
+    return plan;
+  };
+  for (int frame : {0, 40}) {
+    const Plan sp = planned(*softpipe, frame);
+    const SurfacePlan& floor = sp.surfaces[0];
+    ASSERT_EQ(floor.kind, PassKind::radial) << frame;
+    ASSERT_EQ(floor.pass_count, 1) << frame;
+    EXPECT_EQ(sp.passes[floor.first_pass].count, 1) << frame;
+    EXPECT_GT(sp.light_extent[0], 0.0) << "the table spans the light's extent";
+    EXPECT_LE(floor.estimated_error, 3.0) << frame;
+    const Plan lp = planned(CostProfile{}, frame);
+    EXPECT_EQ(lp.surfaces[0].kind, PassKind::merged) << frame;
+    EXPECT_EQ(lp.light_extent[0], 0.0) << "no table reads it";
+  }
+  // Tables only beside a light the maps cannot draw: with free tables, a
+  // light they can draw keeps its maps (a pass, or its merge redone).
+  Scene near = s;
+  near.lights[0].attenuation = {1, 0, 1};
+  PlanDesc free;
+  free.costs = lucent::test::freeTables();
+  Planner p(near, free);
+  EXPECT_NE(p.update(0).surfaces[0].kind, PassKind::radial);
+}
+
 TEST(Planner, ACurvedPieceGoesPerPixelWhereThatCostsLessThanItsTables) {
   if (!lucent::test::haveSharedData()) GTEST_SKIP() << lucent::test::kNoSharedData;
 
