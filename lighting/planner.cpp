@@ -612,7 +612,7 @@ int packedPasses(int spots, int points, int slots) {
 }
 
 PassKind Planner::curvedPass(int l, double d_lo, double d_hi, double albedo, double peak, double& error,
-                             double& radial_error) const {
+                             double& radial_error, bool volumes) const {
   // Tables and volumes need a finite reach (they span it) and, for spots, a
   // cone a cookie can hold.
   error = 0;
@@ -639,7 +639,7 @@ PassKind Planner::curvedPass(int l, double d_lo, double d_hi, double albedo, dou
     return PassKind::pixel;
   const double target = desc_.error_target / (255.0 * std::max(albedo, 1e-3));  // irradiance
   radial_error = c * radialTableError(atten_[l], R, table, d_lo, std::min(d_hi, R));
-  if (desc_.volumes && desc_.method != Method::radial) {
+  if (volumes && desc_.volumes && desc_.method != Method::radial) {
     const double e = c * volumeError(atten_[l], volumeExtent(R, volume), volume, d_lo, std::min(d_hi, R));
     if (desc_.method == Method::volume || e <= 0.5 * target) {
       error = e;
@@ -657,7 +657,10 @@ PassKind Planner::planePass(int l, const Quad& quad, double d_lo, double albedo,
   double far = 0;
   for (const glm::dvec3& corner : {quad.origin, quad.origin + quad.u, quad.origin + quad.v, quad.origin + quad.u + quad.v})
     far = std::max(far, glm::length(L - corner));
-  return curvedPass(l, d_lo, far, albedo, peak, error, radial_error);
+  // auto takes tables on a plane, not volumes: their estimate missed a
+  // wall by 10 levels where it said 1 (the corpus' seed 49 on softpipe's
+  // profile; its tables measured 1).
+  return curvedPass(l, d_lo, far, albedo, peak, error, radial_error, desc_.method != Method::automatic);
 }
 
 double Planner::tablesCost(int slots, int lights, int spots, double fragments) const {
@@ -678,6 +681,12 @@ bool Planner::tablesCostLess(SurfaceWork& w, double planned) {
   if (!desc_.shapes || std::none_of(candidates_.begin(), candidates_.end(),
                                     [](const Candidate& c) { return c.pass == PassKind::pixel; }))
     return false;
+  // A spot per pixel is so for its cookie (one that misses its lobe, or a
+  // cone none holds), which a table's pass would draw it with too: the
+  // tables' estimate does not count a cookie's miss (an exponent of 128
+  // drew a wall 20 levels off, the corpus' seed 22 on softpipe's profile).
+  for (const Candidate& c : candidates_)
+    if (c.pass == PassKind::pixel && is_spot_[size_t(c.light)]) return false;
   int slots = 0, spots = 0;
   for (const Candidate& c : candidates_) {
     const bool spot = is_spot_[size_t(c.light)];

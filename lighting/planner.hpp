@@ -523,9 +523,9 @@ class Planner {
   // radial, volume or pixel for light l on a curved piece whose points
   // lie between d_lo and d_hi from it; its estimated error in `error`.
   PassKind curvedPass(int l, double d_lo, double d_hi, double albedo, double peak, double& error,
-                      double& radial_error) const;
+                      double& radial_error, bool volumes = true) const;
   // The same for light l over a plane's quad: d_lo its nearest point's
-  // distance, d_hi its farthest corner's.
+  // distance, d_hi its farthest corner's (under auto, radial or pixel).
   PassKind planePass(int l, const Quad& quad, double d_lo, double albedo, double peak, double& error,
                      double& radial_error) const;
   // Radial tables' passes of `slots` (a spot's cookie one of its two) for

@@ -529,6 +529,7 @@ TEST(Planner, ALightTheMapsCannotDrawTakesARadialTableWhereThatCostsLess) {
     PlanDesc d;
     d.costs = costs;
     d.width = 320, d.height = 192;
+    d.volumes = true;  // a plane takes tables, not volumes, whose estimate missed one (seed 49)
     Planner p(s, d);
     Plan plan;
     for (int f = 0; f <= frame; ++f) plan = p.update(f);
@@ -554,6 +555,59 @@ TEST(Planner, ALightTheMapsCannotDrawTakesARadialTableWhereThatCostsLess) {
   free.costs = lucent::test::freeTables();
   Planner p(near, free);
   EXPECT_NE(p.update(0).surfaces[0].kind, PassKind::radial);
+  // Nor beside a spot per pixel for its cookie (exponent 128: the cookie
+  // misses its lobe), which a table's pass would draw with that cookie.
+  Scene spotted = s;
+  Light spot;
+  spot.type = LightType::spot;
+  spot.position = {0, 2, 0};
+  spot.direction = {0, -1, 0};
+  spot.cutoff_deg = 48;
+  spot.exponent = 128;
+  spot.color = {20, 20, 20};
+  spotted.lights.push_back(spot);
+  PlanDesc sd;
+  sd.costs = *softpipe;
+  sd.width = 320, sd.height = 192;
+  Planner with_spot(spotted, sd);
+  const Plan& wp = with_spot.update(0);
+  const SurfacePlan& wf = wp.surfaces[0];
+  bool spot_per_pixel = false;
+  for (int k = wf.first_pass; k < wf.first_pass + wf.pass_count; ++k)
+    for (int i = 0; i < wp.passes[k].count; ++i)
+      spot_per_pixel = spot_per_pixel || (wp.passes[k].kind == PassKind::pixel && wp.lights[wp.passes[k].first + i].light == 1);
+  EXPECT_TRUE(spot_per_pixel) << "the spot is per pixel for its cookie";
+  EXPECT_NE(wf.kind, PassKind::radial);
+}
+
+TEST(Planner, APlaneTakesRadialTablesNotVolumes) {
+  // The corpus' seed 49 on softpipe's profile, volumes at hand: a wall
+  // that takes tables (docs/planner.md, "Tables on a plane") drew from a
+  // volume 10 levels off where its estimate said 1 (its table measured 1),
+  // so a plane under auto takes radial tables only.
+  lucent::corpus::CorpusDesc cd;
+  cd.root = LUCENT_SOURCE_DIR;
+  auto parsed = lucent::assets::parseScene(lucent::corpus::generateScene(49, cd), "seed-49.json");
+  ASSERT_TRUE(parsed.ok()) << parsed.error().message;
+  const Scene s = *parsed;
+  auto softpipe = lucent::assets::loadProfile(lucent::test::sourcePath("docs/profiles/softpipe.json"));
+  ASSERT_TRUE(softpipe.ok()) << softpipe.error().message;
+  PlanDesc d;
+  d.costs = *softpipe;
+  d.width = 320, d.height = 192;
+  d.volumes = true;
+  Planner p(s, d);
+  const Plan& plan = p.update(0);
+  int tables = 0;
+  for (std::size_t i = 0; i < s.surfaces.size(); ++i) {
+    if (!s.surfaces[i].planar) continue;
+    const SurfacePlan& sp = plan.surfaces[i];
+    for (int k = sp.first_pass; k < sp.first_pass + sp.pass_count; ++k) {
+      EXPECT_NE(plan.passes[k].kind, PassKind::volume) << "surface " << i;
+      tables += plan.passes[k].kind == PassKind::radial;
+    }
+  }
+  EXPECT_GT(tables, 0) << "some plane takes tables";
 }
 
 TEST(Planner, ACurvedPieceGoesPerPixelWhereThatCostsLessThanItsTables) {
