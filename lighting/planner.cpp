@@ -191,6 +191,12 @@ double smoothstep01(double x) {
   return x * x * (3 - 2 * x);
 }
 
+// L's distance to the quad's point nearest it, from L's foot (a, b) in its plane.
+double distanceToQuad(const Quad& quad, glm::dvec2 ab, const glm::dvec3& L) {
+  const glm::dvec2 near = glm::clamp(ab, 0.0, 1.0);
+  return glm::length(L - (quad.origin + near.x * quad.u + near.y * quad.v));
+}
+
 }  // namespace
 
 double peakOnQuad(const Light& light, const glm::dvec3& L, const Quad& quad, const SurfaceFrame& f) {
@@ -673,25 +679,26 @@ double Planner::tablesCost(int slots, int lights, int spots, double fragments) c
                       fragments, 1.0, true);
 }
 
-bool Planner::tablesCostLess(SurfaceWork& w, double planned) {
+bool Planner::tablesCostLess(const SurfaceWork& w, double planned) {
   // Only beside a light the maps cannot draw (per pixel): a driver whose
   // fragments are dear may draw its long tail from a table at half the
   // cost of its merge redone each frame (softpipe, lm_long_tail), where
   // llvmpipe's is cheapest merged. Every light takes a table, or none does.
-  if (!desc_.shapes || std::none_of(candidates_.begin(), candidates_.end(),
-                                    [](const Candidate& c) { return c.pass == PassKind::pixel; }))
-    return false;
-  // A spot per pixel is so for its cookie (one that misses its lobe, or a
-  // cone none holds), which a table's pass would draw it with too: the
-  // tables' estimate does not count a cookie's miss (an exponent of 128
-  // drew a wall 20 levels off, the corpus' seed 22 on softpipe's profile).
-  for (const Candidate& c : candidates_)
-    if (c.pass == PassKind::pixel && is_spot_[size_t(c.light)]) return false;
+  if (!desc_.shapes) return false;
+  bool any_pixel = false;
   int slots = 0, spots = 0;
   for (const Candidate& c : candidates_) {
-    const bool spot = is_spot_[size_t(c.light)];
-    slots += spot ? 2 : 1, spots += spot;
+    // A spot per pixel is so for its cookie (one that misses its lobe, or a
+    // cone none holds), which a table's pass would draw it with too: the
+    // tables' estimate does not count a cookie's miss (an exponent of 128
+    // drew a wall 20 levels off, the corpus' seed 22 on softpipe's profile).
+    // So the spots left are map spots, of two slots (c.spot).
+    const bool pixel = c.pass == PassKind::pixel;
+    if (pixel && is_spot_[size_t(c.light)]) return false;
+    any_pixel = any_pixel || pixel;
+    slots += pixel ? 1 : c.slots(), spots += c.spot;
   }
+  if (!any_pixel) return false;
   const int per_pass = std::min(desc_.lights_per_pass, kMaxRadialSlots);
   // By a margin: their keys are calibrated on one floor, and on llvmpipe
   // lm_long_tail's table measured 17% dearer than per pixel, where they
@@ -706,9 +713,7 @@ bool Planner::tablesCostLess(SurfaceWork& w, double planned) {
   for (const Candidate& c : candidates_) {
     double& R = plan_.light_extent[size_t(c.light)];
     if (R == 0) R = tableExtent(size_t(c.light)), set_extents_.push_back(c.light);
-    // Its nearest point's distance, as gatherPlanar measured it.
-    const glm::dvec2 near = glm::clamp(c.ab, 0.0, 1.0);
-    const double d = glm::length(now_->position(size_t(c.light)) - (quad.origin + near.x * quad.u + near.y * quad.v));
+    const double d = distanceToQuad(quad, c.ab, now_->position(size_t(c.light)));  // as gatherPlanar's
     double error = 0, radial_error = 0;
     if (planePass(c.light, quad, d, w.albedo, c.peak, error, radial_error) == PassKind::pixel) {
       for (int l : set_extents_) plan_.light_extent[size_t(l)] = 0;  // as it was: no table reads it
@@ -1074,8 +1079,7 @@ void Planner::gatherPlanar(std::size_t l, SurfaceWork& w) {
   // nearest point is inside (d att(d) grows with d).
   const double reach = std::min(now_->reach(size_t(l)), atHeight(int(l), h).plane_reach);
   const glm::dvec2 ab = paramsOf(quad, qp, L);
-  const glm::dvec2 near = glm::clamp(ab, 0.0, 1.0);
-  const double d = glm::length(L - (quad.origin + near.x * quad.u + near.y * quad.v));
+  const double d = distanceToQuad(quad, ab, L);
   if (!(d <= reach)) {
     ++below_cutoff;
     tails += tailPast(int(l), d) * std::min(1.0, h / d);

@@ -535,7 +535,7 @@ class Planner {
   double tableExtent(std::size_t l) const;
   // auto: whether a plane's candidates all from radial tables cost less
   // than `planned`, its extents set where so (choose).
-  bool tablesCostLess(SurfaceWork& w, double planned);
+  bool tablesCostLess(const SurfaceWork& w, double planned);
   int passesFor(const Counts& n, bool per_pixel) const;
   // A map light's left-over on its surface (estimate): its map's fit, and
   // an 8-bit map's half step, times its peak (irradiance).
